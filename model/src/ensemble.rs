@@ -1,0 +1,130 @@
+//! An ensemble of samples of one lattice, porosity and threshold law: builds the
+//! network and the noise stream of sample `i`.
+
+use crate::geometry::Lattice;
+use crate::network::{Network, NetworkError};
+use crate::porosity::{PorosityError, check_porosity, draw_absent};
+use crate::rng::{Stream, sample_seed, stream_rng};
+use crate::system::SystemPattern;
+use crate::thresholds::Thresholds;
+use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
+use thiserror::Error;
+
+/// An ensemble that cannot be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum EnsembleError {
+    /// Bad porosity.
+    #[error(transparent)]
+    Porosity(#[from] PorosityError),
+    /// Bad network.
+    #[error(transparent)]
+    Network(#[from] NetworkError),
+}
+
+/// Which porosity patterns an ensemble uses (MODEL.md, "Two ensembles").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pattern {
+    /// Every sample draws its own porosity pattern from its sample seed.
+    Redrawn,
+    /// All samples share the pattern drawn from the master seed; only the noise
+    /// differs.
+    Fixed,
+}
+
+/// Samples of one lattice, porosity and threshold law.
+#[derive(Debug, Clone)]
+pub struct Ensemble {
+    lattice: Arc<Lattice>,
+    pattern: Arc<SystemPattern>,
+    thresholds: Arc<Thresholds>,
+    porosity: f64,
+    master_seed: u64,
+    fixed: Option<Network>,
+}
+
+impl Ensemble {
+    /// An ensemble; with [`Pattern::Fixed`] the shared network is drawn here.
+    pub fn new(
+        lattice: Arc<Lattice>,
+        thresholds: Arc<Thresholds>,
+        porosity: f64,
+        master_seed: u64,
+        pattern: Pattern,
+    ) -> Result<Self, EnsembleError> {
+        check_porosity(porosity)?;
+        let system = Arc::new(SystemPattern::new(&lattice));
+        let mut ensemble = Self {
+            lattice,
+            pattern: system,
+            thresholds,
+            porosity,
+            master_seed,
+            fixed: None,
+        };
+        if pattern == Pattern::Fixed {
+            ensemble.fixed = Some(ensemble.draw_network(master_seed)?);
+        }
+        Ok(ensemble)
+    }
+
+    /// The homogeneous ensemble (`f_c = 1`) of MODEL.md.
+    pub fn homogeneous(
+        lattice: Arc<Lattice>,
+        porosity: f64,
+        master_seed: u64,
+        pattern: Pattern,
+    ) -> Result<Self, EnsembleError> {
+        let thresholds = Thresholds::homogeneous(lattice.spring_count(), 1.0)
+            .expect("1 is a valid threshold");
+        Self::new(lattice, Arc::new(thresholds), porosity, master_seed, pattern)
+    }
+
+    fn draw_network(&self, seed: u64) -> Result<Network, EnsembleError> {
+        let mut rng = stream_rng(seed, Stream::Porosity);
+        let absent = draw_absent(self.lattice.spring_count(), self.porosity, &mut rng)?;
+        Ok(Network::new(
+            Arc::clone(&self.lattice),
+            Arc::clone(&self.thresholds),
+            &absent,
+        )?)
+    }
+
+    /// The lattice.
+    pub fn lattice(&self) -> &Arc<Lattice> {
+        &self.lattice
+    }
+
+    /// The system pattern shared by all samples.
+    pub fn system(&self) -> &Arc<SystemPattern> {
+        &self.pattern
+    }
+
+    /// Which pattern ensemble this is.
+    pub fn pattern(&self) -> Pattern {
+        if self.fixed.is_some() {
+            Pattern::Fixed
+        } else {
+            Pattern::Redrawn
+        }
+    }
+
+    /// The sample seed of sample `index`.
+    pub fn sample_seed(&self, index: u64) -> u64 {
+        sample_seed(self.master_seed, index)
+    }
+
+    /// The network of the sample with this sample seed.
+    pub fn network(&self, sample_seed: u64) -> Result<Network, EnsembleError> {
+        match &self.fixed {
+            Some(network) => Ok(network.clone()),
+            None => self.draw_network(sample_seed),
+        }
+    }
+
+    /// The noise stream of the sample with this sample seed.
+    pub fn noise(&self, sample_seed: u64) -> ChaCha8Rng {
+        stream_rng(sample_seed, Stream::Noise)
+    }
+}

@@ -1,0 +1,328 @@
+//! Lattice geometry: a two-terminal spring graph between a fixed bottom bar and a
+//! loaded top bar.
+//!
+//! Everything downstream (connectivity, assembly, observables, dynamics) works on the
+//! generic [`Lattice`] graph, so a new geometry (a 3D cubic lattice, a mean-field
+//! bundle) only has to build one. [`Lattice::square`] builds the paper's 2D square
+//! lattice of MODEL.md.
+
+use serde::Serialize;
+use thiserror::Error;
+
+/// Index of a spring; stable for the lifetime of a lattice.
+pub type SpringId = usize;
+
+/// One end of a spring.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Terminal {
+    /// A free node with one scalar (antiplane) displacement.
+    Node(usize),
+    /// The rigid bottom bar, held at `u = 0`.
+    Bottom,
+    /// The rigid top bar: one unknown displacement `U`, pulled by the total load.
+    Top,
+}
+
+/// Orientation of a spring relative to the load axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Orientation {
+    /// Along the load (between rows, or to a bar).
+    Vertical,
+    /// Across the load (within a row).
+    Horizontal,
+}
+
+/// A spring of unit stiffness between two terminals; `lower` is nearer the bottom bar,
+/// so the force `u(upper) − u(lower)` is positive in tension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Spring {
+    /// End nearer the bottom bar.
+    pub lower: Terminal,
+    /// End nearer the top bar.
+    pub upper: Terminal,
+    /// Vertical or horizontal.
+    pub orientation: Orientation,
+}
+
+/// Lateral boundary condition of the square lattice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum LateralBoundary {
+    /// Column `Lx−1` is joined to column `0` (the default).
+    #[default]
+    Periodic,
+    /// No springs across the lateral edges.
+    Free,
+}
+
+/// Why a geometry was rejected.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum GeometryError {
+    /// A dimension is too small to make a network.
+    #[error("{name} = {value} is too small: it must be at least {min}")]
+    TooSmall {
+        /// The dimension's name (`Lx`, `Ly`).
+        name: &'static str,
+        /// The value given.
+        value: usize,
+        /// The smallest value allowed.
+        min: usize,
+    },
+    /// A dimension is too large for the index types used.
+    #[error("{name} = {value} is too large: it must be at most {max}")]
+    TooLarge {
+        /// The dimension's name.
+        name: &'static str,
+        /// The value given.
+        value: usize,
+        /// The largest value allowed.
+        max: usize,
+    },
+}
+
+/// Largest lattice side accepted (keeps node and spring counts far below `u32`).
+pub const MAX_SIDE: usize = 8192;
+
+/// The spring graph of a sample before porosity: nodes, springs, incidence, and the
+/// two numbers that turn a displacement into strain and a per-column force into the
+/// total load.
+#[derive(Debug, Clone)]
+pub struct Lattice {
+    description: String,
+    node_count: usize,
+    springs: Vec<Spring>,
+    /// CSR incidence: springs touching node `i` are
+    /// `incident[incident_ptr[i]..incident_ptr[i + 1]]`.
+    incident_ptr: Vec<usize>,
+    incident: Vec<SpringId>,
+    load_columns: usize,
+    bar_separation: usize,
+    width: usize,
+    height: usize,
+}
+
+impl Lattice {
+    /// The 2D square lattice of MODEL.md: `width × height` free nodes, `height + 1`
+    /// vertical springs per column (bar springs included) and horizontal springs in
+    /// each row, periodic or free across the lateral edges.
+    ///
+    /// Spring ids: first the vertical springs, column by column from the bottom bar
+    /// (`id = i (Ly + 1) + j`, `j = 0` the bottom-bar spring), then the horizontal
+    /// springs row by row (`id = n_v + j·n_per_row + i`, spring `(i, j)–(i+1, j)`).
+    pub fn square(
+        width: usize,
+        height: usize,
+        lateral: LateralBoundary,
+    ) -> Result<Self, GeometryError> {
+        let min_width = match lateral {
+            LateralBoundary::Periodic => 3,
+            LateralBoundary::Free => 1,
+        };
+        if width < min_width {
+            return Err(GeometryError::TooSmall {
+                name: "Lx",
+                value: width,
+                min: min_width,
+            });
+        }
+        if height < 1 {
+            return Err(GeometryError::TooSmall {
+                name: "Ly",
+                value: height,
+                min: 1,
+            });
+        }
+        for (name, value) in [("Lx", width), ("Ly", height)] {
+            if value > MAX_SIDE {
+                return Err(GeometryError::TooLarge {
+                    name,
+                    value,
+                    max: MAX_SIDE,
+                });
+            }
+        }
+        let node = |i: usize, j: usize| Terminal::Node(j * width + i);
+        let mut springs = Vec::new();
+        for i in 0..width {
+            for j in 0..=height {
+                let lower = if j == 0 { Terminal::Bottom } else { node(i, j - 1) };
+                let upper = if j == height { Terminal::Top } else { node(i, j) };
+                springs.push(Spring {
+                    lower,
+                    upper,
+                    orientation: Orientation::Vertical,
+                });
+            }
+        }
+        let per_row = match lateral {
+            LateralBoundary::Periodic => width,
+            LateralBoundary::Free => width - 1,
+        };
+        for j in 0..height {
+            for i in 0..per_row {
+                springs.push(Spring {
+                    lower: node(i, j),
+                    upper: node((i + 1) % width, j),
+                    orientation: Orientation::Horizontal,
+                });
+            }
+        }
+        let description = format!(
+            "square {width}x{height}, {} lateral boundary",
+            match lateral {
+                LateralBoundary::Periodic => "periodic",
+                LateralBoundary::Free => "free",
+            }
+        );
+        Ok(Self::from_springs(
+            description,
+            width * height,
+            springs,
+            width,
+            height + 1,
+            (width, height),
+        ))
+    }
+
+    /// Builds a lattice from any spring list. `load_columns` multiplies the
+    /// per-column force `F0` into the total load; `bar_separation` divides the top-bar
+    /// displacement into the strain.
+    fn from_springs(
+        description: String,
+        node_count: usize,
+        springs: Vec<Spring>,
+        load_columns: usize,
+        bar_separation: usize,
+        (width, height): (usize, usize),
+    ) -> Self {
+        let mut degree = vec![0usize; node_count + 1];
+        for spring in &springs {
+            for t in [spring.lower, spring.upper] {
+                if let Terminal::Node(n) = t {
+                    degree[n + 1] += 1;
+                }
+            }
+        }
+        for n in 0..node_count {
+            degree[n + 1] += degree[n];
+        }
+        let incident_ptr = degree;
+        let mut fill = incident_ptr.clone();
+        let mut incident = vec![0; incident_ptr[node_count]];
+        for (id, spring) in springs.iter().enumerate() {
+            for t in [spring.lower, spring.upper] {
+                if let Terminal::Node(n) = t {
+                    incident[fill[n]] = id;
+                    fill[n] += 1;
+                }
+            }
+        }
+        Self {
+            description,
+            node_count,
+            springs,
+            incident_ptr,
+            incident,
+            load_columns,
+            bar_separation,
+            width,
+            height,
+        }
+    }
+
+    /// A short human description, e.g. `square 50x50, periodic lateral boundary`.
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+
+    /// Number of free nodes.
+    pub fn node_count(&self) -> usize {
+        self.node_count
+    }
+
+    /// Number of springs `N` (before porosity).
+    pub fn spring_count(&self) -> usize {
+        self.springs.len()
+    }
+
+    /// All springs, indexed by [`SpringId`].
+    pub fn springs(&self) -> &[Spring] {
+        &self.springs
+    }
+
+    /// One spring.
+    pub fn spring(&self, id: SpringId) -> &Spring {
+        &self.springs[id]
+    }
+
+    /// Springs touching free node `node`.
+    pub fn incident(&self, node: usize) -> &[SpringId] {
+        &self.incident[self.incident_ptr[node]..self.incident_ptr[node + 1]]
+    }
+
+    /// Number of load-carrying columns: the total load is `F0 · load_columns`.
+    pub fn load_columns(&self) -> usize {
+        self.load_columns
+    }
+
+    /// Number of springs in series between the bars: strain is `U / bar_separation`.
+    pub fn bar_separation(&self) -> usize {
+        self.bar_separation
+    }
+
+    /// Width `Lx` (nodes per row).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height `Ly` (rows of free nodes).
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Position `(column, row)` of a free node of a square lattice; used for drawing.
+    pub fn node_position(&self, node: usize) -> (usize, usize) {
+        (node % self.width, node / self.width)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_counts_match_model() {
+        let periodic = Lattice::square(5, 4, LateralBoundary::Periodic).unwrap();
+        assert_eq!(periodic.spring_count(), 5 * 5 + 5 * 4);
+        let free = Lattice::square(5, 4, LateralBoundary::Free).unwrap();
+        assert_eq!(free.spring_count(), 5 * 5 + 4 * 4);
+        assert_eq!(free.node_count(), 20);
+        assert_eq!(free.load_columns(), 5);
+        assert_eq!(free.bar_separation(), 5);
+    }
+
+    #[test]
+    fn vertical_ids_follow_columns() {
+        let l = Lattice::square(3, 2, LateralBoundary::Periodic).unwrap();
+        assert_eq!(l.spring(0).lower, Terminal::Bottom);
+        assert_eq!(l.spring(0).upper, Terminal::Node(0));
+        assert_eq!(l.spring(2).upper, Terminal::Top);
+        assert_eq!(l.spring(3).lower, Terminal::Bottom);
+        assert_eq!(l.spring(3).upper, Terminal::Node(1));
+        let wrap = l.spring(9 + 2);
+        assert_eq!((wrap.lower, wrap.upper), (Terminal::Node(2), Terminal::Node(0)));
+        assert_eq!(l.incident(0).len(), 4);
+    }
+
+    #[test]
+    fn rejects_degenerate_geometries() {
+        assert!(matches!(
+            Lattice::square(2, 5, LateralBoundary::Periodic),
+            Err(GeometryError::TooSmall { name: "Lx", .. })
+        ));
+        assert!(Lattice::square(1, 5, LateralBoundary::Free).is_ok());
+        assert!(Lattice::square(5, 0, LateralBoundary::Free).is_err());
+        assert!(Lattice::square(MAX_SIDE + 1, 3, LateralBoundary::Free).is_err());
+    }
+}

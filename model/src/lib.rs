@@ -1,0 +1,32 @@
+//! The porous spring-network model of thermally activated fracture (Guarino &
+//! Ciliberto): lattice geometry, porosity, network connectivity, the linear-solver
+//! seam, static observables and the thermal dynamics.
+//!
+//! The physics is pinned down in MODEL.md; the README says where the project's choices
+//! differ. A typical run: build an [`Ensemble`], take a sample's [`Network`], wrap it in
+//! an [`Equilibrium`] with a [`LinearBackend`], and measure [`young_modulus`],
+//! [`critical_force`] or [`run_lifetime`].
+
+pub mod dynamics;
+pub mod ensemble;
+pub mod equilibrium;
+pub mod geometry;
+pub mod network;
+pub mod normal;
+pub mod observables;
+pub mod porosity;
+pub mod rng;
+pub mod solver;
+pub mod stats;
+pub mod system;
+pub mod thresholds;
+
+pub use dynamics::{Dynamics, Fate, Lifetime, ThermalLoad, run_lifetime};
+pub use ensemble::{Ensemble, EnsembleError, Pattern};
+pub use equilibrium::Equilibrium;
+pub use geometry::{LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
+pub use network::{Network, Removal};
+pub use observables::{Strength, critical_force, young_modulus};
+pub use solver::{BackendReport, LinearBackend, SolverError};
+pub use system::SystemPattern;
+pub use thresholds::Thresholds;

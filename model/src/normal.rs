@@ -1,0 +1,167 @@
+//! Log-space Gaussian tail probabilities for the thermal hazard.
+//!
+//! Breaking probabilities per step fall below `1e-300` at the paper's low loads and
+//! temperatures, so everything here works with logarithms and never forms a
+//! probability that could underflow.
+
+use std::f64::consts::{FRAC_1_SQRT_2, PI};
+
+/// `ln Q(x)`, the log of the standard normal upper tail `Q(x) = P(Z > x)`, accurate to
+/// a few ulps of relative precision for every finite `x` (no underflow: at `x = 1e3`
+/// it returns about `−5e5`).
+pub fn ln_upper_tail(x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    if x < -5.0 {
+        // Q(x) = 1 − Q(−x) with Q(−x) < 3e-7: log1p keeps the precision.
+        return (-0.5 * libm::erfc(-x * FRAC_1_SQRT_2)).ln_1p();
+    }
+    if x < 30.0 {
+        // erfc keeps full relative precision down to ~1e-300 (x ≈ 37).
+        return (0.5 * libm::erfc(x * FRAC_1_SQRT_2)).ln();
+    }
+    if x == f64::INFINITY {
+        return f64::NEG_INFINITY;
+    }
+    // Asymptotic series Q(x) = φ(x)/x · (1 − 1/x² + 3/x⁴ − 15/x⁶ + …); at x ≥ 30 the
+    // terms fall below 1e-17 within nine terms.
+    let inv_x2 = 1.0 / (x * x);
+    let mut term = 1.0;
+    let mut series = 1.0;
+    for k in 1..=9 {
+        term *= -((2 * k - 1) as f64) * inv_x2;
+        series += term;
+    }
+    -0.5 * x * x - x.ln() - 0.5 * (2.0 * PI).ln() + series.ln()
+}
+
+/// `ln(eᵃ + eᵇ)` without overflow; `−∞` is the neutral element.
+pub fn ln_add_exp(a: f64, b: f64) -> f64 {
+    let (hi, lo) = if a >= b { (a, b) } else { (b, a) };
+    if lo == f64::NEG_INFINITY {
+        return hi;
+    }
+    if hi == f64::INFINITY {
+        return hi;
+    }
+    hi + (lo - hi).exp().ln_1p()
+}
+
+/// `ln(1 − e^{−R})` given `ln R`: the log of the probability that at least one event
+/// happens when the log-survival is `−R`.
+pub fn ln_one_minus_exp_neg(ln_r: f64) -> f64 {
+    if ln_r == f64::INFINITY {
+        return 0.0;
+    }
+    if ln_r < -20.0 {
+        // 1 − e^{−R} = R (1 − R/2 + …), and R < 2e-9.
+        let r = ln_r.exp();
+        return ln_r + (-0.5 * r).ln_1p();
+    }
+    (-(-ln_r.exp()).exp_m1()).ln()
+}
+
+/// Per-step breaking statistics of one spring with static force `force`, threshold
+/// `threshold` and noise standard deviation `sigma`:
+/// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)`, the probability that `|f + δ| > f_c`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BreakHazard {
+    /// `ln p`.
+    pub ln_p: f64,
+    /// `ln r` with `r = −ln(1 − p)`, the spring's share of the log-survival per step.
+    pub ln_r: f64,
+}
+
+impl BreakHazard {
+    /// The hazard of one spring. `sigma = 0` gives the deterministic limit: `p = 1`
+    /// when `|f| > f_c`, else `p = 0`.
+    pub fn new(force: f64, threshold: f64, sigma: f64) -> Self {
+        let f = force.abs();
+        if sigma == 0.0 {
+            return if f > threshold {
+                Self {
+                    ln_p: 0.0,
+                    ln_r: f64::INFINITY,
+                }
+            } else {
+                Self {
+                    ln_p: f64::NEG_INFINITY,
+                    ln_r: f64::NEG_INFINITY,
+                }
+            };
+        }
+        let a = (threshold - f) / sigma;
+        let b = (threshold + f) / sigma;
+        let ln_qb = ln_upper_tail(b);
+        let ln_p = ln_add_exp(ln_upper_tail(a), ln_qb);
+        let ln_r = if ln_p < -40.0 {
+            // −ln(1 − p) = p (1 + p/2 + …) and p < 5e-18: equal in double precision.
+            ln_p
+        } else {
+            // 1 − p = Q(−a) − Q(b), and Q(b) < Q(−a) because b + a = 2 f_c/σ > 0.
+            let ln_q_neg_a = ln_upper_tail(-a);
+            let ln_survive = ln_q_neg_a + (-(ln_qb - ln_q_neg_a).exp()).ln_1p();
+            (-ln_survive).ln()
+        };
+        Self { ln_p, ln_r }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn tail_matches_known_values() {
+        assert_relative_eq!(ln_upper_tail(0.0), 0.5f64.ln(), max_relative = 1e-15);
+        // Q(1) = 0.15865525393145705, Q(5) = 2.866515718791939e-7.
+        assert_relative_eq!(ln_upper_tail(1.0).exp(), 0.158_655_253_931_457_05, max_relative = 1e-14);
+        assert_relative_eq!(ln_upper_tail(5.0).exp(), 2.866_515_718_791_939e-7, max_relative = 1e-13);
+        // Q(−3) = 1 − Q(3), Q(3) = 1.3498980316300946e-3.
+        assert_relative_eq!(
+            ln_upper_tail(-3.0).exp(),
+            1.0 - 1.349_898_031_630_094_6e-3,
+            max_relative = 1e-15
+        );
+        assert_relative_eq!(ln_upper_tail(-40.0), 0.0, epsilon = 1e-300);
+    }
+
+    #[test]
+    fn tail_is_continuous_across_branches() {
+        for x in [-5.0f64, 30.0] {
+            let below = ln_upper_tail(x - 1e-9);
+            let above = ln_upper_tail(x + 1e-9);
+            assert_relative_eq!(below, above, max_relative = 1e-7);
+        }
+        // Far tail: ln Q(x) ≈ −x²/2 − ln(x √(2π)).
+        let x = 1000.0f64;
+        let lead = -0.5 * x * x - (x * (2.0 * PI).sqrt()).ln();
+        assert_relative_eq!(ln_upper_tail(x), lead, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn hazard_of_unloaded_and_overloaded_springs() {
+        let sigma = 0.1;
+        let idle = BreakHazard::new(0.0, 1.0, sigma);
+        assert_relative_eq!(idle.ln_p, (2.0f64).ln() + ln_upper_tail(10.0), max_relative = 1e-14);
+        assert_eq!(idle.ln_r, idle.ln_p);
+        let over = BreakHazard::new(1.2, 1.0, sigma);
+        // p = Q(−2) + Q(22) ≈ 0.97725; r = −ln(1 − p).
+        let p = 1.0 - 0.022_750_131_948_179_195;
+        assert_relative_eq!(over.ln_p.exp(), p, max_relative = 1e-12);
+        assert_relative_eq!(over.ln_r.exp(), -(1.0 - p).ln(), max_relative = 1e-9);
+        assert_eq!(BreakHazard::new(1.0, 1.0, 0.0).ln_p, f64::NEG_INFINITY);
+        assert_eq!(BreakHazard::new(1.0 + 1e-12, 1.0, 0.0).ln_p, 0.0);
+    }
+
+    #[test]
+    fn log_helpers() {
+        assert_relative_eq!(ln_add_exp(1.0, 2.0), (1f64.exp() + 2f64.exp()).ln(), max_relative = 1e-15);
+        assert_eq!(ln_add_exp(f64::NEG_INFINITY, -3.0), -3.0);
+        assert_relative_eq!(ln_one_minus_exp_neg(0.0), (1.0 - (-1f64).exp()).ln(), max_relative = 1e-14);
+        assert_relative_eq!(ln_one_minus_exp_neg(-700.0), -700.0, max_relative = 1e-15);
+        assert_eq!(ln_one_minus_exp_neg(f64::INFINITY), 0.0);
+    }
+}

@@ -1,0 +1,58 @@
+//! Static observables: Young modulus and the quasi-static critical force.
+
+use crate::equilibrium::Equilibrium;
+use crate::solver::SolverError;
+use serde::Serialize;
+
+/// Young modulus `E = F0 / ε` with `ε = U / (Ly + 1)`; `0` for a network that does not
+/// span.
+pub fn young_modulus(eq: &Equilibrium) -> f64 {
+    if !eq.network().is_spanning() {
+        return 0.0;
+    }
+    eq.network().lattice().bar_separation() as f64 / eq.unit_top_displacement()
+}
+
+/// Result of a quasi-static breaking run at `k_BT = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Strength {
+    /// `F_c = max_k λ_k`: the smallest constant per-column force that breaks the sample.
+    pub critical_force: f64,
+    /// Young modulus of the network before any break.
+    pub modulus: f64,
+    /// Springs broken, one at a time, until rupture.
+    pub breaks_to_rupture: usize,
+}
+
+/// The quasi-static algorithm of MODEL.md: at unit load the spring with the largest
+/// `|f_s| / f_c,s` (lowest id on ties) breaks next at load `λ_k = f_c,s / |f_s|`;
+/// remove it, re-solve, repeat until rupture; `F_c = max_k λ_k`. Consumes the
+/// network's intact springs (the equilibrium ends ruptured).
+pub fn critical_force(eq: &mut Equilibrium) -> Result<Strength, SolverError> {
+    let modulus = young_modulus(eq);
+    let mut critical_force: f64 = 0.0;
+    let mut breaks = 0;
+    while eq.network().is_spanning() {
+        let thresholds = eq.network().thresholds();
+        let mut worst = None;
+        let mut worst_ratio = 0.0;
+        for (s, &f) in eq.unit_forces().iter().enumerate() {
+            let ratio = f.abs() / thresholds.get(s);
+            if ratio > worst_ratio {
+                worst_ratio = ratio;
+                worst = Some(s);
+            }
+        }
+        let Some(s) = worst else {
+            break;
+        };
+        critical_force = critical_force.max(1.0 / worst_ratio);
+        eq.break_springs(&[s])?;
+        breaks += 1;
+    }
+    Ok(Strength {
+        critical_force,
+        modulus,
+        breaks_to_rupture: breaks,
+    })
+}

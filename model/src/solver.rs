@@ -1,0 +1,101 @@
+//! The seam between the physics and the linear algebra: what a backend implements to
+//! give the equilibrium of the current network.
+
+use crate::network::{Network, Removal};
+use serde::Serialize;
+use std::time::Duration;
+use thiserror::Error;
+
+/// Why a backend could not give an equilibrium.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolverError {
+    /// The problem is too large for this backend.
+    #[error("backend {backend} refuses {unknowns} unknowns (its limit is {limit}); choose another --backend")]
+    TooLarge {
+        /// Backend name.
+        backend: &'static str,
+        /// Unknowns of the problem.
+        unknowns: usize,
+        /// The backend's limit.
+        limit: usize,
+    },
+    /// An iterative method did not reach its tolerance.
+    #[error("backend {backend} did not converge: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})")]
+    NotConverged {
+        /// Backend name.
+        backend: &'static str,
+        /// Iterations performed.
+        iterations: usize,
+        /// Relative residual reached.
+        residual: f64,
+        /// Relative residual asked for.
+        tolerance: f64,
+    },
+    /// The factorisation failed (the matrix was not positive definite).
+    #[error("backend {backend}: factorisation failed: {reason}")]
+    Factorisation {
+        /// Backend name.
+        backend: &'static str,
+        /// What the linear algebra reported.
+        reason: String,
+    },
+}
+
+/// What a backend did, accumulated since its network was loaded.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct BackendReport {
+    /// Backend name.
+    pub name: &'static str,
+    /// Unknowns of the linear system.
+    pub unknowns: usize,
+    /// Stored nonzeros (of the matrix, or of the factor for direct methods).
+    pub nonzeros: usize,
+    /// Numeric factorisations performed.
+    pub factorisations: usize,
+    /// Solves performed.
+    pub solves: usize,
+    /// Iterations of iterative solves, summed.
+    pub iterations: usize,
+    /// Time spent analysing and factorising.
+    #[serde(with = "seconds")]
+    pub factor_time: Duration,
+    /// Time spent solving.
+    #[serde(with = "seconds")]
+    pub solve_time: Duration,
+}
+
+mod seconds {
+    use serde::Serializer;
+    use std::time::Duration;
+    pub fn serialize<S: Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_f64(d.as_secs_f64())
+    }
+}
+
+/// A linear-solver backend for the stiffness system of [`crate::system`].
+///
+/// The calls come in this order: [`load`](Self::load) once per network, then
+/// [`solve_unit_load`](Self::solve_unit_load), then any number of
+/// ([`remove`](Self::remove), `solve_unit_load`) pairs as springs break. A backend
+/// that rebuilds from scratch ignores the details of `remove`; one that updates
+/// incrementally uses them. `solve_unit_load` is only called while the network spans.
+pub trait LinearBackend: Send {
+    /// Short stable name (`dense-lu`, `cg`, `cholesky`).
+    fn name(&self) -> &'static str;
+
+    /// Takes a new network (analysis, first factorisation).
+    fn load(&mut self, network: &Network) -> Result<(), SolverError>;
+
+    /// Springs left the system (`network` is already updated).
+    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError>;
+
+    /// Displacements of every dof at a per-column force of 1 (inactive dofs 0).
+    fn solve_unit_load(
+        &mut self,
+        network: &Network,
+        displacement: &mut [f64],
+    ) -> Result<(), SolverError>;
+
+    /// What the backend did since [`load`](Self::load).
+    fn report(&self) -> BackendReport;
+}

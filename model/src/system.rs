@@ -1,0 +1,169 @@
+//! The linear system `K u = b` of a network, on a pattern fixed for the whole run.
+//!
+//! Unknowns ("dofs") are the free nodes `0..n` and the top bar `n`. The bottom bar is
+//! the fixed reference and is eliminated. The pattern holds every spring of the
+//! lattice, intact or not, so a backend can analyse it once; values come only from
+//! active springs, and every inactive dof gets a unit diagonal (it is grounded), so
+//! the matrix is symmetric positive definite on every network that spans.
+
+use crate::geometry::{Lattice, Terminal};
+use crate::network::Network;
+
+/// Symmetric sparsity pattern (both triangles, compressed columns with sorted rows)
+/// of the stiffness matrix, and where each spring's entries live in it.
+#[derive(Debug, Clone)]
+pub struct SystemPattern {
+    dofs: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    diagonal: Vec<usize>,
+    /// Per spring: value slots of `(a,a)`, `(b,b)`, `(a,b)`, `(b,a)`; bar springs to
+    /// the bottom have only `(a,a)` (the others are `usize::MAX`).
+    spring_slots: Vec<[usize; 4]>,
+    /// Per spring: the dofs `(lower, upper)` (`None` for the bottom bar).
+    spring_dofs: Vec<(Option<usize>, Option<usize>)>,
+}
+
+/// Marks a missing slot in [`SystemPattern`] spring entries.
+const NO_SLOT: usize = usize::MAX;
+
+impl SystemPattern {
+    /// The pattern of a lattice.
+    pub fn new(lattice: &Lattice) -> Self {
+        let n = lattice.node_count();
+        let dofs = n + 1;
+        let dof = |t: Terminal| match t {
+            Terminal::Node(i) => Some(i),
+            Terminal::Top => Some(n),
+            Terminal::Bottom => None,
+        };
+        let spring_dofs: Vec<_> = lattice
+            .springs()
+            .iter()
+            .map(|s| (dof(s.lower), dof(s.upper)))
+            .collect();
+        let mut columns: Vec<Vec<usize>> = (0..dofs).map(|d| vec![d]).collect();
+        for &(a, b) in &spring_dofs {
+            if let (Some(a), Some(b)) = (a, b) {
+                columns[a].push(b);
+                columns[b].push(a);
+            }
+        }
+        let mut col_ptr = Vec::with_capacity(dofs + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for col in &mut columns {
+            col.sort_unstable();
+            col.dedup();
+            row_idx.extend_from_slice(col);
+            col_ptr.push(row_idx.len());
+        }
+        let mut pattern = Self {
+            dofs,
+            col_ptr,
+            row_idx,
+            diagonal: Vec::new(),
+            spring_slots: Vec::new(),
+            spring_dofs,
+        };
+        pattern.diagonal = (0..dofs).map(|d| pattern.slot(d, d)).collect();
+        pattern.spring_slots = pattern
+            .spring_dofs
+            .iter()
+            .map(|&(a, b)| match (a, b) {
+                (Some(a), Some(b)) => [
+                    pattern.slot(a, a),
+                    pattern.slot(b, b),
+                    pattern.slot(a, b),
+                    pattern.slot(b, a),
+                ],
+                (Some(d), None) | (None, Some(d)) => {
+                    [pattern.slot(d, d), NO_SLOT, NO_SLOT, NO_SLOT]
+                }
+                (None, None) => [NO_SLOT; 4],
+            })
+            .collect();
+        pattern
+    }
+
+    /// Position of entry `(row, col)` in the value array.
+    fn slot(&self, row: usize, col: usize) -> usize {
+        let rows = &self.row_idx[self.col_ptr[col]..self.col_ptr[col + 1]];
+        self.col_ptr[col]
+            + rows
+                .binary_search(&row)
+                .expect("entry is in the pattern by construction")
+    }
+
+    /// Number of unknowns (free nodes + top bar).
+    pub fn dofs(&self) -> usize {
+        self.dofs
+    }
+
+    /// The top bar's dof.
+    pub fn top_dof(&self) -> usize {
+        self.dofs - 1
+    }
+
+    /// Stored entries (both triangles).
+    pub fn nonzeros(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// Column pointers (length `dofs + 1`).
+    pub fn col_ptr(&self) -> &[usize] {
+        &self.col_ptr
+    }
+
+    /// Row indices, sorted within each column.
+    pub fn row_idx(&self) -> &[usize] {
+        &self.row_idx
+    }
+
+    /// The dofs `(lower, upper)` of a spring; `None` is the bottom bar.
+    pub fn spring_dofs(&self, spring: usize) -> (Option<usize>, Option<usize>) {
+        self.spring_dofs[spring]
+    }
+
+    /// Fills `values` (length [`nonzeros`](Self::nonzeros)) with the stiffness matrix
+    /// of `network`: unit springs for every active spring, unit diagonal for every
+    /// inactive dof.
+    pub fn assemble(&self, network: &Network, values: &mut [f64]) {
+        values.fill(0.0);
+        for (s, slots) in self.spring_slots.iter().enumerate() {
+            if !network.is_active_spring(s) {
+                continue;
+            }
+            values[slots[0]] += 1.0;
+            if slots[1] != NO_SLOT {
+                values[slots[1]] += 1.0;
+                values[slots[2]] -= 1.0;
+                values[slots[3]] -= 1.0;
+            }
+        }
+        for &slot in &self.diagonal {
+            if values[slot] == 0.0 {
+                values[slot] = 1.0;
+            }
+        }
+    }
+
+    /// The right-hand side for a per-column force of 1: the total load
+    /// `load_columns` on the top bar, zero elsewhere.
+    pub fn unit_load(&self, lattice: &Lattice) -> Vec<f64> {
+        let mut b = vec![0.0; self.dofs];
+        b[self.top_dof()] = lattice.load_columns() as f64;
+        b
+    }
+
+    /// `y = K x` with the values from [`assemble`](Self::assemble).
+    pub fn multiply(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        for col in 0..self.dofs {
+            let xc = x[col];
+            for k in self.col_ptr[col]..self.col_ptr[col + 1] {
+                y[self.row_idx[k]] += values[k] * xc;
+            }
+        }
+    }
+}

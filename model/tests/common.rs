@@ -1,0 +1,40 @@
+//! Helpers shared by the model's integration tests.
+#![allow(dead_code, missing_docs)]
+
+use std::sync::Arc;
+use thermofrac_model::{Equilibrium, LateralBoundary, Lattice, Network, SystemPattern, Thresholds};
+use thermofrac_solvers::BackendKind;
+
+/// A homogeneous (`f_c = 1`) network with the given absent springs.
+pub fn network(lattice: &Arc<Lattice>, absent: &[usize]) -> Network {
+    let thresholds = Arc::new(Thresholds::homogeneous(lattice.spring_count(), 1.0).unwrap());
+    Network::new(Arc::clone(lattice), thresholds, absent).unwrap()
+}
+
+/// The equilibrium of `network` with a backend of this kind.
+pub fn equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
+    let pattern = Arc::new(SystemPattern::new(network.lattice()));
+    let backend = kind.create(&pattern).unwrap();
+    Equilibrium::new(network, backend, pattern).unwrap()
+}
+
+pub fn square(width: usize, height: usize, lateral: LateralBoundary) -> Arc<Lattice> {
+    Arc::new(Lattice::square(width, height, lateral).unwrap())
+}
+
+/// Relative-residual tolerance the exact tests ask of CG, so that its forces are exact
+/// to ~1e-14 like the direct backends (its default, 1e-10, gives ~1e-12).
+pub const EXACT_CG_TOLERANCE: f64 = 1e-14;
+
+/// The equilibrium with a concrete backend; CG at [`EXACT_CG_TOLERANCE`].
+pub fn exact_equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
+    let pattern = Arc::new(SystemPattern::new(network.lattice()));
+    let backend: Box<dyn thermofrac_model::LinearBackend> = match kind {
+        BackendKind::Cg => Box::new(thermofrac_solvers::ConjugateGradient::with_tolerance(
+            Arc::clone(&pattern),
+            EXACT_CG_TOLERANCE,
+        )),
+        other => other.create(&pattern).unwrap(),
+    };
+    Equilibrium::new(network, backend, pattern).unwrap()
+}

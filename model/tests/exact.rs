@@ -1,0 +1,85 @@
+//! Exact results of the model: the intact network, and one missing spring in a large
+//! periodic lattice (the lattice Green's function values).
+
+mod common;
+
+use common::{equilibrium, exact_equilibrium, network, square};
+use thermofrac_model::{LateralBoundary, critical_force, young_modulus};
+use thermofrac_solvers::BackendKind;
+
+#[test]
+fn intact_network_has_unit_modulus_and_strength() {
+    for lateral in [LateralBoundary::Periodic, LateralBoundary::Free] {
+        for (w, h) in [(8, 8), (12, 5), (3, 17), (20, 20)] {
+            let lattice = square(w, h, lateral);
+            for kind in BackendKind::CONCRETE {
+                let mut eq = exact_equilibrium(network(&lattice, &[]), kind);
+                let e = young_modulus(&eq);
+                assert!((e - 1.0).abs() < 1e-12, "{kind:?} {w}x{h} {lateral:?}: E = {e}");
+                let strength = critical_force(&mut eq).unwrap();
+                assert!(
+                    (strength.critical_force - 1.0).abs() < 1e-12,
+                    "{kind:?} {w}x{h} {lateral:?}: F_c = {}",
+                    strength.critical_force
+                );
+                assert!(!eq.network().is_spanning());
+            }
+        }
+    }
+}
+
+#[test]
+fn every_vertical_spring_of_the_intact_network_carries_f0() {
+    let lattice = square(9, 6, LateralBoundary::Periodic);
+    let eq = equilibrium(network(&lattice, &[]), BackendKind::Cholesky);
+    for (s, spring) in lattice.springs().iter().enumerate() {
+        let expected = match spring.orientation {
+            thermofrac_model::Orientation::Vertical => 1.0,
+            thermofrac_model::Orientation::Horizontal => 0.0,
+        };
+        assert!((eq.unit_forces()[s] - expected).abs() < 1e-12);
+    }
+}
+
+/// Far-field jump ratio and neighbour-force ratio around one missing vertical spring in
+/// the middle of an `L × L` periodic lattice.
+fn single_hole(side: usize) -> (f64, f64) {
+    let lattice = square(side, side, LateralBoundary::Periodic);
+    let (i, j) = (side / 2, side / 2);
+    // Vertical spring between rows j−1 and j of column i: id i (Ly + 1) + j.
+    let id = |col: usize, row: usize| col * (side + 1) + row;
+    let eq = equilibrium(network(&lattice, &[id(i, j)]), BackendKind::Cholesky);
+    let u = eq.unit_displacement();
+    let node = |col: usize, row: usize| row * side + col;
+    let gap = u[node(i, j)] - u[node(i, j - 1)];
+    // Far-field jump per spring: the force in a far vertical spring (k = 1).
+    let far = eq.unit_forces()[id(0, 0)];
+    let neighbour = eq.unit_forces()[id(i + 1, j)];
+    (gap / far, neighbour / far)
+}
+
+#[test]
+fn single_missing_spring_approaches_the_infinite_lattice() {
+    // Infinite square lattice: the jump across a missing bond is twice the far-field
+    // jump, and each nearest parallel bond carries 4/π of the far-field force. The
+    // finite lattice converges to both as L grows (bars and images at distance ~L/2).
+    let sides = [8, 16, 32, 64, 128];
+    let results: Vec<(f64, f64)> = sides.iter().map(|&l| single_hole(l)).collect();
+    let target = (2.0, 4.0 / std::f64::consts::PI);
+    let errors: Vec<(f64, f64)> = results
+        .iter()
+        .map(|(g, n)| ((g - target.0).abs(), (n - target.1).abs()))
+        .collect();
+    for (l, (e_gap, e_nb)) in sides.iter().zip(&errors) {
+        eprintln!("L = {l:4}: |gap/far − 2| = {e_gap:.2e}, |neighbour/far − 4/π| = {e_nb:.2e}");
+    }
+    // Measured: both errors fall about 8× per doubling of L (≈ L⁻³); demand at least 4×.
+    for w in errors.windows(2) {
+        assert!(
+            w[1].0 < w[0].0 / 4.0 && w[1].1 < w[0].1 / 4.0,
+            "errors must shrink with L: {errors:?}"
+        );
+    }
+    let (e_gap, e_nb) = errors[errors.len() - 1];
+    assert!(e_gap < 1e-5 && e_nb < 1e-5, "L = 128 errors {e_gap:.2e}, {e_nb:.2e}");
+}

@@ -1,0 +1,161 @@
+//! Preconditioned conjugate gradient over `sprs`.
+
+use sprs::CsMat;
+use std::sync::Arc;
+use std::time::Instant;
+use thermofrac_model::{
+    BackendReport, LinearBackend, Network, Removal, SolverError, SystemPattern,
+};
+
+/// Jacobi-preconditioned CG on the assembled `sprs` matrix, warm-started from the
+/// previous solution. Fails with [`SolverError::NotConverged`] rather than return an
+/// answer above its tolerance.
+pub struct ConjugateGradient {
+    pattern: Arc<SystemPattern>,
+    matrix: CsMat<f64>,
+    inverse_diagonal: Vec<f64>,
+    previous: Vec<f64>,
+    tolerance: f64,
+    max_iterations: usize,
+    report: BackendReport,
+}
+
+/// Default relative-residual tolerance `‖b − Kx‖ / ‖b‖`.
+pub const CG_TOLERANCE: f64 = 1e-10;
+
+impl ConjugateGradient {
+    /// A CG backend with the default tolerance.
+    pub fn new(pattern: Arc<SystemPattern>) -> Self {
+        Self::with_tolerance(pattern, CG_TOLERANCE)
+    }
+
+    /// A CG backend with relative-residual tolerance `tolerance`.
+    pub fn with_tolerance(pattern: Arc<SystemPattern>, tolerance: f64) -> Self {
+        let n = pattern.dofs();
+        let matrix = CsMat::new_csc(
+            (n, n),
+            pattern.col_ptr().to_vec(),
+            pattern.row_idx().to_vec(),
+            vec![0.0; pattern.nonzeros()],
+        );
+        Self {
+            report: BackendReport {
+                name: "cg",
+                unknowns: n,
+                nonzeros: pattern.nonzeros(),
+                ..Default::default()
+            },
+            matrix,
+            inverse_diagonal: vec![1.0; n],
+            previous: vec![0.0; n],
+            tolerance,
+            max_iterations: 20 * n + 100,
+            pattern,
+        }
+    }
+
+    fn assemble(&mut self, network: &Network) {
+        let start = Instant::now();
+        self.pattern.assemble(network, self.matrix.data_mut());
+        for (d, inv) in self.inverse_diagonal.iter_mut().enumerate() {
+            *inv = 1.0 / self.matrix.get(d, d).copied().unwrap_or(1.0);
+        }
+        self.report.factor_time += start.elapsed();
+    }
+
+    fn multiply(&self, x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        // The matrix is symmetric, so its CSC arrays are also its CSR arrays.
+        sprs::prod::mul_acc_mat_vec_csr(self.matrix.transpose_view(), x, &mut *y);
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl LinearBackend for ConjugateGradient {
+    fn name(&self) -> &'static str {
+        "cg"
+    }
+
+    fn load(&mut self, network: &Network) -> Result<(), SolverError> {
+        self.previous.fill(0.0);
+        self.report = BackendReport {
+            iterations: 0,
+            solves: 0,
+            ..self.report.clone()
+        };
+        self.assemble(network);
+        Ok(())
+    }
+
+    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
+        self.assemble(network);
+        for &n in &removal.detached_nodes {
+            self.previous[n] = 0.0;
+        }
+        Ok(())
+    }
+
+    fn solve_unit_load(
+        &mut self,
+        network: &Network,
+        displacement: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let start = Instant::now();
+        let n = self.pattern.dofs();
+        let b = self.pattern.unit_load(network.lattice());
+        let b_norm = dot(&b, &b).sqrt();
+        let mut x = self.previous.clone();
+        let mut r = vec![0.0; n];
+        self.multiply(&x, &mut r);
+        for (ri, bi) in r.iter_mut().zip(&b) {
+            *ri = bi - *ri;
+        }
+        let mut z: Vec<f64> = r.iter().zip(&self.inverse_diagonal).map(|(r, d)| r * d).collect();
+        let mut p = z.clone();
+        let mut q = vec![0.0; n];
+        let mut rz = dot(&r, &z);
+        let mut residual = dot(&r, &r).sqrt() / b_norm;
+        let mut iterations = 0;
+        while residual > self.tolerance {
+            if iterations == self.max_iterations || !residual.is_finite() {
+                self.report.iterations += iterations;
+                return Err(SolverError::NotConverged {
+                    backend: "cg",
+                    iterations,
+                    residual,
+                    tolerance: self.tolerance,
+                });
+            }
+            self.multiply(&p, &mut q);
+            let alpha = rz / dot(&p, &q);
+            for i in 0..n {
+                x[i] += alpha * p[i];
+                r[i] -= alpha * q[i];
+            }
+            for i in 0..n {
+                z[i] = r[i] * self.inverse_diagonal[i];
+            }
+            let rz_next = dot(&r, &z);
+            let beta = rz_next / rz;
+            rz = rz_next;
+            for i in 0..n {
+                p[i] = z[i] + beta * p[i];
+            }
+            residual = dot(&r, &r).sqrt() / b_norm;
+            iterations += 1;
+        }
+        displacement.copy_from_slice(&x);
+        self.previous = x;
+        self.report.iterations += iterations;
+        self.report.solves += 1;
+        self.report.solve_time += start.elapsed();
+        Ok(())
+    }
+
+    fn report(&self) -> BackendReport {
+        self.report.clone()
+    }
+}
