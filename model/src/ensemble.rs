@@ -1,10 +1,12 @@
 //! An ensemble of samples of one lattice, porosity and threshold law: builds the
 //! network and the noise stream of sample `i`.
 
+use crate::equilibrium::Equilibrium;
 use crate::geometry::Lattice;
 use crate::network::{Network, NetworkError};
 use crate::porosity::{PorosityError, check_porosity, draw_absent};
 use crate::rng::{Stream, sample_seed, stream_rng};
+use crate::solver::{LinearBackend, SolverError};
 use crate::system::SystemPattern;
 use crate::thresholds::Thresholds;
 use rand_chacha::ChaCha8Rng;
@@ -20,6 +22,17 @@ pub enum EnsembleError {
     /// Bad network.
     #[error(transparent)]
     Network(#[from] NetworkError),
+}
+
+/// A sample that could not be set up or solved.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SampleError {
+    /// The ensemble could not give the network.
+    #[error(transparent)]
+    Ensemble(#[from] EnsembleError),
+    /// The backend failed.
+    #[error(transparent)]
+    Solver(#[from] SolverError),
 }
 
 /// Which porosity patterns an ensemble uses (MODEL.md, "Two ensembles").
@@ -121,6 +134,16 @@ impl Ensemble {
             Some(network) => Ok(network.clone()),
             None => self.draw_network(sample_seed),
         }
+    }
+
+    /// The sample's network in equilibrium, solved by `backend`.
+    pub fn equilibrium(
+        &self,
+        sample_seed: u64,
+        backend: Box<dyn LinearBackend>,
+    ) -> Result<Equilibrium, SampleError> {
+        let network = self.network(sample_seed)?;
+        Ok(Equilibrium::new(network, backend, Arc::clone(&self.pattern))?)
     }
 
     /// The noise stream of the sample with this sample seed.

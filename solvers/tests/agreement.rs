@@ -1,0 +1,118 @@
+//! Every backend gives the same forces on the same network, including networks with
+//! detached clusters and along a breaking sequence.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
+use thermofrac_model::{Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern};
+use thermofrac_solvers::BackendKind;
+
+/// Largest force difference relative to the largest force.
+fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+    let scale = a.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    let diff = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    if diff == 0.0 { 0.0 } else { diff / scale }
+}
+
+/// Forces must agree to 1e-9 of the largest force. The direct backends agree to
+/// ~1e-13; CG stops at a relative residual of 1e-10, which on these 16×16 systems
+/// (condition number ~10³) leaves force errors of ~1e-11.
+const TOLERANCE: f64 = 1e-9;
+
+fn equilibria(ensemble: &Ensemble, seed: u64) -> Vec<(BackendKind, Equilibrium)> {
+    BackendKind::CONCRETE
+        .iter()
+        .map(|&kind| {
+            let backend = kind.create(ensemble.system()).unwrap();
+            (kind, ensemble.equilibrium(seed, backend).unwrap())
+        })
+        .collect()
+}
+
+fn assert_agree(eqs: &[(BackendKind, Equilibrium)], context: &str) {
+    let (ref_kind, reference) = &eqs[0];
+    for (kind, eq) in &eqs[1..] {
+        let d = relative_difference(reference.unit_forces(), eq.unit_forces());
+        assert!(d < TOLERANCE, "{context}: {kind:?} vs {ref_kind:?} differ by {d:.2e}");
+    }
+}
+
+/// Applies up to 50 removals chosen by `pick` to every equilibrium, checking agreement
+/// after each; returns how many were made.
+fn break_along(
+    eqs: &mut [(BackendKind, Equilibrium)],
+    context: &str,
+    mut pick: impl FnMut(&Equilibrium, usize) -> Option<usize>,
+) -> usize {
+    for step in 0..50 {
+        if !eqs[0].1.network().is_spanning() {
+            return step;
+        }
+        let Some(spring) = pick(&eqs[0].1, step) else {
+            return step;
+        };
+        for (_, eq) in eqs.iter_mut() {
+            eq.break_springs(&[spring]).unwrap();
+        }
+        assert_agree(eqs, &format!("{context}, removal {step}"));
+    }
+    50
+}
+
+#[test]
+fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
+    let mut detached_seen = 0;
+    let mut removals = 0;
+    for lateral in [LateralBoundary::Periodic, LateralBoundary::Free] {
+        let lattice = Arc::new(Lattice::square(16, 16, lateral).unwrap());
+        for porosity in [0.1, 0.3, 0.45] {
+            let ensemble =
+                Ensemble::homogeneous(Arc::clone(&lattice), porosity, 42, Pattern::Redrawn).unwrap();
+            let mut checked = 0;
+            for index in 0..40 {
+                let seed = ensemble.sample_seed(index);
+                let mut eqs = equilibria(&ensemble, seed);
+                let net = eqs[0].1.network();
+                if !net.is_spanning() {
+                    continue;
+                }
+                if (0..lattice.spring_count()).any(|s| net.is_intact(s) && !net.is_active_spring(s)) {
+                    detached_seen += 1;
+                }
+                let context = format!("{lateral:?} Φ = {porosity} sample {index}");
+                assert_agree(&eqs, &context);
+                // Up to 50 removals along the quasi-static breaking sequence (chosen from
+                // the reference backend's forces, applied to all), then 50 random
+                // removals of intact springs on a fresh copy, which detach clusters.
+                removals += break_along(&mut eqs, &context, |eq, _| {
+                    let forces = eq.unit_forces();
+                    (0..forces.len()).max_by(|&a, &b| forces[a].abs().total_cmp(&forces[b].abs()))
+                });
+                let mut eqs = equilibria(&ensemble, seed);
+                let mut rng = ChaCha8Rng::seed_from_u64(index);
+                removals += break_along(&mut eqs, &context, |eq, _| {
+                    let intact: Vec<usize> =
+                        (0..lattice.spring_count()).filter(|&s| eq.network().is_intact(s)).collect();
+                    Some(intact[rng.random_range(0..intact.len())])
+                });
+                checked += 1;
+                if checked == 3 {
+                    break;
+                }
+            }
+            assert_eq!(checked, 3, "{lateral:?} Φ = {porosity}: too few spanning samples");
+        }
+    }
+    assert!(removals >= 500, "too few removals checked ({removals})");
+    assert!(detached_seen >= 4, "networks with detached clusters must be covered ({detached_seen})");
+}
+
+#[test]
+fn dense_backend_refuses_large_systems() {
+    let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());
+    let ensemble = Ensemble::homogeneous(lattice, 0.0, 0, Pattern::Redrawn).unwrap();
+    let err = BackendKind::DenseLu.create(ensemble.system()).err().unwrap();
+    assert!(err.to_string().contains("4097 unknowns"), "{err}");
+    assert_eq!(BackendKind::Auto.resolve(4097), BackendKind::Cholesky);
+    assert_eq!(BackendKind::Auto.resolve(50), BackendKind::DenseLu);
+}
