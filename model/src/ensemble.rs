@@ -89,9 +89,15 @@ impl Ensemble {
         master_seed: u64,
         pattern: Pattern,
     ) -> Result<Self, EnsembleError> {
-        let thresholds = Thresholds::homogeneous(lattice.spring_count(), 1.0)
-            .expect("1 is a valid threshold");
-        Self::new(lattice, Arc::new(thresholds), porosity, master_seed, pattern)
+        let thresholds =
+            Thresholds::homogeneous(lattice.spring_count(), 1.0).expect("1 is a valid threshold");
+        Self::new(
+            lattice,
+            Arc::new(thresholds),
+            porosity,
+            master_seed,
+            pattern,
+        )
     }
 
     fn draw_network(&self, seed: u64) -> Result<Network, EnsembleError> {
@@ -143,7 +149,11 @@ impl Ensemble {
         backend: Box<dyn LinearBackend>,
     ) -> Result<Equilibrium, SampleError> {
         let network = self.network(sample_seed)?;
-        Ok(Equilibrium::new(network, backend, Arc::clone(&self.pattern))?)
+        Ok(Equilibrium::new(
+            network,
+            backend,
+            Arc::clone(&self.pattern),
+        )?)
     }
 
     /// The noise stream of the sample with this sample seed.

@@ -89,6 +89,11 @@ impl Equilibrium {
         self.displacement[self.pattern.top_dof()]
     }
 
+    /// Hands the backend back, to be loaded with the next sample's network.
+    pub fn into_backend(self) -> Box<dyn LinearBackend> {
+        self.backend
+    }
+
     /// The backend's report.
     pub fn backend_report(&self) -> BackendReport {
         self.backend.report()

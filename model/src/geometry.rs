@@ -146,8 +146,16 @@ impl Lattice {
         let mut springs = Vec::new();
         for i in 0..width {
             for j in 0..=height {
-                let lower = if j == 0 { Terminal::Bottom } else { node(i, j - 1) };
-                let upper = if j == height { Terminal::Top } else { node(i, j) };
+                let lower = if j == 0 {
+                    Terminal::Bottom
+                } else {
+                    node(i, j - 1)
+                };
+                let upper = if j == height {
+                    Terminal::Top
+                } else {
+                    node(i, j)
+                };
                 springs.push(Spring {
                     lower,
                     upper,
@@ -311,7 +319,10 @@ mod tests {
         assert_eq!(l.spring(3).lower, Terminal::Bottom);
         assert_eq!(l.spring(3).upper, Terminal::Node(1));
         let wrap = l.spring(9 + 2);
-        assert_eq!((wrap.lower, wrap.upper), (Terminal::Node(2), Terminal::Node(0)));
+        assert_eq!(
+            (wrap.lower, wrap.upper),
+            (Terminal::Node(2), Terminal::Node(0))
+        );
         assert_eq!(l.incident(0).len(), 4);
     }
 

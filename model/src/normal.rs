@@ -117,8 +117,16 @@ mod tests {
     fn tail_matches_known_values() {
         assert_relative_eq!(ln_upper_tail(0.0), 0.5f64.ln(), max_relative = 1e-15);
         // Q(1) = 0.15865525393145705, Q(5) = 2.866515718791939e-7.
-        assert_relative_eq!(ln_upper_tail(1.0).exp(), 0.158_655_253_931_457_05, max_relative = 1e-14);
-        assert_relative_eq!(ln_upper_tail(5.0).exp(), 2.866_515_718_791_939e-7, max_relative = 1e-13);
+        assert_relative_eq!(
+            ln_upper_tail(1.0).exp(),
+            0.158_655_253_931_457_05,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(
+            ln_upper_tail(5.0).exp(),
+            2.866_515_718_791_939e-7,
+            max_relative = 1e-13
+        );
         // Q(−3) = 1 − Q(3), Q(3) = 1.3498980316300946e-3.
         assert_relative_eq!(
             ln_upper_tail(-3.0).exp(),
@@ -135,17 +143,22 @@ mod tests {
             let above = ln_upper_tail(x + 1e-9);
             assert_relative_eq!(below, above, max_relative = 1e-7);
         }
-        // Far tail: ln Q(x) ≈ −x²/2 − ln(x √(2π)).
+        // Far tail: ln Q(x) = −x²/2 − ln(x √(2π)) + ln(1 − 1/x² + 3/x⁴ − …).
         let x = 1000.0f64;
         let lead = -0.5 * x * x - (x * (2.0 * PI).sqrt()).ln();
-        assert_relative_eq!(ln_upper_tail(x), lead, max_relative = 1e-12);
+        let expected = lead + (-1.0 / (x * x) + 3.0 / x.powi(4)).ln_1p();
+        assert_relative_eq!(ln_upper_tail(x), expected, max_relative = 1e-15);
     }
 
     #[test]
     fn hazard_of_unloaded_and_overloaded_springs() {
         let sigma = 0.1;
         let idle = BreakHazard::new(0.0, 1.0, sigma);
-        assert_relative_eq!(idle.ln_p, (2.0f64).ln() + ln_upper_tail(10.0), max_relative = 1e-14);
+        assert_relative_eq!(
+            idle.ln_p,
+            (2.0f64).ln() + ln_upper_tail(10.0),
+            max_relative = 1e-14
+        );
         assert_eq!(idle.ln_r, idle.ln_p);
         let over = BreakHazard::new(1.2, 1.0, sigma);
         // p = Q(−2) + Q(22) ≈ 0.97725; r = −ln(1 − p).
@@ -158,9 +171,17 @@ mod tests {
 
     #[test]
     fn log_helpers() {
-        assert_relative_eq!(ln_add_exp(1.0, 2.0), (1f64.exp() + 2f64.exp()).ln(), max_relative = 1e-15);
+        assert_relative_eq!(
+            ln_add_exp(1.0, 2.0),
+            (1f64.exp() + 2f64.exp()).ln(),
+            max_relative = 1e-15
+        );
         assert_eq!(ln_add_exp(f64::NEG_INFINITY, -3.0), -3.0);
-        assert_relative_eq!(ln_one_minus_exp_neg(0.0), (1.0 - (-1f64).exp()).ln(), max_relative = 1e-14);
+        assert_relative_eq!(
+            ln_one_minus_exp_neg(0.0),
+            (1.0 - (-1f64).exp()).ln(),
+            max_relative = 1e-14
+        );
         assert_relative_eq!(ln_one_minus_exp_neg(-700.0), -700.0, max_relative = 1e-15);
         assert_eq!(ln_one_minus_exp_neg(f64::INFINITY), 0.0);
     }

@@ -10,7 +10,9 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SolverError {
     /// The problem is too large for this backend.
-    #[error("backend {backend} refuses {unknowns} unknowns (its limit is {limit}); choose another --backend")]
+    #[error(
+        "backend {backend} refuses {unknowns} unknowns (its limit is {limit}); choose another --backend"
+    )]
     TooLarge {
         /// Backend name.
         backend: &'static str,
@@ -20,7 +22,9 @@ pub enum SolverError {
         limit: usize,
     },
     /// An iterative method did not reach its tolerance.
-    #[error("backend {backend} did not converge: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})")]
+    #[error(
+        "backend {backend} did not converge: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})"
+    )]
     NotConverged {
         /// Backend name.
         backend: &'static str,
@@ -62,6 +66,19 @@ pub struct BackendReport {
     /// Time spent solving.
     #[serde(with = "seconds")]
     pub solve_time: Duration,
+}
+
+impl BackendReport {
+    /// The same backend and problem size with every counter at zero (for a new
+    /// network).
+    pub fn restarted(&self) -> Self {
+        Self {
+            name: self.name,
+            unknowns: self.unknowns,
+            nonzeros: self.nonzeros,
+            ..Self::default()
+        }
+    }
 }
 
 mod seconds {

@@ -155,15 +155,4 @@ impl SystemPattern {
         b[self.top_dof()] = lattice.load_columns() as f64;
         b
     }
-
-    /// `y = K x` with the values from [`assemble`](Self::assemble).
-    pub fn multiply(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
-        y.fill(0.0);
-        for col in 0..self.dofs {
-            let xc = x[col];
-            for k in self.col_ptr[col]..self.col_ptr[col + 1] {
-                y[self.row_idx[k]] += values[k] * xc;
-            }
-        }
-    }
 }

@@ -41,7 +41,11 @@ fn single_column_lifetime_is_geometric() {
     let std = survival.sqrt() / (1.0 - survival);
     let lattice = Arc::new(Lattice::square(1, height, LateralBoundary::Free).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.0, 11, Pattern::Redrawn).unwrap();
-    let load = ThermalLoad { force, kt, max_steps: None };
+    let load = ThermalLoad {
+        force,
+        kt,
+        max_steps: None,
+    };
     let n = 4000;
     for dynamics in [Dynamics::Stepped, Dynamics::Event] {
         let taus = lifetimes(&ensemble, n, load, dynamics);
@@ -55,7 +59,11 @@ fn single_column_lifetime_is_geometric() {
             s.mean,
             s.stderr
         );
-        assert!((s.std - std).abs() < 0.1 * std, "{dynamics:?}: σ(τ) = {}, exact {std}", s.std);
+        assert!(
+            (s.std - std).abs() < 0.1 * std,
+            "{dynamics:?}: σ(τ) = {}, exact {std}",
+            s.std
+        );
         assert!(taus.iter().all(|&t| t >= 1.0 && t.fract() == 0.0));
     }
 }
@@ -65,7 +73,11 @@ fn stepped_and_event_dynamics_agree_in_distribution() {
     // A small porous case with several breaks per sample: 8×8 periodic, Φ = 0.1,
     // patterns redrawn per sample; independent master seeds for the two dynamics.
     let lattice = Arc::new(Lattice::square(8, 8, LateralBoundary::Periodic).unwrap());
-    let load = ThermalLoad { force: 0.45, kt: 0.01, max_steps: None };
+    let load = ThermalLoad {
+        force: 0.45,
+        kt: 0.01,
+        max_steps: None,
+    };
     let n = 500;
     let stepped = Ensemble::homogeneous(Arc::clone(&lattice), 0.1, 1, Pattern::Redrawn).unwrap();
     let event = Ensemble::homogeneous(lattice, 0.1, 2, Pattern::Redrawn).unwrap();
@@ -73,31 +85,63 @@ fn stepped_and_event_dynamics_agree_in_distribution() {
     let b = lifetimes(&event, n, load, Dynamics::Event);
     let ks = ks_two_sample(&a, &b);
     let (sa, sb) = (Summary::of(&a), Summary::of(&b));
-    eprintln!("stepped ⟨τ⟩ = {:.2} ± {:.2}, event ⟨τ⟩ = {:.2} ± {:.2}, KS D = {:.4}, p = {:.3}",
-        sa.mean, sa.stderr, sb.mean, sb.stderr, ks.statistic, ks.p_value);
+    eprintln!(
+        "stepped ⟨τ⟩ = {:.2} ± {:.2}, event ⟨τ⟩ = {:.2} ± {:.2}, KS D = {:.4}, p = {:.3}",
+        sa.mean, sa.stderr, sb.mean, sb.stderr, ks.statistic, ks.p_value
+    );
     // With 500 + 500 samples the KS critical distance at α = 0.01 is
     // 1.63 √(2/500) = 0.103; same law ⇒ p > 0.01 except by a 1 % chance (the seeds
     // are fixed, so the verdict is reproducible). A real discrepancy (e.g. forgetting
     // the noise on unloaded springs, or a wrong waiting time) moves D well past that.
-    assert!(ks.p_value > 0.01, "KS p = {} (D = {})", ks.p_value, ks.statistic);
-    assert!(sa.mean > 5.0, "the case must take many steps: ⟨τ⟩ = {}", sa.mean);
+    assert!(
+        ks.p_value > 0.01,
+        "KS p = {} (D = {})",
+        ks.p_value,
+        ks.statistic
+    );
+    assert!(
+        sa.mean > 5.0,
+        "the case must take many steps: ⟨τ⟩ = {}",
+        sa.mean
+    );
 }
 
 #[test]
 fn zero_temperature_is_deterministic() {
     let lattice = Arc::new(Lattice::square(6, 6, LateralBoundary::Periodic).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.0, 0, Pattern::Redrawn).unwrap();
-    let below = ThermalLoad { force: 0.99, kt: 0.0, max_steps: None };
-    let above = ThermalLoad { force: 1.01, kt: 0.0, max_steps: None };
+    let below = ThermalLoad {
+        force: 0.99,
+        kt: 0.0,
+        max_steps: None,
+    };
+    let above = ThermalLoad {
+        force: 1.01,
+        kt: 0.0,
+        max_steps: None,
+    };
     for dynamics in [Dynamics::Stepped, Dynamics::Event] {
         let seed = ensemble.sample_seed(0);
-        let mut eq = ensemble.equilibrium(seed, BackendKind::Cholesky.create(ensemble.system()).unwrap()).unwrap();
+        let mut eq = ensemble
+            .equilibrium(
+                seed,
+                BackendKind::Cholesky.create(ensemble.system()).unwrap(),
+            )
+            .unwrap();
         let out = run_lifetime(&mut eq, below, dynamics, &mut ensemble.noise(seed)).unwrap();
         assert_eq!(out.fate, Fate::Stable);
-        let mut eq = ensemble.equilibrium(seed, BackendKind::Cholesky.create(ensemble.system()).unwrap()).unwrap();
+        let mut eq = ensemble
+            .equilibrium(
+                seed,
+                BackendKind::Cholesky.create(ensemble.system()).unwrap(),
+            )
+            .unwrap();
         let out = run_lifetime(&mut eq, above, dynamics, &mut ensemble.noise(seed)).unwrap();
         // Every vertical spring is overloaded: all break in step 1.
-        assert!(matches!(out.fate, Fate::Ruptured { lifetime, .. } if lifetime == 1.0), "{out:?}");
+        assert!(
+            matches!(out.fate, Fate::Ruptured { lifetime, .. } if lifetime == 1.0),
+            "{out:?}"
+        );
         assert_eq!(out.overload_breaks, 6 * 7);
         assert_eq!(out.thermal_breaks, 0);
     }
@@ -110,13 +154,25 @@ fn event_dynamics_reaches_astronomical_lifetimes() {
     let lattice = Arc::new(Lattice::square(4, 4, LateralBoundary::Periodic).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.0, 5, Pattern::Redrawn).unwrap();
     let seed = ensemble.sample_seed(0);
-    let mut eq = ensemble.equilibrium(seed, BackendKind::Cholesky.create(ensemble.system()).unwrap()).unwrap();
-    let load = ThermalLoad { force: 0.5, kt: 1e-4, max_steps: None };
+    let mut eq = ensemble
+        .equilibrium(
+            seed,
+            BackendKind::Cholesky.create(ensemble.system()).unwrap(),
+        )
+        .unwrap();
+    let load = ThermalLoad {
+        force: 0.5,
+        kt: 1e-4,
+        max_steps: None,
+    };
     let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut ensemble.noise(seed)).unwrap();
     let Fate::Ruptured { log_lifetime, .. } = out.fate else {
         panic!("{out:?}");
     };
     let ln_first_wait = -(ln_upper_tail(50.0) + (20.0f64).ln());
-    assert!(log_lifetime.is_finite() && log_lifetime > 0.9 * ln_first_wait, "ln τ = {log_lifetime}, first wait ~ {ln_first_wait}");
+    assert!(
+        log_lifetime.is_finite() && log_lifetime > 0.9 * ln_first_wait,
+        "ln τ = {log_lifetime}, first wait ~ {ln_first_wait}"
+    );
     assert!(out.thermal_breaks >= 1);
 }

@@ -15,7 +15,10 @@ fn intact_network_has_unit_modulus_and_strength() {
             for kind in BackendKind::CONCRETE {
                 let mut eq = exact_equilibrium(network(&lattice, &[]), kind);
                 let e = young_modulus(&eq);
-                assert!((e - 1.0).abs() < 1e-12, "{kind:?} {w}x{h} {lateral:?}: E = {e}");
+                assert!(
+                    (e - 1.0).abs() < 1e-12,
+                    "{kind:?} {w}x{h} {lateral:?}: E = {e}"
+                );
                 let strength = critical_force(&mut eq).unwrap();
                 assert!(
                     (strength.critical_force - 1.0).abs() < 1e-12,
@@ -81,5 +84,8 @@ fn single_missing_spring_approaches_the_infinite_lattice() {
         );
     }
     let (e_gap, e_nb) = errors[errors.len() - 1];
-    assert!(e_gap < 1e-5 && e_nb < 1e-5, "L = 128 errors {e_gap:.2e}, {e_nb:.2e}");
+    assert!(
+        e_gap < 1e-5 && e_nb < 1e-5,
+        "L = 128 errors {e_gap:.2e}, {e_nb:.2e}"
+    );
 }

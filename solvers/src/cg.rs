@@ -81,11 +81,7 @@ impl LinearBackend for ConjugateGradient {
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
         self.previous.fill(0.0);
-        self.report = BackendReport {
-            iterations: 0,
-            solves: 0,
-            ..self.report.clone()
-        };
+        self.report = self.report.restarted();
         self.assemble(network);
         Ok(())
     }
@@ -113,7 +109,11 @@ impl LinearBackend for ConjugateGradient {
         for (ri, bi) in r.iter_mut().zip(&b) {
             *ri = bi - *ri;
         }
-        let mut z: Vec<f64> = r.iter().zip(&self.inverse_diagonal).map(|(r, d)| r * d).collect();
+        let mut z: Vec<f64> = r
+            .iter()
+            .zip(&self.inverse_diagonal)
+            .map(|(r, d)| r * d)
+            .collect();
         let mut p = z.clone();
         let mut q = vec![0.0; n];
         let mut rz = dot(&r, &z);

@@ -132,11 +132,7 @@ impl LinearBackend for SparseCholesky {
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
-        self.report = BackendReport {
-            factorisations: 0,
-            solves: 0,
-            ..self.report.clone()
-        };
+        self.report = self.report.restarted();
         self.factor_ready = false;
         if network.is_spanning() {
             self.factorise(network)?;

@@ -66,11 +66,7 @@ impl LinearBackend for DenseLu {
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
-        self.report = BackendReport {
-            factorisations: 0,
-            solves: 0,
-            ..self.report.clone()
-        };
+        self.report = self.report.restarted();
         self.lu = None;
         if network.is_spanning() {
             self.factorise(network);

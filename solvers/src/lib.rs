@@ -53,10 +53,18 @@ impl BackendKind {
     /// One-line description.
     pub fn description(self) -> &'static str {
         match self {
-            BackendKind::Auto => "picks a backend from the problem size (cholesky; dense-lu below 200 unknowns)",
-            BackendKind::DenseLu => "nalgebra dense LU, refactored per change; reference, at most 4000 unknowns",
-            BackendKind::Cg => "Jacobi-preconditioned conjugate gradient over sprs, warm-started, rel. residual 1e-10",
-            BackendKind::Cholesky => "faer sparse Cholesky, AMD analysis once, numeric refactor on the fixed pattern",
+            BackendKind::Auto => {
+                "picks a backend from the problem size (cholesky; dense-lu below 200 unknowns)"
+            }
+            BackendKind::DenseLu => {
+                "nalgebra dense LU, refactored per change; reference, at most 4000 unknowns"
+            }
+            BackendKind::Cg => {
+                "Jacobi-preconditioned conjugate gradient over sprs, warm-started, rel. residual 1e-10"
+            }
+            BackendKind::Cholesky => {
+                "faer sparse Cholesky, AMD analysis once, numeric refactor on the fixed pattern"
+            }
         }
     }
 

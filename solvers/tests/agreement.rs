@@ -10,7 +10,10 @@ use thermofrac_solvers::BackendKind;
 /// Largest force difference relative to the largest force.
 fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
     let scale = a.iter().fold(0.0f64, |m, f| m.max(f.abs()));
-    let diff = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    let diff = a
+        .iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     if diff == 0.0 { 0.0 } else { diff / scale }
 }
 
@@ -33,7 +36,10 @@ fn assert_agree(eqs: &[(BackendKind, Equilibrium)], context: &str) {
     let (ref_kind, reference) = &eqs[0];
     for (kind, eq) in &eqs[1..] {
         let d = relative_difference(reference.unit_forces(), eq.unit_forces());
-        assert!(d < TOLERANCE, "{context}: {kind:?} vs {ref_kind:?} differ by {d:.2e}");
+        assert!(
+            d < TOLERANCE,
+            "{context}: {kind:?} vs {ref_kind:?} differ by {d:.2e}"
+        );
     }
 }
 
@@ -67,7 +73,8 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
         let lattice = Arc::new(Lattice::square(16, 16, lateral).unwrap());
         for porosity in [0.1, 0.3, 0.45] {
             let ensemble =
-                Ensemble::homogeneous(Arc::clone(&lattice), porosity, 42, Pattern::Redrawn).unwrap();
+                Ensemble::homogeneous(Arc::clone(&lattice), porosity, 42, Pattern::Redrawn)
+                    .unwrap();
             let mut checked = 0;
             for index in 0..40 {
                 let seed = ensemble.sample_seed(index);
@@ -76,7 +83,8 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
                 if !net.is_spanning() {
                     continue;
                 }
-                if (0..lattice.spring_count()).any(|s| net.is_intact(s) && !net.is_active_spring(s)) {
+                if (0..lattice.spring_count()).any(|s| net.is_intact(s) && !net.is_active_spring(s))
+                {
                     detached_seen += 1;
                 }
                 let context = format!("{lateral:?} Φ = {porosity} sample {index}");
@@ -91,8 +99,9 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
                 let mut eqs = equilibria(&ensemble, seed);
                 let mut rng = ChaCha8Rng::seed_from_u64(index);
                 removals += break_along(&mut eqs, &context, |eq, _| {
-                    let intact: Vec<usize> =
-                        (0..lattice.spring_count()).filter(|&s| eq.network().is_intact(s)).collect();
+                    let intact: Vec<usize> = (0..lattice.spring_count())
+                        .filter(|&s| eq.network().is_intact(s))
+                        .collect();
                     Some(intact[rng.random_range(0..intact.len())])
                 });
                 checked += 1;
@@ -100,18 +109,27 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
                     break;
                 }
             }
-            assert_eq!(checked, 3, "{lateral:?} Φ = {porosity}: too few spanning samples");
+            assert_eq!(
+                checked, 3,
+                "{lateral:?} Φ = {porosity}: too few spanning samples"
+            );
         }
     }
     assert!(removals >= 500, "too few removals checked ({removals})");
-    assert!(detached_seen >= 4, "networks with detached clusters must be covered ({detached_seen})");
+    assert!(
+        detached_seen >= 4,
+        "networks with detached clusters must be covered ({detached_seen})"
+    );
 }
 
 #[test]
 fn dense_backend_refuses_large_systems() {
     let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.0, 0, Pattern::Redrawn).unwrap();
-    let err = BackendKind::DenseLu.create(ensemble.system()).err().unwrap();
+    let err = BackendKind::DenseLu
+        .create(ensemble.system())
+        .err()
+        .unwrap();
     assert!(err.to_string().contains("4097 unknowns"), "{err}");
     assert_eq!(BackendKind::Auto.resolve(4097), BackendKind::Cholesky);
     assert_eq!(BackendKind::Auto.resolve(50), BackendKind::DenseLu);

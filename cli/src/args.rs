@@ -1,0 +1,258 @@
+//! Command-line arguments and their validation. Every bad value is reported by clap
+//! with the flag's name and the allowed range, and exit code 2.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use thermofrac_model::{Dynamics, LateralBoundary};
+use thermofrac_solvers::BackendKind;
+
+/// Thermally activated fracture of porous spring networks (Guarino & Ciliberto).
+#[derive(Debug, Parser)]
+#[command(name = "thermofrac", version, about, long_about = None)]
+pub struct Cli {
+    /// What to compute.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Young modulus E of each sample (E0 = 1 for the intact network).
+    #[command(allow_negative_numbers = true)]
+    Modulus(#[command(flatten)] Common),
+    /// Critical force F_c of each sample (quasi-static breaking at k_BT = 0).
+    #[command(allow_negative_numbers = true)]
+    Strength(#[command(flatten)] Common),
+    /// Thermal lifetime of each sample at constant load F0 and temperature k_BT.
+    #[command(allow_negative_numbers = true)]
+    Lifetime(LifetimeArgs),
+    /// List the linear-solver backends.
+    Backends,
+}
+
+/// Output formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A readable summary.
+    Table,
+    /// One JSON document: command, parameters, samples, summary.
+    Json,
+    /// A header and one row per sample.
+    Csv,
+}
+
+/// Backends as named on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BackendArg {
+    /// Picked from the problem size.
+    Auto,
+    /// Dense LU (reference; at most 4000 unknowns).
+    DenseLu,
+    /// Preconditioned conjugate gradient.
+    Cg,
+    /// Sparse Cholesky.
+    Cholesky,
+}
+
+impl From<BackendArg> for BackendKind {
+    fn from(b: BackendArg) -> Self {
+        match b {
+            BackendArg::Auto => BackendKind::Auto,
+            BackendArg::DenseLu => BackendKind::DenseLu,
+            BackendArg::Cg => BackendKind::Cg,
+            BackendArg::Cholesky => BackendKind::Cholesky,
+        }
+    }
+}
+
+/// Lateral boundaries as named on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LateralArg {
+    /// Column Lx−1 joined to column 0.
+    Periodic,
+    /// No springs across the lateral edges.
+    Free,
+}
+
+impl From<LateralArg> for LateralBoundary {
+    fn from(l: LateralArg) -> Self {
+        match l {
+            LateralArg::Periodic => LateralBoundary::Periodic,
+            LateralArg::Free => LateralBoundary::Free,
+        }
+    }
+}
+
+/// Dynamics as named on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DynamicsArg {
+    /// Exact event-driven sampling (fast).
+    Event,
+    /// One Gaussian per intact spring per step (literal).
+    Stepped,
+}
+
+impl From<DynamicsArg> for Dynamics {
+    fn from(d: DynamicsArg) -> Self {
+        match d {
+            DynamicsArg::Event => Dynamics::Event,
+            DynamicsArg::Stepped => Dynamics::Stepped,
+        }
+    }
+}
+
+/// Options shared by every simulation command.
+#[derive(Debug, Clone, Args)]
+pub struct Common {
+    /// Lattice side L (Lx = Ly = L); at least 3 with a periodic lateral boundary.
+    #[arg(long, value_name = "L", default_value_t = 50, value_parser = side,
+          conflicts_with_all = ["width", "height"])]
+    pub size: usize,
+    /// Lattice width Lx (nodes per row); use with --height.
+    #[arg(long, value_name = "LX", value_parser = side, requires = "height")]
+    pub width: Option<usize>,
+    /// Lattice height Ly (rows of nodes); use with --width.
+    #[arg(long, value_name = "LY", value_parser = side, requires = "width")]
+    pub height: Option<usize>,
+    /// Porosity Φ: fraction of springs absent before loading, in [0, 1).
+    #[arg(long, value_name = "PHI", default_value_t = 0.0, value_parser = porosity)]
+    pub porosity: f64,
+    /// Lateral boundary condition.
+    #[arg(long, value_enum, default_value_t = LateralArg::Periodic)]
+    pub lateral: LateralArg,
+    /// Number of samples (at least 1).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub samples: u64,
+    /// Master seed; sample i uses its own seed derived from it.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Re-run one sample alone from the `seed` a previous run reported for it.
+    #[arg(long, value_name = "SEED", conflicts_with = "samples")]
+    pub sample_seed: Option<u64>,
+    /// Linear-solver backend.
+    #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
+    pub backend: BackendArg,
+    /// Worker threads (samples run in parallel; default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub threads: Option<u64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// One porosity pattern (drawn from --seed) for all samples; only the noise differs.
+    #[arg(long)]
+    pub fixed_network: bool,
+}
+
+/// Options of `lifetime`.
+#[derive(Debug, Clone, Args)]
+pub struct LifetimeArgs {
+    /// Shared options.
+    #[command(flatten)]
+    pub common: Common,
+    /// Per-column force F0 (> 0).
+    #[arg(long, value_name = "F0", value_parser = positive)]
+    pub force: f64,
+    /// Temperature k_BT, the variance of the force noise (≥ 0).
+    #[arg(long, value_name = "KT", value_parser = non_negative)]
+    pub kt: f64,
+    /// Dynamics.
+    #[arg(long, value_enum, default_value_t = DynamicsArg::Event)]
+    pub dynamics: DynamicsArg,
+    /// Censor samples still intact after N steps (default: 1000000 for stepped, no cap for event).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
+    /// Also measure each sample's own F_c and E (on a copy of its network).
+    #[arg(long)]
+    pub with_strength: bool,
+}
+
+/// Default step cap of the stepped dynamics (its cost is per step).
+pub const STEPPED_DEFAULT_MAX_STEPS: u64 = 1_000_000;
+
+fn finite(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{s} is not a finite number"))
+    }
+}
+
+fn porosity(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if (0.0..1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is outside the allowed range [0, 1)"))
+    }
+}
+
+fn positive(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not allowed: it must be > 0"))
+    }
+}
+
+fn non_negative(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not allowed: it must be ≥ 0"))
+    }
+}
+
+fn side(s: &str) -> Result<usize, String> {
+    let v: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a whole number"))?;
+    if v == 0 {
+        return Err(
+            "0 is not allowed: it must be at least 1 (at least 3 for a periodic lateral boundary)"
+                .into(),
+        );
+    }
+    if v > thermofrac_model::geometry::MAX_SIDE {
+        return Err(format!(
+            "{v} is too large: at most {}",
+            thermofrac_model::geometry::MAX_SIDE
+        ));
+    }
+    Ok(v)
+}
+
+impl Common {
+    /// `(Lx, Ly)`.
+    pub fn dimensions(&self) -> (usize, usize) {
+        match (self.width, self.height) {
+            (Some(w), Some(h)) => (w, h),
+            _ => (self.size, self.size),
+        }
+    }
+
+    /// Which flag set the width (for error messages).
+    pub fn width_flag(&self) -> &'static str {
+        if self.width.is_some() {
+            "--width"
+        } else {
+            "--size"
+        }
+    }
+}
+
+impl Common {
+    /// The lateral boundary's name.
+    pub fn lateral_name(&self) -> &'static str {
+        match self.lateral {
+            LateralArg::Periodic => "periodic",
+            LateralArg::Free => "free",
+        }
+    }
+}

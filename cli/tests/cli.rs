@@ -1,0 +1,261 @@
+//! The `thermofrac` command-line contract: output formats, reproducibility and the
+//! handling of bad input.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn thermofrac(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_thermofrac"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = thermofrac(&[args, &["--format", "json"]].concat());
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+#[test]
+fn bad_inputs_exit_2_with_a_message_naming_the_flag() {
+    let base = ["lifetime", "--size", "8", "--force", "0.3", "--kt", "0.01"];
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--porosity", "-0.1"], "--porosity"),
+        (vec!["--porosity", "1.0"], "--porosity"),
+        (vec!["--porosity", "NaN"], "--porosity"),
+        (vec!["--kt", "-1"], "--kt"),
+        (vec!["--samples", "0"], "--samples"),
+        (vec!["--backend", "lapack"], "--backend"),
+        (vec!["--force", "0"], "--force"),
+        (vec!["--force", "-1"], "--force"),
+        (vec!["--force", "NaN"], "--force"),
+    ];
+    for (extra, flag) in cases {
+        let mut args: Vec<&str> = base.to_vec();
+        // A later occurrence would be a duplicate: replace the base value instead.
+        if let Some(pos) = args.iter().position(|a| *a == extra[0]) {
+            args.remove(pos + 1);
+            args.remove(pos);
+        }
+        args.extend(&extra);
+        let out = thermofrac(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {stderr}");
+        assert!(
+            stderr.contains(flag),
+            "{extra:?}: message must name {flag}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{extra:?}: {stderr}");
+    }
+    for size in ["0", "1"] {
+        let out = thermofrac(&["modulus", "--size", size]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--size {size}: {stderr}");
+        assert!(
+            stderr.contains("--size") && !stderr.contains("panicked"),
+            "{stderr}"
+        );
+    }
+    let out = thermofrac(&["strength", "--size", "64", "--backend", "dense-lu"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--backend") && stderr.contains("4000"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn json_document_has_the_documented_shape() {
+    let doc = json(&[
+        "lifetime",
+        "--size",
+        "8",
+        "--porosity",
+        "0.1",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.01",
+        "--samples",
+        "3",
+        "--with-strength",
+    ]);
+    assert_eq!(doc["command"], "lifetime");
+    assert_eq!(doc["parameters"]["absent_springs"], 14); // round(0.1 · 136)
+    let samples = doc["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 3);
+    for (i, s) in samples.iter().enumerate() {
+        assert_eq!(s["index"], i as u64);
+        for key in [
+            "seed",
+            "broken_at_start",
+            "lifetime",
+            "censored",
+            "thermal_breaks",
+            "overload_breaks",
+            "backend",
+            "wall_seconds",
+            "critical_force",
+            "modulus",
+        ] {
+            assert!(s.get(key).is_some(), "sample lacks {key}: {s}");
+        }
+    }
+    let summary = &doc["summary"]["lifetime"];
+    assert_eq!(summary["n"], 3);
+    let mean = samples
+        .iter()
+        .map(|s| s["lifetime"].as_f64().unwrap())
+        .sum::<f64>()
+        / 3.0;
+    assert!((summary["mean"].as_f64().unwrap() - mean).abs() < 1e-9 * mean);
+}
+
+#[test]
+fn sample_i_does_not_depend_on_samples_or_threads() {
+    let run = |samples: &str, threads: &str| {
+        json(&[
+            "strength",
+            "--size",
+            "12",
+            "--porosity",
+            "0.2",
+            "--samples",
+            samples,
+            "--threads",
+            threads,
+            "--seed",
+            "9",
+        ])
+    };
+    let strip = |doc: &Value| -> Vec<(u64, f64, f64)> {
+        doc["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                (
+                    s["seed"].as_u64().unwrap(),
+                    s["critical_force"].as_f64().unwrap(),
+                    s["modulus"].as_f64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let a = strip(&run("6", "1"));
+    let b = strip(&run("3", "2"));
+    let c = strip(&run("6", "3"));
+    assert_eq!(&a[..3], &b[..]);
+    assert_eq!(a, c);
+    // A reported seed re-runs its sample alone.
+    let alone = json(&[
+        "strength",
+        "--size",
+        "12",
+        "--porosity",
+        "0.2",
+        "--sample-seed",
+        &a[4].0.to_string(),
+    ]);
+    assert_eq!(strip(&alone)[0], a[4]);
+    // Different patterns: the samples are not all the same.
+    assert!(a.windows(2).any(|w| w[0].1 != w[1].1));
+}
+
+#[test]
+fn fixed_network_shares_the_pattern() {
+    let doc = json(&[
+        "strength",
+        "--size",
+        "10",
+        "--porosity",
+        "0.2",
+        "--samples",
+        "3",
+        "--fixed-network",
+    ]);
+    let fc: Vec<f64> = doc["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["critical_force"].as_f64().unwrap())
+        .collect();
+    assert!(fc.iter().all(|&f| f == fc[0]), "{fc:?}");
+    assert_eq!(doc["parameters"]["ensemble"], "fixed");
+}
+
+#[test]
+fn csv_has_a_header_and_a_row_per_sample() {
+    let out = thermofrac(&[
+        "modulus",
+        "--size",
+        "6",
+        "--samples",
+        "4",
+        "--porosity",
+        "0.1",
+        "--format",
+        "csv",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 5);
+    assert!(lines[0].starts_with("index,seed,broken_at_start,modulus"));
+    assert!(
+        lines[1..]
+            .iter()
+            .all(|l| l.split(',').count() == lines[0].split(',').count())
+    );
+}
+
+#[test]
+fn samples_broken_from_the_start_are_reported() {
+    // Φ = 0.9 on 4×4 leaves no path between the bars.
+    let doc = json(&[
+        "lifetime",
+        "--size",
+        "4",
+        "--porosity",
+        "0.9",
+        "--force",
+        "0.1",
+        "--kt",
+        "0.01",
+        "--samples",
+        "2",
+    ]);
+    for s in doc["samples"].as_array().unwrap() {
+        assert_eq!(s["broken_at_start"], true);
+        assert_eq!(s["lifetime"], 0.0);
+    }
+    assert_eq!(doc["summary"]["broken_at_start"], 2);
+}
+
+#[test]
+fn stepped_dynamics_is_censored_at_the_cap() {
+    let doc = json(&[
+        "lifetime",
+        "--size",
+        "6",
+        "--force",
+        "0.2",
+        "--kt",
+        "0.001",
+        "--dynamics",
+        "stepped",
+        "--max-steps",
+        "50",
+    ]);
+    let s = &doc["samples"][0];
+    assert_eq!(s["censored"], true);
+    assert!(s["lifetime"].is_null());
+    assert_eq!(s["censored_after"], 50.0);
+    assert_eq!(doc["summary"]["censored"], 1);
+}
