@@ -70,12 +70,12 @@ impl BackendKind {
 
     /// The concrete backend this kind means for a system with `unknowns` unknowns.
     ///
-    /// `auto`: `dense-lu` below [`AUTO_DENSE_BELOW`] unknowns (tiny systems, where a
-    /// dense factor has no sparse bookkeeping), `cholesky` otherwise — on the lattice
-    /// sizes measured (L = 8 to 64) it was the fastest backend for every observable.
-    pub fn resolve(self, unknowns: usize) -> BackendKind {
+    /// `auto` is `cholesky` at every size: measured per `strength` sample at Φ = 0.1
+    /// on one thread, it beat `dense-lu` by 1.9× at 37 unknowns (L = 6), 6× at 101,
+    /// 25× at 197 and 70× at 401, and `cg` by 3–4× at L = 50–64. The size argument
+    /// is the seam for a rule with crossovers once a backend wins somewhere.
+    pub fn resolve(self, _unknowns: usize) -> BackendKind {
         match self {
-            BackendKind::Auto if unknowns < AUTO_DENSE_BELOW => BackendKind::DenseLu,
             BackendKind::Auto => BackendKind::Cholesky,
             other => other,
         }
@@ -96,6 +96,3 @@ impl BackendKind {
         })
     }
 }
-
-/// `auto` uses dense LU below this many unknowns.
-pub const AUTO_DENSE_BELOW: usize = 200;

@@ -132,5 +132,5 @@ fn dense_backend_refuses_large_systems() {
         .unwrap();
     assert!(err.to_string().contains("4097 unknowns"), "{err}");
     assert_eq!(BackendKind::Auto.resolve(4097), BackendKind::Cholesky);
-    assert_eq!(BackendKind::Auto.resolve(50), BackendKind::DenseLu);
+    assert_eq!(BackendKind::Auto.resolve(37), BackendKind::Cholesky);
 }
