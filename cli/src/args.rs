@@ -50,8 +50,10 @@ pub enum BackendArg {
     DenseLu,
     /// Preconditioned conjugate gradient.
     Cg,
-    /// Sparse Cholesky.
+    /// Sparse Cholesky with rank-1 updates.
     Cholesky,
+    /// Sparse Cholesky refactored after every change (baseline).
+    CholeskyRefactor,
 }
 
 impl From<BackendArg> for BackendKind {
@@ -61,6 +63,7 @@ impl From<BackendArg> for BackendKind {
             BackendArg::DenseLu => BackendKind::DenseLu,
             BackendArg::Cg => BackendKind::Cg,
             BackendArg::Cholesky => BackendKind::Cholesky,
+            BackendArg::CholeskyRefactor => BackendKind::CholeskyRefactor,
         }
     }
 }

@@ -76,6 +76,8 @@ pub struct SampleRecord {
     pub solves: usize,
     /// Iterations (iterative backends).
     pub iterations: usize,
+    /// Rank-1 factor modifications (incremental backends).
+    pub updates: usize,
     /// Seconds in factorisation.
     pub factor_seconds: f64,
     /// Seconds in solves.
@@ -125,6 +127,7 @@ fn run_sample(
         factorisations: 0,
         solves: 0,
         iterations: 0,
+        updates: 0,
         factor_seconds: 0.0,
         solve_seconds: 0.0,
         wall_seconds: 0.0,
@@ -167,7 +170,8 @@ fn run_sample(
         record.factorisations += r.factorisations;
         record.solves += r.solves;
         record.iterations += r.iterations;
-        record.factor_seconds += r.factor_time.as_secs_f64();
+        record.updates += r.updates;
+        record.factor_seconds += (r.factor_time + r.update_time).as_secs_f64();
         record.solve_seconds += r.solve_time.as_secs_f64();
     }
     record.wall_seconds = start.elapsed().as_secs_f64();

@@ -60,9 +60,14 @@ pub struct BackendReport {
     pub solves: usize,
     /// Iterations of iterative solves, summed.
     pub iterations: usize,
+    /// Rank-1 factor modifications (incremental backends).
+    pub updates: usize,
     /// Time spent analysing and factorising.
     #[serde(with = "seconds")]
     pub factor_time: Duration,
+    /// Time spent modifying factors incrementally.
+    #[serde(with = "seconds")]
+    pub update_time: Duration,
     /// Time spent solving.
     #[serde(with = "seconds")]
     pub solve_time: Duration,

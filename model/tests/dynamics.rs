@@ -11,6 +11,16 @@ use thermofrac_model::{
 };
 use thermofrac_solvers::BackendKind;
 
+/// Sample 0 of an ensemble, loaded into a Cholesky backend: its equilibrium and noise.
+fn first_sample(ensemble: &Ensemble) -> (thermofrac_model::Equilibrium, rand_chacha::ChaCha8Rng) {
+    let seed = ensemble.sample_seed(0);
+    let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
+    (
+        ensemble.equilibrium(seed, backend).unwrap(),
+        ensemble.noise(seed),
+    )
+}
+
 /// Lifetimes of samples `0..count` of an ensemble.
 fn lifetimes(ensemble: &Ensemble, count: u64, load: ThermalLoad, dynamics: Dynamics) -> Vec<f64> {
     (0..count)
@@ -121,22 +131,11 @@ fn zero_temperature_is_deterministic() {
         max_steps: None,
     };
     for dynamics in [Dynamics::Stepped, Dynamics::Event] {
-        let seed = ensemble.sample_seed(0);
-        let mut eq = ensemble
-            .equilibrium(
-                seed,
-                BackendKind::Cholesky.create(ensemble.system()).unwrap(),
-            )
-            .unwrap();
-        let out = run_lifetime(&mut eq, below, dynamics, &mut ensemble.noise(seed)).unwrap();
+        let (mut eq, mut noise) = first_sample(&ensemble);
+        let out = run_lifetime(&mut eq, below, dynamics, &mut noise).unwrap();
         assert_eq!(out.fate, Fate::Stable);
-        let mut eq = ensemble
-            .equilibrium(
-                seed,
-                BackendKind::Cholesky.create(ensemble.system()).unwrap(),
-            )
-            .unwrap();
-        let out = run_lifetime(&mut eq, above, dynamics, &mut ensemble.noise(seed)).unwrap();
+        let (mut eq, mut noise) = first_sample(&ensemble);
+        let out = run_lifetime(&mut eq, above, dynamics, &mut noise).unwrap();
         // Every vertical spring is overloaded: all break in step 1.
         assert!(
             matches!(out.fate, Fate::Ruptured { lifetime, .. } if lifetime == 1.0),
@@ -153,19 +152,13 @@ fn event_dynamics_reaches_astronomical_lifetimes() {
     // the event dynamics must give a finite ln τ near −ln(N p) without overflow.
     let lattice = Arc::new(Lattice::square(4, 4, LateralBoundary::Periodic).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.0, 5, Pattern::Redrawn).unwrap();
-    let seed = ensemble.sample_seed(0);
-    let mut eq = ensemble
-        .equilibrium(
-            seed,
-            BackendKind::Cholesky.create(ensemble.system()).unwrap(),
-        )
-        .unwrap();
+    let (mut eq, mut noise) = first_sample(&ensemble);
     let load = ThermalLoad {
         force: 0.5,
         kt: 1e-4,
         max_steps: None,
     };
-    let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut ensemble.noise(seed)).unwrap();
+    let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut noise).unwrap();
     let Fate::Ruptured { log_lifetime, .. } = out.fate else {
         panic!("{out:?}");
     };

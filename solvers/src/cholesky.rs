@@ -1,10 +1,15 @@
-//! faer sparse Cholesky backend: one symbolic analysis, numeric refactorisation on
-//! the fixed pattern.
+//! faer sparse Cholesky backends: one symbolic analysis per lattice; after removals
+//! either rank-1 updates of the factor ([`SparseCholesky::new`], `cholesky`) or a
+//! numeric refactorisation on the fixed pattern ([`SparseCholesky::refactoring`],
+//! `cholesky-refactor`, the baseline).
 
+use crate::updown::{ROOT, SimplicialFactor, rank_one};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
-    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
@@ -14,10 +19,17 @@ use thermofrac_model::{
     BackendReport, LinearBackend, Network, Removal, SolverError, SystemPattern,
 };
 
-/// Sparse `L Lᵀ` with an AMD ordering computed once; every change refactors the
-/// numeric values on that pattern. Runs sequentially (`Par::Seq`): threads go to
-/// samples, not to one factorisation.
+/// Refactor from scratch after this many rank-1 modifications, bounding the rounding
+/// they accumulate (measured: after 3000 removals at L = 64 the updated solution is
+/// within 1e-12 of a fresh one, see the solvers' tests).
+pub const REFRESH_AFTER_UPDATES: usize = 4000;
+
+/// Sparse `L Lᵀ` with an AMD ordering computed once. Runs sequentially (`Par::Seq`):
+/// threads go to samples, not to one factorisation.
 pub struct SparseCholesky {
+    name: &'static str,
+    /// Elimination-tree parents and the inverse permutation, when updating.
+    updates: Option<UpdateState>,
     pattern: Arc<SystemPattern>,
     lower: SymbolicSparseColMat<usize>,
     /// For each lower-triangle entry, its slot in the full pattern's values.
@@ -31,6 +43,17 @@ pub struct SparseCholesky {
     report: BackendReport,
 }
 
+/// What rank-1 updating needs besides the factor.
+struct UpdateState {
+    parent: Vec<usize>,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// Permuted position of each original dof.
+    position: Vec<usize>,
+    work: Vec<f64>,
+    since_refactor: usize,
+}
+
 fn faer_error(reason: impl std::fmt::Debug) -> SolverError {
     SolverError::Factorisation {
         backend: "cholesky",
@@ -39,8 +62,19 @@ fn faer_error(reason: impl std::fmt::Debug) -> SolverError {
 }
 
 impl SparseCholesky {
-    /// Analyses the pattern (ordering and symbolic factor).
+    /// The updating backend (`cholesky`): a simplicial factor modified by rank-1
+    /// updates and downdates as springs break.
     pub fn new(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
+        Self::build(pattern, true)
+    }
+
+    /// The baseline (`cholesky-refactor`): faer picks simplicial or supernodal, and
+    /// every change refactors the numeric values on the fixed pattern.
+    pub fn refactoring(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
+        Self::build(pattern, false)
+    }
+
+    fn build(pattern: Arc<SystemPattern>, updating: bool) -> Result<Self, SolverError> {
         let start = Instant::now();
         let n = pattern.dofs();
         let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
@@ -62,22 +96,41 @@ impl SparseCholesky {
             lower.as_ref(),
             Side::Lower,
             SymmetricOrdering::Amd,
-            Default::default(),
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: if updating {
+                    SupernodalThreshold::FORCE_SIMPLICIAL
+                } else {
+                    SupernodalThreshold::AUTO
+                },
+                ..Default::default()
+            },
         )
         .map_err(faer_error)?;
+        let name = if updating {
+            "cholesky"
+        } else {
+            "cholesky-refactor"
+        };
+        let updates = if updating {
+            Some(UpdateState::new(&symbolic, n)?)
+        } else {
+            None
+        };
         let factor_scratch =
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
         let solve_scratch = symbolic.solve_in_place_scratch::<f64>(1, Par::Seq);
         let workspace = MemBuffer::try_new(factor_scratch.or(solve_scratch)).map_err(faer_error)?;
         let factor = vec![0.0; symbolic.len_val()];
         let report = BackendReport {
-            name: "cholesky",
+            name,
             unknowns: n,
             nonzeros: symbolic.len_val(),
             factor_time: start.elapsed(),
             ..Default::default()
         };
         Ok(Self {
+            name,
+            updates,
             full_values: vec![0.0; pattern.nonzeros()],
             lower_values: vec![0.0; lower_source.len()],
             pattern,
@@ -120,6 +173,9 @@ impl SparseCholesky {
             )
             .map_err(faer_error)?;
         self.factor_ready = true;
+        if let Some(state) = &mut self.updates {
+            state.since_refactor = 0;
+        }
         self.report.factorisations += 1;
         self.report.factor_time += start.elapsed();
         Ok(())
@@ -128,7 +184,7 @@ impl SparseCholesky {
 
 impl LinearBackend for SparseCholesky {
     fn name(&self) -> &'static str {
-        "cholesky"
+        self.name
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
@@ -140,8 +196,23 @@ impl LinearBackend for SparseCholesky {
         Ok(())
     }
 
-    fn remove(&mut self, network: &Network, _removal: &Removal) -> Result<(), SolverError> {
-        self.factorise(network)
+    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
+        let Some(state) = &mut self.updates else {
+            return self.factorise(network);
+        };
+        let modifications = removal.detached_nodes.len() + removal.deactivated_springs.len();
+        if !self.factor_ready || state.since_refactor + modifications > REFRESH_AFTER_UPDATES {
+            return self.factorise(network);
+        }
+        let start = Instant::now();
+        if state.apply(&self.pattern, &mut self.factor, removal) {
+            self.report.updates += modifications;
+            self.report.update_time += start.elapsed();
+            Ok(())
+        } else {
+            // Rounding made a downdate indefinite: start again from the matrix.
+            self.factorise(network)
+        }
     }
 
     fn solve_unit_load(
@@ -170,5 +241,70 @@ impl LinearBackend for SparseCholesky {
 
     fn report(&self) -> BackendReport {
         self.report.clone()
+    }
+}
+
+impl UpdateState {
+    fn new(symbolic: &SymbolicCholesky<usize>, n: usize) -> Result<Self, SolverError> {
+        let SymbolicCholeskyRaw::Simplicial(simplicial) = symbolic.raw() else {
+            return Err(faer_error("expected a simplicial factor"));
+        };
+        let col_ptr = simplicial.col_ptr().to_vec();
+        let row_idx = simplicial.row_idx().to_vec();
+        // The elimination-tree parent of column j is its first off-diagonal row.
+        let parent = (0..n)
+            .map(|j| {
+                if col_ptr[j + 1] > col_ptr[j] + 1 {
+                    row_idx[col_ptr[j] + 1]
+                } else {
+                    ROOT
+                }
+            })
+            .collect();
+        let position = match symbolic.perm() {
+            Some(perm) => perm.arrays().1.to_vec(),
+            None => (0..n).collect(),
+        };
+        Ok(Self {
+            parent,
+            col_ptr,
+            row_idx,
+            position,
+            work: vec![0.0; n],
+            since_refactor: 0,
+        })
+    }
+
+    /// Grounds the detached nodes (+e_d e_dᵀ) first, then removes every deactivated
+    /// spring (−w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
+    /// definite, because each cluster keeps a grounded node.
+    fn apply(&mut self, pattern: &SystemPattern, values: &mut [f64], removal: &Removal) -> bool {
+        let factor = SimplicialFactor {
+            col_ptr: &self.col_ptr,
+            row_idx: &self.row_idx,
+            parent: &self.parent,
+        };
+        for &d in &removal.detached_nodes {
+            let w = [(self.position[d], 1.0)];
+            if !rank_one(&factor, values, 1.0, &w, &mut self.work) {
+                return false;
+            }
+        }
+        for &s in &removal.deactivated_springs {
+            let (a, b) = pattern.spring_dofs(s);
+            let mut w = [(0, 0.0); 2];
+            let mut len = 0;
+            for (dof, sign) in [(a, 1.0), (b, -1.0)] {
+                if let Some(d) = dof {
+                    w[len] = (self.position[d], sign);
+                    len += 1;
+                }
+            }
+            if !rank_one(&factor, values, -1.0, &w[..len], &mut self.work) {
+                return false;
+            }
+        }
+        self.since_refactor += removal.detached_nodes.len() + removal.deactivated_springs.len();
+        true
     }
 }

@@ -5,14 +5,18 @@
 //! - [`ConjugateGradient`] (`cg`): Jacobi-preconditioned conjugate gradient over a
 //!   `sprs` matrix, warm-started from the previous solution.
 //! - [`SparseCholesky`] (`cholesky`): faer sparse Cholesky; the symbolic analysis
-//!   (AMD ordering, elimination tree) is done once per lattice pattern and the
-//!   numeric factor is recomputed on that fixed pattern after removals.
+//!   (AMD ordering, elimination tree) is done once per lattice pattern, and as springs
+//!   break the simplicial factor is modified by rank-1 downdates (and updates that
+//!   ground detached clusters) instead of refactored.
+//! - [`SparseCholesky::refactoring`] (`cholesky-refactor`): the same analysis, with a
+//!   numeric refactorisation on the fixed pattern after every change — the baseline.
 //!
 //! [`BackendKind::Auto`] picks one from the problem size (see [`BackendKind::resolve`]).
 
 mod cg;
 mod cholesky;
 mod dense;
+mod updown;
 
 pub use cg::ConjugateGradient;
 pub use cholesky::SparseCholesky;
@@ -31,14 +35,20 @@ pub enum BackendKind {
     DenseLu,
     /// Preconditioned conjugate gradient (sprs).
     Cg,
-    /// Sparse Cholesky (faer).
+    /// Sparse Cholesky (faer) with rank-1 updates.
     Cholesky,
+    /// Sparse Cholesky (faer) refactored after every change.
+    CholeskyRefactor,
 }
 
 impl BackendKind {
     /// Every concrete backend.
-    pub const CONCRETE: [BackendKind; 3] =
-        [BackendKind::DenseLu, BackendKind::Cg, BackendKind::Cholesky];
+    pub const CONCRETE: [BackendKind; 4] = [
+        BackendKind::DenseLu,
+        BackendKind::Cg,
+        BackendKind::Cholesky,
+        BackendKind::CholeskyRefactor,
+    ];
 
     /// The name used on the command line.
     pub fn name(self) -> &'static str {
@@ -47,23 +57,23 @@ impl BackendKind {
             BackendKind::DenseLu => "dense-lu",
             BackendKind::Cg => "cg",
             BackendKind::Cholesky => "cholesky",
+            BackendKind::CholeskyRefactor => "cholesky-refactor",
         }
     }
 
     /// One-line description.
     pub fn description(self) -> &'static str {
         match self {
-            BackendKind::Auto => {
-                "picks a backend from the problem size (cholesky; dense-lu below 200 unknowns)"
-            }
+            BackendKind::Auto => "picks from the problem size: cholesky at every size measured",
             BackendKind::DenseLu => {
-                "nalgebra dense LU, refactored per change; reference, at most 4000 unknowns"
+                "nalgebra dense LU per change; reference, at most 4000 unknowns"
             }
-            BackendKind::Cg => {
-                "Jacobi-preconditioned conjugate gradient over sprs, warm-started, rel. residual 1e-10"
-            }
+            BackendKind::Cg => "Jacobi-preconditioned CG over sprs, warm start, residual 1e-10",
             BackendKind::Cholesky => {
-                "faer sparse Cholesky, AMD analysis once, numeric refactor on the fixed pattern"
+                "faer sparse Cholesky, analysis once, rank-1 downdates per break"
+            }
+            BackendKind::CholeskyRefactor => {
+                "faer sparse Cholesky, analysis once, refactor per change"
             }
         }
     }
@@ -92,6 +102,9 @@ impl BackendKind {
             BackendKind::Cg => Box::new(ConjugateGradient::new(Arc::clone(pattern))),
             BackendKind::Cholesky | BackendKind::Auto => {
                 Box::new(SparseCholesky::new(Arc::clone(pattern))?)
+            }
+            BackendKind::CholeskyRefactor => {
+                Box::new(SparseCholesky::refactoring(Arc::clone(pattern))?)
             }
         })
     }

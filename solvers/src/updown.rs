@@ -1,0 +1,145 @@
+//! Rank-1 update and downdate of a simplicial Cholesky factor on its fixed pattern
+//! (Davis & Hager's method, in the column-oriented form of CSparse's `cs_updown`).
+
+/// A simplicial lower factor `L` in compressed columns, diagonal first in each column
+/// (faer's layout); `parent[j]` is column `j`'s parent in the elimination tree.
+pub struct SimplicialFactor<'a> {
+    /// Column pointers.
+    pub col_ptr: &'a [usize],
+    /// Row indices (the diagonal first, then increasing).
+    pub row_idx: &'a [usize],
+    /// Elimination-tree parents (`usize::MAX` at a root).
+    pub parent: &'a [usize],
+}
+
+/// No parent: a root of the elimination tree.
+pub const ROOT: usize = usize::MAX;
+
+/// Replaces `L` by the factor of `L Lᵀ + σ w wᵀ` (`σ = ±1`) in place. `w` is given by
+/// its nonzeros `(row, value)`, whose rows must lie on the elimination-tree path from
+/// the smallest one (true when `w wᵀ` fits in the pattern of `L Lᵀ`). `work` is a
+/// dense scratch vector of the factor's dimension. Returns false, leaving `values`
+/// unusable, when a downdate would make the matrix indefinite.
+pub fn rank_one(
+    factor: &SimplicialFactor<'_>,
+    values: &mut [f64],
+    sigma: f64,
+    w: &[(usize, f64)],
+    work: &mut [f64],
+) -> bool {
+    let Some(first) = w.iter().map(|&(r, _)| r).min() else {
+        return true;
+    };
+    let mut j = first;
+    while j != ROOT {
+        work[j] = 0.0;
+        j = factor.parent[j];
+    }
+    for &(r, v) in w {
+        work[r] += v;
+    }
+    let mut beta = 1.0f64;
+    let mut j = first;
+    while j != ROOT {
+        let start = factor.col_ptr[j];
+        let end = factor.col_ptr[j + 1];
+        let alpha = work[j] / values[start];
+        let beta2_sq = beta * beta + sigma * alpha * alpha;
+        if beta2_sq <= 0.0 || !beta2_sq.is_finite() {
+            return false;
+        }
+        let beta2 = beta2_sq.sqrt();
+        let (delta, gamma) = if sigma > 0.0 {
+            (beta / beta2, sigma * alpha / (beta2 * beta))
+        } else {
+            (beta2 / beta, sigma * alpha / (beta2 * beta))
+        };
+        values[start] = delta * values[start] + if sigma > 0.0 { gamma * work[j] } else { 0.0 };
+        beta = beta2;
+        for p in start + 1..end {
+            let row = factor.row_idx[p];
+            let w1 = work[row];
+            let w2 = w1 - alpha * values[p];
+            work[row] = w2;
+            values[p] = delta * values[p] + gamma * if sigma > 0.0 { w1 } else { w2 };
+        }
+        j = factor.parent[j];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Dense lower Cholesky of a small SPD matrix (test oracle).
+    fn dense_cholesky(a: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let n = a.len();
+        let mut l = vec![vec![0.0; n]; n];
+        for j in 0..n {
+            let d = a[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+            l[j][j] = d.sqrt();
+            for i in j + 1..n {
+                l[i][j] = (a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
+            }
+        }
+        l
+    }
+
+    #[test]
+    fn update_and_downdate_match_a_fresh_factor() {
+        // A path graph's tridiagonal matrix: full lower pattern = bidiagonal, the
+        // elimination tree is the chain 0 → 1 → 2 → 3.
+        let n = 4;
+        let mut a = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            a[i][i] = 3.0;
+            if i + 1 < n {
+                a[i][i + 1] = -1.0;
+                a[i + 1][i] = -1.0;
+            }
+        }
+        let col_ptr = [0, 2, 4, 6, 7];
+        let row_idx = [0, 1, 1, 2, 2, 3, 3];
+        let parent = [1, 2, 3, ROOT];
+        let factor = SimplicialFactor {
+            col_ptr: &col_ptr,
+            row_idx: &row_idx,
+            parent: &parent,
+        };
+        let pack = |l: &Vec<Vec<f64>>| -> Vec<f64> {
+            (0..n)
+                .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |p| (row_idx[p], j)))
+                .map(|(i, j)| l[i][j])
+                .collect()
+        };
+        let mut values = pack(&dense_cholesky(&a));
+        let mut work = vec![0.0; n];
+        // Downdate by w = e1 − e2 (remove the spring between 1 and 2).
+        assert!(rank_one(
+            &factor,
+            &mut values,
+            -1.0,
+            &[(1, 1.0), (2, -1.0)],
+            &mut work
+        ));
+        a[1][1] -= 1.0;
+        a[2][2] -= 1.0;
+        a[1][2] += 1.0;
+        a[2][1] += 1.0;
+        let fresh = pack(&dense_cholesky(&a));
+        for (x, y) in values.iter().zip(&fresh) {
+            assert!((x - y).abs() < 1e-14, "{values:?} vs {fresh:?}");
+        }
+        // Update by e3 (ground node 3 more).
+        assert!(rank_one(&factor, &mut values, 1.0, &[(3, 1.0)], &mut work));
+        a[3][3] += 1.0;
+        let fresh = pack(&dense_cholesky(&a));
+        for (x, y) in values.iter().zip(&fresh) {
+            assert!((x - y).abs() < 1e-14);
+        }
+        // Removing more than node 0's stiffness would make the matrix indefinite.
+        let mut v = values.clone();
+        assert!(!rank_one(&factor, &mut v, -1.0, &[(0, 2.0)], &mut work));
+    }
+}
