@@ -1,0 +1,121 @@
+//! Criterion benchmarks, one group per operation, ids `backend/L`:
+//! `solve` (load and solve a fresh network), `break_and_resolve` (one break along the
+//! real breaking sequence, with its re-solve), `strength` (a whole `F_c` run) and
+//! `lifetime` (a whole thermal sample at L = 50, both dynamics).
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+use thermofrac_benches::{backends_for, breaking_sequence, ensemble, equilibrium, spanning_seed};
+use thermofrac_model::{Dynamics, ThermalLoad, critical_force, run_lifetime};
+use thermofrac_solvers::BackendKind;
+
+const SIDES: [usize; 5] = [16, 32, 64, 128, 256];
+
+fn solve(c: &mut Criterion) {
+    let mut group = c.benchmark_group("solve");
+    group.sample_size(10);
+    for side in SIDES {
+        let ens = ensemble(side);
+        let seed = spanning_seed(&ens);
+        for kind in backends_for(side) {
+            group.bench_function(BenchmarkId::new(kind.name(), side), |b| {
+                b.iter(|| black_box(equilibrium(&ens, seed, kind).unit_top_displacement()))
+            });
+        }
+    }
+    group.finish();
+}
+
+fn break_and_resolve(c: &mut Criterion) {
+    let mut group = c.benchmark_group("break_and_resolve");
+    group.sample_size(10);
+    for side in SIDES {
+        let ens = ensemble(side);
+        let seed = spanning_seed(&ens);
+        let sequence = breaking_sequence(&ens, seed);
+        // The last break ruptures the sample (no re-solve): leave it out.
+        let usable = sequence.len() - 1;
+        for kind in backends_for(side) {
+            group.bench_function(BenchmarkId::new(kind.name(), side), |b| {
+                b.iter_custom(|iters| {
+                    let mut total = Duration::ZERO;
+                    let mut eq = equilibrium(&ens, seed, kind);
+                    let mut next = 0;
+                    for _ in 0..iters {
+                        if next == usable {
+                            eq = equilibrium(&ens, seed, kind);
+                            next = 0;
+                        }
+                        let start = Instant::now();
+                        eq.break_springs(&[sequence[next]]).expect("solvable");
+                        total += start.elapsed();
+                        next += 1;
+                    }
+                    total
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+fn strength(c: &mut Criterion) {
+    let mut group = c.benchmark_group("strength");
+    group.sample_size(10);
+    for side in SIDES {
+        let ens = ensemble(side);
+        let seed = spanning_seed(&ens);
+        for kind in backends_for(side) {
+            group.bench_function(BenchmarkId::new(kind.name(), side), |b| {
+                b.iter_batched(
+                    || equilibrium(&ens, seed, kind),
+                    |mut eq| black_box(critical_force(&mut eq).expect("solvable")),
+                    criterion::BatchSize::PerIteration,
+                )
+            });
+        }
+    }
+    group.finish();
+}
+
+fn lifetime(c: &mut Criterion) {
+    let mut group = c.benchmark_group("lifetime");
+    group.sample_size(10);
+    let side = 50;
+    let ens = ensemble(side);
+    let seed = spanning_seed(&ens);
+    // ⟨τ⟩ of a few hundred steps at L = 50, Φ = 0.1.
+    let load = ThermalLoad {
+        force: 0.3,
+        kt: 0.01,
+        max_steps: None,
+    };
+    for dynamics in [Dynamics::Event, Dynamics::Stepped] {
+        let label = match dynamics {
+            Dynamics::Event => "event",
+            Dynamics::Stepped => "stepped",
+        };
+        for kind in [BackendKind::Cholesky, BackendKind::CholeskyRefactor] {
+            group.bench_function(
+                BenchmarkId::new(format!("{}-{label}", kind.name()), side),
+                |b| {
+                    b.iter_batched(
+                        || (equilibrium(&ens, seed, kind), ens.noise(seed)),
+                        |(mut eq, mut noise)| {
+                            black_box(
+                                run_lifetime(&mut eq, load, dynamics, &mut noise)
+                                    .expect("solvable"),
+                            )
+                        },
+                        criterion::BatchSize::PerIteration,
+                    )
+                },
+            );
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, solve, break_and_resolve, strength, lifetime);
+criterion_main!(benches);

@@ -1,0 +1,63 @@
+//! Fixed-seed inputs shared by the benchmarks: the same networks and breaking
+//! sequences for every backend.
+
+use std::sync::Arc;
+use thermofrac_model::{Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern};
+use thermofrac_solvers::BackendKind;
+
+/// Porosity of every benchmark network (the paper's Fig. 2 value).
+pub const POROSITY: f64 = 0.1;
+
+/// The benchmark ensemble at side `side` (periodic, Φ = 0.1, master seed 2026).
+pub fn ensemble(side: usize) -> Ensemble {
+    let lattice = Arc::new(
+        Lattice::square(side, side, LateralBoundary::Periodic).expect("benchmark sizes are valid"),
+    );
+    Ensemble::homogeneous(lattice, POROSITY, 2026, Pattern::Redrawn).expect("valid porosity")
+}
+
+/// The first spanning sample's seed.
+pub fn spanning_seed(ensemble: &Ensemble) -> u64 {
+    (0..)
+        .map(|i| ensemble.sample_seed(i))
+        .find(|&seed| ensemble.network(seed).is_ok_and(|n| n.is_spanning()))
+        .expect("some sample spans at Φ = 0.1")
+}
+
+/// The sample in equilibrium with a backend of this kind.
+pub fn equilibrium(ensemble: &Ensemble, seed: u64, kind: BackendKind) -> Equilibrium {
+    let backend = kind
+        .create(ensemble.system())
+        .expect("backend accepts the size");
+    ensemble.equilibrium(seed, backend).expect("solvable")
+}
+
+/// The quasi-static breaking sequence of the sample (springs in breaking order, up
+/// to rupture), from the `cholesky` backend.
+pub fn breaking_sequence(ensemble: &Ensemble, seed: u64) -> Vec<usize> {
+    let mut eq = equilibrium(ensemble, seed, BackendKind::Cholesky);
+    let mut sequence = Vec::new();
+    while eq.network().is_spanning() {
+        let forces = eq.unit_forces();
+        let worst = (0..forces.len())
+            .max_by(|&a, &b| forces[a].abs().total_cmp(&forces[b].abs()))
+            .expect("non-empty");
+        eq.break_springs(&[worst]).expect("solvable");
+        sequence.push(worst);
+    }
+    sequence
+}
+
+/// Backends benchmarked at side `side`: the dense reference only where it is
+/// reasonable, CG and the refactoring baseline up to 128.
+pub fn backends_for(side: usize) -> Vec<BackendKind> {
+    let mut kinds = vec![BackendKind::Cholesky];
+    if side <= 128 {
+        kinds.push(BackendKind::CholeskyRefactor);
+        kinds.push(BackendKind::Cg);
+    }
+    if side <= 32 {
+        kinds.push(BackendKind::DenseLu);
+    }
+    kinds
+}
