@@ -2,7 +2,9 @@
 //! sequences for every backend.
 
 use std::sync::Arc;
-use thermofrac_model::{Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern};
+use thermofrac_model::{
+    Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern, most_loaded_spring,
+};
 use thermofrac_solvers::BackendKind;
 
 /// Porosity of every benchmark network (the paper's Fig. 2 value).
@@ -37,11 +39,7 @@ pub fn equilibrium(ensemble: &Ensemble, seed: u64, kind: BackendKind) -> Equilib
 pub fn breaking_sequence(ensemble: &Ensemble, seed: u64) -> Vec<usize> {
     let mut eq = equilibrium(ensemble, seed, BackendKind::Cholesky);
     let mut sequence = Vec::new();
-    while eq.network().is_spanning() {
-        let forces = eq.unit_forces();
-        let worst = (0..forces.len())
-            .max_by(|&a, &b| forces[a].abs().total_cmp(&forces[b].abs()))
-            .expect("non-empty");
+    while let Some((worst, _)) = most_loaded_spring(&eq) {
         eq.break_springs(&[worst]).expect("solvable");
         sequence.push(worst);
     }

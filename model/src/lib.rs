@@ -26,7 +26,7 @@ pub use ensemble::{Ensemble, EnsembleError, Pattern, SampleError};
 pub use equilibrium::Equilibrium;
 pub use geometry::{LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
 pub use network::{Network, Removal};
-pub use observables::{Strength, critical_force, young_modulus};
+pub use observables::{Strength, critical_force, most_loaded_spring, young_modulus};
 pub use solver::{BackendReport, LinearBackend, SolverError};
 pub use system::SystemPattern;
 pub use thresholds::Thresholds;

@@ -1,6 +1,7 @@
 //! Static observables: Young modulus and the quasi-static critical force.
 
 use crate::equilibrium::Equilibrium;
+use crate::geometry::SpringId;
 use crate::solver::SolverError;
 use serde::Serialize;
 
@@ -24,6 +25,22 @@ pub struct Strength {
     pub breaks_to_rupture: usize,
 }
 
+/// The spring with the largest `|f_s| / f_c,s` at unit load (lowest id on exact ties)
+/// and that ratio: the next to break quasi-statically. `None` once nothing carries force.
+pub fn most_loaded_spring(eq: &Equilibrium) -> Option<(SpringId, f64)> {
+    let thresholds = eq.network().thresholds();
+    let mut worst = None;
+    let mut worst_ratio = 0.0;
+    for (s, &f) in eq.unit_forces().iter().enumerate() {
+        let ratio = f.abs() / thresholds.get(s);
+        if ratio > worst_ratio {
+            worst_ratio = ratio;
+            worst = Some(s);
+        }
+    }
+    worst.map(|s| (s, worst_ratio))
+}
+
 /// The quasi-static algorithm of MODEL.md: at unit load the spring with the largest
 /// `|f_s| / f_c,s` (lowest id on ties) breaks next at load `λ_k = f_c,s / |f_s|`;
 /// remove it, re-solve, repeat until rupture; `F_c = max_k λ_k`. Consumes the
@@ -32,21 +49,8 @@ pub fn critical_force(eq: &mut Equilibrium) -> Result<Strength, SolverError> {
     let modulus = young_modulus(eq);
     let mut critical_force: f64 = 0.0;
     let mut breaks = 0;
-    while eq.network().is_spanning() {
-        let thresholds = eq.network().thresholds();
-        let mut worst = None;
-        let mut worst_ratio = 0.0;
-        for (s, &f) in eq.unit_forces().iter().enumerate() {
-            let ratio = f.abs() / thresholds.get(s);
-            if ratio > worst_ratio {
-                worst_ratio = ratio;
-                worst = Some(s);
-            }
-        }
-        let Some(s) = worst else {
-            break;
-        };
-        critical_force = critical_force.max(1.0 / worst_ratio);
+    while let Some((s, ratio)) = most_loaded_spring(eq) {
+        critical_force = critical_force.max(1.0 / ratio);
         eq.break_springs(&[s])?;
         breaks += 1;
     }

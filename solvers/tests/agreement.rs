@@ -4,7 +4,9 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
-use thermofrac_model::{Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern};
+use thermofrac_model::{
+    Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern, most_loaded_spring,
+};
 use thermofrac_solvers::BackendKind;
 
 /// Largest force difference relative to the largest force.
@@ -93,8 +95,7 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
                 // the reference backend's forces, applied to all), then 50 random
                 // removals of intact springs on a fresh copy, which detach clusters.
                 removals += break_along(&mut eqs, &context, |eq, _| {
-                    let forces = eq.unit_forces();
-                    (0..forces.len()).max_by(|&a, &b| forces[a].abs().total_cmp(&forces[b].abs()))
+                    most_loaded_spring(eq).map(|(s, _)| s)
                 });
                 let mut eqs = equilibria(&ensemble, seed);
                 let mut rng = ChaCha8Rng::seed_from_u64(index);
