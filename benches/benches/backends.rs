@@ -3,80 +3,90 @@
 //! real breaking sequence, with its re-solve), `strength` (a whole `F_c` run) and
 //! `lifetime` (a whole thermal sample at L = 50, both dynamics).
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{Bencher, BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 use thermofrac_benches::{backends_for, breaking_sequence, ensemble, equilibrium, spanning_seed};
-use thermofrac_model::{Dynamics, ThermalLoad, critical_force, run_lifetime};
+use thermofrac_model::{Dynamics, Ensemble, ThermalLoad, critical_force, run_lifetime};
 use thermofrac_solvers::BackendKind;
 
 const SIDES: [usize; 5] = [16, 32, 64, 128, 256];
 
-fn solve(c: &mut Criterion) {
-    let mut group = c.benchmark_group("solve");
+/// One benchmark group over every size and the backends benchmarked at it: `prepare`
+/// builds per-size inputs once (untimed), `run` benchmarks one backend on them.
+fn per_size<T>(
+    c: &mut Criterion,
+    name: &str,
+    prepare: impl Fn(&Ensemble, u64) -> T,
+    run: impl Fn(&mut Bencher<'_>, &Ensemble, u64, BackendKind, &T),
+) {
+    let mut group = c.benchmark_group(name);
     group.sample_size(10);
     for side in SIDES {
         let ens = ensemble(side);
         let seed = spanning_seed(&ens);
+        let input = prepare(&ens, seed);
         for kind in backends_for(side) {
             group.bench_function(BenchmarkId::new(kind.name(), side), |b| {
-                b.iter(|| black_box(equilibrium(&ens, seed, kind).unit_top_displacement()))
+                run(b, &ens, seed, kind, &input)
             });
         }
     }
     group.finish();
+}
+
+fn solve(c: &mut Criterion) {
+    per_size(
+        c,
+        "solve",
+        |_, _| (),
+        |b, ens, seed, kind, _| {
+            b.iter(|| black_box(equilibrium(ens, seed, kind).unit_top_displacement()))
+        },
+    );
 }
 
 fn break_and_resolve(c: &mut Criterion) {
-    let mut group = c.benchmark_group("break_and_resolve");
-    group.sample_size(10);
-    for side in SIDES {
-        let ens = ensemble(side);
-        let seed = spanning_seed(&ens);
-        let sequence = breaking_sequence(&ens, seed);
-        // The last break ruptures the sample (no re-solve): leave it out.
-        let usable = sequence.len() - 1;
-        for kind in backends_for(side) {
-            group.bench_function(BenchmarkId::new(kind.name(), side), |b| {
-                b.iter_custom(|iters| {
-                    let mut total = Duration::ZERO;
-                    let mut eq = equilibrium(&ens, seed, kind);
-                    let mut next = 0;
-                    for _ in 0..iters {
-                        if next == usable {
-                            eq = equilibrium(&ens, seed, kind);
-                            next = 0;
-                        }
-                        let start = Instant::now();
-                        eq.break_springs(&[sequence[next]]).expect("solvable");
-                        total += start.elapsed();
-                        next += 1;
+    per_size(
+        c,
+        "break_and_resolve",
+        breaking_sequence,
+        |b, ens, seed, kind, sequence| {
+            // The last break ruptures the sample (no re-solve): leave it out.
+            let usable = sequence.len() - 1;
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                let mut eq = equilibrium(ens, seed, kind);
+                let mut next = 0;
+                for _ in 0..iters {
+                    if next == usable {
+                        eq = equilibrium(ens, seed, kind);
+                        next = 0;
                     }
-                    total
-                })
-            });
-        }
-    }
-    group.finish();
+                    let start = Instant::now();
+                    eq.break_springs(&[sequence[next]]).expect("solvable");
+                    total += start.elapsed();
+                    next += 1;
+                }
+                total
+            })
+        },
+    );
 }
 
 fn strength(c: &mut Criterion) {
-    let mut group = c.benchmark_group("strength");
-    group.sample_size(10);
-    for side in SIDES {
-        let ens = ensemble(side);
-        let seed = spanning_seed(&ens);
-        for kind in backends_for(side) {
-            group.bench_function(BenchmarkId::new(kind.name(), side), |b| {
-                b.iter_batched(
-                    || equilibrium(&ens, seed, kind),
-                    |mut eq| black_box(critical_force(&mut eq).expect("solvable")),
-                    criterion::BatchSize::PerIteration,
-                )
-            });
-        }
-    }
-    group.finish();
+    per_size(
+        c,
+        "strength",
+        |_, _| (),
+        |b, ens, seed, kind, _| {
+            b.iter_batched(
+                || equilibrium(ens, seed, kind),
+                |mut eq| black_box(critical_force(&mut eq).expect("solvable")),
+                criterion::BatchSize::PerIteration,
+            )
+        },
+    );
 }
 
 fn lifetime(c: &mut Criterion) {
