@@ -10,6 +10,7 @@
 pub mod dynamics;
 pub mod ensemble;
 pub mod equilibrium;
+pub mod exact;
 pub mod geometry;
 pub mod network;
 pub mod normal;

@@ -168,9 +168,11 @@ impl Network {
         }
     }
 
-    /// Recomputes clusters of free nodes and which of them touch both bars.
-    fn update_connectivity(&mut self) {
-        let lattice = Arc::clone(&self.lattice);
+    /// For every free node, whether its cluster (free nodes joined by intact springs)
+    /// touches the bottom bar and the top bar. After rupture it tells the two sides of
+    /// the crack apart.
+    pub fn bar_contacts(&self) -> Vec<(bool, bool)> {
+        let lattice = &self.lattice;
         let nodes = lattice.node_count();
         const UNSEEN: usize = usize::MAX;
         let mut cluster = vec![UNSEEN; nodes];
@@ -209,13 +211,19 @@ impl Network {
             }
             touches.push(touch);
         }
+        cluster.iter().map(|&c| touches[c]).collect()
+    }
+
+    /// Recomputes which nodes and springs belong to clusters touching both bars.
+    fn update_connectivity(&mut self) {
+        let contacts = self.bar_contacts();
         let mut spanning = false;
-        for n in 0..nodes {
-            let (bottom, top) = touches[cluster[n]];
+        for (n, &(bottom, top)) in contacts.iter().enumerate() {
             self.active_node[n] = bottom && top;
             spanning |= bottom && top;
         }
         self.spanning = spanning;
+        let lattice = Arc::clone(&self.lattice);
         for (s, spring) in lattice.springs().iter().enumerate() {
             self.active_spring[s] = self.intact[s]
                 && self.is_active_terminal(spring.lower)

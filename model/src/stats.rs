@@ -1,4 +1,5 @@
-//! Summary statistics and the two-sample Kolmogorov–Smirnov test.
+//! The project's statistics: summaries and moments, Kolmogorov–Smirnov tests, and
+//! weighted linear least squares with parameter errors.
 
 use serde::Serialize;
 
@@ -29,6 +30,27 @@ impl Summary {
             n,
         }
     }
+}
+
+/// Sample skewness `m3 / m2^{3/2}` (biased moment estimator; NaN for n < 3). Its
+/// standard error for normal data is about `√(6/n)`.
+pub fn skewness(values: &[f64]) -> f64 {
+    let n = values.len() as f64;
+    if values.len() < 3 {
+        return f64::NAN;
+    }
+    let mean = values.iter().sum::<f64>() / n;
+    let m2 = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+    let m3 = values.iter().map(|v| (v - mean).powi(3)).sum::<f64>() / n;
+    m3 / m2.powf(1.5)
+}
+
+/// Coefficient of variation `σ/⟨x⟩` and its large-sample standard error
+/// `CV √((1 + 2 CV²) / (2n))` (exact for normal data, a fair guide otherwise).
+pub fn coefficient_of_variation(values: &[f64]) -> (f64, f64) {
+    let s = Summary::of(values);
+    let cv = s.std / s.mean;
+    (cv, cv * ((1.0 + 2.0 * cv * cv) / (2.0 * s.n as f64)).sqrt())
 }
 
 /// Result of a two-sample Kolmogorov–Smirnov test.
@@ -64,6 +86,165 @@ pub fn ks_two_sample(a: &[f64], b: &[f64]) -> KsTest {
         statistic: d,
         p_value: kolmogorov_survival(lambda),
     }
+}
+
+/// One-sample KS test of `values` against the continuous distribution function `cdf`.
+/// When `cdf`'s parameters were estimated from the same values the p-value is
+/// conservative (too large; Lilliefors), which callers must say.
+pub fn ks_one_sample(values: &[f64], cdf: impl Fn(f64) -> f64) -> KsTest {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len() as f64;
+    let mut d = 0.0f64;
+    for (i, &x) in v.iter().enumerate() {
+        let f = cdf(x);
+        d = d.max(f - i as f64 / n).max((i + 1) as f64 / n - f);
+    }
+    let lambda = (n.sqrt() + 0.12 + 0.11 / n.sqrt()) * d;
+    KsTest {
+        statistic: d,
+        p_value: kolmogorov_survival(lambda),
+    }
+}
+
+/// The standard normal distribution function.
+pub fn normal_cdf(z: f64) -> f64 {
+    0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)
+}
+
+/// A weighted linear least-squares fit `y ≈ Σ_k β_k φ_k(x)`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearFit {
+    /// Fitted coefficients `β`.
+    pub params: Vec<f64>,
+    /// Their covariance: `(Xᵀ W X)⁻¹`, scaled by `χ²/dof` when that exceeds 1 (so
+    /// scatter beyond the stated errors widens the parameter errors).
+    pub covariance: Vec<Vec<f64>>,
+    /// `Σ ((y − ŷ)/σ)²`.
+    pub chi2: f64,
+    /// Points minus parameters.
+    pub dof: usize,
+    /// Weighted coefficient of determination.
+    pub r_squared: f64,
+}
+
+impl LinearFit {
+    /// Standard error of parameter `k`.
+    pub fn error(&self, k: usize) -> f64 {
+        self.covariance[k][k].sqrt()
+    }
+
+    /// `χ²/dof` (NaN with no degrees of freedom).
+    pub fn reduced_chi2(&self) -> f64 {
+        self.chi2 / self.dof as f64
+    }
+
+    /// The fitted value at a design row.
+    pub fn predict(&self, row: &[f64]) -> f64 {
+        row.iter().zip(&self.params).map(|(a, b)| a * b).sum()
+    }
+}
+
+/// Fits `y_i ≈ Σ_k β_k X_ik` with weights `1/σ_i²`. `None` when there are fewer points
+/// than parameters, a σ is not positive and finite, or the design is singular.
+pub fn weighted_least_squares(design: &[Vec<f64>], y: &[f64], sigma: &[f64]) -> Option<LinearFit> {
+    let n = y.len();
+    let p = design.first()?.len();
+    if n < p || p == 0 || design.len() != n || sigma.len() != n {
+        return None;
+    }
+    if sigma.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+        return None;
+    }
+    let mut normal = vec![vec![0.0; p]; p];
+    let mut rhs = vec![0.0; p];
+    for ((row, &yi), &si) in design.iter().zip(y).zip(sigma) {
+        let w = 1.0 / (si * si);
+        for a in 0..p {
+            rhs[a] += w * row[a] * yi;
+            for b in 0..p {
+                normal[a][b] += w * row[a] * row[b];
+            }
+        }
+    }
+    let inverse = invert(normal)?;
+    let params: Vec<f64> = (0..p)
+        .map(|a| (0..p).map(|b| inverse[a][b] * rhs[b]).sum())
+        .collect();
+    let weights: Vec<f64> = sigma.iter().map(|s| 1.0 / (s * s)).collect();
+    let w_sum: f64 = weights.iter().sum();
+    let y_mean = y.iter().zip(&weights).map(|(y, w)| y * w).sum::<f64>() / w_sum;
+    let (mut chi2, mut total) = (0.0, 0.0);
+    for ((row, &yi), &w) in design.iter().zip(y).zip(&weights) {
+        let fitted: f64 = row.iter().zip(&params).map(|(a, b)| a * b).sum();
+        chi2 += w * (yi - fitted).powi(2);
+        total += w * (yi - y_mean).powi(2);
+    }
+    let dof = n - p;
+    let scale = if dof > 0 {
+        (chi2 / dof as f64).max(1.0)
+    } else {
+        1.0
+    };
+    let covariance = inverse
+        .iter()
+        .map(|row| row.iter().map(|c| c * scale).collect())
+        .collect();
+    Some(LinearFit {
+        params,
+        covariance,
+        chi2,
+        dof,
+        r_squared: 1.0 - chi2 / total,
+    })
+}
+
+/// Gauss–Jordan inverse with partial pivoting of a small matrix.
+fn invert(mut a: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
+    let p = a.len();
+    let mut inv: Vec<Vec<f64>> = (0..p)
+        .map(|i| (0..p).map(|j| f64::from(u8::from(i == j))).collect())
+        .collect();
+    for col in 0..p {
+        let pivot = (col..p).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        if a[pivot][col].abs() < 1e-300 || !a[pivot][col].is_finite() {
+            return None;
+        }
+        a.swap(col, pivot);
+        inv.swap(col, pivot);
+        let d = a[col][col];
+        for k in 0..p {
+            a[col][k] /= d;
+            inv[col][k] /= d;
+        }
+        for r in 0..p {
+            if r != col {
+                let f = a[r][col];
+                for k in 0..p {
+                    a[r][k] -= f * a[col][k];
+                    inv[r][k] -= f * inv[col][k];
+                }
+            }
+        }
+    }
+    Some(inv)
+}
+
+/// Spearman rank correlation of paired values (no tie correction; NaN for n < 2).
+pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
+    let rank = |v: &[f64]| {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+        let mut r = vec![0.0; v.len()];
+        for (k, &i) in idx.iter().enumerate() {
+            r[i] = k as f64;
+        }
+        r
+    };
+    let (rx, ry) = (rank(x), rank(y));
+    let n = x.len() as f64;
+    let d2: f64 = rx.iter().zip(&ry).map(|(a, b)| (a - b).powi(2)).sum();
+    1.0 - 6.0 * d2 / (n * (n * n - 1.0))
 }
 
 /// `Q_KS(λ) = 2 Σ_{k≥1} (−1)^{k−1} e^{−2k²λ²}`, the Kolmogorov distribution's tail.
@@ -105,5 +286,35 @@ mod tests {
         let far = ks_two_sample(&a, &shifted);
         assert!((far.statistic - 0.3).abs() < 1e-12);
         assert!(far.p_value < 1e-6);
+    }
+
+    #[test]
+    fn weighted_fit_recovers_an_exact_line_and_known_errors() {
+        // y = 2 + 3x exactly: parameters exact, χ² = 0, errors from (XᵀWX)⁻¹.
+        let xs = [0.0, 1.0, 2.0, 3.0];
+        let design: Vec<Vec<f64>> = xs.iter().map(|&x| vec![1.0, x]).collect();
+        let y: Vec<f64> = xs.iter().map(|x| 2.0 + 3.0 * x).collect();
+        let fit = weighted_least_squares(&design, &y, &[0.5; 4]).unwrap();
+        assert!((fit.params[0] - 2.0).abs() < 1e-12 && (fit.params[1] - 3.0).abs() < 1e-12);
+        assert!(fit.chi2 < 1e-20 && fit.dof == 2);
+        // Unweighted slope variance σ²/Σ(x−x̄)² = 0.25/5.
+        assert!((fit.error(1) - (0.25f64 / 5.0).sqrt()).abs() < 1e-12);
+        assert!(weighted_least_squares(&design[..1], &y[..1], &[1.0]).is_none());
+    }
+
+    #[test]
+    fn moments_and_one_sample_ks_of_known_samples() {
+        // Midpoint quantiles of the uniform distribution: D = 1/(2n), skewness 0.
+        let n = 400;
+        let u: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) / n as f64).collect();
+        let ks = ks_one_sample(&u, |x| x.clamp(0.0, 1.0));
+        assert!((ks.statistic - 0.5 / n as f64).abs() < 1e-12 && ks.p_value > 0.99);
+        assert!(skewness(&u).abs() < 1e-12);
+        // Exponential quantiles: skewness near 2, rejected as uniform.
+        let e: Vec<f64> = u.iter().map(|p| -(1.0 - p).ln()).collect();
+        assert!((skewness(&e) - 2.0).abs() < 0.3);
+        assert!(ks_one_sample(&e, |x| x.clamp(0.0, 1.0)).p_value < 1e-6);
+        assert!((normal_cdf(0.0) - 0.5).abs() < 1e-16 && (normal_cdf(1.96) - 0.975).abs() < 1e-4);
+        assert_eq!(spearman(&[1.0, 2.0, 3.0], &[10.0, 5.0, 1.0]), -1.0);
     }
 }

@@ -4,6 +4,9 @@
 mod common;
 
 use common::{equilibrium, exact_equilibrium, network, square};
+use thermofrac_model::exact::{
+    GAP_RATIO_INFINITE, NEIGHBOUR_RATIO_INFINITE, single_missing_spring,
+};
 use thermofrac_model::{LateralBoundary, critical_force, young_modulus};
 use thermofrac_solvers::BackendKind;
 
@@ -44,34 +47,22 @@ fn every_vertical_spring_of_the_intact_network_carries_f0() {
     }
 }
 
-/// Far-field jump ratio and neighbour-force ratio around one missing vertical spring in
-/// the middle of an `L × L` periodic lattice.
-fn single_hole(side: usize) -> (f64, f64) {
-    let lattice = square(side, side, LateralBoundary::Periodic);
-    let (i, j) = (side / 2, side / 2);
-    // Vertical spring between rows j−1 and j of column i: id i (Ly + 1) + j.
-    let id = |col: usize, row: usize| col * (side + 1) + row;
-    let eq = equilibrium(network(&lattice, &[id(i, j)]), BackendKind::Cholesky);
-    let u = eq.unit_displacement();
-    let node = |col: usize, row: usize| row * side + col;
-    let gap = u[node(i, j)] - u[node(i, j - 1)];
-    // Far-field jump per spring: the force in a far vertical spring (k = 1).
-    let far = eq.unit_forces()[id(0, 0)];
-    let neighbour = eq.unit_forces()[id(i + 1, j)];
-    (gap / far, neighbour / far)
-}
-
 #[test]
 fn single_missing_spring_approaches_the_infinite_lattice() {
     // Infinite square lattice: the jump across a missing bond is twice the far-field
     // jump, and each nearest parallel bond carries 4/π of the far-field force. The
     // finite lattice converges to both as L grows (bars and images at distance ~L/2).
     let sides = [8, 16, 32, 64, 128];
-    let results: Vec<(f64, f64)> = sides.iter().map(|&l| single_hole(l)).collect();
-    let target = (2.0, 4.0 / std::f64::consts::PI);
-    let errors: Vec<(f64, f64)> = results
+    let errors: Vec<(f64, f64)> = sides
         .iter()
-        .map(|(g, n)| ((g - target.0).abs(), (n - target.1).abs()))
+        .map(|&l| {
+            let lattice = square(l, l, LateralBoundary::Periodic);
+            let r = single_missing_spring(lattice, |p| BackendKind::Cholesky.create(p)).unwrap();
+            (
+                (r.gap_ratio - GAP_RATIO_INFINITE).abs(),
+                (r.neighbour_ratio - NEIGHBOUR_RATIO_INFINITE).abs(),
+            )
+        })
         .collect();
     for (l, (e_gap, e_nb)) in sides.iter().zip(&errors) {
         eprintln!("L = {l:4}: |gap/far − 2| = {e_gap:.2e}, |neighbour/far − 4/π| = {e_nb:.2e}");

@@ -1,0 +1,813 @@
+//! Checks 3–5 and 8 (Figs. 2, 3, 4 and Section 5's homogenisation): the lifetime law
+//! `τ = τ0 exp(g(Φ)(F_c − F0)²/(2E k_BT))`, from one set of lifetime runs.
+//!
+//! Loads: each run's `F0` is set from its own network's `F_c` and `E` so that its
+//! `x = (F_c − F0)²/(2E k_BT)` hits a target (`Load::Target`). The targets per
+//! temperature are the profile's `x` values up to half of `⟨F_c⟩²/(2⟨E⟩k_BT)` (so
+//! `F0 ≳ 0.3 F_c`; see `usable_targets`); the points then span ≥ 2 decades of `⟨τ⟩`
+//! when `g ≳ 2`.
+
+use super::baseline::Baseline;
+use super::{Checked, result};
+use crate::ValidationError;
+use crate::check::{CheckResult, Measurement, Verdict};
+use crate::figure::{Axis, Figure, Panel, Series};
+use crate::profile::Profile;
+use crate::sampling::{self, Load, Runner};
+use thermofrac_model::rng::sample_seed;
+use thermofrac_model::stats::{LinearFit, Summary, weighted_least_squares};
+use thermofrac_model::{Dynamics, Pattern};
+
+/// Master seed of the lifetime runs (series `k` uses `sample_seed(SEED, k)`).
+const SEED: u64 = 3_001;
+/// Master seed of the homogenised networks.
+const HOMOGENEOUS_SEED: u64 = 8_001;
+/// Fig. 2: Φ = 10% at these temperatures.
+const FIG2_KT: [f64; 5] = [0.001, 0.002, 0.005, 0.01, 0.02];
+/// Fig. 3: these porosities…
+const FIG3_POROSITY: [f64; 4] = [0.05, 0.10, 0.20, 0.28];
+/// … at these temperatures (Fig. 3b).
+const FIG3_KT: [f64; 4] = [0.001, 0.005, 0.01, 0.02];
+/// The paper's law `g = γ(χΦ + 1)`.
+const PAPER_GAMMA: f64 = 0.75;
+const PAPER_CHI: f64 = 27.6;
+/// Homogenisation is checked at these porosities, at `k_BT = 0.01`.
+const HOMOGENISED_POROSITY: [f64; 2] = [0.10, 0.20];
+/// Relative tolerance for "the same g": L = 50 networks and the finite set of targets
+/// leave prefactor effects of this order in a slope (stated before measuring).
+const SAME_G: f64 = 0.10;
+
+/// One lifetime point: a target `x` and its runs.
+#[derive(Debug, Clone)]
+struct Point {
+    target: f64,
+    tau: Summary,
+    clamped: usize,
+}
+
+impl Point {
+    fn ln_tau(&self) -> f64 {
+        self.tau.mean.ln()
+    }
+
+    /// `σ(ln⟨τ⟩) ≈ stderr/⟨τ⟩`.
+    fn ln_err(&self) -> f64 {
+        self.tau.stderr / self.tau.mean
+    }
+}
+
+/// The points of one `(Φ, k_BT)` and the fit `ln⟨τ⟩ = ln τ0 + g x`.
+#[derive(Debug, Clone)]
+struct Line {
+    porosity: f64,
+    kt: f64,
+    points: Vec<Point>,
+    fit: LinearFit,
+}
+
+impl Line {
+    fn g(&self) -> (f64, f64) {
+        (self.fit.params[1], self.fit.error(1))
+    }
+
+    fn decades(&self) -> f64 {
+        let ln: Vec<f64> = self.points.iter().map(Point::ln_tau).collect();
+        let (lo, hi) = ln
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+        (hi - lo) / std::f64::consts::LN_10
+    }
+}
+
+/// The weighted fit `ln⟨τ⟩ = ln τ0 + g x`; `None` when a point has no spread (every
+/// run failed in the same step) or there are too few points.
+fn fit_points(points: &[Point]) -> Option<LinearFit> {
+    let design: Vec<Vec<f64>> = points.iter().map(|p| vec![1.0, p.target]).collect();
+    let y: Vec<f64> = points.iter().map(Point::ln_tau).collect();
+    let s: Vec<f64> = points.iter().map(Point::ln_err).collect();
+    weighted_least_squares(&design, &y, &s)
+}
+
+/// Runs `runs` lifetimes per target of each `(Φ, k_BT, ensemble)`: the points per spec.
+fn measure(
+    profile: &Profile,
+    runner: &Runner,
+    what: &str,
+    specs: &[(f64, f64, std::sync::Arc<thermofrac_model::Ensemble>)],
+    targets: &[Vec<f64>],
+) -> Result<Vec<Vec<Point>>, ValidationError> {
+    let runs = profile.lifetime_runs;
+    let mut jobs = Vec::new();
+    for (k, ts) in targets.iter().enumerate() {
+        for (t, _) in ts.iter().enumerate() {
+            for r in 0..runs {
+                jobs.push((k, t, (t * runs + r) as u64));
+            }
+        }
+    }
+    let samples = runner.run(what, &jobs, |&(k, t, i)| {
+        let (_, kt, ensemble) = &specs[k];
+        sampling::lifetime(
+            ensemble,
+            i,
+            Load::Target(targets[k][t]),
+            *kt,
+            Dynamics::Event,
+        )
+    })?;
+    let mut chunks = samples.chunks(runs);
+    Ok(targets
+        .iter()
+        .map(|ts| {
+            ts.iter()
+                .zip(chunks.by_ref())
+                .map(|(&target, chunk)| Point {
+                    target,
+                    tau: Summary::of(&chunk.iter().map(|s| s.lifetime).collect::<Vec<_>>()),
+                    clamped: chunk.iter().filter(|s| s.force == 0.0).count(),
+                })
+                .collect()
+        })
+        .collect())
+}
+
+/// The profile's targets usable at `(Φ, k_BT)`: `x ≤ ⟨F_c⟩²/(4⟨E⟩k_BT)`.
+fn usable_targets(
+    profile: &Profile,
+    baseline: &Baseline,
+    porosity: f64,
+    kt: f64,
+) -> Result<Vec<f64>, ValidationError> {
+    let b = baseline.at(porosity)?;
+    let x_max = b.critical_force.mean.powi(2) / (2.0 * b.modulus.mean * kt);
+    Ok(profile
+        .targets
+        .iter()
+        .copied()
+        .filter(|&x| x <= 0.5 * x_max)
+        .collect())
+}
+
+/// Runs Figs. 2, 3, 4 and the homogenisation check.
+pub fn run(
+    profile: &Profile,
+    runner: &Runner,
+    baseline: &Baseline,
+) -> Result<Checked, ValidationError> {
+    let lattice = sampling::square(profile.lifetime_side)?;
+    let mut pairs: Vec<(f64, f64)> = FIG2_KT.iter().map(|&kt| (0.10, kt)).collect();
+    for &phi in &FIG3_POROSITY {
+        for &kt in &FIG3_KT {
+            if !pairs.contains(&(phi, kt)) {
+                pairs.push((phi, kt));
+            }
+        }
+    }
+    let mut specs = Vec::new();
+    let mut targets = Vec::new();
+    for (k, &(phi, kt)) in pairs.iter().enumerate() {
+        let ts = usable_targets(profile, baseline, phi, kt)?;
+        specs.push((
+            phi,
+            kt,
+            sampling::ensemble(&lattice, phi, sample_seed(SEED, k as u64), Pattern::Redrawn)?,
+        ));
+        targets.push(ts);
+    }
+    let points = measure(profile, runner, "figs 2-4: lifetimes", &specs, &targets)?;
+    let mut lines = Vec::new();
+    for ((porosity, kt, _), points) in specs.iter().zip(points) {
+        let fit = fit_points(&points).ok_or_else(|| {
+            ValidationError::Unexpected(format!("no lifetime fit at Φ = {porosity}, k_BT = {kt}"))
+        })?;
+        lines.push(Line {
+            porosity: *porosity,
+            kt: *kt,
+            points,
+            fit,
+        });
+    }
+    let ensemble = format!(
+        "Porosity pattern redrawn per run, {side}×{side} periodic, event-driven dynamics; each \
+         run's F0 from its own F_c and E so that (F_c − F0)²/(2E k_BT) equals the point's \
+         target; {runs} runs per point; ⟨τ⟩ ± standard error, fitted as ln⟨τ⟩ (σ = \
+         stderr/⟨τ⟩).",
+        side = profile.lifetime_side,
+        runs = profile.lifetime_runs
+    );
+    let mut results = Vec::new();
+    let mut figures = Vec::new();
+    let (r, f) = fig2(&lines, &ensemble);
+    results.push(r);
+    figures.extend(f);
+    let (r, f, law) = fig3(&lines, &ensemble);
+    results.extend(r);
+    figures.extend(f);
+    let (r, f) = fig4(profile, &lines, law, &ensemble);
+    results.push(r);
+    figures.push(f);
+    let (r, f) = homogenisation(profile, runner, baseline, &lattice, &lines)?;
+    results.push(r);
+    figures.push(f);
+    Ok((results, figures))
+}
+
+/// Weighted mean of values with errors and whether each lies within 3σ or `SAME_G` of it.
+fn consistent(values: &[(f64, f64)]) -> (f64, f64, bool) {
+    let w: f64 = values.iter().map(|(_, e)| 1.0 / (e * e)).sum();
+    let mean = values.iter().map(|(v, e)| v / (e * e)).sum::<f64>() / w;
+    let ok = values
+        .iter()
+        .all(|(v, e)| (v - mean).abs() <= (3.0 * e).max(SAME_G * mean.abs()));
+    (mean, w.sqrt().recip(), ok)
+}
+
+fn fig2(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>) {
+    let fig2: Vec<&Line> = lines
+        .iter()
+        .filter(|l| l.porosity == 0.10 && FIG2_KT.contains(&l.kt))
+        .collect();
+    let mut measurements = Vec::new();
+    let mut gs = Vec::new();
+    let mut series_a = Vec::new();
+    let mut alpha_points = Vec::new();
+    for (c, line) in fig2.iter().enumerate() {
+        let (g, ge) = line.g();
+        let (alpha, alpha_err) = (g / (2.0 * line.kt), ge / (2.0 * line.kt));
+        gs.push((g, ge));
+        alpha_points.push((1.0 / (2.0 * line.kt), alpha, alpha_err));
+        measurements.push(Measurement::new(
+            format!("α at k_BT = {}", line.kt),
+            None,
+            alpha,
+            alpha_err,
+        ));
+        measurements.push(Measurement::new(
+            format!("g = 2k_BT α at k_BT = {}", line.kt),
+            Some("T-independent"),
+            g,
+            ge,
+        ));
+        measurements.push(Measurement::exact(
+            format!("decades of ⟨τ⟩ spanned at k_BT = {}", line.kt),
+            Some("≥ 2"),
+            line.decades(),
+        ));
+        let y = |x: f64| 2.0 * line.kt * x;
+        series_a.push(Series::points(
+            &format!("k_BT = {}", line.kt),
+            line.points
+                .iter()
+                .map(|p| (y(p.target), p.tau.mean))
+                .collect(),
+            Some(line.points.iter().map(|p| p.tau.stderr).collect()),
+            c,
+        ));
+        let (x0, x1) = (
+            line.points[0].target,
+            line.points[line.points.len() - 1].target,
+        );
+        series_a.push(Series::line(
+            "",
+            vec![
+                (y(x0), line.fit.predict(&[1.0, x0]).exp()),
+                (y(x1), line.fit.predict(&[1.0, x1]).exp()),
+            ],
+            c,
+        ));
+    }
+    let (g_mean, g_err, same) = consistent(&gs);
+    // Fig. 2b: α = g · (1/(2k_BT)), a line through the origin.
+    let design: Vec<Vec<f64>> = alpha_points.iter().map(|p| vec![p.0]).collect();
+    let ys: Vec<f64> = alpha_points.iter().map(|p| p.1).collect();
+    let es: Vec<f64> = alpha_points.iter().map(|p| p.2).collect();
+    let slope = weighted_least_squares(&design, &ys, &es);
+    let mut series_b = vec![Series::points(
+        "α per temperature",
+        alpha_points.iter().map(|p| (p.0, p.1)).collect(),
+        Some(es.clone()),
+        0,
+    )];
+    if let Some(fit) = &slope {
+        let x_max = alpha_points.iter().map(|p| p.0).fold(0.0, f64::max);
+        series_b.push(Series::line(
+            &format!("α = g/(2k_BT), g = {:.2}", fit.params[0]),
+            vec![(0.0, 0.0), (x_max, fit.params[0] * x_max)],
+            1,
+        ));
+        measurements.push(Measurement::new(
+            "g from the slope of Fig. 2b",
+            None,
+            fit.params[0],
+            fit.error(0),
+        ));
+    }
+    measurements.push(Measurement::new("weighted mean g", None, g_mean, g_err));
+    let min_decades = fig2.iter().map(|l| l.decades()).fold(f64::MAX, f64::min);
+    let figures = vec![
+        Figure::single(
+            "fig2a_lifetime_vs_load",
+            "Fig. 2a: mean lifetime against (F_c − F0)²/E at Φ = 10% for each temperature, with \
+             the weighted fits ln⟨τ⟩ = ln τ0 + α (F_c − F0)²/E.",
+            Panel {
+                title: "Fig. 2a — Φ = 10%".into(),
+                x: Axis::linear("(F_c − F0)² / E (units of f_c²/k)"),
+                y: Axis::log("mean lifetime <τ> (steps)"),
+                series: series_a,
+            },
+        ),
+        Figure::single(
+            "fig2b_alpha",
+            "Fig. 2b: fitted slope α against 1/(2k_BT); a line through the origin has slope g.",
+            Panel {
+                title: "Fig. 2b — α = g / (2 k_BT)".into(),
+                x: Axis::linear("1 / (2 k_BT) (units of 1/f_c²)"),
+                y: Axis::linear("α (units of k/f_c²)"),
+                series: series_b,
+            },
+        ),
+    ];
+    let finding = format!(
+        "g per temperature: {}; weighted mean {g_mean:.3} ± {g_err:.3}. {}. Smallest span: \
+         {min_decades:.1} decades of ⟨τ⟩.",
+        gs.iter()
+            .zip(&fig2)
+            .map(|((g, e), l)| format!("{g:.2} ± {e:.2} (k_BT = {})", l.kt))
+            .collect::<Vec<_>>()
+            .join(", "),
+        if same {
+            "All agree within 3σ or 10%: ln τ is linear in (F_c − F0)²/E with α ∝ 1/k_BT"
+                .to_string()
+        } else {
+            format!(
+                "They do not all agree within 3σ or 10%: g goes from {:.2} at k_BT = {} to \
+                 {:.2} at k_BT = {}",
+                gs[0].0,
+                fig2[0].kt,
+                gs[gs.len() - 1].0,
+                fig2[fig2.len() - 1].kt
+            )
+        }
+    );
+    (
+        result(
+            "fig2",
+            "At Φ = 10%, ln τ is linear in (F_c − F0)²/E for every k_BT ∈ {0.001 … 0.02}, with \
+             slope α = g/(2k_BT) (Fig. 2).",
+            ensemble,
+            "Each temperature's g = 2k_BT α lies within 3σ (its own fit error) or 10% of the \
+             weighted mean (10%: finite L = 50 and the prefactor's load dependence bend the \
+             lines at that level).",
+            measurements,
+            Verdict::from(same, Verdict::DiffersFromPaper),
+            finding,
+            &["fig2a_lifetime_vs_load", "fig2b_alpha"],
+        ),
+        figures,
+    )
+}
+
+/// The fitted law `g = a + bΦ` (`γ = a`, `χ = b/a`).
+#[derive(Debug, Clone, Copy)]
+struct Law {
+    a: f64,
+    b: f64,
+}
+
+impl Law {
+    fn g(&self, porosity: f64) -> f64 {
+        self.a + self.b * porosity
+    }
+}
+
+fn fig3(lines: &[Line], ensemble: &str) -> (Vec<CheckResult>, Vec<Figure>, Option<Law>) {
+    let at = |phi: f64, kt: f64| lines.iter().find(|l| l.porosity == phi && l.kt == kt);
+    // Fig. 3a: k_BT = 0.01.
+    let mut series_a = Vec::new();
+    let mut measurements = Vec::new();
+    for (c, &phi) in FIG3_POROSITY.iter().enumerate() {
+        let Some(line) = at(phi, 0.01) else { continue };
+        let (g, ge) = line.g();
+        measurements.push(Measurement::new(
+            format!("g at Φ = {phi:.2}, k_BT = 0.01"),
+            Some(&format!("{:.2}", PAPER_GAMMA * (PAPER_CHI * phi + 1.0))),
+            g,
+            ge,
+        ));
+        series_a.push(Series::points(
+            &format!("Φ = {:.0}%", 100.0 * phi),
+            line.points.iter().map(|p| (p.target, p.tau.mean)).collect(),
+            Some(line.points.iter().map(|p| p.tau.stderr).collect()),
+            c,
+        ));
+        let (x0, x1) = (
+            line.points[0].target,
+            line.points[line.points.len() - 1].target,
+        );
+        series_a.push(Series::line(
+            "",
+            vec![
+                (x0, line.fit.predict(&[1.0, x0]).exp()),
+                (x1, line.fit.predict(&[1.0, x1]).exp()),
+            ],
+            c,
+        ));
+    }
+    // Fig. 3b: g(Φ) at each temperature; T-independence per porosity.
+    let mut series_b = Vec::new();
+    let mut all = Vec::new();
+    let mut independent = true;
+    let mut spread = Vec::new();
+    for (c, &kt) in FIG3_KT.iter().enumerate() {
+        let pts: Vec<(f64, f64, f64)> = FIG3_POROSITY
+            .iter()
+            .filter_map(|&phi| at(phi, kt).map(|l| (phi, l.g().0, l.g().1)))
+            .collect();
+        series_b.push(Series::points(
+            &format!("k_BT = {kt}"),
+            pts.iter().map(|p| (p.0, p.1)).collect(),
+            Some(pts.iter().map(|p| p.2).collect()),
+            c,
+        ));
+        all.extend(pts);
+    }
+    for &phi in &FIG3_POROSITY {
+        let gs: Vec<(f64, f64)> = FIG3_KT
+            .iter()
+            .filter_map(|&kt| at(phi, kt))
+            .map(Line::g)
+            .collect();
+        let (mean, _, ok) = consistent(&gs);
+        independent &= ok;
+        let (lo, hi) = gs.iter().fold((f64::MAX, f64::MIN), |(a, b), (g, _)| {
+            (a.min(*g), b.max(*g))
+        });
+        spread.push(format!(
+            "Φ = {:.0}%: {lo:.2}…{hi:.2} (mean {mean:.2})",
+            100.0 * phi
+        ));
+    }
+    let design: Vec<Vec<f64>> = all.iter().map(|p| vec![1.0, p.0]).collect();
+    let ys: Vec<f64> = all.iter().map(|p| p.1).collect();
+    let es: Vec<f64> = all.iter().map(|p| p.2).collect();
+    let fit = weighted_least_squares(&design, &ys, &es);
+    let law = fit.as_ref().map(|f| Law {
+        a: f.params[0],
+        b: f.params[1],
+    });
+    let grid = |law: Law| {
+        (0..=30)
+            .map(|k| k as f64 / 100.0)
+            .map(|p| (p, law.g(p)))
+            .collect::<Vec<_>>()
+    };
+    if let Some(law) = law {
+        series_b.push(Series::line(
+            &format!("fit: g = {:.2} + {:.2} Φ", law.a, law.b),
+            grid(law),
+            5,
+        ));
+    }
+    series_b.push(Series::line(
+        "paper: g = 0.75 (27.6 Φ + 1)",
+        grid(Law {
+            a: PAPER_GAMMA,
+            b: PAPER_GAMMA * PAPER_CHI,
+        }),
+        6,
+    ));
+    let figures = vec![
+        Figure::single(
+            "fig3a_lifetime_vs_porosity",
+            "Fig. 3a: mean lifetime against (F_c − F0)²/(2E k_BT) at k_BT = 0.01 for each \
+             porosity, with weighted fits; the slope is g(Φ).",
+            Panel {
+                title: "Fig. 3a — k_BT = 0.01".into(),
+                x: Axis::linear("(F_c − F0)² / (2 E k_BT)"),
+                y: Axis::log("mean lifetime <τ> (steps)"),
+                series: series_a,
+            },
+        ),
+        Figure::single(
+            "fig3b_g_of_porosity",
+            "Fig. 3b: g(Φ) at four temperatures, the weighted linear fit g = γ(χΦ + 1) and the \
+             paper's law.",
+            Panel {
+                title: "Fig. 3b — g(Φ)".into(),
+                x: Axis::linear("porosity Φ"),
+                y: Axis::linear("g (dimensionless)"),
+                series: series_b,
+            },
+        ),
+    ];
+    let t_check = result(
+        "fig3",
+        "τ ≈ exp(g(Φ)(F_c − F0)²/(2E k_BT)) at k_BT = 0.01 for Φ ∈ {5, 10, 20, 28}%, and g(Φ) \
+         does not depend on k_BT (Fig. 3).",
+        ensemble,
+        "At every porosity, each temperature's g lies within 3σ or 10% of their weighted mean.",
+        measurements,
+        Verdict::from(independent, Verdict::DiffersFromPaper),
+        format!(
+            "Range of g over k_BT ∈ {{0.001, 0.005, 0.01, 0.02}}: {}.",
+            spread.join("; ")
+        ),
+        &["fig3a_lifetime_vs_porosity", "fig3b_g_of_porosity"],
+    );
+    let law_check = match &fit {
+        Some(f) => {
+            let (a, b) = (f.params[0], f.params[1]);
+            let (sa, sb, cab) = (f.error(0), f.error(1), f.covariance[0][1]);
+            let chi = b / a;
+            let chi_err = ((sb / a).powi(2) + (b * sa / (a * a)).powi(2)
+                - 2.0 * b * cab / a.powi(3))
+            .max(0.0)
+            .sqrt();
+            let near = |v: f64, e: f64, paper: f64| (v - paper).abs() <= (3.0 * e).max(0.2 * paper);
+            let holds = near(a, sa, PAPER_GAMMA) && near(chi, chi_err, PAPER_CHI);
+            result(
+                "fig3-law",
+                "g(Φ) = γ(χΦ + 1) with γ = 0.75, χ = 27.6 on 50×50 networks (Fig. 3b).",
+                ensemble,
+                "γ and χ each within 3σ or 20% of the paper's values (20%: the paper gives no \
+                 error and its boundary conditions are not stated).",
+                vec![
+                    Measurement::new("γ", Some("0.75"), a, sa),
+                    Measurement::new("χ", Some("27.6"), chi, chi_err),
+                    Measurement::exact("χ²/dof of the linear fit", None, f.reduced_chi2()),
+                ],
+                Verdict::from(holds, Verdict::DiffersFromPaper),
+                format!(
+                    "Fitted g = ({a:.3} ± {sa:.3}) ({chi:.1} ± {chi_err:.1} Φ + 1) over all \
+                     porosities and temperatures. {}",
+                    if holds {
+                        "Consistent with the paper.".to_string()
+                    } else {
+                        format!(
+                            "The model as specified does not give the paper's law: g rises \
+                             {} with Φ than 0.75(27.6Φ + 1); the paper's loads, averaging and \
+                             boundaries are not given, and here F0 is set from each sample's \
+                             own F_c.",
+                            if chi < PAPER_CHI {
+                                "more slowly"
+                            } else {
+                                "faster"
+                            }
+                        )
+                    }
+                ),
+                &["fig3b_g_of_porosity"],
+            )
+        }
+        None => result(
+            "fig3-law",
+            "g(Φ) = γ(χΦ + 1) with γ = 0.75, χ = 27.6.",
+            ensemble,
+            "A linear fit of g(Φ) exists.",
+            vec![],
+            Verdict::Fail,
+            "The linear fit of g(Φ) could not be made.".into(),
+            &[],
+        ),
+    };
+    (vec![t_check, law_check], figures, law)
+}
+
+fn fig4(
+    profile: &Profile,
+    lines: &[Line],
+    law: Option<Law>,
+    ensemble: &str,
+) -> (CheckResult, Figure) {
+    let law = law.unwrap_or(Law {
+        a: PAPER_GAMMA,
+        b: PAPER_GAMMA * PAPER_CHI,
+    });
+    let mut series = Vec::new();
+    let (mut ss_res, mut ss_tot, mut count) = (0.0, 0.0, 0usize);
+    let mut all_y = Vec::new();
+    let mut worst_stderr = 0.0f64;
+    let mut clamped = 0;
+    for (c, line) in lines.iter().enumerate() {
+        let g = law.g(line.porosity);
+        // ln τ0 of the line given g(Φ): weighted mean of ln⟨τ⟩ − g x.
+        let w: f64 = line.points.iter().map(|p| p.ln_err().powi(-2)).sum();
+        let ln_tau0 = line
+            .points
+            .iter()
+            .map(|p| (p.ln_tau() - g * p.target) * p.ln_err().powi(-2))
+            .sum::<f64>()
+            / w;
+        let pts: Vec<(f64, f64)> = line
+            .points
+            .iter()
+            .map(|p| (g * p.target, (p.ln_tau() - ln_tau0).exp()))
+            .collect();
+        for (p, &(x, y)) in line.points.iter().zip(&pts) {
+            ss_res += (y.ln() - x).powi(2);
+            all_y.push(y.ln());
+            count += 1;
+            worst_stderr = worst_stderr.max(p.tau.stderr / p.tau.mean);
+            clamped += p.clamped;
+        }
+        series.push(Series::points(
+            &format!("Φ = {:.0}%, k_BT = {}", 100.0 * line.porosity, line.kt),
+            pts,
+            None,
+            c,
+        ));
+    }
+    let mean_y = all_y.iter().sum::<f64>() / all_y.len() as f64;
+    for y in &all_y {
+        ss_tot += (y - mean_y).powi(2);
+    }
+    let r2 = 1.0 - ss_res / ss_tot;
+    let rms = (ss_res / count as f64).sqrt();
+    let x_max = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .fold(0.0, f64::max);
+    series.push(Series::line(
+        "τ/τ0 = exp(x)",
+        (0..=20)
+            .map(|k| x_max * k as f64 / 20.0)
+            .map(|x| (x, x.exp()))
+            .collect(),
+        6,
+    ));
+    // Legends of 17 series would hide the data: keep the line's only.
+    for s in series.iter_mut().take(lines.len()) {
+        s.label.clear();
+    }
+    let holds = r2 >= 0.95;
+    let figure = Figure::single(
+        "fig4_collapse",
+        "Fig. 4: every lifetime point (all porosities and temperatures) as τ/τ0 against \
+         g(Φ)(F_c − F0)²/(2E k_BT) with the fitted g(Φ) law and each line's τ0.",
+        Panel {
+            title: "Fig. 4 — collapse on eq. (1)".into(),
+            x: Axis::linear("g(Φ) (F_c − F0)² / (2 E k_BT)"),
+            y: Axis::log("<τ> / τ0"),
+            series,
+        },
+    );
+    (
+        result(
+            "fig4",
+            "All runs collapse on τ/τ0 = exp(g(Φ)(F_c − F0)²/(2E k_BT)) (eq. 1, Fig. 4).",
+            ensemble,
+            "R² ≥ 0.95 of ln(⟨τ⟩/τ0) about the line y = x, using the fitted linear g(Φ) and one \
+             τ0 per (Φ, k_BT).",
+            vec![
+                Measurement::exact("R² about eq. (1)", Some("collapse"), r2),
+                Measurement::exact("rms deviation in ln τ", None, rms),
+                Measurement::exact("points", None, count as f64),
+                Measurement::exact(
+                    "largest stderr/⟨τ⟩ of a point",
+                    Some(if profile.name == "full" {
+                        "< 0.05"
+                    } else {
+                        "—"
+                    }),
+                    worst_stderr,
+                ),
+                Measurement::exact("runs with F0 clamped at 0", None, clamped as f64),
+            ],
+            Verdict::from(holds, Verdict::DiffersFromPaper),
+            format!(
+                "R² = {r2:.3}, rms deviation {rms:.2} in ln τ over {count} points; largest \
+                 relative standard error of ⟨τ⟩ {:.1}%.",
+                100.0 * worst_stderr
+            ),
+            &["fig4_collapse"],
+        ),
+        figure,
+    )
+}
+
+fn homogenisation(
+    profile: &Profile,
+    runner: &Runner,
+    baseline: &Baseline,
+    lattice: &std::sync::Arc<thermofrac_model::Lattice>,
+    lines: &[Line],
+) -> Result<(CheckResult, Figure), ValidationError> {
+    let kt = 0.01;
+    let mut specs = Vec::new();
+    let mut targets = Vec::new();
+    let mut porous = Vec::new();
+    for (k, &phi) in HOMOGENISED_POROSITY.iter().enumerate() {
+        let line = lines
+            .iter()
+            .find(|l| l.porosity == phi && l.kt == kt)
+            .ok_or_else(|| ValidationError::Unexpected(format!("no lifetime line at Φ = {phi}")))?;
+        let threshold = baseline.at(phi)?.critical_force.mean;
+        specs.push((
+            phi,
+            kt,
+            sampling::uniform_threshold_ensemble(
+                lattice,
+                threshold,
+                sample_seed(HOMOGENEOUS_SEED, k as u64),
+            )?,
+        ));
+        targets.push(line.points.iter().map(|p| p.target).collect::<Vec<_>>());
+        porous.push(line);
+    }
+    let homogeneous = measure(profile, runner, "homogenised networks", &specs, &targets)?;
+    let mut measurements = Vec::new();
+    let mut series = Vec::new();
+    let mut holds = true;
+    let mut notes = Vec::new();
+    for (k, (p, h)) in porous.iter().zip(&homogeneous).enumerate() {
+        let (gp, gpe) = p.g();
+        let (gh, ghe) = fit_points(h).map_or((f64::NAN, f64::NAN), |f| (f.params[1], f.error(1)));
+        let d: Vec<f64> = p
+            .points
+            .iter()
+            .zip(h)
+            .map(|(a, b)| a.ln_tau() - b.ln_tau())
+            .collect();
+        let rms = (d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64).sqrt();
+        let mean_ratio = (d.iter().sum::<f64>() / d.len() as f64).exp();
+        // A NaN slope (homogenised lifetimes without spread) fails the comparison.
+        let ok = (gp / gh - 1.0).abs() <= 0.2 && rms <= std::f64::consts::LN_2;
+        holds &= ok;
+        let phi = HOMOGENISED_POROSITY[k];
+        measurements.push(Measurement::new(
+            format!("g porous, Φ = {phi:.2}"),
+            None,
+            gp,
+            gpe,
+        ));
+        let threshold = baseline.at(phi)?.critical_force.mean;
+        measurements.push(Measurement::new(
+            format!("g homogenised, f_c = ⟨F_c⟩ = {threshold:.3}"),
+            None,
+            gh,
+            ghe,
+        ));
+        measurements.push(Measurement::exact(
+            format!("rms ln(⟨τ⟩_porous/⟨τ⟩_homogenised), Φ = {phi:.2}"),
+            Some("≈ 0"),
+            rms,
+        ));
+        notes.push(format!(
+            "Φ = {:.0}%: g {gp:.2} (porous) vs {gh:.2} (homogenised), porous lifetimes {mean_ratio:.2}× \
+             the homogenised ones on average (rms Δln τ {rms:.2})",
+            100.0 * phi
+        ));
+        for (points, (label, c)) in [
+            (&p.points, ("porous", 2 * k)),
+            (h, ("homogenised", 2 * k + 1)),
+        ] {
+            series.push(Series::points(
+                &format!("Φ = {:.0}% {label}", 100.0 * phi),
+                points.iter().map(|q| (q.target, q.tau.mean)).collect(),
+                Some(points.iter().map(|q| q.tau.stderr).collect()),
+                c,
+            ));
+        }
+    }
+    let figure = Figure::single(
+        "homogenisation",
+        "Section 5: lifetimes of porous networks and of intact networks whose thresholds all \
+         equal the porous ⟨F_c⟩, at matched (F_c − F0)²/(2E k_BT), k_BT = 0.01.",
+        Panel {
+            title: "Homogenisation — porous vs uniform thresholds".into(),
+            x: Axis::linear("(F_c − F0)² / (2 E k_BT)"),
+            y: Axis::log("mean lifetime <τ> (steps)"),
+            series,
+        },
+    );
+    Ok((
+        result(
+            "homogenisation",
+            "A porous network behaves like a homogeneous one whose thresholds all equal its F_c: \
+             same lifetime law (Section 5).",
+            &format!(
+                "Porous: the Fig. 3 runs at k_BT = 0.01. Homogenised: one intact {side}×{side} \
+                 network (E = 1) with every threshold ⟨F_c⟩(Φ) of the baseline, noise redrawn, \
+                 {runs} runs per point at the same targets.",
+                side = profile.lifetime_side,
+                runs = profile.lifetime_runs
+            ),
+            "Slopes agree within 20% and the lifetimes at matched x within a factor 2 (rms of \
+             Δln⟨τ⟩ ≤ ln 2).",
+            measurements,
+            Verdict::from(holds, Verdict::DiffersFromPaper),
+            format!(
+                "{}. {}",
+                notes.join("; "),
+                if holds {
+                    "The homogenised network reproduces the porous lifetimes."
+                } else {
+                    "The homogenised network does not reproduce the porous lifetimes within \
+                     the criterion."
+                }
+            ),
+            &["homogenisation"],
+        ),
+        figure,
+    ))
+}

@@ -1,0 +1,159 @@
+//! Check 7 (Fig. 7): the number of springs broken by thermal activation before rupture
+//! depends strongly on the temperature.
+
+use super::baseline::Baseline;
+use super::{Checked, result};
+use crate::ValidationError;
+use crate::check::{Measurement, Verdict};
+use crate::figure::{Axis, Figure, Panel, Series};
+use crate::profile::Profile;
+use crate::sampling::{self, Load, Runner};
+use thermofrac_model::rng::sample_seed;
+use thermofrac_model::stats::{Summary, spearman};
+use thermofrac_model::{Dynamics, Pattern};
+
+/// Master seed (curve `k` uses `sample_seed(SEED, k)`).
+const SEED: u64 = 7_001;
+/// The paper's `(Φ, F0)` curves.
+const CURVES: [(f64, f64); 3] = [(0.10, 0.15), (0.07, 0.15), (0.03, 0.7)];
+/// Temperatures of each curve.
+const TEMPERATURES: [f64; 5] = [0.002, 0.005, 0.01, 0.02, 0.05];
+
+/// Runs Fig. 7.
+pub fn run(
+    profile: &Profile,
+    runner: &Runner,
+    baseline: &Baseline,
+) -> Result<Checked, ValidationError> {
+    let lattice = sampling::square(profile.lifetime_side)?;
+    let runs = profile.precursor_runs;
+    let mut loads = Vec::new();
+    let mut notes = Vec::new();
+    let mut ensembles = Vec::new();
+    for (k, &(phi, paper_force)) in CURVES.iter().enumerate() {
+        let b = baseline.at(phi)?;
+        // Subcritical for ~98% of the redrawn samples: ⟨F_c⟩ − 2σ(F_c).
+        let limit = b.critical_force.mean - 2.0 * b.critical_force.std;
+        let force = if paper_force < limit {
+            paper_force
+        } else {
+            let used = (100.0 * limit).floor() / 100.0;
+            notes.push(format!(
+                "The paper's F0 = {paper_force} at Φ = {:.0}% is above this model's ⟨F_c⟩ − 2σ = \
+                 {limit:.3} (⟨F_c⟩ = {:.3} at L = {}), so most samples would fail at once; \
+                 F0 = {used} is used instead.",
+                100.0 * phi,
+                b.critical_force.mean,
+                profile.lifetime_side
+            ));
+            used
+        };
+        loads.push(force);
+        ensembles.push(sampling::ensemble(
+            &lattice,
+            phi,
+            sample_seed(SEED, k as u64),
+            Pattern::Redrawn,
+        )?);
+    }
+    let jobs: Vec<(usize, usize, u64)> = (0..CURVES.len())
+        .flat_map(|k| {
+            (0..TEMPERATURES.len())
+                .flat_map(move |t| (0..runs as u64).map(move |r| (k, t, (t * runs) as u64 + r)))
+        })
+        .collect();
+    let samples = runner.run("fig 7: precursors", &jobs, |&(k, t, i)| {
+        sampling::lifetime(
+            &ensembles[k],
+            i,
+            Load::Absolute(loads[k]),
+            TEMPERATURES[t],
+            Dynamics::Event,
+        )
+    })?;
+    let mut measurements = Vec::new();
+    let mut series = Vec::new();
+    let mut holds = true;
+    let mut signs = Vec::new();
+    for (k, &(phi, _)) in CURVES.iter().enumerate() {
+        let means: Vec<Summary> = (0..TEMPERATURES.len())
+            .map(|t| {
+                let offset = (k * TEMPERATURES.len() + t) * runs;
+                Summary::of(
+                    &samples[offset..offset + runs]
+                        .iter()
+                        .map(|s| s.thermal_breaks as f64)
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        for (t, m) in TEMPERATURES.iter().zip(&means) {
+            measurements.push(Measurement::new(
+                format!(
+                    "thermal breaks, Φ = {:.0}%, F0 = {}, k_BT = {t}",
+                    100.0 * phi,
+                    loads[k]
+                ),
+                None,
+                m.mean,
+                m.stderr,
+            ));
+        }
+        let y: Vec<f64> = means.iter().map(|m| m.mean).collect();
+        let rho = spearman(&TEMPERATURES, &y);
+        let (lo, hi) = y
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+        let strong = rho.abs() >= 0.9 && hi >= 2.0 * lo.max(1.0);
+        holds &= strong;
+        measurements.push(Measurement::exact(
+            format!("Spearman ρ(T, breaks), Φ = {:.0}%", 100.0 * phi),
+            Some("strong dependence"),
+            rho,
+        ));
+        signs.push(format!(
+            "Φ = {:.0}%, F0 = {}: ρ = {rho:+.2}, {} with T ({lo:.1} … {hi:.1})",
+            100.0 * phi,
+            loads[k],
+            if rho > 0.0 { "rising" } else { "falling" }
+        ));
+        series.push(Series::points(
+            &format!("Φ = {:.0}%, F0 = {}", 100.0 * phi, loads[k]),
+            TEMPERATURES
+                .iter()
+                .copied()
+                .zip(y.iter().copied())
+                .collect(),
+            Some(means.iter().map(|m| m.stderr).collect()),
+            k,
+        ));
+    }
+    let figure = Figure::single(
+        "fig7_precursors",
+        "Fig. 7: springs broken by thermal activation before rupture against temperature \
+         (mean ± standard error).",
+        Panel {
+            title: "Fig. 7 — thermal breaks before rupture".into(),
+            x: Axis::log("temperature k_BT (units of f_c²)"),
+            y: Axis::log("thermal breaks before rupture"),
+            series,
+        },
+    );
+    let result = result(
+        "fig7",
+        "The number of thermally activated breaks before rupture depends strongly on T for \
+         (Φ, F0) = (10%, 0.15), (7%, 0.15), (3%, 0.7) (Fig. 7).",
+        &format!(
+            "Porosity redrawn per run, {side}×{side}, event-driven; {runs} runs per point (the \
+             paper: 10); means ± standard errors.",
+            side = profile.lifetime_side
+        ),
+        "Per curve: monotone in T (|Spearman ρ| ≥ 0.9 over the 5 temperatures) and the largest \
+         mean at least twice the smallest.",
+        measurements,
+        Verdict::from(holds, Verdict::DiffersFromPaper),
+        format!("{}. {}", signs.join("; "), notes.join(" ")),
+        &["fig7_precursors"],
+    );
+    Ok((vec![result], vec![figure]))
+}

@@ -1,0 +1,83 @@
+//! Physics validation of thermofrac against Guarino & Ciliberto, "Thermally Activated
+//! Fracture of Porous Media": every claim of the paper is a check with a measured
+//! value, an uncertainty, a criterion and a verdict, and every figure is drawn.
+//!
+//! [`run`] runs all checks of a [`Profile`] and [`report`] writes `report.md`,
+//! `report.json` and the figures.
+
+pub mod check;
+pub mod checks;
+pub mod figure;
+pub mod profile;
+pub mod report;
+pub mod sampling;
+
+pub use check::{CheckResult, Measurement, Verdict};
+pub use profile::Profile;
+pub use report::Report;
+
+use std::path::Path;
+use std::time::Instant;
+use thermofrac_model::{SampleError, SolverError};
+use thiserror::Error;
+
+/// Why a validation run could not finish (distinct from a check that fails).
+#[derive(Debug, Error)]
+pub enum ValidationError {
+    /// A lattice, ensemble or thread pool could not be set up.
+    #[error("setup: {0}")]
+    Setup(String),
+    /// A sample could not be built or solved.
+    #[error(transparent)]
+    Sample(#[from] SampleError),
+    /// Something the checks rely on did not happen.
+    #[error("unexpected: {0}")]
+    Unexpected(String),
+    /// Writing the report or a figure failed.
+    #[error("writing {0}")]
+    Output(String),
+}
+
+impl From<SolverError> for ValidationError {
+    fn from(e: SolverError) -> Self {
+        ValidationError::Sample(e.into())
+    }
+}
+
+/// Runs every check of `profile` on `threads` workers (`None`: all cores), drawing the
+/// figures into `out`, and returns the report (not yet written).
+pub fn run(
+    profile: &Profile,
+    threads: Option<usize>,
+    out: &Path,
+) -> Result<Report, ValidationError> {
+    let start = Instant::now();
+    std::fs::create_dir_all(out)
+        .map_err(|e| ValidationError::Output(format!("{}: {e}", out.display())))?;
+    let runner = sampling::Runner::new(threads)?;
+    let mut figures = Vec::new();
+    let mut checks = Vec::new();
+    let mut add =
+        |(results, figs): (Vec<CheckResult>, Vec<figure::Figure>)| -> Result<(), ValidationError> {
+            for f in &figs {
+                f.save(out).map_err(ValidationError::Output)?;
+            }
+            checks.extend(results);
+            figures.extend(figs);
+            Ok(())
+        };
+    add(checks::anchors::run(profile, &runner)?)?;
+    add(checks::elastic::run(profile, &runner)?)?;
+    let baseline = checks::baseline::Baseline::measure(profile, &runner)?;
+    add(checks::arrhenius::run(profile, &runner, &baseline)?)?;
+    add(checks::distribution::run(profile, &runner, &baseline)?)?;
+    add(checks::precursors::run(profile, &runner, &baseline)?)?;
+    add(checks::cracks::run(profile, &runner)?)?;
+    Ok(Report::new(
+        profile,
+        runner.threads(),
+        start.elapsed(),
+        checks,
+        &figures,
+    ))
+}

@@ -1,0 +1,63 @@
+//! The two validation profiles: `quick` (small lattices and ensembles, run by CI) and
+//! `full` (the paper's sizes and statistics).
+
+use serde::Serialize;
+
+/// Sizes and sample counts of one validation run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Profile {
+    /// `quick` or `full`.
+    pub name: &'static str,
+    /// Lattice side of Fig. 1 (the paper: 100).
+    pub elastic_side: usize,
+    /// Runs per porosity in Fig. 1 (the paper: 100).
+    pub elastic_runs: usize,
+    /// Lattice side of the lifetime figures (the paper: 50).
+    pub lifetime_side: usize,
+    /// Runs per lifetime point (Figs. 2–4 and homogenisation).
+    pub lifetime_runs: usize,
+    /// Targets of `(F_c − F0)²/(2E k_BT)` per temperature and porosity.
+    pub targets: Vec<f64>,
+    /// Runs per porosity and ensemble in Fig. 5.
+    pub distribution_runs: usize,
+    /// Runs per point in Fig. 7 (the paper: 10).
+    pub precursor_runs: usize,
+    /// Lattice sides of the single-missing-spring anchor.
+    pub defect_sides: Vec<usize>,
+    /// Runs per dynamics in the stepped-vs-event anchor.
+    pub dynamics_runs: usize,
+}
+
+impl Profile {
+    /// Small lattices and ensembles: minutes on two cores, for CI.
+    pub fn quick() -> Self {
+        Self {
+            name: "quick",
+            elastic_side: 32,
+            elastic_runs: 30,
+            lifetime_side: 24,
+            lifetime_runs: 48,
+            targets: vec![0.5, 1.25, 2.0, 2.75],
+            distribution_runs: 120,
+            precursor_runs: 10,
+            defect_sides: vec![8, 16, 32, 64],
+            dynamics_runs: 200,
+        }
+    }
+
+    /// The paper's sizes and statistics.
+    pub fn full() -> Self {
+        Self {
+            name: "full",
+            elastic_side: 100,
+            elastic_runs: 100,
+            lifetime_side: 50,
+            lifetime_runs: 160,
+            targets: vec![0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+            distribution_runs: 400,
+            precursor_runs: 20,
+            defect_sides: vec![8, 16, 32, 64, 128],
+            dynamics_runs: 500,
+        }
+    }
+}

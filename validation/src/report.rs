@@ -1,0 +1,202 @@
+//! The validation report: a table on the terminal, `report.md` (paper and measurement
+//! side by side, figures embedded) and `report.json`.
+
+use crate::ValidationError;
+use crate::check::{CheckResult, Verdict};
+use crate::figure::Figure;
+use crate::profile::Profile;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Duration;
+
+/// A figure's file stem and caption.
+#[derive(Debug, Clone, Serialize)]
+pub struct FigureEntry {
+    /// File stem (`.svg` and `.png` beside the report).
+    pub name: String,
+    /// Caption.
+    pub caption: String,
+}
+
+/// Everything one validation run found.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// The profile run.
+    pub profile: Profile,
+    /// Worker threads.
+    pub threads: usize,
+    /// Wall time of the whole run.
+    pub elapsed_seconds: f64,
+    /// Every check, in order.
+    pub checks: Vec<CheckResult>,
+    /// Every figure.
+    pub figures: Vec<FigureEntry>,
+}
+
+fn number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-3..1e5).contains(&a) {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+fn value(v: f64, err: Option<f64>) -> String {
+    match err {
+        Some(e) if e.is_finite() => format!("{} ± {}", number(v), number(e)),
+        _ => number(v),
+    }
+}
+
+impl Report {
+    /// Assembles the report.
+    pub fn new(
+        profile: &Profile,
+        threads: usize,
+        elapsed: Duration,
+        checks: Vec<CheckResult>,
+        figures: &[Figure],
+    ) -> Self {
+        Self {
+            profile: profile.clone(),
+            threads,
+            elapsed_seconds: elapsed.as_secs_f64(),
+            checks,
+            figures: figures
+                .iter()
+                .map(|f| FigureEntry {
+                    name: f.name.clone(),
+                    caption: f.caption.clone(),
+                })
+                .collect(),
+        }
+    }
+
+    /// True when any check failed (the run's exit status).
+    pub fn failed(&self) -> bool {
+        self.checks.iter().any(|c| c.verdict == Verdict::Fail)
+    }
+
+    /// The verdict table printed on the terminal.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "{:<16} {:<20} claim", "check", "verdict");
+        for c in &self.checks {
+            let claim: String = c.claim.chars().take(80).collect();
+            let _ = writeln!(s, "{:<16} {:<20} {claim}", c.id, c.verdict.word());
+        }
+        let count = |v: Verdict| self.checks.iter().filter(|c| c.verdict == v).count();
+        let _ = writeln!(
+            s,
+            "{} pass, {} differ from the paper, {} fail — {} profile, {} threads, {:.0} s",
+            count(Verdict::Pass),
+            count(Verdict::DiffersFromPaper),
+            count(Verdict::Fail),
+            self.profile.name,
+            self.threads,
+            self.elapsed_seconds
+        );
+        s
+    }
+
+    /// The Markdown report.
+    pub fn markdown(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "# thermofrac validation report ({} profile)\n",
+            self.profile.name
+        );
+        let _ = writeln!(
+            s,
+            "Reproduction of Guarino & Ciliberto, \"Thermally Activated Fracture of Porous \
+             Media\". {} checks in {:.0} s on {} threads. Lattices: {}×{} for Fig. 1 ({} runs \
+             per porosity), {}×{} for the lifetime figures ({} runs per point). Verdicts: \
+             `pass`; `FAIL` — a regression of something the model must satisfy (the run exits \
+             non-zero); `differs from paper` — the model as specified does not give the \
+             paper's number or claim, and the finding says how.\n",
+            self.checks.len(),
+            self.elapsed_seconds,
+            self.threads,
+            self.profile.elastic_side,
+            self.profile.elastic_side,
+            self.profile.elastic_runs,
+            self.profile.lifetime_side,
+            self.profile.lifetime_side,
+            self.profile.lifetime_runs
+        );
+        let _ = writeln!(s, "| check | verdict | claim |\n|---|---|---|");
+        for c in &self.checks {
+            let _ = writeln!(
+                s,
+                "| [{}](#{}) | {} | {} |",
+                c.id,
+                c.id,
+                c.verdict.word(),
+                c.claim
+            );
+        }
+        for c in &self.checks {
+            let _ = writeln!(s, "\n## {}\n", c.id);
+            let _ = writeln!(s, "**Claim.** {}\n", c.claim);
+            let _ = writeln!(s, "**Ensemble.** {}\n", c.ensemble);
+            let _ = writeln!(s, "**Criterion.** {}\n", c.criterion);
+            let _ = writeln!(s, "**Verdict: {}.** {}\n", c.verdict.word(), c.finding);
+            if !c.measurements.is_empty() {
+                let _ = writeln!(s, "| quantity | paper | measured |\n|---|---|---|");
+                for m in &c.measurements {
+                    let _ = writeln!(
+                        s,
+                        "| {} | {} | {} |",
+                        m.quantity,
+                        m.paper.as_deref().unwrap_or("—"),
+                        value(m.value, m.uncertainty)
+                    );
+                }
+            }
+            for name in &c.figures {
+                self.embed(&mut s, name);
+            }
+        }
+        let cracks: Vec<&FigureEntry> = self
+            .figures
+            .iter()
+            .filter(|f| f.name.starts_with("crack_"))
+            .collect();
+        if !cracks.is_empty() {
+            let _ = writeln!(s, "\n## Broken networks\n");
+            for f in cracks {
+                self.embed(&mut s, &f.name);
+            }
+        }
+        s
+    }
+
+    fn embed(&self, s: &mut String, name: &str) {
+        if let Some(f) = self.figures.iter().find(|f| f.name == name) {
+            let _ = writeln!(
+                s,
+                "\n![{name}]({name}.png)\n\n*{}* ([SVG]({name}.svg))\n",
+                f.caption
+            );
+        }
+    }
+
+    /// Writes `report.md` and `report.json` into `dir` (the figures are already there).
+    pub fn write(&self, dir: &Path) -> Result<(), ValidationError> {
+        let io = |path: &Path, e: std::io::Error| {
+            ValidationError::Output(format!("{}: {e}", path.display()))
+        };
+        let md = dir.join("report.md");
+        std::fs::write(&md, self.markdown()).map_err(|e| io(&md, e))?;
+        let json = dir.join("report.json");
+        let text = serde_json::to_string_pretty(self)
+            .map_err(|e| ValidationError::Output(e.to_string()))?;
+        std::fs::write(&json, text).map_err(|e| io(&json, e))?;
+        Ok(())
+    }
+}

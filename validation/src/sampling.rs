@@ -1,0 +1,198 @@
+//! Running samples for the checks: one lattice size per profile, seeded ensembles,
+//! parallel jobs on a fixed thread pool with a progress bar. Results are collected in
+//! job order, so they do not depend on the thread count.
+
+use crate::ValidationError;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::sync::Arc;
+use thermofrac_model::{
+    Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, Pattern, Strength,
+    ThermalLoad, Thresholds, critical_force, run_lifetime,
+};
+use thermofrac_solvers::BackendKind;
+
+/// The backend every check uses: the sparse Cholesky with rank-1 updates (the
+/// backends agree to 1e-9, which the solver tests prove).
+const BACKEND: BackendKind = BackendKind::Cholesky;
+
+/// Runs jobs in parallel with progress on stderr.
+pub struct Runner {
+    pool: rayon::ThreadPool,
+}
+
+impl Runner {
+    /// A runner with `threads` workers (`None`: one per core).
+    pub fn new(threads: Option<usize>) -> Result<Self, ValidationError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.unwrap_or(0))
+            .build()
+            .map_err(|e| ValidationError::Setup(e.to_string()))?;
+        Ok(Self { pool })
+    }
+
+    /// Worker threads.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    /// `f` on every job, in parallel; results in job order; the first error wins.
+    pub fn run<J: Sync, R: Send>(
+        &self,
+        what: &str,
+        jobs: &[J],
+        f: impl Fn(&J) -> Result<R, ValidationError> + Sync,
+    ) -> Result<Vec<R>, ValidationError> {
+        let bar = ProgressBar::new(jobs.len() as u64).with_style(
+            ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} {elapsed} eta {eta}")
+                .expect("static template")
+                .progress_chars("=> "),
+        );
+        bar.set_prefix(what.to_string());
+        let out = self.pool.install(|| {
+            jobs.par_iter()
+                .map(|j| {
+                    let r = f(j);
+                    bar.inc(1);
+                    r
+                })
+                .collect::<Result<Vec<R>, ValidationError>>()
+        });
+        bar.finish_and_clear();
+        if out.is_ok() {
+            eprintln!(
+                "{what:>24}: {} samples in {:.1} s",
+                jobs.len(),
+                bar.elapsed().as_secs_f64()
+            );
+        }
+        out
+    }
+}
+
+/// The periodic `side × side` lattice of MODEL.md.
+pub fn square(side: usize) -> Result<Arc<Lattice>, ValidationError> {
+    Lattice::square(side, side, LateralBoundary::Periodic)
+        .map(Arc::new)
+        .map_err(|e| ValidationError::Setup(e.to_string()))
+}
+
+/// The homogeneous-threshold (`f_c = 1`) ensemble.
+pub fn ensemble(
+    lattice: &Arc<Lattice>,
+    porosity: f64,
+    seed: u64,
+    pattern: Pattern,
+) -> Result<Arc<Ensemble>, ValidationError> {
+    Ensemble::homogeneous(Arc::clone(lattice), porosity, seed, pattern)
+        .map(Arc::new)
+        .map_err(|e| ValidationError::Setup(e.to_string()))
+}
+
+/// Intact networks whose every threshold is `threshold` (the homogenised medium).
+pub fn uniform_threshold_ensemble(
+    lattice: &Arc<Lattice>,
+    threshold: f64,
+    seed: u64,
+) -> Result<Arc<Ensemble>, ValidationError> {
+    let thresholds = Thresholds::homogeneous(lattice.spring_count(), threshold)
+        .map_err(|e| ValidationError::Setup(e.to_string()))?;
+    Ensemble::new(
+        Arc::clone(lattice),
+        Arc::new(thresholds),
+        0.0,
+        seed,
+        Pattern::Fixed,
+    )
+    .map(Arc::new)
+    .map_err(|e| ValidationError::Setup(e.to_string()))
+}
+
+/// `F_c` and `E` of sample `index`.
+pub fn strength(ensemble: &Ensemble, index: u64) -> Result<Strength, ValidationError> {
+    let seed = ensemble.sample_seed(index);
+    let backend = BACKEND.create(ensemble.system())?;
+    let mut eq = ensemble.equilibrium(seed, backend)?;
+    Ok(critical_force(&mut eq)?)
+}
+
+/// How a lifetime sample's load is set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Load {
+    /// This `F0`.
+    Absolute(f64),
+    /// `F0 = F_c − √(2 E k_BT x)` from the sample's own `F_c` and `E`, so that its
+    /// `(F_c − F0)²/(2E k_BT)` is `x` (clamped at `F0 ≥ 0`).
+    Target(f64),
+}
+
+/// One thermal sample and the strength of its network.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LifetimeSample {
+    /// The sample's own `F_c` and `E`.
+    pub strength: Strength,
+    /// The applied `F0`.
+    pub force: f64,
+    /// `τ` (steps).
+    pub lifetime: f64,
+    /// `ln τ`.
+    pub log_lifetime: f64,
+    /// Thermal breaks before rupture.
+    pub thermal_breaks: u64,
+}
+
+/// Sample `index` of `ensemble` at `k_BT = kt` under `load`, to rupture, with
+/// `dynamics`.
+pub fn lifetime(
+    ensemble: &Ensemble,
+    index: u64,
+    load: Load,
+    kt: f64,
+    dynamics: Dynamics,
+) -> Result<LifetimeSample, ValidationError> {
+    thermal_run(ensemble, index, load, kt, dynamics).map(|(sample, _)| sample)
+}
+
+/// [`lifetime`], also returning the ruptured network's equilibrium.
+pub fn thermal_run(
+    ensemble: &Ensemble,
+    index: u64,
+    load: Load,
+    kt: f64,
+    dynamics: Dynamics,
+) -> Result<(LifetimeSample, Equilibrium), ValidationError> {
+    let strength = strength(ensemble, index)?;
+    let force = match load {
+        Load::Absolute(f) => f,
+        Load::Target(x) => {
+            (strength.critical_force - (2.0 * strength.modulus * kt * x).sqrt()).max(0.0)
+        }
+    };
+    let seed = ensemble.sample_seed(index);
+    let backend = BACKEND.create(ensemble.system())?;
+    let mut eq = ensemble.equilibrium(seed, backend)?;
+    let thermal = ThermalLoad {
+        force,
+        kt,
+        max_steps: None,
+    };
+    let run = run_lifetime(&mut eq, thermal, dynamics, &mut ensemble.noise(seed))?;
+    match run.fate {
+        Fate::Ruptured {
+            lifetime,
+            log_lifetime,
+        } => Ok((
+            LifetimeSample {
+                strength,
+                force,
+                lifetime,
+                log_lifetime,
+                thermal_breaks: run.thermal_breaks,
+            },
+            eq,
+        )),
+        other => Err(ValidationError::Unexpected(format!(
+            "sample {index} at F0 = {force}, k_BT = {kt} did not rupture: {other:?}"
+        ))),
+    }
+}
