@@ -33,12 +33,12 @@ impl Profile {
     pub fn quick() -> Self {
         Self {
             name: "quick",
-            elastic_side: 32,
-            elastic_runs: 30,
-            lifetime_side: 24,
-            lifetime_runs: 48,
+            elastic_side: 40,
+            elastic_runs: 40,
+            lifetime_side: 32,
+            lifetime_runs: 64,
             targets: vec![0.5, 1.25, 2.0, 2.75],
-            distribution_runs: 120,
+            distribution_runs: 160,
             precursor_runs: 10,
             defect_sides: vec![8, 16, 32, 64],
             dynamics_runs: 200,

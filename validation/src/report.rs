@@ -36,7 +36,9 @@ pub struct Report {
 
 fn number(v: f64) -> String {
     let a = v.abs();
-    if v == 0.0 {
+    if !v.is_finite() {
+        "undefined".into()
+    } else if v == 0.0 {
         "0".into()
     } else if (1e-3..1e5).contains(&a) {
         format!("{v:.4}")

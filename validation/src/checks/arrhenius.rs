@@ -1,7 +1,12 @@
 //! Checks 3–5 and 8 (Figs. 2, 3, 4 and Section 5's homogenisation): the lifetime law
 //! `τ = τ0 exp(g(Φ)(F_c − F0)²/(2E k_BT))`, from one set of lifetime runs.
 //!
-//! Loads: each run's `F0` is set from its own network's `F_c` and `E` so that its
+//! Ensemble: one fixed porosity pattern per porosity (the same at every temperature),
+//! only the noise redrawn. With redrawn patterns `⟨τ⟩` is dominated by rare long-lived
+//! samples (a relative standard error near 100% at 160 runs was measured), so the
+//! thermal law is measured where `⟨τ⟩` converges; Fig. 5 shows both ensembles.
+//!
+//! Loads: each run's `F0` is set from its network's `F_c` and `E` so that its
 //! `x = (F_c − F0)²/(2E k_BT)` hits a target (`Load::Target`). The targets per
 //! temperature are the profile's `x` values up to half of `⟨F_c⟩²/(2⟨E⟩k_BT)` (so
 //! `F0 ≳ 0.3 F_c`; see `usable_targets`); the points then span ≥ 2 decades of `⟨τ⟩`
@@ -18,7 +23,8 @@ use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::{LinearFit, Summary, weighted_least_squares};
 use thermofrac_model::{Dynamics, Pattern};
 
-/// Master seed of the lifetime runs (series `k` uses `sample_seed(SEED, k)`).
+/// Master seed of the lifetime runs (porosity Φ uses `sample_seed(SEED, round(1000 Φ))`,
+/// so every temperature sees the same pattern).
 const SEED: u64 = 3_001;
 /// Master seed of the homogenised networks.
 const HOMOGENEOUS_SEED: u64 = 8_001;
@@ -43,6 +49,8 @@ struct Point {
     target: f64,
     tau: Summary,
     clamped: usize,
+    /// Mean `F_c` of the runs' networks (the pattern's own with a fixed pattern).
+    critical_force: f64,
 }
 
 impl Point {
@@ -125,6 +133,8 @@ fn measure(
                     target,
                     tau: Summary::of(&chunk.iter().map(|s| s.lifetime).collect::<Vec<_>>()),
                     clamped: chunk.iter().filter(|s| s.force == 0.0).count(),
+                    critical_force: chunk.iter().map(|s| s.strength.critical_force).sum::<f64>()
+                        / chunk.len() as f64,
                 })
                 .collect()
         })
@@ -165,12 +175,17 @@ pub fn run(
     }
     let mut specs = Vec::new();
     let mut targets = Vec::new();
-    for (k, &(phi, kt)) in pairs.iter().enumerate() {
+    for &(phi, kt) in &pairs {
         let ts = usable_targets(profile, baseline, phi, kt)?;
         specs.push((
             phi,
             kt,
-            sampling::ensemble(&lattice, phi, sample_seed(SEED, k as u64), Pattern::Redrawn)?,
+            sampling::ensemble(
+                &lattice,
+                phi,
+                sample_seed(SEED, (1000.0 * phi).round() as u64),
+                Pattern::Fixed,
+            )?,
         ));
         targets.push(ts);
     }
@@ -188,10 +203,12 @@ pub fn run(
         });
     }
     let ensemble = format!(
-        "Porosity pattern redrawn per run, {side}×{side} periodic, event-driven dynamics; each \
-         run's F0 from its own F_c and E so that (F_c − F0)²/(2E k_BT) equals the point's \
-         target; {runs} runs per point; ⟨τ⟩ ± standard error, fitted as ln⟨τ⟩ (σ = \
-         stderr/⟨τ⟩).",
+        "One fixed {side}×{side} periodic porosity pattern per porosity (the same at every \
+         temperature), noise redrawn; event-driven dynamics; F0 from the pattern's own F_c \
+         and E so that (F_c − F0)²/(2E k_BT) equals the point's target; {runs} runs per \
+         point; ⟨τ⟩ ± standard error, fitted as ln⟨τ⟩ (σ = stderr/⟨τ⟩). (With patterns \
+         redrawn per run ⟨τ⟩ is dominated by rare long-lived samples and does not converge \
+         at this sample size; Fig. 5 shows both ensembles.)",
         side = profile.lifetime_side,
         runs = profile.lifetime_runs
     );
@@ -206,7 +223,7 @@ pub fn run(
     let (r, f) = fig4(profile, &lines, law, &ensemble);
     results.push(r);
     figures.push(f);
-    let (r, f) = homogenisation(profile, runner, baseline, &lattice, &lines)?;
+    let (r, f) = homogenisation(profile, runner, &lattice, &lines)?;
     results.push(r);
     figures.push(f);
     Ok((results, figures))
@@ -544,15 +561,11 @@ fn fig3(lines: &[Line], ensemble: &str) -> (Vec<CheckResult>, Vec<Figure>, Optio
                         "Consistent with the paper.".to_string()
                     } else {
                         format!(
-                            "The model as specified does not give the paper's law: g rises \
-                             {} with Φ than 0.75(27.6Φ + 1); the paper's loads, averaging and \
-                             boundaries are not given, and here F0 is set from each sample's \
-                             own F_c.",
-                            if chi < PAPER_CHI {
-                                "more slowly"
-                            } else {
-                                "faster"
-                            }
+                            "The model as specified does not give the paper's law: intercept \
+                             γ = {a:.2} against 0.75 and slope γχ = {b:.1} against {:.1}; the \
+                             paper's loads, averaging and boundaries are not given, and here F0 \
+                             is set from each sample's own F_c.",
+                            PAPER_GAMMA * PAPER_CHI
                         )
                     }
                 ),
@@ -688,7 +701,6 @@ fn fig4(
 fn homogenisation(
     profile: &Profile,
     runner: &Runner,
-    baseline: &Baseline,
     lattice: &std::sync::Arc<thermofrac_model::Lattice>,
     lines: &[Line],
 ) -> Result<(CheckResult, Figure), ValidationError> {
@@ -701,7 +713,7 @@ fn homogenisation(
             .iter()
             .find(|l| l.porosity == phi && l.kt == kt)
             .ok_or_else(|| ValidationError::Unexpected(format!("no lifetime line at Φ = {phi}")))?;
-        let threshold = baseline.at(phi)?.critical_force.mean;
+        let threshold = line.points[0].critical_force;
         specs.push((
             phi,
             kt,
@@ -740,9 +752,9 @@ fn homogenisation(
             gp,
             gpe,
         ));
-        let threshold = baseline.at(phi)?.critical_force.mean;
+        let threshold = p.points[0].critical_force;
         measurements.push(Measurement::new(
-            format!("g homogenised, f_c = ⟨F_c⟩ = {threshold:.3}"),
+            format!("g homogenised, f_c = F_c = {threshold:.3}"),
             None,
             gh,
             ghe,
@@ -752,10 +764,24 @@ fn homogenisation(
             Some("≈ 0"),
             rms,
         ));
+        let (h_lo, h_hi) = h.iter().fold((f64::MAX, f64::MIN), |(a, b), q| {
+            (a.min(q.tau.mean), b.max(q.tau.mean))
+        });
         notes.push(format!(
-            "Φ = {:.0}%: g {gp:.2} (porous) vs {gh:.2} (homogenised), porous lifetimes {mean_ratio:.2}× \
-             the homogenised ones on average (rms Δln τ {rms:.2})",
-            100.0 * phi
+            "Φ = {:.0}%: g {gp:.2} (porous) vs {} (homogenised; its ⟨τ⟩ runs from {h_lo:.3} \
+             to {h_hi:.3} steps{}), porous lifetimes {mean_ratio:.3e}× the homogenised ones on \
+             average (rms Δln τ {rms:.2})",
+            100.0 * phi,
+            if gh.is_finite() {
+                format!("{gh:.2}")
+            } else {
+                "no slope".into()
+            },
+            if h_hi <= 1.0 {
+                ": every run fails in its first step"
+            } else {
+                ""
+            }
         ));
         for (points, (label, c)) in [
             (&p.points, ("porous", 2 * k)),
@@ -787,7 +813,7 @@ fn homogenisation(
              same lifetime law (Section 5).",
             &format!(
                 "Porous: the Fig. 3 runs at k_BT = 0.01. Homogenised: one intact {side}×{side} \
-                 network (E = 1) with every threshold ⟨F_c⟩(Φ) of the baseline, noise redrawn, \
+                 network (E = 1) with every threshold equal to the porous pattern's F_c, noise redrawn, \
                  {runs} runs per point at the same targets.",
                 side = profile.lifetime_side,
                 runs = profile.lifetime_runs

@@ -1,0 +1,78 @@
+//! A whole validation run on a tiny profile: it finishes, writes every file, and its
+//! results do not depend on the thread count.
+
+use std::path::PathBuf;
+use thermofrac_validation::{Profile, Verdict, run};
+
+fn tiny() -> Profile {
+    Profile {
+        name: "tiny",
+        elastic_side: 10,
+        elastic_runs: 6,
+        lifetime_side: 10,
+        lifetime_runs: 8,
+        targets: vec![0.5, 1.0, 1.5, 2.0],
+        distribution_runs: 12,
+        precursor_runs: 3,
+        defect_sides: vec![8, 16],
+        dynamics_runs: 30,
+    }
+}
+
+fn out_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "thermofrac-validation-{tag}-{}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
+    let (one, two) = (out_dir("one"), out_dir("two"));
+    let a = run(&tiny(), Some(1), &one).unwrap();
+    let b = run(&tiny(), Some(2), &two).unwrap();
+    a.write(&one).unwrap();
+    // Exact anchors hold at any size.
+    for id in ["anchor-intact", "anchor-defect"] {
+        let check = a.checks.iter().find(|c| c.id == id).unwrap();
+        assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
+    }
+    // Every check and figure is there, and the numbers agree bit for bit across threads.
+    assert_eq!(a.checks.len(), 13);
+    for (x, y) in a.checks.iter().zip(&b.checks) {
+        assert_eq!(x.id, y.id);
+        assert_eq!(x.verdict, y.verdict, "{}", x.id);
+        for (m, n) in x.measurements.iter().zip(&y.measurements) {
+            assert_eq!(
+                m.value.to_bits(),
+                n.value.to_bits(),
+                "{}: {}",
+                x.id,
+                m.quantity
+            );
+        }
+    }
+    let report = std::fs::read_to_string(one.join("report.md")).unwrap();
+    for check in &a.checks {
+        assert!(report.contains(&format!("## {}", check.id)));
+    }
+    for figure in &a.figures {
+        for ext in ["svg", "png"] {
+            let path = one.join(format!("{}.{ext}", figure.name));
+            let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+            assert!(size > 1000, "{} is missing or empty", path.display());
+        }
+        assert!(
+            report.contains(&format!("({}.png)", figure.name)),
+            "{} not embedded",
+            figure.name
+        );
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
+    assert_eq!(json["checks"].as_array().unwrap().len(), 13);
+    let _ = std::fs::remove_dir_all(&one);
+    let _ = std::fs::remove_dir_all(&two);
+}
