@@ -363,3 +363,35 @@ fn draw_panel<DB: DrawingBackend>(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_show_values_not_logarithms() {
+        assert_eq!(tick(false, 0.25), "0.25");
+        assert_eq!(tick(true, 2.0), "100");
+        assert_eq!(tick(true, 8.0), "1.0e8");
+        assert_eq!(tick(false, 0.0), "0");
+    }
+
+    #[test]
+    fn log_axes_drop_non_positive_values_and_ranges_cover_error_bars() {
+        assert_eq!(Axis::log("x").map(0.0), None);
+        assert_eq!(Axis::log("x").map(100.0), Some(2.0));
+        let panel = Panel {
+            title: String::new(),
+            x: Axis::linear("x"),
+            y: Axis::linear("y"),
+            series: vec![Series::points(
+                "",
+                vec![(0.0, 1.0), (1.0, 2.0)],
+                Some(vec![0.5, 0.5]),
+                0,
+            )],
+        };
+        let ((x0, x1), (y0, y1)) = ranges(&panel);
+        assert!(x0 < 0.0 && x1 > 1.0 && y0 < 0.5 && y1 > 2.5);
+    }
+}

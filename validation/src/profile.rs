@@ -16,6 +16,9 @@ pub struct Profile {
     pub lifetime_side: usize,
     /// Runs per lifetime point (Figs. 2–4 and homogenisation).
     pub lifetime_runs: usize,
+    /// Relative standard error of `⟨τ⟩` to reach per point by topping up runs
+    /// (`None`: no top-up).
+    pub lifetime_stderr: Option<f64>,
     /// Targets of `(F_c − F0)²/(2E k_BT)` per temperature and porosity.
     pub targets: Vec<f64>,
     /// Runs per porosity and ensemble in Fig. 5.
@@ -37,6 +40,7 @@ impl Profile {
             elastic_runs: 40,
             lifetime_side: 32,
             lifetime_runs: 64,
+            lifetime_stderr: None,
             targets: vec![0.5, 1.25, 2.0, 2.75],
             distribution_runs: 160,
             precursor_runs: 10,
@@ -53,6 +57,8 @@ impl Profile {
             elastic_runs: 100,
             lifetime_side: 50,
             lifetime_runs: 160,
+            // Under the 5%, with room for the scatter of the CV estimate itself.
+            lifetime_stderr: Some(0.045),
             targets: vec![0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
             distribution_runs: 400,
             precursor_runs: 20,

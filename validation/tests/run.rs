@@ -11,6 +11,7 @@ fn tiny() -> Profile {
         elastic_runs: 6,
         lifetime_side: 10,
         lifetime_runs: 8,
+        lifetime_stderr: Some(0.2),
         targets: vec![0.5, 1.0, 1.5, 2.0],
         distribution_runs: 12,
         precursor_runs: 3,

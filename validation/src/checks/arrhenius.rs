@@ -96,7 +96,16 @@ fn fit_points(points: &[Point]) -> Option<LinearFit> {
     weighted_least_squares(&design, &y, &s)
 }
 
-/// Runs `runs` lifetimes per target of each `(Φ, k_BT, ensemble)`: the points per spec.
+/// Sample indices of target `t` start at `t · INDEX_STRIDE`, so top-up runs never
+/// reuse another target's samples.
+const INDEX_STRIDE: u64 = 1 << 32;
+/// A point is topped up to at most this many times the profile's runs.
+const MAX_TOP_UP: usize = 4;
+
+/// Runs lifetimes at each `(Φ, k_BT, ensemble)` and target: `profile.lifetime_runs`
+/// per point, then, when the profile asks for a relative standard error of `⟨τ⟩`, more
+/// runs for the points that miss it (the count from their measured CV, capped at
+/// `MAX_TOP_UP` times). Deterministic: the top-up depends only on the first runs.
 fn measure(
     profile: &Profile,
     runner: &Runner,
@@ -105,30 +114,53 @@ fn measure(
     targets: &[Vec<f64>],
 ) -> Result<Vec<Vec<Point>>, ValidationError> {
     let runs = profile.lifetime_runs;
-    let mut jobs = Vec::new();
-    for (k, ts) in targets.iter().enumerate() {
-        for (t, _) in ts.iter().enumerate() {
-            for r in 0..runs {
-                jobs.push((k, t, (t * runs + r) as u64));
+    let keys: Vec<(usize, usize)> = targets
+        .iter()
+        .enumerate()
+        .flat_map(|(k, ts)| (0..ts.len()).map(move |t| (k, t)))
+        .collect();
+    let run_jobs = |label: &str, jobs: &[(usize, usize, u64)]| {
+        runner.run(label, jobs, |&(k, t, i)| {
+            let (_, kt, ensemble) = &specs[k];
+            sampling::lifetime(
+                ensemble,
+                i,
+                Load::Target(targets[k][t]),
+                *kt,
+                Dynamics::Event,
+            )
+        })
+    };
+    let index = |t: usize, r: usize| t as u64 * INDEX_STRIDE + r as u64;
+    let jobs: Vec<(usize, usize, u64)> = keys
+        .iter()
+        .flat_map(|&(k, t)| (0..runs).map(move |r| (k, t, index(t, r))))
+        .collect();
+    let first = run_jobs(what, &jobs)?;
+    let mut per_point: Vec<Vec<sampling::LifetimeSample>> =
+        first.chunks(runs).map(<[_]>::to_vec).collect();
+    if let Some(goal) = profile.lifetime_stderr {
+        let mut extra = Vec::new();
+        for (p, &(k, t)) in keys.iter().enumerate() {
+            let taus: Vec<f64> = per_point[p].iter().map(|s| s.lifetime).collect();
+            let s = Summary::of(&taus);
+            let needed = ((s.std / s.mean / goal).powi(2).ceil() as usize).min(MAX_TOP_UP * runs);
+            extra.extend((runs..needed).map(|r| (p, (k, t, index(t, r)))));
+        }
+        if !extra.is_empty() {
+            let jobs: Vec<(usize, usize, u64)> = extra.iter().map(|e| e.1).collect();
+            let more = run_jobs(&format!("{what} (top-up)"), &jobs)?;
+            for ((p, _), sample) in extra.iter().zip(more) {
+                per_point[*p].push(sample);
             }
         }
     }
-    let samples = runner.run(what, &jobs, |&(k, t, i)| {
-        let (_, kt, ensemble) = &specs[k];
-        sampling::lifetime(
-            ensemble,
-            i,
-            Load::Target(targets[k][t]),
-            *kt,
-            Dynamics::Event,
-        )
-    })?;
-    let mut chunks = samples.chunks(runs);
+    let mut points = per_point.iter();
     Ok(targets
         .iter()
         .map(|ts| {
             ts.iter()
-                .zip(chunks.by_ref())
+                .zip(points.by_ref())
                 .map(|(&target, chunk)| Point {
                     target,
                     tau: Summary::of(&chunk.iter().map(|s| s.lifetime).collect::<Vec<_>>()),
@@ -836,4 +868,50 @@ fn homogenisation(
         ),
         figure,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn consistency_uses_three_sigma_or_ten_percent() {
+        // Weighted mean of equal-error values is their mean.
+        let (mean, err, ok) = consistent(&[(1.0, 0.1), (1.2, 0.1)]);
+        assert!((mean - 1.1).abs() < 1e-12 && (err - 0.1 / 2f64.sqrt()).abs() < 1e-12);
+        assert!(ok);
+        // 10% apart with tiny errors: within the 10% tolerance of the mean.
+        assert!(consistent(&[(1.0, 1e-3), (1.09, 1e-3)]).2);
+        // 30% apart with tiny errors: inconsistent.
+        assert!(!consistent(&[(1.0, 1e-3), (1.3, 1e-3)]).2);
+    }
+
+    #[test]
+    fn lines_report_slope_and_span() {
+        let point = |target: f64, ln_tau: f64| Point {
+            target,
+            tau: Summary {
+                mean: ln_tau.exp(),
+                std: 0.0,
+                stderr: 0.05 * ln_tau.exp(),
+                n: 100,
+            },
+            clamped: 0,
+            critical_force: 0.4,
+        };
+        // ln⟨τ⟩ = 1 + 3x exactly.
+        let points: Vec<Point> = [0.5, 1.0, 2.0]
+            .iter()
+            .map(|&x| point(x, 1.0 + 3.0 * x))
+            .collect();
+        let fit = fit_points(&points).unwrap();
+        let line = Line {
+            porosity: 0.1,
+            kt: 0.01,
+            points,
+            fit,
+        };
+        assert!((line.g().0 - 3.0).abs() < 1e-12);
+        assert!((line.decades() - 4.5 / std::f64::consts::LN_10).abs() < 1e-12);
+    }
 }
