@@ -47,12 +47,13 @@ pub fn breaking_sequence(ensemble: &Ensemble, seed: u64) -> Vec<usize> {
 }
 
 /// Backends benchmarked at side `side`: the dense reference only where it is
-/// reasonable, CG and the refactoring baseline up to 128.
+/// reasonable, the CG variants and the refactoring baseline up to 128.
 pub fn backends_for(side: usize) -> Vec<BackendKind> {
     let mut kinds = vec![BackendKind::Cholesky];
     if side <= 128 {
         kinds.push(BackendKind::CholeskyRefactor);
         kinds.push(BackendKind::Cg);
+        kinds.push(BackendKind::CgCholesky);
     }
     if side <= 32 {
         kinds.push(BackendKind::DenseLu);

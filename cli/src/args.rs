@@ -48,8 +48,10 @@ pub enum BackendArg {
     Auto,
     /// Dense LU (reference; at most 4000 unknowns).
     DenseLu,
-    /// Preconditioned conjugate gradient.
+    /// Jacobi-preconditioned conjugate gradient.
     Cg,
+    /// Conjugate gradient preconditioned by the last full Cholesky factor.
+    CgCholesky,
     /// Sparse Cholesky with rank-1 updates.
     Cholesky,
     /// Sparse Cholesky refactored after every change (baseline).
@@ -62,6 +64,7 @@ impl From<BackendArg> for BackendKind {
             BackendArg::Auto => BackendKind::Auto,
             BackendArg::DenseLu => BackendKind::DenseLu,
             BackendArg::Cg => BackendKind::Cg,
+            BackendArg::CgCholesky => BackendKind::CgCholesky,
             BackendArg::Cholesky => BackendKind::Cholesky,
             BackendArg::CholeskyRefactor => BackendKind::CholeskyRefactor,
         }

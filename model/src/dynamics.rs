@@ -177,6 +177,24 @@ fn run_stepped<R: Rng + ?Sized>(
     }
 }
 
+/// `ln` of the largest ratio `p_s / p_max` a skipped spring may have: below
+/// `e^{−50} ≈ 2e-22`, so even a million skipped springs change the total hazard by less
+/// than its rounding error, and a skipped spring's chance to join a broken set is
+/// below the resolution of the uniform draws (2^-53).
+const NEGLIGIBLE_LN_RATIO: f64 = 50.0;
+
+/// The margin `z = (f_c − |f|)/σ` beyond which a spring's breaking probability is
+/// negligible next to that of the spring with the least margin `least`. For `z ≥ 0`,
+/// `p_s ≤ 2Q(z) ≤ e^{−z²/2}`, and `p_max ≥ Q(z_min) ≥ φ(z_min)/(1 + z_min)` (with
+/// `z_min` clamped at 0, where `Q = 1/2`), so a margin with
+/// `z² ≥ z_min² + 2(50 + ln √(2π) + ln(1 + z_min))` has `p_s/p_max ≤ e^{−50}`. The hazard
+/// pass then evaluates only the springs that matter.
+fn negligible_margin(least: f64) -> f64 {
+    let z = least.max(0.0);
+    let ln_sqrt_2pi = 0.5 * (2.0 * std::f64::consts::PI).ln();
+    (z * z + 2.0 * (NEGLIGIBLE_LN_RATIO + ln_sqrt_2pi + (1.0 + z).ln())).sqrt()
+}
+
 /// Per-candidate data of one event.
 struct Candidate {
     spring: SpringId,
@@ -199,9 +217,22 @@ fn run_event<R: Rng + ?Sized>(
     loop {
         let net = eq.network();
         let thresholds = net.thresholds();
+        let margin = |s: SpringId, f: f64| (thresholds.get(s) - (f * load.force).abs()) / sigma;
+        let cutoff = if sigma > 0.0 {
+            let least = eq
+                .unit_forces()
+                .iter()
+                .enumerate()
+                .filter(|&(s, _)| net.is_intact(s))
+                .map(|(s, &f)| margin(s, f))
+                .fold(f64::INFINITY, f64::min);
+            negligible_margin(least)
+        } else {
+            f64::INFINITY
+        };
         candidates.clear();
         for (s, &f) in eq.unit_forces().iter().enumerate() {
-            if !net.is_intact(s) {
+            if !net.is_intact(s) || margin(s, f) > cutoff {
                 continue;
             }
             let hazard = BreakHazard::new(f * load.force, thresholds.get(s), sigma);
@@ -267,6 +298,32 @@ fn run_event<R: Rng + ?Sized>(
                 lifetime: time,
                 log_lifetime: log_time,
             }));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn skipped_springs_are_negligible_next_to_the_weakest() {
+        // σ = 0.01, threshold 1: a spring with margin z carries f = 1 − 0.01 z > 0.
+        let sigma = 0.01;
+        let hazard = |z: f64| BreakHazard::new(1.0 - sigma * z, 1.0, sigma).ln_p;
+        for least in [-3.0, 0.0, 0.5, 2.0, 5.0, 10.0, 30.0] {
+            let cut = negligible_margin(least);
+            assert!(cut > least.max(0.0));
+            let ratio = hazard(cut) - hazard(least);
+            assert!(
+                ratio <= -NEGLIGIBLE_LN_RATIO,
+                "z_min = {least}: ln ratio {ratio}"
+            );
+            // …and the cut is not wasteful: within a few units of the bound.
+            assert!(
+                ratio > -NEGLIGIBLE_LN_RATIO - 8.0,
+                "z_min = {least}: ln ratio {ratio}"
+            );
         }
     }
 }

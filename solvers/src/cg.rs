@@ -1,5 +1,7 @@
-//! Preconditioned conjugate gradient over `sprs`.
+//! Preconditioned conjugate gradient over `sprs`: Jacobi (`cg`), or the last full
+//! Cholesky factor (`cg-cholesky`).
 
+use crate::cholesky::SparseCholesky;
 use sprs::CsMat;
 use std::sync::Arc;
 use std::time::Instant;
@@ -7,13 +9,30 @@ use thermofrac_model::{
     BackendReport, LinearBackend, Network, Removal, SolverError, SystemPattern,
 };
 
-/// Jacobi-preconditioned CG on the assembled `sprs` matrix, warm-started from the
-/// previous solution. Fails with [`SolverError::NotConverged`] rather than return an
-/// answer above its tolerance.
+/// Refactor the `cg-cholesky` preconditioner once a solve needs more iterations than
+/// this: each removal since the factor adds one to the rank of `M⁻¹K − I`, so the
+/// count grows by about one per break.
+pub const PRECONDITIONER_REFRESH_ITERATIONS: usize = 16;
+
+/// How CG preconditions.
+enum Preconditioner {
+    /// `diag(K)⁻¹`.
+    Jacobi(Vec<f64>),
+    /// The Cholesky factor of `K` as it was when last refactored.
+    LastFactor {
+        factor: Box<SparseCholesky>,
+        stale: bool,
+    },
+}
+
+/// Preconditioned CG on the assembled `sprs` matrix, warm-started from the previous
+/// solution. Fails with [`SolverError::NotConverged`] rather than return an answer
+/// above its tolerance.
 pub struct ConjugateGradient {
+    name: &'static str,
     pattern: Arc<SystemPattern>,
     matrix: CsMat<f64>,
-    inverse_diagonal: Vec<f64>,
+    preconditioner: Preconditioner,
     previous: Vec<f64>,
     tolerance: f64,
     max_iterations: usize,
@@ -24,13 +43,44 @@ pub struct ConjugateGradient {
 pub const CG_TOLERANCE: f64 = 1e-10;
 
 impl ConjugateGradient {
-    /// A CG backend with the default tolerance.
+    /// A Jacobi-preconditioned CG backend (`cg`) with the default tolerance.
     pub fn new(pattern: Arc<SystemPattern>) -> Self {
         Self::with_tolerance(pattern, CG_TOLERANCE)
     }
 
-    /// A CG backend with relative-residual tolerance `tolerance`.
+    /// A Jacobi-preconditioned CG backend with relative-residual tolerance `tolerance`.
     pub fn with_tolerance(pattern: Arc<SystemPattern>, tolerance: f64) -> Self {
+        let n = pattern.dofs();
+        Self::build(
+            "cg",
+            pattern,
+            Preconditioner::Jacobi(vec![1.0; n]),
+            tolerance,
+        )
+    }
+
+    /// CG preconditioned by the last full Cholesky factor (`cg-cholesky`): after `k`
+    /// removals since the factor it converges in about `k + 1` iterations; the factor
+    /// is refreshed when a solve needs more than [`PRECONDITIONER_REFRESH_ITERATIONS`].
+    pub fn with_last_factor(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
+        let factor = Box::new(SparseCholesky::refactoring(Arc::clone(&pattern))?);
+        Ok(Self::build(
+            "cg-cholesky",
+            pattern,
+            Preconditioner::LastFactor {
+                factor,
+                stale: true,
+            },
+            CG_TOLERANCE,
+        ))
+    }
+
+    fn build(
+        name: &'static str,
+        pattern: Arc<SystemPattern>,
+        preconditioner: Preconditioner,
+        tolerance: f64,
+    ) -> Self {
         let n = pattern.dofs();
         let matrix = CsMat::new_csc(
             (n, n),
@@ -39,14 +89,15 @@ impl ConjugateGradient {
             vec![0.0; pattern.nonzeros()],
         );
         Self {
+            name,
             report: BackendReport {
-                name: "cg",
+                name,
                 unknowns: n,
                 nonzeros: pattern.nonzeros(),
                 ..Default::default()
             },
             matrix,
-            inverse_diagonal: vec![1.0; n],
+            preconditioner,
             previous: vec![0.0; n],
             tolerance,
             max_iterations: 20 * n + 100,
@@ -54,13 +105,41 @@ impl ConjugateGradient {
         }
     }
 
-    fn assemble(&mut self, network: &Network) {
+    fn assemble(&mut self, network: &Network) -> Result<(), SolverError> {
         let start = Instant::now();
         self.pattern.assemble(network, self.matrix.data_mut());
-        for (d, inv) in self.inverse_diagonal.iter_mut().enumerate() {
-            *inv = 1.0 / self.matrix.get(d, d).copied().unwrap_or(1.0);
+        match &mut self.preconditioner {
+            Preconditioner::Jacobi(inverse_diagonal) => {
+                for (d, inv) in inverse_diagonal.iter_mut().enumerate() {
+                    *inv = 1.0 / self.matrix.get(d, d).copied().unwrap_or(1.0);
+                }
+            }
+            Preconditioner::LastFactor { factor, stale } => {
+                if *stale && network.is_spanning() {
+                    factor.load(network)?;
+                    *stale = false;
+                    self.report.factorisations += 1;
+                }
+            }
         }
         self.report.factor_time += start.elapsed();
+        Ok(())
+    }
+
+    /// `z = M⁻¹ r`.
+    fn precondition(&mut self, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
+        match &mut self.preconditioner {
+            Preconditioner::Jacobi(inverse_diagonal) => {
+                for ((z, r), d) in z.iter_mut().zip(r).zip(inverse_diagonal.iter()) {
+                    *z = r * d;
+                }
+                Ok(())
+            }
+            Preconditioner::LastFactor { factor, .. } => {
+                z.copy_from_slice(r);
+                factor.solve_in_place(z)
+            }
+        }
     }
 
     fn multiply(&self, x: &[f64], y: &mut [f64]) {
@@ -76,18 +155,20 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 impl LinearBackend for ConjugateGradient {
     fn name(&self) -> &'static str {
-        "cg"
+        self.name
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
         self.previous.fill(0.0);
         self.report = self.report.restarted();
-        self.assemble(network);
-        Ok(())
+        if let Preconditioner::LastFactor { stale, .. } = &mut self.preconditioner {
+            *stale = true;
+        }
+        self.assemble(network)
     }
 
     fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
-        self.assemble(network);
+        self.assemble(network)?;
         for &n in &removal.detached_nodes {
             self.previous[n] = 0.0;
         }
@@ -109,11 +190,8 @@ impl LinearBackend for ConjugateGradient {
         for (ri, bi) in r.iter_mut().zip(&b) {
             *ri = bi - *ri;
         }
-        let mut z: Vec<f64> = r
-            .iter()
-            .zip(&self.inverse_diagonal)
-            .map(|(r, d)| r * d)
-            .collect();
+        let mut z = vec![0.0; n];
+        self.precondition(&r, &mut z)?;
         let mut p = z.clone();
         let mut q = vec![0.0; n];
         let mut rz = dot(&r, &z);
@@ -123,7 +201,7 @@ impl LinearBackend for ConjugateGradient {
             if iterations == self.max_iterations || !residual.is_finite() {
                 self.report.iterations += iterations;
                 return Err(SolverError::NotConverged {
-                    backend: "cg",
+                    backend: self.name,
                     iterations,
                     residual,
                     tolerance: self.tolerance,
@@ -135,9 +213,7 @@ impl LinearBackend for ConjugateGradient {
                 x[i] += alpha * p[i];
                 r[i] -= alpha * q[i];
             }
-            for i in 0..n {
-                z[i] = r[i] * self.inverse_diagonal[i];
-            }
+            self.precondition(&r, &mut z)?;
             let rz_next = dot(&r, &z);
             let beta = rz_next / rz;
             rz = rz_next;
@@ -149,6 +225,9 @@ impl LinearBackend for ConjugateGradient {
         }
         displacement.copy_from_slice(&x);
         self.previous = x;
+        if let Preconditioner::LastFactor { stale, .. } = &mut self.preconditioner {
+            *stale = iterations > PRECONDITIONER_REFRESH_ITERATIONS;
+        }
         self.report.iterations += iterations;
         self.report.solves += 1;
         self.report.solve_time += start.elapsed();

@@ -182,6 +182,27 @@ impl SparseCholesky {
     }
 }
 
+impl SparseCholesky {
+    /// Overwrites `rhs` with `K⁻¹ rhs`: one forward and one backward triangular solve.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
+        if !self.factor_ready {
+            return Err(faer_error("no factor: the network was not loaded"));
+        }
+        let start = Instant::now();
+        let n = rhs.len();
+        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut self.workspace),
+        );
+        self.report.solves += 1;
+        self.report.solve_time += start.elapsed();
+        Ok(())
+    }
+}
+
 impl LinearBackend for SparseCholesky {
     fn name(&self) -> &'static str {
         self.name
@@ -220,23 +241,8 @@ impl LinearBackend for SparseCholesky {
         network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
-        if !self.factor_ready {
-            return Err(faer_error("no factor: the network was not loaded"));
-        }
-        let start = Instant::now();
-        let b = self.pattern.unit_load(network.lattice());
-        displacement.copy_from_slice(&b);
-        let n = displacement.len();
-        let rhs = MatMut::from_column_major_slice_mut(displacement, n, 1);
-        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut self.workspace),
-        );
-        self.report.solves += 1;
-        self.report.solve_time += start.elapsed();
-        Ok(())
+        displacement.copy_from_slice(&self.pattern.unit_load(network.lattice()));
+        self.solve_in_place(displacement)
     }
 
     fn report(&self) -> BackendReport {

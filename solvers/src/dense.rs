@@ -1,4 +1,5 @@
-//! Dense LU reference backend.
+//! Dense reference backend: nalgebra LU once, then Sherman–Morrison updates of the
+//! kept inverse as springs break.
 
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
@@ -11,12 +12,29 @@ use thermofrac_model::{
 /// 4·10¹⁰ flops, already seconds per factorisation.
 pub const DENSE_LIMIT: usize = 4000;
 
-/// nalgebra dense LU, refactored from the assembled matrix after every change.
+/// Refactor the inverse from the matrix after this many rank-1 modifications (each adds
+/// rounding of order `cond · ε`; the backend-agreement tests hold 1e-9 with it).
+pub const DENSE_REFRESH: usize = 256;
+
+/// A Sherman–Morrison denominator `1 + c wᵀA⁻¹w` below this (relative to 1) means the
+/// modified matrix is nearly singular in floating point: refactor instead.
+const MIN_DENOMINATOR: f64 = 1e-8;
+
+/// nalgebra dense LU inverted once per load; every break modifies the inverse by
+/// Sherman–Morrison in `O(n²)` instead of refactoring in `O(n³)`.
 pub struct DenseLu {
     pattern: Arc<SystemPattern>,
     values: Vec<f64>,
-    lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+    inverse: Option<DMatrix<f64>>,
+    since_refresh: usize,
     report: BackendReport,
+}
+
+fn singular() -> SolverError {
+    SolverError::Factorisation {
+        backend: "dense-lu",
+        reason: "singular matrix".into(),
+    }
 }
 
 impl DenseLu {
@@ -39,11 +57,12 @@ impl DenseLu {
                 ..Default::default()
             },
             pattern,
-            lu: None,
+            inverse: None,
+            since_refresh: 0,
         })
     }
 
-    fn factorise(&mut self, network: &Network) {
+    fn factorise(&mut self, network: &Network) -> Result<(), SolverError> {
         let start = Instant::now();
         self.pattern.assemble(network, &mut self.values);
         let n = self.pattern.dofs();
@@ -54,9 +73,28 @@ impl DenseLu {
                 dense[(row_idx[k], col)] = self.values[k];
             }
         }
-        self.lu = Some(dense.lu());
+        self.inverse = Some(dense.lu().try_inverse().ok_or_else(singular)?);
+        self.since_refresh = 0;
         self.report.factorisations += 1;
         self.report.factor_time += start.elapsed();
+        Ok(())
+    }
+
+    /// `A⁻¹ ← (A + c w wᵀ)⁻¹ = A⁻¹ − c (A⁻¹w)(A⁻¹w)ᵀ / (1 + c wᵀA⁻¹w)` for a sparse `w`
+    /// (`A⁻¹` symmetric). False when the denominator is too small to trust.
+    fn sherman_morrison(inverse: &mut DMatrix<f64>, c: f64, w: &[(usize, f64)]) -> bool {
+        let n = inverse.nrows();
+        let mut u = DVector::<f64>::zeros(n);
+        for &(d, wd) in w {
+            u.axpy(wd, &inverse.column(d), 1.0);
+        }
+        let wu: f64 = w.iter().map(|&(d, wd)| wd * u[d]).sum();
+        let denominator = 1.0 + c * wu;
+        if denominator.abs() < MIN_DENOMINATOR {
+            return false;
+        }
+        inverse.ger(-c / denominator, &u, &u, 1.0);
+        true
     }
 }
 
@@ -67,15 +105,43 @@ impl LinearBackend for DenseLu {
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
         self.report = self.report.restarted();
-        self.lu = None;
+        self.inverse = None;
         if network.is_spanning() {
-            self.factorise(network);
+            self.factorise(network)?;
         }
         Ok(())
     }
 
-    fn remove(&mut self, network: &Network, _removal: &Removal) -> Result<(), SolverError> {
-        self.factorise(network);
+    /// Grounds detached nodes (`+e_d e_dᵀ`) first, then removes each deactivated spring
+    /// (`−w wᵀ`, `w = e_a − e_b`), as the Cholesky updates do: every intermediate
+    /// matrix stays non-singular.
+    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
+        let modifications = removal.detached_nodes.len() + removal.deactivated_springs.len();
+        let Some(inverse) = self.inverse.as_mut() else {
+            return self.factorise(network);
+        };
+        if self.since_refresh + modifications > DENSE_REFRESH {
+            return self.factorise(network);
+        }
+        let start = Instant::now();
+        let mut ok = true;
+        for &d in &removal.detached_nodes {
+            ok = ok && Self::sherman_morrison(inverse, 1.0, &[(d, 1.0)]);
+        }
+        for &s in &removal.deactivated_springs {
+            let (a, b) = self.pattern.spring_dofs(s);
+            let w: Vec<(usize, f64)> = [(a, 1.0), (b, -1.0)]
+                .into_iter()
+                .filter_map(|(dof, sign)| dof.map(|d| (d, sign)))
+                .collect();
+            ok = ok && Self::sherman_morrison(inverse, -1.0, &w);
+        }
+        if !ok {
+            return self.factorise(network);
+        }
+        self.since_refresh += modifications;
+        self.report.updates += modifications;
+        self.report.update_time += start.elapsed();
         Ok(())
     }
 
@@ -85,15 +151,15 @@ impl LinearBackend for DenseLu {
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
         let start = Instant::now();
-        let lu = self.lu.as_ref().ok_or_else(|| SolverError::Factorisation {
-            backend: "dense-lu",
-            reason: "no factor: the network was not loaded".into(),
-        })?;
+        let inverse = self
+            .inverse
+            .as_ref()
+            .ok_or_else(|| SolverError::Factorisation {
+                backend: "dense-lu",
+                reason: "no factor: the network was not loaded".into(),
+            })?;
         let b = DVector::from_vec(self.pattern.unit_load(network.lattice()));
-        let x = lu.solve(&b).ok_or_else(|| SolverError::Factorisation {
-            backend: "dense-lu",
-            reason: "singular matrix".into(),
-        })?;
+        let x = inverse * b;
         displacement.copy_from_slice(x.as_slice());
         self.report.solves += 1;
         self.report.solve_time += start.elapsed();

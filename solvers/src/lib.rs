@@ -1,9 +1,12 @@
 //! Interchangeable linear-solver backends for the thermofrac stiffness system.
 //!
-//! - [`DenseLu`] (`dense-lu`): nalgebra dense LU, refactored after every change — the
-//!   naive reference, limited to [`DENSE_LIMIT`] unknowns.
+//! - [`DenseLu`] (`dense-lu`): nalgebra dense LU inverted once, then Sherman–Morrison
+//!   updates of the inverse per break — the dense reference, limited to
+//!   [`DENSE_LIMIT`] unknowns.
 //! - [`ConjugateGradient`] (`cg`): Jacobi-preconditioned conjugate gradient over a
-//!   `sprs` matrix, warm-started from the previous solution.
+//!   `sprs` matrix, warm-started from the previous solution;
+//!   [`ConjugateGradient::with_last_factor`] (`cg-cholesky`) preconditions with the
+//!   last full Cholesky factor instead.
 //! - [`SparseCholesky`] (`cholesky`): faer sparse Cholesky; the symbolic analysis
 //!   (AMD ordering, elimination tree) is done once per lattice pattern, and as springs
 //!   break the simplicial factor is modified by rank-1 downdates (and updates that
@@ -33,8 +36,10 @@ pub enum BackendKind {
     Auto,
     /// Dense LU (nalgebra).
     DenseLu,
-    /// Preconditioned conjugate gradient (sprs).
+    /// Jacobi-preconditioned conjugate gradient (sprs).
     Cg,
+    /// Conjugate gradient preconditioned by the last full Cholesky factor.
+    CgCholesky,
     /// Sparse Cholesky (faer) with rank-1 updates.
     Cholesky,
     /// Sparse Cholesky (faer) refactored after every change.
@@ -43,9 +48,10 @@ pub enum BackendKind {
 
 impl BackendKind {
     /// Every concrete backend.
-    pub const CONCRETE: [BackendKind; 4] = [
+    pub const CONCRETE: [BackendKind; 5] = [
         BackendKind::DenseLu,
         BackendKind::Cg,
+        BackendKind::CgCholesky,
         BackendKind::Cholesky,
         BackendKind::CholeskyRefactor,
     ];
@@ -56,6 +62,7 @@ impl BackendKind {
             BackendKind::Auto => "auto",
             BackendKind::DenseLu => "dense-lu",
             BackendKind::Cg => "cg",
+            BackendKind::CgCholesky => "cg-cholesky",
             BackendKind::Cholesky => "cholesky",
             BackendKind::CholeskyRefactor => "cholesky-refactor",
         }
@@ -66,9 +73,12 @@ impl BackendKind {
         match self {
             BackendKind::Auto => "picks from the problem size: cholesky at every size measured",
             BackendKind::DenseLu => {
-                "nalgebra dense LU per change; reference, at most 4000 unknowns"
+                "nalgebra dense LU inverse, Sherman–Morrison per break; at most 4000 unknowns"
             }
             BackendKind::Cg => "Jacobi-preconditioned CG over sprs, warm start, residual 1e-10",
+            BackendKind::CgCholesky => {
+                "CG preconditioned by the last full Cholesky factor, refreshed past 16 iterations"
+            }
             BackendKind::Cholesky => {
                 "faer sparse Cholesky, analysis once, rank-1 downdates per break"
             }
@@ -100,6 +110,9 @@ impl BackendKind {
         Ok(match self.resolve(pattern.dofs()) {
             BackendKind::DenseLu => Box::new(DenseLu::new(Arc::clone(pattern))?),
             BackendKind::Cg => Box::new(ConjugateGradient::new(Arc::clone(pattern))),
+            BackendKind::CgCholesky => {
+                Box::new(ConjugateGradient::with_last_factor(Arc::clone(pattern))?)
+            }
             BackendKind::Cholesky | BackendKind::Auto => {
                 Box::new(SparseCholesky::new(Arc::clone(pattern))?)
             }

@@ -58,7 +58,7 @@ impl Profile {
             lifetime_side: 50,
             lifetime_runs: 160,
             // Under the 5%, with room for the scatter of the CV estimate itself.
-            lifetime_stderr: Some(0.045),
+            lifetime_stderr: Some(0.04),
             targets: vec![0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
             distribution_runs: 400,
             precursor_runs: 20,

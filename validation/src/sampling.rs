@@ -6,6 +6,7 @@ use crate::ValidationError;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::sync::Arc;
+use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
     Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, Pattern, Strength,
     ThermalLoad, Thresholds, critical_force, run_lifetime,
@@ -87,6 +88,20 @@ pub fn ensemble(
     Ensemble::homogeneous(Arc::clone(lattice), porosity, seed, pattern)
         .map(Arc::new)
         .map_err(|e| ValidationError::Setup(e.to_string()))
+}
+
+/// One redrawn-pattern ensemble per porosity, porosity `k` with master seed
+/// `sample_seed(seed, k)`.
+pub fn ensembles(
+    lattice: &Arc<Lattice>,
+    porosities: impl IntoIterator<Item = f64>,
+    seed: u64,
+) -> Result<Vec<Arc<Ensemble>>, ValidationError> {
+    porosities
+        .into_iter()
+        .enumerate()
+        .map(|(k, p)| ensemble(lattice, p, sample_seed(seed, k as u64), Pattern::Redrawn))
+        .collect()
 }
 
 /// Intact networks whose every threshold is `threshold` (the homogenised medium).

@@ -78,6 +78,27 @@ impl Line {
         (self.fit.params[1], self.fit.error(1))
     }
 
+    /// Markers with error bars and the fitted line, against `x_axis(target)`.
+    fn series(&self, label: &str, colour: usize, x_axis: impl Fn(f64) -> f64) -> [Series; 2] {
+        let (x0, x1) = (
+            self.points[0].target,
+            self.points[self.points.len() - 1].target,
+        );
+        let fitted = |x: f64| (x_axis(x), self.fit.predict(&[1.0, x]).exp());
+        [
+            Series::points(
+                label,
+                self.points
+                    .iter()
+                    .map(|p| (x_axis(p.target), p.tau.mean))
+                    .collect(),
+                Some(self.points.iter().map(|p| p.tau.stderr).collect()),
+                colour,
+            ),
+            Series::line("", vec![fitted(x0), fitted(x1)], colour),
+        ]
+    }
+
     fn decades(&self) -> f64 {
         let ln: Vec<f64> = self.points.iter().map(Point::ln_tau).collect();
         let (lo, hi) = ln
@@ -99,13 +120,15 @@ fn fit_points(points: &[Point]) -> Option<LinearFit> {
 /// Sample indices of target `t` start at `t · INDEX_STRIDE`, so top-up runs never
 /// reuse another target's samples.
 const INDEX_STRIDE: u64 = 1 << 32;
-/// A point is topped up to at most this many times the profile's runs.
-const MAX_TOP_UP: usize = 4;
+/// A point is topped up to at most this many times the profile's runs…
+const MAX_TOP_UP: usize = 8;
+/// … in at most this many rounds.
+const TOP_UP_ROUNDS: usize = 3;
 
 /// Runs lifetimes at each `(Φ, k_BT, ensemble)` and target: `profile.lifetime_runs`
 /// per point, then, when the profile asks for a relative standard error of `⟨τ⟩`, more
 /// runs for the points that miss it (the count from their measured CV, capped at
-/// `MAX_TOP_UP` times). Deterministic: the top-up depends only on the first runs.
+/// `MAX_TOP_UP` times). Deterministic: each round depends only on the runs before it.
 fn measure(
     profile: &Profile,
     runner: &Runner,
@@ -140,16 +163,21 @@ fn measure(
     let mut per_point: Vec<Vec<sampling::LifetimeSample>> =
         first.chunks(runs).map(<[_]>::to_vec).collect();
     if let Some(goal) = profile.lifetime_stderr {
-        let mut extra = Vec::new();
-        for (p, &(k, t)) in keys.iter().enumerate() {
-            let taus: Vec<f64> = per_point[p].iter().map(|s| s.lifetime).collect();
-            let s = Summary::of(&taus);
-            let needed = ((s.std / s.mean / goal).powi(2).ceil() as usize).min(MAX_TOP_UP * runs);
-            extra.extend((runs..needed).map(|r| (p, (k, t, index(t, r)))));
-        }
-        if !extra.is_empty() {
+        // The CV estimate moves as runs are added, so top up in rounds.
+        for round in 1..=TOP_UP_ROUNDS {
+            let mut extra = Vec::new();
+            for (p, &(k, t)) in keys.iter().enumerate() {
+                let have = per_point[p].len();
+                let s = Summary::of(&per_point[p].iter().map(|s| s.lifetime).collect::<Vec<_>>());
+                let needed =
+                    ((s.std / s.mean / goal).powi(2).ceil() as usize).min(MAX_TOP_UP * runs);
+                extra.extend((have..needed).map(|r| (p, (k, t, index(t, r)))));
+            }
+            if extra.is_empty() {
+                break;
+            }
             let jobs: Vec<(usize, usize, u64)> = extra.iter().map(|e| e.1).collect();
-            let more = run_jobs(&format!("{what} (top-up)"), &jobs)?;
+            let more = run_jobs(&format!("{what} (top-up {round})"), &jobs)?;
             for ((p, _), sample) in extra.iter().zip(more) {
                 per_point[*p].push(sample);
             }
@@ -302,28 +330,7 @@ fn fig2(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>) {
             Some("≥ 2"),
             line.decades(),
         ));
-        let y = |x: f64| 2.0 * line.kt * x;
-        series_a.push(Series::points(
-            &format!("k_BT = {}", line.kt),
-            line.points
-                .iter()
-                .map(|p| (y(p.target), p.tau.mean))
-                .collect(),
-            Some(line.points.iter().map(|p| p.tau.stderr).collect()),
-            c,
-        ));
-        let (x0, x1) = (
-            line.points[0].target,
-            line.points[line.points.len() - 1].target,
-        );
-        series_a.push(Series::line(
-            "",
-            vec![
-                (y(x0), line.fit.predict(&[1.0, x0]).exp()),
-                (y(x1), line.fit.predict(&[1.0, x1]).exp()),
-            ],
-            c,
-        ));
+        series_a.extend(line.series(&format!("k_BT = {}", line.kt), c, |x| 2.0 * line.kt * x));
     }
     let (g_mean, g_err, same) = consistent(&gs);
     // Fig. 2b: α = g · (1/(2k_BT)), a line through the origin.
@@ -443,24 +450,7 @@ fn fig3(lines: &[Line], ensemble: &str) -> (Vec<CheckResult>, Vec<Figure>, Optio
             g,
             ge,
         ));
-        series_a.push(Series::points(
-            &format!("Φ = {:.0}%", 100.0 * phi),
-            line.points.iter().map(|p| (p.target, p.tau.mean)).collect(),
-            Some(line.points.iter().map(|p| p.tau.stderr).collect()),
-            c,
-        ));
-        let (x0, x1) = (
-            line.points[0].target,
-            line.points[line.points.len() - 1].target,
-        );
-        series_a.push(Series::line(
-            "",
-            vec![
-                (x0, line.fit.predict(&[1.0, x0]).exp()),
-                (x1, line.fit.predict(&[1.0, x1]).exp()),
-            ],
-            c,
-        ));
+        series_a.extend(line.series(&format!("Φ = {:.0}%", 100.0 * phi), c, |x| x));
     }
     // Fig. 3b: g(Φ) at each temperature; T-independence per porosity.
     let mut series_b = Vec::new();

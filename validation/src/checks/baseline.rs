@@ -4,8 +4,6 @@
 use crate::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
-use thermofrac_model::Pattern;
-use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::Summary;
 
 /// Master seed of the baseline (porosity `k` uses `sample_seed(SEED, k)`).
@@ -34,13 +32,7 @@ impl Baseline {
     /// Measures `F_c` and `E` over `profile.elastic_runs` redrawn patterns per porosity.
     pub fn measure(profile: &Profile, runner: &Runner) -> Result<Self, ValidationError> {
         let lattice = sampling::square(profile.lifetime_side)?;
-        let ensembles = POROSITIES
-            .iter()
-            .enumerate()
-            .map(|(k, &p)| {
-                sampling::ensemble(&lattice, p, sample_seed(SEED, k as u64), Pattern::Redrawn)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
         let runs = profile.elastic_runs;
         let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
             .flat_map(|k| (0..runs as u64).map(move |i| (k, i)))

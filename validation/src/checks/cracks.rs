@@ -6,8 +6,7 @@ use crate::ValidationError;
 use crate::figure::{Axis, Figure, Panel, Series, Style};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
-use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{Dynamics, Network, Orientation, Pattern, Terminal};
+use thermofrac_model::{Dynamics, Network, Orientation, Terminal};
 
 /// Master seed (porosity `k` uses `sample_seed(SEED, k)`).
 const SEED: u64 = 10_001;
@@ -20,13 +19,7 @@ const TARGET: f64 = 2.0;
 /// Runs one thermal sample per porosity and draws it.
 pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let lattice = sampling::square(profile.lifetime_side)?;
-    let ensembles = POROSITIES
-        .iter()
-        .enumerate()
-        .map(|(k, &p)| {
-            sampling::ensemble(&lattice, p, sample_seed(SEED, k as u64), Pattern::Redrawn)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let jobs: Vec<usize> = (0..POROSITIES.len()).collect();
     let runs = runner.run("crack pictures", &jobs, |&k| {
         let initial = ensembles[k]

@@ -7,8 +7,6 @@ use crate::check::{Measurement, Verdict};
 use crate::figure::{Axis, Figure, Panel, Series};
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
-use thermofrac_model::Pattern;
-use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::{Summary, weighted_least_squares};
 
 /// Master seed of Fig. 1 (porosity `k` uses `sample_seed(SEED, k)`).
@@ -21,15 +19,7 @@ const EMT_RANGE: f64 = 0.2;
 /// Runs Fig. 1a and 1b.
 pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let lattice = sampling::square(profile.elastic_side)?;
-    let mut ensembles = Vec::new();
-    for (k, &phi) in POROSITIES.iter().enumerate() {
-        ensembles.push(sampling::ensemble(
-            &lattice,
-            phi,
-            sample_seed(SEED, k as u64),
-            Pattern::Redrawn,
-        )?);
-    }
+    let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
         .flat_map(|k| (0..profile.elastic_runs as u64).map(move |i| (k, i)))
         .collect();

@@ -8,9 +8,8 @@ use crate::check::{Measurement, Verdict};
 use crate::figure::{Axis, Figure, Panel, Series};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
-use thermofrac_model::rng::sample_seed;
+use thermofrac_model::Dynamics;
 use thermofrac_model::stats::{Summary, spearman};
-use thermofrac_model::{Dynamics, Pattern};
 
 /// Master seed (curve `k` uses `sample_seed(SEED, k)`).
 const SEED: u64 = 7_001;
@@ -29,8 +28,8 @@ pub fn run(
     let runs = profile.precursor_runs;
     let mut loads = Vec::new();
     let mut notes = Vec::new();
-    let mut ensembles = Vec::new();
-    for (k, &(phi, paper_force)) in CURVES.iter().enumerate() {
+    let ensembles = sampling::ensembles(&lattice, CURVES.iter().map(|c| c.0), SEED)?;
+    for &(phi, paper_force) in &CURVES {
         let b = baseline.at(phi)?;
         // Subcritical for ~98% of the redrawn samples: ⟨F_c⟩ − 2σ(F_c).
         let limit = b.critical_force.mean - 2.0 * b.critical_force.std;
@@ -49,12 +48,6 @@ pub fn run(
             used
         };
         loads.push(force);
-        ensembles.push(sampling::ensemble(
-            &lattice,
-            phi,
-            sample_seed(SEED, k as u64),
-            Pattern::Redrawn,
-        )?);
     }
     let jobs: Vec<(usize, usize, u64)> = (0..CURVES.len())
         .flat_map(|k| {
