@@ -59,6 +59,16 @@ pub struct Network {
     spanning: bool,
     absent_at_start: usize,
     intact_count: usize,
+    search: Search,
+}
+
+/// Scratch of the local connectivity search in [`Network::break_springs`]: a stamp per
+/// node (`2 · generation + side`) and the two frontiers.
+#[derive(Debug, Clone, Default)]
+struct Search {
+    stamp: Vec<u64>,
+    generation: u64,
+    frontier: [Vec<usize>; 2],
 }
 
 impl Network {
@@ -89,6 +99,7 @@ impl Network {
             spanning: false,
             absent_at_start: n - intact_count,
             intact_count,
+            search: Search::default(),
         };
         network.update_connectivity();
         Ok(network)
@@ -144,9 +155,13 @@ impl Network {
     }
 
     /// Breaks the given springs (each must be intact) and updates connectivity.
+    ///
+    /// When the two ends of every broken spring are still joined by intact springs
+    /// (found by a local search from both ends, the usual case), no cluster changed
+    /// and only the broken springs leave the system; otherwise the clusters are
+    /// recomputed.
     pub fn break_springs(&mut self, springs: &[SpringId]) -> Removal {
         let was_active_spring = self.active_spring.clone();
-        let was_active_node = self.active_node.clone();
         for &s in springs {
             debug_assert!(self.intact[s], "spring {s} broken twice");
             if self.intact[s] {
@@ -154,6 +169,30 @@ impl Network {
                 self.intact_count -= 1;
             }
         }
+        let lattice = Arc::clone(&self.lattice);
+        let unchanged = !self.spanning
+            || springs.iter().all(|&s| {
+                let spring = lattice.spring(s);
+                self.still_joined(spring.lower, spring.upper)
+            });
+        if unchanged {
+            let mut deactivated_springs: Vec<SpringId> = springs
+                .iter()
+                .copied()
+                .filter(|&s| was_active_spring[s])
+                .collect();
+            deactivated_springs.sort_unstable();
+            deactivated_springs.dedup();
+            for &s in &deactivated_springs {
+                self.active_spring[s] = false;
+            }
+            return Removal {
+                broken: springs.to_vec(),
+                deactivated_springs,
+                detached_nodes: Vec::new(),
+            };
+        }
+        let was_active_node = self.active_node.clone();
         self.update_connectivity();
         let deactivated_springs = (0..self.intact.len())
             .filter(|&s| was_active_spring[s] && !self.active_spring[s])
@@ -165,6 +204,86 @@ impl Network {
             broken: springs.to_vec(),
             deactivated_springs,
             detached_nodes,
+        }
+    }
+
+    /// Whether the ends `a` and `b` of a removed spring are still joined: two free nodes
+    /// by a path of intact springs through free nodes, a node and a bar by its cluster
+    /// still touching that bar. Then no cluster and no contact changed. Searches from
+    /// both ends in turn, one node at a time, and stops when the searches meet or one
+    /// has exhausted its cluster, so it costs about the smaller of the two sides.
+    fn still_joined(&mut self, a: Terminal, b: Terminal) -> bool {
+        if !matches!(a, Terminal::Node(_)) && !matches!(b, Terminal::Node(_)) {
+            return false;
+        }
+        let lattice = Arc::clone(&self.lattice);
+        let search = &mut self.search;
+        if search.stamp.len() != lattice.node_count() {
+            search.stamp = vec![0; lattice.node_count()];
+        }
+        search.generation += 1;
+        let mark = |side: usize| 2 * search.generation + side as u64;
+        // Bars reached per side: (bottom, top).
+        let mut bars = [(false, false); 2];
+        let mut heads = [0usize; 2];
+        for (side, t) in [a, b].into_iter().enumerate() {
+            search.frontier[side].clear();
+            match t {
+                Terminal::Node(n) => {
+                    search.stamp[n] = mark(side);
+                    search.frontier[side].push(n);
+                }
+                Terminal::Bottom => bars[side].0 = true,
+                Terminal::Top => bars[side].1 = true,
+            }
+        }
+        // Clusters are of free nodes: two node ends are joined only through free nodes
+        // (a bar reached by both would join different clusters). A bar end is joined
+        // when the node end's cluster still touches that bar.
+        let shares_bar = |bars: &[(bool, bool); 2]| {
+            let bar_end = !matches!(a, Terminal::Node(_)) || !matches!(b, Terminal::Node(_));
+            bar_end && ((bars[0].0 && bars[1].0) || (bars[0].1 && bars[1].1))
+        };
+        loop {
+            for side in 0..2 {
+                let other = 1 - side;
+                // A bar end alone has nothing to expand: it waits for the other side.
+                if search.frontier[side].is_empty() && !matches!([a, b][side], Terminal::Node(_)) {
+                    continue;
+                }
+                let Some(&n) = search.frontier[side].get(heads[side]) else {
+                    return false;
+                };
+                heads[side] += 1;
+                for &s in lattice.incident(n) {
+                    if !self.intact[s] {
+                        continue;
+                    }
+                    let spring = lattice.spring(s);
+                    let next = if spring.lower == Terminal::Node(n) {
+                        spring.upper
+                    } else {
+                        spring.lower
+                    };
+                    match next {
+                        Terminal::Bottom => bars[side].0 = true,
+                        Terminal::Top => bars[side].1 = true,
+                        Terminal::Node(m) => {
+                            let stamp = search.stamp[m];
+                            if stamp == mark(other) {
+                                return true;
+                            }
+                            if stamp != mark(side) {
+                                search.stamp[m] = mark(side);
+                                search.frontier[side].push(m);
+                            }
+                        }
+                    }
+                }
+                if shares_bar(&bars) {
+                    return true;
+                }
+            }
         }
     }
 
@@ -241,6 +360,53 @@ mod tests {
         let lattice = Arc::new(Lattice::square(width, height, LateralBoundary::Free).unwrap());
         let thresholds = Arc::new(Thresholds::homogeneous(lattice.spring_count(), 1.0).unwrap());
         Network::new(lattice, thresholds, absent).unwrap()
+    }
+
+    #[test]
+    fn local_search_gives_the_same_clusters_as_recomputing() {
+        use rand::{Rng, SeedableRng};
+        for (w, h, lateral) in [
+            (6, 5, LateralBoundary::Free),
+            (8, 8, LateralBoundary::Periodic),
+        ] {
+            let lattice = Arc::new(Lattice::square(w, h, lateral).unwrap());
+            let thresholds =
+                Arc::new(Thresholds::homogeneous(lattice.spring_count(), 1.0).unwrap());
+            for seed in 0..20 {
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+                let mut net =
+                    Network::new(Arc::clone(&lattice), Arc::clone(&thresholds), &[]).unwrap();
+                while net.intact_count() > 0 {
+                    let intact: Vec<SpringId> = (0..lattice.spring_count())
+                        .filter(|&s| net.is_intact(s))
+                        .collect();
+                    let batch: Vec<SpringId> = if rng.random_bool(0.2) && intact.len() > 2 {
+                        vec![intact[0], intact[intact.len() - 1]]
+                    } else {
+                        vec![intact[rng.random_range(0..intact.len())]]
+                    };
+                    let before = net.clone();
+                    let removal = net.break_springs(&batch);
+                    let absent: Vec<SpringId> = (0..lattice.spring_count())
+                        .filter(|&s| !net.is_intact(s))
+                        .collect();
+                    let fresh =
+                        Network::new(Arc::clone(&lattice), Arc::clone(&thresholds), &absent)
+                            .unwrap();
+                    assert_eq!(net.active_spring, fresh.active_spring, "seed {seed}");
+                    assert_eq!(net.active_node, fresh.active_node, "seed {seed}");
+                    assert_eq!(net.spanning, fresh.spanning, "seed {seed}");
+                    let deactivated: Vec<SpringId> = (0..lattice.spring_count())
+                        .filter(|&s| before.active_spring[s] && !fresh.active_spring[s])
+                        .collect();
+                    assert_eq!(removal.deactivated_springs, deactivated, "seed {seed}");
+                    let detached: Vec<usize> = (0..lattice.node_count())
+                        .filter(|&n| before.active_node[n] && !fresh.active_node[n])
+                        .collect();
+                    assert_eq!(removal.detached_nodes, detached, "seed {seed}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -1,0 +1,351 @@
+//! The backend report (`cargo xtask bench-report`): a short self-timed comparison, not
+//! criterion. Each `(backend, L)` is measured in its own process (so its peak memory is
+//! its own): the per-break cost along the sample's quasi-static breaking sequence, a
+//! whole `F_c` run where feasible, and — with the Cholesky factor of the same network —
+//! the floor, one forward and one backward triangular solve.
+
+use crate::{ensemble, equilibrium, spanning_seed};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use thermofrac_model::{
+    Dynamics, Fate, LinearBackend, ThermalLoad, critical_force, most_loaded_spring, run_lifetime,
+};
+use thermofrac_solvers::{BackendKind, SparseCholesky};
+
+/// Sizes of the default report.
+pub const DEFAULT_SIZES: [usize; 7] = [16, 32, 64, 100, 128, 256, 512];
+/// At most this many breaks are timed per `(backend, L)`…
+const MAX_BREAKS: usize = 200;
+/// … and no more than this much time is spent on them (at least 3 breaks).
+const BREAK_BUDGET: Duration = Duration::from_secs(3);
+/// The floor is the mean of this many triangular solves.
+const FLOOR_REPEATS: usize = 20;
+
+/// One `(backend, L)` measurement.
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+pub struct Row {
+    /// Backend name.
+    pub backend: String,
+    /// Lattice side.
+    pub side: usize,
+    /// Unknowns of the linear system.
+    pub unknowns: usize,
+    /// Breaks timed.
+    pub breaks: usize,
+    /// Wall time per break: choosing the spring, updating connectivity and the backend,
+    /// and re-solving.
+    pub per_break_seconds: f64,
+    /// The backend's share of it (remove + solve).
+    pub backend_per_break_seconds: f64,
+    /// One forward + backward triangular solve with the Cholesky factor of the same
+    /// network (measured in the `cholesky` row only).
+    pub floor_seconds: Option<f64>,
+    /// A whole `F_c` run, where feasible.
+    pub strength_seconds: Option<f64>,
+    /// Peak resident memory of the measuring process (Linux), bytes.
+    pub peak_memory_bytes: Option<u64>,
+}
+
+/// Largest side at which a whole `F_c` run of `kind` is timed.
+fn strength_limit(kind: BackendKind) -> usize {
+    match kind {
+        BackendKind::DenseLu => 32,
+        BackendKind::Cg | BackendKind::CgCholesky => 128,
+        BackendKind::CholeskyRefactor => 256,
+        _ => usize::MAX,
+    }
+}
+
+/// Largest side at which `kind` is measured at all.
+pub fn size_limit(kind: BackendKind) -> usize {
+    match kind {
+        BackendKind::DenseLu => 48,
+        BackendKind::Cg | BackendKind::CgCholesky => 256,
+        _ => usize::MAX,
+    }
+}
+
+fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+fn backend_seconds(r: &thermofrac_model::BackendReport) -> f64 {
+    (r.factor_time + r.update_time + r.solve_time).as_secs_f64()
+}
+
+/// Measures `kind` at side `side` (run in a process of its own by the report).
+pub fn measure(kind: BackendKind, side: usize) -> Row {
+    let ens = ensemble(side);
+    let seed = spanning_seed(&ens);
+    // Per break, along the quasi-static sequence chosen by this backend's own forces.
+    let mut eq = equilibrium(&ens, seed, kind);
+    let unknowns = ens.system().dofs();
+    let before = backend_seconds(&eq.backend_report());
+    let start = Instant::now();
+    let mut breaks = 0;
+    while breaks < MAX_BREAKS && (breaks < 3 || start.elapsed() < BREAK_BUDGET) {
+        let Some((spring, _)) = most_loaded_spring(&eq) else {
+            break;
+        };
+        eq.break_springs(&[spring]).expect("solvable");
+        breaks += 1;
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let backend = backend_seconds(&eq.backend_report()) - before;
+    // The triangular solves cost the same on any network of the pattern (the factor's
+    // structure is fixed): timed on the unbroken sample.
+    let floor_seconds = (kind == BackendKind::Cholesky)
+        .then(|| floor(&ens, &ens.network(seed).expect("the spanning sample")));
+    let strength_seconds = (side <= strength_limit(kind)).then(|| {
+        let mut eq = equilibrium(&ens, seed, kind);
+        let start = Instant::now();
+        critical_force(&mut eq).expect("solvable");
+        start.elapsed().as_secs_f64()
+    });
+    Row {
+        backend: kind.name().into(),
+        side,
+        unknowns,
+        breaks,
+        per_break_seconds: elapsed / breaks.max(1) as f64,
+        backend_per_break_seconds: backend / breaks.max(1) as f64,
+        floor_seconds,
+        strength_seconds,
+        peak_memory_bytes: peak_memory(),
+    }
+}
+
+/// Mean time of one forward + backward solve with the Cholesky factor of `network`.
+fn floor(ens: &thermofrac_model::Ensemble, network: &thermofrac_model::Network) -> f64 {
+    let mut factor = SparseCholesky::new(Arc::clone(ens.system())).expect("factor");
+    factor.load(network).expect("factorisable");
+    let mut rhs = ens.system().unit_load(network.lattice());
+    let start = Instant::now();
+    for _ in 0..FLOOR_REPEATS {
+        factor.solve_in_place(&mut rhs).expect("solvable");
+    }
+    start.elapsed().as_secs_f64() / FLOOR_REPEATS as f64
+}
+
+/// Event-driven against stepped dynamics on the same L = 50 samples at `k_BT = 0.005`,
+/// with `F0` set so that `⟨τ⟩` is about 10⁵ steps.
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+pub struct DynamicsComparison {
+    /// The load used.
+    pub force: f64,
+    /// Samples timed with each dynamics.
+    pub samples: usize,
+    /// Mean lifetime of the timed samples (event-driven).
+    pub mean_lifetime: f64,
+    /// Wall time per sample, event-driven.
+    pub event_seconds: f64,
+    /// Wall time per sample, stepped.
+    pub stepped_seconds: f64,
+}
+
+/// Runs the dynamics comparison (`samples` samples each).
+pub fn compare_dynamics(samples: usize) -> DynamicsComparison {
+    let ens = ensemble(50);
+    let kt = 0.005;
+    let run = |force: f64, index: u64, dynamics: Dynamics| {
+        let seed = ens.sample_seed(index);
+        let mut eq = equilibrium(&ens, seed, BackendKind::Cholesky);
+        let load = ThermalLoad {
+            force,
+            kt,
+            max_steps: None,
+        };
+        let start = Instant::now();
+        let out = run_lifetime(&mut eq, load, dynamics, &mut ens.noise(seed)).expect("solvable");
+        let tau = match out.fate {
+            Fate::Ruptured { lifetime, .. } => lifetime,
+            _ => f64::INFINITY,
+        };
+        (tau, start.elapsed().as_secs_f64())
+    };
+    // Bisect F0 on the event-driven mean of 16 samples until ln⟨τ⟩ ≈ ln 10⁵.
+    let mean_tau = |force: f64| {
+        (0..16)
+            .map(|i| run(force, i, Dynamics::Event).0)
+            .sum::<f64>()
+            / 16.0
+    };
+    let (mut lo, mut hi) = (0.05, 0.6);
+    for _ in 0..25 {
+        let mid = 0.5 * (lo + hi);
+        if mean_tau(mid) > 1e5 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let force = 0.5 * (lo + hi);
+    let (mut tau, mut event, mut stepped) = (0.0, 0.0, 0.0);
+    for i in 0..samples as u64 {
+        let (t, e) = run(force, i, Dynamics::Event);
+        tau += t;
+        event += e;
+        stepped += run(force, i, Dynamics::Stepped).1;
+    }
+    let n = samples as f64;
+    DynamicsComparison {
+        force,
+        samples,
+        mean_lifetime: tau / n,
+        event_seconds: event / n,
+        stepped_seconds: stepped / n,
+    }
+}
+
+/// The whole report.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// Every measurement.
+    pub rows: Vec<Row>,
+    /// The recommended backend per side: the fastest whole `F_c` run, else the
+    /// cheapest break.
+    pub recommended: Vec<(usize, String)>,
+    /// Event-driven vs stepped dynamics.
+    pub dynamics: DynamicsComparison,
+}
+
+/// Reference times per `F_c` run of a careful SciPy + CHOLMOD implementation that
+/// refactors per break, on this machine (from the performance issue, not measured
+/// here): L = 100 and L = 256 at Φ = 0.1.
+pub const SCIPY_REFERENCE: [(usize, f64); 2] = [(100, 1.0), (256, 29.0)];
+
+impl Report {
+    /// Assembles the report from the rows.
+    pub fn new(rows: Vec<Row>, dynamics: DynamicsComparison) -> Self {
+        let mut sides: Vec<usize> = rows.iter().map(|r| r.side).collect();
+        sides.dedup();
+        let recommended = sides
+            .iter()
+            .map(|&side| {
+                let at: Vec<&Row> = rows.iter().filter(|r| r.side == side).collect();
+                let by_strength =
+                    at.iter()
+                        .filter(|r| r.strength_seconds.is_some())
+                        .min_by(|a, b| {
+                            a.strength_seconds
+                                .partial_cmp(&b.strength_seconds)
+                                .expect("finite")
+                        });
+                let best = by_strength.or_else(|| {
+                    at.iter()
+                        .min_by(|a, b| a.per_break_seconds.total_cmp(&b.per_break_seconds))
+                });
+                (side, best.map_or_else(String::new, |r| r.backend.clone()))
+            })
+            .collect();
+        Self {
+            rows,
+            recommended,
+            dynamics,
+        }
+    }
+
+    fn at(&self, backend: &str, side: usize) -> Option<&Row> {
+        self.rows
+            .iter()
+            .find(|r| r.backend == backend && r.side == side)
+    }
+
+    /// The Markdown report.
+    pub fn markdown(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "# thermofrac backend report\n");
+        let _ = writeln!(
+            s,
+            "Periodic L × L networks at Φ = 0.1 (master seed 2026, first spanning sample), one \
+             thread, each (backend, L) in its own process. Per break: wall time of one \
+             quasi-static break (choose the spring, update connectivity and the backend, \
+             re-solve), mean over up to {MAX_BREAKS} breaks from the start of the sequence. \
+             Floor: one forward + backward triangular solve with the Cholesky factor of the \
+             same network. All ratios come from this run.\n"
+        );
+        let _ = writeln!(
+            s,
+            "| backend | L | unknowns | per break | backend share | ÷ floor | refactor ÷ this | F_c run | peak memory |\n|---|---|---|---|---|---|---|---|---|"
+        );
+        for r in &self.rows {
+            let floor = self.at("cholesky", r.side).and_then(|c| c.floor_seconds);
+            let refactor = self
+                .at("cholesky-refactor", r.side)
+                .map(|c| c.per_break_seconds);
+            let ratio = |x: Option<f64>| x.map_or("—".into(), |v| format!("{v:.2}"));
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                r.backend,
+                r.side,
+                r.unknowns,
+                seconds(r.per_break_seconds),
+                seconds(r.backend_per_break_seconds),
+                ratio(floor.map(|f| r.per_break_seconds / f)),
+                ratio(refactor.map(|f| f / r.per_break_seconds)),
+                r.strength_seconds.map_or("—".into(), seconds),
+                r.peak_memory_bytes
+                    .map_or("—".into(), |b| format!("{:.0} MB", b as f64 / 1e6)),
+            );
+        }
+        let _ = writeln!(s, "\nFloor (one triangular solve pair, cholesky factor):\n");
+        for r in self.rows.iter().filter(|r| r.floor_seconds.is_some()) {
+            let _ = writeln!(
+                s,
+                "- L = {}: {}",
+                r.side,
+                seconds(r.floor_seconds.unwrap_or(0.0))
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\nRecommended backend (fastest F_c run, else cheapest break):\n"
+        );
+        for (side, backend) in &self.recommended {
+            let _ = writeln!(s, "- L = {side}: `{backend}`");
+        }
+        let d = &self.dynamics;
+        let _ = writeln!(
+            s,
+            "\nEvent-driven vs stepped dynamics, L = 50, k_BT = 0.005, F0 = {:.4} (⟨τ⟩ ≈ 10⁵ \
+             steps; timed samples' mean τ = {:.3e}): {} per sample event-driven, {} stepped — \
+             {:.0}× faster.",
+            d.force,
+            d.mean_lifetime,
+            seconds(d.event_seconds),
+            seconds(d.stepped_seconds),
+            d.stepped_seconds / d.event_seconds
+        );
+        let _ = writeln!(
+            s,
+            "\nAgainst SciPy + CHOLMOD refactoring per break (reference times from the performance issue, this machine):\n"
+        );
+        for (side, reference) in SCIPY_REFERENCE {
+            if let Some(t) = self.at("cholesky", side).and_then(|r| r.strength_seconds) {
+                let _ = writeln!(
+                    s,
+                    "- L = {side}: cholesky F_c run {} vs {reference} s — {:.1}× faster",
+                    seconds(t),
+                    reference / t
+                );
+            }
+        }
+        s
+    }
+}
+
+fn seconds(v: f64) -> String {
+    if v >= 1.0 {
+        format!("{v:.2} s")
+    } else if v >= 1e-3 {
+        format!("{:.2} ms", v * 1e3)
+    } else {
+        format!("{:.1} µs", v * 1e6)
+    }
+}
