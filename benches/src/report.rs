@@ -9,6 +9,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+use thermofrac_model::normal::BreakHazard;
 use thermofrac_model::{
     Dynamics, Fate, LinearBackend, ThermalLoad, critical_force, most_loaded_spring, run_lifetime,
 };
@@ -20,7 +21,7 @@ pub const DEFAULT_SIZES: [usize; 7] = [16, 32, 64, 100, 128, 256, 512];
 const MAX_BREAKS: usize = 200;
 /// … and no more than this much time is spent on them (at least 3 breaks).
 const BREAK_BUDGET: Duration = Duration::from_secs(3);
-/// The floor is the mean of this many triangular solves.
+/// The floor is the median of this many triangular solves.
 const FLOOR_REPEATS: usize = 20;
 
 /// One `(backend, L)` measurement.
@@ -46,6 +47,9 @@ pub struct Row {
     pub strength_seconds: Option<f64>,
     /// Peak resident memory of the measuring process (Linux), bytes.
     pub peak_memory_bytes: Option<u64>,
+    /// One hazard pass of the event-driven dynamics over every intact spring (the
+    /// normal-tail evaluations, F0 = 0.3, k_BT = 0.01; measured in the `cholesky` row).
+    pub hazard_pass_seconds: Option<f64>,
 }
 
 /// Largest side at which a whole `F_c` run of `kind` is timed.
@@ -101,6 +105,10 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
     // structure is fixed): timed on the unbroken sample.
     let floor_seconds = (kind == BackendKind::Cholesky)
         .then(|| floor(&ens, &ens.network(seed).expect("the spanning sample")));
+    let hazard_pass_seconds = (kind == BackendKind::Cholesky).then(|| {
+        let eq = equilibrium(&ens, seed, kind);
+        hazard_pass(&eq, 0.3, 0.01)
+    });
     let strength_seconds = (side <= strength_limit(kind)).then(|| {
         let mut eq = equilibrium(&ens, seed, kind);
         let start = Instant::now();
@@ -117,19 +125,48 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
         floor_seconds,
         strength_seconds,
         peak_memory_bytes: peak_memory(),
+        hazard_pass_seconds,
     }
 }
 
-/// Mean time of one forward + backward solve with the Cholesky factor of `network`.
+/// Median time of evaluating the breaking hazard of every intact spring once.
+fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
+    let net = eq.network();
+    let sigma = kt.sqrt();
+    let mut times: Vec<f64> = (0..FLOOR_REPEATS)
+        .map(|_| {
+            let start = Instant::now();
+            let mut total = 0.0;
+            for (s, &f) in eq.unit_forces().iter().enumerate() {
+                if net.is_intact(s) {
+                    total += BreakHazard::new(f * force, net.thresholds().get(s), sigma).ln_p;
+                }
+            }
+            std::hint::black_box(total);
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[FLOOR_REPEATS / 2]
+}
+
+/// Median time of one forward + backward solve with the Cholesky factor of `network`
+/// (the median of [`FLOOR_REPEATS`] timed solves, after an untimed one: page faults and
+/// cold caches are not the floor).
 fn floor(ens: &thermofrac_model::Ensemble, network: &thermofrac_model::Network) -> f64 {
     let mut factor = SparseCholesky::new(Arc::clone(ens.system())).expect("factor");
     factor.load(network).expect("factorisable");
     let mut rhs = ens.system().unit_load(network.lattice());
-    let start = Instant::now();
-    for _ in 0..FLOOR_REPEATS {
-        factor.solve_in_place(&mut rhs).expect("solvable");
-    }
-    start.elapsed().as_secs_f64() / FLOOR_REPEATS as f64
+    factor.solve_in_place(&mut rhs).expect("solvable");
+    let mut times: Vec<f64> = (0..FLOOR_REPEATS)
+        .map(|_| {
+            let start = Instant::now();
+            factor.solve_in_place(&mut rhs).expect("solvable");
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[FLOOR_REPEATS / 2]
 }
 
 /// Event-driven against stepped dynamics on the same L = 50 samples at `k_BT = 0.005`,
@@ -294,13 +331,24 @@ impl Report {
                     .map_or("—".into(), |b| format!("{:.0} MB", b as f64 / 1e6)),
             );
         }
-        let _ = writeln!(s, "\nFloor (one triangular solve pair, cholesky factor):\n");
+        let _ = writeln!(
+            s,
+            "\nFloor (one triangular solve pair, cholesky factor) and one hazard pass over \
+             every intact spring (F0 = 0.3, k_BT = 0.01, where no spring is negligible), \
+             beside the cholesky per-break cost:\n"
+        );
+        let _ = writeln!(
+            s,
+            "| L | floor | hazard pass | cholesky per break |\n|---|---|---|---|"
+        );
         for r in self.rows.iter().filter(|r| r.floor_seconds.is_some()) {
             let _ = writeln!(
                 s,
-                "- L = {}: {}",
+                "| {} | {} | {} | {} |",
                 r.side,
-                seconds(r.floor_seconds.unwrap_or(0.0))
+                seconds(r.floor_seconds.unwrap_or(0.0)),
+                r.hazard_pass_seconds.map_or("—".into(), seconds),
+                seconds(r.per_break_seconds)
             );
         }
         let _ = writeln!(

@@ -62,6 +62,9 @@ pub fn ln_one_minus_exp_neg(ln_r: f64) -> f64 {
     (-(-ln_r.exp()).exp_m1()).ln()
 }
 
+/// Below this `ln p` (p < 1e-4), `ln r` comes from the series of `−ln(1 − p)/p`.
+const SERIES_LN_P: f64 = -9.210_340_371_976_184;
+
 /// Per-step breaking statistics of one spring with static force `force`, threshold
 /// `threshold` and noise standard deviation `sigma`:
 /// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)`, the probability that `|f + δ| > f_c`.
@@ -93,11 +96,27 @@ impl BreakHazard {
         }
         let a = (threshold - f) / sigma;
         let b = (threshold + f) / sigma;
-        let ln_qb = ln_upper_tail(b);
-        let ln_p = ln_add_exp(ln_upper_tail(a), ln_qb);
+        let ln_qa = ln_upper_tail(a);
+        // Q(b)/Q(a) ≤ exp(−(b² − a²)/2 + ln(1 + max(a, 0)) + ln √(π/2)) (from
+        // Q(b) ≤ e^{−b²/2}/2 and Q(a) ≥ φ(a)/(1 + a)); below e^{−40} it cannot change
+        // ln p, whose half-ulp exceeds 4e-18 once |ln p| ≥ 1/16. Skipping it halves the
+        // cost of the hazard pass for loaded springs.
+        let negligible_b =
+            ln_qa < -0.0625 && 0.5 * (b - a) * (b + a) - (1.0 + a.max(0.0)).ln() - 0.23 > 40.0;
+        let ln_qb = if negligible_b {
+            f64::NEG_INFINITY
+        } else {
+            ln_upper_tail(b)
+        };
+        let ln_p = ln_add_exp(ln_qa, ln_qb);
         let ln_r = if ln_p < -40.0 {
             // −ln(1 − p) = p (1 + p/2 + …) and p < 5e-18: equal in double precision.
             ln_p
+        } else if ln_p < SERIES_LN_P {
+            // −ln(1 − p)/p = 1 + p/2 + p²/3 + p³/4 + p⁴/5 + …; with p < 1e-4 the
+            // omitted terms are below 1e-20.
+            let p = ln_p.exp();
+            ln_p + (p * (0.5 + p * (1.0 / 3.0 + p * (0.25 + p * 0.2)))).ln_1p()
         } else {
             // 1 − p = Q(−a) − Q(b), and Q(b) < Q(−a) because b + a = 2 f_c/σ > 0.
             let ln_q_neg_a = ln_upper_tail(-a);
@@ -167,6 +186,26 @@ mod tests {
         assert_relative_eq!(over.ln_r.exp(), -(1.0 - p).ln(), max_relative = 1e-9);
         assert_eq!(BreakHazard::new(1.0, 1.0, 0.0).ln_p, f64::NEG_INFINITY);
         assert_eq!(BreakHazard::new(1.0 + 1e-12, 1.0, 0.0).ln_p, 0.0);
+    }
+
+    #[test]
+    fn hazard_shortcuts_match_the_full_formulas() {
+        // Reference: both tails always, and r = −ln(1 − p) as −log1p(−p), accurate for
+        // p well below 1 (where the series is used).
+        for sigma in [0.03, 0.1, 0.2] {
+            for k in 0..=120 {
+                let force = 1.2 * k as f64 / 120.0;
+                let (a, b) = ((1.0 - force) / sigma, (1.0 + force) / sigma);
+                let (ln_qa, ln_qb) = (ln_upper_tail(a), ln_upper_tail(b));
+                let ln_p = ln_add_exp(ln_qa, ln_qb);
+                let ln_r = (-(-ln_p.exp()).ln_1p()).ln();
+                let h = BreakHazard::new(force, 1.0, sigma);
+                assert_eq!(h.ln_p, ln_p, "σ = {sigma}, f = {force}");
+                if (-40.0..SERIES_LN_P).contains(&ln_p) {
+                    assert_relative_eq!(h.ln_r, ln_r, max_relative = 1e-15);
+                }
+            }
+        }
     }
 
     #[test]

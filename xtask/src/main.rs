@@ -126,7 +126,7 @@ fn bench_report(sizes: Option<Vec<usize>>, out: Option<PathBuf>) -> bool {
         }
     }
     eprintln!("bench-report: event-driven vs stepped dynamics at L = 50 …");
-    let report = report::Report::new(rows, report::compare_dynamics(2));
+    let report = report::Report::new(rows, report::compare_dynamics(3));
     let markdown = report.markdown();
     let written = std::fs::create_dir_all(&out)
         .and_then(|()| std::fs::write(out.join("report.md"), &markdown))
