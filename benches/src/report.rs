@@ -252,7 +252,7 @@ pub struct Report {
 }
 
 /// Reference times per `F_c` run of a careful SciPy + CHOLMOD implementation that
-/// refactors per break, on this machine (from the performance issue, not measured
+/// refactors per break, on this machine (given to the project, not measured
 /// here): L = 100 and L = 256 at Φ = 0.1.
 pub const SCIPY_REFERENCE: [(usize, f64); 2] = [(100, 1.0), (256, 29.0)];
 
@@ -372,7 +372,7 @@ impl Report {
         );
         let _ = writeln!(
             s,
-            "\nAgainst SciPy + CHOLMOD refactoring per break (reference times from the performance issue, this machine):\n"
+            "\nAgainst SciPy + CHOLMOD refactoring per break (reference times given for this machine, not measured here):\n"
         );
         for (side, reference) in SCIPY_REFERENCE {
             if let Some(t) = self.at("cholesky", side).and_then(|r| r.strength_seconds) {

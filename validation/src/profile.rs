@@ -57,7 +57,7 @@ impl Profile {
             elastic_runs: 100,
             lifetime_side: 50,
             lifetime_runs: 160,
-            // Under the 5%, with room for the scatter of the CV estimate itself.
+            // Under the 5% the full profile promises, with room for the scatter of the CV estimate.
             lifetime_stderr: Some(0.04),
             targets: vec![0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
             distribution_runs: 400,

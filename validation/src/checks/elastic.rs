@@ -93,7 +93,7 @@ fn modulus_check(modulus: &[Summary], ensemble: &str) -> (crate::CheckResult, Fi
             "fig1a",
             "E = (1 − 2Φ) E0 (Fig. 1a).",
             ensemble,
-            "|E/(1 − 2Φ) − 1| ≤ 2.5% for Φ ≤ 0.2 (the issue's bound; standard errors are \
+            "|E/(1 − 2Φ) − 1| ≤ 2.5% for Φ ≤ 0.2 (the required bound; standard errors are \
              ≤ 0.2%, so this measures the law, not noise). Beyond 0.2 the deviation is \
              reported: effective-medium theory is only approximate there.",
             measurements,
