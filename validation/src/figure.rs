@@ -250,6 +250,34 @@ fn bar_half_width(series: &Series) -> f64 {
     }
 }
 
+/// The corner of the plot with the fewest data points (upper right on ties), where
+/// the legend hides the least: each corner box is 40% wide and 35% high.
+fn legend_corner(panel: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let inside = |(x, y): (f64, f64), right: bool, upper: bool| {
+        let fx = (x - x0) / (x1 - x0);
+        let fy = (y - y0) / (y1 - y0);
+        (if right { fx > 0.6 } else { fx < 0.4 }) && (if upper { fy > 0.65 } else { fy < 0.35 })
+    };
+    let points: Vec<(f64, f64)> = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter_map(|&(x, y)| Some((panel.x.map(x)?, panel.y.map(y)?)))
+        .collect();
+    corners
+        .into_iter()
+        .min_by_key(|&(_, right, upper)| {
+            points.iter().filter(|&&p| inside(p, right, upper)).count()
+        })
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+}
+
 /// Tick label of a mapped coordinate.
 fn tick(log: bool, v: f64) -> String {
     let value = if log { 10f64.powf(v) } else { v };
@@ -358,7 +386,7 @@ fn draw_panel<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner(panel, (x0, x1), (y0, y1)))
             .draw()?;
     }
     Ok(())
