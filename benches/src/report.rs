@@ -397,3 +397,40 @@ fn seconds(v: f64) -> String {
         format!("{:.1} µs", v * 1e6)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_ratios_and_recommendation_on_a_small_lattice() {
+        let rows: Vec<Row> = BackendKind::CONCRETE
+            .iter()
+            .map(|&k| measure(k, 12))
+            .collect();
+        for r in &rows {
+            assert!(r.breaks >= 3 && r.per_break_seconds > 0.0, "{r:?}");
+            assert!(r.backend_per_break_seconds <= r.per_break_seconds, "{r:?}");
+            assert!(r.strength_seconds.is_some(), "{r:?}");
+            assert_eq!(r.floor_seconds.is_some(), r.backend == "cholesky");
+        }
+        let dynamics = DynamicsComparison {
+            force: 0.3,
+            samples: 1,
+            mean_lifetime: 1e5,
+            event_seconds: 0.01,
+            stepped_seconds: 10.0,
+        };
+        let report = Report::new(rows.clone(), dynamics);
+        let fastest = rows
+            .iter()
+            .min_by(|a, b| a.strength_seconds.partial_cmp(&b.strength_seconds).unwrap())
+            .unwrap();
+        assert_eq!(report.recommended, vec![(12, fastest.backend.clone())]);
+        let md = report.markdown();
+        for r in &rows {
+            assert!(md.contains(&format!("| {} | 12 |", r.backend)), "{md}");
+        }
+        assert!(md.contains("1000× faster"), "{md}");
+    }
+}
