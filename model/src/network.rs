@@ -161,7 +161,6 @@ impl Network {
     /// and only the broken springs leave the system; otherwise the clusters are
     /// recomputed.
     pub fn break_springs(&mut self, springs: &[SpringId]) -> Removal {
-        let was_active_spring = self.active_spring.clone();
         for &s in springs {
             debug_assert!(self.intact[s], "spring {s} broken twice");
             if self.intact[s] {
@@ -176,10 +175,11 @@ impl Network {
                 self.still_joined(spring.lower, spring.upper)
             });
         if unchanged {
+            // Marking springs broken does not touch the activity masks yet.
             let mut deactivated_springs: Vec<SpringId> = springs
                 .iter()
                 .copied()
-                .filter(|&s| was_active_spring[s])
+                .filter(|&s| self.active_spring[s])
                 .collect();
             deactivated_springs.sort_unstable();
             deactivated_springs.dedup();
@@ -192,6 +192,7 @@ impl Network {
                 detached_nodes: Vec::new(),
             };
         }
+        let was_active_spring = self.active_spring.clone();
         let was_active_node = self.active_node.clone();
         self.update_connectivity();
         let deactivated_springs = (0..self.intact.len())

@@ -136,16 +136,20 @@ pub fn strength(ensemble: &Ensemble, index: u64) -> Result<Strength, ValidationE
 pub enum Load {
     /// This `F0`.
     Absolute(f64),
-    /// `F0 = F_c − √(2 E k_BT x)` from the sample's own `F_c` and `E`, so that its
+    /// `F0 = F_c − √(2 E k_BT x)` from the sample network's `strength` (measured once by
+    /// the caller: with a fixed pattern it is the same for every sample), so that its
     /// `(F_c − F0)²/(2E k_BT)` is `x` (clamped at `F0 ≥ 0`).
-    Target(f64),
+    Target {
+        /// The target `x`.
+        x: f64,
+        /// `F_c` and `E` of the sample's network.
+        strength: Strength,
+    },
 }
 
-/// One thermal sample and the strength of its network.
+/// One thermal sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LifetimeSample {
-    /// The sample's own `F_c` and `E`.
-    pub strength: Strength,
     /// The applied `F0`.
     pub force: f64,
     /// `τ` (steps).
@@ -176,10 +180,9 @@ pub fn thermal_run(
     kt: f64,
     dynamics: Dynamics,
 ) -> Result<(LifetimeSample, Equilibrium), ValidationError> {
-    let strength = strength(ensemble, index)?;
     let force = match load {
         Load::Absolute(f) => f,
-        Load::Target(x) => {
+        Load::Target { x, strength } => {
             (strength.critical_force - (2.0 * strength.modulus * kt * x).sqrt()).max(0.0)
         }
     };
@@ -198,7 +201,6 @@ pub fn thermal_run(
             log_lifetime,
         } => Ok((
             LifetimeSample {
-                strength,
                 force,
                 lifetime,
                 log_lifetime,

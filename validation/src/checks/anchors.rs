@@ -175,6 +175,10 @@ fn dynamics(
     let lattice = sampling::square(side)?;
     let ensemble = sampling::ensemble(&lattice, porosity, DYNAMICS_SEED, Pattern::Fixed)?;
     let n = profile.dynamics_runs as u64;
+    let load = Load::Target {
+        x: target,
+        strength: sampling::strength(&ensemble, 0)?,
+    };
     let mut taus = Vec::new();
     for dynamics in [Dynamics::Stepped, Dynamics::Event] {
         let jobs: Vec<u64> = (0..n).collect();
@@ -187,7 +191,7 @@ fn dynamics(
             }
         );
         let samples = runner.run(&what, &jobs, |&i| {
-            sampling::lifetime(&ensemble, i, Load::Target(target), kt, dynamics)
+            sampling::lifetime(&ensemble, i, load, kt, dynamics)
         })?;
         taus.push(samples.iter().map(|s| s.lifetime).collect::<Vec<f64>>());
     }

@@ -49,7 +49,7 @@ struct Point {
     target: f64,
     tau: Summary,
     clamped: usize,
-    /// Mean `F_c` of the runs' networks (the pattern's own with a fixed pattern).
+    /// `F_c` of the line's fixed pattern.
     critical_force: f64,
 }
 
@@ -137,6 +137,18 @@ fn measure(
     targets: &[Vec<f64>],
 ) -> Result<Vec<Vec<Point>>, ValidationError> {
     let runs = profile.lifetime_runs;
+    // Every spec is one fixed pattern: its strength is measured once, not per run.
+    let strengths = specs
+        .iter()
+        .map(|(_, _, ensemble)| {
+            if ensemble.pattern() != Pattern::Fixed {
+                return Err(ValidationError::Unexpected(
+                    "lifetime lines need a fixed-pattern ensemble".into(),
+                ));
+            }
+            sampling::strength(ensemble, 0)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let keys: Vec<(usize, usize)> = targets
         .iter()
         .enumerate()
@@ -145,13 +157,11 @@ fn measure(
     let run_jobs = |label: &str, jobs: &[(usize, usize, u64)]| {
         runner.run(label, jobs, |&(k, t, i)| {
             let (_, kt, ensemble) = &specs[k];
-            sampling::lifetime(
-                ensemble,
-                i,
-                Load::Target(targets[k][t]),
-                *kt,
-                Dynamics::Event,
-            )
+            let load = Load::Target {
+                x: targets[k][t],
+                strength: strengths[k],
+            };
+            sampling::lifetime(ensemble, i, load, *kt, Dynamics::Event)
         })
     };
     let index = |t: usize, r: usize| t as u64 * INDEX_STRIDE + r as u64;
@@ -186,15 +196,15 @@ fn measure(
     let mut points = per_point.iter();
     Ok(targets
         .iter()
-        .map(|ts| {
+        .zip(&strengths)
+        .map(|(ts, strength)| {
             ts.iter()
                 .zip(points.by_ref())
                 .map(|(&target, chunk)| Point {
                     target,
                     tau: Summary::of(&chunk.iter().map(|s| s.lifetime).collect::<Vec<_>>()),
                     clamped: chunk.iter().filter(|s| s.force == 0.0).count(),
-                    critical_force: chunk.iter().map(|s| s.strength.critical_force).sum::<f64>()
-                        / chunk.len() as f64,
+                    critical_force: strength.critical_force,
                 })
                 .collect()
         })

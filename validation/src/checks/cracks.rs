@@ -25,8 +25,11 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
         let initial = ensembles[k]
             .network(ensembles[k].sample_seed(0))
             .map_err(thermofrac_model::SampleError::from)?;
-        let (sample, eq) =
-            sampling::thermal_run(&ensembles[k], 0, Load::Target(TARGET), KT, Dynamics::Event)?;
+        let load = Load::Target {
+            x: TARGET,
+            strength: sampling::strength(&ensembles[k], 0)?,
+        };
+        let (sample, eq) = sampling::thermal_run(&ensembles[k], 0, load, KT, Dynamics::Event)?;
         Ok((initial, eq.network().clone(), sample))
     })?;
     let figures = runs
