@@ -2,6 +2,9 @@
 //! with the flag's name and the allowed range, and exit code 2.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use crate::sweep::execute::Shard;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 use thermofrac_model::{Dynamics, LateralBoundary};
 use thermofrac_solvers::BackendKind;
 
@@ -28,6 +31,98 @@ pub enum Command {
     Lifetime(LifetimeArgs),
     /// List the linear-solver backends.
     Backends,
+    /// Parameter sweeps from a TOML plan into an SQLite store (resumable, shardable).
+    Sweep {
+        /// What to do.
+        #[command(subcommand)]
+        command: SweepCommand,
+    },
+}
+
+/// The `sweep` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Run a plan, or what of it is not yet stored, into its database.
+    Run(SweepRunArgs),
+    /// Show a database's plan, progress and runs.
+    Status {
+        /// The sweep database.
+        db: PathBuf,
+    },
+    /// Write a database's samples (or per-point summary) as CSV or JSON.
+    Export {
+        /// The sweep database.
+        db: PathBuf,
+        /// Output format (JSON holds the plan, the samples and the per-point summary).
+        #[arg(long, value_enum, default_value_t = ExportFormatArg::Csv)]
+        format: ExportFormatArg,
+        /// Write to this file instead of stdout.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// CSV: one row per point (mean, std, stderr) instead of one per sample.
+        #[arg(long)]
+        summary: bool,
+    },
+    /// Write an sbatch job-array script: one shard per task, each into its own database.
+    Slurm(SlurmArgs),
+    /// Merge shard databases of one plan into OUT (created if missing).
+    Merge {
+        /// The merged database.
+        out: PathBuf,
+        /// Shard databases.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
+}
+
+/// Options of `sweep run`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepRunArgs {
+    /// The plan (TOML).
+    pub plan: PathBuf,
+    /// The database (default: the plan's path with extension .sqlite).
+    #[arg(long, value_name = "FILE")]
+    pub db: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub threads: Option<u64>,
+    /// Run only shard I of N (a deterministic 1/N of the samples).
+    #[arg(long, value_name = "I/N", value_parser = clap::value_parser!(Shard))]
+    pub shard: Option<Shard>,
+    /// Adopt a changed plan for an existing database (samples of unchanged points are kept).
+    #[arg(long)]
+    pub replan: bool,
+}
+
+/// Options of `sweep slurm`.
+#[derive(Debug, Clone, Args)]
+pub struct SlurmArgs {
+    /// The plan (TOML).
+    pub plan: PathBuf,
+    /// Array tasks, one shard each.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub array: u64,
+    /// CPUs (worker threads) per task.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub threads: u64,
+    /// Wall-time limit per task, as sbatch takes it (e.g. 04:00:00).
+    #[arg(long, value_name = "TIME")]
+    pub time: Option<String>,
+    /// Partition to submit to.
+    #[arg(long, value_name = "NAME")]
+    pub partition: Option<String>,
+    /// Write the script to this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// Export formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormatArg {
+    /// Comma-separated values with a header.
+    Csv,
+    /// One JSON document.
+    Json,
 }
 
 /// Output formats.
@@ -42,7 +137,8 @@ pub enum Format {
 }
 
 /// Backends as named on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum BackendArg {
     /// Picked from the problem size.
     Auto,
@@ -72,7 +168,8 @@ impl From<BackendArg> for BackendKind {
 }
 
 /// Lateral boundaries as named on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum LateralArg {
     /// Column Lx−1 joined to column 0.
     Periodic,
@@ -90,7 +187,8 @@ impl From<LateralArg> for LateralBoundary {
 }
 
 /// Dynamics as named on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum DynamicsArg {
     /// Exact event-driven sampling (fast).
     Event,
@@ -256,9 +354,26 @@ impl Common {
 impl Common {
     /// The lateral boundary's name.
     pub fn lateral_name(&self) -> &'static str {
-        match self.lateral {
+        self.lateral.name()
+    }
+}
+
+impl LateralArg {
+    /// The name used on the command line and in plans.
+    pub fn name(self) -> &'static str {
+        match self {
             LateralArg::Periodic => "periodic",
             LateralArg::Free => "free",
+        }
+    }
+}
+
+impl DynamicsArg {
+    /// The name used on the command line and in plans.
+    pub fn name(self) -> &'static str {
+        match self {
+            DynamicsArg::Event => "event",
+            DynamicsArg::Stepped => "stepped",
         }
     }
 }

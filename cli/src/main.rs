@@ -3,6 +3,7 @@
 mod args;
 mod output;
 mod run;
+mod sweep;
 
 use args::{Cli, Command, Common, Format, STEPPED_DEFAULT_MAX_STEPS};
 use clap::Parser;
@@ -35,6 +36,7 @@ fn main() -> ExitCode {
 
 fn execute(command: Command) -> Result<(), Failure> {
     match command {
+        Command::Sweep { command } => sweep::execute(command),
         Command::Backends => {
             for kind in [BackendKind::Auto].into_iter().chain(BackendKind::CONCRETE) {
                 println!("{:<10} {}", kind.name(), kind.description());

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use thermofrac_model::stats::Summary;
 
 /// Quantities summarised, in output order, with the samples that count for each.
-const QUANTITIES: [&str; 7] = [
+pub const QUANTITIES: [&str; 7] = [
     "modulus",
     "critical_force",
     "lifetime",

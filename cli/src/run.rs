@@ -100,7 +100,7 @@ fn measure_strength(eq: &mut Equilibrium, record: &mut SampleRecord) -> Result<(
 }
 
 /// Runs one sample on `backend`, which is handed back for the next one.
-fn run_sample(
+pub fn run_sample(
     ensemble: &Ensemble,
     observable: Observable,
     index: u64,

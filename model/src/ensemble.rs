@@ -36,7 +36,7 @@ pub enum SampleError {
 }
 
 /// Which porosity patterns an ensemble uses (MODEL.md, "Two ensembles").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Pattern {
     /// Every sample draws its own porosity pattern from its sample seed.

@@ -1,0 +1,540 @@
+//! Runs a plan into its store: calibrates relative and target loads, skips stored
+//! samples, runs the rest (or one shard of them) in parallel, and commits each batch of
+//! completed samples as they arrive.
+
+use super::plan::{LoadKind, Plan, PlanError, Point};
+use super::store::{Calibration, SampleRow, Store, StoreError};
+use crate::run::{Observable, run_sample};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::fmt;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::Instant;
+use thermofrac_model::stats::Summary;
+use thermofrac_model::{Ensemble, Lattice, LinearBackend, Pattern, SampleError, ThermalLoad};
+use thermofrac_solvers::BackendKind;
+use thiserror::Error;
+
+/// A sweep that could not run.
+#[derive(Debug, Error)]
+pub enum SweepError {
+    /// The plan is unusable.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// The store is unusable.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A sample failed.
+    #[error("point {point} replica {replica}: {source}")]
+    Sample {
+        /// The point's key.
+        point: String,
+        /// The replica.
+        replica: u64,
+        /// What failed.
+        source: SampleError,
+    },
+    /// The worker threads could not start.
+    #[error("cannot start {threads} worker threads: {reason}")]
+    Threads {
+        /// Requested threads.
+        threads: usize,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// One of `N` deterministic slices of a plan's samples (`I/N`, `1 ≤ I ≤ N`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which slice, from 1.
+    pub index: u64,
+    /// Slices in all.
+    pub count: u64,
+}
+
+impl Shard {
+    /// Every sample.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Whether the sample at position `g` of the plan's order is in this shard
+    /// (round robin, so every shard gets a share of every point).
+    pub fn contains(self, g: u64) -> bool {
+        g % self.count == self.index - 1
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if *self == Shard::ALL {
+            write!(f, "all")
+        } else {
+            write!(f, "{}/{}", self.index, self.count)
+        }
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("'{s}' is not a shard: write I/N with 1 ≤ I ≤ N, e.g. 3/8");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: u64 = i.trim().parse().map_err(|_| bad())?;
+        let count: u64 = n.trim().parse().map_err(|_| bad())?;
+        if index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunOutcome {
+    /// Samples the plan (this shard) has.
+    pub planned: u64,
+    /// Samples found already stored.
+    pub already: u64,
+    /// Samples this run stored.
+    pub written: u64,
+}
+
+/// Salt of the calibration ensembles' seeds (distinct from every replica's network).
+const CALIBRATION_SALT: u64 = 0xC411_B4A7_E000_0001;
+/// Most samples committed in one transaction.
+const BATCH: usize = 256;
+
+/// The ensembles of a plan, one per ensemble key.
+struct Ensembles(HashMap<String, Arc<Ensemble>>);
+
+impl Ensembles {
+    fn build(plan: &Plan, points: &[Point]) -> Result<Self, PlanError> {
+        let mut map = HashMap::new();
+        for p in points {
+            let key = p.ensemble_key();
+            if map.contains_key(&key) {
+                continue;
+            }
+            let problem = |e: String| PlanError {
+                file: plan.file.clone(),
+                key: "grid".into(),
+                problem: format!("size {} with a {} boundary: {e}", p.size, p.lateral.name()),
+            };
+            let lattice = Lattice::square(p.size, p.size, p.lateral.into())
+                .map_err(|e| problem(e.to_string()))?;
+            let ensemble = Ensemble::homogeneous(
+                Arc::new(lattice),
+                p.porosity,
+                p.ensemble_seed(plan.spec.seed),
+                p.ensemble,
+            )
+            .map_err(|e| problem(e.to_string()))?;
+            map.insert(key, Arc::new(ensemble));
+        }
+        Ok(Self(map))
+    }
+
+    fn of(&self, p: &Point) -> &Arc<Ensemble> {
+        &self.0[&p.ensemble_key()]
+    }
+}
+
+fn progress_bar(len: u64, what: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len).with_style(
+        ProgressStyle::with_template(
+            "{prefix:>12} [{elapsed_precise}] {bar:40} {pos}/{len} ({per_sec}, ETA {eta})",
+        )
+        .expect("static template"),
+    );
+    bar.set_prefix(what.to_string());
+    bar
+}
+
+fn calibration_key(plan: &Plan, p: &Point) -> String {
+    let runs = plan.spec.load.as_ref().map_or(0, |l| l.calibration_samples);
+    format!(
+        "seed={};{};runs={runs}",
+        plan.spec.seed,
+        p.calibration_key()
+    )
+}
+
+/// Measures (or reads back) `⟨F_c⟩` and `⟨E⟩` of every ensemble that a relative or
+/// target load refers to.
+fn calibrate(
+    plan: &Plan,
+    points: &[Point],
+    ensembles: &Ensembles,
+    store: &Store,
+    pool: &rayon::ThreadPool,
+) -> Result<HashMap<String, Calibration>, SweepError> {
+    let mut found = HashMap::new();
+    let Some((kind, _)) = plan.load() else {
+        return Ok(found);
+    };
+    if kind == LoadKind::Force {
+        return Ok(found);
+    }
+    let runs = plan.spec.load.as_ref().map_or(1, |l| l.calibration_samples);
+    let mut missing: Vec<&Point> = Vec::new();
+    for p in points {
+        let key = calibration_key(plan, p);
+        if found.contains_key(&key) || missing.iter().any(|m| calibration_key(plan, m) == key) {
+            continue;
+        }
+        match store.calibration(&key)? {
+            Some(c) => {
+                found.insert(key, c);
+            }
+            None => missing.push(p),
+        }
+    }
+    if missing.is_empty() {
+        return Ok(found);
+    }
+    // Jobs: (point, calibration ensemble, replica). A fixed pattern has one F_c.
+    let mut jobs = Vec::new();
+    for p in &missing {
+        let ensemble = match p.ensemble {
+            Pattern::Fixed => Arc::clone(ensembles.of(p)),
+            Pattern::Redrawn => {
+                let e = ensembles.of(p);
+                Arc::new(
+                    Ensemble::homogeneous(
+                        Arc::clone(e.lattice()),
+                        p.porosity,
+                        p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT,
+                        Pattern::Redrawn,
+                    )
+                    .expect("the ensemble was built with these parameters"),
+                )
+            }
+        };
+        let n = if p.ensemble == Pattern::Fixed { 1 } else { runs };
+        for i in 0..n {
+            jobs.push((*p, Arc::clone(&ensemble), i));
+        }
+    }
+    let bar = progress_bar(jobs.len() as u64, "calibrating");
+    let results = pool.install(|| {
+        jobs.par_iter()
+            .map(|(p, ensemble, i)| {
+                let backend = BackendKind::from(p.backend)
+                    .resolve(ensemble.system().dofs())
+                    .create(ensemble.system())
+                    .map_err(SampleError::from);
+                let out = backend.and_then(|b| {
+                    run_sample(
+                        ensemble,
+                        Observable::Strength,
+                        *i,
+                        ensemble.sample_seed(*i),
+                        b,
+                    )
+                });
+                bar.inc(1);
+                out.map(|(record, _)| record).map_err(|source| SweepError::Sample {
+                    point: format!("calibration of {}", p.calibration_key()),
+                    replica: *i,
+                    source,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()
+    });
+    bar.finish_and_clear();
+    let results = results?;
+    let mut at = 0;
+    for p in missing {
+        let n = if p.ensemble == Pattern::Fixed { 1 } else { runs } as usize;
+        let records = &results[at..at + n];
+        at += n;
+        let strengths: Vec<f64> = records
+            .iter()
+            .map(|r| r.critical_force.unwrap_or(0.0))
+            .collect();
+        let moduli: Vec<f64> = records.iter().map(|r| r.modulus.unwrap_or(0.0)).collect();
+        let s = Summary::of(&strengths);
+        let c = Calibration {
+            runs: n as u64,
+            mean_critical_force: s.mean,
+            stderr_critical_force: if n > 1 { s.stderr } else { 0.0 },
+            mean_modulus: Summary::of(&moduli).mean,
+            broken_at_start: records.iter().filter(|r| r.broken_at_start).count() as u64,
+        };
+        let key = calibration_key(plan, p);
+        store.put_calibration(&key, &c)?;
+        found.insert(key, c);
+    }
+    Ok(found)
+}
+
+/// `F0` of a lifetime point.
+fn applied_force(
+    plan: &Plan,
+    p: &Point,
+    calibrations: &HashMap<String, Calibration>,
+) -> Result<Option<f64>, PlanError> {
+    let Some(t) = p.thermal else { return Ok(None) };
+    if t.load_kind == LoadKind::Force {
+        return Ok(Some(t.load_value));
+    }
+    let c = calibrations[&calibration_key(plan, p)];
+    let at = format!(
+        "at porosity {} (size {}, {} boundary, {} ensemble)",
+        p.porosity,
+        p.size,
+        p.lateral.name(),
+        match p.ensemble {
+            Pattern::Redrawn => "redrawn",
+            Pattern::Fixed => "fixed",
+        }
+    );
+    let key = format!("load.{}", t.load_kind.name());
+    let error = |problem: String| PlanError {
+        file: plan.file.clone(),
+        key: key.clone(),
+        problem,
+    };
+    if c.mean_critical_force <= 0.0 {
+        return Err(error(format!(
+            "the measured ⟨F_c⟩ is 0 {at}: {} of {} calibration networks are broken at start, \
+             so no load can be set relative to F_c",
+            c.broken_at_start, c.runs
+        )));
+    }
+    let force = match t.load_kind {
+        LoadKind::Relative => t.load_value * c.mean_critical_force,
+        _ => {
+            c.mean_critical_force - (2.0 * c.mean_modulus * t.kt * t.load_value).sqrt()
+        }
+    };
+    if force <= 0.0 {
+        let largest = c.mean_critical_force.powi(2) / (2.0 * c.mean_modulus * t.kt);
+        return Err(error(format!(
+            "{} gives F0 = {force:.4} ≤ 0 {at} and k_BT = {} (⟨F_c⟩ = {:.4}, ⟨E⟩ = {:.4}): \
+             targets must be below {largest:.4} there",
+            t.load_value, t.kt, c.mean_critical_force, c.mean_modulus
+        )));
+    }
+    Ok(Some(force))
+}
+
+/// One sample to run.
+struct Task<'a> {
+    point: &'a Point,
+    replica: u64,
+    force: Option<f64>,
+}
+
+fn observable(plan: &Plan, task: &Task) -> Observable {
+    match (task.point.thermal, task.force) {
+        (Some(t), Some(force)) => Observable::Lifetime {
+            load: ThermalLoad {
+                force,
+                kt: t.kt,
+                max_steps: plan.max_steps(t.dynamics).map(|m| m as f64),
+            },
+            dynamics: t.dynamics.into(),
+            with_strength: plan.spec.measure_strength,
+        },
+        _ => match plan.spec.observable {
+            super::plan::ObservableName::Modulus => Observable::Modulus,
+            _ => Observable::Strength,
+        },
+    }
+}
+
+/// Runs `plan` (the samples of `shard` not yet stored) into the store at `db`.
+pub fn run(
+    plan: &Plan,
+    db: &Path,
+    threads: usize,
+    shard: Shard,
+    replan: bool,
+) -> Result<RunOutcome, SweepError> {
+    let mut store = Store::for_plan(db, plan, replan)?;
+    store.prepare_for_writing()?;
+    let points = plan.points();
+    let ensembles = Ensembles::build(plan, &points)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SweepError::Threads {
+            threads,
+            reason: e.to_string(),
+        })?;
+    let calibrations = calibrate(plan, &points, &ensembles, &store, &pool)?;
+    let forces = points
+        .iter()
+        .map(|p| applied_force(plan, p, &calibrations))
+        .collect::<Result<Vec<_>, _>>()?;
+    let done = store.completed()?;
+    let replicas = plan.spec.samples;
+    let mut planned = 0;
+    let mut tasks = Vec::new();
+    for (p, &force) in points.iter().zip(&forces) {
+        for replica in 0..replicas {
+            if !shard.contains(p.index as u64 * replicas + replica) {
+                continue;
+            }
+            planned += 1;
+            if !done.contains(&(p.key.clone(), replica)) {
+                tasks.push(Task {
+                    point: p,
+                    replica,
+                    force,
+                });
+            }
+        }
+    }
+    let already = planned - tasks.len() as u64;
+    eprintln!(
+        "sweep {}: {} points × {replicas} replicas; shard {shard}: {planned} samples, \
+         {already} already stored, {} to run on {threads} threads → {}",
+        plan.spec.name,
+        points.len(),
+        tasks.len(),
+        db.display()
+    );
+    let run_id = store.begin_run(&shard.to_string(), threads)?;
+    let started = Instant::now();
+    let bar = progress_bar(tasks.len() as u64, "samples");
+    let abort = AtomicBool::new(false);
+    let (sender, receiver) = mpsc::sync_channel::<Result<SampleRow, SweepError>>(4 * BATCH);
+    let observable_name = plan.spec.observable.name();
+    let mut written = 0usize;
+    let mut failure: Option<SweepError> = None;
+    std::thread::scope(|scope| {
+        let tasks = &tasks;
+        let abort = &abort;
+        let ensembles = &ensembles;
+        let pool = &pool;
+        let worker = scope.spawn(move || {
+            pool.install(|| {
+                tasks.par_iter().for_each_init(
+                    || {
+                        (
+                            sender.clone(),
+                            HashMap::<(String, BackendKind), Box<dyn LinearBackend>>::new(),
+                        )
+                    },
+                    |(sender, backends), task| {
+                        if abort.load(Ordering::Relaxed) {
+                            return;
+                        }
+                        let result = run_task(plan, ensembles, backends, task, observable_name);
+                        if sender.send(result).is_err() {
+                            abort.store(true, Ordering::Relaxed);
+                        }
+                    },
+                );
+            });
+        });
+        let mut batch = Vec::with_capacity(BATCH);
+        while let Ok(first) = receiver.recv() {
+            batch.clear();
+            for result in std::iter::once(first).chain(receiver.try_iter().take(BATCH - 1)) {
+                match result {
+                    Ok(row) => batch.push(row),
+                    Err(e) => {
+                        abort.store(true, Ordering::Relaxed);
+                        failure.get_or_insert(e);
+                    }
+                }
+            }
+            let stored = store
+                .insert(&batch)
+                .and_then(|added| {
+                    written += added;
+                    store.log_run(run_id, written, false)
+                });
+            if let Err(e) = stored {
+                abort.store(true, Ordering::Relaxed);
+                failure.get_or_insert(e.into());
+                break;
+            }
+            bar.inc(batch.len() as u64);
+        }
+        drop(receiver);
+        worker.join().expect("sample workers do not panic");
+    });
+    bar.finish_and_clear();
+    store.log_run(run_id, written, failure.is_none())?;
+    if let Some(e) = failure {
+        eprintln!(
+            "sweep {}: stopped after storing {written} samples",
+            plan.spec.name
+        );
+        return Err(e);
+    }
+    eprintln!(
+        "sweep {}: stored {written} samples in {:.1} s",
+        plan.spec.name,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(RunOutcome {
+        planned,
+        already,
+        written: written as u64,
+    })
+}
+
+/// Runs one task on the worker's backend for its ensemble (kept between samples).
+fn run_task(
+    plan: &Plan,
+    ensembles: &Ensembles,
+    backends: &mut HashMap<(String, BackendKind), Box<dyn LinearBackend>>,
+    task: &Task,
+    observable_name: &'static str,
+) -> Result<SampleRow, SweepError> {
+    let p = task.point;
+    let ensemble = ensembles.of(p);
+    let kind = BackendKind::from(p.backend).resolve(ensemble.system().dofs());
+    let slot = (p.ensemble_key(), kind);
+    let fail = |source: SampleError| SweepError::Sample {
+        point: p.key.clone(),
+        replica: task.replica,
+        source,
+    };
+    let backend = match backends.remove(&slot) {
+        Some(b) => b,
+        None => kind.create(ensemble.system()).map_err(|e| fail(e.into()))?,
+    };
+    let (record, backend) = run_sample(
+        ensemble,
+        observable(plan, task),
+        task.replica,
+        ensemble.sample_seed(task.replica),
+        backend,
+    )
+    .map_err(fail)?;
+    backends.insert(slot, backend);
+    Ok(SampleRow {
+        point: p.clone(),
+        replica: task.replica,
+        observable: observable_name,
+        force: task.force,
+        record,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_partition_the_samples() {
+        let shards: Vec<Shard> = (1..=3).map(|i| format!("{i}/3").parse().unwrap()).collect();
+        for g in 0..30 {
+            assert_eq!(shards.iter().filter(|s| s.contains(g)).count(), 1);
+        }
+        assert!("0/3".parse::<Shard>().is_err());
+        assert!("4/3".parse::<Shard>().is_err());
+        assert!("x".parse::<Shard>().is_err());
+        assert!(Shard::ALL.contains(17));
+    }
+}

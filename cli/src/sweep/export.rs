@@ -1,0 +1,284 @@
+//! Reading a store out: tidy per-sample rows, per-point summaries (CSV or JSON), and
+//! the status of a sweep.
+
+use super::store::{Store, StoreError, Table};
+use crate::output::QUANTITIES;
+use rusqlite::types::Value;
+use serde_json::{Map, Value as Json, json};
+use std::collections::{BTreeMap, HashSet};
+use std::fmt::Write as _;
+use thermofrac_model::stats::Summary;
+
+/// Columns that describe a point (shared by all its samples), in output order.
+const POINT_COLUMNS: [&str; 11] = [
+    "point",
+    "observable",
+    "size",
+    "lateral",
+    "porosity",
+    "ensemble",
+    "backend_requested",
+    "dynamics",
+    "kt",
+    "load_kind",
+    "load_value",
+];
+
+fn to_json(v: &Value) -> Json {
+    match v {
+        Value::Null => Json::Null,
+        Value::Integer(i) => json!(i),
+        Value::Real(x) => json!(x),
+        Value::Text(s) => json!(s),
+        Value::Blob(b) => json!(b),
+    }
+}
+
+fn csv_cell(v: &Json) -> String {
+    let text = match v {
+        Json::Null => String::new(),
+        Json::String(s) => s.clone(),
+        other => other.to_string(),
+    };
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text
+    }
+}
+
+/// Rows as JSON objects, in column order.
+fn objects(table: &Table) -> Vec<Map<String, Json>> {
+    table
+        .rows
+        .iter()
+        .map(|row| {
+            table
+                .columns
+                .iter()
+                .cloned()
+                .zip(row.iter().map(to_json))
+                .collect()
+        })
+        .collect()
+}
+
+/// One summary row per point: its parameters, `F0` (absent when samples differ, as
+/// they cannot), counts, and mean, std and stderr of every measured quantity.
+fn point_summaries(samples: &[Map<String, Json>]) -> Vec<Map<String, Json>> {
+    let mut groups: BTreeMap<i64, Vec<&Map<String, Json>>> = BTreeMap::new();
+    for s in samples {
+        let point = s["point"].as_i64().unwrap_or(-1);
+        groups.entry(point).or_default().push(s);
+    }
+    groups
+        .into_values()
+        .map(|rows| {
+            let first = rows[0];
+            let mut out = Map::new();
+            for c in POINT_COLUMNS {
+                out.insert(c.into(), first.get(c).cloned().unwrap_or(Json::Null));
+            }
+            out.insert("force".into(), first["force"].clone());
+            out.insert("samples".into(), json!(rows.len()));
+            let count = |key: &str| rows.iter().filter(|r| r[key] == json!(1)).count();
+            out.insert("broken_at_start".into(), json!(count("broken_at_start")));
+            out.insert("censored".into(), json!(count("censored")));
+            for q in QUANTITIES {
+                let values: Vec<f64> = rows
+                    .iter()
+                    .filter_map(|r| r.get(q).and_then(Json::as_f64))
+                    .filter(|v| v.is_finite())
+                    .collect();
+                let s = Summary::of(&values);
+                let number = |x: f64| if x.is_finite() { json!(x) } else { Json::Null };
+                out.insert(format!("{q}_n"), json!(s.n));
+                out.insert(format!("{q}_mean"), number(s.mean));
+                out.insert(format!("{q}_std"), number(s.std));
+                out.insert(format!("{q}_stderr"), number(s.stderr));
+            }
+            out
+        })
+        .collect()
+}
+
+fn csv(rows: &[Map<String, Json>]) -> String {
+    let mut out = String::new();
+    let Some(first) = rows.first() else {
+        return out;
+    };
+    let header: Vec<&String> = first.keys().collect();
+    let line: Vec<String> = header.iter().map(|k| csv_cell(&json!(k))).collect();
+    out.push_str(&line.join(","));
+    out.push('\n');
+    for row in rows {
+        let cells: Vec<String> = header.iter().map(|k| csv_cell(&row[k.as_str()])).collect();
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// What to export.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportFormat {
+    /// One row per sample (or per point with `summary`).
+    Csv,
+    /// `{"plan", "samples", "points"}`.
+    Json,
+}
+
+/// The store's contents in `format`; CSV gives the samples, or the per-point summary
+/// when `summary`.
+pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<String, StoreError> {
+    let samples = objects(&store.samples()?);
+    let points = point_summaries(&samples);
+    Ok(match format {
+        ExportFormat::Csv if summary => csv(&points),
+        ExportFormat::Csv => csv(&samples),
+        ExportFormat::Json => {
+            let plan = store.plan()?;
+            let doc = json!({
+                "plan": {
+                    "name": plan.spec.name,
+                    "file": plan.file.display().to_string(),
+                    "spec": plan.spec,
+                },
+                "samples": samples,
+                "points": points,
+            });
+            let mut text = serde_json::to_string_pretty(&doc).expect("json");
+            text.push('\n');
+            text
+        }
+    })
+}
+
+fn date(unix: f64) -> String {
+    // Days since the epoch to a civil date (Howard Hinnant's algorithm), UTC.
+    let secs = unix as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+/// A readable status: the plan, samples stored against planned, points still
+/// incomplete, and the run log.
+pub fn status(store: &Store) -> Result<String, StoreError> {
+    let plan = store.plan()?;
+    let points = plan.points();
+    let done = store.completed()?;
+    let replicas = plan.spec.samples;
+    let planned = points.len() as u64 * replicas;
+    let keys: HashSet<&str> = points.iter().map(|p| p.key.as_str()).collect();
+    let stored_in_plan = done.iter().filter(|(k, _)| keys.contains(k.as_str())).count() as u64;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "plan {} ({}), observable {}: {} points × {replicas} replicas = {planned} samples",
+        plan.spec.name,
+        plan.file.display(),
+        plan.spec.observable.name(),
+        points.len()
+    );
+    let _ = writeln!(
+        out,
+        "stored: {stored_in_plan}/{planned} ({:.1}%){}",
+        100.0 * stored_in_plan as f64 / planned.max(1) as f64,
+        if stored_in_plan == planned {
+            " — complete"
+        } else {
+            ""
+        }
+    );
+    let outside = done.len() as u64 - stored_in_plan;
+    if outside > 0 {
+        let _ = writeln!(
+            out,
+            "also stored: {outside} samples of points no longer in the plan"
+        );
+    }
+    let incomplete: Vec<(usize, u64)> = points
+        .iter()
+        .map(|p| {
+            let have = (0..replicas)
+                .filter(|&r| done.contains(&(p.key.clone(), r)))
+                .count() as u64;
+            (p.index, have)
+        })
+        .filter(|&(_, have)| have < replicas)
+        .collect();
+    if !incomplete.is_empty() {
+        let _ = writeln!(out, "incomplete points: {}", incomplete.len());
+        for (index, have) in incomplete.iter().take(10) {
+            let _ = writeln!(out, "  {have}/{replicas}  {}", points[*index].key);
+        }
+        if incomplete.len() > 10 {
+            let _ = writeln!(out, "  … and {} more", incomplete.len() - 10);
+        }
+    }
+    let runs = store.runs()?;
+    let _ = writeln!(out, "runs: {}", runs.len());
+    for r in &runs {
+        let end = match r.finished {
+            Some(t) => format!("{:.0} s", t - r.started),
+            None => "did not finish".into(),
+        };
+        let _ = writeln!(
+            out,
+            "  {}  shard {:<7} {:>3} threads  {:>7} samples  {end}",
+            date(r.started),
+            r.shard,
+            r.threads,
+            r.written
+        );
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates_and_cells() {
+        assert_eq!(date(0.0), "1970-01-01 00:00:00 UTC");
+        assert_eq!(date(1_781_308_800.0 + 3_661.0), "2026-06-13 01:01:01 UTC");
+        assert_eq!(csv_cell(&json!("a,b")), "\"a,b\"");
+        assert_eq!(csv_cell(&json!("say \"x\"")), "\"say \"\"x\"\"\"");
+        assert_eq!(csv_cell(&Json::Null), "");
+        assert_eq!(csv_cell(&json!(0.25)), "0.25");
+    }
+
+    #[test]
+    fn summaries_group_by_point() {
+        let rows: Vec<Map<String, Json>> = [(0, 1.0), (0, 3.0), (1, 5.0)]
+            .iter()
+            .map(|&(p, e)| {
+                let v = json!({"point": p, "modulus": e, "force": null,
+                               "broken_at_start": 0, "censored": null});
+                v.as_object().unwrap().clone()
+            })
+            .collect();
+        let s = point_summaries(&rows);
+        assert_eq!(s.len(), 2);
+        assert_eq!(s[0]["samples"], json!(2));
+        assert_eq!(s[0]["modulus_mean"], json!(2.0));
+        assert_eq!(s[0]["modulus_std"], json!(2.0_f64.sqrt()));
+        assert_eq!(s[1]["modulus_n"], json!(1));
+        assert_eq!(s[1]["modulus_std"], Json::Null);
+    }
+}

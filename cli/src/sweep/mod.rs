@@ -1,0 +1,175 @@
+//! `thermofrac sweep`: parameter sweeps described by a TOML plan, run in parallel into
+//! an SQLite store that survives interruption, exported for analysis, and split into
+//! Slurm job arrays.
+
+pub mod execute;
+pub mod export;
+pub mod plan;
+pub mod slurm;
+pub mod store;
+
+use crate::args::{ExportFormatArg, SweepCommand};
+use crate::{Failure, bad_input};
+use execute::{Shard, SweepError};
+use plan::Plan;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use store::{Store, StoreError};
+
+impl From<StoreError> for Failure {
+    fn from(e: StoreError) -> Self {
+        let code = match e {
+            StoreError::Sqlite { .. } => 1,
+            _ => 2,
+        };
+        Failure {
+            code,
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<SweepError> for Failure {
+    fn from(e: SweepError) -> Self {
+        match e {
+            SweepError::Plan(e) => bad_input(e.to_string()),
+            SweepError::Store(e) => e.into(),
+            other => Failure {
+                code: 1,
+                message: other.to_string(),
+            },
+        }
+    }
+}
+
+/// The default store of a plan: beside it, with the extension `.sqlite`.
+pub fn default_db(plan_file: &Path) -> PathBuf {
+    plan_file.with_extension("sqlite")
+}
+
+/// Writes `text` to `out` (through a temporary file renamed into place, so a failure
+/// leaves any earlier file whole), or to stdout.
+fn write_out(out: Option<&Path>, text: &str) -> Result<(), Failure> {
+    let Some(path) = out else {
+        let mut stdout = std::io::stdout().lock();
+        return stdout
+            .write_all(text.as_bytes())
+            .and_then(|()| stdout.flush())
+            .map_err(|e| Failure {
+                code: 1,
+                message: format!("cannot write to stdout: {e}"),
+            });
+    };
+    let fail = |e: std::io::Error| Failure {
+        code: 1,
+        message: format!("cannot write {}: {e}", path.display()),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| bad_input(format!("{}: not a file name", path.display())))?;
+    let tmp = path.with_file_name(format!(".{}.partial", name.to_string_lossy()));
+    std::fs::write(&tmp, text).map_err(fail)?;
+    std::fs::rename(&tmp, path).map_err(fail)
+}
+
+fn threads(requested: Option<u64>) -> usize {
+    requested.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    )
+}
+
+/// Runs one `sweep` subcommand.
+pub fn execute(command: SweepCommand) -> Result<(), Failure> {
+    match command {
+        SweepCommand::Run(args) => {
+            let plan = Plan::read(&args.plan).map_err(|e| bad_input(e.to_string()))?;
+            let db = args.db.unwrap_or_else(|| default_db(&args.plan));
+            let outcome = execute::run(
+                &plan,
+                &db,
+                threads(args.threads),
+                args.shard.unwrap_or(Shard::ALL),
+                args.replan,
+            )?;
+            println!(
+                "{}: {} of {} samples stored ({} by this run)",
+                db.display(),
+                outcome.already + outcome.written,
+                outcome.planned,
+                outcome.written
+            );
+            Ok(())
+        }
+        SweepCommand::Status { db } => {
+            let store = Store::open(&db)?;
+            print!("{}", export::status(&store)?);
+            Ok(())
+        }
+        SweepCommand::Export {
+            db,
+            format,
+            out,
+            summary,
+        } => {
+            let store = Store::open(&db)?;
+            let format = match format {
+                ExportFormatArg::Csv => export::ExportFormat::Csv,
+                ExportFormatArg::Json => export::ExportFormat::Json,
+            };
+            let text = export::export(&store, format, summary)?;
+            write_out(out.as_deref(), &text)
+        }
+        SweepCommand::Slurm(args) => {
+            let plan = Plan::read(&args.plan).map_err(|e| bad_input(e.to_string()))?;
+            let plan_file = std::path::absolute(&args.plan).map_err(|e| {
+                bad_input(format!("{}: {e}", args.plan.display()))
+            })?;
+            let program = std::env::current_exe().map_err(|e| Failure {
+                code: 1,
+                message: format!("cannot find the thermofrac executable: {e}"),
+            })?;
+            let job = slurm::JobArray {
+                tasks: args.array,
+                threads: args.threads,
+                time: args.time,
+                partition: args.partition,
+            };
+            write_out(
+                args.out.as_deref(),
+                &slurm::script(&plan, &plan_file, &program, &job),
+            )
+        }
+        SweepCommand::Merge { out, shards } => {
+            for shard in &shards {
+                let same = |a: &Path, b: &Path| {
+                    a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a))
+                };
+                if same(shard, &out) {
+                    return Err(bad_input(format!(
+                        "{}: cannot merge a database into itself",
+                        shard.display()
+                    )));
+                }
+            }
+            let first = Store::open(&shards[0])?.plan()?;
+            // A new OUT takes the first shard's plan; every input must match it.
+            let mut store = if std::fs::metadata(&out).is_ok_and(|m| m.len() > 0) {
+                Store::open(&out)?
+            } else {
+                Store::for_plan(&out, &first, false)?
+            };
+            store.prepare_for_writing()?;
+            for shard in &shards {
+                let count = store.merge(shard)?;
+                println!(
+                    "{}: {} samples added, {} duplicates dropped",
+                    shard.display(),
+                    count.added,
+                    count.duplicates
+                );
+            }
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,613 @@
+//! Sweep plans: the TOML file, its checks, and its expansion into points.
+//!
+//! A plan names one observable, a grid of parameters, the load (lifetime plans), the
+//! replicas per point and a master seed. Every problem is reported as
+//! `FILE: KEY: PROBLEM`.
+
+use crate::args::{BackendArg, DynamicsArg, LateralArg, STEPPED_DEFAULT_MAX_STEPS};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use thermofrac_model::Pattern;
+use thermofrac_model::geometry::MAX_SIDE;
+use thermofrac_model::rng::sample_seed;
+
+/// A plan that cannot be used, with the file and key at fault.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanError {
+    /// The plan file (or the database that stores the plan).
+    pub file: PathBuf,
+    /// The key at fault (`grid.porosity[2]`), empty for a syntax error.
+    pub key: String,
+    /// What is wrong.
+    pub problem: String,
+}
+
+impl fmt::Display for PlanError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.key.is_empty() {
+            write!(f, "{}: {}", self.file.display(), self.problem)
+        } else {
+            write!(f, "{}: {}: {}", self.file.display(), self.key, self.problem)
+        }
+    }
+}
+
+impl std::error::Error for PlanError {}
+
+/// What each sample of a plan measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObservableName {
+    /// Young modulus `E`.
+    Modulus,
+    /// Critical force `F_c` (and `E`).
+    Strength,
+    /// Thermal lifetime `τ` at a load and temperature.
+    Lifetime,
+}
+
+impl ObservableName {
+    /// The name in plans and the store.
+    pub fn name(self) -> &'static str {
+        match self {
+            ObservableName::Modulus => "modulus",
+            ObservableName::Strength => "strength",
+            ObservableName::Lifetime => "lifetime",
+        }
+    }
+}
+
+/// The parameter grid (`[grid]`); every list is one axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// Lattice sides L (L × L nodes).
+    pub size: Vec<usize>,
+    /// Porosities Φ in [0, 1).
+    pub porosity: Vec<f64>,
+    /// Temperatures `k_BT` (lifetime plans only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kt: Option<Vec<f64>>,
+    /// Lateral boundaries.
+    #[serde(default = "default_lateral")]
+    pub lateral: Vec<LateralArg>,
+    /// Linear-solver backends.
+    #[serde(default = "default_backend")]
+    pub backend: Vec<BackendArg>,
+    /// Dynamics (lifetime plans only; default event).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<Vec<DynamicsArg>>,
+    /// Porosity-pattern ensembles: `redrawn` per replica, or one `fixed` pattern.
+    #[serde(default = "default_ensemble")]
+    pub ensemble: Vec<Pattern>,
+}
+
+fn default_lateral() -> Vec<LateralArg> {
+    vec![LateralArg::Periodic]
+}
+fn default_backend() -> Vec<BackendArg> {
+    vec![BackendArg::Auto]
+}
+fn default_ensemble() -> Vec<Pattern> {
+    vec![Pattern::Redrawn]
+}
+fn default_calibration() -> u64 {
+    20
+}
+
+/// The load of a lifetime plan (`[load]`): exactly one of `force`, `relative`, `target`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    /// Absolute per-column forces `F0`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<Vec<f64>>,
+    /// Fractions of the measured `⟨F_c⟩`: `F0 = r ⟨F_c⟩`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relative: Option<Vec<f64>>,
+    /// Targets `x = (F_c − F0)²/(2 E k_BT)`: `F0 = ⟨F_c⟩ − √(2⟨E⟩k_BT x)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<Vec<f64>>,
+    /// Strength runs per ensemble that measure `⟨F_c⟩` and `⟨E⟩` for relative and
+    /// target loads (a fixed pattern needs one).
+    #[serde(default = "default_calibration")]
+    pub calibration_samples: u64,
+}
+
+/// A plan file as written (after defaults), which is also its stored canonical form.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanSpec {
+    /// A name for the study (default: the file's stem).
+    #[serde(default)]
+    pub name: String,
+    /// What each sample measures.
+    pub observable: ObservableName,
+    /// Replicas per point.
+    pub samples: u64,
+    /// Master seed.
+    pub seed: u64,
+    /// Step cap of a lifetime sample (default: 1e6 stepped, none event).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
+    /// Also measure each lifetime sample's own `F_c` and `E`.
+    #[serde(default)]
+    pub measure_strength: bool,
+    /// The grid.
+    pub grid: Grid,
+    /// The load (lifetime plans).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load: Option<LoadSpec>,
+}
+
+/// How a lifetime point's `F0` is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadKind {
+    /// `F0` itself.
+    Force,
+    /// `F0 / ⟨F_c⟩`.
+    Relative,
+    /// `(F_c − F0)²/(2 E k_BT)`.
+    Target,
+}
+
+impl LoadKind {
+    /// The key under `[load]`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadKind::Force => "force",
+            LoadKind::Relative => "relative",
+            LoadKind::Target => "target",
+        }
+    }
+}
+
+/// The thermal part of a lifetime point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThermalPoint {
+    /// Dynamics.
+    pub dynamics: DynamicsArg,
+    /// Temperature.
+    pub kt: f64,
+    /// How the load is given …
+    pub load_kind: LoadKind,
+    /// … and its value.
+    pub load_value: f64,
+}
+
+/// One point of the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// Position in the plan's enumeration order.
+    pub index: usize,
+    /// Its identity in the store: every parameter and plan setting that its samples
+    /// depend on, in a fixed text form.
+    pub key: String,
+    /// Lattice side.
+    pub size: usize,
+    /// Lateral boundary.
+    pub lateral: LateralArg,
+    /// Porosity.
+    pub porosity: f64,
+    /// Pattern ensemble.
+    pub ensemble: Pattern,
+    /// Backend.
+    pub backend: BackendArg,
+    /// Lifetime points only.
+    pub thermal: Option<ThermalPoint>,
+}
+
+fn pattern_name(p: Pattern) -> &'static str {
+    match p {
+        Pattern::Redrawn => "redrawn",
+        Pattern::Fixed => "fixed",
+    }
+}
+
+/// FNV-1a of a string: a stable 64-bit label (the standard library's hasher is not
+/// guaranteed stable across releases).
+fn fnv1a(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+impl Point {
+    /// The ensemble's identity: size, lateral boundary, porosity and pattern ensemble.
+    pub fn ensemble_key(&self) -> String {
+        format!(
+            "size={};lateral={};porosity={};ensemble={}",
+            self.size,
+            self.lateral.name(),
+            self.porosity,
+            pattern_name(self.ensemble)
+        )
+    }
+
+    /// The calibration's identity: the ensemble and the backend that measures it.
+    pub fn calibration_key(&self) -> String {
+        format!(
+            "{};backend={}",
+            self.ensemble_key(),
+            thermofrac_solvers::BackendKind::from(self.backend).name()
+        )
+    }
+
+
+    /// The ensemble's master seed, from the plan's seed and the ensemble's identity
+    /// (not its position in the grid): replica `r` of every point of one ensemble shares
+    /// its porosity pattern and noise stream (common random numbers across loads,
+    /// temperatures, dynamics and backends), and adding grid values leaves the seeds of
+    /// existing points unchanged.
+    pub fn ensemble_seed(&self, plan_seed: u64) -> u64 {
+        sample_seed(plan_seed, fnv1a(&self.ensemble_key()))
+    }
+}
+
+/// A checked plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Where it was read from.
+    pub file: PathBuf,
+    /// The plan as written, with defaults filled in.
+    pub spec: PlanSpec,
+    /// The source text.
+    pub source: String,
+}
+
+impl Plan {
+    /// Reads and checks a plan file.
+    pub fn read(path: &Path) -> Result<Self, PlanError> {
+        let source = std::fs::read_to_string(path).map_err(|e| PlanError {
+            file: path.to_path_buf(),
+            key: String::new(),
+            problem: format!("cannot read the plan: {e}"),
+        })?;
+        Self::parse(path, &source)
+    }
+
+    /// Parses and checks a plan's text; `path` names it in messages and gives the
+    /// default name.
+    pub fn parse(path: &Path, source: &str) -> Result<Self, PlanError> {
+        let mut spec: PlanSpec = toml::from_str(source).map_err(|e| PlanError {
+            file: path.to_path_buf(),
+            key: String::new(),
+            problem: e.to_string().trim_end().to_string(),
+        })?;
+        if spec.name.is_empty() {
+            spec.name = path
+                .file_stem()
+                .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
+        }
+        let plan = Self {
+            file: path.to_path_buf(),
+            spec,
+            source: source.to_string(),
+        };
+        plan.check()?;
+        Ok(plan)
+    }
+
+    fn error(&self, key: impl Into<String>, problem: impl Into<String>) -> PlanError {
+        PlanError {
+            file: self.file.clone(),
+            key: key.into(),
+            problem: problem.into(),
+        }
+    }
+
+    /// The canonical form compared when a plan meets an existing store: the plan with
+    /// defaults filled in, as JSON (comments and layout do not count).
+    pub fn canonical(&self) -> String {
+        serde_json::to_string(&self.spec).expect("plans serialise")
+    }
+
+    fn check_list<T>(&self, key: &str, values: &[T]) -> Result<(), PlanError> {
+        if values.is_empty() {
+            return Err(self.error(key, "empty list: give at least one value"));
+        }
+        Ok(())
+    }
+
+    fn check_numbers(
+        &self,
+        key: &str,
+        values: &[f64],
+        allowed: &str,
+        ok: impl Fn(f64) -> bool,
+    ) -> Result<(), PlanError> {
+        self.check_list(key, values)?;
+        for (i, &v) in values.iter().enumerate() {
+            if !v.is_finite() || !ok(v) {
+                return Err(self.error(
+                    format!("{key}[{i}]"),
+                    format!("{v} is not allowed: it must be {allowed}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn check(&self) -> Result<(), PlanError> {
+        let s = &self.spec;
+        if s.samples == 0 {
+            return Err(self.error("samples", "0 is not allowed: at least 1 replica per point"));
+        }
+        let g = &s.grid;
+        self.check_list("grid.size", &g.size)?;
+        self.check_list("grid.lateral", &g.lateral)?;
+        for (i, &side) in g.size.iter().enumerate() {
+            let least = if g.lateral.contains(&LateralArg::Periodic) {
+                3
+            } else {
+                1
+            };
+            if side < least || side > MAX_SIDE {
+                return Err(self.error(
+                    format!("grid.size[{i}]"),
+                    format!("{side} is not allowed: it must be in [{least}, {MAX_SIDE}]"),
+                ));
+            }
+        }
+        self.check_numbers("grid.porosity", &g.porosity, "in [0, 1)", |v| {
+            (0.0..1.0).contains(&v)
+        })?;
+        self.check_list("grid.backend", &g.backend)?;
+        self.check_list("grid.ensemble", &g.ensemble)?;
+        let lifetime = s.observable == ObservableName::Lifetime;
+        if !lifetime {
+            let only = "only a lifetime plan has it (observable = \"lifetime\")";
+            if g.kt.is_some() {
+                return Err(self.error("grid.kt", only));
+            }
+            if g.dynamics.is_some() {
+                return Err(self.error("grid.dynamics", only));
+            }
+            if s.load.is_some() {
+                return Err(self.error("load", only));
+            }
+            if s.max_steps.is_some() {
+                return Err(self.error("max_steps", only));
+            }
+            if s.measure_strength {
+                return Err(self.error("measure_strength", only));
+            }
+            return Ok(());
+        }
+        let Some(kt) = &g.kt else {
+            return Err(self.error("grid.kt", "missing: a lifetime plan needs temperatures"));
+        };
+        self.check_numbers("grid.kt", kt, "≥ 0", |v| v >= 0.0)?;
+        if let Some(d) = &g.dynamics {
+            self.check_list("grid.dynamics", d)?;
+        }
+        if s.max_steps == Some(0) {
+            return Err(self.error("max_steps", "0 is not allowed: at least 1 step"));
+        }
+        let Some(load) = &s.load else {
+            return Err(self.error(
+                "load",
+                "missing: a lifetime plan needs a [load] table with force, relative or target",
+            ));
+        };
+        let given: Vec<(LoadKind, &Vec<f64>)> = [
+            (LoadKind::Force, &load.force),
+            (LoadKind::Relative, &load.relative),
+            (LoadKind::Target, &load.target),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
+        .collect();
+        let [(kind, values)] = given.as_slice() else {
+            return Err(self.error(
+                "load",
+                format!(
+                    "give exactly one of force, relative, target (found {})",
+                    given.len()
+                ),
+            ));
+        };
+        let key = format!("load.{}", kind.name());
+        self.check_numbers(&key, values, "> 0", |v| v > 0.0)?;
+        if *kind != LoadKind::Force && load.calibration_samples == 0 {
+            return Err(self.error(
+                "load.calibration_samples",
+                "0 is not allowed: ⟨F_c⟩ needs at least 1 strength run",
+            ));
+        }
+        if *kind == LoadKind::Target && kt.contains(&0.0) {
+            return Err(self.error(
+                "grid.kt",
+                "0 is not allowed with a target load (x = (F_c − F0)²/(2E k_BT) needs k_BT > 0)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The load kind and values of a lifetime plan.
+    pub fn load(&self) -> Option<(LoadKind, &[f64])> {
+        let load = self.spec.load.as_ref()?;
+        [
+            (LoadKind::Force, &load.force),
+            (LoadKind::Relative, &load.relative),
+            (LoadKind::Target, &load.target),
+        ]
+        .into_iter()
+        .find_map(|(k, v)| v.as_deref().map(|v| (k, v)))
+    }
+
+    /// The step cap of a lifetime point.
+    pub fn max_steps(&self, dynamics: DynamicsArg) -> Option<u64> {
+        self.spec.max_steps.or(match dynamics {
+            DynamicsArg::Stepped => Some(STEPPED_DEFAULT_MAX_STEPS),
+            DynamicsArg::Event => None,
+        })
+    }
+
+    /// Every point, in a fixed order: size, lateral, porosity, ensemble, backend, then
+    /// (lifetime) dynamics, temperature and load.
+    pub fn points(&self) -> Vec<Point> {
+        let g = &self.spec.grid;
+        let mut points = Vec::new();
+        let dynamics = g.dynamics.clone().unwrap_or(vec![DynamicsArg::Event]);
+        let kts = g.kt.clone().unwrap_or_default();
+        for &size in &g.size {
+            for &lateral in &g.lateral {
+                for &porosity in &g.porosity {
+                    for &ensemble in &g.ensemble {
+                        for &backend in &g.backend {
+                            let base = Point {
+                                index: 0,
+                                key: String::new(),
+                                size,
+                                lateral,
+                                porosity,
+                                ensemble,
+                                backend,
+                                thermal: None,
+                            };
+                            let Some((load_kind, values)) = self.load() else {
+                                points.push(base);
+                                continue;
+                            };
+                            for &d in &dynamics {
+                                for &kt in &kts {
+                                    for &load_value in values {
+                                        points.push(Point {
+                                            thermal: Some(ThermalPoint {
+                                                dynamics: d,
+                                                kt,
+                                                load_kind,
+                                                load_value,
+                                            }),
+                                            ..base.clone()
+                                        });
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for (i, p) in points.iter_mut().enumerate() {
+            p.index = i;
+            p.key = self.point_key(p);
+        }
+        points
+    }
+
+    /// A point's store identity: the seed, its parameters and, for lifetime points,
+    /// the plan settings its samples depend on.
+    fn point_key(&self, p: &Point) -> String {
+        let s = &self.spec;
+        let mut key = format!("seed={};{}", s.seed, p.calibration_key());
+        if let Some(t) = &p.thermal {
+            key.push_str(&format!(
+                ";dynamics={};kt={};{}={};max_steps={};measure_strength={}",
+                t.dynamics.name(),
+                t.kt,
+                t.load_kind.name(),
+                t.load_value,
+                self.max_steps(t.dynamics)
+                    .map_or_else(|| "none".into(), |m| m.to_string()),
+                s.measure_strength
+            ));
+            if t.load_kind != LoadKind::Force {
+                let n = s.load.as_ref().map_or(0, |l| l.calibration_samples);
+                key.push_str(&format!(";calibration_samples={n}"));
+            }
+        }
+        key
+    }
+
+    /// Samples in the plan.
+    pub fn sample_count(&self) -> u64 {
+        self.points().len() as u64 * self.spec.samples
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Plan, PlanError> {
+        Plan::parse(Path::new("study.toml"), text)
+    }
+
+    const LIFETIME: &str = r#"
+observable = "lifetime"
+samples = 3
+seed = 7
+[grid]
+size = [8, 12]
+porosity = [0.0, 0.1]
+kt = [0.01, 0.02]
+[load]
+target = [1.0, 2.0, 3.0]
+"#;
+
+    #[test]
+    fn expands_every_combination_in_order() {
+        let plan = parse(LIFETIME).unwrap();
+        assert_eq!(plan.spec.name, "study");
+        let points = plan.points();
+        assert_eq!(points.len(), 2 * 2 * 2 * 3);
+        assert_eq!(plan.sample_count(), 24 * 3);
+        assert_eq!(points[0].size, 8);
+        assert_eq!(points[23].size, 12);
+        let t = points[1].thermal.unwrap();
+        assert_eq!((t.kt, t.load_value), (0.01, 2.0));
+        let keys: std::collections::HashSet<String> = points.iter().map(|p| p.key.clone()).collect();
+        assert_eq!(keys.len(), points.len(), "point keys are distinct");
+        // Points of one ensemble share its seed; other ensembles differ.
+        assert_eq!(points[0].ensemble_seed(7), points[5].ensemble_seed(7));
+        assert_ne!(points[0].ensemble_seed(7), points[6].ensemble_seed(7));
+    }
+
+    #[test]
+    fn layout_and_comments_do_not_change_the_canonical_form() {
+        let a = parse(LIFETIME).unwrap();
+        let b = parse(&format!("# a comment\n{}", LIFETIME.replace("= [", "=["))).unwrap();
+        assert_eq!(a.canonical(), b.canonical());
+        let c = parse(&LIFETIME.replace("seed = 7", "seed = 8")).unwrap();
+        assert_ne!(a.canonical(), c.canonical());
+    }
+
+    fn problem(text: &str) -> String {
+        parse(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_plans_name_file_key_and_problem() {
+        let e = problem(&LIFETIME.replace("porosity =", "porosty ="));
+        assert!(e.starts_with("study.toml: "), "{e}");
+        assert!(e.contains("porosty"), "{e}");
+        let e = problem(&LIFETIME.replace("samples = 3\n", ""));
+        assert!(e.contains("missing field `samples`"), "{e}");
+        let e = problem(&LIFETIME.replace("[0.0, 0.1]", "[0.0, 1.2]"));
+        assert_eq!(
+            e,
+            "study.toml: grid.porosity[1]: 1.2 is not allowed: it must be in [0, 1)"
+        );
+        let e = problem(&LIFETIME.replace("kt = [0.01, 0.02]", "kt = []"));
+        assert_eq!(
+            e,
+            "study.toml: grid.kt: empty list: give at least one value"
+        );
+        let e = problem(&LIFETIME.replace("kt = [0.01, 0.02]", "kt = [nan]"));
+        assert!(e.contains("grid.kt[0]: NaN is not allowed"), "{e}");
+        let e = problem(&LIFETIME.replace("target", "force = [0.1]\nrelative"));
+        assert!(e.contains("load: give exactly one"), "{e}");
+        let e = problem(
+            &LIFETIME
+                .replace("observable = \"lifetime\"", "observable = \"strength\"")
+                .replace("[load]\ntarget = [1.0, 2.0, 3.0]\n", ""),
+        );
+        assert!(e.contains("grid.kt: only a lifetime plan"), "{e}");
+        let e = problem(&LIFETIME.replace("size = [8, 12]", "size = [2]"));
+        assert!(e.contains("grid.size[0]: 2 is not allowed"), "{e}");
+    }
+}

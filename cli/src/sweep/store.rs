@@ -1,0 +1,683 @@
+//! The sweep store: one SQLite file (WAL mode) holding the plan, one row per completed
+//! sample, the calibrations of relative and target loads, and a log of runs.
+//!
+//! A file is ours when its `application_id` is [`APPLICATION_ID`]; any other file
+//! (another application's database, a corrupt file) is refused before anything is
+//! written to it. Samples are keyed by `(point_key, replica)`, so a sample is stored at
+//! most once whatever the runs, shards and merges.
+
+use super::plan::{Plan, Point};
+use crate::run::SampleRecord;
+use rusqlite::types::Value;
+use rusqlite::{Connection, OpenFlags, OptionalExtension, params};
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// `PRAGMA application_id` of a thermofrac store ("TFRC").
+pub const APPLICATION_ID: i64 = 0x5446_5243;
+/// `PRAGMA user_version`: the schema's version.
+const SCHEMA_VERSION: i64 = 1;
+
+/// A store that cannot be used.
+#[derive(Debug, Error)]
+pub enum StoreError {
+    /// The file is not a thermofrac store (or is damaged).
+    #[error("{path}: not a thermofrac sweep database ({reason}); it was left untouched")]
+    Foreign {
+        /// The file.
+        path: PathBuf,
+        /// What was found.
+        reason: String,
+    },
+    /// The file does not exist.
+    #[error("{0}: no such sweep database")]
+    Missing(PathBuf),
+    /// The plan differs from the stored one.
+    #[error(
+        "{path} holds the samples of another plan (stored from {stored}); refusing to mix them: \
+         run with --replan to adopt the new plan (samples of points both plans share are kept), \
+         or give another --db"
+    )]
+    PlanChanged {
+        /// The store.
+        path: PathBuf,
+        /// Where the stored plan came from.
+        stored: String,
+    },
+    /// Two stores disagree.
+    #[error("{path}: {problem}")]
+    Mismatch {
+        /// The store at fault.
+        path: PathBuf,
+        /// What differs.
+        problem: String,
+    },
+    /// SQLite failed.
+    #[error("{path}: {source}")]
+    Sqlite {
+        /// The store.
+        path: PathBuf,
+        /// The error.
+        source: rusqlite::Error,
+    },
+}
+
+/// Columns of the `samples` table, in order, with their SQL types.
+const SAMPLE_COLUMNS: [(&str, &str); 34] = [
+    ("point_key", "TEXT NOT NULL"),
+    ("replica", "INTEGER NOT NULL"),
+    ("point", "INTEGER NOT NULL"),
+    ("observable", "TEXT NOT NULL"),
+    ("size", "INTEGER NOT NULL"),
+    ("lateral", "TEXT NOT NULL"),
+    ("porosity", "REAL NOT NULL"),
+    ("ensemble", "TEXT NOT NULL"),
+    ("backend_requested", "TEXT NOT NULL"),
+    ("dynamics", "TEXT"),
+    ("kt", "REAL"),
+    ("load_kind", "TEXT"),
+    ("load_value", "REAL"),
+    ("force", "REAL"),
+    ("seed", "TEXT NOT NULL"),
+    ("broken_at_start", "INTEGER NOT NULL"),
+    ("modulus", "REAL"),
+    ("critical_force", "REAL"),
+    ("breaks_to_rupture", "INTEGER"),
+    ("lifetime", "REAL"),
+    ("log_lifetime", "REAL"),
+    ("censored", "INTEGER"),
+    ("censored_after", "REAL"),
+    ("thermal_breaks", "INTEGER"),
+    ("overload_breaks", "INTEGER"),
+    ("backend", "TEXT NOT NULL"),
+    ("unknowns", "INTEGER NOT NULL"),
+    ("factorisations", "INTEGER NOT NULL"),
+    ("solves", "INTEGER NOT NULL"),
+    ("iterations", "INTEGER NOT NULL"),
+    ("updates", "INTEGER NOT NULL"),
+    ("factor_seconds", "REAL NOT NULL"),
+    ("solve_seconds", "REAL NOT NULL"),
+    ("wall_seconds", "REAL NOT NULL"),
+];
+
+/// Columns that measure time, not results: they may differ between two runs of the
+/// same sample.
+const TIMING_COLUMNS: [&str; 3] = ["factor_seconds", "solve_seconds", "wall_seconds"];
+
+/// Columns of the `calibrations` table.
+const CALIBRATION_COLUMNS: [(&str, &str); 6] = [
+    ("calibration_key", "TEXT NOT NULL PRIMARY KEY"),
+    ("runs", "INTEGER NOT NULL"),
+    ("mean_critical_force", "REAL NOT NULL"),
+    ("stderr_critical_force", "REAL NOT NULL"),
+    ("mean_modulus", "REAL NOT NULL"),
+    ("broken_at_start", "INTEGER NOT NULL"),
+];
+
+/// The measured `⟨F_c⟩` and `⟨E⟩` of one ensemble, for relative and target loads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Calibration {
+    /// Strength runs.
+    pub runs: u64,
+    /// `⟨F_c⟩` (samples broken at start count as 0).
+    pub mean_critical_force: f64,
+    /// Its standard error.
+    pub stderr_critical_force: f64,
+    /// `⟨E⟩`.
+    pub mean_modulus: f64,
+    /// Runs broken at start.
+    pub broken_at_start: u64,
+}
+
+/// One completed sample, ready to store.
+#[derive(Debug, Clone)]
+pub struct SampleRow {
+    /// Its point.
+    pub point: Point,
+    /// Its replica.
+    pub replica: u64,
+    /// The plan's observable.
+    pub observable: &'static str,
+    /// `F0` of a lifetime sample.
+    pub force: Option<f64>,
+    /// Its results.
+    pub record: SampleRecord,
+}
+
+fn opt<T: Into<Value>>(v: Option<T>) -> Value {
+    v.map_or(Value::Null, Into::into)
+}
+
+fn int(v: usize) -> Value {
+    Value::Integer(v as i64)
+}
+
+impl SampleRow {
+    /// The values of [`SAMPLE_COLUMNS`], in order.
+    fn values(&self) -> [Value; SAMPLE_COLUMNS.len()] {
+        let p = &self.point;
+        let t = p.thermal.as_ref();
+        let r = &self.record;
+        let flatten = |v: Option<Option<f64>>| opt(v.flatten());
+        [
+            p.key.clone().into(),
+            Value::Integer(self.replica as i64),
+            int(p.index),
+            self.observable.to_string().into(),
+            int(p.size),
+            p.lateral.name().to_string().into(),
+            p.porosity.into(),
+            match p.ensemble {
+                thermofrac_model::Pattern::Redrawn => "redrawn",
+                thermofrac_model::Pattern::Fixed => "fixed",
+            }
+            .to_string()
+            .into(),
+            thermofrac_solvers::BackendKind::from(p.backend)
+                .name()
+                .to_string()
+                .into(),
+            opt(t.map(|t| t.dynamics.name().to_string())),
+            opt(t.map(|t| t.kt)),
+            opt(t.map(|t| t.load_kind.name().to_string())),
+            opt(t.map(|t| t.load_value)),
+            opt(self.force),
+            r.seed.to_string().into(),
+            Value::Integer(i64::from(r.broken_at_start)),
+            opt(r.modulus),
+            opt(r.critical_force),
+            opt(r.breaks_to_rupture.map(|b| b as i64)),
+            flatten(r.lifetime),
+            flatten(r.log_lifetime),
+            opt(r.censored.map(i64::from)),
+            flatten(r.censored_after),
+            opt(r.thermal_breaks.map(|b| b as i64)),
+            opt(r.overload_breaks.map(|b| b as i64)),
+            r.backend.to_string().into(),
+            int(r.unknowns),
+            int(r.factorisations),
+            int(r.solves),
+            int(r.iterations),
+            int(r.updates),
+            r.factor_seconds.into(),
+            r.solve_seconds.into(),
+            r.wall_seconds.into(),
+        ]
+    }
+}
+
+/// Everything in a store's `samples` table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Rows, ordered by point and replica.
+    pub rows: Vec<Vec<Value>>,
+}
+
+/// What a merge did with one input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MergeCount {
+    /// New samples copied.
+    pub added: usize,
+    /// Samples already present (identical results), dropped.
+    pub duplicates: usize,
+}
+
+/// A run in the store's log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunLog {
+    /// When it started (seconds since the Unix epoch).
+    pub started: f64,
+    /// When it ended, if it did.
+    pub finished: Option<f64>,
+    /// `I/N`, or `all`.
+    pub shard: String,
+    /// Worker threads.
+    pub threads: u64,
+    /// Samples it stored.
+    pub written: u64,
+}
+
+/// An open store.
+pub struct Store {
+    conn: Connection,
+    path: PathBuf,
+}
+
+fn now() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+impl Store {
+    fn sqlite(&self) -> impl Fn(rusqlite::Error) -> StoreError + '_ {
+        |source| StoreError::Sqlite {
+            path: self.path.clone(),
+            source,
+        }
+    }
+
+    /// Opens an existing store (read and write), refusing a file that is not one.
+    pub fn open(path: &Path) -> Result<Self, StoreError> {
+        if !path.is_file() {
+            return Err(StoreError::Missing(path.to_path_buf()));
+        }
+        let store = Self::connect(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
+        match store.identity()? {
+            (APPLICATION_ID, SCHEMA_VERSION) => Ok(store),
+            (APPLICATION_ID, v) => Err(StoreError::Foreign {
+                path: path.to_path_buf(),
+                reason: format!(
+                    "schema version {v}, this thermofrac reads version {SCHEMA_VERSION}"
+                ),
+            }),
+            (0, _) if store.is_empty()? => Err(StoreError::Foreign {
+                path: path.to_path_buf(),
+                reason: "an empty database with no plan".into(),
+            }),
+            (id, _) => Err(StoreError::Foreign {
+                path: path.to_path_buf(),
+                reason: format!("an SQLite database with application id {id:#x}"),
+            }),
+        }
+    }
+
+    /// Opens the store of `plan` at `path`, creating it when the file does not exist
+    /// (or is empty). An existing store must hold the same plan, unless `replan`, which
+    /// stores the new one.
+    pub fn for_plan(path: &Path, plan: &Plan, replan: bool) -> Result<Self, StoreError> {
+        let fresh = std::fs::metadata(path).map_or(true, |m| m.len() == 0);
+        if !fresh {
+            let store = Self::open(path)?;
+            let stored: (String, String) = store
+                .conn
+                .query_row("SELECT canonical, file FROM plan", [], |r| {
+                    Ok((r.get(0)?, r.get(1)?))
+                })
+                .map_err(store.sqlite())?;
+            if stored.0 != plan.canonical() {
+                if !replan {
+                    return Err(StoreError::PlanChanged {
+                        path: path.to_path_buf(),
+                        stored: stored.1,
+                    });
+                }
+                store.write_plan(plan)?;
+            }
+            return Ok(store);
+        }
+        let store = Self::connect(
+            path,
+            OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_CREATE,
+        )?;
+        store.create_schema()?;
+        store.write_plan(plan)?;
+        Ok(store)
+    }
+
+    fn connect(path: &Path, flags: OpenFlags) -> Result<Self, StoreError> {
+        let conn = Connection::open_with_flags(path, flags).map_err(|source| StoreError::Sqlite {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        conn.busy_timeout(std::time::Duration::from_secs(30))
+            .map_err(|source| StoreError::Sqlite {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        Ok(Self {
+            conn,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// `(application_id, user_version)`; reading the header of a file that is not a
+    /// database fails here, before anything is written.
+    fn identity(&self) -> Result<(i64, i64), StoreError> {
+        let read = |pragma: &str| {
+            self.conn
+                .query_row(&format!("PRAGMA {pragma}"), [], |r| r.get::<_, i64>(0))
+        };
+        match (read("application_id"), read("user_version")) {
+            (Ok(id), Ok(version)) => Ok((id, version)),
+            (Err(e), _) | (_, Err(e)) => Err(StoreError::Foreign {
+                path: self.path.clone(),
+                reason: e.to_string(),
+            }),
+        }
+    }
+
+    fn is_empty(&self) -> Result<bool, StoreError> {
+        let tables: i64 = self
+            .conn
+            .query_row("SELECT count(*) FROM sqlite_master", [], |r| r.get(0))
+            .map_err(self.sqlite())?;
+        Ok(tables == 0)
+    }
+
+    fn create_schema(&self) -> Result<(), StoreError> {
+        let columns = |cols: &[(&str, &str)]| {
+            cols.iter()
+                .map(|(n, t)| format!("{n} {t}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let sql = format!(
+            "PRAGMA journal_mode = WAL;
+             PRAGMA application_id = {APPLICATION_ID};
+             PRAGMA user_version = {SCHEMA_VERSION};
+             BEGIN;
+             CREATE TABLE plan (id INTEGER PRIMARY KEY CHECK (id = 1), name TEXT NOT NULL,
+                 file TEXT NOT NULL, source TEXT NOT NULL, canonical TEXT NOT NULL);
+             CREATE TABLE samples ({}, PRIMARY KEY (point_key, replica));
+             CREATE TABLE calibrations ({});
+             CREATE TABLE runs (id INTEGER PRIMARY KEY, started REAL NOT NULL, finished REAL,
+                 shard TEXT NOT NULL, threads INTEGER NOT NULL, written INTEGER NOT NULL,
+                 version TEXT NOT NULL);
+             COMMIT;",
+            columns(&SAMPLE_COLUMNS),
+            columns(&CALIBRATION_COLUMNS)
+        );
+        self.conn.execute_batch(&sql).map_err(self.sqlite())
+    }
+
+    fn write_plan(&self, plan: &Plan) -> Result<(), StoreError> {
+        self.conn
+            .execute(
+                "INSERT OR REPLACE INTO plan (id, name, file, source, canonical)
+                 VALUES (1, ?1, ?2, ?3, ?4)",
+                params![
+                    plan.spec.name,
+                    plan.file.display().to_string(),
+                    plan.source,
+                    plan.canonical()
+                ],
+            )
+            .map_err(self.sqlite())?;
+        Ok(())
+    }
+
+    /// Opens for writing: WAL journal, and a commit survives the process being killed.
+    pub fn prepare_for_writing(&self) -> Result<(), StoreError> {
+        self.conn
+            .execute_batch("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;")
+            .map_err(self.sqlite())
+    }
+
+    /// The stored plan (re-checked from its stored text).
+    pub fn plan(&self) -> Result<Plan, StoreError> {
+        let (file, source): (String, String) = self
+            .conn
+            .query_row("SELECT file, source FROM plan", [], |r| {
+                Ok((r.get(0)?, r.get(1)?))
+            })
+            .map_err(self.sqlite())?;
+        Plan::parse(Path::new(&file), &source).map_err(|e| StoreError::Mismatch {
+            path: self.path.clone(),
+            problem: format!("its stored plan no longer reads: {e}"),
+        })
+    }
+
+    /// The `(point_key, replica)` of every stored sample.
+    pub fn completed(&self) -> Result<HashSet<(String, u64)>, StoreError> {
+        let mut stmt = self
+            .conn
+            .prepare("SELECT point_key, replica FROM samples")
+            .map_err(self.sqlite())?;
+        let rows = stmt
+            .query_map([], |r| Ok((r.get::<_, String>(0)?, r.get::<_, i64>(1)? as u64)))
+            .map_err(self.sqlite())?;
+        rows.collect::<Result<_, _>>().map_err(self.sqlite())
+    }
+
+    /// Stores samples in one transaction; a sample already stored is left as it is.
+    /// Returns how many were new.
+    pub fn insert(&mut self, rows: &[SampleRow]) -> Result<usize, StoreError> {
+        let path = self.path.clone();
+        let err = |source| StoreError::Sqlite {
+            path: path.clone(),
+            source,
+        };
+        let names: Vec<&str> = SAMPLE_COLUMNS.iter().map(|c| c.0).collect();
+        let holes: Vec<String> = (1..=names.len()).map(|i| format!("?{i}")).collect();
+        let sql = format!(
+            "INSERT INTO samples ({}) VALUES ({}) ON CONFLICT DO NOTHING",
+            names.join(", "),
+            holes.join(", ")
+        );
+        let tx = self.conn.transaction().map_err(err)?;
+        let mut added = 0;
+        {
+            let mut stmt = tx.prepare_cached(&sql).map_err(err)?;
+            for row in rows {
+                added += stmt
+                    .execute(rusqlite::params_from_iter(row.values()))
+                    .map_err(err)?;
+            }
+        }
+        tx.commit().map_err(err)?;
+        Ok(added)
+    }
+
+    /// A stored calibration.
+    pub fn calibration(&self, key: &str) -> Result<Option<Calibration>, StoreError> {
+        self.conn
+            .query_row(
+                "SELECT runs, mean_critical_force, stderr_critical_force, mean_modulus,
+                        broken_at_start FROM calibrations WHERE calibration_key = ?1",
+                [key],
+                |r| {
+                    Ok(Calibration {
+                        runs: r.get::<_, i64>(0)? as u64,
+                        mean_critical_force: r.get(1)?,
+                        stderr_critical_force: r.get(2)?,
+                        mean_modulus: r.get(3)?,
+                        broken_at_start: r.get::<_, i64>(4)? as u64,
+                    })
+                },
+            )
+            .optional()
+            .map_err(self.sqlite())
+    }
+
+    /// Stores a calibration.
+    pub fn put_calibration(&self, key: &str, c: &Calibration) -> Result<(), StoreError> {
+        self.conn
+            .execute(
+                "INSERT INTO calibrations VALUES (?1, ?2, ?3, ?4, ?5, ?6) ON CONFLICT DO NOTHING",
+                params![
+                    key,
+                    c.runs as i64,
+                    c.mean_critical_force,
+                    c.stderr_critical_force,
+                    c.mean_modulus,
+                    c.broken_at_start as i64
+                ],
+            )
+            .map_err(self.sqlite())?;
+        Ok(())
+    }
+
+    /// Logs the start of a run; returns its id.
+    pub fn begin_run(&self, shard: &str, threads: usize) -> Result<i64, StoreError> {
+        self.conn
+            .execute(
+                "INSERT INTO runs (started, shard, threads, written, version)
+                 VALUES (?1, ?2, ?3, 0, ?4)",
+                params![now(), shard, threads as i64, env!("CARGO_PKG_VERSION")],
+            )
+            .map_err(self.sqlite())?;
+        Ok(self.conn.last_insert_rowid())
+    }
+
+    /// Logs samples written by a run, and (`finished`) its end.
+    pub fn log_run(&self, id: i64, written: usize, finished: bool) -> Result<(), StoreError> {
+        self.conn
+            .execute(
+                "UPDATE runs SET written = ?2, finished = ?3 WHERE id = ?1",
+                params![id, written as i64, finished.then(now)],
+            )
+            .map_err(self.sqlite())?;
+        Ok(())
+    }
+
+    /// The run log, oldest first.
+    pub fn runs(&self) -> Result<Vec<RunLog>, StoreError> {
+        let mut stmt = self
+            .conn
+            .prepare("SELECT started, finished, shard, threads, written FROM runs ORDER BY id")
+            .map_err(self.sqlite())?;
+        let rows = stmt
+            .query_map([], |r| {
+                Ok(RunLog {
+                    started: r.get(0)?,
+                    finished: r.get(1)?,
+                    shard: r.get(2)?,
+                    threads: r.get::<_, i64>(3)? as u64,
+                    written: r.get::<_, i64>(4)? as u64,
+                })
+            })
+            .map_err(self.sqlite())?;
+        rows.collect::<Result<_, _>>().map_err(self.sqlite())
+    }
+
+    /// Every stored sample, ordered by point and replica.
+    pub fn samples(&self) -> Result<Table, StoreError> {
+        let mut stmt = self
+            .conn
+            .prepare("SELECT * FROM samples ORDER BY point, replica")
+            .map_err(self.sqlite())?;
+        let columns: Vec<String> = stmt.column_names().iter().map(|c| c.to_string()).collect();
+        let n = columns.len();
+        let rows = stmt
+            .query_map([], |r| (0..n).map(|i| r.get::<_, Value>(i)).collect())
+            .map_err(self.sqlite())?;
+        let rows = rows.collect::<Result<_, _>>().map_err(self.sqlite())?;
+        Ok(Table { columns, rows })
+    }
+
+    /// Copies the samples, calibrations and run log of another store of the same plan.
+    /// A sample present in both must have the same results (timings aside); it is kept
+    /// once.
+    pub fn merge(&mut self, other: &Path) -> Result<MergeCount, StoreError> {
+        let source = Self::open(other)?;
+        let (ours, theirs): (String, String) = (
+            self.conn
+                .query_row("SELECT canonical FROM plan", [], |r| r.get(0))
+                .map_err(self.sqlite())?,
+            source
+                .conn
+                .query_row("SELECT canonical FROM plan", [], |r| r.get(0))
+                .map_err(source.sqlite())?,
+        );
+        if ours != theirs {
+            return Err(StoreError::Mismatch {
+                path: other.to_path_buf(),
+                problem: format!(
+                    "its plan differs from the plan of {}; refusing to merge",
+                    self.path.display()
+                ),
+            });
+        }
+        drop(source);
+        let path = self.path.clone();
+        let err = |source| StoreError::Sqlite {
+            path: path.clone(),
+            source,
+        };
+        self.conn
+            .execute("ATTACH DATABASE ?1 AS shard", [other.display().to_string()])
+            .map_err(err)?;
+        let result = self.merge_attached(other);
+        self.conn.execute("DETACH DATABASE shard", []).map_err(err)?;
+        result
+    }
+
+    fn merge_attached(&mut self, other: &Path) -> Result<MergeCount, StoreError> {
+        let path = self.path.clone();
+        let err = |source| StoreError::Sqlite {
+            path: path.clone(),
+            source,
+        };
+        let same = |cols: &mut dyn Iterator<Item = &str>| {
+            cols.map(|c| format!("s.{c} IS m.{c}"))
+                .collect::<Vec<_>>()
+                .join(" AND ")
+        };
+        let sample_results = same(
+            &mut SAMPLE_COLUMNS
+                .iter()
+                .map(|c| c.0)
+                .filter(|c| !TIMING_COLUMNS.contains(c)),
+        );
+        let calibration_results = same(&mut CALIBRATION_COLUMNS.iter().map(|c| c.0));
+        let tx = self.conn.transaction().map_err(err)?;
+        let conflict: Option<(String, i64)> = tx
+            .query_row(
+                &format!(
+                    "SELECT s.point_key, s.replica FROM shard.samples s
+                     JOIN main.samples m USING (point_key, replica)
+                     WHERE NOT ({sample_results}) LIMIT 1"
+                ),
+                [],
+                |r| Ok((r.get(0)?, r.get(1)?)),
+            )
+            .optional()
+            .map_err(err)?;
+        if let Some((key, replica)) = conflict {
+            return Err(StoreError::Mismatch {
+                path: other.to_path_buf(),
+                problem: format!(
+                    "replica {replica} of point `{key}` has other results than in {}; refusing to merge",
+                    self.path.display()
+                ),
+            });
+        }
+        let conflict: Option<String> = tx
+            .query_row(
+                &format!(
+                    "SELECT s.calibration_key FROM shard.calibrations s
+                     JOIN main.calibrations m USING (calibration_key)
+                     WHERE NOT ({calibration_results}) LIMIT 1"
+                ),
+                [],
+                |r| r.get(0),
+            )
+            .optional()
+            .map_err(err)?;
+        if let Some(key) = conflict {
+            return Err(StoreError::Mismatch {
+                path: other.to_path_buf(),
+                problem: format!("its calibration `{key}` differs; refusing to merge"),
+            });
+        }
+        let offered: i64 = tx
+            .query_row("SELECT count(*) FROM shard.samples", [], |r| r.get(0))
+            .map_err(err)?;
+        let added = tx
+            .execute(
+                "INSERT OR IGNORE INTO main.samples SELECT * FROM shard.samples",
+                [],
+            )
+            .map_err(err)?;
+        tx.execute(
+            "INSERT OR IGNORE INTO main.calibrations SELECT * FROM shard.calibrations",
+            [],
+        )
+        .map_err(err)?;
+        tx.execute(
+            "INSERT INTO main.runs (started, finished, shard, threads, written, version)
+             SELECT started, finished, shard, threads, written, version FROM shard.runs",
+            [],
+        )
+        .map_err(err)?;
+        tx.commit().map_err(err)?;
+        Ok(MergeCount {
+            added,
+            duplicates: offered as usize - added,
+        })
+    }
+}

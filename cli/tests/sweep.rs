@@ -1,0 +1,292 @@
+//! End-to-end tests of `thermofrac sweep`: kill and resume, shards and merge through
+//! the generated Slurm script, and refusal of bad plans and foreign files.
+
+use rusqlite::types::Value;
+use rusqlite::{Connection, OpenFlags};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_thermofrac");
+
+/// Columns that hold timings, which differ between runs of the same sample.
+const TIMING: [&str; 3] = ["factor_seconds", "solve_seconds", "wall_seconds"];
+
+/// A fresh directory for one test.
+fn workdir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("thermofrac-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn thermofrac(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().expect("thermofrac runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = thermofrac(args);
+    assert!(
+        out.status.success(),
+        "thermofrac {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The samples of a store without timing columns, sorted by key: what must be equal
+/// between two runs of one plan.
+fn results(db: &Path) -> Vec<Vec<Value>> {
+    let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY).unwrap();
+    let mut stmt = conn
+        .prepare("SELECT * FROM samples ORDER BY point_key, replica")
+        .unwrap();
+    let keep: Vec<usize> = stmt
+        .column_names()
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| !TIMING.contains(c))
+        .map(|(i, _)| i)
+        .collect();
+    stmt.query_map([], |r| keep.iter().map(|&i| r.get::<_, Value>(i)).collect())
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap()
+}
+
+fn count(db: &Path) -> i64 {
+    let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY).unwrap();
+    conn.query_row("SELECT count(*) FROM samples", [], |r| r.get(0))
+        .unwrap_or(0)
+}
+
+/// Strength samples: each takes milliseconds, so a run of this plan lasts seconds.
+const STRENGTH_PLAN: &str = r#"
+observable = "strength"
+samples = 150
+seed = 11
+[grid]
+size = [40]
+porosity = [0.05, 0.15]
+"#;
+
+#[test]
+fn a_killed_sweep_resumes_to_the_uninterrupted_result() {
+    let dir = workdir("kill");
+    let plan = dir.join("plan.toml");
+    std::fs::write(&plan, STRENGTH_PLAN).unwrap();
+    let db = dir.join("killed.sqlite");
+    let mut child = Command::new(BIN)
+        .args(["sweep", "run", s(&plan), "--db", s(&db), "--threads", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill it (SIGKILL) once some samples are committed.
+    let start = Instant::now();
+    let mut seen = 0;
+    while seen < 20 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no progress");
+        assert!(child.try_wait().unwrap().is_none(), "finished before the kill");
+        std::thread::sleep(Duration::from_millis(10));
+        if db.exists() {
+            seen = count(&db);
+        }
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let at_kill = count(&db);
+    assert!(at_kill < 300, "the kill came after the end ({at_kill} samples)");
+    // The file is whole, and the run log says the run did not finish.
+    let status = ok(&["sweep", "status", s(&db)]);
+    assert!(status.contains("did not finish"), "{status}");
+    assert!(status.contains(&format!("stored: {at_kill}/300")), "{status}");
+
+    // Resume on two threads; compare with an uninterrupted run.
+    let resumed = ok(&["sweep", "run", s(&plan), "--db", s(&db), "--threads", "2"]);
+    assert!(resumed.contains("300 of 300 samples stored"), "{resumed}");
+    let whole = dir.join("whole.sqlite");
+    ok(&["sweep", "run", s(&plan), "--db", s(&whole), "--threads", "2"]);
+    let (a, b) = (results(&db), results(&whole));
+    assert_eq!(a.len(), 300, "every sample exactly once (the key is unique)");
+    assert_eq!(a, b, "resumed and uninterrupted runs agree sample for sample");
+    let status = ok(&["sweep", "status", s(&db)]);
+    assert!(status.contains("300/300 (100.0%) — complete"), "{status}");
+}
+
+/// A lifetime plan with a target load (so calibration runs too).
+const LIFETIME_PLAN: &str = r#"
+name = "tiny-lifetimes"
+observable = "lifetime"
+samples = 7
+seed = 5
+[grid]
+size = [10]
+porosity = [0.0, 0.1]
+kt = [0.01, 0.03]
+ensemble = ["redrawn", "fixed"]
+[load]
+target = [0.5, 1.5]
+calibration_samples = 6
+"#;
+
+#[test]
+fn slurm_shards_merge_to_the_unsharded_run() {
+    let dir = workdir("slurm");
+    let plan = dir.join("tiny.toml");
+    std::fs::write(&plan, LIFETIME_PLAN).unwrap();
+    let script = dir.join("job.sh");
+    ok(&[
+        "sweep", "slurm", s(&plan), "--array", "3", "--out", s(&script),
+    ]);
+    let text = std::fs::read_to_string(&script).unwrap();
+    assert!(text.contains("#SBATCH --array=1-3"), "{text}");
+    // Run the script's commands locally, as the array's three tasks would.
+    for task in 1..=3 {
+        let out = Command::new("bash")
+            .arg(&script)
+            .env("SLURM_ARRAY_TASK_ID", task.to_string())
+            .env("THERMOFRAC", BIN)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "task {task}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let shards: Vec<PathBuf> = (1..=3)
+        .map(|i| dir.join(format!("tiny.shard-{i}-of-3.sqlite")))
+        .collect();
+    let sizes: Vec<i64> = shards.iter().map(|p| count(p)).collect();
+    assert_eq!(sizes.iter().sum::<i64>(), 2 * 2 * 2 * 2 * 7);
+    assert!(sizes.iter().all(|&n| n > 0), "{sizes:?}");
+
+    let merged = dir.join("merged.sqlite");
+    let mut args = vec!["sweep", "merge", s(&merged)];
+    args.extend(shards.iter().map(|p| s(p)));
+    ok(&args);
+    // Merging a shard again adds nothing: exact duplicates are dropped.
+    let again = ok(&["sweep", "merge", s(&merged), s(&shards[0])]);
+    assert!(again.contains("0 samples added"), "{again}");
+
+    let whole = dir.join("whole.sqlite");
+    ok(&["sweep", "run", s(&plan), "--db", s(&whole), "--threads", "1"]);
+    assert_eq!(results(&merged), results(&whole));
+
+    // A store of another plan is not merged.
+    let other_plan = dir.join("other.toml");
+    std::fs::write(&other_plan, LIFETIME_PLAN.replace("seed = 5", "seed = 6")).unwrap();
+    let other = dir.join("other.sqlite");
+    ok(&["sweep", "run", s(&other_plan), "--db", s(&other)]);
+    let out = thermofrac(&["sweep", "merge", s(&merged), s(&other)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("its plan differs"));
+
+    // Export: one tidy row per sample, one summary row per point.
+    let csv = ok(&["sweep", "export", s(&merged)]);
+    assert_eq!(csv.lines().count(), 1 + 112);
+    let summary = ok(&["sweep", "export", s(&merged), "--summary"]);
+    assert_eq!(summary.lines().count(), 1 + 16);
+    assert!(summary.lines().next().unwrap().contains("lifetime_mean"));
+    let json: serde_json::Value =
+        serde_json::from_str(&ok(&["sweep", "export", s(&merged), "--format", "json"])).unwrap();
+    assert_eq!(json["samples"].as_array().unwrap().len(), 112);
+    assert_eq!(json["points"].as_array().unwrap().len(), 16);
+    assert_eq!(json["plan"]["name"], "tiny-lifetimes");
+}
+
+fn refused(args: &[&str]) -> String {
+    let out = thermofrac(args);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stderr).unwrap()
+}
+
+#[test]
+fn bad_plans_name_the_file_the_key_and_the_problem() {
+    let dir = workdir("bad");
+    let cases: [(&str, String, &[&str]); 5] = [
+        (
+            "unknown-key",
+            LIFETIME_PLAN.replace("porosity =", "porositty ="),
+            &["unknown field `porositty`"],
+        ),
+        (
+            "missing-field",
+            LIFETIME_PLAN.replace("seed = 5\n", ""),
+            &["missing field `seed`"],
+        ),
+        (
+            "porosity-range",
+            LIFETIME_PLAN.replace("[0.0, 0.1]", "[0.0, 1.5]"),
+            &["grid.porosity[1]", "1.5 is not allowed", "[0, 1)"],
+        ),
+        (
+            "empty-grid",
+            LIFETIME_PLAN.replace("kt = [0.01, 0.03]", "kt = []"),
+            &["grid.kt", "empty list"],
+        ),
+        (
+            "broken-relative",
+            LIFETIME_PLAN
+                .replace("[0.0, 0.1]", "[0.1, 0.9]")
+                .replace("target = [0.5, 1.5]", "relative = [0.5]"),
+            &["load.relative", "⟨F_c⟩ is 0 at porosity 0.9"],
+        ),
+    ];
+    for (name, text, expected) in cases {
+        let plan = dir.join(format!("{name}.toml"));
+        std::fs::write(&plan, text).unwrap();
+        let err = refused(&["sweep", "run", s(&plan)]);
+        assert!(err.contains(s(&plan)), "{name}: {err}");
+        for e in expected {
+            assert!(err.contains(e), "{name}: expected `{e}` in {err}");
+        }
+    }
+}
+
+#[test]
+fn foreign_files_and_changed_plans_are_refused_untouched() {
+    let dir = workdir("foreign");
+    let plan = dir.join("plan.toml");
+    std::fs::write(&plan, LIFETIME_PLAN).unwrap();
+
+    let corrupt = dir.join("corrupt.sqlite");
+    let garbage = b"this is not a database, but somebody's data\n".repeat(200);
+    std::fs::write(&corrupt, &garbage).unwrap();
+    let err = refused(&["sweep", "run", s(&plan), "--db", s(&corrupt)]);
+    assert!(err.contains("not a thermofrac sweep database"), "{err}");
+    assert_eq!(std::fs::read(&corrupt).unwrap(), garbage);
+    refused(&["sweep", "status", s(&corrupt)]);
+
+    let foreign = dir.join("foreign.sqlite");
+    {
+        let conn = Connection::open(&foreign).unwrap();
+        conn.execute_batch("CREATE TABLE t (x); INSERT INTO t VALUES (1);")
+            .unwrap();
+    }
+    let before = std::fs::read(&foreign).unwrap();
+    let err = refused(&["sweep", "run", s(&plan), "--db", s(&foreign)]);
+    assert!(err.contains("application id"), "{err}");
+    assert_eq!(std::fs::read(&foreign).unwrap(), before);
+
+    // A changed plan is refused, unless --replan; unchanged points keep their samples.
+    let db = dir.join("plan.sqlite");
+    ok(&["sweep", "run", s(&plan)]);
+    std::fs::write(&plan, LIFETIME_PLAN.replace("kt = [0.01, 0.03]", "kt = [0.01]")).unwrap();
+    let err = refused(&["sweep", "run", s(&plan)]);
+    assert!(err.contains("another plan") && err.contains("--replan"), "{err}");
+    let out = ok(&["sweep", "run", s(&plan), "--replan"]);
+    assert!(out.contains("56 of 56 samples stored (0 by this run)"), "{out}");
+    let status = ok(&["sweep", "status", s(&db)]);
+    assert!(status.contains("also stored: 56 samples of points no longer in the plan"), "{status}");
+}
