@@ -1,8 +1,8 @@
 //! Command-line arguments and their validation. Every bad value is reported by clap
 //! with the flag's name and the allowed range, and exit code 2.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
 use crate::sweep::execute::Shard;
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use thermofrac_model::{Dynamics, LateralBoundary};

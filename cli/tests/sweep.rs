@@ -21,7 +21,10 @@ fn workdir(name: &str) -> PathBuf {
 }
 
 fn thermofrac(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("thermofrac runs")
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("thermofrac runs")
 }
 
 fn ok(args: &[&str]) -> String {
@@ -91,7 +94,10 @@ fn a_killed_sweep_resumes_to_the_uninterrupted_result() {
     let mut seen = 0;
     while seen < 20 {
         assert!(start.elapsed() < Duration::from_secs(120), "no progress");
-        assert!(child.try_wait().unwrap().is_none(), "finished before the kill");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before the kill"
+        );
         std::thread::sleep(Duration::from_millis(10));
         if db.exists() {
             seen = count(&db);
@@ -100,20 +106,41 @@ fn a_killed_sweep_resumes_to_the_uninterrupted_result() {
     child.kill().unwrap();
     child.wait().unwrap();
     let at_kill = count(&db);
-    assert!(at_kill < 300, "the kill came after the end ({at_kill} samples)");
+    assert!(
+        at_kill < 300,
+        "the kill came after the end ({at_kill} samples)"
+    );
     // The file is whole, and the run log says the run did not finish.
     let status = ok(&["sweep", "status", s(&db)]);
     assert!(status.contains("did not finish"), "{status}");
-    assert!(status.contains(&format!("stored: {at_kill}/300")), "{status}");
+    assert!(
+        status.contains(&format!("stored: {at_kill}/300")),
+        "{status}"
+    );
 
     // Resume on two threads; compare with an uninterrupted run.
     let resumed = ok(&["sweep", "run", s(&plan), "--db", s(&db), "--threads", "2"]);
     assert!(resumed.contains("300 of 300 samples stored"), "{resumed}");
     let whole = dir.join("whole.sqlite");
-    ok(&["sweep", "run", s(&plan), "--db", s(&whole), "--threads", "2"]);
+    ok(&[
+        "sweep",
+        "run",
+        s(&plan),
+        "--db",
+        s(&whole),
+        "--threads",
+        "2",
+    ]);
     let (a, b) = (results(&db), results(&whole));
-    assert_eq!(a.len(), 300, "every sample exactly once (the key is unique)");
-    assert_eq!(a, b, "resumed and uninterrupted runs agree sample for sample");
+    assert_eq!(
+        a.len(),
+        300,
+        "every sample exactly once (the key is unique)"
+    );
+    assert_eq!(
+        a, b,
+        "resumed and uninterrupted runs agree sample for sample"
+    );
     let status = ok(&["sweep", "status", s(&db)]);
     assert!(status.contains("300/300 (100.0%) — complete"), "{status}");
 }
@@ -141,7 +168,13 @@ fn slurm_shards_merge_to_the_unsharded_run() {
     std::fs::write(&plan, LIFETIME_PLAN).unwrap();
     let script = dir.join("job.sh");
     ok(&[
-        "sweep", "slurm", s(&plan), "--array", "3", "--out", s(&script),
+        "sweep",
+        "slurm",
+        s(&plan),
+        "--array",
+        "3",
+        "--out",
+        s(&script),
     ]);
     let text = std::fs::read_to_string(&script).unwrap();
     assert!(text.contains("#SBATCH --array=1-3"), "{text}");
@@ -175,7 +208,15 @@ fn slurm_shards_merge_to_the_unsharded_run() {
     assert!(again.contains("0 samples added"), "{again}");
 
     let whole = dir.join("whole.sqlite");
-    ok(&["sweep", "run", s(&plan), "--db", s(&whole), "--threads", "1"]);
+    ok(&[
+        "sweep",
+        "run",
+        s(&plan),
+        "--db",
+        s(&whole),
+        "--threads",
+        "1",
+    ]);
     assert_eq!(results(&merged), results(&whole));
 
     // A store of another plan is not merged.
@@ -282,11 +323,24 @@ fn foreign_files_and_changed_plans_are_refused_untouched() {
     // A changed plan is refused, unless --replan; unchanged points keep their samples.
     let db = dir.join("plan.sqlite");
     ok(&["sweep", "run", s(&plan)]);
-    std::fs::write(&plan, LIFETIME_PLAN.replace("kt = [0.01, 0.03]", "kt = [0.01]")).unwrap();
+    std::fs::write(
+        &plan,
+        LIFETIME_PLAN.replace("kt = [0.01, 0.03]", "kt = [0.01]"),
+    )
+    .unwrap();
     let err = refused(&["sweep", "run", s(&plan)]);
-    assert!(err.contains("another plan") && err.contains("--replan"), "{err}");
+    assert!(
+        err.contains("another plan") && err.contains("--replan"),
+        "{err}"
+    );
     let out = ok(&["sweep", "run", s(&plan), "--replan"]);
-    assert!(out.contains("56 of 56 samples stored (0 by this run)"), "{out}");
+    assert!(
+        out.contains("56 of 56 samples stored (0 by this run)"),
+        "{out}"
+    );
     let status = ok(&["sweep", "status", s(&db)]);
-    assert!(status.contains("also stored: 56 samples of points no longer in the plan"), "{status}");
+    assert!(
+        status.contains("also stored: 56 samples of points no longer in the plan"),
+        "{status}"
+    );
 }

@@ -214,7 +214,11 @@ fn calibrate(
                 )
             }
         };
-        let n = if p.ensemble == Pattern::Fixed { 1 } else { runs };
+        let n = if p.ensemble == Pattern::Fixed {
+            1
+        } else {
+            runs
+        };
         for i in 0..n {
             jobs.push((*p, Arc::clone(&ensemble), i));
         }
@@ -237,11 +241,12 @@ fn calibrate(
                     )
                 });
                 bar.inc(1);
-                out.map(|(record, _)| record).map_err(|source| SweepError::Sample {
-                    point: format!("calibration of {}", p.calibration_key()),
-                    replica: *i,
-                    source,
-                })
+                out.map(|(record, _)| record)
+                    .map_err(|source| SweepError::Sample {
+                        point: format!("calibration of {}", p.calibration_key()),
+                        replica: *i,
+                        source,
+                    })
             })
             .collect::<Result<Vec<_>, _>>()
     });
@@ -249,7 +254,11 @@ fn calibrate(
     let results = results?;
     let mut at = 0;
     for p in missing {
-        let n = if p.ensemble == Pattern::Fixed { 1 } else { runs } as usize;
+        let n = if p.ensemble == Pattern::Fixed {
+            1
+        } else {
+            runs
+        } as usize;
         let records = &results[at..at + n];
         at += n;
         let strengths: Vec<f64> = records
@@ -308,9 +317,7 @@ fn applied_force(
     }
     let force = match t.load_kind {
         LoadKind::Relative => t.load_value * c.mean_critical_force,
-        _ => {
-            c.mean_critical_force - (2.0 * c.mean_modulus * t.kt * t.load_value).sqrt()
-        }
+        _ => c.mean_critical_force - (2.0 * c.mean_modulus * t.kt * t.load_value).sqrt(),
     };
     if force <= 0.0 {
         let largest = c.mean_critical_force.powi(2) / (2.0 * c.mean_modulus * t.kt);
@@ -446,12 +453,10 @@ pub fn run(
                     }
                 }
             }
-            let stored = store
-                .insert(&batch)
-                .and_then(|added| {
-                    written += added;
-                    store.log_run(run_id, written, false)
-                });
+            let stored = store.insert(&batch).and_then(|added| {
+                written += added;
+                store.log_run(run_id, written, false)
+            });
             if let Err(e) = stored {
                 abort.store(true, Ordering::Relaxed);
                 failure.get_or_insert(e.into());

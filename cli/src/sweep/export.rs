@@ -184,7 +184,10 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
     let replicas = plan.spec.samples;
     let planned = points.len() as u64 * replicas;
     let keys: HashSet<&str> = points.iter().map(|p| p.key.as_str()).collect();
-    let stored_in_plan = done.iter().filter(|(k, _)| keys.contains(k.as_str())).count() as u64;
+    let stored_in_plan = done
+        .iter()
+        .filter(|(k, _)| keys.contains(k.as_str()))
+        .count() as u64;
     let mut out = String::new();
     let _ = writeln!(
         out,

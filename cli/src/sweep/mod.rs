@@ -122,9 +122,8 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
         }
         SweepCommand::Slurm(args) => {
             let plan = Plan::read(&args.plan).map_err(|e| bad_input(e.to_string()))?;
-            let plan_file = std::path::absolute(&args.plan).map_err(|e| {
-                bad_input(format!("{}: {e}", args.plan.display()))
-            })?;
+            let plan_file = std::path::absolute(&args.plan)
+                .map_err(|e| bad_input(format!("{}: {e}", args.plan.display())))?;
             let program = std::env::current_exe().map_err(|e| Failure {
                 code: 1,
                 message: format!("cannot find the thermofrac executable: {e}"),
@@ -143,7 +142,9 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
         SweepCommand::Merge { out, shards } => {
             for shard in &shards {
                 let same = |a: &Path, b: &Path| {
-                    a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a))
+                    a.canonicalize()
+                        .ok()
+                        .is_some_and(|a| b.canonicalize().ok() == Some(a))
                 };
                 if same(shard, &out) {
                     return Err(bad_input(format!(

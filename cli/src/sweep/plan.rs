@@ -235,7 +235,6 @@ impl Point {
         )
     }
 
-
     /// The ensemble's master seed, from the plan's seed and the ensemble's identity
     /// (not its position in the grid): replica `r` of every point of one ensemble shares
     /// its porosity pattern and noise stream (common random numbers across loads,
@@ -560,7 +559,8 @@ target = [1.0, 2.0, 3.0]
         assert_eq!(points[23].size, 12);
         let t = points[1].thermal.unwrap();
         assert_eq!((t.kt, t.load_value), (0.01, 2.0));
-        let keys: std::collections::HashSet<String> = points.iter().map(|p| p.key.clone()).collect();
+        let keys: std::collections::HashSet<String> =
+            points.iter().map(|p| p.key.clone()).collect();
         assert_eq!(keys.len(), points.len(), "point keys are distinct");
         // Points of one ensemble share its seed; other ensembles differ.
         assert_eq!(points[0].ensemble_seed(7), points[5].ensemble_seed(7));
@@ -574,6 +574,21 @@ target = [1.0, 2.0, 3.0]
         assert_eq!(a.canonical(), b.canonical());
         let c = parse(&LIFETIME.replace("seed = 7", "seed = 8")).unwrap();
         assert_ne!(a.canonical(), c.canonical());
+    }
+
+    #[test]
+    fn shipped_plans_read() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../plans");
+        let mut read = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let plan = Plan::read(&path).unwrap_or_else(|e| panic!("{e}"));
+                assert!(plan.sample_count() > 0);
+                read += 1;
+            }
+        }
+        assert!(read >= 4, "plans/ holds the example plans");
     }
 
     fn problem(text: &str) -> String {

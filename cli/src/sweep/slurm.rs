@@ -63,7 +63,10 @@ pub fn script(plan: &Plan, plan_file: &Path, program: &Path, job: &JobArray) -> 
         "THERMOFRAC=\"${{THERMOFRAC:-{}}}\"\n",
         program.display()
     ));
-    s.push_str(&format!("PLAN={}\n", quote(&plan_file.display().to_string())));
+    s.push_str(&format!(
+        "PLAN={}\n",
+        quote(&plan_file.display().to_string())
+    ));
     s.push_str("TASK=\"${SLURM_ARRAY_TASK_ID:?run this script with sbatch}\"\n");
     s.push_str(&format!(
         "DB=\"{}\"\n",

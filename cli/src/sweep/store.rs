@@ -319,10 +319,11 @@ impl Store {
     }
 
     fn connect(path: &Path, flags: OpenFlags) -> Result<Self, StoreError> {
-        let conn = Connection::open_with_flags(path, flags).map_err(|source| StoreError::Sqlite {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let conn =
+            Connection::open_with_flags(path, flags).map_err(|source| StoreError::Sqlite {
+                path: path.to_path_buf(),
+                source,
+            })?;
         conn.busy_timeout(std::time::Duration::from_secs(30))
             .map_err(|source| StoreError::Sqlite {
                 path: path.to_path_buf(),
@@ -428,7 +429,9 @@ impl Store {
             .prepare("SELECT point_key, replica FROM samples")
             .map_err(self.sqlite())?;
         let rows = stmt
-            .query_map([], |r| Ok((r.get::<_, String>(0)?, r.get::<_, i64>(1)? as u64)))
+            .query_map([], |r| {
+                Ok((r.get::<_, String>(0)?, r.get::<_, i64>(1)? as u64))
+            })
             .map_err(self.sqlite())?;
         rows.collect::<Result<_, _>>().map_err(self.sqlite())
     }
@@ -592,7 +595,9 @@ impl Store {
             .execute("ATTACH DATABASE ?1 AS shard", [other.display().to_string()])
             .map_err(err)?;
         let result = self.merge_attached(other);
-        self.conn.execute("DETACH DATABASE shard", []).map_err(err)?;
+        self.conn
+            .execute("DETACH DATABASE shard", [])
+            .map_err(err)?;
         result
     }
 
