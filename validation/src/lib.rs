@@ -7,7 +7,6 @@
 
 pub mod check;
 pub mod checks;
-pub mod figure;
 pub mod profile;
 pub mod report;
 pub mod sampling;
@@ -58,7 +57,7 @@ pub fn run(
     let mut figures = Vec::new();
     let mut checks = Vec::new();
     let mut add =
-        |(results, figs): (Vec<CheckResult>, Vec<figure::Figure>)| -> Result<(), ValidationError> {
+        |(results, figs): (Vec<CheckResult>, Vec<thermofrac_analysis::figure::Figure>)| -> Result<(), ValidationError> {
             for f in &figs {
                 f.save(out).map_err(ValidationError::Output)?;
             }

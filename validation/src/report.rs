@@ -3,7 +3,7 @@
 
 use crate::ValidationError;
 use crate::check::{CheckResult, Verdict};
-use crate::figure::Figure;
+use thermofrac_analysis::figure::Figure;
 use crate::profile::Profile;
 use serde::Serialize;
 use std::fmt::Write as _;

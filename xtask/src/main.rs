@@ -60,6 +60,8 @@ enum Task {
         /// Lattice side.
         side: usize,
     },
+    /// Regenerate the synthetic creep dataset `examples/creep-synthetic.csv`.
+    ExampleData,
     /// fmt check, clippy -D warnings, the test suite and `validate --quick`.
     Ci,
 }
@@ -187,6 +189,22 @@ fn validate(quick: bool, out: Option<PathBuf>, threads: Option<usize>) -> bool {
     !report.failed()
 }
 
+/// Writes the synthetic creep dataset into `examples/`.
+fn example_data() -> bool {
+    use thermofrac_analysis::synthetic::{EXAMPLE, creep_example};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/creep-synthetic.csv");
+    match std::fs::write(&path, creep_example(&EXAMPLE)) {
+        Ok(()) => {
+            println!("wrote {}", path.display());
+            true
+        }
+        Err(e) => {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            false
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let ok = match cli.task {
@@ -197,6 +215,7 @@ fn main() -> ExitCode {
         } => validate(quick, out, threads),
         Task::BenchReport { sizes, out } => bench_report(sizes, out),
         Task::BenchOne { backend, side } => bench_one(&backend, side),
+        Task::ExampleData => example_data(),
         Task::Ci => {
             cargo(&["fmt", "--all", "--", "--check"])
                 && cargo(&[

@@ -5,7 +5,7 @@
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
-use crate::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;

@@ -3,7 +3,7 @@
 
 use super::Checked;
 use crate::ValidationError;
-use crate::figure::{Axis, Figure, Panel, Series, Style};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_model::{Dynamics, Network, Orientation, Terminal};

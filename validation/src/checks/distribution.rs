@@ -7,7 +7,7 @@ use super::baseline::Baseline;
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
-use crate::figure::{Axis, Figure, Panel, Series, Style};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_model::rng::sample_seed;

@@ -4,7 +4,7 @@
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
-use crate::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_model::stats::{Summary, weighted_least_squares};

@@ -10,7 +10,7 @@ pub mod elastic;
 pub mod precursors;
 
 use crate::check::{CheckResult, Measurement, Verdict};
-use crate::figure::Figure;
+use thermofrac_analysis::figure::Figure;
 
 /// What a check module returns: its results and its figures.
 pub type Checked = (Vec<CheckResult>, Vec<Figure>);

@@ -1,0 +1,384 @@
+//! Lifetime data from a CSV file: one row per sample, checked row by row.
+//!
+//! Columns (by header name, any order; lines starting with `#` are comments):
+//! `porosity`, `stress` (the applied `F0`), `lifetime`, and either `temperature` (K:
+//! SI units, `k_BT = k_B T`) or `kt` (the model's units); optionally `strength` (`F_c`)
+//! and `modulus` (`E`). Without them `E = (1 − 2Φ) E_solid` and `F_c` comes from a
+//! [`StrengthLaw`].
+
+use crate::lifetime::{Observation, Units};
+use serde::Serialize;
+use std::collections::HashMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Boltzmann's constant, J/K (exact in the SI since 2019).
+pub const BOLTZMANN: f64 = 1.380_649e-23;
+
+/// A problem with the data, located by row and column where it has one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataError {
+    /// The data file.
+    pub file: PathBuf,
+    /// Data row (1 = first row after the header) and its line in the file.
+    pub row: Option<(usize, u64)>,
+    /// The column at fault.
+    pub column: Option<String>,
+    /// What is wrong.
+    pub problem: String,
+}
+
+impl fmt::Display for DataError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some((row, line)) = self.row {
+            write!(f, ": row {row} (line {line})")?;
+        }
+        if let Some(c) = &self.column {
+            write!(f, ", column `{c}`")?;
+        }
+        write!(f, ": {}", self.problem)
+    }
+}
+
+impl std::error::Error for DataError {}
+
+/// `F_c(Φ)` when the data have no strength column.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "law")]
+pub enum StrengthLaw {
+    /// `F_c = a + b ln Φ` (the paper's experimental strengths).
+    Logarithmic {
+        /// `a`.
+        a: f64,
+        /// `b`.
+        b: f64,
+    },
+    /// `F_c = f0 e^{−ν Φ}` (the model's Fig. 1b).
+    Exponential {
+        /// `f0`.
+        f0: f64,
+        /// `ν`.
+        nu: f64,
+    },
+}
+
+impl StrengthLaw {
+    /// `F_c(Φ)`.
+    pub fn at(&self, porosity: f64) -> f64 {
+        match *self {
+            StrengthLaw::Logarithmic { a, b } => a + b * porosity.ln(),
+            StrengthLaw::Exponential { f0, nu } => f0 * (-nu * porosity).exp(),
+        }
+    }
+}
+
+impl std::str::FromStr for StrengthLaw {
+    type Err = String;
+    /// `log:A,B` or `exp:F0,NU`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || {
+            format!("'{s}' is not a strength law: write log:A,B (F_c = A + B ln Φ) or exp:F0,NU (F_c = F0 e^(−NU Φ))")
+        };
+        let (kind, values) = s.split_once(':').ok_or_else(bad)?;
+        let numbers: Vec<f64> = values
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad())?;
+        let [p, q] = numbers[..] else {
+            return Err(bad());
+        };
+        if !p.is_finite() || !q.is_finite() {
+            return Err(bad());
+        }
+        match kind.trim() {
+            "log" => Ok(StrengthLaw::Logarithmic { a: p, b: q }),
+            "exp" => Ok(StrengthLaw::Exponential { f0: p, nu: q }),
+            _ => Err(bad()),
+        }
+    }
+}
+
+/// What fills in missing columns.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Defaults {
+    /// `E_solid` for `E = (1 − 2Φ) E_solid` (model units: 1 when not given).
+    pub solid_modulus: Option<f64>,
+    /// `F_c(Φ)` when there is no `strength` column.
+    pub strength_law: Option<StrengthLaw>,
+}
+
+/// Lifetime data, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dataset {
+    /// Units (from the temperature column's name).
+    pub units: Units,
+    /// One observation per row.
+    pub observations: Vec<Observation>,
+}
+
+/// One raw row: column name → value, with its position.
+pub struct RawRow<'a> {
+    /// Data row number (from 1).
+    pub row: usize,
+    /// Line in the file.
+    pub line: u64,
+    /// Values by column.
+    pub values: HashMap<&'a str, f64>,
+}
+
+/// Reads and checks a lifetime CSV file.
+pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
+    let error = |row: Option<(usize, u64)>, column: Option<&str>, problem: String| DataError {
+        file: path.to_path_buf(),
+        row,
+        column: column.map(str::to_string),
+        problem,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| error(None, None, format!("cannot read: {e}")))?;
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| error(None, None, format!("cannot read the header: {e}")))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let mut rows = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            error(Some((i + 1, line)), None, e.to_string())
+        })?;
+        let at = Some((i + 1, record.position().map_or(0, |p| p.line())));
+        let mut values = HashMap::new();
+        for (name, cell) in header.iter().zip(record.iter()) {
+            let v: f64 = cell.parse().map_err(|_| {
+                error(at, Some(name), format!("'{cell}' is not a number"))
+            })?;
+            if !v.is_finite() {
+                return Err(error(at, Some(name), format!("{cell} is not a finite number")));
+            }
+            values.insert(name.as_str(), v);
+        }
+        rows.push(RawRow {
+            row: i + 1,
+            line: at.map_or(0, |a| a.1),
+            values,
+        });
+    }
+    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    observations(path, &names, &rows, defaults)
+}
+
+/// Checks raw rows (from a CSV file or a sweep database) and completes them.
+pub fn observations(
+    path: &Path,
+    columns: &[&str],
+    rows: &[RawRow],
+    defaults: Defaults,
+) -> Result<Dataset, DataError> {
+    let error = |row: Option<(usize, u64)>, column: Option<&str>, problem: String| DataError {
+        file: path.to_path_buf(),
+        row,
+        column: column.map(str::to_string),
+        problem,
+    };
+    let has = |c: &str| columns.contains(&c);
+    let expected = "columns: porosity, stress, lifetime, and temperature (K) or kt; optional strength, modulus";
+    for c in ["porosity", "stress", "lifetime"] {
+        if !has(c) {
+            return Err(error(None, Some(c), format!("missing column ({expected})")));
+        }
+    }
+    let units = match (has("temperature"), has("kt")) {
+        (true, false) => Units::Si,
+        (false, true) => Units::Model,
+        (true, true) => {
+            return Err(error(
+                None,
+                Some("kt"),
+                "give temperature (K, SI units) or kt (model units), not both".into(),
+            ));
+        }
+        (false, false) => {
+            return Err(error(
+                None,
+                Some("temperature"),
+                format!("missing column ({expected})"),
+            ));
+        }
+    };
+    if !has("strength") && defaults.strength_law.is_none() {
+        return Err(error(
+            None,
+            Some("strength"),
+            "missing column, and no strength law given (--strength-law log:A,B or exp:F0,NU)"
+                .into(),
+        ));
+    }
+    let solid = match (has("modulus"), defaults.solid_modulus, units) {
+        (true, _, _) => None,
+        (false, Some(e), _) => Some(e),
+        (false, None, Units::Model) => Some(1.0),
+        (false, None, Units::Si) => {
+            return Err(error(
+                None,
+                Some("modulus"),
+                "missing column, and no --solid-modulus for E = (1 − 2Φ) E_solid".into(),
+            ));
+        }
+    };
+    let mut out = Vec::with_capacity(rows.len());
+    for raw in rows {
+        let at = Some((raw.row, raw.line));
+        let get = |c: &str| raw.values.get(c).copied();
+        let need = |c: &str, ok: bool, rule: &str| -> Result<(), DataError> {
+            if ok {
+                Ok(())
+            } else {
+                Err(error(
+                    at,
+                    Some(c),
+                    format!("{} is not allowed: {rule}", get(c).unwrap_or(f64::NAN)),
+                ))
+            }
+        };
+        let porosity = get("porosity").unwrap_or(f64::NAN);
+        need(
+            "porosity",
+            (0.0..0.5).contains(&porosity),
+            "porosities must be in [0, 0.5) (E = (1 − 2Φ)E vanishes at 0.5)",
+        )?;
+        let stress = get("stress").unwrap_or(f64::NAN);
+        need("stress", stress > 0.0, "the applied stress must be > 0")?;
+        let lifetime = get("lifetime").unwrap_or(f64::NAN);
+        need("lifetime", lifetime > 0.0, "lifetimes must be > 0")?;
+        let kt = match units {
+            Units::Si => {
+                let t = get("temperature").unwrap_or(f64::NAN);
+                need("temperature", t > 0.0, "temperatures (K) must be > 0")?;
+                BOLTZMANN * t
+            }
+            Units::Model => {
+                let kt = get("kt").unwrap_or(f64::NAN);
+                need("kt", kt > 0.0, "k_BT must be > 0")?;
+                kt
+            }
+        };
+        let modulus = match solid {
+            Some(e) => (1.0 - 2.0 * porosity) * e,
+            None => {
+                let e = get("modulus").unwrap_or(f64::NAN);
+                need("modulus", e > 0.0, "the modulus must be > 0")?;
+                e
+            }
+        };
+        let (strength, column) = match get("strength") {
+            Some(f) => (f, "strength"),
+            None => (
+                defaults.strength_law.map_or(f64::NAN, |law| law.at(porosity)),
+                "porosity",
+            ),
+        };
+        if !(strength > stress) {
+            return Err(error(
+                at,
+                Some(column),
+                format!(
+                    "the strength F_c = {strength:.6e} is not above the stress {stress:.6e}: \
+                     the lifetime laws hold for F0 < F_c"
+                ),
+            ));
+        }
+        out.push(Observation {
+            porosity,
+            stress,
+            kt,
+            lifetime,
+            strength,
+            modulus,
+        });
+    }
+    if out.is_empty() {
+        return Err(error(None, None, "no data rows".into()));
+    }
+    Ok(Dataset {
+        units,
+        observations: out,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(name: &str, text: &str, defaults: Defaults) -> Result<Dataset, DataError> {
+        let dir = std::env::temp_dir().join(format!("thermofrac-data-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        read_csv(&path, defaults)
+    }
+
+    const GOOD: &str = "# a comment\nporosity,stress,temperature,lifetime\n0.36,2.8e7,298.15,120\n0.47,8e6,298.15,3000\n";
+
+    fn with_law() -> Defaults {
+        Defaults {
+            solid_modulus: Some(2e10),
+            strength_law: Some(StrengthLaw::Logarithmic { a: -5e7, b: -8e7 }),
+        }
+    }
+
+    #[test]
+    fn reads_si_rows_and_fills_modulus_and_strength() {
+        let d = read("good.csv", GOOD, with_law()).unwrap();
+        assert_eq!(d.units, Units::Si);
+        let o = d.observations[0];
+        assert!((o.modulus - 0.28 * 2e10).abs() < 1.0);
+        assert!((o.kt - BOLTZMANN * 298.15).abs() < 1e-30);
+        assert!((o.strength - (-5e7 - 8e7 * 0.36f64.ln())).abs() < 1e-6);
+    }
+
+    fn problem(text: &str, defaults: Defaults) -> String {
+        read("bad.csv", text, defaults).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_data_names_row_and_column() {
+        let e = problem(&GOOD.replace("lifetime", "life"), with_law());
+        assert!(e.contains("column `lifetime`: missing column"), "{e}");
+        let e = problem(&GOOD.replace(",3000", ",-3"), with_law());
+        assert!(e.contains("row 2 (line 4), column `lifetime`: -3 is not allowed"), "{e}");
+        let e = problem(&GOOD.replace("298.15,120", "0,120"), with_law());
+        assert!(e.contains("row 1 (line 3), column `temperature`"), "{e}");
+        let e = problem(&GOOD.replace(",120", ",NaN"), with_law());
+        assert!(e.contains("row 1 (line 3), column `lifetime`: NaN is not a finite number"), "{e}");
+        let e = problem(&GOOD.replace("0.47,", "0.5,"), with_law());
+        assert!(e.contains("row 2 (line 4), column `porosity`: 0.5 is not allowed"), "{e}");
+        let e = problem(&GOOD.replace(",120", ",abc"), with_law());
+        assert!(e.contains("'abc' is not a number"), "{e}");
+        let e = problem(GOOD, Defaults::default());
+        assert!(e.contains("column `strength`: missing column"), "{e}");
+        let e = problem(&GOOD.replace("2.8e7", "9e7"), with_law());
+        assert!(e.contains("row 1 (line 3), column `porosity`: the strength"), "{e}");
+    }
+
+    #[test]
+    fn strength_laws_parse() {
+        assert_eq!(
+            "log:1,-2".parse::<StrengthLaw>(),
+            Ok(StrengthLaw::Logarithmic { a: 1.0, b: -2.0 })
+        );
+        assert_eq!(
+            "exp:1,4.4".parse::<StrengthLaw>(),
+            Ok(StrengthLaw::Exponential { f0: 1.0, nu: 4.4 })
+        );
+        assert!("log:1".parse::<StrengthLaw>().is_err());
+        assert!("pow:1,2".parse::<StrengthLaw>().is_err());
+        assert!("exp:nan,2".parse::<StrengthLaw>().is_err());
+    }
+}
