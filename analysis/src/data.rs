@@ -78,7 +78,9 @@ impl std::str::FromStr for StrengthLaw {
     /// `log:A,B` or `exp:F0,NU`.
     fn from_str(s: &str) -> Result<Self, String> {
         let bad = || {
-            format!("'{s}' is not a strength law: write log:A,B (F_c = A + B ln Φ) or exp:F0,NU (F_c = F0 e^(−NU Φ))")
+            format!(
+                "'{s}' is not a strength law: write log:A,B (F_c = A + B ln Φ) or exp:F0,NU (F_c = F0 e^(−NU Φ))"
+            )
         };
         let (kind, values) = s.split_once(':').ok_or_else(bad)?;
         let numbers: Vec<f64> = values
@@ -156,11 +158,15 @@ pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
         let at = Some((i + 1, record.position().map_or(0, |p| p.line())));
         let mut values = HashMap::new();
         for (name, cell) in header.iter().zip(record.iter()) {
-            let v: f64 = cell.parse().map_err(|_| {
-                error(at, Some(name), format!("'{cell}' is not a number"))
-            })?;
+            let v: f64 = cell
+                .parse()
+                .map_err(|_| error(at, Some(name), format!("'{cell}' is not a number")))?;
             if !v.is_finite() {
-                return Err(error(at, Some(name), format!("{cell} is not a finite number")));
+                return Err(error(
+                    at,
+                    Some(name),
+                    format!("{cell} is not a finite number"),
+                ));
             }
             values.insert(name.as_str(), v);
         }
@@ -280,11 +286,13 @@ pub fn observations(
         let (strength, column) = match get("strength") {
             Some(f) => (f, "strength"),
             None => (
-                defaults.strength_law.map_or(f64::NAN, |law| law.at(porosity)),
+                defaults
+                    .strength_law
+                    .map_or(f64::NAN, |law| law.at(porosity)),
                 "porosity",
             ),
         };
-        if !(strength > stress) {
+        if strength.is_nan() || strength <= stress {
             return Err(error(
                 at,
                 Some(column),
@@ -352,19 +360,31 @@ mod tests {
         let e = problem(&GOOD.replace("lifetime", "life"), with_law());
         assert!(e.contains("column `lifetime`: missing column"), "{e}");
         let e = problem(&GOOD.replace(",3000", ",-3"), with_law());
-        assert!(e.contains("row 2 (line 4), column `lifetime`: -3 is not allowed"), "{e}");
+        assert!(
+            e.contains("row 2 (line 4), column `lifetime`: -3 is not allowed"),
+            "{e}"
+        );
         let e = problem(&GOOD.replace("298.15,120", "0,120"), with_law());
         assert!(e.contains("row 1 (line 3), column `temperature`"), "{e}");
         let e = problem(&GOOD.replace(",120", ",NaN"), with_law());
-        assert!(e.contains("row 1 (line 3), column `lifetime`: NaN is not a finite number"), "{e}");
+        assert!(
+            e.contains("row 1 (line 3), column `lifetime`: NaN is not a finite number"),
+            "{e}"
+        );
         let e = problem(&GOOD.replace("0.47,", "0.5,"), with_law());
-        assert!(e.contains("row 2 (line 4), column `porosity`: 0.5 is not allowed"), "{e}");
+        assert!(
+            e.contains("row 2 (line 4), column `porosity`: 0.5 is not allowed"),
+            "{e}"
+        );
         let e = problem(&GOOD.replace(",120", ",abc"), with_law());
         assert!(e.contains("'abc' is not a number"), "{e}");
         let e = problem(GOOD, Defaults::default());
         assert!(e.contains("column `strength`: missing column"), "{e}");
         let e = problem(&GOOD.replace("2.8e7", "9e7"), with_law());
-        assert!(e.contains("row 1 (line 3), column `porosity`: the strength"), "{e}");
+        assert!(
+            e.contains("row 1 (line 3), column `porosity`: the strength"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -3,9 +3,10 @@
 //! upper bound on `F_c` as a max-flow linear program (both solved with clarabel), and
 //! the figures they are drawn in.
 
-pub mod figure;
-pub mod lsq;
-pub mod lifetime;
+pub mod creep_figure;
 pub mod data;
-pub mod synthetic;
+pub mod figure;
+pub mod lifetime;
+pub mod lsq;
 pub mod plastic;
+pub mod synthetic;

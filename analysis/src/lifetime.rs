@@ -10,7 +10,7 @@
 //! ([`crate::lsq`]), with standard errors, residuals, AIC and BIC, and the derived
 //! quantities of the paper's Section 5.
 
-use crate::lsq::{Constraint, ConstrainedFit, LsqError, constrained_least_squares};
+use crate::lsq::{ConstrainedFit, Constraint, LsqError, constrained_least_squares};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -226,7 +226,10 @@ fn unit_names(units: Units) -> UnitNames {
 }
 
 /// Eq. (3) with `≥ 2` porosities, eq. (1) with one.
-fn fit_activated(obs: &[Observation], units: Units) -> Result<(ModelFit, Vec<Activation>), LsqError> {
+fn fit_activated(
+    obs: &[Observation],
+    units: Units,
+) -> Result<(ModelFit, Vec<Activation>), LsqError> {
     let phis = porosities(obs);
     let y: Vec<f64> = obs.iter().map(|o| o.lifetime.ln()).collect();
     let u = unit_names(units);
@@ -283,8 +286,8 @@ fn fit_activated(obs: &[Observation], units: Units) -> Result<(ModelFit, Vec<Act
     let cov = &fit.covariance;
     let chi = c / b;
     // Delta method for χ = c / b.
-    let chi_var = cov[(2, 2)] / (b * b) + c * c * cov[(1, 1)] / b.powi(4)
-        - 2.0 * c * cov[(1, 2)] / b.powi(3);
+    let chi_var =
+        cov[(2, 2)] / (b * b) + c * c * cov[(1, 1)] / b.powi(4) - 2.0 * c * cov[(1, 2)] / b.powi(3);
     let parameters = vec![
         Parameter {
             name: "ln_tau0",
@@ -374,7 +377,12 @@ fn fit_pomeau(obs: &[Observation], units: Units) -> Result<(ModelFit, PomeauEner
         max_over_kt: fold(f64::max, f64::NEG_INFINITY, |e| e.1),
     };
     Ok((
-        model_fit("eq. (2)", "ln τ = ln τ0' + Γ³E²/(k_BT F0⁴)", &fit, parameters),
+        model_fit(
+            "eq. (2)",
+            "ln τ = ln τ0' + Γ³E²/(k_BT F0⁴)",
+            &fit,
+            parameters,
+        ),
         energy,
     ))
 }
@@ -392,7 +400,11 @@ fn slopes(obs: &[Observation]) -> Vec<PorositySlope> {
                 porosity: phi,
                 n: at.len(),
                 g: fit.estimate[1],
-                stderr: if at.len() > 2 { fit.stderr(1) } else { f64::NAN },
+                stderr: if at.len() > 2 {
+                    fit.stderr(1)
+                } else {
+                    f64::NAN
+                },
                 ln_tau0: fit.estimate[0],
             })
         })
@@ -435,7 +447,7 @@ mod tests {
                     stress: 0.2 + 0.05 * i as f64,
                     kt: 0.01,
                     lifetime: 1.0,
-                    strength: 0.8 * (-2.0 * phi as f64).exp(),
+                    strength: 0.8 * (-2.0 * phi).exp(),
                     modulus: 1.0 - 2.0 * phi,
                 };
                 o.lifetime = (law(&o) + noise.sample(&mut rng)).exp();
@@ -458,7 +470,12 @@ mod tests {
             for &(name, value) in truth {
                 let p = f.parameter(name).unwrap();
                 let z = (p.value - value) / p.stderr;
-                assert!(z.abs() < 3.5, "seed {seed}: {name} = {} ± {} vs {value}", p.value, p.stderr);
+                assert!(
+                    z.abs() < 3.5,
+                    "seed {seed}: {name} = {} ± {} vs {value}",
+                    p.value,
+                    p.stderr
+                );
                 within_one += usize::from(z.abs() < 1.0);
                 total += 1;
             }
@@ -473,7 +490,11 @@ mod tests {
         let law = |o: &Observation| ln_tau0 + gamma * (chi * o.porosity + 1.0) * o.x();
         check_recovery(
             &[("ln_tau0", ln_tau0), ("gamma", gamma), ("chi", chi)],
-            |seed| fit_lifetimes(&synthetic(seed, 0.3, law), Units::Model).unwrap().activated,
+            |seed| {
+                fit_lifetimes(&synthetic(seed, 0.3, law), Units::Model)
+                    .unwrap()
+                    .activated
+            },
         );
     }
 
@@ -481,10 +502,11 @@ mod tests {
     fn pomeau_recovers_its_parameters() {
         let (ln_tau0, cube) = (1.0, 0.002_f64);
         let law = |o: &Observation| ln_tau0 + cube * o.z();
-        check_recovery(
-            &[("ln_tau0", ln_tau0), ("Gamma", cube.cbrt())],
-            |seed| fit_lifetimes(&synthetic(seed, 0.3, law), Units::Model).unwrap().pomeau,
-        );
+        check_recovery(&[("ln_tau0", ln_tau0), ("Gamma", cube.cbrt())], |seed| {
+            fit_lifetimes(&synthetic(seed, 0.3, law), Units::Model)
+                .unwrap()
+                .pomeau
+        });
     }
 
     #[test]

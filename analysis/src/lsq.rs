@@ -174,7 +174,12 @@ pub fn constrained_least_squares(
 /// Makes each binding constraint hold exactly rather than to the rounding of the
 /// KKT solve: constraint by constraint (simple bounds first), the free coordinate with
 /// the largest coefficient is solved for and then held.
-fn make_binding_exact(beta: &mut DVector<f64>, g: &DMatrix<f64>, h: &DVector<f64>, active: &[usize]) {
+fn make_binding_exact(
+    beta: &mut DVector<f64>,
+    g: &DMatrix<f64>,
+    h: &DVector<f64>,
+    active: &[usize],
+) {
     let k = beta.len();
     let mut order = active.to_vec();
     order.sort_by_key(|&i| (0..k).filter(|&j| g[(i, j)] != 0.0).count());
@@ -186,7 +191,10 @@ fn make_binding_exact(beta: &mut DVector<f64>, g: &DMatrix<f64>, h: &DVector<f64
         else {
             continue;
         };
-        let rest: f64 = (0..k).filter(|&l| l != j).map(|l| g[(i, l)] * beta[l]).sum();
+        let rest: f64 = (0..k)
+            .filter(|&l| l != j)
+            .map(|l| g[(i, l)] * beta[l])
+            .sum();
         beta[j] = (h[i] - rest) / g[(i, j)];
         held[j] = true;
     }
@@ -298,11 +306,7 @@ mod tests {
 
     fn line(xs: &[f64], a: f64, b: f64, noise: &[f64]) -> (DMatrix<f64>, Vec<f64>) {
         let x = DMatrix::from_fn(xs.len(), 2, |i, j| if j == 0 { 1.0 } else { xs[i] });
-        let y = xs
-            .iter()
-            .zip(noise)
-            .map(|(x, e)| a + b * x + e)
-            .collect();
+        let y = xs.iter().zip(noise).map(|(x, e)| a + b * x + e).collect();
         (x, y)
     }
 
@@ -332,8 +336,7 @@ mod tests {
         // A falling line fitted with slope ≥ 0: slope exactly 0, intercept the mean.
         let xs = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
         let (x, y) = line(&xs, 3.0, -0.5, &NOISE);
-        let fit =
-            constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)]).unwrap();
+        let fit = constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)]).unwrap();
         assert_eq!(fit.active, vec![0]);
         assert_eq!(fit.estimate[1], 0.0);
         let mean = y.iter().sum::<f64>() / 6.0;
@@ -347,9 +350,12 @@ mod tests {
     fn huge_regressors_are_scaled() {
         let xs: Vec<f64> = (0..6).map(|i| 1e25 * (1.0 + i as f64)).collect();
         let (x, y) = line(&xs, 2.0, 3e-25, &NOISE);
-        let fit =
-            constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)]).unwrap();
-        assert!((fit.estimate[1] / 3e-25 - 1.0).abs() < 0.01, "{:?}", fit.estimate);
+        let fit = constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)]).unwrap();
+        assert!(
+            (fit.estimate[1] / 3e-25 - 1.0).abs() < 0.01,
+            "{:?}",
+            fit.estimate
+        );
     }
 
     #[test]

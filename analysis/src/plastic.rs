@@ -161,7 +161,10 @@ mod tests {
         }
         // Cut off entirely: no flow.
         let all = [v(0, 1, 2), v(1, 1, 2), v(2, 1, 2)];
-        assert_eq!(plastic_bound(&network(3, LateralBoundary::Free, &all)).unwrap(), 0.0);
+        assert_eq!(
+            plastic_bound(&network(3, LateralBoundary::Free, &all)).unwrap(),
+            0.0
+        );
     }
 
     /// Unit-capacity max flow by breadth-first augmenting paths (Edmonds–Karp), an
@@ -227,12 +230,21 @@ mod tests {
             .unwrap();
             let net = network(12, LateralBoundary::Periodic, &absent);
             let bound = plastic_bound(&net).unwrap();
-            assert!((bound - max_flow(&net)).abs() < 1e-7, "{bound} vs {}", max_flow(&net));
+            assert!(
+                (bound - max_flow(&net)).abs() < 1e-7,
+                "{bound} vs {}",
+                max_flow(&net)
+            );
             let pattern = Arc::new(thermofrac_model::system::SystemPattern::new(&lattice));
-            let backend = thermofrac_solvers::BackendKind::Cholesky.create(&pattern).unwrap();
+            let backend = thermofrac_solvers::BackendKind::Cholesky
+                .create(&pattern)
+                .unwrap();
             let mut eq = thermofrac_model::Equilibrium::new(net, backend, pattern).unwrap();
             let strength = critical_force(&mut eq).unwrap().critical_force;
-            assert!(strength <= bound * (1.0 + 1e-9), "Φ {porosity}: F_c {strength} > {bound}");
+            assert!(
+                strength <= bound * (1.0 + 1e-9),
+                "Φ {porosity}: F_c {strength} > {bound}"
+            );
         }
     }
 }

@@ -84,7 +84,10 @@ pub fn creep_example(t: &CreepTruth) -> String {
         "#   T = {} K; loads rounded to 3 digits, lifetimes to 4; ChaCha8 seed {}",
         t.temperature, t.seed
     );
-    let _ = writeln!(out, "# Units: porosity (fraction), stress (Pa), temperature (K), lifetime (s).");
+    let _ = writeln!(
+        out,
+        "# Units: porosity (fraction), stress (Pa), temperature (K), lifetime (s)."
+    );
     let _ = writeln!(out, "porosity,stress,temperature,lifetime");
     for phi in POROSITIES {
         let modulus = (1.0 - 2.0 * phi) * t.solid_modulus;
@@ -97,11 +100,7 @@ pub fn creep_example(t: &CreepTruth) -> String {
             let stress: f64 = stress_text.parse().expect("formatted number");
             let x = (strength - stress).powi(2) / (2.0 * modulus * kt);
             let lifetime = (t.ln_tau0 + g * x + scatter.sample(&mut rng)).exp();
-            let _ = writeln!(
-                out,
-                "{phi},{stress_text},{},{lifetime:.3e}",
-                t.temperature
-            );
+            let _ = writeln!(out, "{phi},{stress_text},{},{lifetime:.3e}", t.temperature);
         }
     }
     out
@@ -113,9 +112,16 @@ mod tests {
 
     #[test]
     fn the_shipped_example_is_what_the_generator_writes() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/creep-synthetic.csv");
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../examples/creep-synthetic.csv"
+        );
         let shipped = std::fs::read_to_string(path).expect("examples/creep-synthetic.csv");
-        assert_eq!(shipped, creep_example(&EXAMPLE), "run `cargo xtask example-data`");
+        assert_eq!(
+            shipped,
+            creep_example(&EXAMPLE),
+            "run `cargo xtask example-data`"
+        );
     }
 
     #[test]

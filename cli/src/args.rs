@@ -25,10 +25,12 @@ pub enum Command {
     Modulus(#[command(flatten)] Common),
     /// Critical force F_c of each sample (quasi-static breaking at k_BT = 0).
     #[command(allow_negative_numbers = true)]
-    Strength(#[command(flatten)] Common),
+    Strength(StrengthArgs),
     /// Thermal lifetime of each sample at constant load F0 and temperature k_BT.
     #[command(allow_negative_numbers = true)]
     Lifetime(LifetimeArgs),
+    /// Fit eq. (3) and Pomeau's eq. (2) to lifetimes (a CSV file or a sweep database).
+    Fit(FitArgs),
     /// List the linear-solver backends.
     Backends,
     /// Parameter sweeps from a TOML plan into an SQLite store (resumable, shardable).
@@ -245,6 +247,51 @@ pub struct Common {
     /// One porosity pattern (drawn from --seed) for all samples; only the noise differs.
     #[arg(long)]
     pub fixed_network: bool,
+}
+
+/// Options of `fit`.
+#[derive(Debug, Clone, Args)]
+#[command(group(clap::ArgGroup::new("source").required(true).args(["data", "db"])))]
+pub struct FitArgs {
+    /// Lifetimes as CSV: porosity, stress, lifetime, temperature (K) or kt; optional
+    /// strength, modulus.
+    pub data: Option<PathBuf>,
+    /// A lifetime sweep's database instead of a CSV file (model units).
+    #[arg(long, value_name = "FILE")]
+    pub db: Option<PathBuf>,
+    /// E_solid for E = (1 − 2Φ) E_solid when there is no modulus column (model units: 1).
+    #[arg(long, value_name = "E", value_parser = positive)]
+    pub solid_modulus: Option<f64>,
+    /// F_c(Φ) when there is no strength column: log:A,B (A + B ln Φ) or exp:F0,NU (F0 e^(−NU Φ)).
+    #[arg(long, value_name = "LAW")]
+    pub strength_law: Option<thermofrac_analysis::data::StrengthLaw>,
+    /// Directory for fit.json and the figure (default: beside the data, <stem>-fit).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Output format on stdout.
+    #[arg(long, value_enum, default_value_t = FitFormat::Table)]
+    pub format: FitFormat,
+}
+
+/// Output formats of `fit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FitFormat {
+    /// A readable summary.
+    Table,
+    /// The fits as one JSON document.
+    Json,
+}
+
+/// Options of `strength`.
+#[derive(Debug, Clone, Args)]
+pub struct StrengthArgs {
+    /// Shared options.
+    #[command(flatten)]
+    pub common: Common,
+    /// Also compute each sample's plastic-limit bound F_plastic ≥ F_c (max flow between
+    /// the bars, a linear program) as `plastic_bound`.
+    #[arg(long)]
+    pub plastic_bound: bool,
 }
 
 /// Options of `lifetime`.

@@ -1,6 +1,7 @@
 //! `thermofrac`: the command-line front end of the simulator.
 
 mod args;
+mod fit;
 mod output;
 mod run;
 mod sweep;
@@ -37,6 +38,7 @@ fn main() -> ExitCode {
 fn execute(command: Command) -> Result<(), Failure> {
     match command {
         Command::Sweep { command } => sweep::execute(command),
+        Command::Fit(args) => fit::execute(args),
         Command::Backends => {
             for kind in [BackendKind::Auto].into_iter().chain(BackendKind::CONCRETE) {
                 println!("{:<10} {}", kind.name(), kind.description());
@@ -46,9 +48,14 @@ fn execute(command: Command) -> Result<(), Failure> {
         Command::Modulus(common) => {
             simulate("modulus", &common, run::Observable::Modulus, json!({}))
         }
-        Command::Strength(common) => {
-            simulate("strength", &common, run::Observable::Strength, json!({}))
-        }
+        Command::Strength(args) => simulate(
+            "strength",
+            &args.common,
+            run::Observable::Strength {
+                plastic_bound: args.plastic_bound,
+            },
+            json!({"plastic_bound": args.plastic_bound}),
+        ),
         Command::Lifetime(args) => {
             let dynamics: Dynamics = args.dynamics.into();
             let max_steps = args.max_steps.or(match dynamics {

@@ -6,9 +6,10 @@ use std::fmt::Write as _;
 use thermofrac_model::stats::Summary;
 
 /// Quantities summarised, in output order, with the samples that count for each.
-pub const QUANTITIES: [&str; 7] = [
+pub const QUANTITIES: [&str; 8] = [
     "modulus",
     "critical_force",
+    "plastic_bound",
     "lifetime",
     "log_lifetime",
     "thermal_breaks",

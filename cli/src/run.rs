@@ -4,19 +4,24 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
+use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
-    Dynamics, Ensemble, Equilibrium, Fate, LinearBackend, SampleError, ThermalLoad, critical_force,
-    run_lifetime, young_modulus,
+    Dynamics, Ensemble, Equilibrium, Fate, LinearBackend, SampleError, SolverError, ThermalLoad,
+    critical_force, run_lifetime, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
+use thiserror::Error;
 
 /// What each sample measures.
 #[derive(Debug, Clone, Copy)]
 pub enum Observable {
     /// Young modulus.
     Modulus,
-    /// Critical force (and modulus).
-    Strength,
+    /// Critical force (and modulus), optionally with the plastic-limit bound.
+    Strength {
+        /// Also compute the plastic-limit bound `F_plastic ≥ F_c`.
+        plastic_bound: bool,
+    },
     /// Thermal lifetime, optionally with the sample's own `F_c` and `E`.
     Lifetime {
         /// Load and temperature.
@@ -44,6 +49,9 @@ pub struct SampleRecord {
     /// Critical force `F_c`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_force: Option<f64>,
+    /// Plastic-limit load per column (max flow between the bars), `≥ F_c`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plastic_bound: Option<f64>,
     /// Springs broken one at a time until rupture in the `F_c` run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub breaks_to_rupture: Option<usize>,
@@ -90,8 +98,25 @@ fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
+/// A sample that failed.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// Setting it up or solving it failed.
+    #[error(transparent)]
+    Sample(#[from] SampleError),
+    /// The plastic-limit program failed.
+    #[error(transparent)]
+    Plastic(#[from] PlasticError),
+}
+
+impl From<SolverError> for RunError {
+    fn from(e: SolverError) -> Self {
+        RunError::Sample(e.into())
+    }
+}
+
 /// Measures `F_c` and `E` into the record (breaks the network to rupture).
-fn measure_strength(eq: &mut Equilibrium, record: &mut SampleRecord) -> Result<(), SampleError> {
+fn measure_strength(eq: &mut Equilibrium, record: &mut SampleRecord) -> Result<(), RunError> {
     let s = critical_force(eq)?;
     record.modulus = Some(s.modulus);
     record.critical_force = Some(s.critical_force);
@@ -106,7 +131,7 @@ pub fn run_sample(
     index: u64,
     seed: u64,
     backend: Box<dyn LinearBackend>,
-) -> Result<(SampleRecord, Box<dyn LinearBackend>), SampleError> {
+) -> Result<(SampleRecord, Box<dyn LinearBackend>), RunError> {
     let start = Instant::now();
     let mut eq = ensemble.equilibrium(seed, backend)?;
     let mut record = SampleRecord {
@@ -115,6 +140,7 @@ pub fn run_sample(
         broken_at_start: !eq.network().is_spanning(),
         modulus: None,
         critical_force: None,
+        plastic_bound: None,
         breaks_to_rupture: None,
         lifetime: None,
         log_lifetime: None,
@@ -135,7 +161,12 @@ pub fn run_sample(
     let mut reports = Vec::new();
     match observable {
         Observable::Modulus => record.modulus = Some(young_modulus(&eq)),
-        Observable::Strength => measure_strength(&mut eq, &mut record)?,
+        Observable::Strength { plastic_bound } => {
+            if plastic_bound {
+                record.plastic_bound = Some(plastic::plastic_bound(eq.network())?);
+            }
+            measure_strength(&mut eq, &mut record)?
+        }
         Observable::Lifetime {
             load,
             dynamics,
@@ -187,7 +218,7 @@ pub fn run_samples(
     observable: Observable,
     samples: &[(u64, u64)],
     threads: usize,
-) -> Result<Vec<SampleRecord>, SampleError> {
+) -> Result<Vec<SampleRecord>, RunError> {
     let progress = ProgressBar::new(samples.len() as u64);
     progress.set_style(
         ProgressStyle::with_template(
@@ -199,10 +230,10 @@ pub fn run_samples(
         .num_threads(threads)
         .build()
         .map_err(|e| {
-            SampleError::Solver(thermofrac_model::SolverError::Factorisation {
+            RunError::Sample(SampleError::Solver(SolverError::Factorisation {
                 backend: backend.name(),
                 reason: format!("cannot start {threads} threads: {e}"),
-            })
+            }))
         })?;
     let results = pool.install(|| {
         samples
@@ -220,7 +251,7 @@ pub fn run_samples(
                     Ok(record)
                 },
             )
-            .collect::<Result<Vec<_>, SampleError>>()
+            .collect::<Result<Vec<_>, RunError>>()
     });
     progress.finish_and_clear();
     results

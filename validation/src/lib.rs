@@ -56,15 +56,18 @@ pub fn run(
     let runner = sampling::Runner::new(threads)?;
     let mut figures = Vec::new();
     let mut checks = Vec::new();
-    let mut add =
-        |(results, figs): (Vec<CheckResult>, Vec<thermofrac_analysis::figure::Figure>)| -> Result<(), ValidationError> {
-            for f in &figs {
-                f.save(out).map_err(ValidationError::Output)?;
-            }
-            checks.extend(results);
-            figures.extend(figs);
-            Ok(())
-        };
+    let mut add = |(results, figs): (
+        Vec<CheckResult>,
+        Vec<thermofrac_analysis::figure::Figure>,
+    )|
+     -> Result<(), ValidationError> {
+        for f in &figs {
+            f.save(out).map_err(ValidationError::Output)?;
+        }
+        checks.extend(results);
+        figures.extend(figs);
+        Ok(())
+    };
     add(checks::anchors::run(profile, &runner)?)?;
     add(checks::elastic::run(profile, &runner)?)?;
     let baseline = checks::baseline::Baseline::measure(profile, &runner)?;

@@ -3,12 +3,12 @@
 
 use crate::ValidationError;
 use crate::check::{CheckResult, Verdict};
-use thermofrac_analysis::figure::Figure;
 use crate::profile::Profile;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Duration;
+use thermofrac_analysis::figure::Figure;
 
 /// A figure's file stem and caption.
 #[derive(Debug, Clone, Serialize)]

@@ -192,7 +192,8 @@ fn validate(quick: bool, out: Option<PathBuf>, threads: Option<usize>) -> bool {
 /// Writes the synthetic creep dataset into `examples/`.
 fn example_data() -> bool {
     use thermofrac_analysis::synthetic::{EXAMPLE, creep_example};
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/creep-synthetic.csv");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/creep-synthetic.csv");
     match std::fs::write(&path, creep_example(&EXAMPLE)) {
         Ok(()) => {
             println!("wrote {}", path.display());

@@ -4,7 +4,7 @@
 
 use super::plan::{LoadKind, Plan, PlanError, Point};
 use super::store::{Calibration, SampleRow, Store, StoreError};
-use crate::run::{Observable, run_sample};
+use crate::run::{Observable, RunError, run_sample};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -36,7 +36,7 @@ pub enum SweepError {
         /// The replica.
         replica: u64,
         /// What failed.
-        source: SampleError,
+        source: RunError,
     },
     /// The worker threads could not start.
     #[error("cannot start {threads} worker threads: {reason}")]
@@ -230,11 +230,13 @@ fn calibrate(
                 let backend = BackendKind::from(p.backend)
                     .resolve(ensemble.system().dofs())
                     .create(ensemble.system())
-                    .map_err(SampleError::from);
+                    .map_err(|e| RunError::from(SampleError::from(e)));
                 let out = backend.and_then(|b| {
                     run_sample(
                         ensemble,
-                        Observable::Strength,
+                        Observable::Strength {
+                            plastic_bound: false,
+                        },
                         *i,
                         ensemble.sample_seed(*i),
                         b,
@@ -281,15 +283,28 @@ fn calibrate(
     Ok(found)
 }
 
+/// The load of a lifetime point: `F0`, and the calibration that set it (relative and
+/// target loads).
+#[derive(Debug, Clone, Copy, Default)]
+struct Applied {
+    force: Option<f64>,
+    reference: Option<Calibration>,
+}
+
 /// `F0` of a lifetime point.
 fn applied_force(
     plan: &Plan,
     p: &Point,
     calibrations: &HashMap<String, Calibration>,
-) -> Result<Option<f64>, PlanError> {
-    let Some(t) = p.thermal else { return Ok(None) };
+) -> Result<Applied, PlanError> {
+    let Some(t) = p.thermal else {
+        return Ok(Applied::default());
+    };
     if t.load_kind == LoadKind::Force {
-        return Ok(Some(t.load_value));
+        return Ok(Applied {
+            force: Some(t.load_value),
+            reference: None,
+        });
     }
     let c = calibrations[&calibration_key(plan, p)];
     let at = format!(
@@ -327,18 +342,21 @@ fn applied_force(
             t.load_value, t.kt, c.mean_critical_force, c.mean_modulus
         )));
     }
-    Ok(Some(force))
+    Ok(Applied {
+        force: Some(force),
+        reference: Some(c),
+    })
 }
 
 /// One sample to run.
 struct Task<'a> {
     point: &'a Point,
     replica: u64,
-    force: Option<f64>,
+    applied: Applied,
 }
 
 fn observable(plan: &Plan, task: &Task) -> Observable {
-    match (task.point.thermal, task.force) {
+    match (task.point.thermal, task.applied.force) {
         (Some(t), Some(force)) => Observable::Lifetime {
             load: ThermalLoad {
                 force,
@@ -350,7 +368,9 @@ fn observable(plan: &Plan, task: &Task) -> Observable {
         },
         _ => match plan.spec.observable {
             super::plan::ObservableName::Modulus => Observable::Modulus,
-            _ => Observable::Strength,
+            _ => Observable::Strength {
+                plastic_bound: plan.spec.plastic_bound,
+            },
         },
     }
 }
@@ -375,7 +395,7 @@ pub fn run(
             reason: e.to_string(),
         })?;
     let calibrations = calibrate(plan, &points, &ensembles, &store, &pool)?;
-    let forces = points
+    let loads = points
         .iter()
         .map(|p| applied_force(plan, p, &calibrations))
         .collect::<Result<Vec<_>, _>>()?;
@@ -383,7 +403,7 @@ pub fn run(
     let replicas = plan.spec.samples;
     let mut planned = 0;
     let mut tasks = Vec::new();
-    for (p, &force) in points.iter().zip(&forces) {
+    for (p, &applied) in points.iter().zip(&loads) {
         for replica in 0..replicas {
             if !shard.contains(p.index as u64 * replicas + replica) {
                 continue;
@@ -393,7 +413,7 @@ pub fn run(
                 tasks.push(Task {
                     point: p,
                     replica,
-                    force,
+                    applied,
                 });
             }
         }
@@ -500,14 +520,16 @@ fn run_task(
     let ensemble = ensembles.of(p);
     let kind = BackendKind::from(p.backend).resolve(ensemble.system().dofs());
     let slot = (p.ensemble_key(), kind);
-    let fail = |source: SampleError| SweepError::Sample {
+    let fail = |source: RunError| SweepError::Sample {
         point: p.key.clone(),
         replica: task.replica,
         source,
     };
     let backend = match backends.remove(&slot) {
         Some(b) => b,
-        None => kind.create(ensemble.system()).map_err(|e| fail(e.into()))?,
+        None => kind
+            .create(ensemble.system())
+            .map_err(|e| fail(SampleError::from(e).into()))?,
     };
     let (record, backend) = run_sample(
         ensemble,
@@ -522,7 +544,8 @@ fn run_task(
         point: p.clone(),
         replica: task.replica,
         observable: observable_name,
-        force: task.force,
+        force: task.applied.force,
+        reference: task.applied.reference,
         record,
     })
 }

@@ -134,6 +134,9 @@ pub struct PlanSpec {
     /// Also measure each lifetime sample's own `F_c` and `E`.
     #[serde(default)]
     pub measure_strength: bool,
+    /// Strength plans: also each sample's plastic-limit bound `F_plastic ≥ F_c`.
+    #[serde(default)]
+    pub plastic_bound: bool,
     /// The grid.
     pub grid: Grid,
     /// The load (lifetime plans).
@@ -356,6 +359,12 @@ impl Plan {
         self.check_list("grid.backend", &g.backend)?;
         self.check_list("grid.ensemble", &g.ensemble)?;
         let lifetime = s.observable == ObservableName::Lifetime;
+        if s.plastic_bound && s.observable != ObservableName::Strength {
+            return Err(self.error(
+                "plastic_bound",
+                "only a strength plan has it (observable = \"strength\")",
+            ));
+        }
         if !lifetime {
             let only = "only a lifetime plan has it (observable = \"lifetime\")";
             if g.kt.is_some() {
@@ -503,6 +512,9 @@ impl Plan {
     fn point_key(&self, p: &Point) -> String {
         let s = &self.spec;
         let mut key = format!("seed={};{}", s.seed, p.calibration_key());
+        if s.plastic_bound {
+            key.push_str(";plastic_bound=true");
+        }
         if let Some(t) = &p.thermal {
             key.push_str(&format!(
                 ";dynamics={};kt={};{}={};max_steps={};measure_strength={}",

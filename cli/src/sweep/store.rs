@@ -64,7 +64,7 @@ pub enum StoreError {
 }
 
 /// Columns of the `samples` table, in order, with their SQL types.
-const SAMPLE_COLUMNS: [(&str, &str); 34] = [
+const SAMPLE_COLUMNS: [(&str, &str); 37] = [
     ("point_key", "TEXT NOT NULL"),
     ("replica", "INTEGER NOT NULL"),
     ("point", "INTEGER NOT NULL"),
@@ -79,10 +79,13 @@ const SAMPLE_COLUMNS: [(&str, &str); 34] = [
     ("load_kind", "TEXT"),
     ("load_value", "REAL"),
     ("force", "REAL"),
+    ("reference_critical_force", "REAL"),
+    ("reference_modulus", "REAL"),
     ("seed", "TEXT NOT NULL"),
     ("broken_at_start", "INTEGER NOT NULL"),
     ("modulus", "REAL"),
     ("critical_force", "REAL"),
+    ("plastic_bound", "REAL"),
     ("breaks_to_rupture", "INTEGER"),
     ("lifetime", "REAL"),
     ("log_lifetime", "REAL"),
@@ -141,6 +144,8 @@ pub struct SampleRow {
     pub observable: &'static str,
     /// `F0` of a lifetime sample.
     pub force: Option<f64>,
+    /// `⟨F_c⟩` and `⟨E⟩` that set a relative or target load.
+    pub reference: Option<Calibration>,
     /// Its results.
     pub record: SampleRecord,
 }
@@ -183,10 +188,13 @@ impl SampleRow {
             opt(t.map(|t| t.load_kind.name().to_string())),
             opt(t.map(|t| t.load_value)),
             opt(self.force),
+            opt(self.reference.map(|c| c.mean_critical_force)),
+            opt(self.reference.map(|c| c.mean_modulus)),
             r.seed.to_string().into(),
             Value::Integer(i64::from(r.broken_at_start)),
             opt(r.modulus),
             opt(r.critical_force),
+            opt(r.plastic_bound),
             opt(r.breaks_to_rupture.map(|b| b as i64)),
             flatten(r.lifetime),
             flatten(r.log_lifetime),

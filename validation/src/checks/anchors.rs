@@ -5,10 +5,10 @@
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
-use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_model::exact::{
     GAP_RATIO_INFINITE, NEIGHBOUR_RATIO_INFINITE, single_missing_spring,
 };

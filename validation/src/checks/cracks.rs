@@ -3,9 +3,9 @@
 
 use super::Checked;
 use crate::ValidationError;
-use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
 use thermofrac_model::{Dynamics, Network, Orientation, Terminal};
 
 /// Master seed (porosity `k` uses `sample_seed(SEED, k)`).

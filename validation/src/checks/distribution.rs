@@ -7,9 +7,9 @@ use super::baseline::Baseline;
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
-use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::{
     Summary, coefficient_of_variation, ks_one_sample, normal_cdf, skewness,

@@ -4,9 +4,9 @@
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
-use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_model::stats::{Summary, weighted_least_squares};
 
 /// Master seed of Fig. 1 (porosity `k` uses `sample_seed(SEED, k)`).

@@ -5,9 +5,9 @@ use super::baseline::Baseline;
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
-use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_model::Dynamics;
 use thermofrac_model::stats::{Summary, spearman};
 

@@ -1,0 +1,238 @@
+//! `thermofrac fit`: eq. (3) (or eq. (1)) against Pomeau's eq. (2) on lifetimes from a
+//! CSV file or a sweep database, with a table or JSON on stdout, and `fit.json` and the
+//! figure written to a directory.
+
+use crate::args::{FitArgs, FitFormat};
+use crate::sweep::store::Store;
+use crate::{Failure, bad_input};
+use rusqlite::types::Value;
+use serde_json::json;
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use thermofrac_analysis::creep_figure::lifetime_figure;
+use thermofrac_analysis::data::{Dataset, Defaults, RawRow, observations, read_csv};
+use thermofrac_analysis::lifetime::{LifetimeFits, ModelFit, Units, fit_lifetimes, porosities};
+
+/// Columns of a sweep's samples that feed the fit, under the names the fit reads.
+const SWEEP_COLUMNS: [(&str, &str); 4] = [
+    ("porosity", "porosity"),
+    ("force", "stress"),
+    ("kt", "kt"),
+    ("lifetime", "lifetime"),
+];
+
+/// Lifetimes of a sweep database: ruptured lifetime samples, with the sample's own
+/// `F_c` and `E` when measured, else those that set its load.
+fn read_sweep(db: &Path, defaults: Defaults) -> Result<Dataset, Failure> {
+    let store = Store::open(db)?;
+    let table = store.samples()?;
+    let at = |name: &str| table.columns.iter().position(|c| c == name);
+    let number = |row: &[Value], name: &str| match at(name).map(|i| &row[i]) {
+        Some(Value::Real(v)) => Some(*v),
+        Some(Value::Integer(v)) => Some(*v as f64),
+        _ => None,
+    };
+    let mut rows = Vec::new();
+    for (i, row) in table.rows.iter().enumerate() {
+        if !matches!(at("observable").map(|c| &row[c]), Some(Value::Text(t)) if t == "lifetime") {
+            continue;
+        }
+        let Some(lifetime) = number(row, "lifetime") else {
+            continue; // censored
+        };
+        let mut values = HashMap::new();
+        for (column, name) in SWEEP_COLUMNS {
+            if let Some(v) = number(row, column) {
+                values.insert(name, v);
+            }
+        }
+        values.insert("lifetime", lifetime);
+        let strength = number(row, "critical_force").or(number(row, "reference_critical_force"));
+        let modulus = number(row, "modulus").or(number(row, "reference_modulus"));
+        if let Some(f) = strength {
+            values.insert("strength", f);
+        }
+        if let Some(e) = modulus {
+            values.insert("modulus", e);
+        }
+        rows.push(RawRow {
+            row: i + 1,
+            line: 0,
+            values,
+        });
+    }
+    if rows.is_empty() {
+        return Err(bad_input(format!(
+            "{}: no ruptured lifetime samples to fit",
+            db.display()
+        )));
+    }
+    let has = |c: &str| rows.iter().all(|r| r.values.contains_key(c));
+    let mut columns = vec!["porosity", "stress", "kt", "lifetime"];
+    if has("strength") {
+        columns.push("strength");
+    }
+    if has("modulus") {
+        columns.push("modulus");
+    }
+    observations(db, &columns, &rows, defaults).map_err(|e| bad_input(e.to_string()))
+}
+
+fn number(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e4 || v.abs() < 1e-2) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+fn model_lines(out: &mut String, m: &ModelFit) {
+    let _ = writeln!(out, "{}  {}", m.model, m.law);
+    for p in &m.parameters {
+        let bound = if p.at_bound {
+            "  (held at its bound)"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "  {:<8} = {:>12} ± {:<11} {}{bound}",
+            p.name,
+            number(p.value),
+            number(p.stderr),
+            p.unit
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  residual rms {:.3} (ln τ), n = {}, k = {}, AIC = {:.2}, BIC = {:.2}",
+        (m.rss / m.n as f64).sqrt(),
+        m.n,
+        m.k,
+        m.aic,
+        m.bic
+    );
+}
+
+/// The readable summary.
+fn table(source: &Path, data: &Dataset, fits: &LifetimeFits) -> String {
+    let mut out = String::new();
+    let units = match data.units {
+        Units::Si => "SI units (Pa, K, s)",
+        Units::Model => "model units",
+    };
+    let _ = writeln!(
+        out,
+        "thermofrac fit — {}: {} lifetimes at {} porosities, {units}\n",
+        source.display(),
+        data.observations.len(),
+        porosities(&data.observations).len()
+    );
+    model_lines(&mut out, &fits.activated);
+    out.push('\n');
+    model_lines(&mut out, &fits.pomeau);
+    let verdict = if fits.delta_aic.abs() < 2.0 {
+        "the two laws fit equally well (|ΔAIC| < 2)".to_string()
+    } else if fits.delta_aic > 0.0 {
+        format!("{} preferred", fits.activated.model)
+    } else {
+        "eq. (2) preferred".to_string()
+    };
+    let _ = writeln!(
+        out,
+        "\nAIC(eq. (2)) − AIC({}) = {:.2}, BIC difference {:.2}: {verdict}",
+        fits.activated.model, fits.delta_aic, fits.delta_bic
+    );
+    let (v, l) = match data.units {
+        Units::Si => ("m³", "m"),
+        Units::Model => ("", ""),
+    };
+    let _ = writeln!(out, "\nactivation volume V = g(Φ) and length V^(1/3):");
+    for a in &fits.activation {
+        let alone = fits.slopes.iter().find(|s| s.porosity == a.porosity);
+        let _ = writeln!(
+            out,
+            "  Φ = {:<6} g = {} ± {} {v}   V^(1/3) = {} {l}   (fitted alone: {})",
+            a.porosity,
+            number(a.volume),
+            number(a.volume_stderr),
+            number(a.length),
+            alone.map_or("—".into(), |s| format!(
+                "{} ± {}",
+                number(s.g),
+                number(s.stderr)
+            ))
+        );
+    }
+    let e = &fits.pomeau_energy;
+    let _ = writeln!(
+        out,
+        "Pomeau's activation energy U = Γ³E²/F0⁴: {} … {}{} = {} … {} k_BT",
+        number(e.min),
+        number(e.max),
+        if data.units == Units::Si { " J" } else { "" },
+        number(e.min_over_kt),
+        number(e.max_over_kt)
+    );
+    out
+}
+
+/// Runs `thermofrac fit`.
+pub fn execute(args: FitArgs) -> Result<(), Failure> {
+    let defaults = Defaults {
+        solid_modulus: args.solid_modulus,
+        strength_law: args.strength_law,
+    };
+    let (source, data) = match (&args.data, &args.db) {
+        (Some(path), None) => (
+            path.clone(),
+            read_csv(path, defaults).map_err(|e| bad_input(e.to_string()))?,
+        ),
+        (None, Some(db)) => (db.clone(), read_sweep(db, defaults)?),
+        _ => return Err(bad_input("give a CSV file or --db, not both".into())),
+    };
+    let fits = fit_lifetimes(&data.observations, data.units)
+        .map_err(|e| bad_input(format!("{}: {e}", source.display())))?;
+    let out_dir = args.out.clone().unwrap_or_else(|| {
+        let stem = source
+            .file_stem()
+            .map_or_else(|| "data".into(), |s| s.to_string_lossy().into_owned());
+        source.with_file_name(format!("{stem}-fit"))
+    });
+    let fail = |e: String| Failure {
+        code: 1,
+        message: e,
+    };
+    std::fs::create_dir_all(&out_dir)
+        .map_err(|e| fail(format!("cannot create {}: {e}", out_dir.display())))?;
+    let document = json!({
+        "source": source.display().to_string(),
+        "units": data.units,
+        "defaults": {
+            "solid_modulus": defaults.solid_modulus,
+            "strength_law": defaults.strength_law,
+        },
+        "observations": data.observations,
+        "fits": fits,
+    });
+    let text = serde_json::to_string_pretty(&document).expect("json") + "\n";
+    let json_path: PathBuf = out_dir.join("fit.json");
+    std::fs::write(&json_path, &text)
+        .map_err(|e| fail(format!("cannot write {}: {e}", json_path.display())))?;
+    let figure = lifetime_figure("lifetime-fit", &data.observations, &fits)
+        .save(&out_dir)
+        .map_err(fail)?;
+    match args.format {
+        FitFormat::Json => print!("{text}"),
+        FitFormat::Table => {
+            print!("{}", table(&source, &data, &fits));
+            println!(
+                "\nwrote {} and {} (and .png)",
+                json_path.display(),
+                figure.display()
+            );
+        }
+    }
+    Ok(())
+}

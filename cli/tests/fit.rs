@@ -1,0 +1,203 @@
+//! End-to-end tests of `thermofrac fit` and `thermofrac strength --plastic-bound`.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_thermofrac");
+
+fn thermofrac(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("thermofrac runs")
+}
+
+fn workdir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("thermofrac-fit-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const EXAMPLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../examples/creep-synthetic.csv"
+);
+const LAW: [&str; 4] = [
+    "--solid-modulus",
+    "2e10",
+    "--strength-law",
+    "log:-5e7,-7.9e7",
+];
+
+#[test]
+fn the_example_fit_recovers_its_generating_parameters() {
+    let dir = workdir("example");
+    let mut args = vec![
+        "fit",
+        EXAMPLE,
+        "--format",
+        "json",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend(LAW);
+    let out = thermofrac(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let parameters = doc["fits"]["activated"]["parameters"].as_array().unwrap();
+    // The generating values (examples/creep-synthetic.csv's header): ln τ0 = 0,
+    // γ_e = 1.5e-23 m³, χ_e = 3; each within 3 reported standard errors.
+    for (name, truth) in [("ln_tau0", 0.0), ("gamma", 1.5e-23), ("chi", 3.0)] {
+        let p = parameters.iter().find(|p| p["name"] == name).unwrap();
+        let (value, err) = (p["value"].as_f64().unwrap(), p["stderr"].as_f64().unwrap());
+        assert!((value - truth).abs() < 3.0 * err, "{name}: {value} ± {err}");
+    }
+    assert!(doc["fits"]["delta_aic"].as_f64().unwrap() > 2.0);
+    for file in ["fit.json", "lifetime-fit.svg", "lifetime-fit.png"] {
+        assert!(dir.join(file).is_file(), "{file}");
+    }
+}
+
+fn refused(args: &[&str]) -> String {
+    let out = thermofrac(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    String::from_utf8(out.stderr).unwrap()
+}
+
+#[test]
+fn bad_data_is_refused_with_row_and_column() {
+    let dir = workdir("bad");
+    let good = std::fs::read_to_string(EXAMPLE).unwrap();
+    let cases = [
+        (
+            "missing",
+            good.replace(",lifetime", ",tau"),
+            "column `lifetime`: missing column",
+        ),
+        (
+            "negative",
+            good.replace(",8.079e0", ",-8.079e0"),
+            "row 1 (line 9), column `lifetime`",
+        ),
+        (
+            "cold",
+            good.replacen(",298.15,", ",0,", 2),
+            "row 1 (line 9), column `temperature`",
+        ),
+        (
+            "nan",
+            good.replace(",2.570e1", ",NaN"),
+            "row 2 (line 10), column `lifetime`: NaN",
+        ),
+        (
+            "porous",
+            good.replacen("0.47,", "0.52,", 1),
+            "row 17 (line 25), column `porosity`",
+        ),
+    ];
+    for (name, text, expected) in cases {
+        let path = dir.join(format!("{name}.csv"));
+        std::fs::write(&path, text).unwrap();
+        let mut args = vec!["fit", path.to_str().unwrap()];
+        args.extend(LAW);
+        let err = refused(&args);
+        assert!(
+            err.contains(path.to_str().unwrap()) && err.contains(expected),
+            "{name}: {err}"
+        );
+    }
+    // Two rows (one porosity) for eq. (1)'s two parameters and the residual variance.
+    let few: String = good.lines().take(10).map(|l| format!("{l}\n")).collect();
+    let path = dir.join("few.csv");
+    std::fs::write(&path, few).unwrap();
+    let mut args = vec!["fit", path.to_str().unwrap()];
+    args.extend(LAW);
+    let err = refused(&args);
+    assert!(
+        err.contains("2 data rows for 2 parameters: at least 3 are needed"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_sweep_database_is_fitted_in_model_units() {
+    let dir = workdir("sweep");
+    let plan = dir.join("plan.toml");
+    std::fs::write(
+        &plan,
+        r#"
+observable = "lifetime"
+samples = 12
+seed = 9
+[grid]
+size = [12]
+porosity = [0.05, 0.2]
+kt = [0.01]
+ensemble = ["fixed"]
+[load]
+target = [0.5, 1.0, 1.5, 2.0]
+"#,
+    )
+    .unwrap();
+    let db = dir.join("plan.sqlite");
+    assert!(
+        thermofrac(&["sweep", "run", plan.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let out = thermofrac(&["fit", "--db", db.to_str().unwrap(), "--format", "json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["units"], "model");
+    assert_eq!(doc["observations"].as_array().unwrap().len(), 96);
+    // Lifetimes grow with x: γ is positive and not held at its bound.
+    let gamma = &doc["fits"]["activated"]["parameters"][1];
+    assert_eq!(gamma["name"], "gamma");
+    assert!(gamma["value"].as_f64().unwrap() > 0.0 && gamma["at_bound"] == false);
+    assert!(dir.join("plan-fit/lifetime-fit.svg").is_file());
+}
+
+#[test]
+fn the_plastic_bound_is_one_intact_and_above_f_c_porous() {
+    let out = thermofrac(&[
+        "strength",
+        "--size",
+        "10",
+        "--plastic-bound",
+        "--format",
+        "json",
+    ]);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let bound = doc["samples"][0]["plastic_bound"].as_f64().unwrap();
+    assert!((bound - 1.0).abs() < 1e-8, "{bound}");
+    let out = thermofrac(&[
+        "strength",
+        "--size",
+        "16",
+        "--porosity",
+        "0.25",
+        "--samples",
+        "8",
+        "--plastic-bound",
+        "--format",
+        "json",
+    ]);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for s in doc["samples"].as_array().unwrap() {
+        let (fc, bound) = (
+            s["critical_force"].as_f64().unwrap(),
+            s["plastic_bound"].as_f64().unwrap(),
+        );
+        assert!(fc <= bound * (1.0 + 1e-9), "{fc} > {bound}");
+    }
+}
