@@ -70,6 +70,7 @@ pub fn run(
     };
     add(checks::anchors::run(profile, &runner)?)?;
     add(checks::elastic::run(profile, &runner)?)?;
+    add(checks::plastic::run(profile, &runner)?)?;
     let baseline = checks::baseline::Baseline::measure(profile, &runner)?;
     add(checks::arrhenius::run(profile, &runner, &baseline)?)?;
     add(checks::distribution::run(profile, &runner, &baseline)?)?;

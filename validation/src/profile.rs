@@ -14,6 +14,8 @@ pub struct Profile {
     pub elastic_runs: usize,
     /// Lattice side of the lifetime figures (the paper: 50).
     pub lifetime_side: usize,
+    /// Runs per porosity of the plastic-bound check (at the lifetime side).
+    pub plastic_runs: usize,
     /// Runs per lifetime point (Figs. 2–4 and homogenisation).
     pub lifetime_runs: usize,
     /// Relative standard error of `⟨τ⟩` to reach per point by topping up runs
@@ -39,6 +41,7 @@ impl Profile {
             elastic_side: 40,
             elastic_runs: 40,
             lifetime_side: 32,
+            plastic_runs: 16,
             lifetime_runs: 64,
             lifetime_stderr: None,
             targets: vec![0.5, 1.25, 2.0, 2.75],
@@ -56,6 +59,7 @@ impl Profile {
             elastic_side: 100,
             elastic_runs: 100,
             lifetime_side: 50,
+            plastic_runs: 40,
             lifetime_runs: 160,
             // Under the 5% the full profile promises, with room for the scatter of the CV estimate.
             lifetime_stderr: Some(0.04),

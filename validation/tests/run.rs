@@ -10,6 +10,7 @@ fn tiny() -> Profile {
         elastic_side: 10,
         elastic_runs: 6,
         lifetime_side: 10,
+        plastic_runs: 4,
         lifetime_runs: 8,
         lifetime_stderr: Some(0.2),
         targets: vec![0.5, 1.0, 1.5, 2.0],

@@ -18,7 +18,9 @@ use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
+use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::lifetime::{Observation, Units, fit_lifetimes};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::{LinearFit, Summary, weighted_least_squares};
 use thermofrac_model::{Dynamics, Pattern};
@@ -51,6 +53,8 @@ struct Point {
     clamped: usize,
     /// `F_c` of the line's fixed pattern.
     critical_force: f64,
+    /// `E` of the line's fixed pattern.
+    modulus: f64,
 }
 
 impl Point {
@@ -205,6 +209,7 @@ fn measure(
                     tau: Summary::of(&chunk.iter().map(|s| s.lifetime).collect::<Vec<_>>()),
                     clamped: chunk.iter().filter(|s| s.force == 0.0).count(),
                     critical_force: strength.critical_force,
+                    modulus: strength.modulus,
                 })
                 .collect()
         })
@@ -293,10 +298,85 @@ pub fn run(
     let (r, f) = fig4(profile, &lines, law, &ensemble);
     results.push(r);
     figures.push(f);
+    let (r, f) = simulated_laws(&lines, &ensemble)?;
+    results.push(r);
+    figures.push(f);
     let (r, f) = homogenisation(profile, runner, &lattice, &lines)?;
     results.push(r);
     figures.push(f);
     Ok((results, figures))
+}
+
+/// Section 5's comparison on the simulations: eq. (3) against Pomeau's eq. (2), fitted
+/// by the same code (`thermofrac fit`) to `ln⟨τ⟩` of the Fig. 3 points at `k_BT = 0.01`.
+fn simulated_laws(
+    lines: &[Line],
+    ensemble: &str,
+) -> Result<(CheckResult, Figure), ValidationError> {
+    let kt = 0.01;
+    let observations: Vec<Observation> = lines
+        .iter()
+        .filter(|l| l.kt == kt && FIG3_POROSITY.contains(&l.porosity))
+        .flat_map(|l| {
+            l.points
+                .iter()
+                .filter(|p| p.clamped == 0)
+                .map(|p| Observation {
+                    porosity: l.porosity,
+                    stress: p.critical_force - (2.0 * p.modulus * kt * p.target).sqrt(),
+                    kt,
+                    lifetime: p.tau.mean,
+                    strength: p.critical_force,
+                    modulus: p.modulus,
+                })
+        })
+        .collect();
+    let fits = fit_lifetimes(&observations, Units::Model)
+        .map_err(|e| ValidationError::Unexpected(format!("section 5 fits: {e}")))?;
+    let parameter = |m: &thermofrac_analysis::lifetime::ModelFit, name: &str| {
+        m.parameter(name)
+            .map_or((f64::NAN, f64::NAN), |p| (p.value, p.stderr))
+    };
+    let (gamma, gamma_err) = parameter(&fits.activated, "gamma");
+    let (chi, chi_err) = parameter(&fits.activated, "chi");
+    let (big_gamma, big_gamma_err) = parameter(&fits.pomeau, "Gamma");
+    let preferred = fits.delta_aic > 2.0;
+    let measurements = vec![
+        Measurement::new("γ (eq. 3, joint fit)", Some("0.75"), gamma, gamma_err),
+        Measurement::new("χ (eq. 3, joint fit)", Some("27.6"), chi, chi_err),
+        Measurement::new("Γ (eq. 2)", None, big_gamma, big_gamma_err),
+        Measurement::exact("AIC(eq. 2) − AIC(eq. 3)", Some("> 2"), fits.delta_aic),
+    ];
+    let finding = format!(
+        "On {} points, eq. (3) fits ln⟨τ⟩ with residual rms {:.2} and Pomeau's eq. (2) with \
+         {:.2}; ΔAIC = {:.1}: {}. The joint fit gives γ = {gamma:.2} ± {gamma_err:.2}, \
+         χ = {chi:.1} ± {chi_err:.1} (per-porosity slopes: fig3-law).",
+        observations.len(),
+        (fits.activated.rss / fits.activated.n as f64).sqrt(),
+        (fits.pomeau.rss / fits.pomeau.n as f64).sqrt(),
+        fits.delta_aic,
+        if preferred {
+            "eq. (3) is preferred, as the paper concludes"
+        } else {
+            "eq. (3) is not preferred"
+        }
+    );
+    let figure = lifetime_figure("sec5_laws_simulated", &observations, &fits);
+    Ok((
+        result(
+            "sec5-laws",
+            "Section 5, applied to the simulations: the activated law eq. (1)/(3) describes \
+             the lifetimes better than Pomeau's τ ≈ exp(Γ³E²/(k_BT F0⁴)), eq. (2).",
+            ensemble,
+            "both laws fitted (constrained least squares, clarabel) to ln⟨τ⟩ of the Fig. 3 \
+             points at k_BT = 0.01; eq. (3) preferred when AIC(eq. 2) − AIC(eq. 3) > 2",
+            measurements,
+            Verdict::from(preferred, Verdict::DiffersFromPaper),
+            finding,
+            &["sec5_laws_simulated"],
+        ),
+        figure,
+    ))
 }
 
 /// Weighted mean of values with errors and whether each lies within 3σ or `SAME_G` of it.

@@ -7,6 +7,7 @@ pub mod baseline;
 pub mod cracks;
 pub mod distribution;
 pub mod elastic;
+pub mod plastic;
 pub mod precursors;
 
 use crate::check::{CheckResult, Measurement, Verdict};
