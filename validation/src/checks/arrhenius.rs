@@ -978,6 +978,7 @@ mod tests {
             },
             clamped: 0,
             critical_force: 0.4,
+            modulus: 0.8,
         };
         // ln⟨τ⟩ = 1 + 3x exactly.
         let points: Vec<Point> = [0.5, 1.0, 2.0]
