@@ -11,6 +11,7 @@ use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
+use faer::sparse::linalg::triangular_solve::solve_lower_triangular_transpose_in_place;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
@@ -23,6 +24,11 @@ use thermofrac_model::{
 /// they accumulate (measured: after 3000 removals at L = 64 the updated solution is
 /// within 1e-12 of a fresh one, see the solvers' tests).
 pub const REFRESH_AFTER_UPDATES: usize = 4000;
+
+/// After a change, the new solution is the previous one plus a correction whose
+/// right-hand side is sparse (see [`UpdateState::correct`]); a full solve is made
+/// after this many corrections in a row, bounding the rounding they accumulate.
+pub const FULL_SOLVE_EVERY: usize = 64;
 
 /// Sparse `L Lᵀ` with an AMD ordering computed once. Runs sequentially (`Par::Seq`):
 /// threads go to samples, not to one factorisation.
@@ -48,10 +54,23 @@ struct UpdateState {
     parent: Vec<usize>,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
+    /// The factor's pattern, for faer's triangular solves.
+    factor_pattern: SymbolicSparseColMat<usize>,
     /// Permuted position of each original dof.
     position: Vec<usize>,
     work: Vec<f64>,
     since_refactor: usize,
+    /// The last unit-load solution (original order), when it belongs to the matrix
+    /// the factor had before the pending changes.
+    last: Option<Vec<f64>>,
+    /// `(K_before − K_now) x_last` of the pending changes: (permuted row, value).
+    correction: Vec<(usize, f64)>,
+    /// Corrections since the last full solve.
+    corrections: usize,
+    /// Scratch: the elimination-tree reach of the correction, its marks, a dense vector.
+    reach: Vec<usize>,
+    marked: Vec<bool>,
+    dense: Vec<f64>,
 }
 
 fn faer_error(reason: impl std::fmt::Debug) -> SolverError {
@@ -175,6 +194,8 @@ impl SparseCholesky {
         self.factor_ready = true;
         if let Some(state) = &mut self.updates {
             state.since_refactor = 0;
+            state.last = None;
+            state.correction.clear();
         }
         self.report.factorisations += 1;
         self.report.factor_time += start.elapsed();
@@ -211,6 +232,10 @@ impl LinearBackend for SparseCholesky {
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
         self.report = self.report.restarted();
         self.factor_ready = false;
+        if let Some(state) = &mut self.updates {
+            state.last = None;
+            state.correction.clear();
+        }
         if network.is_spanning() {
             self.factorise(network)?;
         }
@@ -241,8 +266,26 @@ impl LinearBackend for SparseCholesky {
         network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
+        if self.factor_ready
+            && let Some(state) = &mut self.updates
+            && state.corrections < FULL_SOLVE_EVERY
+            && let Some(last) = &state.last
+        {
+            let start = Instant::now();
+            displacement.copy_from_slice(last);
+            state.correct(&self.factor, displacement);
+            self.report.solves += 1;
+            self.report.solve_time += start.elapsed();
+            return Ok(());
+        }
         displacement.copy_from_slice(&self.pattern.unit_load(network.lattice()));
-        self.solve_in_place(displacement)
+        self.solve_in_place(displacement)?;
+        if let Some(state) = &mut self.updates {
+            state.last = Some(displacement.to_vec());
+            state.correction.clear();
+            state.corrections = 0;
+        }
+        Ok(())
     }
 
     fn report(&self) -> BackendReport {
@@ -271,42 +314,115 @@ impl UpdateState {
             Some(perm) => perm.arrays().1.to_vec(),
             None => (0..n).collect(),
         };
+        let factor_pattern =
+            SymbolicSparseColMat::new_checked(n, n, col_ptr.clone(), None, row_idx.clone());
         Ok(Self {
             parent,
             col_ptr,
             row_idx,
+            factor_pattern,
             position,
             work: vec![0.0; n],
             since_refactor: 0,
+            last: None,
+            correction: Vec::new(),
+            corrections: 0,
+            reach: Vec::new(),
+            marked: vec![false; n],
+            dense: vec![0.0; n],
         })
+    }
+
+    /// Turns `x`, the last solution, into the solution for the current factor:
+    /// `x + K⁻¹ r` with `r = (K_before − K_now) x` (`K_before x = b`), which is nonzero
+    /// only on the dofs the changes touched. The forward solve visits only their
+    /// elimination-tree reach (a few columns); the backward solve is the full one.
+    fn correct(&mut self, values: &[f64], x: &mut [f64]) {
+        self.corrections += 1;
+        if self.correction.is_empty() {
+            return;
+        }
+        let y = &mut self.dense;
+        y.fill(0.0);
+        self.reach.clear();
+        for &(row, v) in &self.correction {
+            y[row] += v;
+            let mut j = row;
+            while j != ROOT && !self.marked[j] {
+                self.marked[j] = true;
+                self.reach.push(j);
+                j = self.parent[j];
+            }
+        }
+        // Parents come after children, so ascending order is a topological order.
+        self.reach.sort_unstable();
+        for &j in &self.reach {
+            self.marked[j] = false;
+            let start = self.col_ptr[j];
+            let yj = y[j] / values[start];
+            y[j] = yj;
+            for p in start + 1..self.col_ptr[j + 1] {
+                y[self.row_idx[p]] -= values[p] * yj;
+            }
+        }
+        let l = SparseColMatRef::new(self.factor_pattern.as_ref(), values);
+        let n = y.len();
+        solve_lower_triangular_transpose_in_place(
+            l,
+            Conj::No,
+            MatMut::from_column_major_slice_mut(y, n, 1),
+            Par::Seq,
+        );
+        for (xi, &p) in x.iter_mut().zip(&self.position) {
+            *xi += y[p];
+        }
+        self.last
+            .as_mut()
+            .expect("corrections start from a solution")
+            .copy_from_slice(x);
+        self.correction.clear();
+    }
+
+    /// Records `(K_before − K_now) x_last` of one rank-1 change `σ w wᵀ`: `−σ w (wᵀ x)`.
+    fn record(&mut self, sigma: f64, w: &[(usize, f64)], dofs: &[usize]) {
+        let Some(last) = &self.last else { return };
+        let wx: f64 = w.iter().zip(dofs).map(|(&(_, v), &d)| v * last[d]).sum();
+        for &(row, v) in w {
+            self.correction.push((row, -sigma * v * wx));
+        }
     }
 
     /// Grounds the detached nodes (+e_d e_dᵀ) first, then removes every deactivated
     /// spring (−w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
     /// definite, because each cluster keeps a grounded node.
     fn apply(&mut self, pattern: &SystemPattern, values: &mut [f64], removal: &Removal) -> bool {
-        let factor = SimplicialFactor {
-            col_ptr: &self.col_ptr,
-            row_idx: &self.row_idx,
-            parent: &self.parent,
-        };
+        let mut changes: Vec<(f64, [(usize, f64); 2], [usize; 2], usize)> = Vec::new();
         for &d in &removal.detached_nodes {
-            let w = [(self.position[d], 1.0)];
-            if !rank_one(&factor, values, 1.0, &w, &mut self.work) {
-                return false;
-            }
+            changes.push((1.0, [(self.position[d], 1.0), (0, 0.0)], [d, 0], 1));
         }
         for &s in &removal.deactivated_springs {
             let (a, b) = pattern.spring_dofs(s);
             let mut w = [(0, 0.0); 2];
+            let mut dofs = [0; 2];
             let mut len = 0;
             for (dof, sign) in [(a, 1.0), (b, -1.0)] {
                 if let Some(d) = dof {
                     w[len] = (self.position[d], sign);
+                    dofs[len] = d;
                     len += 1;
                 }
             }
-            if !rank_one(&factor, values, -1.0, &w[..len], &mut self.work) {
+            changes.push((-1.0, w, dofs, len));
+        }
+        for (sigma, w, dofs, len) in &changes {
+            self.record(*sigma, &w[..*len], &dofs[..*len]);
+            let factor = SimplicialFactor {
+                col_ptr: &self.col_ptr,
+                row_idx: &self.row_idx,
+                parent: &self.parent,
+            };
+            if !rank_one(&factor, values, *sigma, &w[..*len], &mut self.work) {
+                self.last = None;
                 return false;
             }
         }

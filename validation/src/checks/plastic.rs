@@ -67,7 +67,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
         .map(|x| (x.1 - 1.0).abs())
         .fold(0.0, f64::max);
     measurements.push(Measurement::exact(
-        "max |F_plastic − 1| at Φ = 0",
+        "largest deviation of F_plastic from 1 at Φ = 0",
         Some("0"),
         intact,
     ));
