@@ -225,6 +225,26 @@ fn unit_names(units: Units) -> UnitNames {
     }
 }
 
+/// The fitted intercept `ln τ0` (column 0).
+fn intercept(fit: &ConstrainedFit, u: &UnitNames) -> Parameter {
+    Parameter {
+        name: "ln_tau0",
+        value: fit.estimate[0],
+        stderr: fit.stderr(0),
+        at_bound: false,
+        unit: u.log_time.into(),
+    }
+}
+
+/// The design `[1, f(o)]` of a straight line in `f`.
+fn line_design<'a>(
+    obs: impl ExactSizeIterator<Item = &'a Observation>,
+    f: impl Fn(&Observation) -> f64,
+) -> DMatrix<f64> {
+    let column: Vec<f64> = obs.map(f).collect();
+    DMatrix::from_fn(column.len(), 2, |i, j| if j == 0 { 1.0 } else { column[i] })
+}
+
 /// Eq. (3) with `≥ 2` porosities, eq. (1) with one.
 fn fit_activated(
     obs: &[Observation],
@@ -234,17 +254,11 @@ fn fit_activated(
     let y: Vec<f64> = obs.iter().map(|o| o.lifetime.ln()).collect();
     let u = unit_names(units);
     if phis.len() < 2 {
-        let x = DMatrix::from_fn(obs.len(), 2, |i, j| if j == 0 { 1.0 } else { obs[i].x() });
+        let x = line_design(obs.iter(), Observation::x);
         let fit = constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)])?;
         let g = fit.estimate[1];
         let parameters = vec![
-            Parameter {
-                name: "ln_tau0",
-                value: fit.estimate[0],
-                stderr: fit.stderr(0),
-                at_bound: false,
-                unit: u.log_time.into(),
-            },
+            intercept(&fit, &u),
             Parameter {
                 name: "g",
                 value: g,
@@ -289,13 +303,7 @@ fn fit_activated(
     let chi_var =
         cov[(2, 2)] / (b * b) + c * c * cov[(1, 1)] / b.powi(4) - 2.0 * c * cov[(1, 2)] / b.powi(3);
     let parameters = vec![
-        Parameter {
-            name: "ln_tau0",
-            value: fit.estimate[0],
-            stderr: fit.stderr(0),
-            at_bound: false,
-            unit: u.log_time.into(),
-        },
+        intercept(&fit, &u),
         Parameter {
             name: "gamma",
             value: b,
@@ -333,7 +341,7 @@ fn fit_activated(
 /// Pomeau's eq. (2).
 fn fit_pomeau(obs: &[Observation], units: Units) -> Result<(ModelFit, PomeauEnergy), LsqError> {
     let y: Vec<f64> = obs.iter().map(|o| o.lifetime.ln()).collect();
-    let x = DMatrix::from_fn(obs.len(), 2, |i, j| if j == 0 { 1.0 } else { obs[i].z() });
+    let x = line_design(obs.iter(), Observation::z);
     let fit = constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)])?;
     let cube = fit.estimate[1];
     let gamma = cube.cbrt();
@@ -345,13 +353,7 @@ fn fit_pomeau(obs: &[Observation], units: Units) -> Result<(ModelFit, PomeauEner
     };
     let u = unit_names(units);
     let parameters = vec![
-        Parameter {
-            name: "ln_tau0",
-            value: fit.estimate[0],
-            stderr: fit.stderr(0),
-            at_bound: false,
-            unit: u.log_time.into(),
-        },
+        intercept(&fit, &u),
         Parameter {
             name: "Gamma",
             value: gamma,
@@ -393,7 +395,7 @@ fn slopes(obs: &[Observation]) -> Vec<PorositySlope> {
         .into_iter()
         .filter_map(|phi| {
             let at: Vec<&Observation> = obs.iter().filter(|o| o.porosity == phi).collect();
-            let x = DMatrix::from_fn(at.len(), 2, |i, j| if j == 0 { 1.0 } else { at[i].x() });
+            let x = line_design(at.iter().copied(), Observation::x);
             let y: Vec<f64> = at.iter().map(|o| o.lifetime.ln()).collect();
             let fit = constrained_least_squares(&x, &y, &[]).ok()?;
             Some(PorositySlope {

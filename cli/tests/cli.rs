@@ -1,15 +1,10 @@
 //! The `thermofrac` command-line contract: output formats, reproducibility and the
 //! handling of bad input.
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod common;
 
-fn thermofrac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_thermofrac"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use common::thermofrac;
+use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
     let out = thermofrac(&[args, &["--format", "json"]].concat());

@@ -1,24 +1,10 @@
 //! End-to-end tests of `thermofrac fit` and `thermofrac strength --plastic-bound`.
 
 use serde_json::Value;
-use std::path::PathBuf;
-use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_thermofrac");
+mod common;
 
-fn thermofrac(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("thermofrac runs")
-}
-
-fn workdir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("thermofrac-fit-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{refused, thermofrac, workdir};
 
 const EXAMPLE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -33,7 +19,7 @@ const LAW: [&str; 4] = [
 
 #[test]
 fn the_example_fit_recovers_its_generating_parameters() {
-    let dir = workdir("example");
+    let dir = workdir("fit-example");
     let mut args = vec![
         "fit",
         EXAMPLE,
@@ -64,15 +50,9 @@ fn the_example_fit_recovers_its_generating_parameters() {
     }
 }
 
-fn refused(args: &[&str]) -> String {
-    let out = thermofrac(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    String::from_utf8(out.stderr).unwrap()
-}
-
 #[test]
 fn bad_data_is_refused_with_row_and_column() {
-    let dir = workdir("bad");
+    let dir = workdir("fit-bad");
     let good = std::fs::read_to_string(EXAMPLE).unwrap();
     let cases = [
         (
@@ -101,12 +81,15 @@ fn bad_data_is_refused_with_row_and_column() {
             "row 17 (line 25), column `porosity`",
         ),
     ];
+    let fit_refused = |path: &std::path::Path| {
+        let mut args = vec!["fit", path.to_str().unwrap()];
+        args.extend(LAW);
+        refused(&args)
+    };
     for (name, text, expected) in cases {
         let path = dir.join(format!("{name}.csv"));
         std::fs::write(&path, text).unwrap();
-        let mut args = vec!["fit", path.to_str().unwrap()];
-        args.extend(LAW);
-        let err = refused(&args);
+        let err = fit_refused(&path);
         assert!(
             err.contains(path.to_str().unwrap()) && err.contains(expected),
             "{name}: {err}"
@@ -116,9 +99,7 @@ fn bad_data_is_refused_with_row_and_column() {
     let few: String = good.lines().take(10).map(|l| format!("{l}\n")).collect();
     let path = dir.join("few.csv");
     std::fs::write(&path, few).unwrap();
-    let mut args = vec!["fit", path.to_str().unwrap()];
-    args.extend(LAW);
-    let err = refused(&args);
+    let err = fit_refused(&path);
     assert!(
         err.contains("2 data rows for 2 parameters: at least 3 are needed"),
         "{err}"
@@ -127,7 +108,7 @@ fn bad_data_is_refused_with_row_and_column() {
 
 #[test]
 fn a_sweep_database_is_fitted_in_model_units() {
-    let dir = workdir("sweep");
+    let dir = workdir("fit-sweep");
     let plan = dir.join("plan.toml");
     std::fs::write(
         &plan,

@@ -4,41 +4,19 @@
 use rusqlite::types::Value;
 use rusqlite::{Connection, OpenFlags};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_thermofrac");
+mod common;
+
+use common::{BIN, ok, refused, s, thermofrac, workdir};
 
 /// Columns that hold timings, which differ between runs of the same sample.
 const TIMING: [&str; 3] = ["factor_seconds", "solve_seconds", "wall_seconds"];
 
-/// A fresh directory for one test.
-fn workdir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("thermofrac-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn thermofrac(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("thermofrac runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = thermofrac(args);
-    assert!(
-        out.status.success(),
-        "thermofrac {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
+/// Runs `plan` into `db` on `threads` threads.
+fn run_plan(plan: &Path, db: &Path, threads: &str) -> String {
+    ok(&["sweep", "run", s(plan), "--db", s(db), "--threads", threads])
 }
 
 /// The samples of a store without timing columns, sorted by key: what must be equal
@@ -79,7 +57,7 @@ porosity = [0.05, 0.15]
 
 #[test]
 fn a_killed_sweep_resumes_to_the_uninterrupted_result() {
-    let dir = workdir("kill");
+    let dir = workdir("sweep-kill");
     let plan = dir.join("plan.toml");
     std::fs::write(&plan, STRENGTH_PLAN).unwrap();
     let db = dir.join("killed.sqlite");
@@ -119,18 +97,10 @@ fn a_killed_sweep_resumes_to_the_uninterrupted_result() {
     );
 
     // Resume on two threads; compare with an uninterrupted run.
-    let resumed = ok(&["sweep", "run", s(&plan), "--db", s(&db), "--threads", "2"]);
+    let resumed = run_plan(&plan, &db, "2");
     assert!(resumed.contains("300 of 300 samples stored"), "{resumed}");
     let whole = dir.join("whole.sqlite");
-    ok(&[
-        "sweep",
-        "run",
-        s(&plan),
-        "--db",
-        s(&whole),
-        "--threads",
-        "2",
-    ]);
+    run_plan(&plan, &whole, "2");
     let (a, b) = (results(&db), results(&whole));
     assert_eq!(
         a.len(),
@@ -163,7 +133,7 @@ calibration_samples = 6
 
 #[test]
 fn slurm_shards_merge_to_the_unsharded_run() {
-    let dir = workdir("slurm");
+    let dir = workdir("sweep-slurm");
     let plan = dir.join("tiny.toml");
     std::fs::write(&plan, LIFETIME_PLAN).unwrap();
     let script = dir.join("job.sh");
@@ -208,15 +178,7 @@ fn slurm_shards_merge_to_the_unsharded_run() {
     assert!(again.contains("0 samples added"), "{again}");
 
     let whole = dir.join("whole.sqlite");
-    ok(&[
-        "sweep",
-        "run",
-        s(&plan),
-        "--db",
-        s(&whole),
-        "--threads",
-        "1",
-    ]);
+    run_plan(&plan, &whole, "1");
     assert_eq!(results(&merged), results(&whole));
 
     // A store of another plan is not merged.
@@ -241,20 +203,9 @@ fn slurm_shards_merge_to_the_unsharded_run() {
     assert_eq!(json["plan"]["name"], "tiny-lifetimes");
 }
 
-fn refused(args: &[&str]) -> String {
-    let out = thermofrac(args);
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stderr).unwrap()
-}
-
 #[test]
 fn bad_plans_name_the_file_the_key_and_the_problem() {
-    let dir = workdir("bad");
+    let dir = workdir("sweep-bad");
     let cases: [(&str, String, &[&str]); 5] = [
         (
             "unknown-key",
@@ -297,7 +248,7 @@ fn bad_plans_name_the_file_the_key_and_the_problem() {
 
 #[test]
 fn foreign_files_and_changed_plans_are_refused_untouched() {
-    let dir = workdir("foreign");
+    let dir = workdir("sweep-foreign");
     let plan = dir.join("plan.toml");
     std::fs::write(&plan, LIFETIME_PLAN).unwrap();
 

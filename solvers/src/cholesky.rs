@@ -49,6 +49,15 @@ pub struct SparseCholesky {
     report: BackendReport,
 }
 
+/// One rank-1 change `σ w wᵀ` of the matrix: `w` in permuted rows, with the original
+/// dofs of its entries.
+struct Change {
+    sigma: f64,
+    w: [(usize, f64); 2],
+    dofs: [usize; 2],
+    len: usize,
+}
+
 /// What rank-1 updating needs besides the factor.
 struct UpdateState {
     parent: Vec<usize>,
@@ -396,32 +405,41 @@ impl UpdateState {
     /// spring (−w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
     /// definite, because each cluster keeps a grounded node.
     fn apply(&mut self, pattern: &SystemPattern, values: &mut [f64], removal: &Removal) -> bool {
-        let mut changes: Vec<(f64, [(usize, f64); 2], [usize; 2], usize)> = Vec::new();
+        let mut changes: Vec<Change> = Vec::new();
         for &d in &removal.detached_nodes {
-            changes.push((1.0, [(self.position[d], 1.0), (0, 0.0)], [d, 0], 1));
+            changes.push(Change {
+                sigma: 1.0,
+                w: [(self.position[d], 1.0), (0, 0.0)],
+                dofs: [d, 0],
+                len: 1,
+            });
         }
         for &s in &removal.deactivated_springs {
             let (a, b) = pattern.spring_dofs(s);
-            let mut w = [(0, 0.0); 2];
-            let mut dofs = [0; 2];
-            let mut len = 0;
+            let mut change = Change {
+                sigma: -1.0,
+                w: [(0, 0.0); 2],
+                dofs: [0; 2],
+                len: 0,
+            };
             for (dof, sign) in [(a, 1.0), (b, -1.0)] {
                 if let Some(d) = dof {
-                    w[len] = (self.position[d], sign);
-                    dofs[len] = d;
-                    len += 1;
+                    change.w[change.len] = (self.position[d], sign);
+                    change.dofs[change.len] = d;
+                    change.len += 1;
                 }
             }
-            changes.push((-1.0, w, dofs, len));
+            changes.push(change);
         }
-        for (sigma, w, dofs, len) in &changes {
-            self.record(*sigma, &w[..*len], &dofs[..*len]);
+        for c in &changes {
+            let (w, dofs) = (&c.w[..c.len], &c.dofs[..c.len]);
+            self.record(c.sigma, w, dofs);
             let factor = SimplicialFactor {
                 col_ptr: &self.col_ptr,
                 row_idx: &self.row_idx,
                 parent: &self.parent,
             };
-            if !rank_one(&factor, values, *sigma, &w[..*len], &mut self.work) {
+            if !rank_one(&factor, values, c.sigma, w, &mut self.work) {
                 self.last = None;
                 return false;
             }
