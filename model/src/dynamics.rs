@@ -3,7 +3,7 @@
 
 use crate::equilibrium::Equilibrium;
 use crate::geometry::SpringId;
-use crate::normal::{BreakHazard, ln_add_exp, ln_one_minus_exp_neg};
+use crate::normal::{BreakHazard, ln_add_exp};
 use crate::solver::SolverError;
 use rand::Rng;
 use rand_distr::{Exp1, StandardNormal};
@@ -195,11 +195,109 @@ fn negligible_margin(least: f64) -> f64 {
     (z * z + 2.0 * (NEGLIGIBLE_LN_RATIO + ln_sqrt_2pi + (1.0 + z).ln())).sqrt()
 }
 
-/// Per-candidate data of one event.
-struct Candidate {
-    spring: SpringId,
-    ln_p: f64,
-    ln_r: f64,
+/// The candidates of one event on a line: candidate `i` owns an interval of length
+/// `r_i = −ln(1 − p_i)`, scaled by `e^{−M}` with `M` the largest finite `ln r` (so the
+/// lengths neither overflow nor underflow); an infinite `r_i` (a spring that breaks
+/// surely) has length 0 here and is kept apart.
+struct EventLine {
+    /// `M`.
+    ln_scale: f64,
+    /// `prefix[i]` = scaled length before candidate `i`; `prefix[n]` the total.
+    prefix: Vec<f64>,
+    /// Candidates that break surely (`p = 1`).
+    sure: Vec<usize>,
+}
+
+impl EventLine {
+    fn new() -> Self {
+        Self {
+            ln_scale: 0.0,
+            prefix: Vec::new(),
+            sure: Vec::new(),
+        }
+    }
+
+    /// Lays out the candidates' `ln r`.
+    fn lay_out(&mut self, ln_r: impl Iterator<Item = f64> + Clone) {
+        self.sure.clear();
+        self.ln_scale = ln_r
+            .clone()
+            .filter(|v| v.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        self.prefix.clear();
+        self.prefix.push(0.0);
+        let mut total = 0.0;
+        for (i, v) in ln_r.enumerate() {
+            if v == f64::INFINITY {
+                self.sure.push(i);
+            } else if v > f64::NEG_INFINITY {
+                total += (v - self.ln_scale).exp();
+            }
+            self.prefix.push(total);
+        }
+    }
+
+    /// `ln R`, the log of the total hazard per step (`+∞` with a sure break).
+    fn ln_total(&self) -> f64 {
+        if !self.sure.is_empty() {
+            return f64::INFINITY;
+        }
+        self.ln_scale + self.prefix[self.prefix.len() - 1].ln()
+    }
+
+    /// The candidate whose interval holds the scaled position `t` (`t < total`).
+    fn holder(&self, t: f64) -> usize {
+        let n = self.prefix.len() - 1;
+        // The first prefix above t closes the interval holding t (never an empty one).
+        let k = self.prefix.partition_point(|&p| p <= t);
+        if k == 0 || k > n {
+            // Rounding put t at the very end: the last candidate of positive length.
+            return (0..n)
+                .rev()
+                .find(|&i| self.prefix[i + 1] > self.prefix[i])
+                .unwrap_or(n - 1);
+        }
+        k - 1
+    }
+
+    /// The candidates that break in a step with an event, ascending. Candidate `i`
+    /// breaks, independently, with `p_i = 1 − e^{−r_i}`: exactly when a unit-rate
+    /// Poisson process along the line has a point in its interval. Conditioned on at
+    /// least one break, the first point falls at `T = −ln(1 − v(1 − e^{−R}))`, `v`
+    /// uniform (a truncated exponential); after a point in interval `i` the next one
+    /// is sought from the interval's end, `Exp(1)` further (memorylessness). Cost: one
+    /// binary search and two draws per break.
+    fn draw<R: Rng + ?Sized>(&self, rng: &mut R, broken: &mut Vec<usize>) {
+        broken.clear();
+        broken.extend_from_slice(&self.sure);
+        let total = self.prefix[self.prefix.len() - 1];
+        if total == 0.0 {
+            return;
+        }
+        // Unit rate on the unscaled line is rate e^{M} on the scaled one.
+        let unscale = (-self.ln_scale).exp();
+        let mut t = if self.sure.is_empty() {
+            let v: f64 = rng.random();
+            let ln_total = self.ln_total();
+            if ln_total < -30.0 {
+                // R < 1e-13: T = vR (1 + (v − 1) R/2 + O(R²)), exact in double.
+                v * total * (1.0 + 0.5 * (v - 1.0) * ln_total.exp())
+            } else {
+                -(v * (-ln_total.exp()).exp_m1()).ln_1p() * unscale
+            }
+        } else {
+            rng.sample::<f64, _>(Exp1) * unscale
+        };
+        let mut found = Vec::new();
+        while t < total {
+            let i = self.holder(t);
+            found.push(i);
+            t = self.prefix[i + 1] + rng.sample::<f64, _>(Exp1) * unscale;
+        }
+        broken.extend(found);
+        broken.sort_unstable();
+        broken.dedup();
+    }
 }
 
 fn run_event<R: Rng + ?Sized>(
@@ -212,8 +310,11 @@ fn run_event<R: Rng + ?Sized>(
     // Elapsed steps, both as a number and as its logarithm (which never overflows).
     let mut time = 0.0f64;
     let mut log_time = f64::NEG_INFINITY;
-    let mut candidates: Vec<Candidate> = Vec::new();
-    let mut suffix_ln_r: Vec<f64> = Vec::new();
+    // Candidates: springs with a non-zero chance to break, and their ln r.
+    let mut springs: Vec<SpringId> = Vec::new();
+    let mut ln_r: Vec<f64> = Vec::new();
+    let mut line = EventLine::new();
+    let mut broken = Vec::new();
     loop {
         let net = eq.network();
         let thresholds = net.thresholds();
@@ -230,34 +331,25 @@ fn run_event<R: Rng + ?Sized>(
         } else {
             f64::INFINITY
         };
-        candidates.clear();
+        springs.clear();
+        ln_r.clear();
         for (s, &f) in eq.unit_forces().iter().enumerate() {
             if !net.is_intact(s) || margin(s, f) > cutoff {
                 continue;
             }
             let hazard = BreakHazard::new(f * load.force, thresholds.get(s), sigma);
             if hazard.ln_p > f64::NEG_INFINITY {
-                candidates.push(Candidate {
-                    spring: s,
-                    ln_p: hazard.ln_p,
-                    ln_r: hazard.ln_r,
-                });
+                springs.push(s);
+                ln_r.push(hazard.ln_r);
             }
         }
-        if candidates.is_empty() {
+        if springs.is_empty() {
             return Ok(log.finish(Fate::Stable));
         }
-        // ln R_i = ln Σ_{j ≥ i} r_j: the log-survival of candidates i.. per step.
-        suffix_ln_r.clear();
-        suffix_ln_r.resize(candidates.len(), f64::NEG_INFINITY);
-        let mut acc = f64::NEG_INFINITY;
-        for (i, c) in candidates.iter().enumerate().rev() {
-            acc = ln_add_exp(acc, c.ln_r);
-            suffix_ln_r[i] = acc;
-        }
+        line.lay_out(ln_r.iter().copied());
         // Steps to the next step with a break: geometric with P(K > k) = e^{−R k},
         // sampled as K = ceil(X / R) with X ~ Exp(1).
-        let ln_total = suffix_ln_r[0];
+        let ln_total = line.ln_total();
         let x: f64 = rng.sample(Exp1);
         let ln_wait = x.ln() - ln_total;
         let (wait, ln_wait) = if ln_wait < (2f64.powi(53)).ln() {
@@ -272,25 +364,10 @@ fn run_event<R: Rng + ?Sized>(
         }
         time += wait;
         log_time = ln_add_exp(log_time, ln_wait);
-        // The broken set: independent Bernoulli(p_s) conditioned on being non-empty,
-        // drawn in order: until the first break, candidate i breaks with probability
-        // p_i / P(at least one of i.. breaks); after it, with p_i.
-        let mut first_found = false;
-        let last = candidates.len() - 1;
-        for (i, c) in candidates.iter().enumerate() {
-            let ln_prob = if first_found {
-                c.ln_p
-            } else if i == last {
-                0.0
-            } else {
-                (c.ln_p - ln_one_minus_exp_neg(suffix_ln_r[i])).min(0.0)
-            };
-            let u: f64 = rng.random();
-            if u < ln_prob.exp() {
-                first_found = true;
-                let f = eq.unit_forces()[c.spring] * load.force;
-                log.record(c.spring, f, thresholds.get(c.spring));
-            }
+        line.draw(rng, &mut broken);
+        for &i in &broken {
+            let s = springs[i];
+            log.record(s, eq.unit_forces()[s] * load.force, thresholds.get(s));
         }
         log.apply(eq)?;
         if !eq.network().is_spanning() {
@@ -305,6 +382,53 @@ fn run_event<R: Rng + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::SeedableRng;
+
+    /// Subsets drawn for three candidates match independent Bernoulli(p_i) conditioned
+    /// on a non-empty set. 200 000 draws: each subset's frequency has a standard error
+    /// below 0.0012, so 5 standard errors (0.006) is a bound a correct sampler passes
+    /// with probability 1 − 4e-6 per subset.
+    #[test]
+    fn event_sets_are_conditioned_bernoulli() {
+        for p in [
+            [0.3, 0.05, 0.6],
+            [1e-9, 2e-9, 5e-10],
+            [1e-20, 3e-20, 1e-20],
+            [1.0, 0.2, 0.5],
+        ] {
+            let ln_r: Vec<f64> = p.iter().map(|&p: &f64| (-(-p).ln_1p()).ln()).collect();
+            let mut line = EventLine::new();
+            line.lay_out(ln_r.iter().copied());
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+            let mut counts = [0usize; 8];
+            let mut broken = Vec::new();
+            let draws = 200_000;
+            for _ in 0..draws {
+                line.draw(&mut rng, &mut broken);
+                assert!(!broken.is_empty());
+                counts[broken.iter().map(|&i| 1 << i).sum::<usize>()] += 1;
+            }
+            // P(at least one) = 1 − Π(1 − p_i), without cancellation for tiny p.
+            let some = -p.iter().map(|&q: &f64| (-q).ln_1p()).sum::<f64>().exp_m1();
+            for (mask, &count) in counts.iter().enumerate().skip(1) {
+                let exact: f64 = (0..3)
+                    .map(|i| {
+                        if mask & (1 << i) != 0 {
+                            p[i]
+                        } else {
+                            1.0 - p[i]
+                        }
+                    })
+                    .product::<f64>()
+                    / some;
+                let seen = count as f64 / draws as f64;
+                assert!(
+                    (seen - exact).abs() < 0.006,
+                    "{p:?} subset {mask}: {seen} vs {exact}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn skipped_springs_are_negligible_next_to_the_weakest() {

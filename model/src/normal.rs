@@ -48,20 +48,6 @@ pub fn ln_add_exp(a: f64, b: f64) -> f64 {
     hi + (lo - hi).exp().ln_1p()
 }
 
-/// `ln(1 − e^{−R})` given `ln R`: the log of the probability that at least one event
-/// happens when the log-survival is `−R`.
-pub fn ln_one_minus_exp_neg(ln_r: f64) -> f64 {
-    if ln_r == f64::INFINITY {
-        return 0.0;
-    }
-    if ln_r < -20.0 {
-        // 1 − e^{−R} = R (1 − R/2 + …), and R < 2e-9.
-        let r = ln_r.exp();
-        return ln_r + (-0.5 * r).ln_1p();
-    }
-    (-(-ln_r.exp()).exp_m1()).ln()
-}
-
 /// Below this `ln p` (p < 1e-4), `ln r` comes from the series of `−ln(1 − p)/p`.
 const SERIES_LN_P: f64 = -9.210_340_371_976_184;
 
@@ -216,12 +202,5 @@ mod tests {
             max_relative = 1e-15
         );
         assert_eq!(ln_add_exp(f64::NEG_INFINITY, -3.0), -3.0);
-        assert_relative_eq!(
-            ln_one_minus_exp_neg(0.0),
-            (1.0 - (-1f64).exp()).ln(),
-            max_relative = 1e-14
-        );
-        assert_relative_eq!(ln_one_minus_exp_neg(-700.0), -700.0, max_relative = 1e-15);
-        assert_eq!(ln_one_minus_exp_neg(f64::INFINITY), 0.0);
     }
 }
