@@ -199,10 +199,6 @@ fn model_fit(
     }
 }
 
-fn held(fit: &ConstrainedFit, j: usize) -> bool {
-    fit.stderr(j) == 0.0 && !fit.active.is_empty()
-}
-
 /// Units of the parameters.
 struct UnitNames {
     volume: &'static str,
@@ -263,7 +259,7 @@ fn fit_activated(
                 name: "g",
                 value: g,
                 stderr: fit.stderr(1),
-                at_bound: held(&fit, 1),
+                at_bound: fit.active.contains(&0),
                 unit: u.volume.into(),
             },
         ];
@@ -358,7 +354,7 @@ fn fit_pomeau(obs: &[Observation], units: Units) -> Result<(ModelFit, PomeauEner
             name: "Gamma",
             value: gamma,
             stderr: gamma_err,
-            at_bound: held(&fit, 1),
+            at_bound: fit.active.contains(&0),
             unit: u.surface_energy.into(),
         },
     ];
