@@ -271,6 +271,15 @@ fn foreign_files_and_changed_plans_are_refused_untouched() {
     assert!(err.contains("application id"), "{err}");
     assert_eq!(std::fs::read(&foreign).unwrap(), before);
 
+    // An SQLite file with nothing in it (what a kill during creation leaves) is taken.
+    let blank = dir.join("blank.sqlite");
+    Connection::open(&blank)
+        .unwrap()
+        .execute_batch("PRAGMA journal_mode = WAL;")
+        .unwrap();
+    let out = ok(&["sweep", "run", s(&plan), "--db", s(&blank)]);
+    assert!(out.contains("112 of 112 samples stored"), "{out}");
+
     // A changed plan is refused, unless --replan; unchanged points keep their samples.
     let db = dir.join("plan.sqlite");
     ok(&["sweep", "run", s(&plan)]);

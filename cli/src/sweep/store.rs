@@ -293,36 +293,39 @@ impl Store {
         }
     }
 
-    /// Opens the store of `plan` at `path`, creating it when the file does not exist
-    /// (or is empty). An existing store must hold the same plan, unless `replan`, which
-    /// stores the new one.
+    /// Opens the store of `plan` at `path`, creating it when the file does not exist,
+    /// is empty, or is an SQLite database with nothing in it (what a run killed while
+    /// creating the store leaves). An existing store must hold the same plan, unless
+    /// `replan`, which stores the new one.
     pub fn for_plan(path: &Path, plan: &Plan, replan: bool) -> Result<Self, StoreError> {
-        let fresh = std::fs::metadata(path).map_or(true, |m| m.len() == 0);
-        if !fresh {
-            let store = Self::open(path)?;
-            let stored: (String, String) = store
-                .conn
-                .query_row("SELECT canonical, file FROM plan", [], |r| {
-                    Ok((r.get(0)?, r.get(1)?))
-                })
-                .map_err(store.sqlite())?;
-            if stored.0 != plan.canonical() {
-                if !replan {
-                    return Err(StoreError::PlanChanged {
-                        path: path.to_path_buf(),
-                        stored: stored.1,
-                    });
-                }
-                store.write_plan(plan)?;
-            }
+        let flags = OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_CREATE;
+        if std::fs::metadata(path).map_or(true, |m| m.len() == 0) {
+            let store = Self::connect(path, flags)?;
+            store.create(plan)?;
             return Ok(store);
         }
-        let store = Self::connect(
-            path,
-            OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_CREATE,
-        )?;
-        store.create_schema()?;
-        store.write_plan(plan)?;
+        let blank = Self::connect(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
+        if blank.identity()? == (0, 0) && blank.is_empty()? {
+            blank.create(plan)?;
+            return Ok(blank);
+        }
+        drop(blank);
+        let store = Self::open(path)?;
+        let stored: (String, String) = store
+            .conn
+            .query_row("SELECT canonical, file FROM plan", [], |r| {
+                Ok((r.get(0)?, r.get(1)?))
+            })
+            .map_err(store.sqlite())?;
+        if stored.0 != plan.canonical() {
+            if !replan {
+                return Err(StoreError::PlanChanged {
+                    path: path.to_path_buf(),
+                    stored: stored.1,
+                });
+            }
+            store.write_plan(plan)?;
+        }
         Ok(store)
     }
 
@@ -367,7 +370,10 @@ impl Store {
         Ok(tables == 0)
     }
 
-    fn create_schema(&self) -> Result<(), StoreError> {
+    /// Marks the file as a store, creates the tables and stores the plan, all in one
+    /// transaction: a process killed meanwhile leaves an empty file, never a marked one
+    /// without its plan.
+    fn create(&self, plan: &Plan) -> Result<(), StoreError> {
         let columns = |cols: &[(&str, &str)]| {
             cols.iter()
                 .map(|(n, t)| format!("{n} {t}"))
@@ -376,21 +382,22 @@ impl Store {
         };
         let sql = format!(
             "PRAGMA journal_mode = WAL;
+             BEGIN;
              PRAGMA application_id = {APPLICATION_ID};
              PRAGMA user_version = {SCHEMA_VERSION};
-             BEGIN;
              CREATE TABLE plan (id INTEGER PRIMARY KEY CHECK (id = 1), name TEXT NOT NULL,
                  file TEXT NOT NULL, source TEXT NOT NULL, canonical TEXT NOT NULL);
              CREATE TABLE samples ({}, PRIMARY KEY (point_key, replica));
              CREATE TABLE calibrations ({});
              CREATE TABLE runs (id INTEGER PRIMARY KEY, started REAL NOT NULL, finished REAL,
                  shard TEXT NOT NULL, threads INTEGER NOT NULL, written INTEGER NOT NULL,
-                 version TEXT NOT NULL);
-             COMMIT;",
+                 version TEXT NOT NULL);",
             columns(&SAMPLE_COLUMNS),
             columns(&CALIBRATION_COLUMNS)
         );
-        self.conn.execute_batch(&sql).map_err(self.sqlite())
+        self.conn.execute_batch(&sql).map_err(self.sqlite())?;
+        self.write_plan(plan)?;
+        self.conn.execute_batch("COMMIT;").map_err(self.sqlite())
     }
 
     fn write_plan(&self, plan: &Plan) -> Result<(), StoreError> {
