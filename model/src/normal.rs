@@ -48,6 +48,9 @@ pub fn ln_add_exp(a: f64, b: f64) -> f64 {
     hi + (lo - hi).exp().ln_1p()
 }
 
+/// Below this `ln p` (p < 1e-8), `ln r = ln p + p/2` to double precision.
+const TINY_LN_P: f64 = -18.420_680_743_952_367;
+
 /// Below this `ln p` (p < 1e-4), `ln r` comes from the series of `−ln(1 − p)/p`.
 const SERIES_LN_P: f64 = -9.210_340_371_976_184;
 
@@ -87,8 +90,10 @@ impl BreakHazard {
         // Q(b) ≤ e^{−b²/2}/2 and Q(a) ≥ φ(a)/(1 + a)); below e^{−40} it cannot change
         // ln p, whose half-ulp exceeds 4e-18 once |ln p| ≥ 1/16. Skipping it halves the
         // cost of the hazard pass for loaded springs.
-        let negligible_b =
-            ln_qa < -0.0625 && 0.5 * (b - a) * (b + a) - (1.0 + a.max(0.0)).ln() - 0.23 > 40.0;
+        // ln(1 + a) ≤ a settles most springs without the logarithm.
+        let gap = 0.5 * (b - a) * (b + a) - 0.23 - 40.0;
+        let negligible_b = ln_qa < -0.0625
+            && (gap > a.max(0.0) || gap > (1.0 + a.max(0.0)).ln());
         let ln_qb = if negligible_b {
             f64::NEG_INFINITY
         } else {
@@ -98,6 +103,10 @@ impl BreakHazard {
         let ln_r = if ln_p < -40.0 {
             // −ln(1 − p) = p (1 + p/2 + …) and p < 5e-18: equal in double precision.
             ln_p
+        } else if ln_p < TINY_LN_P {
+            // p < 1e-8: ln(1 + p/2 + p²/3 + …) = p/2 + O(p²) with O(p²) < 1e-17, below
+            // the rounding of ln_p (|ln p| > 18 has an ulp of 3.6e-15).
+            ln_p + 0.5 * ln_p.exp()
         } else if ln_p < SERIES_LN_P {
             // −ln(1 − p)/p = 1 + p/2 + p²/3 + p³/4 + p⁴/5 + …; with p < 1e-4 the
             // omitted terms are below 1e-20.
