@@ -92,8 +92,7 @@ impl BreakHazard {
         // cost of the hazard pass for loaded springs.
         // ln(1 + a) ≤ a settles most springs without the logarithm.
         let gap = 0.5 * (b - a) * (b + a) - 0.23 - 40.0;
-        let negligible_b = ln_qa < -0.0625
-            && (gap > a.max(0.0) || gap > (1.0 + a.max(0.0)).ln());
+        let negligible_b = ln_qa < -0.0625 && (gap > a.max(0.0) || gap > (1.0 + a.max(0.0)).ln());
         let ln_qb = if negligible_b {
             f64::NEG_INFINITY
         } else {

@@ -131,10 +131,13 @@ pub enum ExportFormat {
 /// The store's contents in `format`; CSV gives the samples, or the per-point summary
 /// when `summary`.
 pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<String, StoreError> {
-    let samples = objects(&store.samples()?);
+    let table = store.samples()?;
+    let samples = objects(&table);
     let points = point_summaries(&samples);
     Ok(match format {
         ExportFormat::Csv if summary => csv(&points),
+        // A store with no samples yet still gives its header.
+        ExportFormat::Csv if samples.is_empty() => table.columns.join(",") + "\n",
         ExportFormat::Csv => csv(&samples),
         ExportFormat::Json => {
             let plan = store.plan()?;
