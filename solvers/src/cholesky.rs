@@ -62,9 +62,9 @@ struct Change {
 struct UpdateState {
     parent: Vec<usize>,
     col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    /// The factor's pattern, for faer's triangular solves.
-    factor_pattern: SymbolicSparseColMat<usize>,
+    /// The factor's pattern with 32-bit indices (the passes over the factor are memory
+    /// bound: narrower indices move less); its row indices serve every kernel here.
+    factor_pattern: SymbolicSparseColMat<u32>,
     /// Permuted position of each original dof.
     position: Vec<usize>,
     work: Vec<f64>,
@@ -308,7 +308,7 @@ impl UpdateState {
             return Err(faer_error("expected a simplicial factor"));
         };
         let col_ptr = simplicial.col_ptr().to_vec();
-        let row_idx = simplicial.row_idx().to_vec();
+        let row_idx = simplicial.row_idx();
         // The elimination-tree parent of column j is its first off-diagonal row.
         let parent = (0..n)
             .map(|j| {
@@ -323,12 +323,18 @@ impl UpdateState {
             Some(perm) => perm.arrays().1.to_vec(),
             None => (0..n).collect(),
         };
+        let narrow = |v: &[usize]| -> Result<Vec<u32>, SolverError> {
+            v.iter()
+                .map(|&x| {
+                    u32::try_from(x).map_err(|_| faer_error("factor too large for 32-bit indices"))
+                })
+                .collect()
+        };
         let factor_pattern =
-            SymbolicSparseColMat::new_checked(n, n, col_ptr.clone(), None, row_idx.clone());
+            SymbolicSparseColMat::new_checked(n, n, narrow(&col_ptr)?, None, narrow(row_idx)?);
         Ok(Self {
             parent,
             col_ptr,
-            row_idx,
             factor_pattern,
             position,
             work: vec![0.0; n],
@@ -370,8 +376,9 @@ impl UpdateState {
             let start = self.col_ptr[j];
             let yj = y[j] / values[start];
             y[j] = yj;
+            let rows = self.factor_pattern.row_idx();
             for p in start + 1..self.col_ptr[j + 1] {
-                y[self.row_idx[p]] -= values[p] * yj;
+                y[rows[p] as usize] -= values[p] * yj;
             }
         }
         let l = SparseColMatRef::new(self.factor_pattern.as_ref(), values);
@@ -436,7 +443,7 @@ impl UpdateState {
             self.record(c.sigma, w, dofs);
             let factor = SimplicialFactor {
                 col_ptr: &self.col_ptr,
-                row_idx: &self.row_idx,
+                row_idx: self.factor_pattern.row_idx(),
                 parent: &self.parent,
             };
             if !rank_one(&factor, values, c.sigma, w, &mut self.work) {

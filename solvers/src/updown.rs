@@ -6,8 +6,9 @@
 pub struct SimplicialFactor<'a> {
     /// Column pointers.
     pub col_ptr: &'a [usize],
-    /// Row indices (the diagonal first, then increasing).
-    pub row_idx: &'a [usize],
+    /// Row indices (the diagonal first, then increasing), 32-bit: the factor is large
+    /// and its passes are memory bound.
+    pub row_idx: &'a [u32],
     /// Elimination-tree parents (`usize::MAX` at a root).
     pub parent: &'a [usize],
 }
@@ -57,7 +58,7 @@ pub fn rank_one(
         values[start] = delta * values[start] + if sigma > 0.0 { gamma * work[j] } else { 0.0 };
         beta = beta2;
         for p in start + 1..end {
-            let row = factor.row_idx[p];
+            let row = factor.row_idx[p] as usize;
             let w1 = work[row];
             let w2 = w1 - alpha * values[p];
             work[row] = w2;
@@ -100,7 +101,7 @@ mod tests {
             }
         }
         let col_ptr = [0, 2, 4, 6, 7];
-        let row_idx = [0, 1, 1, 2, 2, 3, 3];
+        let row_idx: [u32; 7] = [0, 1, 1, 2, 2, 3, 3];
         let parent = [1, 2, 3, ROOT];
         let factor = SimplicialFactor {
             col_ptr: &col_ptr,
@@ -109,7 +110,7 @@ mod tests {
         };
         let pack = |l: &Vec<Vec<f64>>| -> Vec<f64> {
             (0..n)
-                .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |p| (row_idx[p], j)))
+                .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |p| (row_idx[p] as usize, j)))
                 .map(|(i, j)| l[i][j])
                 .collect()
         };
