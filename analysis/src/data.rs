@@ -43,6 +43,17 @@ impl fmt::Display for DataError {
 
 impl std::error::Error for DataError {}
 
+impl DataError {
+    fn at(path: &Path, row: Option<(usize, u64)>, column: Option<&str>, problem: String) -> Self {
+        Self {
+            file: path.to_path_buf(),
+            row,
+            column: column.map(str::to_string),
+            problem,
+        }
+    }
+}
+
 /// `F_c(Φ)` when the data have no strength column.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case", tag = "law")]
@@ -132,20 +143,14 @@ pub struct RawRow<'a> {
 
 /// Reads and checks a lifetime CSV file.
 pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
-    let error = |row: Option<(usize, u64)>, column: Option<&str>, problem: String| DataError {
-        file: path.to_path_buf(),
-        row,
-        column: column.map(str::to_string),
-        problem,
-    };
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .from_path(path)
-        .map_err(|e| error(None, None, format!("cannot read: {e}")))?;
+        .map_err(|e| DataError::at(path, None, None, format!("cannot read: {e}")))?;
     let header: Vec<String> = reader
         .headers()
-        .map_err(|e| error(None, None, format!("cannot read the header: {e}")))?
+        .map_err(|e| DataError::at(path, None, None, format!("cannot read the header: {e}")))?
         .iter()
         .map(str::to_string)
         .collect();
@@ -153,16 +158,17 @@ pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
     for (i, record) in reader.records().enumerate() {
         let record = record.map_err(|e| {
             let line = e.position().map_or(0, |p| p.line());
-            error(Some((i + 1, line)), None, e.to_string())
+            DataError::at(path, Some((i + 1, line)), None, e.to_string())
         })?;
         let at = Some((i + 1, record.position().map_or(0, |p| p.line())));
         let mut values = HashMap::new();
         for (name, cell) in header.iter().zip(record.iter()) {
-            let v: f64 = cell
-                .parse()
-                .map_err(|_| error(at, Some(name), format!("'{cell}' is not a number")))?;
+            let v: f64 = cell.parse().map_err(|_| {
+                DataError::at(path, at, Some(name), format!("'{cell}' is not a number"))
+            })?;
             if !v.is_finite() {
-                return Err(error(
+                return Err(DataError::at(
+                    path,
                     at,
                     Some(name),
                     format!("{cell} is not a finite number"),
@@ -187,31 +193,32 @@ pub fn observations(
     rows: &[RawRow],
     defaults: Defaults,
 ) -> Result<Dataset, DataError> {
-    let error = |row: Option<(usize, u64)>, column: Option<&str>, problem: String| DataError {
-        file: path.to_path_buf(),
-        row,
-        column: column.map(str::to_string),
-        problem,
-    };
     let has = |c: &str| columns.contains(&c);
     let expected = "columns: porosity, stress, lifetime, and temperature (K) or kt; optional strength, modulus";
     for c in ["porosity", "stress", "lifetime"] {
         if !has(c) {
-            return Err(error(None, Some(c), format!("missing column ({expected})")));
+            return Err(DataError::at(
+                path,
+                None,
+                Some(c),
+                format!("missing column ({expected})"),
+            ));
         }
     }
     let units = match (has("temperature"), has("kt")) {
         (true, false) => Units::Si,
         (false, true) => Units::Model,
         (true, true) => {
-            return Err(error(
+            return Err(DataError::at(
+                path,
                 None,
                 Some("kt"),
                 "give temperature (K, SI units) or kt (model units), not both".into(),
             ));
         }
         (false, false) => {
-            return Err(error(
+            return Err(DataError::at(
+                path,
                 None,
                 Some("temperature"),
                 format!("missing column ({expected})"),
@@ -219,7 +226,8 @@ pub fn observations(
         }
     };
     if !has("strength") && defaults.strength_law.is_none() {
-        return Err(error(
+        return Err(DataError::at(
+            path,
             None,
             Some("strength"),
             "missing column, and no strength law given (--strength-law log:A,B or exp:F0,NU)"
@@ -231,7 +239,8 @@ pub fn observations(
         (false, Some(e), _) => Some(e),
         (false, None, Units::Model) => Some(1.0),
         (false, None, Units::Si) => {
-            return Err(error(
+            return Err(DataError::at(
+                path,
                 None,
                 Some("modulus"),
                 "missing column, and no --solid-modulus for E = (1 − 2Φ) E_solid".into(),
@@ -246,7 +255,8 @@ pub fn observations(
             if ok {
                 Ok(())
             } else {
-                Err(error(
+                Err(DataError::at(
+                    path,
                     at,
                     Some(c),
                     format!("{} is not allowed: {rule}", get(c).unwrap_or(f64::NAN)),
@@ -293,7 +303,8 @@ pub fn observations(
             ),
         };
         if strength.is_nan() || strength <= stress {
-            return Err(error(
+            return Err(DataError::at(
+                path,
                 at,
                 Some(column),
                 format!(
@@ -312,7 +323,7 @@ pub fn observations(
         });
     }
     if out.is_empty() {
-        return Err(error(None, None, "no data rows".into()));
+        return Err(DataError::at(path, None, None, "no data rows".into()));
     }
     Ok(Dataset {
         units,

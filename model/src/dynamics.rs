@@ -288,15 +288,13 @@ impl EventLine {
         } else {
             rng.sample::<f64, _>(Exp1) * unscale
         };
-        let mut found = Vec::new();
         while t < total {
             let i = self.holder(t);
-            found.push(i);
+            broken.push(i);
             t = self.prefix[i + 1] + rng.sample::<f64, _>(Exp1) * unscale;
         }
-        broken.extend(found);
+        // Sure breaks (length 0 on the line) are never found again, only out of order.
         broken.sort_unstable();
-        broken.dedup();
     }
 }
 

@@ -46,6 +46,16 @@ pub enum Pattern {
     Fixed,
 }
 
+impl Pattern {
+    /// The name in plans, stores and reports (`redrawn`, `fixed`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Pattern::Redrawn => "redrawn",
+            Pattern::Fixed => "fixed",
+        }
+    }
+}
+
 /// Samples of one lattice, porosity and threshold law.
 #[derive(Debug, Clone)]
 pub struct Ensemble {

@@ -399,6 +399,24 @@ impl UpdateState {
         self.correction.clear();
     }
 
+    /// Records one change for the next correction and applies it to the factor;
+    /// false (and no solution to correct) when a downdate turns indefinite.
+    fn apply_change(&mut self, c: &Change, values: &mut [f64]) -> bool {
+        let (w, dofs) = (&c.w[..c.len], &c.dofs[..c.len]);
+        self.record(c.sigma, w, dofs);
+        let factor = SimplicialFactor {
+            col_ptr: &self.col_ptr,
+            row_idx: self.factor_pattern.row_idx(),
+            parent: &self.parent,
+        };
+        if rank_one(&factor, values, c.sigma, w, &mut self.work) {
+            true
+        } else {
+            self.last = None;
+            false
+        }
+    }
+
     /// Records `(K_before − K_now) x_last` of one rank-1 change `σ w wᵀ`: `−σ w (wᵀ x)`.
     fn record(&mut self, sigma: f64, w: &[(usize, f64)], dofs: &[usize]) {
         let Some(last) = &self.last else { return };
@@ -412,18 +430,20 @@ impl UpdateState {
     /// spring (−w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
     /// definite, because each cluster keeps a grounded node.
     fn apply(&mut self, pattern: &SystemPattern, values: &mut [f64], removal: &Removal) -> bool {
-        let mut changes: Vec<Change> = Vec::new();
         for &d in &removal.detached_nodes {
-            changes.push(Change {
+            let ground = Change {
                 sigma: 1.0,
                 w: [(self.position[d], 1.0), (0, 0.0)],
                 dofs: [d, 0],
                 len: 1,
-            });
+            };
+            if !self.apply_change(&ground, values) {
+                return false;
+            }
         }
         for &s in &removal.deactivated_springs {
             let (a, b) = pattern.spring_dofs(s);
-            let mut change = Change {
+            let mut cut = Change {
                 sigma: -1.0,
                 w: [(0, 0.0); 2],
                 dofs: [0; 2],
@@ -431,23 +451,12 @@ impl UpdateState {
             };
             for (dof, sign) in [(a, 1.0), (b, -1.0)] {
                 if let Some(d) = dof {
-                    change.w[change.len] = (self.position[d], sign);
-                    change.dofs[change.len] = d;
-                    change.len += 1;
+                    cut.w[cut.len] = (self.position[d], sign);
+                    cut.dofs[cut.len] = d;
+                    cut.len += 1;
                 }
             }
-            changes.push(change);
-        }
-        for c in &changes {
-            let (w, dofs) = (&c.w[..c.len], &c.dofs[..c.len]);
-            self.record(c.sigma, w, dofs);
-            let factor = SimplicialFactor {
-                col_ptr: &self.col_ptr,
-                row_idx: self.factor_pattern.row_idx(),
-                parent: &self.parent,
-            };
-            if !rank_one(&factor, values, c.sigma, w, &mut self.work) {
-                self.last = None;
+            if !self.apply_change(&cut, values) {
                 return false;
             }
         }

@@ -180,87 +180,85 @@ fn calibrate(
         return Ok(found);
     }
     let runs = plan.spec.load.as_ref().map_or(1, |l| l.calibration_samples);
-    let mut missing: Vec<&Point> = Vec::new();
+    // Ensembles without a stored calibration: (point, key, ensemble, strength runs).
+    let mut seen = std::collections::HashSet::new();
+    let mut missing = Vec::new();
     for p in points {
         let key = calibration_key(plan, p);
-        if found.contains_key(&key) || missing.iter().any(|m| calibration_key(plan, m) == key) {
+        if !seen.insert(key.clone()) {
             continue;
         }
         match store.calibration(&key)? {
             Some(c) => {
                 found.insert(key, c);
             }
-            None => missing.push(p),
+            None => {
+                // A fixed pattern has one F_c; a redrawn ensemble is calibrated on
+                // networks of its own seeds.
+                let (ensemble, n) = match p.ensemble {
+                    Pattern::Fixed => (Arc::clone(ensembles.of(p)), 1),
+                    Pattern::Redrawn => (
+                        Arc::new(
+                            Ensemble::homogeneous(
+                                Arc::clone(ensembles.of(p).lattice()),
+                                p.porosity,
+                                p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT,
+                                Pattern::Redrawn,
+                            )
+                            .expect("the ensemble was built with these parameters"),
+                        ),
+                        runs,
+                    ),
+                };
+                missing.push((p, key, ensemble, n));
+            }
         }
     }
     if missing.is_empty() {
         return Ok(found);
     }
-    // Jobs: (point, calibration ensemble, replica). A fixed pattern has one F_c.
-    let mut jobs = Vec::new();
-    for p in &missing {
-        let ensemble = match p.ensemble {
-            Pattern::Fixed => Arc::clone(ensembles.of(p)),
-            Pattern::Redrawn => {
-                let e = ensembles.of(p);
-                Arc::new(
-                    Ensemble::homogeneous(
-                        Arc::clone(e.lattice()),
-                        p.porosity,
-                        p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT,
-                        Pattern::Redrawn,
-                    )
-                    .expect("the ensemble was built with these parameters"),
-                )
-            }
-        };
-        let n = if p.ensemble == Pattern::Fixed {
-            1
-        } else {
-            runs
-        };
-        for i in 0..n {
-            jobs.push((*p, Arc::clone(&ensemble), i));
-        }
-    }
+    let jobs: Vec<(usize, u64)> = missing
+        .iter()
+        .enumerate()
+        .flat_map(|(m, entry)| (0..entry.3).map(move |i| (m, i)))
+        .collect();
     let bar = progress_bar(jobs.len() as u64, "calibrating");
     let results = pool.install(|| {
         jobs.par_iter()
-            .map(|(p, ensemble, i)| {
-                let backend = BackendKind::from(p.backend)
-                    .resolve(ensemble.system().dofs())
-                    .create(ensemble.system())
-                    .map_err(|e| RunError::from(SampleError::from(e)));
-                let out = backend.and_then(|b| {
-                    run_sample(
-                        ensemble,
-                        Observable::Strength {
-                            plastic_bound: false,
-                        },
-                        *i,
-                        ensemble.sample_seed(*i),
-                        b,
-                    )
-                });
-                bar.inc(1);
-                out.map(|(record, _)| record)
-                    .map_err(|source| SweepError::Sample {
+            .map_init(
+                HashMap::<usize, Box<dyn LinearBackend>>::new,
+                |backends, &(m, i)| {
+                    let (p, _, ensemble, _) = &missing[m];
+                    let fail = |source: RunError| SweepError::Sample {
                         point: format!("calibration of {}", p.calibration_key()),
-                        replica: *i,
+                        replica: i,
                         source,
-                    })
-            })
-            .collect::<Result<Vec<_>, _>>()
+                    };
+                    let backend = match backends.remove(&m) {
+                        Some(b) => b,
+                        None => BackendKind::from(p.backend)
+                            .resolve(ensemble.system().dofs())
+                            .create(ensemble.system())
+                            .map_err(|e| fail(SampleError::from(e).into()))?,
+                    };
+                    let strength = Observable::Strength {
+                        plastic_bound: false,
+                    };
+                    let (record, backend) =
+                        run_sample(ensemble, strength, i, ensemble.sample_seed(i), backend)
+                            .map_err(fail)?;
+                    backends.insert(m, backend);
+                    bar.inc(1);
+                    Ok(record)
+                },
+            )
+            .collect::<Result<Vec<_>, SweepError>>()
     });
     bar.finish_and_clear();
     let results = results?;
     let mut at = 0;
-    for p in missing {
-        let n = if p.ensemble == Pattern::Fixed {
-            1
-        } else {
-            runs
-        } as usize;
+    for (_, key, _, n) in missing {
+        let n = n as usize;
         let records = &results[at..at + n];
         at += n;
         let strengths: Vec<f64> = records
@@ -276,7 +274,6 @@ fn calibrate(
             mean_modulus: Summary::of(&moduli).mean,
             broken_at_start: records.iter().filter(|r| r.broken_at_start).count() as u64,
         };
-        let key = calibration_key(plan, p);
         store.put_calibration(&key, &c)?;
         found.insert(key, c);
     }
@@ -312,10 +309,7 @@ fn applied_force(
         p.porosity,
         p.size,
         p.lateral.name(),
-        match p.ensemble {
-            Pattern::Redrawn => "redrawn",
-            Pattern::Fixed => "fixed",
-        }
+        p.ensemble.name()
     );
     let key = format!("load.{}", t.load_kind.name());
     let error = |problem: String| PlanError {

@@ -157,27 +157,6 @@ pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<Stri
     })
 }
 
-fn date(unix: f64) -> String {
-    // Days since the epoch to a civil date (Howard Hinnant's algorithm), UTC.
-    let secs = unix as i64;
-    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC",
-        rem / 3600,
-        rem / 60 % 60,
-        rem % 60
-    )
-}
-
 /// A readable status: the plan, samples stored against planned, points still
 /// incomplete, and the run log.
 pub fn status(store: &Store) -> Result<String, StoreError> {
@@ -239,17 +218,14 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
     let runs = store.runs()?;
     let _ = writeln!(out, "runs: {}", runs.len());
     for r in &runs {
-        let end = match r.finished {
-            Some(t) => format!("{:.0} s", t - r.started),
+        let end = match r.seconds {
+            Some(t) => format!("{t:.0} s"),
             None => "did not finish".into(),
         };
         let _ = writeln!(
             out,
             "  {}  shard {:<7} {:>3} threads  {:>7} samples  {end}",
-            date(r.started),
-            r.shard,
-            r.threads,
-            r.written
+            r.started, r.shard, r.threads, r.written
         );
     }
     Ok(out)
@@ -260,9 +236,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn dates_and_cells() {
-        assert_eq!(date(0.0), "1970-01-01 00:00:00 UTC");
-        assert_eq!(date(1_781_308_800.0 + 3_661.0), "2026-06-13 01:01:01 UTC");
+    fn cells_are_quoted_as_csv_needs() {
         assert_eq!(csv_cell(&json!("a,b")), "\"a,b\"");
         assert_eq!(csv_cell(&json!("say \"x\"")), "\"say \"\"x\"\"\"");
         assert_eq!(csv_cell(&Json::Null), "");

@@ -115,6 +115,20 @@ pub struct LoadSpec {
     pub calibration_samples: u64,
 }
 
+impl LoadSpec {
+    /// The load lists given, with their kinds (a checked plan has exactly one).
+    fn given(&self) -> Vec<(LoadKind, &[f64])> {
+        [
+            (LoadKind::Force, &self.force),
+            (LoadKind::Relative, &self.relative),
+            (LoadKind::Target, &self.target),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.as_deref().map(|v| (k, v)))
+        .collect()
+    }
+}
+
 /// A plan file as written (after defaults), which is also its stored canonical form.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -202,13 +216,6 @@ pub struct Point {
     pub thermal: Option<ThermalPoint>,
 }
 
-fn pattern_name(p: Pattern) -> &'static str {
-    match p {
-        Pattern::Redrawn => "redrawn",
-        Pattern::Fixed => "fixed",
-    }
-}
-
 /// FNV-1a of a string: a stable 64-bit label (the standard library's hasher is not
 /// guaranteed stable across releases).
 fn fnv1a(text: &str) -> u64 {
@@ -225,7 +232,7 @@ impl Point {
             self.size,
             self.lateral.name(),
             self.porosity,
-            pattern_name(self.ensemble)
+            self.ensemble.name()
         )
     }
 
@@ -400,14 +407,7 @@ impl Plan {
                 "missing: a lifetime plan needs a [load] table with force, relative or target",
             ));
         };
-        let given: Vec<(LoadKind, &Vec<f64>)> = [
-            (LoadKind::Force, &load.force),
-            (LoadKind::Relative, &load.relative),
-            (LoadKind::Target, &load.target),
-        ]
-        .into_iter()
-        .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
-        .collect();
+        let given = load.given();
         let [(kind, values)] = given.as_slice() else {
             return Err(self.error(
                 "load",
@@ -436,14 +436,7 @@ impl Plan {
 
     /// The load kind and values of a lifetime plan.
     pub fn load(&self) -> Option<(LoadKind, &[f64])> {
-        let load = self.spec.load.as_ref()?;
-        [
-            (LoadKind::Force, &load.force),
-            (LoadKind::Relative, &load.relative),
-            (LoadKind::Target, &load.target),
-        ]
-        .into_iter()
-        .find_map(|(k, v)| v.as_deref().map(|v| (k, v)))
+        self.spec.load.as_ref()?.given().into_iter().next()
     }
 
     /// The step cap of a lifetime point.

@@ -173,12 +173,7 @@ impl SampleRow {
             int(p.size),
             p.lateral.name().to_string().into(),
             p.porosity.into(),
-            match p.ensemble {
-                thermofrac_model::Pattern::Redrawn => "redrawn",
-                thermofrac_model::Pattern::Fixed => "fixed",
-            }
-            .to_string()
-            .into(),
+            p.ensemble.name().to_string().into(),
             thermofrac_solvers::BackendKind::from(p.backend)
                 .name()
                 .to_string()
@@ -236,10 +231,10 @@ pub struct MergeCount {
 /// A run in the store's log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunLog {
-    /// When it started (seconds since the Unix epoch).
-    pub started: f64,
-    /// When it ended, if it did.
-    pub finished: Option<f64>,
+    /// When it started, `YYYY-MM-DD HH:MM:SS UTC`.
+    pub started: String,
+    /// How long it ran, if it finished (s).
+    pub seconds: Option<f64>,
     /// `I/N`, or `all`.
     pub shard: String,
     /// Worker threads.
@@ -260,12 +255,17 @@ fn now() -> f64 {
         .map_or(0.0, |d| d.as_secs_f64())
 }
 
+/// Wraps an SQLite error with the store's path.
+fn sqlite_error(path: &Path) -> impl Fn(rusqlite::Error) -> StoreError + Copy + '_ {
+    move |source| StoreError::Sqlite {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
 impl Store {
     fn sqlite(&self) -> impl Fn(rusqlite::Error) -> StoreError + '_ {
-        |source| StoreError::Sqlite {
-            path: self.path.clone(),
-            source,
-        }
+        sqlite_error(&self.path)
     }
 
     /// Opens an existing store (read and write), refusing a file that is not one.
@@ -330,16 +330,9 @@ impl Store {
     }
 
     fn connect(path: &Path, flags: OpenFlags) -> Result<Self, StoreError> {
-        let conn =
-            Connection::open_with_flags(path, flags).map_err(|source| StoreError::Sqlite {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        let conn = Connection::open_with_flags(path, flags).map_err(sqlite_error(path))?;
         conn.busy_timeout(std::time::Duration::from_secs(30))
-            .map_err(|source| StoreError::Sqlite {
-                path: path.to_path_buf(),
-                source,
-            })?;
+            .map_err(sqlite_error(path))?;
         Ok(Self {
             conn,
             path: path.to_path_buf(),
@@ -454,11 +447,7 @@ impl Store {
     /// Stores samples in one transaction; a sample already stored is left as it is.
     /// Returns how many were new.
     pub fn insert(&mut self, rows: &[SampleRow]) -> Result<usize, StoreError> {
-        let path = self.path.clone();
-        let err = |source| StoreError::Sqlite {
-            path: path.clone(),
-            source,
-        };
+        let err = sqlite_error(&self.path);
         let names: Vec<&str> = SAMPLE_COLUMNS.iter().map(|c| c.0).collect();
         let holes: Vec<String> = (1..=names.len()).map(|i| format!("?{i}")).collect();
         let sql = format!(
@@ -546,13 +535,17 @@ impl Store {
     pub fn runs(&self) -> Result<Vec<RunLog>, StoreError> {
         let mut stmt = self
             .conn
-            .prepare("SELECT started, finished, shard, threads, written FROM runs ORDER BY id")
+            .prepare(
+                "SELECT strftime('%Y-%m-%d %H:%M:%S UTC', started, 'unixepoch'),
+                        finished - started, shard, threads, written
+                 FROM runs ORDER BY id",
+            )
             .map_err(self.sqlite())?;
         let rows = stmt
             .query_map([], |r| {
                 Ok(RunLog {
                     started: r.get(0)?,
-                    finished: r.get(1)?,
+                    seconds: r.get(1)?,
                     shard: r.get(2)?,
                     threads: r.get::<_, i64>(3)? as u64,
                     written: r.get::<_, i64>(4)? as u64,
@@ -602,10 +595,7 @@ impl Store {
         }
         drop(source);
         let path = self.path.clone();
-        let err = |source| StoreError::Sqlite {
-            path: path.clone(),
-            source,
-        };
+        let err = sqlite_error(&path);
         self.conn
             .execute("ATTACH DATABASE ?1 AS shard", [other.display().to_string()])
             .map_err(err)?;
@@ -617,11 +607,7 @@ impl Store {
     }
 
     fn merge_attached(&mut self, other: &Path) -> Result<MergeCount, StoreError> {
-        let path = self.path.clone();
-        let err = |source| StoreError::Sqlite {
-            path: path.clone(),
-            source,
-        };
+        let err = sqlite_error(&self.path);
         let same = |cols: &mut dyn Iterator<Item = &str>| {
             cols.map(|c| format!("s.{c} IS m.{c}"))
                 .collect::<Vec<_>>()
@@ -699,5 +685,41 @@ impl Store {
             added,
             duplicates: offered as usize - added,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_run_log_dates_runs_in_utc() {
+        let dir = std::env::temp_dir().join(format!("thermofrac-store-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("log.sqlite");
+        let _ = std::fs::remove_file(&path);
+        let text = "observable = \"modulus\"\nsamples = 1\nseed = 1\n[grid]\nsize = [4]\nporosity = [0.0]\n";
+        let plan = Plan::parse(Path::new("log.toml"), text).unwrap();
+        let store = Store::for_plan(&path, &plan, false).unwrap();
+        let id = store.begin_run("all", 1).unwrap();
+        store.log_run(id, 3, true).unwrap();
+        for (started, text) in [
+            (0.0, "1970-01-01 00:00:00 UTC"),
+            (1_781_308_800.0 + 3_661.0, "2026-06-13 01:01:01 UTC"),
+        ] {
+            store
+                .conn
+                .execute(
+                    "UPDATE runs SET started = ?1, finished = ?1 + 12 WHERE id = ?2",
+                    params![started, id],
+                )
+                .unwrap();
+            let log = &store.runs().unwrap()[0];
+            assert_eq!(log.started, text);
+            assert_eq!(log.seconds, Some(12.0));
+            assert_eq!(log.written, 3);
+        }
+        drop(store);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
