@@ -45,15 +45,8 @@ impl Equilibrium {
         }
         self.backend
             .solve_unit_load(&self.network, &mut self.displacement)?;
-        let u = |d: Option<usize>| d.map_or(0.0, |d| self.displacement[d]);
-        for (s, f) in self.forces.iter_mut().enumerate() {
-            *f = if self.network.is_active_spring(s) {
-                let (a, b) = self.pattern.spring_dofs(s);
-                u(b) - u(a)
-            } else {
-                0.0
-            };
-        }
+        self.pattern
+            .spring_forces(&self.network, &self.displacement, &mut self.forces);
         Ok(())
     }
 

@@ -130,6 +130,11 @@ impl Network {
         self.active_spring[s]
     }
 
+    /// [`is_active_spring`](Self::is_active_spring) of every spring, by id.
+    pub fn active_springs(&self) -> &[bool] {
+        &self.active_spring
+    }
+
     /// Whether a terminal is in the force-carrying cluster (bars always are while the
     /// network spans).
     pub fn is_active_terminal(&self, t: Terminal) -> bool {

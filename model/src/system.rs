@@ -20,12 +20,16 @@ pub struct SystemPattern {
     /// Per spring: value slots of `(a,a)`, `(b,b)`, `(a,b)`, `(b,a)`; bar springs to
     /// the bottom have only `(a,a)` (the others are `usize::MAX`).
     spring_slots: Vec<[usize; 4]>,
-    /// Per spring: the dofs `(lower, upper)` (`None` for the bottom bar).
-    spring_dofs: Vec<(Option<usize>, Option<usize>)>,
+    /// Per spring: the dofs `[lower, upper]`, [`BOTTOM_BAR`] for the bottom bar (a flat
+    /// array: the force pass after every break reads it whole).
+    spring_ends: Vec<[usize; 2]>,
 }
 
 /// Marks a missing slot in [`SystemPattern`] spring entries.
 const NO_SLOT: usize = usize::MAX;
+
+/// The bottom bar in [`SystemPattern`] spring ends: not a dof (its displacement is 0).
+const BOTTOM_BAR: usize = usize::MAX;
 
 impl SystemPattern {
     /// The pattern of a lattice.
@@ -33,18 +37,18 @@ impl SystemPattern {
         let n = lattice.node_count();
         let dofs = n + 1;
         let dof = |t: Terminal| match t {
-            Terminal::Node(i) => Some(i),
-            Terminal::Top => Some(n),
-            Terminal::Bottom => None,
+            Terminal::Node(i) => i,
+            Terminal::Top => n,
+            Terminal::Bottom => BOTTOM_BAR,
         };
-        let spring_dofs: Vec<_> = lattice
+        let spring_ends: Vec<_> = lattice
             .springs()
             .iter()
-            .map(|s| (dof(s.lower), dof(s.upper)))
+            .map(|s| [dof(s.lower), dof(s.upper)])
             .collect();
         let mut columns: Vec<Vec<usize>> = (0..dofs).map(|d| vec![d]).collect();
-        for &(a, b) in &spring_dofs {
-            if let (Some(a), Some(b)) = (a, b) {
+        for &[a, b] in &spring_ends {
+            if a != BOTTOM_BAR && b != BOTTOM_BAR {
                 columns[a].push(b);
                 columns[b].push(a);
             }
@@ -64,13 +68,11 @@ impl SystemPattern {
             row_idx,
             diagonal: Vec::new(),
             spring_slots: Vec::new(),
-            spring_dofs,
+            spring_ends,
         };
         pattern.diagonal = (0..dofs).map(|d| pattern.slot(d, d)).collect();
-        pattern.spring_slots = pattern
-            .spring_dofs
-            .iter()
-            .map(|&(a, b)| match (a, b) {
+        pattern.spring_slots = (0..pattern.spring_ends.len())
+            .map(|s| match pattern.spring_dofs(s) {
                 (Some(a), Some(b)) => [
                     pattern.slot(a, a),
                     pattern.slot(b, b),
@@ -122,7 +124,23 @@ impl SystemPattern {
 
     /// The dofs `(lower, upper)` of a spring; `None` is the bottom bar.
     pub fn spring_dofs(&self, spring: usize) -> (Option<usize>, Option<usize>) {
-        self.spring_dofs[spring]
+        let dof = |d: usize| (d != BOTTOM_BAR).then_some(d);
+        let [a, b] = self.spring_ends[spring];
+        (dof(a), dof(b))
+    }
+
+    /// Fills `forces` with each spring's force `u_upper − u_lower` at displacement
+    /// `displacement` (unit stiffness; the bottom bar does not move), zero for the
+    /// springs of `network` that carry no force.
+    pub fn spring_forces(&self, network: &Network, displacement: &[f64], forces: &mut [f64]) {
+        let u = |d: usize| displacement.get(d).copied().unwrap_or(0.0);
+        for ((f, &[a, b]), &active) in forces
+            .iter_mut()
+            .zip(&self.spring_ends)
+            .zip(network.active_springs())
+        {
+            *f = if active { u(b) - u(a) } else { 0.0 };
+        }
     }
 
     /// Fills `values` (length [`nonzeros`](Self::nonzeros)) with the stiffness matrix

@@ -80,3 +80,38 @@ fn single_missing_spring_approaches_the_infinite_lattice() {
         "L = 128 errors {e_gap:.2e}, {e_nb:.2e}"
     );
 }
+
+/// The first spring with the largest `|f| / f_c` by a plain scan (the definition).
+fn first_most_loaded(eq: &thermofrac_model::Equilibrium) -> Option<(usize, f64)> {
+    let thresholds = eq.network().thresholds();
+    let mut best: Option<(usize, f64)> = None;
+    for (s, &f) in eq.unit_forces().iter().enumerate() {
+        let ratio = f.abs() / thresholds.get(s);
+        if ratio > best.map_or(0.0, |b| b.1) {
+            best = Some((s, ratio));
+        }
+    }
+    best
+}
+
+#[test]
+fn most_loaded_spring_is_the_first_with_the_largest_ratio() {
+    // The intact 11 × 7 lattice ties every vertical spring exactly in some columns;
+    // 11 × 8 + 11 × 7 = 165 springs is not a multiple of the scan's lanes. Along the
+    // whole breaking sequence (ties, then a growing crack) the choice is the scan's.
+    let lattice = square(11, 7, LateralBoundary::Periodic);
+    let mut eq = equilibrium(network(&lattice, &[]), BackendKind::Cholesky);
+    let mut breaks = 0;
+    loop {
+        let expected = first_most_loaded(&eq);
+        assert_eq!(thermofrac_model::most_loaded_spring(&eq), expected);
+        let Some((spring, _)) = expected else { break };
+        eq.break_springs(&[spring]).unwrap();
+        breaks += 1;
+    }
+    assert!(
+        breaks >= 11,
+        "the sequence ends at rupture ({breaks} breaks)"
+    );
+    assert!(!eq.network().is_spanning());
+}

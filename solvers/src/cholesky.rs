@@ -30,6 +30,12 @@ pub const REFRESH_AFTER_UPDATES: usize = 4000;
 /// after this many corrections in a row, bounding the rounding they accumulate.
 pub const FULL_SOLVE_EVERY: usize = 64;
 
+/// From this many unknowns the updating backend computes its simplicial factor with
+/// faer's supernodal factorisation (dense blocks) and copies it into the simplicial
+/// layout its updates need. Measured on one core: the same time as the simplicial
+/// factorisation at L = 64 (4097 unknowns), 2.2× faster at 128, 4× at 256, 5.5× at 512.
+pub const SUPERNODAL_FACTOR_FROM: usize = 8192;
+
 /// Sparse `L Lᵀ` with an AMD ordering computed once. Runs sequentially (`Par::Seq`):
 /// threads go to samples, not to one factorisation.
 pub struct SparseCholesky {
@@ -43,18 +49,19 @@ pub struct SparseCholesky {
     full_values: Vec<f64>,
     lower_values: Vec<f64>,
     symbolic: SymbolicCholesky<usize>,
+    /// The same ordering's supernodal analysis, when the simplicial factor is computed
+    /// through it ([`SUPERNODAL_FACTOR_FROM`]).
+    supernodal: Option<SymbolicCholesky<usize>>,
     factor: Vec<f64>,
     factor_ready: bool,
     workspace: MemBuffer,
     report: BackendReport,
 }
 
-/// One rank-1 change `σ w wᵀ` of the matrix: `w` in permuted rows, with the original
-/// dofs of its entries.
+/// One rank-1 change `σ w wᵀ` of the matrix: `w` in permuted rows.
 struct Change {
     sigma: f64,
     w: [(usize, f64); 2],
-    dofs: [usize; 2],
     len: usize,
 }
 
@@ -69,14 +76,15 @@ struct UpdateState {
     position: Vec<usize>,
     work: Vec<f64>,
     since_refactor: usize,
-    /// The last unit-load solution (original order), when it belongs to the matrix
-    /// the factor had before the pending changes.
+    /// The last unit-load solution in the factor's (permuted) order, when it belongs
+    /// to the matrix the factor had before the pending changes.
     last: Option<Vec<f64>>,
     /// `(K_before − K_now) x_last` of the pending changes: (permuted row, value).
     correction: Vec<(usize, f64)>,
     /// Corrections since the last full solve.
     corrections: usize,
-    /// Scratch: the elimination-tree reach of the correction, its marks, a dense vector.
+    /// Scratch: the elimination-tree reach of the correction, its marks, a dense vector
+    /// (zero between corrections).
     reach: Vec<usize>,
     marked: Vec<bool>,
     dense: Vec<f64>,
@@ -144,10 +152,33 @@ impl SparseCholesky {
         } else {
             None
         };
-        let factor_scratch =
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
-        let solve_scratch = symbolic.solve_in_place_scratch::<f64>(1, Par::Seq);
-        let workspace = MemBuffer::try_new(factor_scratch.or(solve_scratch)).map_err(faer_error)?;
+        let supernodal = if updating && n >= SUPERNODAL_FACTOR_FROM {
+            let perm = symbolic
+                .perm()
+                .ok_or_else(|| faer_error("expected an AMD permutation"))?;
+            Some(
+                factorize_symbolic_cholesky(
+                    lower.as_ref(),
+                    Side::Lower,
+                    SymmetricOrdering::Custom(perm),
+                    CholeskySymbolicParams {
+                        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                        ..Default::default()
+                    },
+                )
+                .map_err(faer_error)?,
+            )
+        } else {
+            None
+        };
+        let mut scratch = symbolic
+            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        if let Some(supernodal) = &supernodal {
+            scratch = scratch
+                .or(supernodal.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        }
+        let workspace = MemBuffer::try_new(scratch).map_err(faer_error)?;
         let factor = vec![0.0; symbolic.len_val()];
         let report = BackendReport {
             name,
@@ -165,6 +196,7 @@ impl SparseCholesky {
             lower,
             lower_source,
             symbolic,
+            supernodal,
             factor,
             factor_ready: false,
             workspace,
@@ -189,17 +221,29 @@ impl SparseCholesky {
             &self.lower_values,
         );
         self.factor_ready = false;
-        self.symbolic
-            .factorize_numeric_llt(
-                &mut self.factor,
-                a,
-                Side::Lower,
-                LltRegularization::default(),
-                Par::Seq,
-                MemStack::new(&mut self.workspace),
-                Default::default(),
-            )
-            .map_err(faer_error)?;
+        let numeric =
+            |symbolic: &SymbolicCholesky<usize>, values: &mut [f64], workspace: &mut MemBuffer| {
+                symbolic
+                    .factorize_numeric_llt(
+                        values,
+                        a,
+                        Side::Lower,
+                        LltRegularization::default(),
+                        Par::Seq,
+                        MemStack::new(workspace),
+                        Default::default(),
+                    )
+                    .map(|_| ())
+                    .map_err(faer_error)
+            };
+        match &self.supernodal {
+            Some(supernodal) => {
+                let mut blocks = vec![0.0; supernodal.len_val()];
+                numeric(supernodal, &mut blocks, &mut self.workspace)?;
+                copy_into_simplicial(supernodal, &self.symbolic, &blocks, &mut self.factor)?;
+            }
+            None => numeric(&self.symbolic, &mut self.factor, &mut self.workspace)?,
+        }
         self.factor_ready = true;
         if let Some(state) = &mut self.updates {
             state.since_refactor = 0;
@@ -210,6 +254,52 @@ impl SparseCholesky {
         self.report.factor_time += start.elapsed();
         Ok(())
     }
+}
+
+/// Copies a supernodal factor's values into the simplicial layout of the same
+/// ordering. The supernodal pattern contains the simplicial one (relaxed supernodes
+/// add explicit zeros); column `j` of supernode `s` is column `j − begin` of its dense
+/// block, whose rows are the supernode's own columns, then its pattern.
+fn copy_into_simplicial(
+    supernodal: &SymbolicCholesky<usize>,
+    simplicial: &SymbolicCholesky<usize>,
+    blocks: &[f64],
+    values: &mut [f64],
+) -> Result<(), SolverError> {
+    let (SymbolicCholeskyRaw::Supernodal(sn), SymbolicCholeskyRaw::Simplicial(simple)) =
+        (supernodal.raw(), simplicial.raw())
+    else {
+        return Err(faer_error(
+            "expected a supernodal and a simplicial analysis",
+        ));
+    };
+    let (col_ptr, row_idx) = (simple.col_ptr(), simple.row_idx());
+    // Block row of each pattern row of the current supernode (`usize::MAX` elsewhere,
+    // so that an entry missing from the supernodal pattern is an error, not a wrong value).
+    let mut block_row = vec![usize::MAX; sn.nrows()];
+    for s in 0..sn.n_supernodes() {
+        let (begin, end) = (sn.supernode_begin()[s], sn.supernode_end()[s]);
+        let width = end - begin;
+        let pattern = sn.supernode(s).pattern();
+        for (k, &i) in pattern.iter().enumerate() {
+            block_row[i] = width + k;
+        }
+        let height = width + pattern.len();
+        let block = &blocks[sn.col_ptr_for_val()[s]..sn.col_ptr_for_val()[s + 1]];
+        for (j, column) in (begin..end).zip(block.chunks_exact(height)) {
+            for p in col_ptr[j]..col_ptr[j + 1] {
+                let i = row_idx[p];
+                let r = if i < end { i - begin } else { block_row[i] };
+                values[p] = *column
+                    .get(r)
+                    .ok_or_else(|| faer_error("the supernodal pattern misses an entry"))?;
+            }
+        }
+        for &i in pattern {
+            block_row[i] = usize::MAX;
+        }
+    }
+    Ok(())
 }
 
 impl SparseCholesky {
@@ -278,10 +368,9 @@ impl LinearBackend for SparseCholesky {
         if self.factor_ready
             && let Some(state) = &mut self.updates
             && state.corrections < FULL_SOLVE_EVERY
-            && let Some(last) = &state.last
+            && state.last.is_some()
         {
             let start = Instant::now();
-            displacement.copy_from_slice(last);
             state.correct(&self.factor, displacement);
             self.report.solves += 1;
             self.report.solve_time += start.elapsed();
@@ -290,7 +379,11 @@ impl LinearBackend for SparseCholesky {
         displacement.copy_from_slice(&self.pattern.unit_load(network.lattice()));
         self.solve_in_place(displacement)?;
         if let Some(state) = &mut self.updates {
-            state.last = Some(displacement.to_vec());
+            let mut last = vec![0.0; displacement.len()];
+            for (&u, &p) in displacement.iter().zip(&state.position) {
+                last[p] = u;
+            }
+            state.last = Some(last);
             state.correction.clear();
             state.corrections = 0;
         }
@@ -348,62 +441,65 @@ impl UpdateState {
         })
     }
 
-    /// Turns `x`, the last solution, into the solution for the current factor:
-    /// `x + K⁻¹ r` with `r = (K_before − K_now) x` (`K_before x = b`), which is nonzero
-    /// only on the dofs the changes touched. The forward solve visits only their
-    /// elimination-tree reach (a few columns); the backward solve is the full one.
-    fn correct(&mut self, values: &[f64], x: &mut [f64]) {
+    /// Turns the last solution `x` into the one for the current factor, written to
+    /// `displacement` (original order): `x + K⁻¹ r` with `r = (K_before − K_now) x`
+    /// (`K_before x = b`), which is nonzero only on the dofs the changes touched. The
+    /// forward solve visits only their elimination-tree reach (a few columns); the
+    /// backward solve is the full one. The scratch vector is zero between calls.
+    fn correct(&mut self, values: &[f64], displacement: &mut [f64]) {
         self.corrections += 1;
-        if self.correction.is_empty() {
-            return;
-        }
-        let y = &mut self.dense;
-        y.fill(0.0);
-        self.reach.clear();
-        for &(row, v) in &self.correction {
-            y[row] += v;
-            let mut j = row;
-            while j != ROOT && !self.marked[j] {
-                self.marked[j] = true;
-                self.reach.push(j);
-                j = self.parent[j];
-            }
-        }
-        // Parents come after children, so ascending order is a topological order.
-        self.reach.sort_unstable();
-        for &j in &self.reach {
-            self.marked[j] = false;
-            let start = self.col_ptr[j];
-            let yj = y[j] / values[start];
-            y[j] = yj;
-            let rows = self.factor_pattern.row_idx();
-            for p in start + 1..self.col_ptr[j + 1] {
-                y[rows[p] as usize] -= values[p] * yj;
-            }
-        }
-        let l = SparseColMatRef::new(self.factor_pattern.as_ref(), values);
-        let n = y.len();
-        solve_lower_triangular_transpose_in_place(
-            l,
-            Conj::No,
-            MatMut::from_column_major_slice_mut(y, n, 1),
-            Par::Seq,
-        );
-        for (xi, &p) in x.iter_mut().zip(&self.position) {
-            *xi += y[p];
-        }
-        self.last
+        let last = self
+            .last
             .as_mut()
-            .expect("corrections start from a solution")
-            .copy_from_slice(x);
-        self.correction.clear();
+            .expect("corrections start from a solution");
+        if !self.correction.is_empty() {
+            let y = &mut self.dense;
+            self.reach.clear();
+            for &(row, v) in &self.correction {
+                y[row] += v;
+                let mut j = row;
+                while j != ROOT && !self.marked[j] {
+                    self.marked[j] = true;
+                    self.reach.push(j);
+                    j = self.parent[j];
+                }
+            }
+            // Parents come after children, so ascending order is a topological order.
+            self.reach.sort_unstable();
+            let rows = self.factor_pattern.row_idx();
+            for &j in &self.reach {
+                self.marked[j] = false;
+                let (start, end) = (self.col_ptr[j], self.col_ptr[j + 1]);
+                let yj = y[j] / values[start];
+                y[j] = yj;
+                for (&row, &l) in rows[start + 1..end].iter().zip(&values[start + 1..end]) {
+                    y[row as usize] -= l * yj;
+                }
+            }
+            let l = SparseColMatRef::new(self.factor_pattern.as_ref(), values);
+            let n = y.len();
+            solve_lower_triangular_transpose_in_place(
+                l,
+                Conj::No,
+                MatMut::from_column_major_slice_mut(y, n, 1),
+                Par::Seq,
+            );
+            for (x, y) in last.iter_mut().zip(y.iter_mut()) {
+                *x += *y;
+                *y = 0.0;
+            }
+            self.correction.clear();
+        }
+        for (u, &p) in displacement.iter_mut().zip(&self.position) {
+            *u = last[p];
+        }
     }
 
     /// Records one change for the next correction and applies it to the factor;
     /// false (and no solution to correct) when a downdate turns indefinite.
     fn apply_change(&mut self, c: &Change, values: &mut [f64]) -> bool {
-        let (w, dofs) = (&c.w[..c.len], &c.dofs[..c.len]);
-        self.record(c.sigma, w, dofs);
+        let w = &c.w[..c.len];
+        self.record(c.sigma, w);
         let factor = SimplicialFactor {
             col_ptr: &self.col_ptr,
             row_idx: self.factor_pattern.row_idx(),
@@ -418,9 +514,9 @@ impl UpdateState {
     }
 
     /// Records `(K_before − K_now) x_last` of one rank-1 change `σ w wᵀ`: `−σ w (wᵀ x)`.
-    fn record(&mut self, sigma: f64, w: &[(usize, f64)], dofs: &[usize]) {
+    fn record(&mut self, sigma: f64, w: &[(usize, f64)]) {
         let Some(last) = &self.last else { return };
-        let wx: f64 = w.iter().zip(dofs).map(|(&(_, v), &d)| v * last[d]).sum();
+        let wx: f64 = w.iter().map(|&(row, v)| v * last[row]).sum();
         for &(row, v) in w {
             self.correction.push((row, -sigma * v * wx));
         }
@@ -434,7 +530,6 @@ impl UpdateState {
             let ground = Change {
                 sigma: 1.0,
                 w: [(self.position[d], 1.0), (0, 0.0)],
-                dofs: [d, 0],
                 len: 1,
             };
             if !self.apply_change(&ground, values) {
@@ -446,13 +541,11 @@ impl UpdateState {
             let mut cut = Change {
                 sigma: -1.0,
                 w: [(0, 0.0); 2],
-                dofs: [0; 2],
                 len: 0,
             };
             for (dof, sign) in [(a, 1.0), (b, -1.0)] {
                 if let Some(d) = dof {
                     cut.w[cut.len] = (self.position[d], sign);
-                    cut.dofs[cut.len] = d;
                     cut.len += 1;
                 }
             }
@@ -462,5 +555,40 @@ impl UpdateState {
         }
         self.since_refactor += removal.detached_nodes.len() + removal.deactivated_springs.len();
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use thermofrac_model::{Ensemble, LateralBoundary, Lattice, Pattern};
+
+    #[test]
+    fn supernodal_route_gives_the_simplicial_factor() {
+        // 96 × 96 + the bar: above SUPERNODAL_FACTOR_FROM, so `new` factors through the
+        // supernodal blocks; the same backend without them factors directly.
+        let lattice = Arc::new(Lattice::square(96, 96, LateralBoundary::Periodic).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.2, 5, Pattern::Redrawn).unwrap();
+        let network = (0..)
+            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+            .find(|n| n.is_spanning())
+            .unwrap();
+        let mut via_blocks = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+        assert!(ensemble.system().dofs() >= SUPERNODAL_FACTOR_FROM);
+        assert!(via_blocks.supernodal.is_some());
+        let mut direct = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+        direct.supernodal = None;
+        via_blocks.load(&network).unwrap();
+        direct.load(&network).unwrap();
+        // Both are the Cholesky factor of the same matrix in the same ordering: equal
+        // up to rounding (entries are O(1); the diagonal is at least the grounding's).
+        let scale = direct.factor.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = via_blocks
+            .factor
+            .iter()
+            .zip(&direct.factor)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(worst <= 1e-12 * scale, "factors differ by {worst:.2e}");
+        assert!(direct.factor.iter().any(|&v| v != 0.0));
     }
 }

@@ -57,12 +57,12 @@ pub fn rank_one(
         };
         values[start] = delta * values[start] + if sigma > 0.0 { gamma * work[j] } else { 0.0 };
         beta = beta2;
-        for p in start + 1..end {
-            let row = factor.row_idx[p] as usize;
-            let w1 = work[row];
-            let w2 = w1 - alpha * values[p];
-            work[row] = w2;
-            values[p] = delta * values[p] + gamma * if sigma > 0.0 { w1 } else { w2 };
+        let rows = &factor.row_idx[start + 1..end];
+        for (&row, l) in rows.iter().zip(&mut values[start + 1..end]) {
+            let w1 = work[row as usize];
+            let w2 = w1 - alpha * *l;
+            work[row as usize] = w2;
+            *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
         }
         j = factor.parent[j];
     }
