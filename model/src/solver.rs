@@ -54,7 +54,8 @@ pub struct BackendReport {
     pub unknowns: usize,
     /// Stored nonzeros (of the matrix, or of the factor for direct methods).
     pub nonzeros: usize,
-    /// Numeric factorisations performed.
+    /// Numeric factorisations performed (a factor copied for a network loaded again
+    /// is not one).
     pub factorisations: usize,
     /// Solves performed.
     pub solves: usize,

@@ -54,6 +54,9 @@ pub struct SparseCholesky {
     supernodal: Option<SymbolicCholesky<usize>>,
     factor: Vec<f64>,
     factor_ready: bool,
+    /// The factor of the network last loaded, kept once the same network is loaded
+    /// again (a fixed-pattern ensemble starts every sample from one network).
+    loaded: LoadedFactor,
     workspace: MemBuffer,
     report: BackendReport,
 }
@@ -63,6 +66,15 @@ struct Change {
     sigma: f64,
     w: [(usize, f64); 2],
     len: usize,
+}
+
+/// The active springs of the network last loaded and, after it was loaded twice, its
+/// factor: the matrix depends only on which springs are active, so an equal mask
+/// means an equal factor (copied bit for bit instead of recomputed).
+#[derive(Default)]
+struct LoadedFactor {
+    active_springs: Vec<bool>,
+    factor: Option<Vec<f64>>,
 }
 
 /// What rank-1 updating needs besides the factor.
@@ -199,6 +211,7 @@ impl SparseCholesky {
             supernodal,
             factor,
             factor_ready: false,
+            loaded: LoadedFactor::default(),
             workspace,
             report,
         })
@@ -245,13 +258,42 @@ impl SparseCholesky {
             None => numeric(&self.symbolic, &mut self.factor, &mut self.workspace)?,
         }
         self.factor_ready = true;
+        self.restart_updates();
+        self.report.factorisations += 1;
+        self.report.factor_time += start.elapsed();
+        Ok(())
+    }
+
+    /// A fresh factor: no modifications since, no solution to correct.
+    fn restart_updates(&mut self) {
         if let Some(state) = &mut self.updates {
             state.since_refactor = 0;
             state.last = None;
             state.correction.clear();
         }
-        self.report.factorisations += 1;
-        self.report.factor_time += start.elapsed();
+    }
+
+    /// Factors a network about to be loaded, or copies its factor when it is the
+    /// network loaded last time.
+    fn factorise_loaded(&mut self, network: &Network) -> Result<(), SolverError> {
+        if self.loaded.active_springs != network.active_springs() {
+            self.loaded.active_springs = network.active_springs().to_vec();
+            self.loaded.factor = None;
+            return self.factorise(network);
+        }
+        match &self.loaded.factor {
+            Some(factor) => {
+                let start = Instant::now();
+                self.factor.copy_from_slice(factor);
+                self.factor_ready = true;
+                self.restart_updates();
+                self.report.factor_time += start.elapsed();
+            }
+            None => {
+                self.factorise(network)?;
+                self.loaded.factor = Some(self.factor.clone());
+            }
+        }
         Ok(())
     }
 }
@@ -336,7 +378,7 @@ impl LinearBackend for SparseCholesky {
             state.correction.clear();
         }
         if network.is_spanning() {
-            self.factorise(network)?;
+            self.factorise_loaded(network)?;
         }
         Ok(())
     }
@@ -590,5 +632,38 @@ mod tests {
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(worst <= 1e-12 * scale, "factors differ by {worst:.2e}");
         assert!(direct.factor.iter().any(|&v| v != 0.0));
+    }
+
+    #[test]
+    fn a_network_loaded_again_gets_its_factor_back() {
+        let lattice = Arc::new(Lattice::square(20, 20, LateralBoundary::Periodic).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.1, 9, Pattern::Redrawn).unwrap();
+        let mut spanning = (0..)
+            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+            .filter(|n| n.is_spanning());
+        let (first, second) = (spanning.next().unwrap(), spanning.next().unwrap());
+        let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+        backend.load(&first).unwrap();
+        let fresh = backend.factor.clone();
+        // Modify the factor, as breaks do; loading the network again starts afresh
+        // (factorised the second time, copied from then on).
+        let spring = (0..first.lattice().spring_count())
+            .find(|&s| first.is_active_spring(s))
+            .unwrap();
+        let mut broken = first.clone();
+        let removal = broken.break_springs(&[spring]);
+        backend.remove(&broken, &removal).unwrap();
+        assert_ne!(backend.factor, fresh);
+        for factorisations in [1, 0, 0] {
+            backend.load(&first).unwrap();
+            assert_eq!(backend.factor, fresh);
+            assert_eq!(backend.report().factorisations, factorisations);
+        }
+        let mut x = vec![0.0; ensemble.system().dofs()];
+        backend.solve_unit_load(&first, &mut x).unwrap();
+        assert!(x.iter().all(|v| v.is_finite()) && x[ensemble.system().top_dof()] > 0.0);
+        backend.load(&second).unwrap();
+        assert_eq!(backend.report().factorisations, 1);
+        assert_ne!(backend.factor, fresh);
     }
 }
