@@ -9,9 +9,9 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use thermofrac_model::normal::BreakHazard;
 use thermofrac_model::{
-    Dynamics, Fate, LinearBackend, ThermalLoad, critical_force, most_loaded_spring, run_lifetime,
+    Dynamics, EventCandidates, Fate, LinearBackend, ThermalLoad, critical_force,
+    most_loaded_spring, run_lifetime,
 };
 use thermofrac_solvers::{BackendKind, SparseCholesky};
 
@@ -47,8 +47,9 @@ pub struct Row {
     pub strength_seconds: Option<f64>,
     /// Peak resident memory of the measuring process (Linux), bytes.
     pub peak_memory_bytes: Option<u64>,
-    /// One hazard pass of the event-driven dynamics over every intact spring (the
-    /// normal-tail evaluations, F0 = 0.3, k_BT = 0.01; measured in the `cholesky` row).
+    /// One hazard pass of the event-driven dynamics over every intact spring (its
+    /// hazard or the bound of it on the event line, F0 = 0.3, k_BT = 0.01; measured in
+    /// the `cholesky` row).
     pub hazard_pass_seconds: Option<f64>,
 }
 
@@ -129,20 +130,20 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
     }
 }
 
-/// Median time of evaluating the breaking hazard of every intact spring once.
+/// Median time of the event-driven dynamics' hazard pass over the sample
+/// ([`EventCandidates::lay_out`]: every intact spring's hazard or its bound, on the
+/// event line).
 fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
-    let net = eq.network();
-    let sigma = kt.sqrt();
+    let load = ThermalLoad {
+        force,
+        kt,
+        max_steps: None,
+    };
+    let mut events = EventCandidates::new();
     let mut times: Vec<f64> = (0..FLOOR_REPEATS)
         .map(|_| {
             let start = Instant::now();
-            let mut total = 0.0;
-            for (s, &f) in eq.unit_forces().iter().enumerate() {
-                if net.is_intact(s) {
-                    total += BreakHazard::new(f * force, net.thresholds().get(s), sigma).ln_p;
-                }
-            }
-            std::hint::black_box(total);
+            std::hint::black_box(events.lay_out(eq, &load));
             start.elapsed().as_secs_f64()
         })
         .collect();
@@ -333,9 +334,9 @@ impl Report {
         }
         let _ = writeln!(
             s,
-            "\nFloor (one triangular solve pair, cholesky factor) and one hazard pass over \
-             every intact spring (F0 = 0.3, k_BT = 0.01, where no spring is negligible), \
-             beside the cholesky per-break cost:\n"
+            "\nFloor (one triangular solve pair, cholesky factor) and one hazard pass of the \
+             event-driven dynamics over every intact spring (F0 = 0.3, k_BT = 0.01, where \
+             no spring is negligible), beside the cholesky per-break cost:\n"
         );
         let _ = writeln!(
             s,

@@ -196,9 +196,10 @@ fn negligible_margin(least: f64) -> f64 {
 }
 
 /// The candidates of one event on a line: candidate `i` owns an interval of length
-/// `r_i = −ln(1 − p_i)`, scaled by `e^{−M}` with `M` the largest finite `ln r` (so the
-/// lengths neither overflow nor underflow); an infinite `r_i` (a spring that breaks
-/// surely) has length 0 here and is kept apart.
+/// `r_i = −ln(1 − p_i)` (or a bound of it), scaled by `e^{−M}` with `M` the largest
+/// finite `ln r` (so the lengths neither overflow nor underflow); an infinite `r_i` (a
+/// spring that breaks surely) has length 0 here and is kept apart.
+#[derive(Default)]
 struct EventLine {
     /// `M`.
     ln_scale: f64,
@@ -209,29 +210,19 @@ struct EventLine {
 }
 
 impl EventLine {
-    fn new() -> Self {
-        Self {
-            ln_scale: 0.0,
-            prefix: Vec::new(),
-            sure: Vec::new(),
-        }
-    }
-
-    /// Lays out the candidates' `ln r`.
-    fn lay_out(&mut self, ln_r: impl Iterator<Item = f64> + Clone) {
+    /// Lays out the candidates by their lengths `r_i e^{−ln_scale}` (`+∞`: a sure
+    /// break).
+    fn lay_out(&mut self, ln_scale: f64, scaled: impl Iterator<Item = f64>) {
         self.sure.clear();
-        self.ln_scale = ln_r
-            .clone()
-            .filter(|v| v.is_finite())
-            .fold(f64::NEG_INFINITY, f64::max);
+        self.ln_scale = ln_scale;
         self.prefix.clear();
         self.prefix.push(0.0);
         let mut total = 0.0;
-        for (i, v) in ln_r.enumerate() {
+        for (i, v) in scaled.enumerate() {
             if v == f64::INFINITY {
                 self.sure.push(i);
-            } else if v > f64::NEG_INFINITY {
-                total += (v - self.ln_scale).exp();
+            } else {
+                total += v;
             }
             self.prefix.push(total);
         }
@@ -298,6 +289,125 @@ impl EventLine {
     }
 }
 
+/// From this margin `a = (f_c − |f|)/σ` on, a candidate enters the event line with an
+/// upper bound of its hazard instead of the hazard itself (see [`bound_ln_r`]).
+const BOUND_FROM: f64 = 3.0;
+
+/// `ln r̄ ≥ ln r` for a spring with margin `a ≥ BOUND_FROM`, where `r = −ln(1 − p)`:
+/// `p = Q(a) + Q(b) ≤ 2Q(a) ≤ 2φ(a)/a =: p̂` (`b ≥ a`, Mills' ratio), `p̂ ≤ 0.003` at
+/// `a ≥ 3`, and `−ln(1 − p̂) ≤ p̂/(1 − p̂) ≤ 1.003 p̂`. So `r̄ = 1.003 √(2/π) e^{−a²/2}/a`:
+/// one logarithm instead of the normal tail, within a factor of about 2 of `r` (one
+/// tail: `Q(a) ≈ φ(a)/a`) or 1 (two equal tails).
+fn bound_ln_r(a: f64) -> f64 {
+    BOUND_LN_SCALE - 0.5 * a * a - a.ln()
+}
+
+/// `ln(1.003 √(2/π))`, the constant of [`bound_ln_r`].
+const BOUND_LN_SCALE: f64 = -0.222_795_843_664_929;
+
+/// One candidate of the event line: a spring and how its length is known.
+#[derive(Clone, Copy)]
+struct Candidate {
+    spring: SpringId,
+    length: Length,
+}
+
+/// A candidate's length on the event line.
+#[derive(Clone, Copy)]
+enum Length {
+    /// Its exact `ln r`.
+    Exact(f64),
+    /// The bound [`bound_ln_r`] of its margin `a`: a point in its interval breaks it
+    /// only with probability `p / p̄`.
+    Bounded(f64),
+}
+
+/// The per-break hazard pass of the event-driven dynamics: every intact spring that
+/// can break (none negligible next to the most loaded, see [`negligible_margin`]) on
+/// an event line, with its exact hazard when it is within `BOUND_FROM` σ of its
+/// threshold and the bound [`bound_ln_r`] otherwise (an exponential and a division:
+/// the bounds' lengths `e^{ln r̄ − M}` are formed without their logarithms).
+#[derive(Default)]
+pub struct EventCandidates {
+    candidates: Vec<Candidate>,
+    margins: Vec<f64>,
+    line: EventLine,
+}
+
+impl EventCandidates {
+    /// An empty pass (buffers reused across breaks).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Lays out the candidates of `eq` under `load`; false when no spring can break.
+    pub fn lay_out(&mut self, eq: &Equilibrium, load: &ThermalLoad) -> bool {
+        let sigma = load.kt.sqrt();
+        let net = eq.network();
+        let thresholds = net.thresholds();
+        self.margins.clear();
+        self.margins.extend(
+            eq.unit_forces()
+                .iter()
+                .zip(thresholds.values())
+                .map(|(&f, &t)| (t - (f * load.force).abs()) / sigma),
+        );
+        let cutoff = if sigma > 0.0 {
+            let least = self
+                .margins
+                .iter()
+                .zip(net.intact_mask())
+                .filter(|&(_, &intact)| intact)
+                .map(|(&a, _)| a)
+                .fold(f64::INFINITY, f64::min);
+            negligible_margin(least)
+        } else {
+            f64::INFINITY
+        };
+        self.candidates.clear();
+        // M: the largest finite ln r, or bound (the bound falls with the margin).
+        let mut ln_scale = f64::NEG_INFINITY;
+        let mut least_bounded = f64::INFINITY;
+        for (s, (&a, &f)) in self.margins.iter().zip(eq.unit_forces()).enumerate() {
+            if !net.is_intact(s) || a > cutoff {
+                continue;
+            }
+            let length = if sigma > 0.0 && a >= BOUND_FROM {
+                least_bounded = least_bounded.min(a);
+                Length::Bounded(a)
+            } else {
+                let hazard = BreakHazard::new(f * load.force, thresholds.get(s), sigma);
+                if hazard.ln_p == f64::NEG_INFINITY {
+                    continue;
+                }
+                if hazard.ln_r.is_finite() {
+                    ln_scale = ln_scale.max(hazard.ln_r);
+                }
+                Length::Exact(hazard.ln_r)
+            };
+            self.candidates.push(Candidate { spring: s, length });
+        }
+        if least_bounded.is_finite() {
+            ln_scale = ln_scale.max(bound_ln_r(least_bounded));
+        }
+        let scaled = self.candidates.iter().map(|c| match c.length {
+            Length::Exact(ln_r) if ln_r == f64::INFINITY => f64::INFINITY,
+            Length::Exact(ln_r) => (ln_r - ln_scale).exp(),
+            Length::Bounded(a) => (BOUND_LN_SCALE - 0.5 * a * a - ln_scale).exp() / a,
+        });
+        self.line.lay_out(ln_scale, scaled);
+        !self.candidates.is_empty()
+    }
+}
+
+/// The event-driven dynamics, with the candidates far from breaking thinned: the line
+/// gives spring `s` the length `r̄_s ≥ r_s` (a cheap bound), so a step holds a point in
+/// its interval with probability `p̄_s = 1 − e^{−r̄_s} ≥ p_s`, and such a point breaks it
+/// with probability `p_s / p̄_s` (its exact hazard, evaluated for it alone): per step,
+/// spring `s` still breaks independently with probability `p_s` — the same process.
+/// Steps whose points all fail to break anything pass (their waits add up); the next
+/// such step is again geometric. Each break costs one bound per spring (a logarithm)
+/// and exact hazards only for the few springs drawn.
 fn run_event<R: Rng + ?Sized>(
     eq: &mut Equilibrium,
     load: ThermalLoad,
@@ -308,64 +418,51 @@ fn run_event<R: Rng + ?Sized>(
     // Elapsed steps, both as a number and as its logarithm (which never overflows).
     let mut time = 0.0f64;
     let mut log_time = f64::NEG_INFINITY;
-    // Candidates: springs with a non-zero chance to break, and their ln r.
-    let mut springs: Vec<SpringId> = Vec::new();
-    let mut ln_r: Vec<f64> = Vec::new();
-    let mut line = EventLine::new();
-    let mut broken = Vec::new();
+    let mut events = EventCandidates::new();
+    let mut drawn = Vec::new();
     loop {
-        let net = eq.network();
-        let thresholds = net.thresholds();
-        let margin = |s: SpringId, f: f64| (thresholds.get(s) - (f * load.force).abs()) / sigma;
-        let cutoff = if sigma > 0.0 {
-            let least = eq
-                .unit_forces()
-                .iter()
-                .enumerate()
-                .filter(|&(s, _)| net.is_intact(s))
-                .map(|(s, &f)| margin(s, f))
-                .fold(f64::INFINITY, f64::min);
-            negligible_margin(least)
-        } else {
-            f64::INFINITY
-        };
-        springs.clear();
-        ln_r.clear();
-        for (s, &f) in eq.unit_forces().iter().enumerate() {
-            if !net.is_intact(s) || margin(s, f) > cutoff {
-                continue;
-            }
-            let hazard = BreakHazard::new(f * load.force, thresholds.get(s), sigma);
-            if hazard.ln_p > f64::NEG_INFINITY {
-                springs.push(s);
-                ln_r.push(hazard.ln_r);
-            }
-        }
-        if springs.is_empty() {
+        if !events.lay_out(eq, &load) {
             return Ok(log.finish(Fate::Stable));
         }
-        line.lay_out(ln_r.iter().copied());
-        // Steps to the next step with a break: geometric with P(K > k) = e^{−R k},
-        // sampled as K = ceil(X / R) with X ~ Exp(1).
-        let ln_total = line.ln_total();
-        let x: f64 = rng.sample(Exp1);
-        let ln_wait = x.ln() - ln_total;
-        let (wait, ln_wait) = if ln_wait < (2f64.powi(53)).ln() {
-            let k = ln_wait.exp().ceil().max(1.0);
-            (k, k.ln())
-        } else {
-            (ln_wait.exp(), ln_wait)
-        };
-        if load.max_steps.is_some_and(|cap| time + wait > cap) {
-            let cap = load.max_steps.unwrap_or(f64::INFINITY);
-            return Ok(log.finish(Fate::Censored { after_steps: cap }));
-        }
-        time += wait;
-        log_time = ln_add_exp(log_time, ln_wait);
-        line.draw(rng, &mut broken);
-        for &i in &broken {
-            let s = springs[i];
-            log.record(s, eq.unit_forces()[s] * load.force, thresholds.get(s));
+        let thresholds = eq.network().thresholds();
+        // Steps to the next step with a point on the line: geometric with
+        // P(K > k) = e^{−R̄ k}, sampled as K = ceil(X / R̄) with X ~ Exp(1).
+        let ln_total = events.line.ln_total();
+        while log.batch.is_empty() {
+            let x: f64 = rng.sample(Exp1);
+            let ln_wait = x.ln() - ln_total;
+            let (wait, ln_wait) = if ln_wait < (2f64.powi(53)).ln() {
+                let k = ln_wait.exp().ceil().max(1.0);
+                (k, k.ln())
+            } else {
+                (ln_wait.exp(), ln_wait)
+            };
+            if load.max_steps.is_some_and(|cap| time + wait > cap) {
+                let cap = load.max_steps.unwrap_or(f64::INFINITY);
+                return Ok(log.finish(Fate::Censored { after_steps: cap }));
+            }
+            time += wait;
+            log_time = ln_add_exp(log_time, ln_wait);
+            events.line.draw(rng, &mut drawn);
+            for &i in &drawn {
+                let Candidate { spring, length } = events.candidates[i];
+                let static_force = eq.unit_forces()[spring] * load.force;
+                if let Length::Bounded(a) = length {
+                    let ln_r_bound = bound_ln_r(a);
+                    let ln_p = BreakHazard::new(static_force, thresholds.get(spring), sigma).ln_p;
+                    // p̄ = 1 − e^{−r̄}: ln p̄ = ln r̄ + ln((1 − e^{−r̄})/r̄), r̄ < 0.003.
+                    let r_bound = ln_r_bound.exp();
+                    let ln_p_bound = if r_bound > 0.0 {
+                        ln_r_bound + (-(-r_bound).exp_m1() / r_bound).ln()
+                    } else {
+                        ln_r_bound
+                    };
+                    if rng.random::<f64>() >= (ln_p - ln_p_bound).exp() {
+                        continue;
+                    }
+                }
+                log.record(spring, static_force, thresholds.get(spring));
+            }
         }
         log.apply(eq)?;
         if !eq.network().is_spanning() {
@@ -394,9 +491,9 @@ mod tests {
             [1e-20, 3e-20, 1e-20],
             [1.0, 0.2, 0.5],
         ] {
-            let ln_r: Vec<f64> = p.iter().map(|&p: &f64| (-(-p).ln_1p()).ln()).collect();
-            let mut line = EventLine::new();
-            line.lay_out(ln_r.iter().copied());
+            let r = p.map(|p: f64| -(-p).ln_1p());
+            let mut line = EventLine::default();
+            line.lay_out(0.0, r.into_iter());
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
             let mut counts = [0usize; 8];
             let mut broken = Vec::new();
@@ -424,6 +521,32 @@ mod tests {
                     (seen - exact).abs() < 0.006,
                     "{p:?} subset {mask}: {seen} vs {exact}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn hazard_bound_is_above_the_hazard_and_within_a_factor_of_two() {
+        // Margins from BOUND_FROM to 35 σ, forces from 0 (two equal tails) to large
+        // (one tail), three temperatures: r ≤ r̄ always, and r̄ < 2.2 r (one tail:
+        // r̄/r = 2.006 φ(a)/(a Q(a)), 2.195 at a = 3, falling to 2.006; two equal
+        // tails: half of that).
+        for sigma in [0.03, 0.1, 0.3] {
+            for i in 0..=320 {
+                let a = BOUND_FROM + 32.0 * i as f64 / 320.0;
+                for force_share in [0.0f64, 0.01, 0.1, 0.5, 1.0] {
+                    // threshold − |f| = aσ with |f| = share · threshold.
+                    let threshold = a * sigma / (1.0 - force_share).max(1e-3);
+                    let force = threshold - a * sigma;
+                    let exact = BreakHazard::new(force, threshold, sigma).ln_r;
+                    let bound = bound_ln_r(a);
+                    assert!(bound >= exact, "σ = {sigma}, a = {a}, f = {force}");
+                    assert!(
+                        bound - exact < 2.2f64.ln(),
+                        "σ = {sigma}, a = {a}, f = {force}: ratio {}",
+                        (bound - exact).exp()
+                    );
+                }
             }
         }
     }

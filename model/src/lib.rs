@@ -22,7 +22,7 @@ pub mod stats;
 pub mod system;
 pub mod thresholds;
 
-pub use dynamics::{Dynamics, Fate, Lifetime, ThermalLoad, run_lifetime};
+pub use dynamics::{Dynamics, EventCandidates, Fate, Lifetime, ThermalLoad, run_lifetime};
 pub use ensemble::{Ensemble, EnsembleError, Pattern, SampleError};
 pub use equilibrium::Equilibrium;
 pub use geometry::{LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};

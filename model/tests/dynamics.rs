@@ -41,40 +41,46 @@ fn lifetimes(ensemble: &Ensemble, count: u64, load: ThermalLoad, dynamics: Dynam
 fn single_column_lifetime_is_geometric() {
     // One column of Ly + 1 = 10 springs in series, each carrying F0: the sample dies
     // at the first break, so τ is geometric with per-step survival (1 − p)^10,
-    // p = Q((1 − F0)/σ) + Q((1 + F0)/σ).
+    // p = Q((1 − F0)/σ) + Q((1 + F0)/σ). F0 = 0.75 puts the springs 2.5σ from breaking
+    // (exact hazards on the event line), F0 = 0.68 3.2σ (bounded, thinned hazards).
     let height = 9;
-    let (force, kt) = (0.75, 0.01);
+    let kt = 0.01;
     let sigma = f64::sqrt(kt);
-    let p = ln_upper_tail((1.0 - force) / sigma).exp() + ln_upper_tail((1.0 + force) / sigma).exp();
-    let survival = (1.0 - p).powi(height as i32 + 1);
-    let mean = 1.0 / (1.0 - survival);
-    let std = survival.sqrt() / (1.0 - survival);
     let lattice = Arc::new(Lattice::square(1, height, LateralBoundary::Free).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.0, 11, Pattern::Redrawn).unwrap();
-    let load = ThermalLoad {
-        force,
-        kt,
-        max_steps: None,
-    };
-    let n = 4000;
-    for dynamics in [Dynamics::Stepped, Dynamics::Event] {
-        let taus = lifetimes(&ensemble, n, load, dynamics);
-        let s = Summary::of(&taus);
-        // ⟨τ⟩ ≈ 16.6, σ(τ) ≈ 16.1: the standard error of the mean over 4000 samples is
-        // 0.25; 4 standard errors leave a false-alarm chance of 6e-5.
-        let tolerance = 4.0 * std / (n as f64).sqrt();
-        assert!(
-            (s.mean - mean).abs() < tolerance,
-            "{dynamics:?}: ⟨τ⟩ = {} ± {}, exact {mean} (tolerance {tolerance})",
-            s.mean,
-            s.stderr
-        );
-        assert!(
-            (s.std - std).abs() < 0.1 * std,
-            "{dynamics:?}: σ(τ) = {}, exact {std}",
-            s.std
-        );
-        assert!(taus.iter().all(|&t| t >= 1.0 && t.fract() == 0.0));
+    for force in [0.75, 0.68] {
+        let p =
+            ln_upper_tail((1.0 - force) / sigma).exp() + ln_upper_tail((1.0 + force) / sigma).exp();
+        let survival = (1.0 - p).powi(height as i32 + 1);
+        let mean = 1.0 / (1.0 - survival);
+        let std = survival.sqrt() / (1.0 - survival);
+        let load = ThermalLoad {
+            force,
+            kt,
+            max_steps: None,
+        };
+        let n = 4000;
+        for dynamics in [Dynamics::Stepped, Dynamics::Event] {
+            let taus = lifetimes(&ensemble, n, load, dynamics);
+            let s = Summary::of(&taus);
+            // ⟨τ⟩ ≈ 16.6 (σ(τ) ≈ 16.1) and 146 (σ ≈ 146): the standard error of the
+            // mean over 4000 samples is 1.6% of it; 4 standard errors leave a
+            // false-alarm chance of 6e-5 per case. The geometric law's σ(τ) has a
+            // standard error of about 2.3% here: 10% is over 4 of them.
+            let tolerance = 4.0 * std / (n as f64).sqrt();
+            assert!(
+                (s.mean - mean).abs() < tolerance,
+                "F0 = {force} {dynamics:?}: ⟨τ⟩ = {} ± {}, exact {mean} (tolerance {tolerance})",
+                s.mean,
+                s.stderr
+            );
+            assert!(
+                (s.std - std).abs() < 0.1 * std,
+                "F0 = {force} {dynamics:?}: σ(τ) = {}, exact {std}",
+                s.std
+            );
+            assert!(taus.iter().all(|&t| t >= 1.0 && t.fract() == 0.0));
+        }
     }
 }
 
