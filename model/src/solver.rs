@@ -55,7 +55,8 @@ pub struct BackendReport {
     /// Stored nonzeros (of the matrix, or of the factor for direct methods).
     pub nonzeros: usize,
     /// Numeric factorisations performed (a factor copied for a network loaded again
-    /// is not one).
+    /// counts as one: the counters describe the sample, whatever ran before it on
+    /// the same worker).
     pub factorisations: usize,
     /// Solves performed.
     pub solves: usize,

@@ -287,6 +287,7 @@ impl SparseCholesky {
                 self.factor.copy_from_slice(factor);
                 self.factor_ready = true;
                 self.restart_updates();
+                self.report.factorisations += 1;
                 self.report.factor_time += start.elapsed();
             }
             None => {
@@ -646,7 +647,8 @@ mod tests {
         backend.load(&first).unwrap();
         let fresh = backend.factor.clone();
         // Modify the factor, as breaks do; loading the network again starts afresh
-        // (factorised the second time, copied from then on).
+        // (factorised the second time, copied from then on: counted as one each time,
+        // so that a sample's counters do not depend on what ran before it).
         let spring = (0..first.lattice().spring_count())
             .find(|&s| first.is_active_spring(s))
             .unwrap();
@@ -654,10 +656,12 @@ mod tests {
         let removal = broken.break_springs(&[spring]);
         backend.remove(&broken, &removal).unwrap();
         assert_ne!(backend.factor, fresh);
-        for factorisations in [1, 0, 0] {
+        assert!(backend.loaded.factor.is_none());
+        for _ in 0..3 {
             backend.load(&first).unwrap();
             assert_eq!(backend.factor, fresh);
-            assert_eq!(backend.report().factorisations, factorisations);
+            assert_eq!(backend.report().factorisations, 1);
+            assert!(backend.loaded.factor.is_some());
         }
         let mut x = vec![0.0; ensemble.system().dofs()];
         backend.solve_unit_load(&first, &mut x).unwrap();
