@@ -296,8 +296,8 @@ const BOUND_FROM: f64 = 3.0;
 /// `ln r̄ ≥ ln r` for a spring with margin `a ≥ BOUND_FROM`, where `r = −ln(1 − p)`:
 /// `p = Q(a) + Q(b) ≤ 2Q(a) ≤ 2φ(a)/a =: p̂` (`b ≥ a`, Mills' ratio), `p̂ ≤ 0.003` at
 /// `a ≥ 3`, and `−ln(1 − p̂) ≤ p̂/(1 − p̂) ≤ 1.003 p̂`. So `r̄ = 1.003 √(2/π) e^{−a²/2}/a`:
-/// one logarithm instead of the normal tail, within a factor of about 2 of `r` (one
-/// tail: `Q(a) ≈ φ(a)/a`) or 1 (two equal tails).
+/// no normal tail, and within a factor 2.2 of `r` (one tail: `Q(a) ≈ φ(a)/a`; about
+/// half that with two equal tails).
 fn bound_ln_r(a: f64) -> f64 {
     BOUND_LN_SCALE - 0.5 * a * a - a.ln()
 }
@@ -406,8 +406,9 @@ impl EventCandidates {
 /// with probability `p_s / p̄_s` (its exact hazard, evaluated for it alone): per step,
 /// spring `s` still breaks independently with probability `p_s` — the same process.
 /// Steps whose points all fail to break anything pass (their waits add up); the next
-/// such step is again geometric. Each break costs one bound per spring (a logarithm)
-/// and exact hazards only for the few springs drawn.
+/// such step is again geometric. Each break costs one bound per spring (an exponential
+/// and a division, [`EventCandidates`]) and exact hazards only for the few springs
+/// drawn.
 fn run_event<R: Rng + ?Sized>(
     eq: &mut Equilibrium,
     load: ThermalLoad,
