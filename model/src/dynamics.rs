@@ -323,9 +323,9 @@ enum Length {
 }
 
 /// The per-break hazard pass of the event-driven dynamics: every intact spring that
-/// can break (none negligible next to the most loaded, see [`negligible_margin`]) on
+/// can break (none negligible next to the most loaded, see `negligible_margin`) on
 /// an event line, with its exact hazard when it is within `BOUND_FROM` σ of its
-/// threshold and the bound [`bound_ln_r`] otherwise (an exponential and a division:
+/// threshold and the bound `bound_ln_r` otherwise (an exponential and a division:
 /// the bounds' lengths `e^{ln r̄ − M}` are formed without their logarithms).
 #[derive(Default)]
 pub struct EventCandidates {

@@ -61,7 +61,7 @@ impl ConjugateGradient {
 
     /// CG preconditioned by the last full Cholesky factor (`cg-cholesky`): after `k`
     /// removals since the factor it converges in about `k + 1` iterations; the factor
-    /// is refreshed when a solve needs more than [`PRECONDITIONER_REFRESH_ITERATIONS`].
+    /// is refreshed when a solve needs more than `PRECONDITIONER_REFRESH_ITERATIONS` (16).
     pub fn with_last_factor(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
         let factor = Box::new(SparseCholesky::refactoring(Arc::clone(&pattern))?);
         Ok(Self::build(
