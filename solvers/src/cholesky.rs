@@ -95,6 +95,11 @@ struct UpdateState {
     correction: Vec<(usize, f64)>,
     /// Corrections since the last full solve.
     corrections: usize,
+    /// `L⁻¹ r` of the pending correction along its elimination-tree path, when it
+    /// comes from one change: the update computes it (see [`rank_one`]), so the
+    /// correction skips its forward solve.
+    forward: Vec<(usize, f64)>,
+    forward_ready: bool,
     /// Scratch: the elimination-tree reach of the correction, its marks, a dense vector
     /// (zero between corrections).
     reach: Vec<usize>,
@@ -269,7 +274,7 @@ impl SparseCholesky {
         if let Some(state) = &mut self.updates {
             state.since_refactor = 0;
             state.last = None;
-            state.correction.clear();
+            state.clear_pending();
         }
     }
 
@@ -376,7 +381,7 @@ impl LinearBackend for SparseCholesky {
         self.factor_ready = false;
         if let Some(state) = &mut self.updates {
             state.last = None;
-            state.correction.clear();
+            state.clear_pending();
         }
         if network.is_spanning() {
             self.factorise_loaded(network)?;
@@ -427,7 +432,7 @@ impl LinearBackend for SparseCholesky {
                 last[p] = u;
             }
             state.last = Some(last);
-            state.correction.clear();
+            state.clear_pending();
             state.corrections = 0;
         }
         Ok(())
@@ -478,10 +483,18 @@ impl UpdateState {
             last: None,
             correction: Vec::new(),
             corrections: 0,
+            forward: Vec::new(),
+            forward_ready: false,
             reach: Vec::new(),
             marked: vec![false; n],
             dense: vec![0.0; n],
         })
+    }
+
+    /// Drops the pending correction (a fresh solution or factor makes it moot).
+    fn clear_pending(&mut self) {
+        self.correction.clear();
+        self.forward_ready = false;
     }
 
     /// Turns the last solution `x` into the one for the current factor, written to
@@ -491,91 +504,124 @@ impl UpdateState {
     /// backward solve is the full one. The scratch vector is zero between calls.
     fn correct(&mut self, values: &[f64], displacement: &mut [f64]) {
         self.corrections += 1;
-        let last = self
-            .last
-            .as_mut()
-            .expect("corrections start from a solution");
-        if !self.correction.is_empty() {
-            let y = &mut self.dense;
-            self.reach.clear();
-            for &(row, v) in &self.correction {
-                y[row] += v;
-                let mut j = row;
-                while j != ROOT && !self.marked[j] {
-                    self.marked[j] = true;
-                    self.reach.push(j);
-                    j = self.parent[j];
-                }
+        let mut last = self.last.take().expect("corrections start from a solution");
+        if self.forward_ready {
+            for &(j, v) in &self.forward {
+                self.dense[j] = v;
             }
-            // Parents come after children, so ascending order is a topological order.
-            self.reach.sort_unstable();
-            let rows = self.factor_pattern.row_idx();
-            for &j in &self.reach {
-                self.marked[j] = false;
-                let (start, end) = (self.col_ptr[j], self.col_ptr[j + 1]);
-                let yj = y[j] / values[start];
-                y[j] = yj;
-                for (&row, &l) in rows[start + 1..end].iter().zip(&values[start + 1..end]) {
-                    y[row as usize] -= l * yj;
-                }
-            }
-            let l = SparseColMatRef::new(self.factor_pattern.as_ref(), values);
-            let n = y.len();
-            solve_lower_triangular_transpose_in_place(
-                l,
-                Conj::No,
-                MatMut::from_column_major_slice_mut(y, n, 1),
-                Par::Seq,
-            );
-            for (x, y) in last.iter_mut().zip(y.iter_mut()) {
-                *x += *y;
-                *y = 0.0;
-            }
-            self.correction.clear();
+            self.backward_into(values, &mut last);
+        } else if !self.correction.is_empty() {
+            self.forward_over_reach(values);
+            self.backward_into(values, &mut last);
         }
+        self.clear_pending();
         for (u, &p) in displacement.iter_mut().zip(&self.position) {
             *u = last[p];
+        }
+        self.last = Some(last);
+    }
+
+    /// Forward-solves the pending correction into the scratch vector, visiting only
+    /// its elimination-tree reach.
+    fn forward_over_reach(&mut self, values: &[f64]) {
+        let y = &mut self.dense;
+        self.reach.clear();
+        for &(row, v) in &self.correction {
+            y[row] += v;
+            let mut j = row;
+            while j != ROOT && !self.marked[j] {
+                self.marked[j] = true;
+                self.reach.push(j);
+                j = self.parent[j];
+            }
+        }
+        // Parents come after children, so ascending order is a topological order.
+        self.reach.sort_unstable();
+        let rows = self.factor_pattern.row_idx();
+        for &j in &self.reach {
+            self.marked[j] = false;
+            let (start, end) = (self.col_ptr[j], self.col_ptr[j + 1]);
+            let yj = y[j] / values[start];
+            y[j] = yj;
+            for (&row, &l) in rows[start + 1..end].iter().zip(&values[start + 1..end]) {
+                y[row as usize] -= l * yj;
+            }
+        }
+    }
+
+    /// Backward-solves the scratch vector (`L⁻¹ r`, zero off its path) and adds the
+    /// result to `last`, leaving the scratch zero.
+    fn backward_into(&mut self, values: &[f64], last: &mut [f64]) {
+        let y = &mut self.dense;
+        let l = SparseColMatRef::new(self.factor_pattern.as_ref(), values);
+        let n = y.len();
+        solve_lower_triangular_transpose_in_place(
+            l,
+            Conj::No,
+            MatMut::from_column_major_slice_mut(y, n, 1),
+            Par::Seq,
+        );
+        for (x, y) in last.iter_mut().zip(y.iter_mut()) {
+            *x += *y;
+            *y = 0.0;
         }
     }
 
     /// Records one change for the next correction and applies it to the factor;
     /// false (and no solution to correct) when a downdate turns indefinite.
-    fn apply_change(&mut self, c: &Change, values: &mut [f64]) -> bool {
+    fn apply_change(&mut self, c: &Change, values: &mut [f64], alone: bool) -> bool {
         let w = &c.w[..c.len];
-        self.record(c.sigma, w);
+        // A change alone in its correction (r = −σ (wᵀx) w) gets its forward solve
+        // from the update: L⁻¹ r = −σ (wᵀx) L_new⁻¹ w.
+        let fused = alone && self.correction.is_empty();
+        let scale = self.record(c.sigma, w);
+        self.forward.clear();
+        self.forward_ready = false;
         let factor = SimplicialFactor {
             col_ptr: &self.col_ptr,
             row_idx: self.factor_pattern.row_idx(),
             parent: &self.parent,
         };
-        if rank_one(&factor, values, c.sigma, w, &mut self.work) {
-            true
-        } else {
+        let solved = match scale {
+            Some(_) if fused => Some(&mut self.forward),
+            _ => None,
+        };
+        if !rank_one(&factor, values, c.sigma, w, &mut self.work, solved) {
             self.last = None;
-            false
+            return false;
         }
+        if let (Some(scale), true) = (scale, fused) {
+            for (_, v) in &mut self.forward {
+                *v *= scale;
+            }
+            self.forward_ready = true;
+        }
+        true
     }
 
-    /// Records `(K_before − K_now) x_last` of one rank-1 change `σ w wᵀ`: `−σ w (wᵀ x)`.
-    fn record(&mut self, sigma: f64, w: &[(usize, f64)]) {
-        let Some(last) = &self.last else { return };
+    /// Records `(K_before − K_now) x_last` of one rank-1 change `σ w wᵀ`: `−σ w (wᵀ x)`;
+    /// returns `−σ wᵀx` (none without a solution to correct).
+    fn record(&mut self, sigma: f64, w: &[(usize, f64)]) -> Option<f64> {
+        let last = self.last.as_ref()?;
         let wx: f64 = w.iter().map(|&(row, v)| v * last[row]).sum();
         for &(row, v) in w {
             self.correction.push((row, -sigma * v * wx));
         }
+        Some(-sigma * wx)
     }
 
     /// Grounds the detached nodes (+e_d e_dᵀ) first, then removes every deactivated
     /// spring (−w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
     /// definite, because each cluster keeps a grounded node.
     fn apply(&mut self, pattern: &SystemPattern, values: &mut [f64], removal: &Removal) -> bool {
+        let alone = removal.detached_nodes.len() + removal.deactivated_springs.len() == 1;
         for &d in &removal.detached_nodes {
             let ground = Change {
                 sigma: 1.0,
                 w: [(self.position[d], 1.0), (0, 0.0)],
                 len: 1,
             };
-            if !self.apply_change(&ground, values) {
+            if !self.apply_change(&ground, values, alone) {
                 return false;
             }
         }
@@ -592,7 +638,7 @@ impl UpdateState {
                     cut.len += 1;
                 }
             }
-            if !self.apply_change(&cut, values) {
+            if !self.apply_change(&cut, values, alone) {
                 return false;
             }
         }

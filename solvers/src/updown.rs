@@ -19,14 +19,17 @@ pub const ROOT: usize = usize::MAX;
 /// Replaces `L` by the factor of `L Lᵀ + σ w wᵀ` (`σ = ±1`) in place. `w` is given by
 /// its nonzeros `(row, value)`, whose rows must lie on the elimination-tree path from
 /// the smallest one (true when `w wᵀ` fits in the pattern of `L Lᵀ`). `work` is a
-/// dense scratch vector of the factor's dimension. Returns false, leaving `values`
-/// unusable, when a downdate would make the matrix indefinite.
+/// dense scratch vector of the factor's dimension. With `solved`, also gives
+/// `L_new⁻¹ w` (nonzero only on the path): the sweep computes `p = L_old⁻¹ w` and
+/// `β_j² = β_{j−1}² + σ p_j²`, and `(L_new⁻¹ w)_j = p_j / (β_{j−1} β_j)`. Returns false,
+/// leaving `values` unusable, when a downdate would make the matrix indefinite.
 pub fn rank_one(
     factor: &SimplicialFactor<'_>,
     values: &mut [f64],
     sigma: f64,
     w: &[(usize, f64)],
     work: &mut [f64],
+    mut solved: Option<&mut Vec<(usize, f64)>>,
 ) -> bool {
     let Some(first) = w.iter().map(|&(r, _)| r).min() else {
         return true;
@@ -50,6 +53,9 @@ pub fn rank_one(
             return false;
         }
         let beta2 = beta2_sq.sqrt();
+        if let Some(solved) = solved.as_deref_mut() {
+            solved.push((j, alpha / (beta * beta2)));
+        }
         let (delta, gamma) = if sigma > 0.0 {
             (beta / beta2, sigma * alpha / (beta2 * beta))
         } else {
@@ -116,31 +122,73 @@ mod tests {
         };
         let mut values = pack(&dense_cholesky(&a));
         let mut work = vec![0.0; n];
+        // L⁻¹ w by forward substitution with the dense factor (the test's oracle).
+        let forward = |l: &Vec<Vec<f64>>, w: &[f64]| {
+            let mut y = vec![0.0; n];
+            for i in 0..n {
+                y[i] = (w[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
+            }
+            y
+        };
+        let dense = |solved: &[(usize, f64)]| {
+            let mut y = vec![0.0; n];
+            for &(j, v) in solved {
+                y[j] = v;
+            }
+            y
+        };
         // Downdate by w = e1 − e2 (remove the spring between 1 and 2).
+        let mut solved = Vec::new();
         assert!(rank_one(
             &factor,
             &mut values,
             -1.0,
             &[(1, 1.0), (2, -1.0)],
-            &mut work
+            &mut work,
+            Some(&mut solved),
         ));
         a[1][1] -= 1.0;
         a[2][2] -= 1.0;
         a[1][2] += 1.0;
         a[2][1] += 1.0;
-        let fresh = pack(&dense_cholesky(&a));
+        let l = dense_cholesky(&a);
+        let fresh = pack(&l);
         for (x, y) in values.iter().zip(&fresh) {
             assert!((x - y).abs() < 1e-14, "{values:?} vs {fresh:?}");
         }
+        let expected = forward(&l, &[0.0, 1.0, -1.0, 0.0]);
+        for (x, y) in dense(&solved).iter().zip(&expected) {
+            assert!((x - y).abs() < 1e-14, "{solved:?} vs {expected:?}");
+        }
         // Update by e3 (ground node 3 more).
-        assert!(rank_one(&factor, &mut values, 1.0, &[(3, 1.0)], &mut work));
+        solved.clear();
+        assert!(rank_one(
+            &factor,
+            &mut values,
+            1.0,
+            &[(3, 1.0)],
+            &mut work,
+            Some(&mut solved)
+        ));
         a[3][3] += 1.0;
-        let fresh = pack(&dense_cholesky(&a));
+        let l = dense_cholesky(&a);
+        let fresh = pack(&l);
         for (x, y) in values.iter().zip(&fresh) {
             assert!((x - y).abs() < 1e-14);
         }
+        let expected = forward(&l, &[0.0, 0.0, 0.0, 1.0]);
+        for (x, y) in dense(&solved).iter().zip(&expected) {
+            assert!((x - y).abs() < 1e-14, "{solved:?} vs {expected:?}");
+        }
         // Removing more than node 0's stiffness would make the matrix indefinite.
         let mut v = values.clone();
-        assert!(!rank_one(&factor, &mut v, -1.0, &[(0, 2.0)], &mut work));
+        assert!(!rank_one(
+            &factor,
+            &mut v,
+            -1.0,
+            &[(0, 2.0)],
+            &mut work,
+            None
+        ));
     }
 }
