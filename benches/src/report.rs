@@ -1,8 +1,9 @@
 //! The backend report (`cargo xtask bench-report`): a short self-timed comparison, not
 //! criterion. Each `(backend, L)` is measured in its own process (so its peak memory is
 //! its own): the per-break cost along the sample's quasi-static breaking sequence, a
-//! whole `F_c` run where feasible, and — with the Cholesky factor of the same network —
-//! the floor, one forward and one backward triangular solve.
+//! whole `F_c` run where feasible (the median of up to five), and — with the Cholesky
+//! factor of the same network — the floor, one forward and one backward triangular
+//! solve.
 
 use crate::{ensemble, equilibrium, spanning_seed};
 use serde::Serialize;
@@ -23,6 +24,11 @@ const MAX_BREAKS: usize = 200;
 const BREAK_BUDGET: Duration = Duration::from_secs(3);
 /// The floor is the median of this many triangular solves.
 const FLOOR_REPEATS: usize = 20;
+/// A whole `F_c` run is timed up to this many times (the median is reported: this
+/// machine's timings vary by tens of percent from run to run) …
+const STRENGTH_REPEATS: usize = 5;
+/// … while the runs so far took less than this (at least one run).
+const STRENGTH_BUDGET: Duration = Duration::from_secs(10);
 
 /// One `(backend, L)` measurement.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
@@ -43,7 +49,7 @@ pub struct Row {
     /// One forward + backward triangular solve with the Cholesky factor of the same
     /// network (measured in the `cholesky` row only).
     pub floor_seconds: Option<f64>,
-    /// A whole `F_c` run, where feasible.
+    /// A whole `F_c` run, where feasible (the median of up to five).
     pub strength_seconds: Option<f64>,
     /// Peak resident memory of the measuring process (Linux), bytes.
     pub peak_memory_bytes: Option<u64>,
@@ -111,10 +117,17 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
         hazard_pass(&eq, 0.3, 0.01)
     });
     let strength_seconds = (side <= strength_limit(kind)).then(|| {
-        let mut eq = equilibrium(&ens, seed, kind);
-        let start = Instant::now();
-        critical_force(&mut eq).expect("solvable");
-        start.elapsed().as_secs_f64()
+        let mut times = Vec::new();
+        while times.len() < STRENGTH_REPEATS
+            && times.iter().sum::<f64>() < STRENGTH_BUDGET.as_secs_f64()
+        {
+            let mut eq = equilibrium(&ens, seed, kind);
+            let start = Instant::now();
+            critical_force(&mut eq).expect("solvable");
+            times.push(start.elapsed().as_secs_f64());
+        }
+        times.sort_by(f64::total_cmp);
+        times[times.len() / 2]
     });
     Row {
         backend: kind.name().into(),
