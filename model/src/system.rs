@@ -170,7 +170,14 @@ impl SystemPattern {
     /// `load_columns` on the top bar, zero elsewhere.
     pub fn unit_load(&self, lattice: &Lattice) -> Vec<f64> {
         let mut b = vec![0.0; self.dofs];
-        b[self.top_dof()] = lattice.load_columns() as f64;
+        self.write_unit_load(lattice, &mut b);
         b
+    }
+
+    /// [`unit_load`](Self::unit_load) into `b` (length [`dofs`](Self::dofs)), without
+    /// allocating.
+    pub fn write_unit_load(&self, lattice: &Lattice, b: &mut [f64]) {
+        b.fill(0.0);
+        b[self.top_dof()] = lattice.load_columns() as f64;
     }
 }

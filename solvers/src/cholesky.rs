@@ -424,7 +424,8 @@ impl LinearBackend for SparseCholesky {
             self.report.solve_time += start.elapsed();
             return Ok(());
         }
-        displacement.copy_from_slice(&self.pattern.unit_load(network.lattice()));
+        self.pattern
+            .write_unit_load(network.lattice(), displacement);
         self.solve_in_place(displacement)?;
         if let Some(state) = &mut self.updates {
             let mut last = vec![0.0; displacement.len()];
