@@ -428,7 +428,10 @@ impl LinearBackend for SparseCholesky {
             .write_unit_load(network.lattice(), displacement);
         self.solve_in_place(displacement)?;
         if let Some(state) = &mut self.updates {
-            let mut last = vec![0.0; displacement.len()];
+            let mut last = state
+                .last
+                .take()
+                .unwrap_or_else(|| vec![0.0; displacement.len()]);
             for (&u, &p) in displacement.iter().zip(&state.position) {
                 last[p] = u;
             }
