@@ -232,6 +232,17 @@ fn intercept(fit: &ConstrainedFit, u: &UnitNames) -> Parameter {
     }
 }
 
+/// The fitted coefficient 1 (a slope, bounded below by constraint 0) as `name`.
+fn slope(name: &'static str, fit: &ConstrainedFit, unit: &str) -> Parameter {
+    Parameter {
+        name,
+        value: fit.estimate[1],
+        stderr: fit.stderr(1),
+        at_bound: fit.active.contains(&0),
+        unit: unit.into(),
+    }
+}
+
 /// The design `[1, f(o)]` of a straight line in `f`.
 fn line_design<'a>(
     obs: impl ExactSizeIterator<Item = &'a Observation>,
@@ -253,16 +264,7 @@ fn fit_activated(
         let x = line_design(obs.iter(), Observation::x);
         let fit = constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)])?;
         let g = fit.estimate[1];
-        let parameters = vec![
-            intercept(&fit, &u),
-            Parameter {
-                name: "g",
-                value: g,
-                stderr: fit.stderr(1),
-                at_bound: fit.active.contains(&0),
-                unit: u.volume.into(),
-            },
-        ];
+        let parameters = vec![intercept(&fit, &u), slope("g", &fit, u.volume)];
         let activation = vec![Activation {
             porosity: phis[0],
             volume: g,
@@ -300,13 +302,7 @@ fn fit_activated(
         cov[(2, 2)] / (b * b) + c * c * cov[(1, 1)] / b.powi(4) - 2.0 * c * cov[(1, 2)] / b.powi(3);
     let parameters = vec![
         intercept(&fit, &u),
-        Parameter {
-            name: "gamma",
-            value: b,
-            stderr: fit.stderr(1),
-            at_bound: fit.active.contains(&0),
-            unit: u.volume.into(),
-        },
+        slope("gamma", &fit, u.volume),
         Parameter {
             name: "chi",
             value: chi,

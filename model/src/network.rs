@@ -131,7 +131,7 @@ impl Network {
     }
 
     /// [`is_active_spring`](Self::is_active_spring) of every spring, by id.
-    pub fn active_springs(&self) -> &[bool] {
+    pub fn active_mask(&self) -> &[bool] {
         &self.active_spring
     }
 

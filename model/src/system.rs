@@ -137,7 +137,7 @@ impl SystemPattern {
         for ((f, &[a, b]), &active) in forces
             .iter_mut()
             .zip(&self.spring_ends)
-            .zip(network.active_springs())
+            .zip(network.active_mask())
         {
             *f = if active { u(b) - u(a) } else { 0.0 };
         }

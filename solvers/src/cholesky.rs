@@ -281,8 +281,8 @@ impl SparseCholesky {
     /// Factors a network about to be loaded, or copies its factor when it is the
     /// network loaded last time.
     fn factorise_loaded(&mut self, network: &Network) -> Result<(), SolverError> {
-        if self.loaded.active_springs != network.active_springs() {
-            self.loaded.active_springs = network.active_springs().to_vec();
+        if self.loaded.active_springs != network.active_mask() {
+            self.loaded.active_springs = network.active_mask().to_vec();
             self.loaded.factor = None;
             return self.factorise(network);
         }
