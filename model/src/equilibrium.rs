@@ -15,6 +15,9 @@ pub struct Equilibrium {
     pattern: Arc<SystemPattern>,
     displacement: Vec<f64>,
     forces: Vec<f64>,
+    /// False while the fields lag the network: inside a quasi-static run whose
+    /// backend finds the next break itself (see [`Self::break_deferred`]).
+    fields_current: bool,
 }
 
 impl Equilibrium {
@@ -32,12 +35,14 @@ impl Equilibrium {
             network,
             backend,
             pattern,
+            fields_current: false,
         };
         eq.resolve()?;
         Ok(eq)
     }
 
     fn resolve(&mut self) -> Result<(), SolverError> {
+        self.fields_current = true;
         if !self.network.is_spanning() {
             self.displacement.fill(0.0);
             self.forces.fill(0.0);
@@ -60,6 +65,52 @@ impl Equilibrium {
             self.resolve()?;
         }
         Ok(removal)
+    }
+
+    /// Like [`Self::break_springs`], but when the backend has its own search for the
+    /// next quasi-static break the re-solve is left to that search (the fields lag
+    /// until [`Self::bring_fields_up_to_date`]).
+    pub(crate) fn break_deferred(&mut self, springs: &[SpringId]) -> Result<(), SolverError> {
+        if self.backend.most_loaded_search().is_none() {
+            return self.break_springs(springs).map(|_| ());
+        }
+        let removal = self.network.break_springs(springs);
+        if removal.leaves_system_unchanged() {
+            return Ok(());
+        }
+        if self.network.is_spanning() {
+            self.backend.remove(&self.network, &removal)?;
+            self.fields_current = false;
+            Ok(())
+        } else {
+            self.resolve()
+        }
+    }
+
+    /// The next quasi-static break (see [`crate::most_loaded_spring`]), from the
+    /// current fields or from the backend's own search when they lag.
+    pub(crate) fn next_quasi_static_break(
+        &mut self,
+    ) -> Result<Option<(SpringId, f64)>, SolverError> {
+        if self.fields_current {
+            return Ok(crate::observables::most_loaded_spring(self));
+        }
+        match self.backend.most_loaded_search() {
+            Some(search) => search.most_loaded_spring(&self.network),
+            None => {
+                self.resolve()?;
+                Ok(crate::observables::most_loaded_spring(self))
+            }
+        }
+    }
+
+    /// Re-solves if the fields lag the network (after deferred breaks).
+    pub(crate) fn bring_fields_up_to_date(&mut self) -> Result<(), SolverError> {
+        if self.fields_current {
+            Ok(())
+        } else {
+            self.resolve()
+        }
     }
 
     /// The network.

@@ -28,6 +28,6 @@ pub use equilibrium::Equilibrium;
 pub use geometry::{LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
 pub use network::{Network, Removal};
 pub use observables::{Strength, critical_force, most_loaded_spring, young_modulus};
-pub use solver::{BackendReport, LinearBackend, SolverError};
+pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError};
 pub use system::SystemPattern;
 pub use thresholds::Thresholds;

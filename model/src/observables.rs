@@ -62,16 +62,19 @@ pub fn most_loaded_spring(eq: &Equilibrium) -> Option<(SpringId, f64)> {
 /// The quasi-static algorithm of MODEL.md: at unit load the spring with the largest
 /// `|f_s| / f_c,s` (lowest id on ties) breaks next at load `λ_k = f_c,s / |f_s|`;
 /// remove it, re-solve, repeat until rupture; `F_c = max_k λ_k`. Consumes the
-/// network's intact springs (the equilibrium ends ruptured).
+/// network's intact springs (the equilibrium ends ruptured). A backend with its own
+/// search for the next break ([`crate::MostLoadedSearch`]) gives it without the
+/// whole field; the fields are up to date again when this returns.
 pub fn critical_force(eq: &mut Equilibrium) -> Result<Strength, SolverError> {
     let modulus = young_modulus(eq);
     let mut critical_force: f64 = 0.0;
     let mut breaks = 0;
-    while let Some((s, ratio)) = most_loaded_spring(eq) {
+    while let Some((s, ratio)) = eq.next_quasi_static_break()? {
         critical_force = critical_force.max(1.0 / ratio);
-        eq.break_springs(&[s])?;
+        eq.break_deferred(&[s])?;
         breaks += 1;
     }
+    eq.bring_fields_up_to_date()?;
     Ok(Strength {
         critical_force,
         modulus,

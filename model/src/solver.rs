@@ -1,6 +1,7 @@
 //! The seam between the physics and the linear algebra: what a backend implements to
 //! give the equilibrium of the current network.
 
+use crate::geometry::SpringId;
 use crate::network::{Network, Removal};
 use serde::Serialize;
 use std::time::Duration;
@@ -122,4 +123,24 @@ pub trait LinearBackend: Send {
 
     /// What the backend did since [`load`](Self::load).
     fn report(&self) -> BackendReport;
+
+    /// The backend's own search for the next quasi-static break, when it has one
+    /// (one that need not solve for the whole field); `None` (the default): the
+    /// caller solves and scans every spring.
+    fn most_loaded_search(&mut self) -> Option<&mut dyn MostLoadedSearch> {
+        None
+    }
+}
+
+/// A backend that finds the next quasi-static break without necessarily computing
+/// every displacement (see [`LinearBackend::most_loaded_search`]).
+pub trait MostLoadedSearch {
+    /// For the network as last loaded or modified (spanning): the active spring with
+    /// the largest `|f_s| / f_c,s` at unit load, the lowest id on exact ties, and that
+    /// ratio — the spring a full solve and a scan would give — or `None` when no
+    /// spring carries force. A later `solve_unit_load` still gives the whole field.
+    fn most_loaded_spring(
+        &mut self,
+        network: &Network,
+    ) -> Result<Option<(SpringId, f64)>, SolverError>;
 }

@@ -122,6 +122,11 @@ impl SystemPattern {
         &self.row_idx
     }
 
+    /// Number of springs (every spring of the lattice, intact or not).
+    pub fn spring_count(&self) -> usize {
+        self.spring_ends.len()
+    }
+
     /// The dofs `(lower, upper)` of a spring; `None` is the bottom bar.
     pub fn spring_dofs(&self, spring: usize) -> (Option<usize>, Option<usize>) {
         let dof = |d: usize| (d != BOTTOM_BAR).then_some(d);

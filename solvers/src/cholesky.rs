@@ -3,9 +3,11 @@
 //! numeric refactorisation on the fixed pattern ([`SparseCholesky::refactoring`],
 //! `cholesky-refactor`, the baseline).
 
+use crate::search::Search;
 use crate::updown::{ROOT, SimplicialFactor, rank_one};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::perm::Perm;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
@@ -17,7 +19,8 @@ use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
 use std::time::Instant;
 use thermofrac_model::{
-    BackendReport, LinearBackend, Network, Removal, SolverError, SystemPattern,
+    BackendReport, LinearBackend, MostLoadedSearch, Network, Removal, SolverError, SpringId,
+    SystemPattern,
 };
 
 /// Refactor from scratch after this many rank-1 modifications, bounding the rounding
@@ -36,12 +39,20 @@ pub const FULL_SOLVE_EVERY: usize = 64;
 /// factorisation at L = 64 (4097 unknowns), 2.2× faster at 128, 4× at 256, 5.5× at 512.
 pub const SUPERNODAL_FACTOR_FROM: usize = 8192;
 
+/// From this many unknowns the updating backend finds quasi-static breaks with its own
+/// search (the `search` module) instead of a full solve and a scan. Measured on one
+/// core (whole `F_c` runs, Φ = 0.1): 1.4× slower at L = 16 (257 unknowns), equal at
+/// L = 32, 1.6× faster at 64, 1.1× at 256, 1.4× at 512.
+pub const SEARCH_FROM: usize = 1024;
+
 /// Sparse `L Lᵀ` with an AMD ordering computed once. Runs sequentially (`Par::Seq`):
 /// threads go to samples, not to one factorisation.
 pub struct SparseCholesky {
     name: &'static str,
     /// Elimination-tree parents and the inverse permutation, when updating.
     updates: Option<UpdateState>,
+    /// The search for the next quasi-static break, when updating.
+    search: Option<Search>,
     pattern: Arc<SystemPattern>,
     lower: SymbolicSparseColMat<usize>,
     /// For each lower-triangle entry, its slot in the full pattern's values.
@@ -100,6 +111,10 @@ struct UpdateState {
     /// correction skips its forward solve.
     forward: Vec<(usize, f64)>,
     forward_ready: bool,
+    /// Whether a fused change also gives `L_newᵀ x_last` along its path (`products`,
+    /// in path order): the search keeps `y = L⁻¹ b` with it.
+    want_products: bool,
+    products: Vec<f64>,
     /// Scratch: the elimination-tree reach of the correction, its marks, a dense vector
     /// (zero between corrections).
     reach: Vec<usize>,
@@ -145,20 +160,33 @@ impl SparseCholesky {
             lower_ptr.push(lower_rows.len());
         }
         let lower = SymbolicSparseColMat::new_checked(n, n, lower_ptr, None, lower_rows);
-        let symbolic = factorize_symbolic_cholesky(
-            lower.as_ref(),
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: if updating {
-                    SupernodalThreshold::FORCE_SIMPLICIAL
-                } else {
-                    SupernodalThreshold::AUTO
+        let analyse = |ordering: SymmetricOrdering<'_, usize>, threshold| {
+            factorize_symbolic_cholesky(
+                lower.as_ref(),
+                Side::Lower,
+                ordering,
+                CholeskySymbolicParams {
+                    supernodal_flop_ratio_threshold: threshold,
+                    ..Default::default()
                 },
-                ..Default::default()
-            },
-        )
-        .map_err(faer_error)?;
+            )
+            .map_err(faer_error)
+        };
+        let symbolic = if updating {
+            // The search needs every subtree of the elimination tree to be a range of
+            // columns: AMD, then postordered (the same fill).
+            let amd = analyse(
+                SymmetricOrdering::Amd,
+                SupernodalThreshold::FORCE_SIMPLICIAL,
+            )?;
+            let postordered = postorder(&amd)?;
+            analyse(
+                SymmetricOrdering::Custom(postordered.as_ref()),
+                SupernodalThreshold::FORCE_SIMPLICIAL,
+            )?
+        } else {
+            analyse(SymmetricOrdering::Amd, SupernodalThreshold::AUTO)?
+        };
         let name = if updating {
             "cholesky"
         } else {
@@ -173,21 +201,16 @@ impl SparseCholesky {
             let perm = symbolic
                 .perm()
                 .ok_or_else(|| faer_error("expected an AMD permutation"))?;
-            Some(
-                factorize_symbolic_cholesky(
-                    lower.as_ref(),
-                    Side::Lower,
-                    SymmetricOrdering::Custom(perm),
-                    CholeskySymbolicParams {
-                        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-                        ..Default::default()
-                    },
-                )
-                .map_err(faer_error)?,
-            )
+            Some(analyse(
+                SymmetricOrdering::Custom(perm),
+                SupernodalThreshold::FORCE_SUPERNODAL,
+            )?)
         } else {
             None
         };
+        let search = updates
+            .as_ref()
+            .map(|state| Search::new(&pattern, &state.factor(), &state.position));
         let mut scratch = symbolic
             .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
@@ -207,6 +230,7 @@ impl SparseCholesky {
         Ok(Self {
             name,
             updates,
+            search,
             full_values: vec![0.0; pattern.nonzeros()],
             lower_values: vec![0.0; lower_source.len()],
             pattern,
@@ -271,6 +295,9 @@ impl SparseCholesky {
 
     /// A fresh factor: no modifications since, no solution to correct.
     fn restart_updates(&mut self) {
+        if let Some(search) = &mut self.search {
+            search.deactivate();
+        }
         if let Some(state) = &mut self.updates {
             state.since_refactor = 0;
             state.last = None;
@@ -350,6 +377,50 @@ fn copy_into_simplicial(
     Ok(())
 }
 
+/// The ordering of a simplicial analysis followed by a postorder of its elimination
+/// tree (children in increasing order), so that every subtree is a range of columns.
+fn postorder(symbolic: &SymbolicCholesky<usize>) -> Result<Perm<usize>, SolverError> {
+    let (SymbolicCholeskyRaw::Simplicial(simplicial), Some(perm)) =
+        (symbolic.raw(), symbolic.perm())
+    else {
+        return Err(faer_error(
+            "expected a simplicial analysis with a permutation",
+        ));
+    };
+    let n = simplicial.nrows();
+    let (col_ptr, row_idx) = (simplicial.col_ptr(), simplicial.row_idx());
+    let parent = |j: usize| (col_ptr[j + 1] > col_ptr[j] + 1).then(|| row_idx[col_ptr[j] + 1]);
+    // Children lists (in increasing order), then a depth-first walk from each root.
+    let mut first_child = vec![ROOT; n];
+    let mut next_sibling = vec![ROOT; n];
+    for j in (0..n).rev() {
+        if let Some(p) = parent(j) {
+            next_sibling[j] = first_child[p];
+            first_child[p] = j;
+        }
+    }
+    let mut order = Vec::with_capacity(n);
+    let mut stack = Vec::new();
+    for root in (0..n).filter(|&j| parent(j).is_none()) {
+        stack.push((root, first_child[root]));
+        while let Some((node, child)) = stack.pop() {
+            if child == ROOT {
+                order.push(node);
+            } else {
+                stack.push((node, next_sibling[child]));
+                stack.push((child, first_child[child]));
+            }
+        }
+    }
+    let amd = perm.arrays().0;
+    let forward: Box<[usize]> = order.iter().map(|&k| amd[k]).collect();
+    let mut inverse = vec![0; n].into_boxed_slice();
+    for (k, &d) in forward.iter().enumerate() {
+        inverse[d] = k;
+    }
+    Ok(Perm::new_checked(forward, inverse, n))
+}
+
 impl SparseCholesky {
     /// Overwrites `rhs` with `K⁻¹ rhs`: one forward and one backward triangular solve.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
@@ -379,6 +450,9 @@ impl LinearBackend for SparseCholesky {
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
         self.report = self.report.restarted();
         self.factor_ready = false;
+        if let Some(search) = &mut self.search {
+            search.deactivate();
+        }
         if let Some(state) = &mut self.updates {
             state.last = None;
             state.clear_pending();
@@ -398,9 +472,40 @@ impl LinearBackend for SparseCholesky {
             return self.factorise(network);
         }
         let start = Instant::now();
-        if state.apply(&self.pattern, &mut self.factor, removal) {
+        let searching = self.search.as_ref().is_some_and(Search::is_active);
+        if searching && let Some(search) = &mut self.search {
+            if let Some(first) = removal_start(&self.pattern, &state.position, removal) {
+                search.solve_path(&state.factor(), &self.factor, first);
+            }
+            state.last = Some(search.lend_solution());
+        }
+        state.want_products = searching;
+        let applied = state.apply(&self.pattern, &mut self.factor, removal);
+        if applied {
             self.report.updates += modifications;
             self.report.update_time += start.elapsed();
+        }
+        if searching && let Some(search) = &mut self.search {
+            search.give_back(state.last.take());
+            if applied {
+                let start = Instant::now();
+                if state.forward_ready && search.sweeps < FULL_SOLVE_EVERY {
+                    search.after_change(
+                        &state.factor(),
+                        &self.factor,
+                        &state.forward,
+                        &state.products,
+                        network,
+                    );
+                } else {
+                    search.solve_fully(&state.factor(), &self.factor, network);
+                }
+                state.clear_pending();
+                self.report.solves += 1;
+                self.report.solve_time += start.elapsed();
+            }
+        }
+        if applied {
             Ok(())
         } else {
             // Rounding made a downdate indefinite: start again from the matrix.
@@ -413,6 +518,14 @@ impl LinearBackend for SparseCholesky {
         network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
+        if let (Some(search), Some(state)) = (&mut self.search, &mut self.updates)
+            && search.is_active()
+        {
+            // The search's solution is exact only in part: solve afresh.
+            search.deactivate();
+            state.last = None;
+            state.clear_pending();
+        }
         if self.factor_ready
             && let Some(state) = &mut self.updates
             && state.corrections < FULL_SOLVE_EVERY
@@ -445,9 +558,67 @@ impl LinearBackend for SparseCholesky {
     fn report(&self) -> BackendReport {
         self.report.clone()
     }
+
+    fn most_loaded_search(&mut self) -> Option<&mut dyn MostLoadedSearch> {
+        if self.search.is_some() && self.pattern.dofs() >= SEARCH_FROM {
+            Some(self)
+        } else {
+            None
+        }
+    }
+}
+
+impl MostLoadedSearch for SparseCholesky {
+    fn most_loaded_spring(
+        &mut self,
+        network: &Network,
+    ) -> Result<Option<(SpringId, f64)>, SolverError> {
+        if !self.factor_ready {
+            return Err(faer_error("no factor: the network was not loaded"));
+        }
+        let (Some(search), Some(state)) = (&mut self.search, &mut self.updates) else {
+            return Err(faer_error("only the updating backend searches"));
+        };
+        let start = Instant::now();
+        if !search.is_active() {
+            state.last = None;
+            state.clear_pending();
+            search.solve_fully(&state.factor(), &self.factor, network);
+            self.report.solves += 1;
+        }
+        let found = search.most_loaded(&state.factor(), &self.factor, network);
+        self.report.solve_time += start.elapsed();
+        Ok(found)
+    }
+}
+
+/// The first column (in the factor's order) that a removal's rank-1 changes touch:
+/// where their elimination-tree path starts.
+fn removal_start(pattern: &SystemPattern, position: &[usize], removal: &Removal) -> Option<usize> {
+    let springs = removal.deactivated_springs.iter().flat_map(|&s| {
+        let (a, b) = pattern.spring_dofs(s);
+        [a, b]
+    });
+    removal
+        .detached_nodes
+        .iter()
+        .map(|&d| Some(d))
+        .chain(springs)
+        .flatten()
+        .map(|d| position[d])
+        .min()
 }
 
 impl UpdateState {
+    /// The factor's structure, for the kernels.
+    fn factor(&self) -> SimplicialFactor<'_> {
+        SimplicialFactor {
+            col_ptr: &self.col_ptr,
+            row_idx: self.factor_pattern.row_idx(),
+            parent: &self.parent,
+        }
+    }
+
     fn new(symbolic: &SymbolicCholesky<usize>, n: usize) -> Result<Self, SolverError> {
         let SymbolicCholeskyRaw::Simplicial(simplicial) = symbolic.raw() else {
             return Err(faer_error("expected a simplicial factor"));
@@ -489,6 +660,8 @@ impl UpdateState {
             corrections: 0,
             forward: Vec::new(),
             forward_ready: false,
+            want_products: false,
+            products: Vec::new(),
             reach: Vec::new(),
             marked: vec![false; n],
             dense: vec![0.0; n],
@@ -590,7 +763,12 @@ impl UpdateState {
             Some(_) if fused => Some(&mut self.forward),
             _ => None,
         };
-        if !rank_one(&factor, values, c.sigma, w, &mut self.work, solved) {
+        self.products.clear();
+        let product = match (&self.last, fused && self.want_products) {
+            (Some(x), true) => Some((x.as_slice(), &mut self.products)),
+            _ => None,
+        };
+        if !rank_one(&factor, values, c.sigma, w, &mut self.work, solved, product) {
             self.last = None;
             return false;
         }
@@ -683,6 +861,53 @@ mod tests {
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(worst <= 1e-12 * scale, "factors differ by {worst:.2e}");
         assert!(direct.factor.iter().any(|&v| v != 0.0));
+    }
+
+    #[test]
+    fn the_search_leaves_most_of_the_field_unsolved() {
+        // A whole quasi-static run at L = 64 through the search gives the critical
+        // force of the refactoring backend's full solves, while solving on average
+        // under a third of the factor's columns per break (a search that solved
+        // everything would give the same answer: this shows that it searches).
+        let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.1, 3, Pattern::Redrawn).unwrap();
+        let seed = ensemble.sample_seed(0);
+        let mut network = ensemble.network(seed).unwrap();
+        assert!(network.is_spanning());
+        let mut reference = ensemble
+            .equilibrium(
+                seed,
+                Box::new(SparseCholesky::refactoring(Arc::clone(ensemble.system())).unwrap()),
+            )
+            .unwrap();
+        let expected = thermofrac_model::critical_force(&mut reference).unwrap();
+        let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+        backend.load(&network).unwrap();
+        let (mut critical_force, mut breaks) = (0.0f64, 0);
+        while let Some((spring, ratio)) = backend.most_loaded_spring(&network).unwrap() {
+            critical_force = critical_force.max(1.0 / ratio);
+            let removal = network.break_springs(&[spring]);
+            breaks += 1;
+            if !network.is_spanning() {
+                break;
+            }
+            if !removal.leaves_system_unchanged() {
+                backend.remove(&network, &removal).unwrap();
+            }
+        }
+        assert_eq!(breaks, expected.breaks_to_rupture);
+        let relative = (critical_force - expected.critical_force).abs() / expected.critical_force;
+        assert!(
+            relative < 1e-12,
+            "{critical_force} vs {}",
+            expected.critical_force
+        );
+        let search = backend.search.as_ref().unwrap();
+        let share = search.columns_solved as f64 / (breaks * ensemble.system().dofs()) as f64;
+        assert!(
+            share < 1.0 / 3.0,
+            "{share:.3} of the columns solved per break"
+        );
     }
 
     #[test]

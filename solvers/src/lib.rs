@@ -10,7 +10,9 @@
 //! - [`SparseCholesky`] (`cholesky`): faer sparse Cholesky; the symbolic analysis
 //!   (AMD ordering, elimination tree) is done once per lattice pattern, and as springs
 //!   break the simplicial factor is modified by rank-1 downdates (and updates that
-//!   ground detached clusters) instead of refactored.
+//!   ground detached clusters) instead of refactored. In quasi-static runs it finds
+//!   each next break with its own search, which solves only the subtrees of the
+//!   elimination tree that can hold it (the rest is bounded by the maximum principle).
 //! - [`SparseCholesky::refactoring`] (`cholesky-refactor`): the same analysis, with a
 //!   numeric refactorisation on the fixed pattern after every change — the baseline.
 //!
@@ -19,6 +21,7 @@
 mod cg;
 mod cholesky;
 mod dense;
+mod search;
 mod updown;
 
 pub use cg::ConjugateGradient;

@@ -22,7 +22,9 @@ pub const ROOT: usize = usize::MAX;
 /// dense scratch vector of the factor's dimension. With `solved`, also gives
 /// `L_new⁻¹ w` (nonzero only on the path): the sweep computes `p = L_old⁻¹ w` and
 /// `β_j² = β_{j−1}² + σ p_j²`, and `(L_new⁻¹ w)_j = p_j / (β_{j−1} β_j)`. Returns false,
-/// leaving `values` unusable, when a downdate would make the matrix indefinite.
+/// leaving `values` unusable, when a downdate would make the matrix indefinite. With
+/// `product = (x, out)`, also pushes `(L_newᵀ x)_j` to `out` for each column `j` of the
+/// path, in path order (the same pass over the columns).
 pub fn rank_one(
     factor: &SimplicialFactor<'_>,
     values: &mut [f64],
@@ -30,6 +32,7 @@ pub fn rank_one(
     w: &[(usize, f64)],
     work: &mut [f64],
     mut solved: Option<&mut Vec<(usize, f64)>>,
+    mut product: Option<(&[f64], &mut Vec<f64>)>,
 ) -> bool {
     let Some(first) = w.iter().map(|&(r, _)| r).min() else {
         return true;
@@ -69,6 +72,14 @@ pub fn rank_one(
             let w2 = w1 - alpha * *l;
             work[row as usize] = w2;
             *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
+        }
+        if let Some((x, out)) = product.as_mut() {
+            let off: f64 = rows
+                .iter()
+                .zip(&values[start + 1..end])
+                .map(|(&row, &l)| l * x[row as usize])
+                .sum();
+            out.push(values[start] * x[j] + off);
         }
         j = factor.parent[j];
     }
@@ -139,6 +150,8 @@ mod tests {
         };
         // Downdate by w = e1 − e2 (remove the spring between 1 and 2).
         let mut solved = Vec::new();
+        let x = [1.0, 2.0, -1.0, 0.5];
+        let mut product = Vec::new();
         assert!(rank_one(
             &factor,
             &mut values,
@@ -146,6 +159,7 @@ mod tests {
             &[(1, 1.0), (2, -1.0)],
             &mut work,
             Some(&mut solved),
+            Some((&x, &mut product)),
         ));
         a[1][1] -= 1.0;
         a[2][2] -= 1.0;
@@ -160,6 +174,13 @@ mod tests {
         for (x, y) in dense(&solved).iter().zip(&expected) {
             assert!((x - y).abs() < 1e-14, "{solved:?} vs {expected:?}");
         }
+        // (L_newᵀ x)_j along the path 1 → 2 → 3.
+        let path: Vec<usize> = solved.iter().map(|&(j, _)| j).collect();
+        assert_eq!(path, [1, 2, 3]);
+        for (&j, &p) in path.iter().zip(&product) {
+            let expected: f64 = (j..n).map(|i| l[i][j] * x[i]).sum();
+            assert!((p - expected).abs() < 1e-14, "{product:?} at {j}");
+        }
         // Update by e3 (ground node 3 more).
         solved.clear();
         assert!(rank_one(
@@ -168,7 +189,8 @@ mod tests {
             1.0,
             &[(3, 1.0)],
             &mut work,
-            Some(&mut solved)
+            Some(&mut solved),
+            None,
         ));
         a[3][3] += 1.0;
         let l = dense_cholesky(&a);
@@ -188,7 +210,8 @@ mod tests {
             -1.0,
             &[(0, 2.0)],
             &mut work,
-            None
+            None,
+            None,
         ));
     }
 }

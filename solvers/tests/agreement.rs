@@ -135,3 +135,71 @@ fn dense_backend_refuses_large_systems() {
     assert_eq!(BackendKind::Auto.resolve(4097), BackendKind::Cholesky);
     assert_eq!(BackendKind::Auto.resolve(37), BackendKind::Cholesky);
 }
+
+#[test]
+fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
+    // Whole quasi-static runs to rupture. At every break the spring the updating
+    // backend's own search reports (solving only the subtrees whose bound can reach the
+    // largest ratio) must be the one a full solve with the same factor and a scan of
+    // every spring give, with the same ratio to 1e-10 (both are the same backward
+    // solve up to rounding, ~1e-13 here) — or, rarely, another spring whose ratio is
+    // the same up to rounding (1e-12).
+    let (mut breaks, mut near_ties) = (0, 0);
+    for (side, lateral, porosity) in [
+        (40, LateralBoundary::Periodic, 0.1),
+        (40, LateralBoundary::Free, 0.3),
+        (64, LateralBoundary::Periodic, 0.05),
+        (96, LateralBoundary::Periodic, 0.2),
+    ] {
+        let lattice = Arc::new(Lattice::square(side, side, lateral).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, porosity, 7, Pattern::Redrawn).unwrap();
+        let create = || BackendKind::Cholesky.create(ensemble.system()).unwrap();
+        let (seed, mut reference) = (0..)
+            .map(|i| ensemble.sample_seed(i))
+            .map(|seed| (seed, ensemble.equilibrium(seed, create()).unwrap()))
+            .find(|(_, eq)| eq.network().is_spanning())
+            .unwrap();
+        let mut network = ensemble.network(seed).unwrap();
+        let mut searching = create();
+        searching.load(&network).unwrap();
+        loop {
+            let expected = most_loaded_spring(&reference);
+            let found = searching
+                .most_loaded_search()
+                .expect("the updating backend searches")
+                .most_loaded_spring(&network)
+                .unwrap();
+            let context = format!("L = {side} {lateral:?} Φ = {porosity}, break {breaks}");
+            let spring = match (expected, found) {
+                (Some((s, r)), Some((t, q))) => {
+                    assert!((r - q).abs() <= 1e-10 * r, "{context}: {r} vs {q}");
+                    if s != t {
+                        // Two springs whose ratios differ by rounding only (by symmetry,
+                        // equal): either is right; both runs go on with the search's.
+                        let other = reference.unit_forces()[t].abs()
+                            / reference.network().thresholds().get(t);
+                        assert!((other - r).abs() <= 1e-12 * r, "{context}: {s} or {t}");
+                        near_ties += 1;
+                    }
+                    t
+                }
+                (None, None) => break,
+                other => panic!("{context}: {other:?}"),
+            };
+            reference.break_springs(&[spring]).unwrap();
+            let removal = network.break_springs(&[spring]);
+            breaks += 1;
+            if !network.is_spanning() {
+                break;
+            }
+            if !removal.leaves_system_unchanged() {
+                searching.remove(&network, &removal).unwrap();
+            }
+        }
+    }
+    assert!(breaks >= 150, "whole runs to rupture ({breaks} breaks)");
+    assert!(
+        near_ties * 20 <= breaks,
+        "{near_ties} near-ties in {breaks} breaks"
+    );
+}

@@ -1,0 +1,503 @@
+//! The updating Cholesky backend's search for the next quasi-static break: the unit-load
+//! solution is kept exact only where it can matter for the largest `|f_s| / f_c,s`,
+//! and bounded everywhere else.
+//!
+//! With the factor in postorder, the subtree of elimination-tree node `j` is the range
+//! `j + 1 − size(j) ..= j`, and its rows couple to the rest only through `pat(j)` (the
+//! off-diagonal rows of column `j`, all ancestors). The stiffness matrix is an
+//! M-matrix (unit springs, grounded by the bottom bar and by the unit diagonal of
+//! inactive dofs), so after a change elsewhere the change `δ` of the solution on a
+//! subtree `D` solves `K_DD δ_D = −K_D,pat δ_pat`: by the discrete maximum principle it
+//! lies within the hull of `δ` over `pat(j)` and 0. Every node carries a widening
+//! `w`: the accumulated width of those hulls since it was last solved, so that every
+//! force of a spring it owns (the spring's end eliminated first) has changed by at
+//! most the sum of `w` over its chain of unsolved ancestors. Per subtree, `bound`
+//! keeps an upper bound of every owned spring's ratio.
+//!
+//! After each break the backward solve sweeps down from the root and skips every
+//! subtree whose bound stays below the largest ratio of the last state; then any
+//! skipped subtree whose bound reaches the largest exact ratio (less a margin for
+//! rounding) is solved after all, so the spring found is the one a full solve and a
+//! scan give. The forward solution `y = L⁻¹ b` is kept exact on the changed path:
+//! `y_new = L_newᵀ x_old + L_new⁻¹ r` with `r = b − K_new x_old` (which the rank-1
+//! update provides), unchanged elsewhere.
+
+use crate::updown::{ROOT, SimplicialFactor};
+use thermofrac_model::{Network, SpringId, SystemPattern};
+
+/// Relative margin, below the largest exact ratio, from which a bounded subtree is
+/// solved after all: far above the rounding of the solves (about `1e-13` of the
+/// largest force here), far below any physical difference of ratios.
+const BOUND_MARGIN: f64 = 1e-8;
+
+/// Subtrees of at most this many nodes are always solved: bounding one reads about as
+/// much of the factor as solving it.
+const ALWAYS_SOLVED_UP_TO: u32 = 8;
+
+/// One spring as the search sees it: its id and its ends in the factor's order, the
+/// owner (eliminated first) and the other end (`n`, the fixed bottom bar, where the
+/// displacement is the zero kept after the last dof).
+#[derive(Clone, Copy)]
+struct OwnedSpring {
+    id: u32,
+    owner: u32,
+    other: u32,
+}
+
+/// The search state of one lattice pattern (see the module documentation).
+pub struct Search {
+    parent: Vec<usize>,
+    /// The top bar's column (where the unit load acts).
+    top: usize,
+    /// Subtree sizes (postorder: node `j`'s subtree ends at `j`).
+    size: Vec<u32>,
+    /// Whether the subtree holds a spring to the bottom bar (where the solution is
+    /// held at 0: the maximum principle then includes 0).
+    grounded: Vec<bool>,
+    child_ptr: Vec<u32>,
+    children: Vec<u32>,
+    owned_ptr: Vec<u32>,
+    owned: Vec<OwnedSpring>,
+    /// Whether the state below belongs to the network last loaded or modified.
+    active: bool,
+    /// The largest `1 / f_c,s`: a force change of `Δ` changes a ratio by at most this × `Δ`.
+    max_inverse_threshold: f64,
+    /// `L⁻¹ b` in the factor's order.
+    y: Vec<f64>,
+    /// The solution in the factor's order, exact where `solved_at` is the current
+    /// state; one more entry, the bottom bar's zero.
+    x: Vec<f64>,
+    /// During a sweep: each solved node's value in the state before, and its change.
+    previous: Vec<f64>,
+    change: Vec<f64>,
+    widening: Vec<f64>,
+    bound: Vec<f64>,
+    /// The largest ratio of the springs each node owns, when it was last solved.
+    ratio: Vec<f64>,
+    solved_at: Vec<u32>,
+    on_path: Vec<u32>,
+    /// The current state (each sweep starts a new one).
+    state: u32,
+    /// Nodes solved in the current state, and the unsolved subtrees hanging off them.
+    solved: Vec<u32>,
+    skipped: Vec<u32>,
+    largest: f64,
+    /// Sweeps since the last full solve.
+    pub sweeps: usize,
+    /// Factor columns solved since the backend's network was loaded (for the tests).
+    pub columns_solved: u64,
+}
+
+impl Search {
+    /// The static part for a factor in postorder; `position[d]` is dof `d`'s column.
+    pub fn new(pattern: &SystemPattern, factor: &SimplicialFactor<'_>, position: &[usize]) -> Self {
+        let n = factor.parent.len();
+        let mut size = vec![1u32; n];
+        let mut child_count = vec![0u32; n + 1];
+        for j in 0..n {
+            let p = factor.parent[j];
+            if p != ROOT {
+                debug_assert!(p > j && j + 1 >= size[j] as usize);
+                size[p] += size[j];
+                child_count[p + 1] += 1;
+            }
+        }
+        let child_ptr = prefix_sums(child_count);
+        let mut fill = child_ptr.clone();
+        let mut children = vec![0u32; child_ptr[n] as usize];
+        for j in 0..n {
+            let p = factor.parent[j];
+            if p != ROOT {
+                children[fill[p] as usize] = j as u32;
+                fill[p] += 1;
+            }
+        }
+        let column = |d: Option<usize>| d.map_or(n, |d| position[d]);
+        let springs: Vec<OwnedSpring> = (0..pattern.spring_count())
+            .map(|s| {
+                let (a, b) = pattern.spring_dofs(s);
+                let (a, b) = (column(a), column(b));
+                OwnedSpring {
+                    id: s as u32,
+                    owner: a.min(b) as u32,
+                    other: a.max(b) as u32,
+                }
+            })
+            .collect();
+        let mut owned_count = vec![0u32; n + 1];
+        for s in &springs {
+            owned_count[s.owner as usize + 1] += 1;
+        }
+        let owned_ptr = prefix_sums(owned_count);
+        let mut fill = owned_ptr.clone();
+        let mut owned = springs.clone();
+        for s in springs {
+            owned[fill[s.owner as usize] as usize] = s;
+            fill[s.owner as usize] += 1;
+        }
+        let mut grounded = vec![false; n];
+        for s in &owned {
+            grounded[s.owner as usize] |= s.other as usize == n;
+        }
+        for j in 0..n {
+            let p = factor.parent[j];
+            if p != ROOT && grounded[j] {
+                grounded[p] = true;
+            }
+        }
+        Self {
+            parent: factor.parent.to_vec(),
+            grounded,
+            top: position[pattern.top_dof()],
+            size,
+            child_ptr,
+            children,
+            owned_ptr,
+            owned,
+            active: false,
+            max_inverse_threshold: 0.0,
+            y: vec![0.0; n],
+            x: vec![0.0; n + 1],
+            previous: vec![0.0; n],
+            change: vec![0.0; n],
+            widening: vec![0.0; n],
+            bound: vec![0.0; n],
+            ratio: vec![0.0; n],
+            solved_at: vec![0; n],
+            on_path: vec![0; n],
+            state: 0,
+            solved: Vec::new(),
+            skipped: Vec::new(),
+            largest: 0.0,
+            sweeps: 0,
+            columns_solved: 0,
+        }
+    }
+
+    /// Whether the state belongs to the network last loaded or modified.
+    pub fn is_active(&self) -> bool {
+        self.active
+    }
+
+    /// Forgets the state (a new network, a fresh factor, a full solve elsewhere).
+    pub fn deactivate(&mut self) {
+        self.active = false;
+    }
+
+    /// Lends the solution in the factor's order (exact on the path of a change about
+    /// to be made, after [`Self::solve_path`]); [`Self::give_back`] returns it.
+    pub fn lend_solution(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.x)
+    }
+
+    /// Takes the lent solution back (`None`: it was lost with a failed update, and the
+    /// state is void).
+    pub fn give_back(&mut self, solution: Option<Vec<f64>>) {
+        match solution {
+            Some(x) => self.x = x,
+            None => {
+                self.x = vec![0.0; self.y.len() + 1];
+                self.active = false;
+            }
+        }
+    }
+
+    /// Solves everything from scratch: `y = L⁻¹ b` with `b` the unit load (on the top
+    /// bar), then every column.
+    pub fn solve_fully(
+        &mut self,
+        factor: &SimplicialFactor<'_>,
+        values: &[f64],
+        network: &Network,
+    ) {
+        let n = self.y.len();
+        let thresholds = network.thresholds().values();
+        self.max_inverse_threshold = thresholds.iter().fold(0.0, |m, &t| m.max(1.0 / t));
+        self.y.fill(0.0);
+        self.y[self.top] = network.lattice().load_columns() as f64;
+        for j in 0..n {
+            let (start, end) = (factor.col_ptr[j], factor.col_ptr[j + 1]);
+            let yj = self.y[j] / values[start];
+            self.y[j] = yj;
+            for (&row, &l) in factor.row_idx[start + 1..end]
+                .iter()
+                .zip(&values[start + 1..end])
+            {
+                self.y[row as usize] -= l * yj;
+            }
+        }
+        self.state += 1;
+        self.solved.clear();
+        self.skipped.clear();
+        for j in (0..n).rev() {
+            self.x[j] = backward_column(factor, values, &self.y, &self.x, j);
+            self.widening[j] = 0.0;
+            self.solved_at[j] = self.state;
+            self.solved.push(j as u32);
+        }
+        self.x[n] = 0.0;
+        self.columns_solved += n as u64;
+        self.finish_sweep(network);
+        self.sweeps = 0;
+        self.active = true;
+    }
+
+    /// Solves the unsolved nodes of the path from `start` to the root, so that the
+    /// solution is exact there before a change on that path.
+    pub fn solve_path(&mut self, factor: &SimplicialFactor<'_>, values: &[f64], start: usize) {
+        let mut path = Vec::new();
+        let mut j = start;
+        while j != ROOT && self.solved_at[j] != self.state {
+            path.push(j);
+            j = self.parent[j];
+        }
+        for &j in path.iter().rev() {
+            self.x[j] = backward_column(factor, values, &self.y, &self.x, j);
+            self.solved_at[j] = self.state;
+            self.push_widening(j);
+        }
+        self.columns_solved += path.len() as u64;
+    }
+
+    /// After one rank-1 change on the path of `forward` (`(j, (L_new⁻¹ r)_j)` for every
+    /// node `j` of the path, `r = b − K_new x_old`; `products[k]` is `(L_newᵀ x_old)_j` of
+    /// the `k`-th): updates `y` on the path and sweeps the backward solve down from the
+    /// root, skipping the subtrees that cannot hold the next break (see the module
+    /// documentation).
+    pub fn after_change(
+        &mut self,
+        factor: &SimplicialFactor<'_>,
+        values: &[f64],
+        forward: &[(usize, f64)],
+        products: &[f64],
+        network: &Network,
+    ) {
+        let next = self.state + 1;
+        debug_assert_eq!(forward.len(), products.len());
+        for (&(j, z), &lx) in forward.iter().zip(products) {
+            self.y[j] = lx + z;
+            self.on_path[j] = next;
+        }
+        self.solved.clear();
+        self.skipped.clear();
+        let mut top = self.y.len();
+        while top > 0 {
+            let j = top - 1;
+            let p = self.parent[j];
+            if p != ROOT && self.on_path[j] != next && self.size[j] > ALWAYS_SOLVED_UP_TO {
+                let slack = (self.largest - self.bound[j]) / self.max_inverse_threshold;
+                let widen = if slack > 0.0 {
+                    self.hull_within(factor, j, slack)
+                } else {
+                    None
+                };
+                let bound = widen.map_or(f64::INFINITY, |w| {
+                    self.bound[j] + self.max_inverse_threshold * w
+                });
+                if let Some(widen) = widen
+                    && bound < self.largest
+                {
+                    self.widening[j] += widen;
+                    self.bound[j] = bound;
+                    self.skipped.push(j as u32);
+                    top = j + 1 - self.size[j] as usize;
+                    continue;
+                }
+            }
+            let old = if self.solved_at[j] == self.state {
+                self.x[j]
+            } else {
+                backward_column(factor, values, &self.y, &self.previous, j)
+            };
+            let new = backward_column(factor, values, &self.y, &self.x, j);
+            self.previous[j] = old;
+            self.change[j] = new - old;
+            self.x[j] = new;
+            self.solved_at[j] = next;
+            self.push_widening(j);
+            self.solved.push(j as u32);
+            top = j;
+        }
+        self.state = next;
+        self.columns_solved += self.solved.len() as u64;
+        self.sweeps += 1;
+        self.finish_sweep(network);
+    }
+
+    /// The next quasi-static break of the current state: solves every skipped subtree
+    /// whose bound reaches the largest exact ratio (less [`BOUND_MARGIN`]), then picks
+    /// the lowest id among the springs with that ratio.
+    pub fn most_loaded(
+        &mut self,
+        factor: &SimplicialFactor<'_>,
+        values: &[f64],
+        network: &Network,
+    ) -> Option<(SpringId, f64)> {
+        let mut k = 0;
+        let mut refreshed = false;
+        while k < self.skipped.len() {
+            let r = self.skipped[k] as usize;
+            k += 1;
+            if self.bound[r] < self.largest * (1.0 - BOUND_MARGIN) {
+                continue;
+            }
+            self.x[r] = backward_column(factor, values, &self.y, &self.x, r);
+            self.solved_at[r] = self.state;
+            self.push_widening(r);
+            self.columns_solved += 1;
+            self.solved.push(r as u32);
+            let (first, last) = (self.child_ptr[r] as usize, self.child_ptr[r + 1] as usize);
+            self.skipped.extend_from_slice(&self.children[first..last]);
+            self.ratio[r] = self.owned_ratio(r, network);
+            self.largest = self.largest.max(self.ratio[r]);
+            refreshed = true;
+        }
+        if refreshed {
+            // Tighten the bounds of every solved node: the solved list runs parents
+            // before children, so backwards it meets children first.
+            for k in (0..self.solved.len()).rev() {
+                self.update_bound(self.solved[k] as usize);
+            }
+        }
+        if self.largest <= 0.0 {
+            return None;
+        }
+        let thresholds = network.thresholds().values();
+        let active = network.active_mask();
+        let mut best: Option<SpringId> = None;
+        for &j in &self.solved {
+            let j = j as usize;
+            if self.ratio[j] != self.largest {
+                continue;
+            }
+            for s in self.owned_springs(j) {
+                let id = s.id as usize;
+                if active[id]
+                    && self.spring_ratio(s, thresholds[id]) == self.largest
+                    && best.is_none_or(|b| id < b)
+                {
+                    best = Some(id);
+                }
+            }
+        }
+        best.map(|s| (s, self.largest))
+    }
+
+    /// Ratios and bounds of the nodes just solved (children before parents), and the
+    /// largest exact ratio.
+    fn finish_sweep(&mut self, network: &Network) {
+        self.largest = 0.0;
+        for k in (0..self.solved.len()).rev() {
+            let j = self.solved[k] as usize;
+            self.ratio[j] = self.owned_ratio(j, network);
+            self.update_bound(j);
+            self.largest = self.largest.max(self.ratio[j]);
+        }
+    }
+
+    /// A solved node's bound: its own largest ratio or its children's bounds.
+    fn update_bound(&mut self, j: usize) {
+        let (first, last) = (self.child_ptr[j] as usize, self.child_ptr[j + 1] as usize);
+        self.bound[j] = self.children[first..last]
+            .iter()
+            .fold(self.ratio[j], |m, &c| m.max(self.bound[c as usize]));
+    }
+
+    /// Hands node `j`'s widening (it was just solved) down to its children.
+    fn push_widening(&mut self, j: usize) {
+        let w = std::mem::take(&mut self.widening[j]);
+        if w == 0.0 {
+            return;
+        }
+        let (first, last) = (self.child_ptr[j] as usize, self.child_ptr[j + 1] as usize);
+        for &c in &self.children[first..last] {
+            self.widening[c as usize] += w;
+            self.bound[c as usize] += self.max_inverse_threshold * w;
+        }
+    }
+
+    /// Whether the hull of `δ` over `pat(j)` (and 0 when the subtree of `j` holds a
+    /// spring to the bottom bar), which contains `δ` on the subtree, is narrower than
+    /// `slack`; its width if so. Stops reading the pattern once it is not.
+    fn hull_within(&self, factor: &SimplicialFactor<'_>, j: usize, slack: f64) -> Option<f64> {
+        let rows = &factor.row_idx[factor.col_ptr[j] + 1..factor.col_ptr[j + 1]];
+        let first = if self.grounded[j] {
+            0.0
+        } else {
+            rows.first().map_or(0.0, |&r| self.change[r as usize])
+        };
+        let (mut lo, mut hi) = (first, first);
+        for chunk in rows.chunks(8) {
+            for &r in chunk {
+                let d = self.change[r as usize];
+                lo = if d < lo { d } else { lo };
+                hi = if d > hi { d } else { hi };
+            }
+            if hi - lo >= slack {
+                return None;
+            }
+        }
+        Some(hi - lo)
+    }
+
+    fn owned_springs(&self, j: usize) -> &[OwnedSpring] {
+        &self.owned[self.owned_ptr[j] as usize..self.owned_ptr[j + 1] as usize]
+    }
+
+    /// `|f_s| / f_c,s` from the current solution.
+    fn spring_ratio(&self, s: &OwnedSpring, threshold: f64) -> f64 {
+        (self.x[s.other as usize] - self.x[s.owner as usize]).abs() / threshold
+    }
+
+    /// The largest ratio of the active springs node `j` owns.
+    fn owned_ratio(&self, j: usize, network: &Network) -> f64 {
+        let thresholds = network.thresholds().values();
+        let active = network.active_mask();
+        self.owned_springs(j)
+            .iter()
+            .filter(|s| active[s.id as usize])
+            .fold(0.0, |m, s| {
+                m.max(self.spring_ratio(s, thresholds[s.id as usize]))
+            })
+    }
+}
+
+/// `x_j = (y_j − Σ_{i ∈ pat(j)} L_ij x_i) / L_jj`: one column of the backward solve,
+/// from the values `x` of the ancestors.
+fn backward_column(
+    factor: &SimplicialFactor<'_>,
+    values: &[f64],
+    y: &[f64],
+    x: &[f64],
+    j: usize,
+) -> f64 {
+    let (start, end) = (factor.col_ptr[j], factor.col_ptr[j + 1]);
+    let sum = gathered_dot(&factor.row_idx[start + 1..end], &values[start + 1..end], x);
+    (y[j] - sum) / values[start]
+}
+
+/// `Σ_k values[k] x[rows[k]]` with four independent partial sums (a single running
+/// sum would wait on each addition), combined in a fixed order.
+fn gathered_dot(rows: &[u32], values: &[f64], x: &[f64]) -> f64 {
+    let mut sums = [0.0f64; 4];
+    let mut row_chunks = rows.chunks_exact(4);
+    let mut value_chunks = values.chunks_exact(4);
+    for (r, l) in (&mut row_chunks).zip(&mut value_chunks) {
+        for k in 0..4 {
+            sums[k] += l[k] * x[r[k] as usize];
+        }
+    }
+    let rest = row_chunks
+        .remainder()
+        .iter()
+        .zip(value_chunks.remainder())
+        .fold(0.0, |m, (&r, &l)| m + l * x[r as usize]);
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + rest
+}
+
+fn prefix_sums(mut counts: Vec<u32>) -> Vec<u32> {
+    for k in 1..counts.len() {
+        counts[k] += counts[k - 1];
+    }
+    counts
+}
