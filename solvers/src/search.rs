@@ -44,6 +44,15 @@ struct OwnedSpring {
     other: u32,
 }
 
+/// A subtree skipped by a sweep, with its widening and bound from before (restored
+/// when a later sweep reaches it after all).
+#[derive(Clone, Copy)]
+struct Skipped {
+    node: u32,
+    widening: f64,
+    bound: f64,
+}
+
 /// The search state of one lattice pattern (see the module documentation).
 pub struct Search {
     parent: Vec<usize>,
@@ -80,7 +89,7 @@ pub struct Search {
     state: u32,
     /// Nodes solved in the current state, and the unsolved subtrees hanging off them.
     solved: Vec<u32>,
-    skipped: Vec<u32>,
+    skipped: Vec<Skipped>,
     largest: f64,
     /// Sweeps since the last full solve.
     pub sweeps: usize,
@@ -236,8 +245,8 @@ impl Search {
             self.solved.push(j as u32);
         }
         self.x[n] = 0.0;
-        self.columns_solved += n as u64;
-        self.finish_sweep(network);
+        self.largest = 0.0;
+        self.finish_solved(0, network);
         self.sweeps = 0;
         self.active = true;
     }
@@ -280,31 +289,54 @@ impl Search {
         }
         self.solved.clear();
         self.skipped.clear();
-        let mut top = self.y.len();
-        while top > 0 {
-            let j = top - 1;
-            let p = self.parent[j];
-            if p != ROOT && self.on_path[j] != next && self.size[j] > ALWAYS_SOLVED_UP_TO {
-                let slack = (self.largest - self.bound[j]) / self.max_inverse_threshold;
+        self.sweep(factor, values, self.y.len(), self.largest, next);
+        self.state = next;
+        self.sweeps += 1;
+        self.largest = 0.0;
+        self.finish_solved(0, network);
+    }
+
+    /// The backward solve of the subtree ending at `top − 1` (the whole tree from
+    /// `top = n`) in state `next`, from the top down: a subtree off the changed path
+    /// whose bound stays below `threshold` is skipped (its widening grows by the hull
+    /// width of its pattern, see [`Self::hull_within`]); every other node is solved,
+    /// together with its value in the state before when it had none (its change feeds
+    /// the hulls of its children). The top node itself is always solved.
+    fn sweep(
+        &mut self,
+        factor: &SimplicialFactor<'_>,
+        values: &[f64],
+        top: usize,
+        threshold: f64,
+        next: u32,
+    ) {
+        let bottom = top - self.size[top - 1] as usize;
+        let mut above = top;
+        while above > bottom {
+            let j = above - 1;
+            if j + 1 != top && self.on_path[j] != next && self.size[j] > ALWAYS_SOLVED_UP_TO {
+                let slack = (threshold - self.bound[j]) / self.max_inverse_threshold;
                 let widen = if slack > 0.0 {
                     self.hull_within(factor, j, slack)
                 } else {
                     None
                 };
-                let bound = widen.map_or(f64::INFINITY, |w| {
-                    self.bound[j] + self.max_inverse_threshold * w
-                });
-                if let Some(widen) = widen
-                    && bound < self.largest
-                {
-                    self.widening[j] += widen;
-                    self.bound[j] = bound;
-                    self.skipped.push(j as u32);
-                    top = j + 1 - self.size[j] as usize;
-                    continue;
+                if let Some(widen) = widen {
+                    let bound = self.bound[j] + self.max_inverse_threshold * widen;
+                    if bound < threshold {
+                        self.skipped.push(Skipped {
+                            node: j as u32,
+                            widening: self.widening[j],
+                            bound: self.bound[j],
+                        });
+                        self.widening[j] += widen;
+                        self.bound[j] = bound;
+                        above = j + 1 - self.size[j] as usize;
+                        continue;
+                    }
                 }
             }
-            let old = if self.solved_at[j] == self.state {
+            let old = if self.solved_at[j] == next - 1 {
                 self.x[j]
             } else {
                 backward_column(factor, values, &self.y, &self.previous, j)
@@ -316,17 +348,14 @@ impl Search {
             self.solved_at[j] = next;
             self.push_widening(j);
             self.solved.push(j as u32);
-            top = j;
+            above = j;
         }
-        self.state = next;
-        self.columns_solved += self.solved.len() as u64;
-        self.sweeps += 1;
-        self.finish_sweep(network);
     }
 
-    /// The next quasi-static break of the current state: solves every skipped subtree
-    /// whose bound reaches the largest exact ratio (less [`BOUND_MARGIN`]), then picks
-    /// the lowest id among the springs with that ratio.
+    /// The next quasi-static break of the current state: sweeps again, with the
+    /// largest exact ratio (less [`BOUND_MARGIN`]) as threshold, every skipped subtree
+    /// whose bound reaches it, then picks the lowest id among the springs with that
+    /// ratio.
     pub fn most_loaded(
         &mut self,
         factor: &SimplicialFactor<'_>,
@@ -334,25 +363,24 @@ impl Search {
         network: &Network,
     ) -> Option<(SpringId, f64)> {
         let mut k = 0;
-        let mut refreshed = false;
+        let mut swept = false;
         while k < self.skipped.len() {
-            let r = self.skipped[k] as usize;
+            let skipped = self.skipped[k];
             k += 1;
-            if self.bound[r] < self.largest * (1.0 - BOUND_MARGIN) {
+            let r = skipped.node as usize;
+            let threshold = self.largest * (1.0 - BOUND_MARGIN);
+            if self.bound[r] < threshold {
                 continue;
             }
-            self.x[r] = backward_column(factor, values, &self.y, &self.x, r);
-            self.solved_at[r] = self.state;
-            self.push_widening(r);
-            self.columns_solved += 1;
-            self.solved.push(r as u32);
-            let (first, last) = (self.child_ptr[r] as usize, self.child_ptr[r + 1] as usize);
-            self.skipped.extend_from_slice(&self.children[first..last]);
-            self.ratio[r] = self.owned_ratio(r, network);
-            self.largest = self.largest.max(self.ratio[r]);
-            refreshed = true;
+            // Undo the skip: the subtree is swept as if it had been reached.
+            self.widening[r] = skipped.widening;
+            self.bound[r] = skipped.bound;
+            let first = self.solved.len();
+            self.sweep(factor, values, r + 1, threshold, self.state);
+            self.finish_solved(first, network);
+            swept = true;
         }
-        if refreshed {
+        if swept {
             // Tighten the bounds of every solved node: the solved list runs parents
             // before children, so backwards it meets children first.
             for k in (0..self.solved.len()).rev() {
@@ -383,16 +411,16 @@ impl Search {
         best.map(|s| (s, self.largest))
     }
 
-    /// Ratios and bounds of the nodes just solved (children before parents), and the
-    /// largest exact ratio.
-    fn finish_sweep(&mut self, network: &Network) {
-        self.largest = 0.0;
-        for k in (0..self.solved.len()).rev() {
+    /// Ratios and bounds of the nodes solved from `solved[first]` on (children before
+    /// parents), and the largest exact ratio.
+    fn finish_solved(&mut self, first: usize, network: &Network) {
+        for k in (first..self.solved.len()).rev() {
             let j = self.solved[k] as usize;
             self.ratio[j] = self.owned_ratio(j, network);
             self.update_bound(j);
             self.largest = self.largest.max(self.ratio[j]);
         }
+        self.columns_solved += (self.solved.len() - first) as u64;
     }
 
     /// A solved node's bound: its own largest ratio or its children's bounds.
