@@ -911,6 +911,74 @@ mod tests {
     }
 
     #[test]
+    fn every_unsolved_subtree_is_bounded() {
+        // The search's invariant, checked directly: after every break of whole
+        // quasi-static runs, each spring owned by a subtree the search left unsolved
+        // has a ratio (from a full solve with a separate backend) at most the
+        // subtree's bound, and below the largest ratio. Free lateral edges and high
+        // porosity give subtrees on the grounded bottom row and detached clusters.
+        let mut checked = 0;
+        for (lateral, porosity) in [
+            (LateralBoundary::Periodic, 0.1),
+            (LateralBoundary::Free, 0.3),
+        ] {
+            let lattice = Arc::new(Lattice::square(48, 48, lateral).unwrap());
+            let ensemble = Ensemble::homogeneous(lattice, porosity, 11, Pattern::Redrawn).unwrap();
+            let system = ensemble.system();
+            let (seed, mut reference) = (0..)
+                .map(|i| ensemble.sample_seed(i))
+                .map(|seed| {
+                    let backend =
+                        Box::new(SparseCholesky::refactoring(Arc::clone(system)).unwrap());
+                    (seed, ensemble.equilibrium(seed, backend).unwrap())
+                })
+                .find(|(_, eq)| eq.network().is_spanning())
+                .unwrap();
+            let mut network = ensemble.network(seed).unwrap();
+            let mut backend = SparseCholesky::new(Arc::clone(system)).unwrap();
+            backend.load(&network).unwrap();
+            let position = backend.updates.as_ref().unwrap().position.clone();
+            let owner = |s: usize| {
+                let (a, b) = system.spring_dofs(s);
+                [a, b]
+                    .into_iter()
+                    .flatten()
+                    .map(|d| position[d])
+                    .min()
+                    .unwrap()
+            };
+            let mut owned = vec![Vec::new(); system.dofs()];
+            for s in 0..system.spring_count() {
+                owned[owner(s)].push(s);
+            }
+            while let Some((spring, largest)) = backend.most_loaded_spring(&network).unwrap() {
+                let forces = reference.unit_forces();
+                let thresholds = network.thresholds();
+                for (columns, bound) in backend.search.as_ref().unwrap().unsolved_subtrees() {
+                    assert!(bound < largest);
+                    for s in columns.flat_map(|j| owned[j].iter().copied()) {
+                        let ratio = forces[s].abs() / thresholds.get(s);
+                        assert!(ratio <= bound * (1.0 + 1e-9), "{ratio} > {bound}");
+                        checked += 1;
+                    }
+                }
+                reference.break_springs(&[spring]).unwrap();
+                let removal = network.break_springs(&[spring]);
+                if !network.is_spanning() {
+                    break;
+                }
+                if !removal.leaves_system_unchanged() {
+                    backend.remove(&network, &removal).unwrap();
+                }
+            }
+        }
+        assert!(
+            checked > 100_000,
+            "{checked} springs checked against bounds"
+        );
+    }
+
+    #[test]
     fn a_network_loaded_again_gets_its_factor_back() {
         let lattice = Arc::new(Lattice::square(20, 20, LateralBoundary::Periodic).unwrap());
         let ensemble = Ensemble::homogeneous(lattice, 0.1, 9, Pattern::Redrawn).unwrap();

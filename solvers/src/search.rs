@@ -411,6 +411,17 @@ impl Search {
         best.map(|s| (s, self.largest))
     }
 
+    /// The subtrees left unsolved in the current state: their columns and bound.
+    #[cfg(test)]
+    pub fn unsolved_subtrees(&self) -> Vec<(std::ops::Range<usize>, f64)> {
+        self.skipped
+            .iter()
+            .map(|s| s.node as usize)
+            .filter(|&r| self.solved_at[r] != self.state)
+            .map(|r| (r + 1 - self.size[r] as usize..r + 1, self.bound[r]))
+            .collect()
+    }
+
     /// Ratios and bounds of the nodes solved from `solved[first]` on (children before
     /// parents), and the largest exact ratio.
     fn finish_solved(&mut self, first: usize, network: &Network) {
