@@ -913,11 +913,12 @@ mod tests {
     #[test]
     fn every_unsolved_subtree_is_bounded() {
         // The search's invariant, checked directly: after every break of whole
-        // quasi-static runs, each spring owned by a subtree the search left unsolved
-        // has a ratio (from a full solve with a separate backend) at most the
-        // subtree's bound, and below the largest ratio. Free lateral edges and high
+        // quasi-static runs, each spring owned by a node the search left unsolved has
+        // a ratio (from a full solve with a separate backend) at most the node's own
+        // maximum-principle bound, which is at most its subtree's bound, below the
+        // largest ratio; and the maximum principle behind it. Free lateral edges and high
         // porosity give subtrees on the grounded bottom row and detached clusters.
-        let mut checked = 0;
+        let (mut checked, mut hull_checks) = (0, 0);
         for (lateral, porosity) in [
             (LateralBoundary::Periodic, 0.1),
             (LateralBoundary::Free, 0.3),
@@ -951,17 +952,70 @@ mod tests {
             for s in 0..system.spring_count() {
                 owned[owner(s)].push(s);
             }
+            let mut before = reference.unit_displacement().to_vec();
             while let Some((spring, largest)) = backend.most_loaded_spring(&network).unwrap() {
-                let forces = reference.unit_forces();
-                let thresholds = network.thresholds();
-                for (columns, bound) in backend.search.as_ref().unwrap().unsolved_subtrees() {
-                    assert!(bound < largest);
-                    for s in columns.flat_map(|j| owned[j].iter().copied()) {
-                        let ratio = forces[s].abs() / thresholds.get(s);
-                        assert!(ratio <= bound * (1.0 + 1e-9), "{ratio} > {bound}");
-                        checked += 1;
+                // The maximum principle itself: the change of the solution over a
+                // subtree skipped after a break lies within the hull of its change over
+                // the subtree's pattern (and 0 where the subtree is grounded).
+                let mut change = vec![0.0; system.dofs()];
+                let now = reference.unit_displacement();
+                for (d, (&now, &was)) in now.iter().zip(&before).enumerate() {
+                    change[position[d]] = now - was;
+                }
+                let scale = change.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+                // (Dofs without an active spring are decoupled, held at 0: no force.)
+                let mut coupled = vec![false; system.dofs()];
+                for s in (0..system.spring_count()).filter(|&s| network.is_active_spring(s)) {
+                    let (a, b) = system.spring_dofs(s);
+                    for d in [a, b].into_iter().flatten() {
+                        coupled[position[d]] = true;
                     }
                 }
+                let factor = backend.updates.as_ref().unwrap().factor();
+                let search = backend.search.as_ref().unwrap();
+                for (columns, grounded) in search.skipped_roots() {
+                    let root = columns.end - 1;
+                    let rows = &factor.row_idx[factor.col_ptr[root] + 1..factor.col_ptr[root + 1]];
+                    let first = if grounded {
+                        0.0
+                    } else {
+                        change[rows[0] as usize]
+                    };
+                    let (lo, hi) = rows.iter().fold((first, first), |(lo, hi), &r| {
+                        (lo.min(change[r as usize]), hi.max(change[r as usize]))
+                    });
+                    let tolerance = 1e-9 * scale;
+                    let width = search.hull_width(&factor, root);
+                    assert!(
+                        (width - (hi - lo)).abs() <= tolerance,
+                        "{width} against {}",
+                        hi - lo
+                    );
+                    for u in columns.filter(|&u| coupled[u]) {
+                        let c = change[u];
+                        assert!(
+                            c >= lo - tolerance && c <= hi + tolerance,
+                            "{c} outside [{lo}, {hi}]"
+                        );
+                        hull_checks += 1;
+                    }
+                }
+                let forces = reference.unit_forces();
+                let thresholds = network.thresholds();
+                for (columns, bound) in search.unsolved_subtrees() {
+                    assert!(bound < largest);
+                    for j in columns {
+                        let node_bound = search.node_bound(j);
+                        assert!(node_bound <= bound * (1.0 + 1e-12));
+                        for &s in &owned[j] {
+                            let ratio = forces[s].abs() / thresholds.get(s);
+                            let margin = 1e-9 * largest;
+                            assert!(ratio <= node_bound + margin, "{ratio} > {node_bound}");
+                            checked += 1;
+                        }
+                    }
+                }
+                before = reference.unit_displacement().to_vec();
                 reference.break_springs(&[spring]).unwrap();
                 let removal = network.break_springs(&[spring]);
                 if !network.is_spanning() {
@@ -972,6 +1026,10 @@ mod tests {
                 }
             }
         }
+        assert!(
+            hull_checks > 50_000,
+            "{hull_checks} changes checked against hulls"
+        );
         assert!(
             checked > 100_000,
             "{checked} springs checked against bounds"

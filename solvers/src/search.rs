@@ -422,6 +422,38 @@ impl Search {
             .collect()
     }
 
+    /// The subtrees skipped by the sweeps of the current state (some then swept after
+    /// all): their columns (the root last) and whether they hold a spring to the
+    /// bottom bar.
+    #[cfg(test)]
+    pub fn skipped_roots(&self) -> Vec<(std::ops::Range<usize>, bool)> {
+        self.skipped
+            .iter()
+            .map(|s| s.node as usize)
+            .map(|r| (r + 1 - self.size[r] as usize..r + 1, self.grounded[r]))
+            .collect()
+    }
+
+    /// The width the sweep gives the hull of a node's pattern (see [`Self::hull_within`]).
+    #[cfg(test)]
+    pub fn hull_width(&self, factor: &SimplicialFactor<'_>, j: usize) -> f64 {
+        self.hull_within(factor, j, f64::INFINITY).unwrap()
+    }
+
+    /// For an unsolved node, the bound the maximum principle gives its own springs:
+    /// their largest ratio when it was last solved, plus the largest `1 / f_c` times
+    /// the widening summed over it and its unsolved ancestors.
+    #[cfg(test)]
+    pub fn node_bound(&self, j: usize) -> f64 {
+        let mut widening = 0.0;
+        let mut u = j;
+        while u != ROOT && self.solved_at[u] != self.state {
+            widening += self.widening[u];
+            u = self.parent[u];
+        }
+        self.ratio[j] + self.max_inverse_threshold * widening
+    }
+
     /// Ratios and bounds of the nodes solved from `solved[first]` on (children before
     /// parents), and the largest exact ratio.
     fn finish_solved(&mut self, first: usize, network: &Network) {
