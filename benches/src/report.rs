@@ -51,6 +51,9 @@ pub struct Row {
     pub floor_seconds: Option<f64>,
     /// A whole `F_c` run, where feasible (the median of up to five).
     pub strength_seconds: Option<f64>,
+    /// The same run with a full solve and a scan of every spring after each break
+    /// instead of the backend's own search (`cholesky` row only).
+    pub full_field_strength_seconds: Option<f64>,
     /// Peak resident memory of the measuring process (Linux), bytes.
     pub peak_memory_bytes: Option<u64>,
     /// One hazard pass of the event-driven dynamics over every intact spring (its
@@ -117,17 +120,22 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
         hazard_pass(&eq, 0.3, 0.01)
     });
     let strength_seconds = (side <= strength_limit(kind)).then(|| {
-        let mut times = Vec::new();
-        while times.len() < STRENGTH_REPEATS
-            && times.iter().sum::<f64>() < STRENGTH_BUDGET.as_secs_f64()
-        {
+        median_run_time(|| {
             let mut eq = equilibrium(&ens, seed, kind);
             let start = Instant::now();
             critical_force(&mut eq).expect("solvable");
-            times.push(start.elapsed().as_secs_f64());
-        }
-        times.sort_by(f64::total_cmp);
-        times[times.len() / 2]
+            start.elapsed().as_secs_f64()
+        })
+    });
+    let full_field_strength_seconds = (kind == BackendKind::Cholesky).then(|| {
+        median_run_time(|| {
+            let mut eq = equilibrium(&ens, seed, kind);
+            let start = Instant::now();
+            while let Some((spring, _)) = most_loaded_spring(&eq) {
+                eq.break_springs(&[spring]).expect("solvable");
+            }
+            start.elapsed().as_secs_f64()
+        })
     });
     Row {
         backend: kind.name().into(),
@@ -138,9 +146,23 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
         backend_per_break_seconds: backend / breaks.max(1) as f64,
         floor_seconds,
         strength_seconds,
+        full_field_strength_seconds,
         peak_memory_bytes: peak_memory(),
         hazard_pass_seconds,
     }
+}
+
+/// The median of up to [`STRENGTH_REPEATS`] timed runs, while they take under
+/// [`STRENGTH_BUDGET`] in all (at least one).
+fn median_run_time(mut run: impl FnMut() -> f64) -> f64 {
+    let mut times = Vec::new();
+    while times.len() < STRENGTH_REPEATS
+        && times.iter().sum::<f64>() < STRENGTH_BUDGET.as_secs_f64()
+    {
+        times.push(run());
+    }
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
 }
 
 /// Median time of the event-driven dynamics' hazard pass over the sample
@@ -349,20 +371,27 @@ impl Report {
             s,
             "\nFloor (one triangular solve pair, cholesky factor) and one hazard pass of the \
              event-driven dynamics over every intact spring (F0 = 0.3, k_BT = 0.01, where \
-             no spring is negligible), beside the cholesky per-break cost:\n"
+             no spring is negligible), beside the cholesky per-break cost; cholesky's F_c \
+             run (its own search for each next break) against the same run with a full \
+             solve and a scan after each break:\n"
         );
         let _ = writeln!(
             s,
-            "| L | floor | hazard pass | cholesky per break |\n|---|---|---|---|"
+            "| L | floor | hazard pass | cholesky per break | cholesky F_c run | with a full solve per break | ratio |\n|---|---|---|---|---|---|---|"
         );
         for r in self.rows.iter().filter(|r| r.floor_seconds.is_some()) {
+            let full = r.full_field_strength_seconds;
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} |",
                 r.side,
                 seconds(r.floor_seconds.unwrap_or(0.0)),
                 r.hazard_pass_seconds.map_or("—".into(), seconds),
-                seconds(r.per_break_seconds)
+                seconds(r.per_break_seconds),
+                r.strength_seconds.map_or("—".into(), seconds),
+                full.map_or("—".into(), seconds),
+                full.zip(r.strength_seconds)
+                    .map_or("—".into(), |(f, t)| format!("{:.2}", f / t)),
             );
         }
         let _ = writeln!(
@@ -427,6 +456,10 @@ mod tests {
             assert!(r.backend_per_break_seconds <= r.per_break_seconds, "{r:?}");
             assert!(r.strength_seconds.is_some(), "{r:?}");
             assert_eq!(r.floor_seconds.is_some(), r.backend == "cholesky");
+            assert_eq!(
+                r.full_field_strength_seconds.is_some(),
+                r.backend == "cholesky"
+            );
         }
         let dynamics = DynamicsComparison {
             force: 0.3,
