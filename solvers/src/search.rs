@@ -22,7 +22,7 @@
 //! `y_new = L_newᵀ x_old + L_new⁻¹ r` with `r = b − K_new x_old` (which the rank-1
 //! update provides), unchanged elsewhere.
 
-use crate::updown::{ROOT, SimplicialFactor};
+use crate::updown::{ROOT, SimplicialFactor, gathered_dot};
 use thermofrac_model::{Network, SpringId, SystemPattern};
 
 /// Relative margin, below the largest exact ratio, from which a bounded subtree is
@@ -545,25 +545,6 @@ fn backward_column(
     let (start, end) = (factor.col_ptr[j], factor.col_ptr[j + 1]);
     let sum = gathered_dot(&factor.row_idx[start + 1..end], &values[start + 1..end], x);
     (y[j] - sum) / values[start]
-}
-
-/// `Σ_k values[k] x[rows[k]]` with four independent partial sums (a single running
-/// sum would wait on each addition), combined in a fixed order.
-fn gathered_dot(rows: &[u32], values: &[f64], x: &[f64]) -> f64 {
-    let mut sums = [0.0f64; 4];
-    let mut row_chunks = rows.chunks_exact(4);
-    let mut value_chunks = values.chunks_exact(4);
-    for (r, l) in (&mut row_chunks).zip(&mut value_chunks) {
-        for k in 0..4 {
-            sums[k] += l[k] * x[r[k] as usize];
-        }
-    }
-    let rest = row_chunks
-        .remainder()
-        .iter()
-        .zip(value_chunks.remainder())
-        .fold(0.0, |m, (&r, &l)| m + l * x[r as usize]);
-    (sums[0] + sums[1]) + (sums[2] + sums[3]) + rest
 }
 
 fn prefix_sums(mut counts: Vec<u32>) -> Vec<u32> {

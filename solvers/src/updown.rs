@@ -74,16 +74,31 @@ pub fn rank_one(
             *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
         }
         if let Some((x, out)) = product.as_mut() {
-            let off: f64 = rows
-                .iter()
-                .zip(&values[start + 1..end])
-                .map(|(&row, &l)| l * x[row as usize])
-                .sum();
+            let off = gathered_dot(rows, &values[start + 1..end], x);
             out.push(values[start] * x[j] + off);
         }
         j = factor.parent[j];
     }
     true
+}
+
+/// `Σ_k values[k] x[rows[k]]` with four independent partial sums (a single running
+/// sum would wait on each addition), combined in a fixed order.
+pub fn gathered_dot(rows: &[u32], values: &[f64], x: &[f64]) -> f64 {
+    let mut sums = [0.0f64; 4];
+    let mut row_chunks = rows.chunks_exact(4);
+    let mut value_chunks = values.chunks_exact(4);
+    for (r, l) in (&mut row_chunks).zip(&mut value_chunks) {
+        for k in 0..4 {
+            sums[k] += l[k] * x[r[k] as usize];
+        }
+    }
+    let rest = row_chunks
+        .remainder()
+        .iter()
+        .zip(value_chunks.remainder())
+        .fold(0.0, |m, (&r, &l)| m + l * x[r as usize]);
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + rest
 }
 
 #[cfg(test)]
