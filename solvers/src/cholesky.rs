@@ -111,10 +111,9 @@ struct UpdateState {
     /// correction skips its forward solve.
     forward: Vec<(usize, f64)>,
     forward_ready: bool,
-    /// Whether a fused change also gives `L_newᵀ x_last` along its path (`products`,
-    /// in path order): the search keeps `y = L⁻¹ b` with it.
-    want_products: bool,
-    products: Vec<f64>,
+    /// The search's forward solution `y = L⁻¹ b`, lent for a change: a fused change
+    /// keeps it current (see [`rank_one`]).
+    search_forward: Option<Vec<f64>>,
     /// Scratch: the elimination-tree reach of the correction, its marks, a dense vector
     /// (zero between corrections).
     reach: Vec<usize>,
@@ -478,25 +477,21 @@ impl LinearBackend for SparseCholesky {
                 search.solve_path(&state.factor(), &self.factor, first);
             }
             state.last = Some(search.lend_solution());
+            state.search_forward = Some(search.lend_forward());
         }
-        state.want_products = searching;
         let applied = state.apply(&self.pattern, &mut self.factor, removal);
         if applied {
             self.report.updates += modifications;
             self.report.update_time += start.elapsed();
         }
         if searching && let Some(search) = &mut self.search {
+            search.take_forward_back(state.search_forward.take().unwrap_or_default());
             search.give_back(state.last.take());
             if applied {
                 let start = Instant::now();
                 if state.forward_ready && search.sweeps < FULL_SOLVE_EVERY {
-                    search.after_change(
-                        &state.factor(),
-                        &self.factor,
-                        &state.forward,
-                        &state.products,
-                        network,
-                    );
+                    let path = state.forward.iter().map(|&(j, _)| j);
+                    search.after_change(&state.factor(), &self.factor, path, network);
                 } else {
                     search.solve_fully(&state.factor(), &self.factor, network);
                 }
@@ -660,8 +655,7 @@ impl UpdateState {
             corrections: 0,
             forward: Vec::new(),
             forward_ready: false,
-            want_products: false,
-            products: Vec::new(),
+            search_forward: None,
             reach: Vec::new(),
             marked: vec![false; n],
             dense: vec![0.0; n],
@@ -763,12 +757,11 @@ impl UpdateState {
             Some(_) if fused => Some(&mut self.forward),
             _ => None,
         };
-        self.products.clear();
-        let product = match (&self.last, fused && self.want_products) {
-            (Some(x), true) => Some((x.as_slice(), &mut self.products)),
+        let forward = match &mut self.search_forward {
+            Some(y) if fused => Some(y.as_mut_slice()),
             _ => None,
         };
-        if !rank_one(&factor, values, c.sigma, w, &mut self.work, solved, product) {
+        if !rank_one(&factor, values, c.sigma, w, &mut self.work, solved, forward) {
             self.last = None;
             return false;
         }

@@ -18,11 +18,10 @@
 //! subtree whose bound stays below the largest ratio of the last state; then any
 //! skipped subtree whose bound reaches the largest exact ratio (less a margin for
 //! rounding) is solved after all, so the spring found is the one a full solve and a
-//! scan give. The forward solution `y = L⁻¹ b` is kept exact on the changed path:
-//! `y_new = L_newᵀ x_old + L_new⁻¹ r` with `r = b − K_new x_old` (which the rank-1
-//! update provides), unchanged elsewhere.
+//! scan give. The forward solution `y = L⁻¹ b` changes only on the changed path, where
+//! the rank-1 update itself keeps it current (see [`crate::updown::rank_one`]).
 
-use crate::updown::{ROOT, SimplicialFactor, gathered_dot};
+use crate::updown::{ROOT, SimplicialFactor};
 use thermofrac_model::{Network, SpringId, SystemPattern};
 
 /// Relative margin, below the largest exact ratio, from which a bounded subtree is
@@ -199,6 +198,17 @@ impl Search {
         std::mem::take(&mut self.x)
     }
 
+    /// Lends the forward solution `y = L⁻¹ b` in the factor's order, for the rank-1
+    /// update to keep current; [`Self::take_forward_back`] returns it.
+    pub fn lend_forward(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.y)
+    }
+
+    /// Takes the lent forward solution back.
+    pub fn take_forward_back(&mut self, y: Vec<f64>) {
+        self.y = y;
+    }
+
     /// Takes the lent solution back (`None`: it was lost with a failed update, and the
     /// state is void).
     pub fn give_back(&mut self, solution: Option<Vec<f64>>) {
@@ -268,23 +278,18 @@ impl Search {
         self.columns_solved += path.len() as u64;
     }
 
-    /// After one rank-1 change on the path of `forward` (`(j, (L_new⁻¹ r)_j)` for every
-    /// node `j` of the path, `r = b − K_new x_old`; `products[k]` is `(L_newᵀ x_old)_j` of
-    /// the `k`-th): updates `y` on the path and sweeps the backward solve down from the
-    /// root, skipping the subtrees that cannot hold the next break (see the module
-    /// documentation).
+    /// After one rank-1 change on the path `path` (the update has kept `y` current, see
+    /// [`Self::lend_forward`]): sweeps the backward solve down from the root, skipping the
+    /// subtrees that cannot hold the next break (see the module documentation).
     pub fn after_change(
         &mut self,
         factor: &SimplicialFactor<'_>,
         values: &[f64],
-        forward: &[(usize, f64)],
-        products: &[f64],
+        path: impl Iterator<Item = usize>,
         network: &Network,
     ) {
         let next = self.state + 1;
-        debug_assert_eq!(forward.len(), products.len());
-        for (&(j, z), &lx) in forward.iter().zip(products) {
-            self.y[j] = lx + z;
+        for j in path {
             self.on_path[j] = next;
         }
         self.solved.clear();
@@ -545,6 +550,25 @@ fn backward_column(
     let (start, end) = (factor.col_ptr[j], factor.col_ptr[j + 1]);
     let sum = gathered_dot(&factor.row_idx[start + 1..end], &values[start + 1..end], x);
     (y[j] - sum) / values[start]
+}
+
+/// `Σ_k values[k] x[rows[k]]` with four independent partial sums (a single running
+/// sum would wait on each addition), combined in a fixed order.
+fn gathered_dot(rows: &[u32], values: &[f64], x: &[f64]) -> f64 {
+    let mut sums = [0.0f64; 4];
+    let mut row_chunks = rows.chunks_exact(4);
+    let mut value_chunks = values.chunks_exact(4);
+    for (r, l) in (&mut row_chunks).zip(&mut value_chunks) {
+        for k in 0..4 {
+            sums[k] += l[k] * x[r[k] as usize];
+        }
+    }
+    let rest = row_chunks
+        .remainder()
+        .iter()
+        .zip(value_chunks.remainder())
+        .fold(0.0, |m, (&r, &l)| m + l * x[r as usize]);
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + rest
 }
 
 fn prefix_sums(mut counts: Vec<u32>) -> Vec<u32> {

@@ -23,8 +23,10 @@ pub const ROOT: usize = usize::MAX;
 /// `L_new⁻¹ w` (nonzero only on the path): the sweep computes `p = L_old⁻¹ w` and
 /// `β_j² = β_{j−1}² + σ p_j²`, and `(L_new⁻¹ w)_j = p_j / (β_{j−1} β_j)`. Returns false,
 /// leaving `values` unusable, when a downdate would make the matrix indefinite. With
-/// `product = (x, out)`, also pushes `(L_newᵀ x)_j` to `out` for each column `j` of the
-/// path, in path order (the same pass over the columns).
+/// `forward`, a forward solution `y = L_old⁻¹ b` becomes `L_new⁻¹ b` (it changes only on
+/// the path): `L_new = L_old L̄` with `L̄` the factor of `I + σ p pᵀ`, whose entries are
+/// `L̄_jj = β_j/β_{j−1}` and `L̄_ij = σ p_i p_j/(β_{j−1} β_j)`, so `L̄⁻¹ y` takes one
+/// running sum along the path.
 pub fn rank_one(
     factor: &SimplicialFactor<'_>,
     values: &mut [f64],
@@ -32,7 +34,7 @@ pub fn rank_one(
     w: &[(usize, f64)],
     work: &mut [f64],
     mut solved: Option<&mut Vec<(usize, f64)>>,
-    mut product: Option<(&[f64], &mut Vec<f64>)>,
+    mut forward: Option<&mut [f64]>,
 ) -> bool {
     let Some(first) = w.iter().map(|&(r, _)| r).min() else {
         return true;
@@ -46,6 +48,8 @@ pub fn rank_one(
         work[r] += v;
     }
     let mut beta = 1.0f64;
+    // Σ_k p_k ỹ_k / (β_{k−1} β_k) over the path so far (for `forward`).
+    let mut running = 0.0f64;
     let mut j = first;
     while j != ROOT {
         let start = factor.col_ptr[j];
@@ -58,6 +62,11 @@ pub fn rank_one(
         let beta2 = beta2_sq.sqrt();
         if let Some(solved) = solved.as_deref_mut() {
             solved.push((j, alpha / (beta * beta2)));
+        }
+        if let Some(y) = forward.as_deref_mut() {
+            let yj = (y[j] - sigma * alpha * running) * (beta / beta2);
+            y[j] = yj;
+            running += alpha / (beta * beta2) * yj;
         }
         let (delta, gamma) = if sigma > 0.0 {
             (beta / beta2, sigma * alpha / (beta2 * beta))
@@ -73,32 +82,9 @@ pub fn rank_one(
             work[row as usize] = w2;
             *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
         }
-        if let Some((x, out)) = product.as_mut() {
-            let off = gathered_dot(rows, &values[start + 1..end], x);
-            out.push(values[start] * x[j] + off);
-        }
         j = factor.parent[j];
     }
     true
-}
-
-/// `Σ_k values[k] x[rows[k]]` with four independent partial sums (a single running
-/// sum would wait on each addition), combined in a fixed order.
-pub fn gathered_dot(rows: &[u32], values: &[f64], x: &[f64]) -> f64 {
-    let mut sums = [0.0f64; 4];
-    let mut row_chunks = rows.chunks_exact(4);
-    let mut value_chunks = values.chunks_exact(4);
-    for (r, l) in (&mut row_chunks).zip(&mut value_chunks) {
-        for k in 0..4 {
-            sums[k] += l[k] * x[r[k] as usize];
-        }
-    }
-    let rest = row_chunks
-        .remainder()
-        .iter()
-        .zip(value_chunks.remainder())
-        .fold(0.0, |m, (&r, &l)| m + l * x[r as usize]);
-    (sums[0] + sums[1]) + (sums[2] + sums[3]) + rest
 }
 
 #[cfg(test)]
@@ -165,8 +151,8 @@ mod tests {
         };
         // Downdate by w = e1 − e2 (remove the spring between 1 and 2).
         let mut solved = Vec::new();
-        let x = [1.0, 2.0, -1.0, 0.5];
-        let mut product = Vec::new();
+        let b = [1.0, 2.0, -1.0, 0.5];
+        let mut y = forward(&dense_cholesky(&a), &b);
         assert!(rank_one(
             &factor,
             &mut values,
@@ -174,7 +160,7 @@ mod tests {
             &[(1, 1.0), (2, -1.0)],
             &mut work,
             Some(&mut solved),
-            Some((&x, &mut product)),
+            Some(&mut y),
         ));
         a[1][1] -= 1.0;
         a[2][2] -= 1.0;
@@ -189,12 +175,13 @@ mod tests {
         for (x, y) in dense(&solved).iter().zip(&expected) {
             assert!((x - y).abs() < 1e-14, "{solved:?} vs {expected:?}");
         }
-        // (L_newᵀ x)_j along the path 1 → 2 → 3.
+        // The forward solution follows the factor: L_new⁻¹ b (row 0, off the path
+        // 1 → 2 → 3, unchanged).
         let path: Vec<usize> = solved.iter().map(|&(j, _)| j).collect();
         assert_eq!(path, [1, 2, 3]);
-        for (&j, &p) in path.iter().zip(&product) {
-            let expected: f64 = (j..n).map(|i| l[i][j] * x[i]).sum();
-            assert!((p - expected).abs() < 1e-14, "{product:?} at {j}");
+        let expected = forward(&l, &b);
+        for (u, v) in y.iter().zip(&expected) {
+            assert!((u - v).abs() < 1e-14, "{y:?} vs {expected:?}");
         }
         // Update by e3 (ground node 3 more).
         solved.clear();
