@@ -5,10 +5,11 @@
 //! With the factor in postorder, the subtree of elimination-tree node `j` is the range
 //! `j + 1 − size(j) ..= j`, and its rows couple to the rest only through `pat(j)` (the
 //! off-diagonal rows of column `j`, all ancestors). The stiffness matrix is an
-//! M-matrix (unit springs, grounded by the bottom bar and by the unit diagonal of
-//! inactive dofs), so after a change elsewhere the change `δ` of the solution on a
-//! subtree `D` solves `K_DD δ_D = −K_D,pat δ_pat`: by the discrete maximum principle it
-//! lies within the hull of `δ` over `pat(j)` and 0. Every node carries a widening
+//! M-matrix (unit springs, grounded by the bottom bar; inactive dofs have a unit
+//! diagonal and no coupling, and stay at 0), so after a change elsewhere the change `δ`
+//! of the solution on a subtree `D` solves `K_DD δ_D = −K_D,pat δ_pat`: by the discrete
+//! maximum principle it lies within the hull of `δ` over `pat(j)`, and of 0 too when
+//! the subtree has a spring to the bottom bar. Every node carries a widening
 //! `w`: the accumulated width of those hulls since it was last solved, so that every
 //! force of a spring it owns (the spring's end eliminated first) has changed by at
 //! most the sum of `w` over its chain of unsolved ancestors. Per subtree, `bound`
