@@ -910,14 +910,27 @@ mod tests {
         // a ratio (from a full solve with a separate backend) at most the node's own
         // maximum-principle bound, which is at most its subtree's bound, below the
         // largest ratio; and the maximum principle behind it. Free lateral edges and high
-        // porosity give subtrees on the grounded bottom row and detached clusters.
+        // porosity give subtrees on the grounded bottom row and detached clusters; the
+        // last case has disordered thresholds (f_c = 0.5 or 1.5 at random, so that the
+        // largest 1/f_c, 2, enters the bounds).
         let (mut checked, mut hull_checks) = (0, 0);
-        for (lateral, porosity) in [
-            (LateralBoundary::Periodic, 0.1),
-            (LateralBoundary::Free, 0.3),
+        for (lateral, porosity, disordered) in [
+            (LateralBoundary::Periodic, 0.1, false),
+            (LateralBoundary::Free, 0.3, false),
+            (LateralBoundary::Periodic, 0.1, true),
         ] {
             let lattice = Arc::new(Lattice::square(48, 48, lateral).unwrap());
-            let ensemble = Ensemble::homogeneous(lattice, porosity, 11, Pattern::Redrawn).unwrap();
+            let thresholds = (0..lattice.spring_count())
+                .map(|s| match (disordered, s % 3) {
+                    (false, _) => 1.0,
+                    (true, 0) => 0.5,
+                    (true, _) => 1.5,
+                })
+                .collect();
+            let thresholds =
+                Arc::new(thermofrac_model::Thresholds::from_values(thresholds).unwrap());
+            let ensemble =
+                Ensemble::new(lattice, thresholds, porosity, 11, Pattern::Redrawn).unwrap();
             let system = ensemble.system();
             let (seed, mut reference) = (0..)
                 .map(|i| ensemble.sample_seed(i))
@@ -946,6 +959,7 @@ mod tests {
                 owned[owner(s)].push(s);
             }
             let mut before = reference.unit_displacement().to_vec();
+            let mut forces_in_state = std::collections::HashMap::new();
             while let Some((spring, largest)) = backend.most_loaded_spring(&network).unwrap() {
                 // The maximum principle itself: the change of the solution over a
                 // subtree skipped after a break lies within the hull of its change over
@@ -995,15 +1009,23 @@ mod tests {
                 }
                 let forces = reference.unit_forces();
                 let thresholds = network.thresholds();
+                forces_in_state.insert(search.state(), forces.to_vec());
+                let tolerance = 1e-9 * forces.iter().fold(0.0f64, |m, f| m.max(f.abs()));
                 for (columns, bound) in search.unsolved_subtrees() {
                     assert!(bound < largest);
                     for j in columns {
                         let node_bound = search.node_bound(j);
                         assert!(node_bound <= bound * (1.0 + 1e-12));
+                        // Each owned force has changed since the node was last solved
+                        // by at most its summed widening (the per-spring claim).
+                        let (solved_in, widening) = search.unsolved_node(j);
+                        let then = &forces_in_state[&solved_in];
                         for &s in &owned[j] {
                             let ratio = forces[s].abs() / thresholds.get(s);
                             let margin = 1e-9 * largest;
                             assert!(ratio <= node_bound + margin, "{ratio} > {node_bound}");
+                            let moved = (forces[s] - then[s]).abs();
+                            assert!(moved <= widening + tolerance, "{moved} > {widening}");
                             checked += 1;
                         }
                     }

@@ -446,18 +446,32 @@ impl Search {
         self.hull_within(factor, j, f64::INFINITY).unwrap()
     }
 
-    /// For an unsolved node, the bound the maximum principle gives its own springs:
-    /// their largest ratio when it was last solved, plus the largest `1 / f_c` times
-    /// the widening summed over it and its unsolved ancestors.
+    /// For an unsolved node: the state in which it was last solved, and the widening
+    /// summed over it and its unsolved ancestors — by the maximum principle, the most
+    /// the force of a spring it owns has changed since.
     #[cfg(test)]
-    pub fn node_bound(&self, j: usize) -> f64 {
+    pub fn unsolved_node(&self, j: usize) -> (u32, f64) {
         let mut widening = 0.0;
         let mut u = j;
         while u != ROOT && self.solved_at[u] != self.state {
             widening += self.widening[u];
             u = self.parent[u];
         }
-        self.ratio[j] + self.max_inverse_threshold * widening
+        (self.solved_at[j], widening)
+    }
+
+    /// For an unsolved node, the bound the maximum principle gives its own springs:
+    /// their largest ratio when it was last solved, plus the largest `1 / f_c` times
+    /// its summed widening (see [`Self::unsolved_node`]).
+    #[cfg(test)]
+    pub fn node_bound(&self, j: usize) -> f64 {
+        self.ratio[j] + self.max_inverse_threshold * self.unsolved_node(j).1
+    }
+
+    /// The current state.
+    #[cfg(test)]
+    pub fn state(&self) -> u32 {
+        self.state
     }
 
     /// Ratios and bounds of the nodes solved from `solved[first]` on (children before

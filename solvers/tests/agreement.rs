@@ -5,7 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern, most_loaded_spring,
+    Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern, Thresholds, most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -144,15 +144,29 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
     // every spring give, with the same ratio to 1e-10 (both are the same backward
     // solve up to rounding, ~1e-13 here) — or, rarely, another spring whose ratio is
     // the same up to rounding (1e-12).
+    // The last case has disordered thresholds (uniform on [0.5, 1.5]): the bounds use
+    // the largest 1/f_c, which uniform thresholds leave at 1.
     let (mut breaks, mut near_ties) = (0, 0);
-    for (side, lateral, porosity) in [
-        (40, LateralBoundary::Periodic, 0.1),
-        (40, LateralBoundary::Free, 0.3),
-        (64, LateralBoundary::Periodic, 0.05),
-        (96, LateralBoundary::Periodic, 0.2),
+    for (side, lateral, porosity, disordered) in [
+        (40, LateralBoundary::Periodic, 0.1, false),
+        (40, LateralBoundary::Free, 0.3, false),
+        (64, LateralBoundary::Periodic, 0.05, false),
+        (96, LateralBoundary::Periodic, 0.2, false),
+        (64, LateralBoundary::Periodic, 0.1, true),
     ] {
         let lattice = Arc::new(Lattice::square(side, side, lateral).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, porosity, 7, Pattern::Redrawn).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let thresholds = (0..lattice.spring_count())
+            .map(|_| {
+                if disordered {
+                    rng.random_range(0.5..1.5)
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let thresholds = Arc::new(Thresholds::from_values(thresholds).unwrap());
+        let ensemble = Ensemble::new(lattice, thresholds, porosity, 7, Pattern::Redrawn).unwrap();
         let create = || BackendKind::Cholesky.create(ensemble.system()).unwrap();
         let (seed, mut reference) = (0..)
             .map(|i| ensemble.sample_seed(i))
@@ -169,7 +183,9 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
                 .expect("the updating backend searches")
                 .most_loaded_spring(&network)
                 .unwrap();
-            let context = format!("L = {side} {lateral:?} Φ = {porosity}, break {breaks}");
+            let context = format!(
+                "L = {side} {lateral:?} Φ = {porosity} disordered {disordered}, break {breaks}"
+            );
             let spring = match (expected, found) {
                 (Some((s, r)), Some((t, q))) => {
                     assert!((r - q).abs() <= 1e-10 * r, "{context}: {r} vs {q}");
