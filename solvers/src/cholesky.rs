@@ -4,7 +4,7 @@
 //! `cholesky-refactor`, the baseline).
 
 use crate::search::Search;
-use crate::updown::{ROOT, SimplicialFactor, rank_one};
+use crate::updown::{ROOT, SimplicialFactor, children, elimination_tree, rank_one};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::perm::Perm;
@@ -387,27 +387,20 @@ fn postorder(symbolic: &SymbolicCholesky<usize>) -> Result<Perm<usize>, SolverEr
         ));
     };
     let n = simplicial.nrows();
-    let (col_ptr, row_idx) = (simplicial.col_ptr(), simplicial.row_idx());
-    let parent = |j: usize| (col_ptr[j + 1] > col_ptr[j] + 1).then(|| row_idx[col_ptr[j] + 1]);
-    // Children lists (in increasing order), then a depth-first walk from each root.
-    let mut first_child = vec![ROOT; n];
-    let mut next_sibling = vec![ROOT; n];
-    for j in (0..n).rev() {
-        if let Some(p) = parent(j) {
-            next_sibling[j] = first_child[p];
-            first_child[p] = j;
-        }
-    }
+    let parent = elimination_tree(simplicial.col_ptr(), simplicial.row_idx());
+    let (ptr, children) = children(&parent);
+    // A depth-first walk from each root: (node, its next child to visit).
     let mut order = Vec::with_capacity(n);
     let mut stack = Vec::new();
-    for root in (0..n).filter(|&j| parent(j).is_none()) {
-        stack.push((root, first_child[root]));
-        while let Some((node, child)) = stack.pop() {
-            if child == ROOT {
+    for root in (0..n).filter(|&j| parent[j] == ROOT) {
+        stack.push((root, ptr[root]));
+        while let Some((node, next)) = stack.pop() {
+            if next == ptr[node + 1] {
                 order.push(node);
             } else {
-                stack.push((node, next_sibling[child]));
-                stack.push((child, first_child[child]));
+                stack.push((node, next + 1));
+                let child = children[next as usize] as usize;
+                stack.push((child, ptr[child]));
             }
         }
     }
@@ -470,22 +463,26 @@ impl LinearBackend for SparseCholesky {
         if !self.factor_ready || state.since_refactor + modifications > REFRESH_AFTER_UPDATES {
             return self.factorise(network);
         }
-        let start = Instant::now();
         let searching = self.search.as_ref().is_some_and(Search::is_active);
         if searching && let Some(search) = &mut self.search {
+            let start = Instant::now();
             if let Some(first) = removal_start(&self.pattern, &state.position, removal) {
                 search.solve_path(&state.factor(), &self.factor, first);
             }
+            self.report.solve_time += start.elapsed();
             state.last = Some(search.lend_solution());
             state.search_forward = Some(search.lend_forward());
         }
+        let start = Instant::now();
         let applied = state.apply(&self.pattern, &mut self.factor, removal);
         if applied {
             self.report.updates += modifications;
             self.report.update_time += start.elapsed();
         }
         if searching && let Some(search) = &mut self.search {
-            search.take_forward_back(state.search_forward.take().unwrap_or_default());
+            if let Some(y) = state.search_forward.take() {
+                search.take_forward_back(y);
+            }
             search.give_back(state.last.take());
             if applied {
                 let start = Instant::now();
@@ -620,16 +617,7 @@ impl UpdateState {
         };
         let col_ptr = simplicial.col_ptr().to_vec();
         let row_idx = simplicial.row_idx();
-        // The elimination-tree parent of column j is its first off-diagonal row.
-        let parent = (0..n)
-            .map(|j| {
-                if col_ptr[j + 1] > col_ptr[j] + 1 {
-                    row_idx[col_ptr[j] + 1]
-                } else {
-                    ROOT
-                }
-            })
-            .collect();
+        let parent = elimination_tree(&col_ptr, row_idx);
         let position = match symbolic.perm() {
             Some(perm) => perm.arrays().1.to_vec(),
             None => (0..n).collect(),

@@ -22,7 +22,7 @@
 //! scan give. The forward solution `y = L⁻¹ b` changes only on the changed path, where
 //! the rank-1 update itself keeps it current (see [`crate::updown::rank_one`]).
 
-use crate::updown::{ROOT, SimplicialFactor};
+use crate::updown::{ROOT, SimplicialFactor, children, prefix_sums};
 use thermofrac_model::{Network, SpringId, SystemPattern};
 
 /// Relative margin, below the largest exact ratio, from which a bounded subtree is
@@ -102,25 +102,14 @@ impl Search {
     pub fn new(pattern: &SystemPattern, factor: &SimplicialFactor<'_>, position: &[usize]) -> Self {
         let n = factor.parent.len();
         let mut size = vec![1u32; n];
-        let mut child_count = vec![0u32; n + 1];
         for j in 0..n {
             let p = factor.parent[j];
             if p != ROOT {
                 debug_assert!(p > j && j + 1 >= size[j] as usize);
                 size[p] += size[j];
-                child_count[p + 1] += 1;
             }
         }
-        let child_ptr = prefix_sums(child_count);
-        let mut fill = child_ptr.clone();
-        let mut children = vec![0u32; child_ptr[n] as usize];
-        for j in 0..n {
-            let p = factor.parent[j];
-            if p != ROOT {
-                children[fill[p] as usize] = j as u32;
-                fill[p] += 1;
-            }
-        }
+        let (child_ptr, children) = children(factor.parent);
         let column = |d: Option<usize>| d.map_or(n, |d| position[d]);
         let springs: Vec<OwnedSpring> = (0..pattern.spring_count())
             .map(|s| {
@@ -584,11 +573,4 @@ fn gathered_dot(rows: &[u32], values: &[f64], x: &[f64]) -> f64 {
         .zip(value_chunks.remainder())
         .fold(0.0, |m, (&r, &l)| m + l * x[r as usize]);
     (sums[0] + sums[1]) + (sums[2] + sums[3]) + rest
-}
-
-fn prefix_sums(mut counts: Vec<u32>) -> Vec<u32> {
-    for k in 1..counts.len() {
-        counts[k] += counts[k - 1];
-    }
-    counts
 }

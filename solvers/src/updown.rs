@@ -16,6 +16,47 @@ pub struct SimplicialFactor<'a> {
 /// No parent: a root of the elimination tree.
 pub const ROOT: usize = usize::MAX;
 
+/// Elimination-tree parents of a simplicial pattern (diagonal first in each column):
+/// the parent of column `j` is its first off-diagonal row.
+pub fn elimination_tree(col_ptr: &[usize], row_idx: &[usize]) -> Vec<usize> {
+    (0..col_ptr.len() - 1)
+        .map(|j| {
+            if col_ptr[j + 1] > col_ptr[j] + 1 {
+                row_idx[col_ptr[j] + 1]
+            } else {
+                ROOT
+            }
+        })
+        .collect()
+}
+
+/// Running sums in place: counts per slot (shifted by one) become compressed-list
+/// pointers.
+pub fn prefix_sums(mut counts: Vec<u32>) -> Vec<u32> {
+    for k in 1..counts.len() {
+        counts[k] += counts[k - 1];
+    }
+    counts
+}
+
+/// The children of every elimination-tree node, in increasing order, as compressed
+/// lists: node `j`'s are `children[ptr[j]..ptr[j + 1]]`. Returns `(ptr, children)`.
+pub fn children(parent: &[usize]) -> (Vec<u32>, Vec<u32>) {
+    let n = parent.len();
+    let mut counts = vec![0u32; n + 1];
+    for &p in parent.iter().filter(|&&p| p != ROOT) {
+        counts[p + 1] += 1;
+    }
+    let ptr = prefix_sums(counts);
+    let mut fill = ptr.clone();
+    let mut children = vec![0u32; ptr[n] as usize];
+    for (j, &p) in parent.iter().enumerate().filter(|&(_, &p)| p != ROOT) {
+        children[fill[p] as usize] = j as u32;
+        fill[p] += 1;
+    }
+    (ptr, children)
+}
+
 /// Replaces `L` by the factor of `L Lᵀ + σ w wᵀ` (`σ = ±1`) in place. `w` is given by
 /// its nonzeros `(row, value)`, whose rows must lie on the elimination-tree path from
 /// the smallest one (true when `w wᵀ` fits in the pattern of `L Lᵀ`). `work` is a
