@@ -42,7 +42,8 @@ pub const SUPERNODAL_FACTOR_FROM: usize = 8192;
 /// From this many unknowns the updating backend finds quasi-static breaks with its own
 /// search (the `search` module) instead of a full solve and a scan. Measured on one
 /// core (whole `F_c` runs, Φ = 0.1): 1.4× slower at L = 16 (257 unknowns), equal at
-/// L = 32, 1.6× faster at 64, 1.1× at 256, 1.4× at 512.
+/// L = 32 (1025), faster from 64 up (1.3× at 64–128, 1.5–2.6× at 256, 2.6× at 512 in
+/// the bench report).
 pub const SEARCH_FROM: usize = 1024;
 
 /// Sparse `L Lᵀ` with an AMD ordering computed once. Runs sequentially (`Par::Seq`):
