@@ -235,7 +235,7 @@ mod tests {
                 "{bound} vs {}",
                 max_flow(&net)
             );
-            let pattern = Arc::new(thermofrac_model::system::SystemPattern::new(&lattice));
+            let pattern = Arc::new(thermofrac_model::system::SparsityPattern::new(&lattice));
             let backend = thermofrac_solvers::BackendKind::Cholesky
                 .create(&pattern)
                 .unwrap();

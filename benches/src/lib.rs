@@ -5,7 +5,7 @@ pub mod report;
 
 use std::sync::Arc;
 use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern, most_loaded_spring,
+    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -17,7 +17,8 @@ pub fn ensemble(side: usize) -> Ensemble {
     let lattice = Arc::new(
         Lattice::square(side, side, LateralBoundary::Periodic).expect("benchmark sizes are valid"),
     );
-    Ensemble::homogeneous(lattice, POROSITY, 2026, Pattern::Redrawn).expect("valid porosity")
+    Ensemble::homogeneous(lattice, POROSITY, 2026, PorosityEnsemble::Redrawn)
+        .expect("valid porosity")
 }
 
 /// The first spanning sample's seed.

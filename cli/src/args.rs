@@ -1,12 +1,23 @@
-//! Command-line arguments and their validation. Every bad value is reported by clap
-//! with the flag's name and the allowed range, and exit code 2.
+//! Command-line arguments. Values are checked by the model's parameter rules
+//! (`thermofrac_model::parameters`) and named choices parsed by the model's own enums;
+//! clap reports a bad value with the flag's name and the allowed range, exit code 2.
 
-use crate::sweep::execute::Shard;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
-use thermofrac_model::{Dynamics, LateralBoundary};
+use thermofrac_model::parameters::{self, POROSITY, POSITIVE, TEMPERATURE};
+use thermofrac_model::{Dynamics, LateralBoundary, Named, PorosityEnsemble};
 use thermofrac_solvers::BackendKind;
+use thermofrac_sweep::Shard;
+use thermofrac_sweep::export::ExportFormat;
+
+/// A clap parser for one of the model's named enums: its names are the possible values.
+fn named<T: Named + std::str::FromStr + Send + Sync + Clone>() -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(T::NAMES).map(|name| {
+        name.parse::<T>()
+            .unwrap_or_else(|_| unreachable!("clap admits only the listed names"))
+    })
+}
 
 /// Thermally activated fracture of porous spring networks (Guarino & Ciliberto).
 #[derive(Debug, Parser)]
@@ -56,8 +67,8 @@ pub enum SweepCommand {
         /// The sweep database.
         db: PathBuf,
         /// Output format (JSON holds the plan, the samples and the per-point summary).
-        #[arg(long, value_enum, default_value_t = ExportFormatArg::Csv)]
-        format: ExportFormatArg,
+        #[arg(long, value_parser = named::<ExportFormat>(), default_value_t = ExportFormat::Csv)]
+        format: ExportFormat,
         /// Write to this file instead of stdout.
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
@@ -118,15 +129,6 @@ pub struct SlurmArgs {
     pub out: Option<PathBuf>,
 }
 
-/// Export formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ExportFormatArg {
-    /// Comma-separated values with a header.
-    Csv,
-    /// One JSON document.
-    Json,
-}
-
 /// Output formats.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -136,75 +138,6 @@ pub enum Format {
     Json,
     /// A header and one row per sample.
     Csv,
-}
-
-/// Backends as named on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum BackendArg {
-    /// Picked from the problem size.
-    Auto,
-    /// Dense LU (reference; at most 4000 unknowns).
-    DenseLu,
-    /// Jacobi-preconditioned conjugate gradient.
-    Cg,
-    /// Conjugate gradient preconditioned by the last full Cholesky factor.
-    CgCholesky,
-    /// Sparse Cholesky with rank-1 updates.
-    Cholesky,
-    /// Sparse Cholesky refactored after every change (baseline).
-    CholeskyRefactor,
-}
-
-impl From<BackendArg> for BackendKind {
-    fn from(b: BackendArg) -> Self {
-        match b {
-            BackendArg::Auto => BackendKind::Auto,
-            BackendArg::DenseLu => BackendKind::DenseLu,
-            BackendArg::Cg => BackendKind::Cg,
-            BackendArg::CgCholesky => BackendKind::CgCholesky,
-            BackendArg::Cholesky => BackendKind::Cholesky,
-            BackendArg::CholeskyRefactor => BackendKind::CholeskyRefactor,
-        }
-    }
-}
-
-/// Lateral boundaries as named on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LateralArg {
-    /// Column Lx−1 joined to column 0.
-    Periodic,
-    /// No springs across the lateral edges.
-    Free,
-}
-
-impl From<LateralArg> for LateralBoundary {
-    fn from(l: LateralArg) -> Self {
-        match l {
-            LateralArg::Periodic => LateralBoundary::Periodic,
-            LateralArg::Free => LateralBoundary::Free,
-        }
-    }
-}
-
-/// Dynamics as named on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum DynamicsArg {
-    /// Exact event-driven sampling (fast).
-    Event,
-    /// One Gaussian per intact spring per step (literal).
-    Stepped,
-}
-
-impl From<DynamicsArg> for Dynamics {
-    fn from(d: DynamicsArg) -> Self {
-        match d {
-            DynamicsArg::Event => Dynamics::Event,
-            DynamicsArg::Stepped => Dynamics::Stepped,
-        }
-    }
 }
 
 /// Options shared by every simulation command.
@@ -221,11 +154,11 @@ pub struct Common {
     #[arg(long, value_name = "LY", value_parser = side, requires = "width")]
     pub height: Option<usize>,
     /// Porosity Φ: fraction of springs absent before loading, in [0, 1).
-    #[arg(long, value_name = "PHI", default_value_t = 0.0, value_parser = porosity)]
+    #[arg(long, value_name = "PHI", default_value_t = 0.0, value_parser = |s: &str| POROSITY.parse(s))]
     pub porosity: f64,
     /// Lateral boundary condition.
-    #[arg(long, value_enum, default_value_t = LateralArg::Periodic)]
-    pub lateral: LateralArg,
+    #[arg(long, value_parser = named::<LateralBoundary>(), default_value_t = LateralBoundary::Periodic)]
+    pub lateral: LateralBoundary,
     /// Number of samples (at least 1).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub samples: u64,
@@ -236,16 +169,20 @@ pub struct Common {
     #[arg(long, value_name = "SEED", conflicts_with = "samples")]
     pub sample_seed: Option<u64>,
     /// Linear-solver backend.
-    #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
-    pub backend: BackendArg,
+    #[arg(long, value_parser = named::<BackendKind>(), default_value_t = BackendKind::Auto)]
+    pub backend: BackendKind,
     /// Worker threads (samples run in parallel; default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1024))]
     pub threads: Option<u64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
-    /// One porosity pattern (drawn from --seed) for all samples; only the noise differs.
-    #[arg(long)]
+    /// Porosity ensemble: `redrawn` (a pattern per sample) or `fixed` (one pattern,
+    /// drawn from --seed, for all samples; only the noise differs).
+    #[arg(long, value_parser = named::<PorosityEnsemble>(), default_value_t = PorosityEnsemble::Redrawn)]
+    pub ensemble: PorosityEnsemble,
+    /// The same as `--ensemble fixed` (the older spelling).
+    #[arg(long, conflicts_with = "ensemble")]
     pub fixed_network: bool,
 }
 
@@ -260,7 +197,7 @@ pub struct FitArgs {
     #[arg(long, value_name = "FILE")]
     pub db: Option<PathBuf>,
     /// E_solid for E = (1 − 2Φ) E_solid when there is no modulus column (model units: 1).
-    #[arg(long, value_name = "E", value_parser = positive)]
+    #[arg(long, value_name = "E", value_parser = |s: &str| POSITIVE.parse(s))]
     pub solid_modulus: Option<f64>,
     /// F_c(Φ) when there is no strength column: log:A,B (A + B ln Φ) or exp:F0,NU (F0 e^(−NU Φ)).
     #[arg(long, value_name = "LAW")]
@@ -301,14 +238,15 @@ pub struct LifetimeArgs {
     #[command(flatten)]
     pub common: Common,
     /// Per-column force F0 (> 0).
-    #[arg(long, value_name = "F0", value_parser = positive)]
+    #[arg(long, value_name = "F0", value_parser = |s: &str| POSITIVE.parse(s))]
     pub force: f64,
     /// Temperature k_BT, the variance of the force noise (≥ 0).
-    #[arg(long, value_name = "KT", value_parser = non_negative)]
+    #[arg(long, value_name = "KT", value_parser = |s: &str| TEMPERATURE.parse(s))]
     pub kt: f64,
-    /// Dynamics.
-    #[arg(long, value_enum, default_value_t = DynamicsArg::Event)]
-    pub dynamics: DynamicsArg,
+    /// Dynamics: `event` (exact event-driven sampling) or `stepped` (one Gaussian per
+    /// intact spring per step).
+    #[arg(long, value_parser = named::<Dynamics>(), default_value_t = Dynamics::Event)]
+    pub dynamics: Dynamics,
     /// Censor samples still intact after N steps (default: 1000000 for stepped, no cap for event).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: Option<u64>,
@@ -317,66 +255,12 @@ pub struct LifetimeArgs {
     pub with_strength: bool,
 }
 
-/// Default step cap of the stepped dynamics (its cost is per step).
-pub const STEPPED_DEFAULT_MAX_STEPS: u64 = 1_000_000;
-
-fn finite(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("'{s}' is not a number"))?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(format!("{s} is not a finite number"))
-    }
-}
-
-fn porosity(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if (0.0..1.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!("{v} is outside the allowed range [0, 1)"))
-    }
-}
-
-fn positive(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("{v} is not allowed: it must be > 0"))
-    }
-}
-
-fn non_negative(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("{v} is not allowed: it must be ≥ 0"))
-    }
-}
-
 fn side(s: &str) -> Result<usize, String> {
     let v: usize = s
         .trim()
         .parse()
         .map_err(|_| format!("'{s}' is not a whole number"))?;
-    if v == 0 {
-        return Err(
-            "0 is not allowed: it must be at least 1 (at least 3 for a periodic lateral boundary)"
-                .into(),
-        );
-    }
-    if v > thermofrac_model::geometry::MAX_SIDE {
-        return Err(format!(
-            "{v} is too large: at most {}",
-            thermofrac_model::geometry::MAX_SIDE
-        ));
-    }
-    Ok(v)
+    parameters::check_side(v, 1)
 }
 
 impl Common {
@@ -396,31 +280,13 @@ impl Common {
             "--size"
         }
     }
-}
 
-impl Common {
-    /// The lateral boundary's name.
-    pub fn lateral_name(&self) -> &'static str {
-        self.lateral.name()
-    }
-}
-
-impl LateralArg {
-    /// The name used on the command line and in plans.
-    pub fn name(self) -> &'static str {
-        match self {
-            LateralArg::Periodic => "periodic",
-            LateralArg::Free => "free",
-        }
-    }
-}
-
-impl DynamicsArg {
-    /// The name used on the command line and in plans.
-    pub fn name(self) -> &'static str {
-        match self {
-            DynamicsArg::Event => "event",
-            DynamicsArg::Stepped => "stepped",
+    /// The porosity ensemble (`--fixed-network` is `--ensemble fixed`).
+    pub fn porosity_ensemble(&self) -> PorosityEnsemble {
+        if self.fixed_network {
+            PorosityEnsemble::Fixed
+        } else {
+            self.ensemble
         }
     }
 }

@@ -3,7 +3,6 @@
 //! figure written to a directory.
 
 use crate::args::{FitArgs, FitFormat};
-use crate::sweep::store::Store;
 use crate::{Failure, bad_input};
 use rusqlite::types::Value;
 use serde_json::json;
@@ -13,6 +12,7 @@ use std::path::{Path, PathBuf};
 use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::data::{Dataset, Defaults, RawRow, observations, read_csv};
 use thermofrac_analysis::lifetime::{LifetimeFits, ModelFit, Units, fit_lifetimes, porosities};
+use thermofrac_sweep::Store;
 
 /// Columns of a sweep's samples that feed the fit, under the names the fit reads.
 const SWEEP_COLUMNS: [(&str, &str); 4] = [

@@ -2,17 +2,15 @@
 
 mod args;
 mod fit;
-mod output;
-mod run;
 mod sweep;
 
-use args::{Cli, Command, Common, Format, STEPPED_DEFAULT_MAX_STEPS};
+use args::{Cli, Command, Common, Format};
 use clap::Parser;
 use serde_json::json;
 use std::process::ExitCode;
-use std::sync::Arc;
-use thermofrac_model::{Dynamics, Ensemble, Lattice, Pattern, ThermalLoad};
+use thermofrac_model::{Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
+use thermofrac_sweep::{Observable, ProgressLine, Runner, output, run_sample};
 
 /// A failure with its exit code: 2 for bad input, 1 for a failed computation.
 struct Failure {
@@ -45,38 +43,29 @@ fn execute(command: Command) -> Result<(), Failure> {
             }
             Ok(())
         }
-        Command::Modulus(common) => {
-            simulate("modulus", &common, run::Observable::Modulus, json!({}))
-        }
+        Command::Modulus(common) => simulate("modulus", &common, Observable::Modulus, json!({})),
         Command::Strength(args) => simulate(
             "strength",
             &args.common,
-            run::Observable::Strength {
+            Observable::Strength {
                 plastic_bound: args.plastic_bound,
             },
             json!({"plastic_bound": args.plastic_bound}),
         ),
         Command::Lifetime(args) => {
-            let dynamics: Dynamics = args.dynamics.into();
-            let max_steps = args.max_steps.or(match dynamics {
-                Dynamics::Stepped => Some(STEPPED_DEFAULT_MAX_STEPS),
-                Dynamics::Event => None,
-            });
-            let load = ThermalLoad {
-                force: args.force,
-                kt: args.kt,
-                max_steps: max_steps.map(|m| m as f64),
-            };
+            let thermal =
+                ThermalParameters::new(args.force, args.kt, args.dynamics, args.max_steps)
+                    .map_err(|e| invalid(&args.common, e))?;
             let extra = json!({
                 "force": args.force,
                 "kt": args.kt,
-                "dynamics": dynamics,
-                "max_steps": max_steps,
+                "dynamics": thermal.dynamics,
+                "max_steps": thermal.max_steps,
                 "with_strength": args.with_strength,
             });
-            let observable = run::Observable::Lifetime {
-                load,
-                dynamics,
+            let observable = Observable::Lifetime {
+                load: thermal.load,
+                dynamics: thermal.dynamics,
                 with_strength: args.with_strength,
             };
             simulate("lifetime", &args.common, observable, extra)
@@ -84,35 +73,43 @@ fn execute(command: Command) -> Result<(), Failure> {
     }
 }
 
+/// A refused parameter as the command line names it.
+fn invalid(common: &Common, e: ParameterError) -> Failure {
+    let flag = match e.field {
+        Field::Width => common.width_flag(),
+        Field::Height => "--height",
+        Field::Porosity => "--porosity",
+        Field::Force => "--force",
+        Field::Temperature => "--kt",
+        Field::MaxSteps => "--max-steps",
+    };
+    let context = match e.field {
+        Field::Width | Field::Height => format!(" ({} lateral boundary)", common.lateral),
+        _ => String::new(),
+    };
+    bad_input(format!("invalid value for {flag}: {}{context}", e.problem))
+}
+
 fn simulate(
     command: &str,
     common: &Common,
-    observable: run::Observable,
+    observable: Observable,
     extra: serde_json::Value,
 ) -> Result<(), Failure> {
     let (width, height) = common.dimensions();
-    let lattice = Lattice::square(width, height, common.lateral.into()).map_err(|e| {
-        let flag = if e.to_string().starts_with("Ly") {
-            "--height"
-        } else {
-            common.width_flag()
-        };
-        bad_input(format!(
-            "invalid value for {flag}: {e} ({} lateral boundary)",
-            common.lateral_name()
-        ))
-    })?;
-    let lattice = Arc::new(lattice);
-    let pattern = if common.fixed_network {
-        Pattern::Fixed
-    } else {
-        Pattern::Redrawn
-    };
-    let ensemble =
-        Ensemble::homogeneous(Arc::clone(&lattice), common.porosity, common.seed, pattern)
-            .map_err(|e| bad_input(format!("invalid value for --porosity: {e}")))?;
-    let requested: BackendKind = common.backend.into();
-    let backend = requested.resolve(ensemble.system().dofs());
+    let ensemble_kind = common.porosity_ensemble();
+    let scenario = Scenario::new(ScenarioSpec {
+        width,
+        height,
+        lateral: common.lateral,
+        porosity: common.porosity,
+        ensemble: ensemble_kind,
+    })
+    .map_err(|e| invalid(common, e))?;
+    let lattice = scenario.lattice();
+    let ensemble = scenario.ensemble(common.seed);
+    let requested = common.backend;
+    let backend = requested.concrete(ensemble.system().dofs());
     // Refuse a backend that cannot take this size before any work starts.
     backend
         .create(ensemble.system())
@@ -123,26 +120,31 @@ fn simulate(
             .map(|i| (i, ensemble.sample_seed(i)))
             .collect(),
     };
-    let threads = common.threads.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |t| t as usize,
-    );
-    let records =
-        run::run_samples(&ensemble, backend, observable, &samples, threads).map_err(|e| {
-            Failure {
-                code: 1,
-                message: e.to_string(),
-            }
-        })?;
+    let failed = |message: String| Failure { code: 1, message };
+    let runner =
+        Runner::new(common.threads.map(|t| t as usize)).map_err(|e| failed(e.to_string()))?;
+    let threads = runner.threads();
+    let records = runner
+        .run(
+            "samples",
+            &samples,
+            &ProgressLine::default(),
+            |&(index, seed), backends| {
+                backends.with(backend, &ensemble, |b| {
+                    run_sample(&ensemble, observable, index, seed, b)
+                })
+            },
+        )
+        .map_err(|e| failed(e.to_string()))?;
     let mut parameters = json!({
         "lattice": lattice.description(),
         "width": width,
         "height": height,
-        "lateral": common.lateral_name(),
+        "lateral": common.lateral.name(),
         "springs": lattice.spring_count(),
         "porosity": common.porosity,
         "absent_springs": thermofrac_model::porosity::absent_count(lattice.spring_count(), common.porosity).unwrap_or(0),
-        "ensemble": pattern,
+        "ensemble": ensemble_kind,
         "samples": samples.len(),
         "seed": common.seed,
         "sample_seed": common.sample_seed,

@@ -10,8 +10,7 @@ use rand_distr::{Exp1, StandardNormal};
 use serde::Serialize;
 
 /// Which dynamics to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Dynamics {
     /// Exact event-driven sampling: a cost per break instead of per step (default).
     #[default]
@@ -19,6 +18,11 @@ pub enum Dynamics {
     /// Literal: one Gaussian per intact spring per step.
     Stepped,
 }
+
+crate::named_enum!(Dynamics {
+    Event => "event",
+    Stepped => "stepped",
+});
 
 /// Load, temperature and limits of one thermal run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

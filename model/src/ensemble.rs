@@ -7,7 +7,7 @@ use crate::network::{Network, NetworkError};
 use crate::porosity::{PorosityError, check_porosity, draw_absent};
 use crate::rng::{Stream, sample_seed, stream_rng};
 use crate::solver::{LinearBackend, SolverError};
-use crate::system::SystemPattern;
+use crate::system::SparsityPattern;
 use crate::thresholds::Thresholds;
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
@@ -35,10 +35,10 @@ pub enum SampleError {
     Solver(#[from] SolverError),
 }
 
-/// Which porosity patterns an ensemble uses (MODEL.md, "Two ensembles").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Pattern {
+/// Which porosity patterns an ensemble uses (MODEL.md, "Two ensembles"): the
+/// porosity ensemble, not to be confused with the linear system's [`SparsityPattern`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PorosityEnsemble {
     /// Every sample draws its own porosity pattern from its sample seed.
     Redrawn,
     /// All samples share the pattern drawn from the master seed; only the noise
@@ -46,21 +46,16 @@ pub enum Pattern {
     Fixed,
 }
 
-impl Pattern {
-    /// The name in plans, stores and reports (`redrawn`, `fixed`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Pattern::Redrawn => "redrawn",
-            Pattern::Fixed => "fixed",
-        }
-    }
-}
+crate::named_enum!(PorosityEnsemble {
+    Redrawn => "redrawn",
+    Fixed => "fixed",
+});
 
 /// Samples of one lattice, porosity and threshold law.
 #[derive(Debug, Clone)]
 pub struct Ensemble {
     lattice: Arc<Lattice>,
-    pattern: Arc<SystemPattern>,
+    pattern: Arc<SparsityPattern>,
     thresholds: Arc<Thresholds>,
     porosity: f64,
     master_seed: u64,
@@ -68,16 +63,16 @@ pub struct Ensemble {
 }
 
 impl Ensemble {
-    /// An ensemble; with [`Pattern::Fixed`] the shared network is drawn here.
+    /// An ensemble; with [`PorosityEnsemble::Fixed`] the shared network is drawn here.
     pub fn new(
         lattice: Arc<Lattice>,
         thresholds: Arc<Thresholds>,
         porosity: f64,
         master_seed: u64,
-        pattern: Pattern,
+        pattern: PorosityEnsemble,
     ) -> Result<Self, EnsembleError> {
         check_porosity(porosity)?;
-        let system = Arc::new(SystemPattern::new(&lattice));
+        let system = Arc::new(SparsityPattern::new(&lattice));
         let mut ensemble = Self {
             lattice,
             pattern: system,
@@ -86,7 +81,7 @@ impl Ensemble {
             master_seed,
             fixed: None,
         };
-        if pattern == Pattern::Fixed {
+        if pattern == PorosityEnsemble::Fixed {
             ensemble.fixed = Some(ensemble.draw_network(master_seed)?);
         }
         Ok(ensemble)
@@ -97,7 +92,7 @@ impl Ensemble {
         lattice: Arc<Lattice>,
         porosity: f64,
         master_seed: u64,
-        pattern: Pattern,
+        pattern: PorosityEnsemble,
     ) -> Result<Self, EnsembleError> {
         let thresholds =
             Thresholds::homogeneous(lattice.spring_count(), 1.0).expect("1 is a valid threshold");
@@ -126,16 +121,16 @@ impl Ensemble {
     }
 
     /// The system pattern shared by all samples.
-    pub fn system(&self) -> &Arc<SystemPattern> {
+    pub fn system(&self) -> &Arc<SparsityPattern> {
         &self.pattern
     }
 
     /// Which pattern ensemble this is.
-    pub fn pattern(&self) -> Pattern {
+    pub fn pattern(&self) -> PorosityEnsemble {
         if self.fixed.is_some() {
-            Pattern::Fixed
+            PorosityEnsemble::Fixed
         } else {
-            Pattern::Redrawn
+            PorosityEnsemble::Redrawn
         }
     }
 

@@ -4,7 +4,7 @@
 use crate::geometry::SpringId;
 use crate::network::{Network, Removal};
 use crate::solver::{BackendReport, LinearBackend, SolverError};
-use crate::system::SystemPattern;
+use crate::system::SparsityPattern;
 use std::sync::Arc;
 
 /// A network, its backend, and the current equilibrium at a per-column force of 1
@@ -12,7 +12,7 @@ use std::sync::Arc;
 pub struct Equilibrium {
     network: Network,
     backend: Box<dyn LinearBackend>,
-    pattern: Arc<SystemPattern>,
+    pattern: Arc<SparsityPattern>,
     displacement: Vec<f64>,
     forces: Vec<f64>,
     /// False while the fields lag the network: inside a quasi-static run whose
@@ -26,7 +26,7 @@ impl Equilibrium {
     pub fn new(
         network: Network,
         mut backend: Box<dyn LinearBackend>,
-        pattern: Arc<SystemPattern>,
+        pattern: Arc<SparsityPattern>,
     ) -> Result<Self, SolverError> {
         backend.load(&network)?;
         let mut eq = Self {
@@ -37,11 +37,11 @@ impl Equilibrium {
             pattern,
             fields_current: false,
         };
-        eq.resolve()?;
+        eq.solve_again()?;
         Ok(eq)
     }
 
-    fn resolve(&mut self) -> Result<(), SolverError> {
+    fn solve_again(&mut self) -> Result<(), SolverError> {
         self.fields_current = true;
         if !self.network.is_spanning() {
             self.displacement.fill(0.0);
@@ -62,7 +62,7 @@ impl Equilibrium {
             if self.network.is_spanning() {
                 self.backend.remove(&self.network, &removal)?;
             }
-            self.resolve()?;
+            self.solve_again()?;
         }
         Ok(removal)
     }
@@ -83,23 +83,23 @@ impl Equilibrium {
             self.fields_current = false;
             Ok(())
         } else {
-            self.resolve()
+            self.solve_again()
         }
     }
 
-    /// The next quasi-static break (see [`crate::most_loaded_spring`]), from the
+    /// The next quasi-static break (see [`most_loaded_spring`]), from the
     /// current fields or from the backend's own search when they lag.
     pub(crate) fn next_quasi_static_break(
         &mut self,
     ) -> Result<Option<(SpringId, f64)>, SolverError> {
         if self.fields_current {
-            return Ok(crate::observables::most_loaded_spring(self));
+            return Ok(most_loaded_spring(self));
         }
         match self.backend.most_loaded_search() {
             Some(search) => search.most_loaded_spring(&self.network),
             None => {
-                self.resolve()?;
-                Ok(crate::observables::most_loaded_spring(self))
+                self.solve_again()?;
+                Ok(most_loaded_spring(self))
             }
         }
     }
@@ -109,7 +109,7 @@ impl Equilibrium {
         if self.fields_current {
             Ok(())
         } else {
-            self.resolve()
+            self.solve_again()
         }
     }
 
@@ -142,4 +142,38 @@ impl Equilibrium {
     pub fn backend_report(&self) -> BackendReport {
         self.backend.report()
     }
+}
+
+/// The spring with the largest `|f_s| / f_c,s` at unit load (lowest id on exact ties)
+/// and that ratio: the next to break quasi-statically. `None` once nothing carries force.
+pub fn most_loaded_spring(eq: &Equilibrium) -> Option<(SpringId, f64)> {
+    let thresholds = eq.network().thresholds().values();
+    let forces = eq.unit_forces();
+    let ratio = |f: f64, t: f64| f.abs() / t;
+    // The largest ratio over lanes of 8 (independent maxima the compiler can run as
+    // vectors; NaN ratios never win), then the first spring that has it.
+    let mut lanes = [0.0f64; 8];
+    let mut force_chunks = forces.chunks_exact(8);
+    let mut threshold_chunks = thresholds.chunks_exact(8);
+    for (f, t) in (&mut force_chunks).zip(&mut threshold_chunks) {
+        for k in 0..8 {
+            let r = ratio(f[k], t[k]);
+            lanes[k] = if r > lanes[k] { r } else { lanes[k] };
+        }
+    }
+    let rest = force_chunks
+        .remainder()
+        .iter()
+        .zip(threshold_chunks.remainder());
+    let worst = rest.fold(lanes.into_iter().fold(0.0, f64::max), |m, (&f, &t)| {
+        m.max(ratio(f, t))
+    });
+    if worst <= 0.0 {
+        return None;
+    }
+    let spring = forces
+        .iter()
+        .zip(thresholds)
+        .position(|(&f, &t)| ratio(f, t) == worst)?;
+    Some((spring, worst))
 }

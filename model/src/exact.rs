@@ -7,7 +7,7 @@ use crate::equilibrium::Equilibrium;
 use crate::geometry::Lattice;
 use crate::network::Network;
 use crate::solver::{LinearBackend, SolverError};
-use crate::system::SystemPattern;
+use crate::system::SparsityPattern;
 use crate::thresholds::Thresholds;
 use std::sync::Arc;
 
@@ -33,7 +33,7 @@ pub struct DefectResponse {
 /// periodic images at distance ~`L/2`).
 pub fn single_missing_spring(
     lattice: Arc<Lattice>,
-    make_backend: impl FnOnce(&Arc<SystemPattern>) -> Result<Box<dyn LinearBackend>, SolverError>,
+    make_backend: impl FnOnce(&Arc<SparsityPattern>) -> Result<Box<dyn LinearBackend>, SolverError>,
 ) -> Result<DefectResponse, SampleError> {
     let (width, height) = (lattice.width(), lattice.height());
     let (i, j) = (width / 2, height / 2);
@@ -46,7 +46,7 @@ pub fn single_missing_spring(
     );
     let network = Network::new(Arc::clone(&lattice), thresholds, &[spring(i, j)])
         .map_err(EnsembleError::from)?;
-    let pattern = Arc::new(SystemPattern::new(&lattice));
+    let pattern = Arc::new(SparsityPattern::new(&lattice));
     let backend = make_backend(&pattern)?;
     let eq = Equilibrium::new(network, backend, pattern)?;
     let u = eq.unit_displacement();

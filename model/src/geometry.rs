@@ -46,8 +46,7 @@ pub struct Spring {
 }
 
 /// Lateral boundary condition of the square lattice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum LateralBoundary {
     /// Column `Lx−1` is joined to column `0` (the default).
     #[default]
@@ -55,6 +54,11 @@ pub enum LateralBoundary {
     /// No springs across the lateral edges.
     Free,
 }
+
+crate::named_enum!(LateralBoundary {
+    Periodic => "periodic",
+    Free => "free",
+});
 
 /// Why a geometry was rejected.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]

@@ -12,9 +12,11 @@ pub mod ensemble;
 pub mod equilibrium;
 pub mod exact;
 pub mod geometry;
+pub mod names;
 pub mod network;
 pub mod normal;
 pub mod observables;
+pub mod parameters;
 pub mod porosity;
 pub mod rng;
 pub mod solver;
@@ -23,11 +25,16 @@ pub mod system;
 pub mod thresholds;
 
 pub use dynamics::{Dynamics, EventCandidates, Fate, Lifetime, ThermalLoad, run_lifetime};
-pub use ensemble::{Ensemble, EnsembleError, Pattern, SampleError};
-pub use equilibrium::Equilibrium;
+pub use ensemble::{Ensemble, EnsembleError, PorosityEnsemble, SampleError};
+pub use equilibrium::{Equilibrium, most_loaded_spring};
 pub use geometry::{LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
+pub use names::{Named, UnknownName};
 pub use network::{Network, Removal};
-pub use observables::{Strength, critical_force, most_loaded_spring, young_modulus};
+pub use observables::{Strength, critical_force, young_modulus};
+pub use parameters::{
+    Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters, force_at_reduced_load,
+    reduced_load,
+};
 pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError};
-pub use system::SystemPattern;
+pub use system::SparsityPattern;
 pub use thresholds::Thresholds;

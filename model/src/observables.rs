@@ -1,7 +1,6 @@
 //! Static observables: Young modulus and the quasi-static critical force.
 
 use crate::equilibrium::Equilibrium;
-use crate::geometry::SpringId;
 use crate::solver::SolverError;
 use serde::Serialize;
 
@@ -23,40 +22,6 @@ pub struct Strength {
     pub modulus: f64,
     /// Springs broken, one at a time, until rupture.
     pub breaks_to_rupture: usize,
-}
-
-/// The spring with the largest `|f_s| / f_c,s` at unit load (lowest id on exact ties)
-/// and that ratio: the next to break quasi-statically. `None` once nothing carries force.
-pub fn most_loaded_spring(eq: &Equilibrium) -> Option<(SpringId, f64)> {
-    let thresholds = eq.network().thresholds().values();
-    let forces = eq.unit_forces();
-    let ratio = |f: f64, t: f64| f.abs() / t;
-    // The largest ratio over lanes of 8 (independent maxima the compiler can run as
-    // vectors; NaN ratios never win), then the first spring that has it.
-    let mut lanes = [0.0f64; 8];
-    let mut force_chunks = forces.chunks_exact(8);
-    let mut threshold_chunks = thresholds.chunks_exact(8);
-    for (f, t) in (&mut force_chunks).zip(&mut threshold_chunks) {
-        for k in 0..8 {
-            let r = ratio(f[k], t[k]);
-            lanes[k] = if r > lanes[k] { r } else { lanes[k] };
-        }
-    }
-    let rest = force_chunks
-        .remainder()
-        .iter()
-        .zip(threshold_chunks.remainder());
-    let worst = rest.fold(lanes.into_iter().fold(0.0, f64::max), |m, (&f, &t)| {
-        m.max(ratio(f, t))
-    });
-    if worst <= 0.0 {
-        return None;
-    }
-    let spring = forces
-        .iter()
-        .zip(thresholds)
-        .position(|(&f, &t)| ratio(f, t) == worst)?;
-    Some((spring, worst))
 }
 
 /// The quasi-static algorithm of MODEL.md: at unit load the spring with the largest

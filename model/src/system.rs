@@ -12,7 +12,7 @@ use crate::network::Network;
 /// Symmetric sparsity pattern (both triangles, compressed columns with sorted rows)
 /// of the stiffness matrix, and where each spring's entries live in it.
 #[derive(Debug, Clone)]
-pub struct SystemPattern {
+pub struct SparsityPattern {
     dofs: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
@@ -25,13 +25,13 @@ pub struct SystemPattern {
     spring_ends: Vec<[usize; 2]>,
 }
 
-/// Marks a missing slot in [`SystemPattern`] spring entries.
+/// Marks a missing slot in [`SparsityPattern`] spring entries.
 const NO_SLOT: usize = usize::MAX;
 
-/// The bottom bar in [`SystemPattern`] spring ends: not a dof (its displacement is 0).
+/// The bottom bar in [`SparsityPattern`] spring ends: not a dof (its displacement is 0).
 const BOTTOM_BAR: usize = usize::MAX;
 
-impl SystemPattern {
+impl SparsityPattern {
     /// The pattern of a lattice.
     pub fn new(lattice: &Lattice) -> Self {
         let n = lattice.node_count();

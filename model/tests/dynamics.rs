@@ -7,7 +7,7 @@ use std::sync::Arc;
 use thermofrac_model::normal::ln_upper_tail;
 use thermofrac_model::stats::{Summary, ks_two_sample};
 use thermofrac_model::{
-    Dynamics, Ensemble, Fate, LateralBoundary, Lattice, Pattern, ThermalLoad, run_lifetime,
+    Dynamics, Ensemble, Fate, LateralBoundary, Lattice, PorosityEnsemble, ThermalLoad, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -47,7 +47,7 @@ fn single_column_lifetime_is_geometric() {
     let kt = 0.01;
     let sigma = f64::sqrt(kt);
     let lattice = Arc::new(Lattice::square(1, height, LateralBoundary::Free).unwrap());
-    let ensemble = Ensemble::homogeneous(lattice, 0.0, 11, Pattern::Redrawn).unwrap();
+    let ensemble = Ensemble::homogeneous(lattice, 0.0, 11, PorosityEnsemble::Redrawn).unwrap();
     for force in [0.75, 0.68] {
         let p =
             ln_upper_tail((1.0 - force) / sigma).exp() + ln_upper_tail((1.0 + force) / sigma).exp();
@@ -95,8 +95,9 @@ fn stepped_and_event_dynamics_agree_in_distribution() {
         max_steps: None,
     };
     let n = 500;
-    let stepped = Ensemble::homogeneous(Arc::clone(&lattice), 0.1, 1, Pattern::Redrawn).unwrap();
-    let event = Ensemble::homogeneous(lattice, 0.1, 2, Pattern::Redrawn).unwrap();
+    let stepped =
+        Ensemble::homogeneous(Arc::clone(&lattice), 0.1, 1, PorosityEnsemble::Redrawn).unwrap();
+    let event = Ensemble::homogeneous(lattice, 0.1, 2, PorosityEnsemble::Redrawn).unwrap();
     let a = lifetimes(&stepped, n, load, Dynamics::Stepped);
     let b = lifetimes(&event, n, load, Dynamics::Event);
     let ks = ks_two_sample(&a, &b);
@@ -125,7 +126,7 @@ fn stepped_and_event_dynamics_agree_in_distribution() {
 #[test]
 fn zero_temperature_is_deterministic() {
     let lattice = Arc::new(Lattice::square(6, 6, LateralBoundary::Periodic).unwrap());
-    let ensemble = Ensemble::homogeneous(lattice, 0.0, 0, Pattern::Redrawn).unwrap();
+    let ensemble = Ensemble::homogeneous(lattice, 0.0, 0, PorosityEnsemble::Redrawn).unwrap();
     let below = ThermalLoad {
         force: 0.99,
         kt: 0.0,
@@ -157,7 +158,7 @@ fn event_dynamics_reaches_astronomical_lifetimes() {
     // k_BT = 1e-4 at F0 = 0.5: p per spring ≈ Q(50) ≈ 1e-545, far below f64's range;
     // the event dynamics must give a finite ln τ near −ln(N p) without overflow.
     let lattice = Arc::new(Lattice::square(4, 4, LateralBoundary::Periodic).unwrap());
-    let ensemble = Ensemble::homogeneous(lattice, 0.0, 5, Pattern::Redrawn).unwrap();
+    let ensemble = Ensemble::homogeneous(lattice, 0.0, 5, PorosityEnsemble::Redrawn).unwrap();
     let (mut eq, mut noise) = first_sample(&ensemble);
     let load = ThermalLoad {
         force: 0.5,

@@ -6,7 +6,7 @@ use sprs::CsMat;
 use std::sync::Arc;
 use std::time::Instant;
 use thermofrac_model::{
-    BackendReport, LinearBackend, Network, Removal, SolverError, SystemPattern,
+    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern,
 };
 
 /// Refactor the `cg-cholesky` preconditioner once a solve needs more iterations than
@@ -30,7 +30,7 @@ enum Preconditioner {
 /// above its tolerance.
 pub struct ConjugateGradient {
     name: &'static str,
-    pattern: Arc<SystemPattern>,
+    pattern: Arc<SparsityPattern>,
     matrix: CsMat<f64>,
     preconditioner: Preconditioner,
     previous: Vec<f64>,
@@ -44,12 +44,12 @@ pub const CG_TOLERANCE: f64 = 1e-10;
 
 impl ConjugateGradient {
     /// A Jacobi-preconditioned CG backend (`cg`) with the default tolerance.
-    pub fn new(pattern: Arc<SystemPattern>) -> Self {
+    pub fn new(pattern: Arc<SparsityPattern>) -> Self {
         Self::with_tolerance(pattern, CG_TOLERANCE)
     }
 
     /// A Jacobi-preconditioned CG backend with relative-residual tolerance `tolerance`.
-    pub fn with_tolerance(pattern: Arc<SystemPattern>, tolerance: f64) -> Self {
+    pub fn with_tolerance(pattern: Arc<SparsityPattern>, tolerance: f64) -> Self {
         let n = pattern.dofs();
         Self::build(
             "cg",
@@ -62,7 +62,7 @@ impl ConjugateGradient {
     /// CG preconditioned by the last full Cholesky factor (`cg-cholesky`): after `k`
     /// removals since the factor it converges in about `k + 1` iterations; the factor
     /// is refreshed when a solve needs more than `PRECONDITIONER_REFRESH_ITERATIONS` (16).
-    pub fn with_last_factor(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
+    pub fn with_last_factor(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
         let factor = Box::new(SparseCholesky::refactoring(Arc::clone(&pattern))?);
         Ok(Self::build(
             "cg-cholesky",
@@ -77,7 +77,7 @@ impl ConjugateGradient {
 
     fn build(
         name: &'static str,
-        pattern: Arc<SystemPattern>,
+        pattern: Arc<SparsityPattern>,
         preconditioner: Preconditioner,
         tolerance: f64,
     ) -> Self {

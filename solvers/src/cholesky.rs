@@ -19,8 +19,8 @@ use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
 use std::time::Instant;
 use thermofrac_model::{
-    BackendReport, LinearBackend, MostLoadedSearch, Network, Removal, SolverError, SpringId,
-    SystemPattern,
+    BackendReport, LinearBackend, MostLoadedSearch, Network, Removal, SolverError, SparsityPattern,
+    SpringId,
 };
 
 /// Refactor from scratch after this many rank-1 modifications, bounding the rounding
@@ -54,7 +54,7 @@ pub struct SparseCholesky {
     updates: Option<UpdateState>,
     /// The search for the next quasi-static break, when updating.
     search: Option<Search>,
-    pattern: Arc<SystemPattern>,
+    pattern: Arc<SparsityPattern>,
     lower: SymbolicSparseColMat<usize>,
     /// For each lower-triangle entry, its slot in the full pattern's values.
     lower_source: Vec<usize>,
@@ -132,17 +132,17 @@ fn faer_error(reason: impl std::fmt::Debug) -> SolverError {
 impl SparseCholesky {
     /// The updating backend (`cholesky`): a simplicial factor modified by rank-1
     /// updates and downdates as springs break.
-    pub fn new(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
+    pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
         Self::build(pattern, true)
     }
 
     /// The baseline (`cholesky-refactor`): faer picks simplicial or supernodal, and
     /// every change refactors the numeric values on the fixed pattern.
-    pub fn refactoring(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
+    pub fn refactoring(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
         Self::build(pattern, false)
     }
 
-    fn build(pattern: Arc<SystemPattern>, updating: bool) -> Result<Self, SolverError> {
+    fn build(pattern: Arc<SparsityPattern>, updating: bool) -> Result<Self, SolverError> {
         let start = Instant::now();
         let n = pattern.dofs();
         let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
@@ -587,7 +587,11 @@ impl MostLoadedSearch for SparseCholesky {
 
 /// The first column (in the factor's order) that a removal's rank-1 changes touch:
 /// where their elimination-tree path starts.
-fn removal_start(pattern: &SystemPattern, position: &[usize], removal: &Removal) -> Option<usize> {
+fn removal_start(
+    pattern: &SparsityPattern,
+    position: &[usize],
+    removal: &Removal,
+) -> Option<usize> {
     let springs = removal.deactivated_springs.iter().flat_map(|&s| {
         let (a, b) = pattern.spring_dofs(s);
         [a, b]
@@ -777,7 +781,7 @@ impl UpdateState {
     /// Grounds the detached nodes (+e_d e_dᵀ) first, then removes every deactivated
     /// spring (−w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
     /// definite, because each cluster keeps a grounded node.
-    fn apply(&mut self, pattern: &SystemPattern, values: &mut [f64], removal: &Removal) -> bool {
+    fn apply(&mut self, pattern: &SparsityPattern, values: &mut [f64], removal: &Removal) -> bool {
         let alone = removal.detached_nodes.len() + removal.deactivated_springs.len() == 1;
         for &d in &removal.detached_nodes {
             let ground = Change {
@@ -814,14 +818,14 @@ impl UpdateState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use thermofrac_model::{Ensemble, LateralBoundary, Lattice, Pattern};
+    use thermofrac_model::{Ensemble, LateralBoundary, Lattice, PorosityEnsemble};
 
     #[test]
     fn supernodal_route_gives_the_simplicial_factor() {
         // 96 × 96 + the bar: above SUPERNODAL_FACTOR_FROM, so `new` factors through the
         // supernodal blocks; the same backend without them factors directly.
         let lattice = Arc::new(Lattice::square(96, 96, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.2, 5, Pattern::Redrawn).unwrap();
+        let ensemble = Ensemble::homogeneous(lattice, 0.2, 5, PorosityEnsemble::Redrawn).unwrap();
         let network = (0..)
             .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
             .find(|n| n.is_spanning())
@@ -852,7 +856,7 @@ mod tests {
         // under a third of the factor's columns per break (a search that solved
         // everything would give the same answer: this shows that it searches).
         let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.1, 3, Pattern::Redrawn).unwrap();
+        let ensemble = Ensemble::homogeneous(lattice, 0.1, 3, PorosityEnsemble::Redrawn).unwrap();
         let seed = ensemble.sample_seed(0);
         let mut network = ensemble.network(seed).unwrap();
         assert!(network.is_spanning());
@@ -919,7 +923,8 @@ mod tests {
             let thresholds =
                 Arc::new(thermofrac_model::Thresholds::from_values(thresholds).unwrap());
             let ensemble =
-                Ensemble::new(lattice, thresholds, porosity, 11, Pattern::Redrawn).unwrap();
+                Ensemble::new(lattice, thresholds, porosity, 11, PorosityEnsemble::Redrawn)
+                    .unwrap();
             let system = ensemble.system();
             let (seed, mut reference) = (0..)
                 .map(|i| ensemble.sample_seed(i))
@@ -1043,7 +1048,7 @@ mod tests {
     #[test]
     fn a_network_loaded_again_gets_its_factor_back() {
         let lattice = Arc::new(Lattice::square(20, 20, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.1, 9, Pattern::Redrawn).unwrap();
+        let ensemble = Ensemble::homogeneous(lattice, 0.1, 9, PorosityEnsemble::Redrawn).unwrap();
         let mut spanning = (0..)
             .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
             .filter(|n| n.is_spanning());

@@ -5,7 +5,7 @@ use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 use std::time::Instant;
 use thermofrac_model::{
-    BackendReport, LinearBackend, Network, Removal, SolverError, SystemPattern,
+    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern,
 };
 
 /// Largest system the dense backend accepts: a 4000² matrix is 128 MB and one LU about
@@ -23,7 +23,7 @@ const MIN_DENOMINATOR: f64 = 1e-8;
 /// nalgebra dense LU inverted once per load; every break modifies the inverse by
 /// Sherman–Morrison in `O(n²)` instead of refactoring in `O(n³)`.
 pub struct DenseLu {
-    pattern: Arc<SystemPattern>,
+    pattern: Arc<SparsityPattern>,
     values: Vec<f64>,
     inverse: Option<DMatrix<f64>>,
     since_refresh: usize,
@@ -39,7 +39,7 @@ fn singular() -> SolverError {
 
 impl DenseLu {
     /// A dense backend for this pattern, or [`SolverError::TooLarge`].
-    pub fn new(pattern: Arc<SystemPattern>) -> Result<Self, SolverError> {
+    pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
         if pattern.dofs() > DENSE_LIMIT {
             return Err(SolverError::TooLarge {
                 backend: "dense-lu",

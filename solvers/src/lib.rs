@@ -16,7 +16,7 @@
 //! - [`SparseCholesky::refactoring`] (`cholesky-refactor`): the same analysis, with a
 //!   numeric refactorisation on the fixed pattern after every change — the baseline.
 //!
-//! [`BackendKind::Auto`] picks one from the problem size (see [`BackendKind::resolve`]).
+//! [`BackendKind::Auto`] picks one from the problem size (see [`BackendKind::concrete`]).
 
 mod cg;
 mod cholesky;
@@ -29,13 +29,13 @@ pub use cholesky::SparseCholesky;
 pub use dense::{DENSE_LIMIT, DenseLu};
 
 use std::sync::Arc;
-use thermofrac_model::{LinearBackend, SolverError, SystemPattern};
+use thermofrac_model::{LinearBackend, SolverError, SparsityPattern};
 
 /// The backends a user can choose.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum BackendKind {
     /// Chosen from the problem size.
+    #[default]
     Auto,
     /// Dense LU (nalgebra).
     DenseLu,
@@ -49,6 +49,15 @@ pub enum BackendKind {
     CholeskyRefactor,
 }
 
+thermofrac_model::named_enum!(BackendKind {
+    Auto => "auto",
+    DenseLu => "dense-lu",
+    Cg => "cg",
+    CgCholesky => "cg-cholesky",
+    Cholesky => "cholesky",
+    CholeskyRefactor => "cholesky-refactor",
+});
+
 impl BackendKind {
     /// Every concrete backend.
     pub const CONCRETE: [BackendKind; 5] = [
@@ -58,18 +67,6 @@ impl BackendKind {
         BackendKind::Cholesky,
         BackendKind::CholeskyRefactor,
     ];
-
-    /// The name used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            BackendKind::Auto => "auto",
-            BackendKind::DenseLu => "dense-lu",
-            BackendKind::Cg => "cg",
-            BackendKind::CgCholesky => "cg-cholesky",
-            BackendKind::Cholesky => "cholesky",
-            BackendKind::CholeskyRefactor => "cholesky-refactor",
-        }
-    }
 
     /// One-line description.
     pub fn description(self) -> &'static str {
@@ -97,7 +94,7 @@ impl BackendKind {
     /// on one thread, it beat `dense-lu` by 1.9× at 37 unknowns (L = 6), 6× at 101,
     /// 25× at 197 and 70× at 401, and `cg` by 3–4× at L = 50–64. The size argument
     /// is the seam for a rule with crossovers once a backend wins somewhere.
-    pub fn resolve(self, _unknowns: usize) -> BackendKind {
+    pub fn concrete(self, _unknowns: usize) -> BackendKind {
         match self {
             BackendKind::Auto => BackendKind::Cholesky,
             other => other,
@@ -108,9 +105,9 @@ impl BackendKind {
     /// handle.
     pub fn create(
         self,
-        pattern: &Arc<SystemPattern>,
+        pattern: &Arc<SparsityPattern>,
     ) -> Result<Box<dyn LinearBackend>, SolverError> {
-        Ok(match self.resolve(pattern.dofs()) {
+        Ok(match self.concrete(pattern.dofs()) {
             BackendKind::DenseLu => Box::new(DenseLu::new(Arc::clone(pattern))?),
             BackendKind::Cg => Box::new(ConjugateGradient::new(Arc::clone(pattern))),
             BackendKind::CgCholesky => {

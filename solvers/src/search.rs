@@ -23,7 +23,7 @@
 //! the rank-1 update itself keeps it current (see [`crate::updown::rank_one`]).
 
 use crate::updown::{ROOT, SimplicialFactor, children, prefix_sums};
-use thermofrac_model::{Network, SpringId, SystemPattern};
+use thermofrac_model::{Network, SparsityPattern, SpringId};
 
 /// Relative margin, below the largest exact ratio, from which a bounded subtree is
 /// solved after all: far above the rounding of the solves (about `1e-13` of the
@@ -99,7 +99,11 @@ pub struct Search {
 
 impl Search {
     /// The static part for a factor in postorder; `position[d]` is dof `d`'s column.
-    pub fn new(pattern: &SystemPattern, factor: &SimplicialFactor<'_>, position: &[usize]) -> Self {
+    pub fn new(
+        pattern: &SparsityPattern,
+        factor: &SimplicialFactor<'_>,
+        position: &[usize],
+    ) -> Self {
         let n = factor.parent.len();
         let mut size = vec![1u32; n];
         for j in 0..n {

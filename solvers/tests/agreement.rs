@@ -5,7 +5,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern, Thresholds, most_loaded_spring,
+    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, Thresholds,
+    most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -74,9 +75,13 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
     for lateral in [LateralBoundary::Periodic, LateralBoundary::Free] {
         let lattice = Arc::new(Lattice::square(16, 16, lateral).unwrap());
         for porosity in [0.1, 0.3, 0.45] {
-            let ensemble =
-                Ensemble::homogeneous(Arc::clone(&lattice), porosity, 42, Pattern::Redrawn)
-                    .unwrap();
+            let ensemble = Ensemble::homogeneous(
+                Arc::clone(&lattice),
+                porosity,
+                42,
+                PorosityEnsemble::Redrawn,
+            )
+            .unwrap();
             let mut checked = 0;
             for index in 0..40 {
                 let seed = ensemble.sample_seed(index);
@@ -126,14 +131,14 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
 #[test]
 fn dense_backend_refuses_large_systems() {
     let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());
-    let ensemble = Ensemble::homogeneous(lattice, 0.0, 0, Pattern::Redrawn).unwrap();
+    let ensemble = Ensemble::homogeneous(lattice, 0.0, 0, PorosityEnsemble::Redrawn).unwrap();
     let err = BackendKind::DenseLu
         .create(ensemble.system())
         .err()
         .unwrap();
     assert!(err.to_string().contains("4097 unknowns"), "{err}");
-    assert_eq!(BackendKind::Auto.resolve(4097), BackendKind::Cholesky);
-    assert_eq!(BackendKind::Auto.resolve(37), BackendKind::Cholesky);
+    assert_eq!(BackendKind::Auto.concrete(4097), BackendKind::Cholesky);
+    assert_eq!(BackendKind::Auto.concrete(37), BackendKind::Cholesky);
 }
 
 #[test]
@@ -166,7 +171,8 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
             })
             .collect();
         let thresholds = Arc::new(Thresholds::from_values(thresholds).unwrap());
-        let ensemble = Ensemble::new(lattice, thresholds, porosity, 7, Pattern::Redrawn).unwrap();
+        let ensemble =
+            Ensemble::new(lattice, thresholds, porosity, 7, PorosityEnsemble::Redrawn).unwrap();
         let create = || BackendKind::Cholesky.create(ensemble.system()).unwrap();
         let (seed, mut reference) = (0..)
             .map(|i| ensemble.sample_seed(i))

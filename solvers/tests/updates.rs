@@ -5,7 +5,9 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
-use thermofrac_model::{BackendReport, Ensemble, Equilibrium, LateralBoundary, Lattice, Pattern};
+use thermofrac_model::{
+    BackendReport, Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble,
+};
 use thermofrac_solvers::BackendKind;
 
 /// Removes up to `limit` random intact springs (mostly one at a time, sometimes three
@@ -14,7 +16,8 @@ use thermofrac_solvers::BackendKind;
 /// the worst relative force error and the backend's report.
 fn drift(kind: BackendKind, side: usize, limit: usize) -> (usize, f64, BackendReport) {
     let lattice = Arc::new(Lattice::square(side, side, LateralBoundary::Periodic).unwrap());
-    let ensemble = Ensemble::homogeneous(Arc::clone(&lattice), 0.05, 3, Pattern::Redrawn).unwrap();
+    let ensemble =
+        Ensemble::homogeneous(Arc::clone(&lattice), 0.05, 3, PorosityEnsemble::Redrawn).unwrap();
     let seed = ensemble.sample_seed(0);
     let mut updated = ensemble
         .equilibrium(seed, kind.create(ensemble.system()).unwrap())

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use std::sync::Arc;
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
-    Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, Pattern, Strength,
+    Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, PorosityEnsemble, Strength,
     ThermalLoad, Thresholds, critical_force, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
@@ -83,7 +83,7 @@ pub fn ensemble(
     lattice: &Arc<Lattice>,
     porosity: f64,
     seed: u64,
-    pattern: Pattern,
+    pattern: PorosityEnsemble,
 ) -> Result<Arc<Ensemble>, ValidationError> {
     Ensemble::homogeneous(Arc::clone(lattice), porosity, seed, pattern)
         .map(Arc::new)
@@ -100,7 +100,14 @@ pub fn ensembles(
     porosities
         .into_iter()
         .enumerate()
-        .map(|(k, p)| ensemble(lattice, p, sample_seed(seed, k as u64), Pattern::Redrawn))
+        .map(|(k, p)| {
+            ensemble(
+                lattice,
+                p,
+                sample_seed(seed, k as u64),
+                PorosityEnsemble::Redrawn,
+            )
+        })
         .collect()
 }
 
@@ -117,7 +124,7 @@ pub fn uniform_threshold_ensemble(
         Arc::new(thresholds),
         0.0,
         seed,
-        Pattern::Fixed,
+        PorosityEnsemble::Fixed,
     )
     .map(Arc::new)
     .map_err(|e| ValidationError::Setup(e.to_string()))

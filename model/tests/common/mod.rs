@@ -2,7 +2,9 @@
 #![allow(dead_code, missing_docs)]
 
 use std::sync::Arc;
-use thermofrac_model::{Equilibrium, LateralBoundary, Lattice, Network, SystemPattern, Thresholds};
+use thermofrac_model::{
+    Equilibrium, LateralBoundary, Lattice, Network, SparsityPattern, Thresholds,
+};
 use thermofrac_solvers::BackendKind;
 
 /// A homogeneous (`f_c = 1`) network with the given absent springs.
@@ -13,7 +15,7 @@ pub fn network(lattice: &Arc<Lattice>, absent: &[usize]) -> Network {
 
 /// The equilibrium of `network` with a backend of this kind.
 pub fn equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
-    let pattern = Arc::new(SystemPattern::new(network.lattice()));
+    let pattern = Arc::new(SparsityPattern::new(network.lattice()));
     let backend = kind.create(&pattern).unwrap();
     Equilibrium::new(network, backend, pattern).unwrap()
 }
@@ -28,7 +30,7 @@ pub const EXACT_CG_TOLERANCE: f64 = 1e-14;
 
 /// The equilibrium with a concrete backend; CG at [`EXACT_CG_TOLERANCE`].
 pub fn exact_equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
-    let pattern = Arc::new(SystemPattern::new(network.lattice()));
+    let pattern = Arc::new(SparsityPattern::new(network.lattice()));
     let backend: Box<dyn thermofrac_model::LinearBackend> = match kind {
         BackendKind::Cg => Box::new(thermofrac_solvers::ConjugateGradient::with_tolerance(
             Arc::clone(&pattern),

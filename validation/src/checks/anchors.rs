@@ -14,8 +14,8 @@ use thermofrac_model::exact::{
 };
 use thermofrac_model::stats::{Summary, ks_two_sample};
 use thermofrac_model::{
-    Dynamics, Equilibrium, LinearBackend, Network, Pattern, SolverError, SystemPattern, Thresholds,
-    critical_force, young_modulus,
+    Dynamics, Equilibrium, LinearBackend, Network, PorosityEnsemble, SolverError, SparsityPattern,
+    Thresholds, critical_force, young_modulus,
 };
 use thermofrac_solvers::{BackendKind, ConjugateGradient};
 
@@ -36,7 +36,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
 
 fn exact_backend(
     kind: BackendKind,
-    pattern: &Arc<SystemPattern>,
+    pattern: &Arc<SparsityPattern>,
 ) -> Result<Box<dyn LinearBackend>, SolverError> {
     match kind {
         BackendKind::Cg => Ok(Box::new(ConjugateGradient::with_tolerance(
@@ -52,7 +52,7 @@ fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
     let mut tried = Vec::new();
     for side in [16, profile.elastic_side] {
         let lattice = sampling::square(side)?;
-        let pattern = Arc::new(SystemPattern::new(&lattice));
+        let pattern = Arc::new(SparsityPattern::new(&lattice));
         for kind in BackendKind::CONCRETE {
             let backend = match exact_backend(kind, &pattern) {
                 Ok(b) => b,
@@ -173,7 +173,7 @@ fn dynamics(
 ) -> Result<(crate::CheckResult, Figure), ValidationError> {
     let (side, porosity, kt, target) = (16, 0.1, 0.02, 1.0);
     let lattice = sampling::square(side)?;
-    let ensemble = sampling::ensemble(&lattice, porosity, DYNAMICS_SEED, Pattern::Fixed)?;
+    let ensemble = sampling::ensemble(&lattice, porosity, DYNAMICS_SEED, PorosityEnsemble::Fixed)?;
     let n = profile.dynamics_runs as u64;
     let load = Load::Target {
         x: target,

@@ -23,7 +23,7 @@ use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lifetime::{Observation, Units, fit_lifetimes};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::{LinearFit, Summary, weighted_least_squares};
-use thermofrac_model::{Dynamics, Pattern};
+use thermofrac_model::{Dynamics, PorosityEnsemble};
 
 /// Master seed of the lifetime runs (porosity Φ uses `sample_seed(SEED, round(1000 Φ))`,
 /// so every temperature sees the same pattern).
@@ -145,7 +145,7 @@ fn measure(
     let strengths = specs
         .iter()
         .map(|(_, _, ensemble)| {
-            if ensemble.pattern() != Pattern::Fixed {
+            if ensemble.pattern() != PorosityEnsemble::Fixed {
                 return Err(ValidationError::Unexpected(
                     "lifetime lines need a fixed-pattern ensemble".into(),
                 ));
@@ -259,7 +259,7 @@ pub fn run(
                 &lattice,
                 phi,
                 sample_seed(SEED, (1000.0 * phi).round() as u64),
-                Pattern::Fixed,
+                PorosityEnsemble::Fixed,
             )?,
         ));
         targets.push(ts);

@@ -14,7 +14,7 @@ use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::{
     Summary, coefficient_of_variation, ks_one_sample, normal_cdf, skewness,
 };
-use thermofrac_model::{Dynamics, Pattern};
+use thermofrac_model::{Dynamics, PorosityEnsemble};
 
 /// Master seed (ensemble `k` uses `sample_seed(SEED, k)`).
 const SEED: u64 = 5_001;
@@ -62,7 +62,10 @@ pub fn run(
     let lattice = sampling::square(profile.lifetime_side)?;
     let n = profile.distribution_runs;
     let mut sets = Vec::new();
-    for (e, pattern) in [Pattern::Redrawn, Pattern::Fixed].into_iter().enumerate() {
+    for (e, pattern) in [PorosityEnsemble::Redrawn, PorosityEnsemble::Fixed]
+        .into_iter()
+        .enumerate()
+    {
         let ensembles = POROSITIES
             .iter()
             .enumerate()
@@ -75,7 +78,7 @@ pub fn run(
             .collect();
         let what = format!(
             "fig 5: {} patterns",
-            if pattern == Pattern::Redrawn {
+            if pattern == PorosityEnsemble::Redrawn {
                 "redrawn"
             } else {
                 "fixed"
@@ -112,7 +115,7 @@ pub fn run(
     let mut cv_holds = true;
     let mut notes = Vec::new();
     for (pattern, shapes) in &sets {
-        let name = if *pattern == Pattern::Redrawn {
+        let name = if *pattern == PorosityEnsemble::Redrawn {
             "redrawn"
         } else {
             "fixed"

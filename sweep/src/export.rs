@@ -1,51 +1,13 @@
 //! Reading a store out: tidy per-sample rows, per-point summaries (CSV or JSON), and
 //! the status of a sweep.
 
-use super::store::{Store, StoreError, Table};
-use crate::output::QUANTITIES;
-use rusqlite::types::Value;
+use crate::output::{csv_text, quantities};
+use crate::schema::from_sql;
+use crate::store::{Store, StoreError, StoredPoint, Table};
 use serde_json::{Map, Value as Json, json};
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
 use thermofrac_model::stats::Summary;
-
-/// Columns that describe a point (shared by all its samples), in output order.
-const POINT_COLUMNS: [&str; 11] = [
-    "point",
-    "observable",
-    "size",
-    "lateral",
-    "porosity",
-    "ensemble",
-    "backend_requested",
-    "dynamics",
-    "kt",
-    "load_kind",
-    "load_value",
-];
-
-fn to_json(v: &Value) -> Json {
-    match v {
-        Value::Null => Json::Null,
-        Value::Integer(i) => json!(i),
-        Value::Real(x) => json!(x),
-        Value::Text(s) => json!(s),
-        Value::Blob(b) => json!(b),
-    }
-}
-
-fn csv_cell(v: &Json) -> String {
-    let text = match v {
-        Json::Null => String::new(),
-        Json::String(s) => s.clone(),
-        other => other.to_string(),
-    };
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text
-    }
-}
 
 /// Rows as JSON objects, in column order.
 fn objects(table: &Table) -> Vec<Map<String, Json>> {
@@ -57,7 +19,7 @@ fn objects(table: &Table) -> Vec<Map<String, Json>> {
                 .columns
                 .iter()
                 .cloned()
-                .zip(row.iter().map(to_json))
+                .zip(row.iter().map(from_sql))
                 .collect()
         })
         .collect()
@@ -76,15 +38,18 @@ fn point_summaries(samples: &[Map<String, Json>]) -> Vec<Map<String, Json>> {
         .map(|rows| {
             let first = rows[0];
             let mut out = Map::new();
-            for c in POINT_COLUMNS {
-                out.insert(c.into(), first.get(c).cloned().unwrap_or(Json::Null));
+            for c in StoredPoint::FIELDS.iter().filter(|f| f.describes_point()) {
+                out.insert(
+                    c.name.into(),
+                    first.get(c.name).cloned().unwrap_or(Json::Null),
+                );
             }
             out.insert("force".into(), first["force"].clone());
             out.insert("samples".into(), json!(rows.len()));
             let count = |key: &str| rows.iter().filter(|r| r[key] == json!(1)).count();
             out.insert("broken_at_start".into(), json!(count("broken_at_start")));
             out.insert("censored".into(), json!(count("censored")));
-            for q in QUANTITIES {
+            for q in quantities() {
                 let values: Vec<f64> = rows
                     .iter()
                     .filter_map(|r| r.get(q).and_then(Json::as_f64))
@@ -102,21 +67,16 @@ fn point_summaries(samples: &[Map<String, Json>]) -> Vec<Map<String, Json>> {
         .collect()
 }
 
+/// CSV with the first row's keys as the header.
 fn csv(rows: &[Map<String, Json>]) -> String {
-    let mut out = String::new();
     let Some(first) = rows.first() else {
-        return out;
+        return String::new();
     };
-    let header: Vec<&String> = first.keys().collect();
-    let line: Vec<String> = header.iter().map(|k| csv_cell(&json!(k))).collect();
-    out.push_str(&line.join(","));
-    out.push('\n');
-    for row in rows {
-        let cells: Vec<String> = header.iter().map(|k| csv_cell(&row[k.as_str()])).collect();
-        out.push_str(&cells.join(","));
-        out.push('\n');
-    }
-    out
+    let header: Vec<&str> = first.keys().map(String::as_str).collect();
+    csv_text(
+        &header,
+        rows.iter().map(|r| header.iter().map(|k| &r[*k]).collect()),
+    )
 }
 
 /// What to export.
@@ -128,6 +88,11 @@ pub enum ExportFormat {
     Json,
 }
 
+thermofrac_model::named_enum!(ExportFormat {
+    Csv => "csv",
+    Json => "json",
+});
+
 /// The store's contents in `format`; CSV gives the samples, or the per-point summary
 /// when `summary`.
 pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<String, StoreError> {
@@ -137,7 +102,10 @@ pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<Stri
     Ok(match format {
         ExportFormat::Csv if summary => csv(&points),
         // A store with no samples yet still gives its header.
-        ExportFormat::Csv if samples.is_empty() => table.columns.join(",") + "\n",
+        ExportFormat::Csv if samples.is_empty() => {
+            let header: Vec<&str> = table.columns.iter().map(String::as_str).collect();
+            csv_text(&header, std::iter::empty())
+        }
         ExportFormat::Csv => csv(&samples),
         ExportFormat::Json => {
             let plan = store.plan()?;
@@ -234,14 +202,6 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn cells_are_quoted_as_csv_needs() {
-        assert_eq!(csv_cell(&json!("a,b")), "\"a,b\"");
-        assert_eq!(csv_cell(&json!("say \"x\"")), "\"say \"\"x\"\"\"");
-        assert_eq!(csv_cell(&Json::Null), "");
-        assert_eq!(csv_cell(&json!(0.25)), "0.25");
-    }
 
     #[test]
     fn summaries_group_by_point() {

@@ -1,28 +1,26 @@
-//! Formats a run's results as a table, one JSON document, or CSV.
+//! Writes results as a readable table, one JSON document, or CSV (through the `csv`
+//! crate), with one number formatter for the readable forms.
 
-use crate::run::SampleRecord;
+use crate::sample::SampleRecord;
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
 use thermofrac_model::stats::Summary;
 
-/// Quantities summarised, in output order, with the samples that count for each.
-pub const QUANTITIES: [&str; 8] = [
-    "modulus",
-    "critical_force",
-    "plastic_bound",
-    "lifetime",
-    "log_lifetime",
-    "thermal_breaks",
-    "overload_breaks",
-    "wall_seconds",
-];
+/// The quantities summarised, in output order: the [`SampleRecord`] fields flagged
+/// [`SUMMARY`](crate::schema::SUMMARY).
+pub fn quantities() -> impl Iterator<Item = &'static str> {
+    SampleRecord::FIELDS
+        .iter()
+        .filter(|f| f.summarised())
+        .map(|f| f.name)
+}
 
 /// Per quantity present in the samples, the summary of its finite values (censored
 /// samples have no lifetime, and `ln τ` of a sample broken at start is `−∞`, so they
 /// are left out of those quantities).
 pub fn summarise(samples: &[Value]) -> Map<String, Value> {
     let mut summary = Map::new();
-    for q in QUANTITIES {
+    for q in quantities() {
         if !samples.iter().any(|s| s.get(q).is_some()) {
             continue;
         }
@@ -64,7 +62,9 @@ pub fn json_document(command: &str, parameters: Value, records: &[SampleRecord])
     })
 }
 
-fn cell(v: &Value) -> String {
+/// The text of a JSON value in a CSV cell or a table: nothing for null, strings
+/// unquoted.
+pub fn cell(v: &Value) -> String {
     match v {
         Value::Null => String::new(),
         Value::String(s) => s.clone(),
@@ -72,31 +72,51 @@ fn cell(v: &Value) -> String {
     }
 }
 
-/// CSV: a header and one row per sample (empty cell for a missing value).
-pub fn csv(document: &Value) -> String {
-    let samples = document["samples"].as_array().cloned().unwrap_or_default();
-    let mut out = String::new();
-    let Some(first) = samples.first().and_then(Value::as_object) else {
-        return out;
+/// CSV text: a header and one record per row (cells quoted where CSV needs it).
+pub fn csv_text<'a>(header: &[&str], rows: impl Iterator<Item = Vec<&'a Value>>) -> String {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    let mut write = |record: Vec<String>| {
+        writer
+            .write_record(&record)
+            .expect("writing to memory does not fail");
     };
-    let header: Vec<&String> = first.keys().collect();
-    let line: Vec<&str> = header.iter().map(|k| k.as_str()).collect();
-    out.push_str(&line.join(","));
-    out.push('\n');
-    for s in &samples {
-        let row: Vec<String> = header.iter().map(|k| cell(&s[k.as_str()])).collect();
-        out.push_str(&row.join(","));
-        out.push('\n');
+    write(header.iter().map(|h| h.to_string()).collect());
+    for row in rows {
+        write(row.into_iter().map(cell).collect());
     }
-    out
+    let bytes = writer
+        .into_inner()
+        .expect("writing to memory does not fail");
+    String::from_utf8(bytes).expect("CSV of UTF-8 cells is UTF-8")
 }
 
-fn number(x: &Value) -> String {
-    match x.as_f64() {
+/// CSV of a run: a header and one row per sample (empty cell for a missing value).
+pub fn csv(document: &Value) -> String {
+    let samples = document["samples"].as_array().cloned().unwrap_or_default();
+    let Some(first) = samples.first().and_then(Value::as_object) else {
+        return String::new();
+    };
+    let header: Vec<&str> = first.keys().map(String::as_str).collect();
+    csv_text(
+        &header,
+        samples
+            .iter()
+            .map(|s| header.iter().map(|k| &s[*k]).collect()),
+    )
+}
+
+/// A number for reading: 6 decimals, or 4 significant decimals in exponent form
+/// below 1e-3 and from 1e6; `—` for a missing value.
+pub fn readable_number(x: Option<f64>) -> String {
+    match x {
         Some(v) if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-3) => format!("{v:.4e}"),
         Some(v) => format!("{v:.6}"),
         None => "—".into(),
     }
+}
+
+fn number(x: &Value) -> String {
+    readable_number(x.as_f64())
 }
 
 /// A readable summary: parameters, then one line per quantity.
@@ -124,7 +144,7 @@ pub fn table(document: &Value) -> String {
         "{:<16} {:>14} {:>14} {:>14} {:>6}",
         "quantity", "mean", "std", "stderr", "n"
     );
-    for q in QUANTITIES {
+    for q in quantities() {
         let Some(s) = summary.get(q) else { continue };
         let _ = writeln!(
             out,

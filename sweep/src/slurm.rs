@@ -1,6 +1,6 @@
 //! Slurm job arrays: one task per shard, each into its own store, merged afterwards.
 
-use super::plan::Plan;
+use crate::plan::Plan;
 use std::path::{Path, PathBuf};
 
 /// Options of the generated `sbatch` script.

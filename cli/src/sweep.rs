@@ -1,20 +1,12 @@
-//! `thermofrac sweep`: parameter sweeps described by a TOML plan, run in parallel into
-//! an SQLite store that survives interruption, exported for analysis, and split into
-//! Slurm job arrays.
+//! `thermofrac sweep`: parses the subcommand, calls the sweep library
+//! (`thermofrac_sweep`) and prints what it returns.
 
-pub mod execute;
-pub mod export;
-pub mod plan;
-pub mod slurm;
-pub mod store;
-
-use crate::args::{ExportFormatArg, SweepCommand};
+use crate::args::SweepCommand;
 use crate::{Failure, bad_input};
-use execute::{Shard, SweepError};
-use plan::Plan;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use store::{Store, StoreError};
+use thermofrac_sweep::{Plan, ProgressLine, RunOptions, Shard, Store, StoreError, SweepError};
+use thermofrac_sweep::{export, slurm};
 
 impl From<StoreError> for Failure {
     fn from(e: StoreError) -> Self {
@@ -72,26 +64,20 @@ fn write_out(out: Option<&Path>, text: &str) -> Result<(), Failure> {
     std::fs::rename(&tmp, path).map_err(fail)
 }
 
-fn threads(requested: Option<u64>) -> usize {
-    requested.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        |t| t as usize,
-    )
-}
-
 /// Runs one `sweep` subcommand.
 pub fn execute(command: SweepCommand) -> Result<(), Failure> {
     match command {
         SweepCommand::Run(args) => {
             let plan = Plan::read(&args.plan).map_err(|e| bad_input(e.to_string()))?;
             let db = args.db.unwrap_or_else(|| default_db(&args.plan));
-            let outcome = execute::run(
-                &plan,
-                &db,
-                threads(args.threads),
-                args.shard.unwrap_or(Shard::ALL),
-                args.replan,
-            )?;
+            let progress = ProgressLine::default();
+            let options = RunOptions {
+                threads: args.threads.map(|t| t as usize),
+                shard: args.shard.unwrap_or(Shard::ALL),
+                replan: args.replan,
+                progress: &progress,
+            };
+            let outcome = thermofrac_sweep::run(&plan, &db, &options)?;
             println!(
                 "{}: {} of {} samples stored ({} by this run)",
                 db.display(),
@@ -113,10 +99,6 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
             summary,
         } => {
             let store = Store::open(&db)?;
-            let format = match format {
-                ExportFormatArg::Csv => export::ExportFormat::Csv,
-                ExportFormatArg::Json => export::ExportFormat::Json,
-            };
             let text = export::export(&store, format, summary)?;
             write_out(out.as_deref(), &text)
         }

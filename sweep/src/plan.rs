@@ -4,13 +4,13 @@
 //! replicas per point and a master seed. Every problem is reported as
 //! `FILE: KEY: PROBLEM`.
 
-use crate::args::{BackendArg, DynamicsArg, LateralArg, STEPPED_DEFAULT_MAX_STEPS};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
-use thermofrac_model::Pattern;
-use thermofrac_model::geometry::MAX_SIDE;
+use thermofrac_model::parameters::{self, POROSITY, POSITIVE, Rule, TEMPERATURE};
 use thermofrac_model::rng::sample_seed;
+use thermofrac_model::{Dynamics, LateralBoundary, PorosityEnsemble, ScenarioSpec};
+use thermofrac_solvers::BackendKind;
 
 /// A plan that cannot be used, with the file and key at fault.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,8 +36,7 @@ impl fmt::Display for PlanError {
 impl std::error::Error for PlanError {}
 
 /// What each sample of a plan measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ObservableName {
     /// Young modulus `E`.
     Modulus,
@@ -47,16 +46,11 @@ pub enum ObservableName {
     Lifetime,
 }
 
-impl ObservableName {
-    /// The name in plans and the store.
-    pub fn name(self) -> &'static str {
-        match self {
-            ObservableName::Modulus => "modulus",
-            ObservableName::Strength => "strength",
-            ObservableName::Lifetime => "lifetime",
-        }
-    }
-}
+thermofrac_model::named_enum!(ObservableName {
+    Modulus => "modulus",
+    Strength => "strength",
+    Lifetime => "lifetime",
+});
 
 /// The parameter grid (`[grid]`); every list is one axis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -71,26 +65,26 @@ pub struct Grid {
     pub kt: Option<Vec<f64>>,
     /// Lateral boundaries.
     #[serde(default = "default_lateral")]
-    pub lateral: Vec<LateralArg>,
+    pub lateral: Vec<LateralBoundary>,
     /// Linear-solver backends.
     #[serde(default = "default_backend")]
-    pub backend: Vec<BackendArg>,
+    pub backend: Vec<BackendKind>,
     /// Dynamics (lifetime plans only; default event).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dynamics: Option<Vec<DynamicsArg>>,
+    pub dynamics: Option<Vec<Dynamics>>,
     /// Porosity-pattern ensembles: `redrawn` per replica, or one `fixed` pattern.
     #[serde(default = "default_ensemble")]
-    pub ensemble: Vec<Pattern>,
+    pub ensemble: Vec<PorosityEnsemble>,
 }
 
-fn default_lateral() -> Vec<LateralArg> {
-    vec![LateralArg::Periodic]
+fn default_lateral() -> Vec<LateralBoundary> {
+    vec![LateralBoundary::Periodic]
 }
-fn default_backend() -> Vec<BackendArg> {
-    vec![BackendArg::Auto]
+fn default_backend() -> Vec<BackendKind> {
+    vec![BackendKind::Auto]
 }
-fn default_ensemble() -> Vec<Pattern> {
-    vec![Pattern::Redrawn]
+fn default_ensemble() -> Vec<PorosityEnsemble> {
+    vec![PorosityEnsemble::Redrawn]
 }
 fn default_calibration() -> u64 {
     20
@@ -159,8 +153,7 @@ pub struct PlanSpec {
 }
 
 /// How a lifetime point's `F0` is given.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum LoadKind {
     /// `F0` itself.
     Force,
@@ -170,22 +163,17 @@ pub enum LoadKind {
     Target,
 }
 
-impl LoadKind {
-    /// The key under `[load]`.
-    pub fn name(self) -> &'static str {
-        match self {
-            LoadKind::Force => "force",
-            LoadKind::Relative => "relative",
-            LoadKind::Target => "target",
-        }
-    }
-}
+thermofrac_model::named_enum!(LoadKind {
+    Force => "force",
+    Relative => "relative",
+    Target => "target",
+});
 
 /// The thermal part of a lifetime point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThermalPoint {
     /// Dynamics.
-    pub dynamics: DynamicsArg,
+    pub dynamics: Dynamics,
     /// Temperature.
     pub kt: f64,
     /// How the load is given …
@@ -205,13 +193,13 @@ pub struct Point {
     /// Lattice side.
     pub size: usize,
     /// Lateral boundary.
-    pub lateral: LateralArg,
+    pub lateral: LateralBoundary,
     /// Porosity.
     pub porosity: f64,
-    /// Pattern ensemble.
-    pub ensemble: Pattern,
+    /// PorosityEnsemble ensemble.
+    pub ensemble: PorosityEnsemble,
     /// Backend.
-    pub backend: BackendArg,
+    pub backend: BackendKind,
     /// Lifetime points only.
     pub thermal: Option<ThermalPoint>,
 }
@@ -236,13 +224,21 @@ impl Point {
         )
     }
 
+    /// The point's lattice, porosity and porosity ensemble, to be checked by
+    /// [`thermofrac_model::Scenario::new`].
+    pub fn scenario(&self) -> ScenarioSpec {
+        ScenarioSpec {
+            width: self.size,
+            height: self.size,
+            lateral: self.lateral,
+            porosity: self.porosity,
+            ensemble: self.ensemble,
+        }
+    }
+
     /// The calibration's identity: the ensemble and the backend that measures it.
     pub fn calibration_key(&self) -> String {
-        format!(
-            "{};backend={}",
-            self.ensemble_key(),
-            thermofrac_solvers::BackendKind::from(self.backend).name()
-        )
+        format!("{};backend={}", self.ensemble_key(), self.backend.name())
     }
 
     /// The ensemble's master seed, from the plan's seed and the ensemble's identity
@@ -320,21 +316,11 @@ impl Plan {
         Ok(())
     }
 
-    fn check_numbers(
-        &self,
-        key: &str,
-        values: &[f64],
-        allowed: &str,
-        ok: impl Fn(f64) -> bool,
-    ) -> Result<(), PlanError> {
+    fn check_numbers(&self, key: &str, values: &[f64], rule: Rule) -> Result<(), PlanError> {
         self.check_list(key, values)?;
         for (i, &v) in values.iter().enumerate() {
-            if !v.is_finite() || !ok(v) {
-                return Err(self.error(
-                    format!("{key}[{i}]"),
-                    format!("{v} is not allowed: it must be {allowed}"),
-                ));
-            }
+            rule.check(v)
+                .map_err(|problem| self.error(format!("{key}[{i}]"), problem))?;
         }
         Ok(())
     }
@@ -347,22 +333,17 @@ impl Plan {
         let g = &s.grid;
         self.check_list("grid.size", &g.size)?;
         self.check_list("grid.lateral", &g.lateral)?;
+        let least = g
+            .lateral
+            .iter()
+            .map(|&l| parameters::least_width(l))
+            .max()
+            .unwrap_or(1);
         for (i, &side) in g.size.iter().enumerate() {
-            let least = if g.lateral.contains(&LateralArg::Periodic) {
-                3
-            } else {
-                1
-            };
-            if side < least || side > MAX_SIDE {
-                return Err(self.error(
-                    format!("grid.size[{i}]"),
-                    format!("{side} is not allowed: it must be in [{least}, {MAX_SIDE}]"),
-                ));
-            }
+            parameters::check_side(side, least)
+                .map_err(|problem| self.error(format!("grid.size[{i}]"), problem))?;
         }
-        self.check_numbers("grid.porosity", &g.porosity, "in [0, 1)", |v| {
-            (0.0..1.0).contains(&v)
-        })?;
+        self.check_numbers("grid.porosity", &g.porosity, POROSITY)?;
         self.check_list("grid.backend", &g.backend)?;
         self.check_list("grid.ensemble", &g.ensemble)?;
         let lifetime = s.observable == ObservableName::Lifetime;
@@ -394,7 +375,7 @@ impl Plan {
         let Some(kt) = &g.kt else {
             return Err(self.error("grid.kt", "missing: a lifetime plan needs temperatures"));
         };
-        self.check_numbers("grid.kt", kt, "≥ 0", |v| v >= 0.0)?;
+        self.check_numbers("grid.kt", kt, TEMPERATURE)?;
         if let Some(d) = &g.dynamics {
             self.check_list("grid.dynamics", d)?;
         }
@@ -418,7 +399,7 @@ impl Plan {
             ));
         };
         let key = format!("load.{}", kind.name());
-        self.check_numbers(&key, values, "> 0", |v| v > 0.0)?;
+        self.check_numbers(&key, values, POSITIVE)?;
         if *kind != LoadKind::Force && load.calibration_samples == 0 {
             return Err(self.error(
                 "load.calibration_samples",
@@ -440,11 +421,8 @@ impl Plan {
     }
 
     /// The step cap of a lifetime point.
-    pub fn max_steps(&self, dynamics: DynamicsArg) -> Option<u64> {
-        self.spec.max_steps.or(match dynamics {
-            DynamicsArg::Stepped => Some(STEPPED_DEFAULT_MAX_STEPS),
-            DynamicsArg::Event => None,
-        })
+    pub fn max_steps(&self, dynamics: Dynamics) -> Option<u64> {
+        parameters::max_steps(dynamics, self.spec.max_steps)
     }
 
     /// Every point, in a fixed order: size, lateral, porosity, ensemble, backend, then
@@ -452,7 +430,7 @@ impl Plan {
     pub fn points(&self) -> Vec<Point> {
         let g = &self.spec.grid;
         let mut points = Vec::new();
-        let dynamics = g.dynamics.clone().unwrap_or(vec![DynamicsArg::Event]);
+        let dynamics = g.dynamics.clone().unwrap_or(vec![Dynamics::Event]);
         let kts = g.kt.clone().unwrap_or_default();
         for &size in &g.size {
             for &lateral in &g.lateral {

@@ -2,21 +2,18 @@
 //! samples, runs the rest (or one shard of them) in parallel, and commits each batch of
 //! completed samples as they arrive.
 
-use super::plan::{LoadKind, Plan, PlanError, Point};
-use super::store::{Calibration, SampleRow, Store, StoreError};
-use crate::run::{Observable, RunError, run_sample};
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
+use crate::plan::{LoadKind, ObservableName, Plan, PlanError, Point};
+use crate::runner::{Progress, Runner, RunnerError};
+use crate::sample::{Observable, RunError, run_sample};
+use crate::store::{Calibration, SampleRow, Store, StoreError};
 use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc;
 use std::time::Instant;
+use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
 use thermofrac_model::stats::Summary;
-use thermofrac_model::{Ensemble, Lattice, LinearBackend, Pattern, SampleError, ThermalLoad};
-use thermofrac_solvers::BackendKind;
+use thermofrac_model::{Ensemble, PorosityEnsemble, Scenario, ThermalLoad};
 use thiserror::Error;
 
 /// A sweep that could not run.
@@ -39,13 +36,8 @@ pub enum SweepError {
         source: RunError,
     },
     /// The worker threads could not start.
-    #[error("cannot start {threads} worker threads: {reason}")]
-    Threads {
-        /// Requested threads.
-        threads: usize,
-        /// Why.
-        reason: String,
-    },
+    #[error(transparent)]
+    Threads(#[from] RunnerError),
 }
 
 /// One of `N` deterministic slices of a plan's samples (`I/N`, `1 ≤ I ≤ N`).
@@ -105,8 +97,6 @@ pub struct RunOutcome {
 
 /// Salt of the calibration ensembles' seeds (distinct from every replica's network).
 const CALIBRATION_SALT: u64 = 0xC411_B4A7_E000_0001;
-/// Most samples committed in one transaction.
-const BATCH: usize = 256;
 
 /// The ensembles of a plan, one per ensemble key.
 struct Ensembles(HashMap<String, Arc<Ensemble>>);
@@ -119,20 +109,17 @@ impl Ensembles {
             if map.contains_key(&key) {
                 continue;
             }
-            let problem = |e: String| PlanError {
+            let scenario = Scenario::new(p.scenario()).map_err(|e| PlanError {
                 file: plan.file.clone(),
                 key: "grid".into(),
-                problem: format!("size {} with a {} boundary: {e}", p.size, p.lateral.name()),
-            };
-            let lattice = Lattice::square(p.size, p.size, p.lateral.into())
-                .map_err(|e| problem(e.to_string()))?;
-            let ensemble = Ensemble::homogeneous(
-                Arc::new(lattice),
-                p.porosity,
-                p.ensemble_seed(plan.spec.seed),
-                p.ensemble,
-            )
-            .map_err(|e| problem(e.to_string()))?;
+                problem: format!(
+                    "size {} with a {} boundary: {}",
+                    p.size,
+                    p.lateral.name(),
+                    e.problem
+                ),
+            })?;
+            let ensemble = scenario.ensemble(p.ensemble_seed(plan.spec.seed));
             map.insert(key, Arc::new(ensemble));
         }
         Ok(Self(map))
@@ -141,17 +128,6 @@ impl Ensembles {
     fn of(&self, p: &Point) -> &Arc<Ensemble> {
         &self.0[&p.ensemble_key()]
     }
-}
-
-fn progress_bar(len: u64, what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(len).with_style(
-        ProgressStyle::with_template(
-            "{prefix:>12} [{elapsed_precise}] {bar:40} {pos}/{len} ({per_sec}, ETA {eta})",
-        )
-        .expect("static template"),
-    );
-    bar.set_prefix(what.to_string());
-    bar
 }
 
 fn calibration_key(plan: &Plan, p: &Point) -> String {
@@ -170,7 +146,8 @@ fn calibrate(
     points: &[Point],
     ensembles: &Ensembles,
     store: &Store,
-    pool: &rayon::ThreadPool,
+    runner: &Runner,
+    progress: &dyn Progress,
 ) -> Result<HashMap<String, Calibration>, SweepError> {
     let mut found = HashMap::new();
     let Some((kind, _)) = plan.load() else {
@@ -196,14 +173,14 @@ fn calibrate(
                 // A fixed pattern has one F_c; a redrawn ensemble is calibrated on
                 // networks of its own seeds.
                 let (ensemble, n) = match p.ensemble {
-                    Pattern::Fixed => (Arc::clone(ensembles.of(p)), 1),
-                    Pattern::Redrawn => (
+                    PorosityEnsemble::Fixed => (Arc::clone(ensembles.of(p)), 1),
+                    PorosityEnsemble::Redrawn => (
                         Arc::new(
                             Ensemble::homogeneous(
                                 Arc::clone(ensembles.of(p).lattice()),
                                 p.porosity,
                                 p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT,
-                                Pattern::Redrawn,
+                                PorosityEnsemble::Redrawn,
                             )
                             .expect("the ensemble was built with these parameters"),
                         ),
@@ -222,40 +199,22 @@ fn calibrate(
         .enumerate()
         .flat_map(|(m, entry)| (0..entry.3).map(move |i| (m, i)))
         .collect();
-    let bar = progress_bar(jobs.len() as u64, "calibrating");
-    let results = pool.install(|| {
-        jobs.par_iter()
-            .map_init(
-                HashMap::<usize, Box<dyn LinearBackend>>::new,
-                |backends, &(m, i)| {
-                    let (p, _, ensemble, _) = &missing[m];
-                    let fail = |source: RunError| SweepError::Sample {
-                        point: format!("calibration of {}", p.calibration_key()),
-                        replica: i,
-                        source,
-                    };
-                    let backend = match backends.remove(&m) {
-                        Some(b) => b,
-                        None => BackendKind::from(p.backend)
-                            .resolve(ensemble.system().dofs())
-                            .create(ensemble.system())
-                            .map_err(|e| fail(SampleError::from(e).into()))?,
-                    };
-                    let strength = Observable::Strength {
-                        plastic_bound: false,
-                    };
-                    let (record, backend) =
-                        run_sample(ensemble, strength, i, ensemble.sample_seed(i), backend)
-                            .map_err(fail)?;
-                    backends.insert(m, backend);
-                    bar.inc(1);
-                    Ok(record)
-                },
-            )
-            .collect::<Result<Vec<_>, SweepError>>()
-    });
-    bar.finish_and_clear();
-    let results = results?;
+    let strength = Observable::Strength {
+        plastic_bound: false,
+    };
+    let results = runner.run("calibrating", &jobs, progress, |&(m, i), backends| {
+        let (p, _, ensemble, _) = &missing[m];
+        let fail = |source: RunError| SweepError::Sample {
+            point: format!("calibration of {}", p.calibration_key()),
+            replica: i,
+            source,
+        };
+        backends
+            .with(p.backend, ensemble, |backend| {
+                run_sample(ensemble, strength, i, ensemble.sample_seed(i), backend)
+            })
+            .map_err(fail)
+    })?;
     let mut at = 0;
     for (_, key, _, n) in missing {
         let n = n as usize;
@@ -326,10 +285,10 @@ fn applied_force(
     }
     let force = match t.load_kind {
         LoadKind::Relative => t.load_value * c.mean_critical_force,
-        _ => c.mean_critical_force - (2.0 * c.mean_modulus * t.kt * t.load_value).sqrt(),
+        _ => force_at_reduced_load(c.mean_critical_force, c.mean_modulus, t.kt, t.load_value),
     };
     if force <= 0.0 {
-        let largest = c.mean_critical_force.powi(2) / (2.0 * c.mean_modulus * t.kt);
+        let largest = reduced_load(c.mean_critical_force, c.mean_modulus, t.kt, 0.0);
         return Err(error(format!(
             "{} gives F0 = {force:.4} ≤ 0 {at} and k_BT = {} (⟨F_c⟩ = {:.4}, ⟨E⟩ = {:.4}): \
              targets must be below {largest:.4} there",
@@ -361,7 +320,7 @@ fn observable(plan: &Plan, task: &Task) -> Observable {
             with_strength: plan.spec.measure_strength,
         },
         _ => match plan.spec.observable {
-            super::plan::ObservableName::Modulus => Observable::Modulus,
+            ObservableName::Modulus => Observable::Modulus,
             _ => Observable::Strength {
                 plastic_bound: plan.spec.plastic_bound,
             },
@@ -369,26 +328,40 @@ fn observable(plan: &Plan, task: &Task) -> Observable {
     }
 }
 
-/// Runs `plan` (the samples of `shard` not yet stored) into the store at `db`.
-pub fn run(
-    plan: &Plan,
-    db: &Path,
-    threads: usize,
-    shard: Shard,
-    replan: bool,
-) -> Result<RunOutcome, SweepError> {
-    let mut store = Store::for_plan(db, plan, replan)?;
+/// How to run a plan: worker threads, shard, whether to adopt a changed plan, and who
+/// watches the progress.
+pub struct RunOptions<'a> {
+    /// Worker threads (`None`: one per core).
+    pub threads: Option<usize>,
+    /// Which slice of the samples.
+    pub shard: Shard,
+    /// Adopt a plan that differs from the stored one (keeping unchanged points).
+    pub replan: bool,
+    /// Progress observer.
+    pub progress: &'a dyn Progress,
+}
+
+impl Default for RunOptions<'_> {
+    fn default() -> Self {
+        Self {
+            threads: None,
+            shard: Shard::ALL,
+            replan: false,
+            progress: &crate::runner::Silent,
+        }
+    }
+}
+
+/// Runs `plan` (the samples of the shard not yet stored) into the store at `db`.
+pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, SweepError> {
+    let shard = options.shard;
+    let runner = Runner::new(options.threads)?;
+    let threads = runner.threads();
+    let mut store = Store::for_plan(db, plan, options.replan)?;
     store.prepare_for_writing()?;
     let points = plan.points();
     let ensembles = Ensembles::build(plan, &points)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| SweepError::Threads {
-            threads,
-            reason: e.to_string(),
-        })?;
-    let calibrations = calibrate(plan, &points, &ensembles, &store, &pool)?;
+    let calibrations = calibrate(plan, &points, &ensembles, &store, &runner, options.progress)?;
     let loads = points
         .iter()
         .map(|p| applied_force(plan, p, &calibrations))
@@ -423,65 +396,48 @@ pub fn run(
     );
     let run_id = store.begin_run(&shard.to_string(), threads)?;
     let started = Instant::now();
-    let bar = progress_bar(tasks.len() as u64, "samples");
-    let abort = AtomicBool::new(false);
-    let (sender, receiver) = mpsc::sync_channel::<Result<SampleRow, SweepError>>(4 * BATCH);
     let observable_name = plan.spec.observable.name();
     let mut written = 0usize;
-    let mut failure: Option<SweepError> = None;
-    std::thread::scope(|scope| {
-        let tasks = &tasks;
-        let abort = &abort;
-        let ensembles = &ensembles;
-        let pool = &pool;
-        let worker = scope.spawn(move || {
-            pool.install(|| {
-                tasks.par_iter().for_each_init(
-                    || {
-                        (
-                            sender.clone(),
-                            HashMap::<(String, BackendKind), Box<dyn LinearBackend>>::new(),
-                        )
-                    },
-                    |(sender, backends), task| {
-                        if abort.load(Ordering::Relaxed) {
-                            return;
-                        }
-                        let result = run_task(plan, ensembles, backends, task, observable_name);
-                        if sender.send(result).is_err() {
-                            abort.store(true, Ordering::Relaxed);
-                        }
-                    },
-                );
-            });
-        });
-        let mut batch = Vec::with_capacity(BATCH);
-        while let Ok(first) = receiver.recv() {
-            batch.clear();
-            for result in std::iter::once(first).chain(receiver.try_iter().take(BATCH - 1)) {
-                match result {
-                    Ok(row) => batch.push(row),
-                    Err(e) => {
-                        abort.store(true, Ordering::Relaxed);
-                        failure.get_or_insert(e);
-                    }
-                }
-            }
-            let stored = store.insert(&batch).and_then(|added| {
-                written += added;
-                store.log_run(run_id, written, false)
-            });
-            if let Err(e) = stored {
-                abort.store(true, Ordering::Relaxed);
-                failure.get_or_insert(e.into());
-                break;
-            }
-            bar.inc(batch.len() as u64);
-        }
-        drop(receiver);
-        worker.join().expect("sample workers do not panic");
-    });
-    bar.finish_and_clear();
+    let streamed = runner.stream(
+        "samples",
+        &tasks,
+        options.progress,
+        |task, backends| {
+            let p = task.point;
+            let ensemble = ensembles.of(p);
+            let fail = |source: RunError| SweepError::Sample {
+                point: p.key.clone(),
+                replica: task.replica,
+                source,
+            };
+            let record = backends
+                .with(p.backend, ensemble, |backend| {
+                    let seed = ensemble.sample_seed(task.replica);
+                    run_sample(
+                        ensemble,
+                        observable(plan, task),
+                        task.replica,
+                        seed,
+                        backend,
+                    )
+                })
+                .map_err(fail)?;
+            Ok(SampleRow {
+                point: p.clone(),
+                replica: task.replica,
+                observable: observable_name,
+                force: task.applied.force,
+                reference: task.applied.reference,
+                record,
+            })
+        },
+        |batch| {
+            written += store.insert(batch)?;
+            store.log_run(run_id, written, false)?;
+            Ok(())
+        },
+    );
+    let failure = streamed.err();
     store.log_run(run_id, written, failure.is_none())?;
     if let Some(e) = failure {
         eprintln!(
@@ -499,48 +455,6 @@ pub fn run(
         planned,
         already,
         written: written as u64,
-    })
-}
-
-/// Runs one task on the worker's backend for its ensemble (kept between samples).
-fn run_task(
-    plan: &Plan,
-    ensembles: &Ensembles,
-    backends: &mut HashMap<(String, BackendKind), Box<dyn LinearBackend>>,
-    task: &Task,
-    observable_name: &'static str,
-) -> Result<SampleRow, SweepError> {
-    let p = task.point;
-    let ensemble = ensembles.of(p);
-    let kind = BackendKind::from(p.backend).resolve(ensemble.system().dofs());
-    let slot = (p.ensemble_key(), kind);
-    let fail = |source: RunError| SweepError::Sample {
-        point: p.key.clone(),
-        replica: task.replica,
-        source,
-    };
-    let backend = match backends.remove(&slot) {
-        Some(b) => b,
-        None => kind
-            .create(ensemble.system())
-            .map_err(|e| fail(SampleError::from(e).into()))?,
-    };
-    let (record, backend) = run_sample(
-        ensemble,
-        observable(plan, task),
-        task.replica,
-        ensemble.sample_seed(task.replica),
-        backend,
-    )
-    .map_err(fail)?;
-    backends.insert(slot, backend);
-    Ok(SampleRow {
-        point: p.clone(),
-        replica: task.replica,
-        observable: observable_name,
-        force: task.applied.force,
-        reference: task.applied.reference,
-        record,
     })
 }
 

@@ -1,15 +1,13 @@
-//! Runs the samples of one command in parallel, with progress on stderr.
+//! One sample: what it measures ([`Observable`]), its results ([`SampleRecord`]) and
+//! [`run_sample`], shared by command-line runs, sweeps and calibrations.
 
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
-use serde::Serialize;
+use crate::schema::{PLAIN, SUMMARY, TIMING};
 use std::time::Instant;
 use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
     Dynamics, Ensemble, Equilibrium, Fate, LinearBackend, SampleError, SolverError, ThermalLoad,
     critical_force, run_lifetime, young_modulus,
 };
-use thermofrac_solvers::BackendKind;
 use thiserror::Error;
 
 /// What each sample measures.
@@ -33,65 +31,57 @@ pub enum Observable {
     },
 }
 
-/// One sample's results: the row of the csv output and an element of the json
-/// `samples` array. Fields that do not apply to the command are left out.
-#[derive(Debug, Clone, Serialize)]
-pub struct SampleRecord {
-    /// Position in the run.
-    pub index: u64,
-    /// The sample seed: `--sample-seed` with it re-runs this sample alone.
-    pub seed: u64,
-    /// No intact path joined the bars before loading.
-    pub broken_at_start: bool,
-    /// Young modulus `E`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub modulus: Option<f64>,
-    /// Critical force `F_c`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub critical_force: Option<f64>,
-    /// Plastic-limit load per column (max flow between the bars), `≥ F_c`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub plastic_bound: Option<f64>,
-    /// Springs broken one at a time until rupture in the `F_c` run.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub breaks_to_rupture: Option<usize>,
-    /// Lifetime `τ` in steps (absent when censored).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub lifetime: Option<Option<f64>>,
-    /// `ln τ`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub log_lifetime: Option<Option<f64>>,
-    /// The sample did not rupture within the step cap (or can never rupture).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub censored: Option<bool>,
-    /// Steps simulated without rupture when censored (`inf`, printed as null, when no
-    /// spring can ever break).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub censored_after: Option<Option<f64>>,
-    /// Breaks of springs whose static force was below threshold.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub thermal_breaks: Option<u64>,
-    /// Breaks of statically overloaded springs.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub overload_breaks: Option<u64>,
-    /// Backend that solved it.
-    pub backend: &'static str,
-    /// Unknowns of its linear system.
-    pub unknowns: usize,
-    /// Factorisations performed.
-    pub factorisations: usize,
-    /// Solves performed.
-    pub solves: usize,
-    /// Iterations (iterative backends).
-    pub iterations: usize,
-    /// Rank-1 factor modifications (incremental backends).
-    pub updates: usize,
-    /// Seconds in factorisation.
-    pub factor_seconds: f64,
-    /// Seconds in solves.
-    pub solve_seconds: f64,
-    /// Wall time of the whole sample.
-    pub wall_seconds: f64,
+crate::record! {
+    /// One sample's results: the row of the CSV output, an element of the JSON
+    /// `samples` array and (with its point's parameters) a row of the store. Fields that
+    /// do not apply to the command are `None` and left out.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct SampleRecord {
+        /// Position in the run.
+        index: u64 => ("", PLAIN),
+        /// The sample seed: `--sample-seed` with it re-runs this sample alone.
+        seed: u64 => ("TEXT NOT NULL", PLAIN),
+        /// No intact path joined the bars before loading.
+        broken_at_start: bool => ("INTEGER NOT NULL", PLAIN),
+        /// Young modulus `E`.
+        modulus: Option<f64> => ("REAL", SUMMARY),
+        /// Critical force `F_c`.
+        critical_force: Option<f64> => ("REAL", SUMMARY),
+        /// Plastic-limit load per column (max flow between the bars), `≥ F_c`.
+        plastic_bound: Option<f64> => ("REAL", SUMMARY),
+        /// Springs broken one at a time until rupture in the `F_c` run.
+        breaks_to_rupture: Option<usize> => ("INTEGER", PLAIN),
+        /// Lifetime `τ` in steps (null when censored).
+        lifetime: Option<Option<f64>> => ("REAL", SUMMARY),
+        /// `ln τ`.
+        log_lifetime: Option<Option<f64>> => ("REAL", SUMMARY),
+        /// The sample did not rupture within the step cap (or can never rupture).
+        censored: Option<bool> => ("INTEGER", PLAIN),
+        /// Steps simulated without rupture when censored (null when no spring can ever break).
+        censored_after: Option<Option<f64>> => ("REAL", PLAIN),
+        /// Breaks of springs whose static force was below threshold.
+        thermal_breaks: Option<u64> => ("INTEGER", SUMMARY),
+        /// Breaks of statically overloaded springs.
+        overload_breaks: Option<u64> => ("INTEGER", SUMMARY),
+        /// Backend that solved it.
+        backend: &'static str => ("TEXT NOT NULL", PLAIN),
+        /// Unknowns of its linear system.
+        unknowns: usize => ("INTEGER NOT NULL", PLAIN),
+        /// Factorisations performed.
+        factorisations: usize => ("INTEGER NOT NULL", PLAIN),
+        /// Solves performed.
+        solves: usize => ("INTEGER NOT NULL", PLAIN),
+        /// Iterations (iterative backends).
+        iterations: usize => ("INTEGER NOT NULL", PLAIN),
+        /// Rank-1 factor modifications (incremental backends).
+        updates: usize => ("INTEGER NOT NULL", PLAIN),
+        /// Seconds in factorisation and updates.
+        factor_seconds: f64 => ("REAL NOT NULL", TIMING),
+        /// Seconds in solves.
+        solve_seconds: f64 => ("REAL NOT NULL", TIMING),
+        /// Wall time of the whole sample.
+        wall_seconds: f64 => ("REAL NOT NULL", SUMMARY | TIMING),
+    }
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -207,52 +197,4 @@ pub fn run_sample(
     }
     record.wall_seconds = start.elapsed().as_secs_f64();
     Ok((record, eq.into_backend()))
-}
-
-/// Runs the samples `(index, seed)` on `threads` workers. Each worker keeps one
-/// backend and reloads it per sample; results come back in input order, identical
-/// whatever the thread count.
-pub fn run_samples(
-    ensemble: &Ensemble,
-    backend: BackendKind,
-    observable: Observable,
-    samples: &[(u64, u64)],
-    threads: usize,
-) -> Result<Vec<SampleRecord>, RunError> {
-    let progress = ProgressBar::new(samples.len() as u64);
-    progress.set_style(
-        ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} samples ({per_sec}, ETA {eta})",
-        )
-        .expect("valid template"),
-    );
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| {
-            RunError::Sample(SampleError::Solver(SolverError::Factorisation {
-                backend: backend.name(),
-                reason: format!("cannot start {threads} threads: {e}"),
-            }))
-        })?;
-    let results = pool.install(|| {
-        samples
-            .par_iter()
-            .map_init(
-                || None::<Box<dyn LinearBackend>>,
-                |slot, &(index, seed)| {
-                    let backend = match slot.take() {
-                        Some(b) => b,
-                        None => backend.create(ensemble.system())?,
-                    };
-                    let (record, backend) = run_sample(ensemble, observable, index, seed, backend)?;
-                    *slot = Some(backend);
-                    progress.inc(1);
-                    Ok(record)
-                },
-            )
-            .collect::<Result<Vec<_>, RunError>>()
-    });
-    progress.finish_and_clear();
-    results
 }

@@ -6,8 +6,9 @@
 //! written to it. Samples are keyed by `(point_key, replica)`, so a sample is stored at
 //! most once whatever the runs, shards and merges.
 
-use super::plan::{Plan, Point};
-use crate::run::SampleRecord;
+use crate::plan::{Plan, Point};
+use crate::sample::SampleRecord;
+use crate::schema::{FieldSpec, PLAIN, POINT, to_sql};
 use rusqlite::types::Value;
 use rusqlite::{Connection, OpenFlags, OptionalExtension, params};
 use std::collections::HashSet;
@@ -63,50 +64,54 @@ pub enum StoreError {
     },
 }
 
-/// Columns of the `samples` table, in order, with their SQL types.
-const SAMPLE_COLUMNS: [(&str, &str); 37] = [
-    ("point_key", "TEXT NOT NULL"),
-    ("replica", "INTEGER NOT NULL"),
-    ("point", "INTEGER NOT NULL"),
-    ("observable", "TEXT NOT NULL"),
-    ("size", "INTEGER NOT NULL"),
-    ("lateral", "TEXT NOT NULL"),
-    ("porosity", "REAL NOT NULL"),
-    ("ensemble", "TEXT NOT NULL"),
-    ("backend_requested", "TEXT NOT NULL"),
-    ("dynamics", "TEXT"),
-    ("kt", "REAL"),
-    ("load_kind", "TEXT"),
-    ("load_value", "REAL"),
-    ("force", "REAL"),
-    ("reference_critical_force", "REAL"),
-    ("reference_modulus", "REAL"),
-    ("seed", "TEXT NOT NULL"),
-    ("broken_at_start", "INTEGER NOT NULL"),
-    ("modulus", "REAL"),
-    ("critical_force", "REAL"),
-    ("plastic_bound", "REAL"),
-    ("breaks_to_rupture", "INTEGER"),
-    ("lifetime", "REAL"),
-    ("log_lifetime", "REAL"),
-    ("censored", "INTEGER"),
-    ("censored_after", "REAL"),
-    ("thermal_breaks", "INTEGER"),
-    ("overload_breaks", "INTEGER"),
-    ("backend", "TEXT NOT NULL"),
-    ("unknowns", "INTEGER NOT NULL"),
-    ("factorisations", "INTEGER NOT NULL"),
-    ("solves", "INTEGER NOT NULL"),
-    ("iterations", "INTEGER NOT NULL"),
-    ("updates", "INTEGER NOT NULL"),
-    ("factor_seconds", "REAL NOT NULL"),
-    ("solve_seconds", "REAL NOT NULL"),
-    ("wall_seconds", "REAL NOT NULL"),
-];
+crate::record! {
+    /// The columns of a stored sample that say which sample it is: its point's
+    /// identity and parameters, and the load it was given. A stored row is these,
+    /// then the stored fields of its [`SampleRecord`].
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct StoredPoint {
+        /// The point's identity: every parameter and setting its samples depend on.
+        point_key: String => ("TEXT NOT NULL", PLAIN),
+        /// The replica.
+        replica: u64 => ("INTEGER NOT NULL", PLAIN),
+        /// The point's index in the plan's order.
+        point: usize => ("INTEGER NOT NULL", POINT),
+        /// The plan's observable.
+        observable: &'static str => ("TEXT NOT NULL", POINT),
+        /// Lattice side `L`.
+        size: usize => ("INTEGER NOT NULL", POINT),
+        /// Lateral boundary.
+        lateral: &'static str => ("TEXT NOT NULL", POINT),
+        /// Porosity `Φ`.
+        porosity: f64 => ("REAL NOT NULL", POINT),
+        /// Porosity ensemble.
+        ensemble: &'static str => ("TEXT NOT NULL", POINT),
+        /// The backend the plan asked for.
+        backend_requested: &'static str => ("TEXT NOT NULL", POINT),
+        /// Dynamics (lifetime points).
+        dynamics: Option<&'static str> => ("TEXT", POINT),
+        /// Temperature `k_BT` (lifetime points).
+        kt: Option<f64> => ("REAL", POINT),
+        /// How the load is given: force, relative or target (lifetime points).
+        load_kind: Option<&'static str> => ("TEXT", POINT),
+        /// The load's value in that form (lifetime points).
+        load_value: Option<f64> => ("REAL", POINT),
+        /// The `F0` applied (lifetime points).
+        force: Option<f64> => ("REAL", PLAIN),
+        /// `⟨F_c⟩` that set a relative or target load.
+        reference_critical_force: Option<f64> => ("REAL", PLAIN),
+        /// `⟨E⟩` that set a relative or target load.
+        reference_modulus: Option<f64> => ("REAL", PLAIN),
+    }
+}
 
-/// Columns that measure time, not results: they may differ between two runs of the
-/// same sample.
-const TIMING_COLUMNS: [&str; 3] = ["factor_seconds", "solve_seconds", "wall_seconds"];
+/// Columns of the `samples` table, in order: a [`StoredPoint`], then the stored
+/// fields of a [`SampleRecord`].
+pub fn sample_columns() -> impl Iterator<Item = &'static FieldSpec> {
+    StoredPoint::FIELDS
+        .iter()
+        .chain(SampleRecord::FIELDS.iter().filter(|f| f.stored()))
+}
 
 /// Columns of the `calibrations` table.
 const CALIBRATION_COLUMNS: [(&str, &str); 6] = [
@@ -150,63 +155,43 @@ pub struct SampleRow {
     pub record: SampleRecord,
 }
 
-fn opt<T: Into<Value>>(v: Option<T>) -> Value {
-    v.map_or(Value::Null, Into::into)
-}
-
-fn int(v: usize) -> Value {
-    Value::Integer(v as i64)
-}
-
 impl SampleRow {
-    /// The values of [`SAMPLE_COLUMNS`], in order.
-    fn values(&self) -> [Value; SAMPLE_COLUMNS.len()] {
+    /// Its identity, parameters and load.
+    pub fn stored_point(&self) -> StoredPoint {
         let p = &self.point;
         let t = p.thermal.as_ref();
-        let r = &self.record;
-        let flatten = |v: Option<Option<f64>>| opt(v.flatten());
-        [
-            p.key.clone().into(),
-            Value::Integer(self.replica as i64),
-            int(p.index),
-            self.observable.to_string().into(),
-            int(p.size),
-            p.lateral.name().to_string().into(),
-            p.porosity.into(),
-            p.ensemble.name().to_string().into(),
-            thermofrac_solvers::BackendKind::from(p.backend)
-                .name()
-                .to_string()
-                .into(),
-            opt(t.map(|t| t.dynamics.name().to_string())),
-            opt(t.map(|t| t.kt)),
-            opt(t.map(|t| t.load_kind.name().to_string())),
-            opt(t.map(|t| t.load_value)),
-            opt(self.force),
-            opt(self.reference.map(|c| c.mean_critical_force)),
-            opt(self.reference.map(|c| c.mean_modulus)),
-            r.seed.to_string().into(),
-            Value::Integer(i64::from(r.broken_at_start)),
-            opt(r.modulus),
-            opt(r.critical_force),
-            opt(r.plastic_bound),
-            opt(r.breaks_to_rupture.map(|b| b as i64)),
-            flatten(r.lifetime),
-            flatten(r.log_lifetime),
-            opt(r.censored.map(i64::from)),
-            flatten(r.censored_after),
-            opt(r.thermal_breaks.map(|b| b as i64)),
-            opt(r.overload_breaks.map(|b| b as i64)),
-            r.backend.to_string().into(),
-            int(r.unknowns),
-            int(r.factorisations),
-            int(r.solves),
-            int(r.iterations),
-            int(r.updates),
-            r.factor_seconds.into(),
-            r.solve_seconds.into(),
-            r.wall_seconds.into(),
-        ]
+        StoredPoint {
+            point_key: p.key.clone(),
+            replica: self.replica,
+            point: p.index,
+            observable: self.observable,
+            size: p.size,
+            lateral: p.lateral.name(),
+            porosity: p.porosity,
+            ensemble: p.ensemble.name(),
+            backend_requested: p.backend.name(),
+            dynamics: t.map(|t| t.dynamics.name()),
+            kt: t.map(|t| t.kt),
+            load_kind: t.map(|t| t.load_kind.name()),
+            load_value: t.map(|t| t.load_value),
+            force: self.force,
+            reference_critical_force: self.reference.map(|c| c.mean_critical_force),
+            reference_modulus: self.reference.map(|c| c.mean_modulus),
+        }
+    }
+
+    /// The values of [`sample_columns`], in order.
+    fn values(&self) -> Vec<Value> {
+        let stored = SampleRecord::FIELDS
+            .iter()
+            .zip(self.record.cells())
+            .filter(|(f, _)| f.stored());
+        StoredPoint::FIELDS
+            .iter()
+            .zip(self.stored_point().cells())
+            .chain(stored)
+            .map(|(f, v)| to_sql(v.as_ref(), f.sql))
+            .collect()
     }
 }
 
@@ -385,7 +370,10 @@ impl Store {
              CREATE TABLE runs (id INTEGER PRIMARY KEY, started REAL NOT NULL, finished REAL,
                  shard TEXT NOT NULL, threads INTEGER NOT NULL, written INTEGER NOT NULL,
                  version TEXT NOT NULL);",
-            columns(&SAMPLE_COLUMNS),
+            sample_columns()
+                .map(|f| format!("{} {}", f.name, f.sql))
+                .collect::<Vec<_>>()
+                .join(", "),
             columns(&CALIBRATION_COLUMNS)
         );
         self.conn.execute_batch(&sql).map_err(self.sqlite())?;
@@ -448,7 +436,7 @@ impl Store {
     /// Returns how many were new.
     pub fn insert(&mut self, rows: &[SampleRow]) -> Result<usize, StoreError> {
         let err = sqlite_error(&self.path);
-        let names: Vec<&str> = SAMPLE_COLUMNS.iter().map(|c| c.0).collect();
+        let names: Vec<&str> = sample_columns().map(|f| f.name).collect();
         let holes: Vec<String> = (1..=names.len()).map(|i| format!("?{i}")).collect();
         let sql = format!(
             "INSERT INTO samples ({}) VALUES ({}) ON CONFLICT DO NOTHING",
@@ -613,12 +601,7 @@ impl Store {
                 .collect::<Vec<_>>()
                 .join(" AND ")
         };
-        let sample_results = same(
-            &mut SAMPLE_COLUMNS
-                .iter()
-                .map(|c| c.0)
-                .filter(|c| !TIMING_COLUMNS.contains(c)),
-        );
+        let sample_results = same(&mut sample_columns().filter(|f| !f.timing()).map(|f| f.name));
         let calibration_results = same(&mut CALIBRATION_COLUMNS.iter().map(|c| c.0));
         let tx = self.conn.transaction().map_err(err)?;
         let conflict: Option<(String, i64)> = tx

@@ -1,0 +1,305 @@
+//! The validated parameter layer: one rule per quantity, and [`Scenario`] and
+//! [`ThermalParameters`], each built by one function that checks every field and
+//! names the field at fault. The command line and sweep plans both go through it, so a
+//! value is allowed, or refused with the same words, wherever it is given.
+//!
+//! It also holds the reduced load `x = (F_c − F0)²/(2 E k_BT)` of eq. (1) and its
+//! inverse, written once for the whole project.
+
+use crate::dynamics::{Dynamics, ThermalLoad};
+use crate::ensemble::{Ensemble, PorosityEnsemble};
+use crate::geometry::{GeometryError, LateralBoundary, Lattice, MAX_SIDE};
+use std::fmt;
+use std::sync::Arc;
+
+/// A parameter of a simulation, as [`ParameterError`] names it. Front ends map it to
+/// their own spelling (`--porosity`, `grid.porosity[2]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Field {
+    /// The lattice width `Lx` (or the side `L` of a square one).
+    Width,
+    /// The lattice height `Ly`.
+    Height,
+    /// The porosity `Φ`.
+    Porosity,
+    /// The per-column force `F0`.
+    Force,
+    /// The temperature `k_BT`.
+    Temperature,
+    /// The step cap of a thermal run.
+    MaxSteps,
+}
+
+/// A parameter that is not allowed, with what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParameterError {
+    /// Which parameter.
+    pub field: Field,
+    /// What is wrong (`1.5 is not allowed: it must be in [0, 1)`).
+    pub problem: String,
+}
+
+impl fmt::Display for ParameterError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{:?}: {}", self.field, self.problem)
+    }
+}
+
+impl std::error::Error for ParameterError {}
+
+/// The allowed range of a real parameter.
+#[derive(Debug, Clone, Copy)]
+pub struct Rule {
+    /// The range in words, as it ends an error message (`in [0, 1)`, `> 0`).
+    pub allowed: &'static str,
+    ok: fn(f64) -> bool,
+}
+
+impl Rule {
+    /// `value` if it is finite and in range, else the problem in words.
+    pub fn check(&self, value: f64) -> Result<f64, String> {
+        if value.is_finite() && (self.ok)(value) {
+            Ok(value)
+        } else {
+            Err(format!(
+                "{value} is not allowed: it must be {}",
+                self.allowed
+            ))
+        }
+    }
+
+    /// Parses a number written as text and checks it.
+    pub fn parse(&self, text: &str) -> Result<f64, String> {
+        let value: f64 = text
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{text}' is not a number"))?;
+        self.check(value)
+    }
+}
+
+/// Porosity `Φ ∈ [0, 1)`.
+pub const POROSITY: Rule = Rule {
+    allowed: "in [0, 1)",
+    ok: |v| (0.0..1.0).contains(&v),
+};
+/// Per-column force `F0 > 0` (also a relative load and a target `x`).
+pub const POSITIVE: Rule = Rule {
+    allowed: "> 0",
+    ok: |v| v > 0.0,
+};
+/// Temperature `k_BT ≥ 0`.
+pub const TEMPERATURE: Rule = Rule {
+    allowed: "≥ 0",
+    ok: |v| v >= 0.0,
+};
+
+/// Default step cap of the stepped dynamics (its cost is per step).
+pub const STEPPED_DEFAULT_MAX_STEPS: u64 = 1_000_000;
+
+/// The step cap of a thermal run: `requested`, else 10⁶ for the stepped dynamics and
+/// none for the event-driven one.
+pub fn max_steps(dynamics: Dynamics, requested: Option<u64>) -> Option<u64> {
+    requested.or(match dynamics {
+        Dynamics::Stepped => Some(STEPPED_DEFAULT_MAX_STEPS),
+        Dynamics::Event => None,
+    })
+}
+
+/// Checks a lattice side against the smallest a boundary allows and [`MAX_SIDE`].
+pub fn check_side(side: usize, least: usize) -> Result<usize, String> {
+    if side < least || side > MAX_SIDE {
+        Err(format!(
+            "{side} is not allowed: it must be in [{least}, {MAX_SIDE}]"
+        ))
+    } else {
+        Ok(side)
+    }
+}
+
+/// The smallest width a lateral boundary allows (periodic needs three columns).
+pub fn least_width(lateral: LateralBoundary) -> usize {
+    match lateral {
+        LateralBoundary::Periodic => 3,
+        LateralBoundary::Free => 1,
+    }
+}
+
+/// The reduced load of eq. (1), `x = (F_c − F0)²/(2 E k_BT)`.
+pub fn reduced_load(critical_force: f64, modulus: f64, kt: f64, force: f64) -> f64 {
+    (critical_force - force).powi(2) / (2.0 * modulus * kt)
+}
+
+/// The force whose reduced load is `x`: `F0 = F_c − √(2 E k_BT x)` (the smaller root).
+pub fn force_at_reduced_load(critical_force: f64, modulus: f64, kt: f64, x: f64) -> f64 {
+    critical_force - (2.0 * modulus * kt * x).sqrt()
+}
+
+/// The unchecked parameters of a [`Scenario`], as a front end collects them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScenarioSpec {
+    /// Free nodes per row, `Lx`.
+    pub width: usize,
+    /// Rows of free nodes, `Ly`.
+    pub height: usize,
+    /// Lateral boundary.
+    pub lateral: LateralBoundary,
+    /// Porosity `Φ`.
+    pub porosity: f64,
+    /// Porosity ensemble.
+    pub ensemble: PorosityEnsemble,
+}
+
+/// A checked lattice, porosity and porosity ensemble: everything a sample's network
+/// depends on but its seed.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    spec: ScenarioSpec,
+    lattice: Arc<Lattice>,
+}
+
+impl Scenario {
+    /// Checks every field of `spec` and builds the lattice.
+    pub fn new(spec: ScenarioSpec) -> Result<Self, ParameterError> {
+        let error = |field, problem| ParameterError { field, problem };
+        POROSITY
+            .check(spec.porosity)
+            .map_err(|p| error(Field::Porosity, p))?;
+        let lattice = Lattice::square(spec.width, spec.height, spec.lateral).map_err(|e| {
+            let field = match e {
+                GeometryError::TooSmall { name: "Ly", .. }
+                | GeometryError::TooLarge { name: "Ly", .. } => Field::Height,
+                _ => Field::Width,
+            };
+            error(field, e.to_string())
+        })?;
+        Ok(Self {
+            spec,
+            lattice: Arc::new(lattice),
+        })
+    }
+
+    /// The parameters.
+    pub fn spec(&self) -> &ScenarioSpec {
+        &self.spec
+    }
+
+    /// The lattice.
+    pub fn lattice(&self) -> &Arc<Lattice> {
+        &self.lattice
+    }
+
+    /// The homogeneous-threshold ensemble of this scenario with master seed `seed`.
+    pub fn ensemble(&self, seed: u64) -> Ensemble {
+        Ensemble::homogeneous(
+            Arc::clone(&self.lattice),
+            self.spec.porosity,
+            seed,
+            self.spec.ensemble,
+        )
+        .expect("the porosity was checked and every spring id drawn is on the lattice")
+    }
+}
+
+/// A checked thermal run: load, temperature, dynamics and step cap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThermalParameters {
+    /// Load, temperature and step cap (the dynamics' default applied).
+    pub load: ThermalLoad,
+    /// Dynamics.
+    pub dynamics: Dynamics,
+    /// The step cap as a whole number (`None`: no cap).
+    pub max_steps: Option<u64>,
+}
+
+impl ThermalParameters {
+    /// Checks `F0 > 0`, `k_BT ≥ 0` and a step cap of at least 1, and applies the
+    /// dynamics' default cap.
+    pub fn new(
+        force: f64,
+        kt: f64,
+        dynamics: Dynamics,
+        max_steps: Option<u64>,
+    ) -> Result<Self, ParameterError> {
+        let error = |field, problem| ParameterError { field, problem };
+        POSITIVE.check(force).map_err(|p| error(Field::Force, p))?;
+        TEMPERATURE
+            .check(kt)
+            .map_err(|p| error(Field::Temperature, p))?;
+        if max_steps == Some(0) {
+            return Err(error(
+                Field::MaxSteps,
+                "0 is not allowed: at least 1 step".into(),
+            ));
+        }
+        let max_steps = self::max_steps(dynamics, max_steps);
+        Ok(Self {
+            load: ThermalLoad {
+                force,
+                kt,
+                max_steps: max_steps.map(|m| m as f64),
+            },
+            dynamics,
+            max_steps,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rules_accept_their_range_and_name_it_otherwise() {
+        assert_eq!(POROSITY.check(0.0), Ok(0.0));
+        assert_eq!(
+            POROSITY.check(1.0).unwrap_err(),
+            "1 is not allowed: it must be in [0, 1)"
+        );
+        assert!(POROSITY.check(f64::NAN).is_err());
+        assert!(POSITIVE.check(0.0).is_err());
+        assert!(TEMPERATURE.check(f64::INFINITY).is_err());
+        assert_eq!(TEMPERATURE.parse(" 0.5"), Ok(0.5));
+        assert_eq!(POSITIVE.parse("x").unwrap_err(), "'x' is not a number");
+        assert_eq!(
+            check_side(2, 3).unwrap_err(),
+            "2 is not allowed: it must be in [3, 8192]"
+        );
+    }
+
+    #[test]
+    fn a_scenario_names_the_field_at_fault() {
+        let spec = ScenarioSpec {
+            width: 8,
+            height: 8,
+            lateral: LateralBoundary::Periodic,
+            porosity: 0.1,
+            ensemble: PorosityEnsemble::Redrawn,
+        };
+        assert!(Scenario::new(spec).is_ok());
+        let e = Scenario::new(ScenarioSpec { height: 0, ..spec }).unwrap_err();
+        assert_eq!(e.field, Field::Height);
+        let e = Scenario::new(ScenarioSpec { width: 2, ..spec }).unwrap_err();
+        assert_eq!(e.field, Field::Width);
+        let e = Scenario::new(ScenarioSpec {
+            porosity: -0.1,
+            ..spec
+        })
+        .unwrap_err();
+        assert_eq!(e.field, Field::Porosity);
+        let e = ThermalParameters::new(0.3, -1.0, Dynamics::Event, None).unwrap_err();
+        assert_eq!(e.field, Field::Temperature);
+        let t = ThermalParameters::new(0.3, 0.01, Dynamics::Stepped, None).unwrap();
+        assert_eq!(t.max_steps, Some(STEPPED_DEFAULT_MAX_STEPS));
+    }
+
+    #[test]
+    fn the_reduced_load_and_its_inverse_agree() {
+        let (fc, e, kt) = (0.6, 0.8, 0.01);
+        for x in [0.5, 1.0, 3.0] {
+            let f = force_at_reduced_load(fc, e, kt, x);
+            assert!((reduced_load(fc, e, kt, f) - x).abs() < 1e-12);
+        }
+        assert_eq!(reduced_load(fc, e, kt, 0.0), fc * fc / (2.0 * e * kt));
+    }
+}
