@@ -316,7 +316,7 @@ fn observable(plan: &Plan, task: &Task) -> Observable {
                 kt: t.kt,
                 max_steps: plan.max_steps(t.dynamics).map(|m| m as f64),
             },
-            dynamics: t.dynamics.into(),
+            dynamics: t.dynamics,
             with_strength: plan.spec.measure_strength,
         },
         _ => match plan.spec.observable {

@@ -1,70 +1,57 @@
 //! Running samples for the checks: one lattice size per profile, seeded ensembles,
-//! parallel jobs on a fixed thread pool with a progress bar. Results are collected in
-//! job order, so they do not depend on the thread count.
+//! parallel jobs on the project's runner (`thermofrac_sweep::Runner`: a fixed thread
+//! pool, a backend kept per worker and ensemble, a progress bar). Results are
+//! collected in job order, so they do not depend on the thread count.
 
 use crate::ValidationError;
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use std::sync::Arc;
+use std::time::Instant;
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
     Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, PorosityEnsemble, Strength,
-    ThermalLoad, Thresholds, critical_force, run_lifetime,
+    ThermalLoad, Thresholds, critical_force, force_at_reduced_load, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
+use thermofrac_sweep::{Backends, ProgressLine};
 
 /// The backend every check uses: the sparse Cholesky with rank-1 updates (the
 /// backends agree to 1e-9, which the solver tests prove).
 const BACKEND: BackendKind = BackendKind::Cholesky;
 
-/// Runs jobs in parallel with progress on stderr.
+/// Runs a check's jobs on the project's runner, with a progress bar and a line on
+/// stderr when they are done.
 pub struct Runner {
-    pool: rayon::ThreadPool,
+    runner: thermofrac_sweep::Runner,
 }
 
 impl Runner {
     /// A runner with `threads` workers (`None`: one per core).
     pub fn new(threads: Option<usize>) -> Result<Self, ValidationError> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.unwrap_or(0))
-            .build()
+        let runner = thermofrac_sweep::Runner::new(threads)
             .map_err(|e| ValidationError::Setup(e.to_string()))?;
-        Ok(Self { pool })
+        Ok(Self { runner })
     }
 
     /// Worker threads.
     pub fn threads(&self) -> usize {
-        self.pool.current_num_threads()
+        self.runner.threads()
     }
 
-    /// `f` on every job, in parallel; results in job order; the first error wins.
+    /// `f` on every job, in parallel, each worker with its own backends; results in
+    /// job order; an error stops the run.
     pub fn run<J: Sync, R: Send>(
         &self,
         what: &str,
         jobs: &[J],
-        f: impl Fn(&J) -> Result<R, ValidationError> + Sync,
+        f: impl Fn(&J, &mut Backends) -> Result<R, ValidationError> + Sync,
     ) -> Result<Vec<R>, ValidationError> {
-        let bar = ProgressBar::new(jobs.len() as u64).with_style(
-            ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} {elapsed} eta {eta}")
-                .expect("static template")
-                .progress_chars("=> "),
-        );
-        bar.set_prefix(what.to_string());
-        let out = self.pool.install(|| {
-            jobs.par_iter()
-                .map(|j| {
-                    let r = f(j);
-                    bar.inc(1);
-                    r
-                })
-                .collect::<Result<Vec<R>, ValidationError>>()
-        });
-        bar.finish_and_clear();
+        let start = Instant::now();
+        let out = self.runner.run(what, jobs, &ProgressLine::default(), f);
         if out.is_ok() {
             eprintln!(
                 "{what:>24}: {} samples in {:.1} s",
                 jobs.len(),
-                bar.elapsed().as_secs_f64()
+                start.elapsed().as_secs_f64()
             );
         }
         out
@@ -130,12 +117,18 @@ pub fn uniform_threshold_ensemble(
     .map_err(|e| ValidationError::Setup(e.to_string()))
 }
 
-/// `F_c` and `E` of sample `index`.
-pub fn strength(ensemble: &Ensemble, index: u64) -> Result<Strength, ValidationError> {
+/// `F_c` and `E` of sample `index`, on one of the worker's `backends`.
+pub fn strength(
+    backends: &mut Backends,
+    ensemble: &Ensemble,
+    index: u64,
+) -> Result<Strength, ValidationError> {
     let seed = ensemble.sample_seed(index);
-    let backend = BACKEND.create(ensemble.system())?;
-    let mut eq = ensemble.equilibrium(seed, backend)?;
-    Ok(critical_force(&mut eq)?)
+    backends.with(BACKEND, ensemble, |backend| {
+        let mut eq = ensemble.equilibrium(seed, backend)?;
+        let strength = critical_force(&mut eq)?;
+        Ok((strength, eq.into_backend()))
+    })
 }
 
 /// How a lifetime sample's load is set.
@@ -170,17 +163,21 @@ pub struct LifetimeSample {
 /// Sample `index` of `ensemble` at `k_BT = kt` under `load`, to rupture, with
 /// `dynamics`.
 pub fn lifetime(
+    backends: &mut Backends,
     ensemble: &Ensemble,
     index: u64,
     load: Load,
     kt: f64,
     dynamics: Dynamics,
 ) -> Result<LifetimeSample, ValidationError> {
-    thermal_run(ensemble, index, load, kt, dynamics).map(|(sample, _)| sample)
+    let (sample, eq) = thermal_run(backends, ensemble, index, load, kt, dynamics)?;
+    backends.keep(BACKEND, ensemble, eq.into_backend());
+    Ok(sample)
 }
 
-/// [`lifetime`], also returning the ruptured network's equilibrium.
+/// [`lifetime`], also returning the ruptured network's equilibrium (with the backend).
 pub fn thermal_run(
+    backends: &mut Backends,
     ensemble: &Ensemble,
     index: u64,
     load: Load,
@@ -190,11 +187,11 @@ pub fn thermal_run(
     let force = match load {
         Load::Absolute(f) => f,
         Load::Target { x, strength } => {
-            (strength.critical_force - (2.0 * strength.modulus * kt * x).sqrt()).max(0.0)
+            force_at_reduced_load(strength.critical_force, strength.modulus, kt, x).max(0.0)
         }
     };
     let seed = ensemble.sample_seed(index);
-    let backend = BACKEND.create(ensemble.system())?;
+    let backend = backends.take(BACKEND, ensemble)?;
     let mut eq = ensemble.equilibrium(seed, backend)?;
     let thermal = ThermalLoad {
         force,

@@ -18,6 +18,7 @@ use thermofrac_model::{
     Thresholds, critical_force, young_modulus,
 };
 use thermofrac_solvers::{BackendKind, ConjugateGradient};
+use thermofrac_sweep::Backends;
 
 /// Residual asked of CG here, so its forces are exact like the direct backends'.
 const EXACT_CG_TOLERANCE: f64 = 1e-14;
@@ -177,7 +178,7 @@ fn dynamics(
     let n = profile.dynamics_runs as u64;
     let load = Load::Target {
         x: target,
-        strength: sampling::strength(&ensemble, 0)?,
+        strength: sampling::strength(&mut Backends::default(), &ensemble, 0)?,
     };
     let mut taus = Vec::new();
     for dynamics in [Dynamics::Stepped, Dynamics::Event] {
@@ -190,8 +191,8 @@ fn dynamics(
                 "event"
             }
         );
-        let samples = runner.run(&what, &jobs, |&i| {
-            sampling::lifetime(&ensemble, i, load, kt, dynamics)
+        let samples = runner.run(&what, &jobs, |&i, backends| {
+            sampling::lifetime(backends, &ensemble, i, load, kt, dynamics)
         })?;
         taus.push(samples.iter().map(|s| s.lifetime).collect::<Vec<f64>>());
     }

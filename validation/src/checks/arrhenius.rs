@@ -24,6 +24,7 @@ use thermofrac_analysis::lifetime::{Observation, Units, fit_lifetimes};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::stats::{LinearFit, Summary, weighted_least_squares};
 use thermofrac_model::{Dynamics, PorosityEnsemble};
+use thermofrac_sweep::Backends;
 
 /// Master seed of the lifetime runs (porosity Φ uses `sample_seed(SEED, round(1000 Φ))`,
 /// so every temperature sees the same pattern).
@@ -142,6 +143,7 @@ fn measure(
 ) -> Result<Vec<Vec<Point>>, ValidationError> {
     let runs = profile.lifetime_runs;
     // Every spec is one fixed pattern: its strength is measured once, not per run.
+    let mut backends = Backends::default();
     let strengths = specs
         .iter()
         .map(|(_, _, ensemble)| {
@@ -150,7 +152,7 @@ fn measure(
                     "lifetime lines need a fixed-pattern ensemble".into(),
                 ));
             }
-            sampling::strength(ensemble, 0)
+            sampling::strength(&mut backends, ensemble, 0)
         })
         .collect::<Result<Vec<_>, _>>()?;
     let keys: Vec<(usize, usize)> = targets
@@ -159,13 +161,13 @@ fn measure(
         .flat_map(|(k, ts)| (0..ts.len()).map(move |t| (k, t)))
         .collect();
     let run_jobs = |label: &str, jobs: &[(usize, usize, u64)]| {
-        runner.run(label, jobs, |&(k, t, i)| {
+        runner.run(label, jobs, |&(k, t, i), backends| {
             let (_, kt, ensemble) = &specs[k];
             let load = Load::Target {
                 x: targets[k][t],
                 strength: strengths[k],
             };
-            sampling::lifetime(ensemble, i, load, *kt, Dynamics::Event)
+            sampling::lifetime(backends, ensemble, i, load, *kt, Dynamics::Event)
         })
     };
     let index = |t: usize, r: usize| t as u64 * INDEX_STRIDE + r as u64;

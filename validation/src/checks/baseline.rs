@@ -37,8 +37,8 @@ impl Baseline {
         let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
             .flat_map(|k| (0..runs as u64).map(move |i| (k, i)))
             .collect();
-        let samples = runner.run("baseline: F_c at lifetime L", &jobs, |&(k, i)| {
-            sampling::strength(&ensembles[k], i)
+        let samples = runner.run("baseline: F_c at lifetime L", &jobs, |&(k, i), backends| {
+            sampling::strength(backends, &ensembles[k], i)
         })?;
         let entries = POROSITIES
             .iter()

@@ -21,15 +21,16 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     let lattice = sampling::square(profile.lifetime_side)?;
     let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let jobs: Vec<usize> = (0..POROSITIES.len()).collect();
-    let runs = runner.run("crack pictures", &jobs, |&k| {
+    let runs = runner.run("crack pictures", &jobs, |&k, backends| {
         let initial = ensembles[k]
             .network(ensembles[k].sample_seed(0))
             .map_err(thermofrac_model::SampleError::from)?;
         let load = Load::Target {
             x: TARGET,
-            strength: sampling::strength(&ensembles[k], 0)?,
+            strength: sampling::strength(backends, &ensembles[k], 0)?,
         };
-        let (sample, eq) = sampling::thermal_run(&ensembles[k], 0, load, KT, Dynamics::Event)?;
+        let (sample, eq) =
+            sampling::thermal_run(backends, &ensembles[k], 0, load, KT, Dynamics::Event)?;
         Ok((initial, eq.network().clone(), sample))
     })?;
     let figures = runs

@@ -84,8 +84,15 @@ pub fn run(
                 "fixed"
             }
         );
-        let samples = runner.run(&what, &jobs, |&(k, i)| {
-            sampling::lifetime(&ensembles[k], i, Load::Absolute(force), KT, Dynamics::Event)
+        let samples = runner.run(&what, &jobs, |&(k, i), backends| {
+            sampling::lifetime(
+                backends,
+                &ensembles[k],
+                i,
+                Load::Absolute(force),
+                KT,
+                Dynamics::Event,
+            )
         })?;
         let shapes: Vec<Shape> = POROSITIES
             .iter()

@@ -23,8 +23,8 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
         .flat_map(|k| (0..profile.elastic_runs as u64).map(move |i| (k, i)))
         .collect();
-    let samples = runner.run("fig 1: strength runs", &jobs, |&(k, i)| {
-        sampling::strength(&ensembles[k], i)
+    let samples = runner.run("fig 1: strength runs", &jobs, |&(k, i), backends| {
+        sampling::strength(backends, &ensembles[k], i)
     })?;
     let per_phi =
         |k: usize| samples[k * profile.elastic_runs..(k + 1) * profile.elastic_runs].iter();

@@ -26,13 +26,13 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
         .flat_map(|k| (0..runs as u64).map(move |i| (k, i)))
         .collect();
-    let samples = runner.run("plastic bound", &jobs, |&(k, i)| {
+    let samples = runner.run("plastic bound", &jobs, |&(k, i), backends| {
         let network = ensembles[k]
             .network(ensembles[k].sample_seed(i))
             .map_err(|e| ValidationError::Setup(e.to_string()))?;
         let bound =
             plastic_bound(&network).map_err(|e| ValidationError::Unexpected(e.to_string()))?;
-        let strength = sampling::strength(&ensembles[k], i)?.critical_force;
+        let strength = sampling::strength(backends, &ensembles[k], i)?.critical_force;
         Ok((strength, bound))
     })?;
     let mut measurements = Vec::new();

@@ -55,8 +55,9 @@ pub fn run(
                 .flat_map(move |t| (0..runs as u64).map(move |r| (k, t, (t * runs) as u64 + r)))
         })
         .collect();
-    let samples = runner.run("fig 7: precursors", &jobs, |&(k, t, i)| {
+    let samples = runner.run("fig 7: precursors", &jobs, |&(k, t, i), backends| {
         sampling::lifetime(
+            backends,
             &ensembles[k],
             i,
             Load::Absolute(loads[k]),
