@@ -1,11 +1,13 @@
 //! The porous spring-network model of thermally activated fracture (Guarino &
 //! Ciliberto): lattice geometry, porosity, network connectivity, the linear-solver
-//! seam, static observables and the thermal dynamics.
+//! seam, static observables, the thermal dynamics, and the validated parameter layer
+//! ([`parameters`]) and choice names ([`names`]) every front end shares.
 //!
 //! The physics is pinned down in MODEL.md; the README says where the project's choices
-//! differ. A typical run: build an [`Ensemble`], take a sample's [`Network`], wrap it in
-//! an [`Equilibrium`] with a [`LinearBackend`], and measure [`young_modulus`],
-//! [`critical_force`] or [`run_lifetime`].
+//! differ. A typical run: check a [`ScenarioSpec`] into a [`Scenario`], take its
+//! [`Ensemble`] and a sample's [`Network`], wrap it in an [`Equilibrium`] with a
+//! [`LinearBackend`], and measure [`young_modulus`], [`critical_force`] or
+//! [`run_lifetime`].
 
 pub mod dynamics;
 pub mod ensemble;
@@ -20,7 +22,6 @@ pub mod parameters;
 pub mod porosity;
 pub mod rng;
 pub mod solver;
-pub mod stats;
 pub mod system;
 pub mod thresholds;
 

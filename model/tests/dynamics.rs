@@ -4,8 +4,8 @@
 mod common;
 
 use std::sync::Arc;
+use thermofrac_analysis::stats::{Summary, ks_two_sample};
 use thermofrac_model::normal::ln_upper_tail;
-use thermofrac_model::stats::{Summary, ks_two_sample};
 use thermofrac_model::{
     Dynamics, Ensemble, Fate, LateralBoundary, Lattice, PorosityEnsemble, ThermalLoad, run_lifetime,
 };

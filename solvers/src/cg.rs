@@ -1,6 +1,7 @@
 //! Preconditioned conjugate gradient over `sprs`: Jacobi (`cg`), or the last full
 //! Cholesky factor (`cg-cholesky`).
 
+use crate::BackendKind;
 use crate::cholesky::SparseCholesky;
 use sprs::CsMat;
 use std::sync::Arc;
@@ -52,7 +53,7 @@ impl ConjugateGradient {
     pub fn with_tolerance(pattern: Arc<SparsityPattern>, tolerance: f64) -> Self {
         let n = pattern.dofs();
         Self::build(
-            "cg",
+            BackendKind::Cg.name(),
             pattern,
             Preconditioner::Jacobi(vec![1.0; n]),
             tolerance,
@@ -65,7 +66,7 @@ impl ConjugateGradient {
     pub fn with_last_factor(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
         let factor = Box::new(SparseCholesky::refactoring(Arc::clone(&pattern))?);
         Ok(Self::build(
-            "cg-cholesky",
+            BackendKind::CgCholesky.name(),
             pattern,
             Preconditioner::LastFactor {
                 factor,

@@ -3,6 +3,7 @@
 //! numeric refactorisation on the fixed pattern ([`SparseCholesky::refactoring`],
 //! `cholesky-refactor`, the baseline).
 
+use crate::BackendKind;
 use crate::search::Search;
 use crate::updown::{ROOT, SimplicialFactor, children, elimination_tree, rank_one};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -124,7 +125,7 @@ struct UpdateState {
 
 fn faer_error(reason: impl std::fmt::Debug) -> SolverError {
     SolverError::Factorisation {
-        backend: "cholesky",
+        backend: BackendKind::Cholesky.name(),
         reason: format!("{reason:?}"),
     }
 }
@@ -188,9 +189,9 @@ impl SparseCholesky {
             analyse(SymmetricOrdering::Amd, SupernodalThreshold::AUTO)?
         };
         let name = if updating {
-            "cholesky"
+            BackendKind::Cholesky.name()
         } else {
-            "cholesky-refactor"
+            BackendKind::CholeskyRefactor.name()
         };
         let updates = if updating {
             Some(UpdateState::new(&symbolic, n)?)

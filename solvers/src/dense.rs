@@ -1,6 +1,7 @@
 //! Dense reference backend: nalgebra LU once, then Sherman–Morrison updates of the
 //! kept inverse as springs break.
 
+use crate::BackendKind;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 use std::time::Instant;
@@ -32,7 +33,7 @@ pub struct DenseLu {
 
 fn singular() -> SolverError {
     SolverError::Factorisation {
-        backend: "dense-lu",
+        backend: BackendKind::DenseLu.name(),
         reason: "singular matrix".into(),
     }
 }
@@ -42,7 +43,7 @@ impl DenseLu {
     pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
         if pattern.dofs() > DENSE_LIMIT {
             return Err(SolverError::TooLarge {
-                backend: "dense-lu",
+                backend: BackendKind::DenseLu.name(),
                 unknowns: pattern.dofs(),
                 limit: DENSE_LIMIT,
             });
@@ -51,7 +52,7 @@ impl DenseLu {
         Ok(Self {
             values: vec![0.0; pattern.nonzeros()],
             report: BackendReport {
-                name: "dense-lu",
+                name: BackendKind::DenseLu.name(),
                 unknowns: n,
                 nonzeros: n * n,
                 ..Default::default()
@@ -100,7 +101,7 @@ impl DenseLu {
 
 impl LinearBackend for DenseLu {
     fn name(&self) -> &'static str {
-        "dense-lu"
+        BackendKind::DenseLu.name()
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
@@ -155,7 +156,7 @@ impl LinearBackend for DenseLu {
             .inverse
             .as_ref()
             .ok_or_else(|| SolverError::Factorisation {
-                backend: "dense-lu",
+                backend: BackendKind::DenseLu.name(),
                 reason: "no factor: the network was not loaded".into(),
             })?;
         let b = DVector::from_vec(self.pattern.unit_load(network.lattice()));

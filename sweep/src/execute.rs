@@ -11,8 +11,8 @@ use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
+use thermofrac_analysis::stats::Summary;
 use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
-use thermofrac_model::stats::Summary;
 use thermofrac_model::{Ensemble, PorosityEnsemble, Scenario, ThermalLoad};
 use thiserror::Error;
 

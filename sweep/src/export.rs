@@ -7,7 +7,7 @@ use crate::store::{Store, StoreError, StoredPoint, Table};
 use serde_json::{Map, Value as Json, json};
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
-use thermofrac_model::stats::Summary;
+use thermofrac_analysis::stats::Summary;
 
 /// Rows as JSON objects, in column order.
 fn objects(table: &Table) -> Vec<Map<String, Json>> {

@@ -4,7 +4,7 @@
 use crate::sample::SampleRecord;
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
-use thermofrac_model::stats::Summary;
+use thermofrac_analysis::stats::Summary;
 
 /// The quantities summarised, in output order: the [`SampleRecord`] fields flagged
 /// [`SUMMARY`](crate::schema::SUMMARY).

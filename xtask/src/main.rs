@@ -68,12 +68,12 @@ enum Task {
 
 /// Measures one backend at one size and prints the row as JSON.
 fn bench_one(backend: &str, side: usize) -> bool {
-    let Some(kind) = BackendKind::CONCRETE
-        .into_iter()
-        .find(|k| k.name() == backend)
-    else {
-        eprintln!("error: unknown backend {backend}");
-        return false;
+    let kind = match backend.parse::<BackendKind>() {
+        Ok(kind) if kind != BackendKind::Auto => kind,
+        _ => {
+            eprintln!("error: unknown backend {backend}");
+            return false;
+        }
     };
     match serde_json::to_string(&report::measure(kind, side)) {
         Ok(json) => {

@@ -9,10 +9,10 @@ use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::stats::{Summary, ks_two_sample};
 use thermofrac_model::exact::{
     GAP_RATIO_INFINITE, NEIGHBOUR_RATIO_INFINITE, single_missing_spring,
 };
-use thermofrac_model::stats::{Summary, ks_two_sample};
 use thermofrac_model::{
     Dynamics, Equilibrium, LinearBackend, Network, PorosityEnsemble, SolverError, SparsityPattern,
     Thresholds, critical_force, young_modulus,

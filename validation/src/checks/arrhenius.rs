@@ -21,8 +21,8 @@ use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lifetime::{Observation, Units, fit_lifetimes};
+use thermofrac_analysis::stats::{LinearFit, Summary, weighted_least_squares};
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::stats::{LinearFit, Summary, weighted_least_squares};
 use thermofrac_model::{Dynamics, PorosityEnsemble};
 use thermofrac_sweep::Backends;
 

@@ -4,7 +4,7 @@
 use crate::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
-use thermofrac_model::stats::Summary;
+use thermofrac_analysis::stats::Summary;
 
 /// Master seed of the baseline (porosity `k` uses `sample_seed(SEED, k)`).
 const SEED: u64 = 2_001;

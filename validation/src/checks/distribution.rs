@@ -10,10 +10,10 @@ use crate::check::{CheckResult, Measurement, Verdict};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
-use thermofrac_model::rng::sample_seed;
-use thermofrac_model::stats::{
+use thermofrac_analysis::stats::{
     Summary, coefficient_of_variation, ks_one_sample, normal_cdf, skewness,
 };
+use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{Dynamics, PorosityEnsemble};
 
 /// Master seed (ensemble `k` uses `sample_seed(SEED, k)`).
@@ -76,14 +76,7 @@ pub fn run(
         let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
             .flat_map(|k| (0..n as u64).map(move |i| (k, i)))
             .collect();
-        let what = format!(
-            "fig 5: {} patterns",
-            if pattern == PorosityEnsemble::Redrawn {
-                "redrawn"
-            } else {
-                "fixed"
-            }
-        );
+        let what = format!("fig 5: {pattern} patterns");
         let samples = runner.run(&what, &jobs, |&(k, i), backends| {
             sampling::lifetime(
                 backends,
@@ -122,11 +115,7 @@ pub fn run(
     let mut cv_holds = true;
     let mut notes = Vec::new();
     for (pattern, shapes) in &sets {
-        let name = if *pattern == PorosityEnsemble::Redrawn {
-            "redrawn"
-        } else {
-            "fixed"
-        };
+        let name = pattern.name();
         for s in shapes {
             let tag = format!("Φ = {:.0}%, {name}", 100.0 * s.porosity);
             measurements.push(Measurement::new(format!("CV {tag}"), None, s.cv.0, s.cv.1));

@@ -9,7 +9,7 @@ use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::plastic::plastic_bound;
-use thermofrac_model::stats::Summary;
+use thermofrac_analysis::stats::Summary;
 
 /// Master seed (porosity `k` uses `sample_seed(SEED, k)`).
 const SEED: u64 = 9_001;

@@ -8,8 +8,8 @@ use crate::check::{Measurement, Verdict};
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::stats::{Summary, spearman};
 use thermofrac_model::Dynamics;
-use thermofrac_model::stats::{Summary, spearman};
 
 /// Master seed (curve `k` uses `sample_seed(SEED, k)`).
 const SEED: u64 = 7_001;
