@@ -1,5 +1,8 @@
-//! Linear least squares under linear inequality constraints, `min ‖X β − y‖²` subject
-//! to `G β ≥ h`, solved as a quadratic program with clarabel.
+//! The project's least squares: weighted linear least squares with parameter errors
+//! ([`weighted_least_squares`], nalgebra's Cholesky on the normal equations), and
+//! linear least squares under linear inequality constraints, `min ‖X β − y‖²` subject
+//! to `G β ≥ h`, solved as a quadratic program with clarabel
+//! ([`constrained_least_squares`]).
 //!
 //! Columns are scaled to unit size first (regressors of physical data can be 1e25).
 //! clarabel's interior-point solution identifies the binding constraints; the fit is
@@ -13,7 +16,97 @@ use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
 };
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use serde::Serialize;
 use thiserror::Error;
+
+/// A weighted linear least-squares fit `y ≈ Σ_k β_k φ_k(x)`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearFit {
+    /// Fitted coefficients `β`.
+    pub params: Vec<f64>,
+    /// Their covariance: `(Xᵀ W X)⁻¹`, scaled by `χ²/dof` when that exceeds 1 (so
+    /// scatter beyond the stated errors widens the parameter errors).
+    pub covariance: Vec<Vec<f64>>,
+    /// `Σ ((y − ŷ)/σ)²`.
+    pub chi2: f64,
+    /// Points minus parameters.
+    pub dof: usize,
+    /// Weighted coefficient of determination.
+    pub r_squared: f64,
+}
+
+impl LinearFit {
+    /// Standard error of parameter `k`.
+    pub fn error(&self, k: usize) -> f64 {
+        self.covariance[k][k].sqrt()
+    }
+
+    /// `χ²/dof` (NaN with no degrees of freedom).
+    pub fn reduced_chi2(&self) -> f64 {
+        self.chi2 / self.dof as f64
+    }
+
+    /// The fitted value at a design row.
+    pub fn predict(&self, row: &[f64]) -> f64 {
+        row.iter().zip(&self.params).map(|(a, b)| a * b).sum()
+    }
+}
+
+/// Fits `y_i ≈ Σ_k β_k X_ik` with weights `1/σ_i²`. `None` when there are fewer points
+/// than parameters, a σ is not positive and finite, or the design is singular.
+pub fn weighted_least_squares(design: &[Vec<f64>], y: &[f64], sigma: &[f64]) -> Option<LinearFit> {
+    let n = y.len();
+    let p = design.first()?.len();
+    if n < p || p == 0 || design.len() != n || sigma.len() != n {
+        return None;
+    }
+    if sigma.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+        return None;
+    }
+    let mut normal = DMatrix::<f64>::zeros(p, p);
+    let mut rhs = DVector::<f64>::zeros(p);
+    for ((row, &yi), &si) in design.iter().zip(y).zip(sigma) {
+        let w = 1.0 / (si * si);
+        for a in 0..p {
+            rhs[a] += w * row[a] * yi;
+            for b in 0..p {
+                normal[(a, b)] += w * row[a] * row[b];
+            }
+        }
+    }
+    // The normal matrix is symmetric positive definite unless the design is singular.
+    let inverse = nalgebra::Cholesky::new(normal)?.inverse();
+    if inverse.iter().any(|c| !c.is_finite()) {
+        return None;
+    }
+    let params: Vec<f64> = (&inverse * rhs).iter().copied().collect();
+    let weights: Vec<f64> = sigma.iter().map(|s| 1.0 / (s * s)).collect();
+    let w_sum: f64 = weights.iter().sum();
+    let y_mean = y.iter().zip(&weights).map(|(y, w)| y * w).sum::<f64>() / w_sum;
+    let (mut chi2, mut total) = (0.0, 0.0);
+    for ((row, &yi), &w) in design.iter().zip(y).zip(&weights) {
+        let fitted: f64 = row.iter().zip(&params).map(|(a, b)| a * b).sum();
+        chi2 += w * (yi - fitted).powi(2);
+        total += w * (yi - y_mean).powi(2);
+    }
+    let dof = n - p;
+    let scale = if dof > 0 {
+        (chi2 / dof as f64).max(1.0)
+    } else {
+        1.0
+    };
+    let covariance = inverse
+        .row_iter()
+        .map(|row| row.iter().map(|c| c * scale).collect())
+        .collect();
+    Some(LinearFit {
+        params,
+        covariance,
+        chi2,
+        dof,
+        r_squared: 1.0 - chi2 / total,
+    })
+}
 
 /// A constraint `coefficients · β ≥ bound`.
 #[derive(Debug, Clone, PartialEq)]
@@ -303,6 +396,20 @@ fn null_space(g: &DMatrix<f64>, active: &[usize], k: usize) -> DMatrix<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn weighted_fit_recovers_an_exact_line_and_known_errors() {
+        // y = 2 + 3x exactly: parameters exact, χ² = 0, errors from (XᵀWX)⁻¹.
+        let xs = [0.0, 1.0, 2.0, 3.0];
+        let design: Vec<Vec<f64>> = xs.iter().map(|&x| vec![1.0, x]).collect();
+        let y: Vec<f64> = xs.iter().map(|x| 2.0 + 3.0 * x).collect();
+        let fit = weighted_least_squares(&design, &y, &[0.5; 4]).unwrap();
+        assert!((fit.params[0] - 2.0).abs() < 1e-12 && (fit.params[1] - 3.0).abs() < 1e-12);
+        assert!(fit.chi2 < 1e-20 && fit.dof == 2);
+        // Unweighted slope variance σ²/Σ(x−x̄)² = 0.25/5.
+        assert!((fit.error(1) - (0.25f64 / 5.0).sqrt()).abs() < 1e-12);
+        assert!(weighted_least_squares(&design[..1], &y[..1], &[1.0]).is_none());
+    }
 
     fn line(xs: &[f64], a: f64, b: f64, noise: &[f64]) -> (DMatrix<f64>, Vec<f64>) {
         let x = DMatrix::from_fn(xs.len(), 2, |i, j| if j == 0 { 1.0 } else { xs[i] });

@@ -1,5 +1,5 @@
-//! The project's statistics: summaries and moments, Kolmogorov–Smirnov tests, and
-//! weighted linear least squares with parameter errors.
+//! The project's statistics: summaries and moments, Kolmogorov–Smirnov tests and rank
+//! correlation (least squares are in [`crate::lsq`]).
 
 use serde::Serialize;
 
@@ -112,124 +112,6 @@ pub fn normal_cdf(z: f64) -> f64 {
     0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)
 }
 
-/// A weighted linear least-squares fit `y ≈ Σ_k β_k φ_k(x)`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LinearFit {
-    /// Fitted coefficients `β`.
-    pub params: Vec<f64>,
-    /// Their covariance: `(Xᵀ W X)⁻¹`, scaled by `χ²/dof` when that exceeds 1 (so
-    /// scatter beyond the stated errors widens the parameter errors).
-    pub covariance: Vec<Vec<f64>>,
-    /// `Σ ((y − ŷ)/σ)²`.
-    pub chi2: f64,
-    /// Points minus parameters.
-    pub dof: usize,
-    /// Weighted coefficient of determination.
-    pub r_squared: f64,
-}
-
-impl LinearFit {
-    /// Standard error of parameter `k`.
-    pub fn error(&self, k: usize) -> f64 {
-        self.covariance[k][k].sqrt()
-    }
-
-    /// `χ²/dof` (NaN with no degrees of freedom).
-    pub fn reduced_chi2(&self) -> f64 {
-        self.chi2 / self.dof as f64
-    }
-
-    /// The fitted value at a design row.
-    pub fn predict(&self, row: &[f64]) -> f64 {
-        row.iter().zip(&self.params).map(|(a, b)| a * b).sum()
-    }
-}
-
-/// Fits `y_i ≈ Σ_k β_k X_ik` with weights `1/σ_i²`. `None` when there are fewer points
-/// than parameters, a σ is not positive and finite, or the design is singular.
-pub fn weighted_least_squares(design: &[Vec<f64>], y: &[f64], sigma: &[f64]) -> Option<LinearFit> {
-    let n = y.len();
-    let p = design.first()?.len();
-    if n < p || p == 0 || design.len() != n || sigma.len() != n {
-        return None;
-    }
-    if sigma.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
-        return None;
-    }
-    let mut normal = vec![vec![0.0; p]; p];
-    let mut rhs = vec![0.0; p];
-    for ((row, &yi), &si) in design.iter().zip(y).zip(sigma) {
-        let w = 1.0 / (si * si);
-        for a in 0..p {
-            rhs[a] += w * row[a] * yi;
-            for b in 0..p {
-                normal[a][b] += w * row[a] * row[b];
-            }
-        }
-    }
-    let inverse = invert(normal)?;
-    let params: Vec<f64> = (0..p)
-        .map(|a| (0..p).map(|b| inverse[a][b] * rhs[b]).sum())
-        .collect();
-    let weights: Vec<f64> = sigma.iter().map(|s| 1.0 / (s * s)).collect();
-    let w_sum: f64 = weights.iter().sum();
-    let y_mean = y.iter().zip(&weights).map(|(y, w)| y * w).sum::<f64>() / w_sum;
-    let (mut chi2, mut total) = (0.0, 0.0);
-    for ((row, &yi), &w) in design.iter().zip(y).zip(&weights) {
-        let fitted: f64 = row.iter().zip(&params).map(|(a, b)| a * b).sum();
-        chi2 += w * (yi - fitted).powi(2);
-        total += w * (yi - y_mean).powi(2);
-    }
-    let dof = n - p;
-    let scale = if dof > 0 {
-        (chi2 / dof as f64).max(1.0)
-    } else {
-        1.0
-    };
-    let covariance = inverse
-        .iter()
-        .map(|row| row.iter().map(|c| c * scale).collect())
-        .collect();
-    Some(LinearFit {
-        params,
-        covariance,
-        chi2,
-        dof,
-        r_squared: 1.0 - chi2 / total,
-    })
-}
-
-/// Gauss–Jordan inverse with partial pivoting of a small matrix.
-fn invert(mut a: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
-    let p = a.len();
-    let mut inv: Vec<Vec<f64>> = (0..p)
-        .map(|i| (0..p).map(|j| f64::from(u8::from(i == j))).collect())
-        .collect();
-    for col in 0..p {
-        let pivot = (col..p).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[pivot][col].abs() < 1e-300 || !a[pivot][col].is_finite() {
-            return None;
-        }
-        a.swap(col, pivot);
-        inv.swap(col, pivot);
-        let d = a[col][col];
-        for k in 0..p {
-            a[col][k] /= d;
-            inv[col][k] /= d;
-        }
-        for r in 0..p {
-            if r != col {
-                let f = a[r][col];
-                for k in 0..p {
-                    a[r][k] -= f * a[col][k];
-                    inv[r][k] -= f * inv[col][k];
-                }
-            }
-        }
-    }
-    Some(inv)
-}
-
 /// Spearman rank correlation of paired values (no tie correction; NaN for n < 2).
 pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
     let rank = |v: &[f64]| {
@@ -286,20 +168,6 @@ mod tests {
         let far = ks_two_sample(&a, &shifted);
         assert!((far.statistic - 0.3).abs() < 1e-12);
         assert!(far.p_value < 1e-6);
-    }
-
-    #[test]
-    fn weighted_fit_recovers_an_exact_line_and_known_errors() {
-        // y = 2 + 3x exactly: parameters exact, χ² = 0, errors from (XᵀWX)⁻¹.
-        let xs = [0.0, 1.0, 2.0, 3.0];
-        let design: Vec<Vec<f64>> = xs.iter().map(|&x| vec![1.0, x]).collect();
-        let y: Vec<f64> = xs.iter().map(|x| 2.0 + 3.0 * x).collect();
-        let fit = weighted_least_squares(&design, &y, &[0.5; 4]).unwrap();
-        assert!((fit.params[0] - 2.0).abs() < 1e-12 && (fit.params[1] - 3.0).abs() < 1e-12);
-        assert!(fit.chi2 < 1e-20 && fit.dof == 2);
-        // Unweighted slope variance σ²/Σ(x−x̄)² = 0.25/5.
-        assert!((fit.error(1) - (0.25f64 / 5.0).sqrt()).abs() < 1e-12);
-        assert!(weighted_least_squares(&design[..1], &y[..1], &[1.0]).is_none());
     }
 
     #[test]

@@ -7,7 +7,8 @@ use crate::check::{Measurement, Verdict};
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
-use thermofrac_analysis::stats::{Summary, weighted_least_squares};
+use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::stats::Summary;
 
 /// Master seed of Fig. 1 (porosity `k` uses `sample_seed(SEED, k)`).
 const SEED: u64 = 1_001;
