@@ -246,6 +246,8 @@ fn bad_plans_name_the_file_the_key_and_the_problem() {
     }
 }
 
+/// The messages and exit codes of refused stores (the engine's refusals themselves are
+/// tested through the library in `sweep/tests/engine.rs`).
 #[test]
 fn foreign_files_and_changed_plans_are_refused_untouched() {
     let dir = workdir("sweep-foreign");
@@ -259,26 +261,6 @@ fn foreign_files_and_changed_plans_are_refused_untouched() {
     assert!(err.contains("not a thermofrac sweep database"), "{err}");
     assert_eq!(std::fs::read(&corrupt).unwrap(), garbage);
     refused(&["sweep", "status", s(&corrupt)]);
-
-    let foreign = dir.join("foreign.sqlite");
-    {
-        let conn = Connection::open(&foreign).unwrap();
-        conn.execute_batch("CREATE TABLE t (x); INSERT INTO t VALUES (1);")
-            .unwrap();
-    }
-    let before = std::fs::read(&foreign).unwrap();
-    let err = refused(&["sweep", "run", s(&plan), "--db", s(&foreign)]);
-    assert!(err.contains("application id"), "{err}");
-    assert_eq!(std::fs::read(&foreign).unwrap(), before);
-
-    // An SQLite file with nothing in it (what a kill during creation leaves) is taken.
-    let blank = dir.join("blank.sqlite");
-    Connection::open(&blank)
-        .unwrap()
-        .execute_batch("PRAGMA journal_mode = WAL;")
-        .unwrap();
-    let out = ok(&["sweep", "run", s(&plan), "--db", s(&blank)]);
-    assert!(out.contains("112 of 112 samples stored"), "{out}");
 
     // A changed plan is refused, unless --replan; unchanged points keep their samples.
     let db = dir.join("plan.sqlite");

@@ -386,14 +386,14 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
         }
     }
     let already = planned - tasks.len() as u64;
-    eprintln!(
+    options.progress.message(&format!(
         "sweep {}: {} points × {replicas} replicas; shard {shard}: {planned} samples, \
          {already} already stored, {} to run on {threads} threads → {}",
         plan.spec.name,
         points.len(),
         tasks.len(),
         db.display()
-    );
+    ));
     let run_id = store.begin_run(&shard.to_string(), threads)?;
     let started = Instant::now();
     let observable_name = plan.spec.observable.name();
@@ -440,17 +440,17 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
     let failure = streamed.err();
     store.log_run(run_id, written, failure.is_none())?;
     if let Some(e) = failure {
-        eprintln!(
+        options.progress.message(&format!(
             "sweep {}: stopped after storing {written} samples",
             plan.spec.name
-        );
+        ));
         return Err(e);
     }
-    eprintln!(
+    options.progress.message(&format!(
         "sweep {}: stored {written} samples in {:.1} s",
         plan.spec.name,
         started.elapsed().as_secs_f64()
-    );
+    ));
     Ok(RunOutcome {
         planned,
         already,

@@ -25,6 +25,8 @@ pub trait Progress: Sync {
     fn advance(&self, done: u64);
     /// The run has ended.
     fn finish(&self);
+    /// A line for the person watching (what a run will do, what it did).
+    fn message(&self, _text: &str) {}
 }
 
 /// Reports nothing.
@@ -38,7 +40,7 @@ impl Progress for Silent {
 }
 
 /// A progress bar on stderr (drawn only when stderr is a terminal): jobs done, rate,
-/// ETA.
+/// ETA; messages go to stderr.
 #[derive(Debug)]
 pub struct ProgressLine {
     bar: ProgressBar,
@@ -74,6 +76,10 @@ impl Progress for ProgressLine {
 
     fn finish(&self) {
         self.bar.finish_and_clear();
+    }
+
+    fn message(&self, text: &str) {
+        eprintln!("{text}");
     }
 }
 
