@@ -9,6 +9,7 @@ pub mod data;
 pub mod figure;
 pub mod lifetime;
 pub mod lsq;
+pub mod numbers;
 pub mod plastic;
 pub mod stats;
 pub mod synthetic;

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::data::{Dataset, Defaults, RawRow, observations, read_csv};
 use thermofrac_analysis::lifetime::{LifetimeFits, ModelFit, Units, fit_lifetimes, porosities};
+use thermofrac_analysis::numbers::NumberStyle;
 use thermofrac_sweep::Store;
 
 /// Columns of a sweep's samples that feed the fit, under the names the fit reads.
@@ -79,12 +80,18 @@ fn read_sweep(db: &Path, defaults: Defaults) -> Result<Dataset, Failure> {
     observations(db, &columns, &rows, defaults).map_err(|e| bad_input(e.to_string()))
 }
 
+/// How the fit summary writes numbers.
+const NUMBERS: NumberStyle = NumberStyle {
+    decimals: 4,
+    exponent_decimals: 4,
+    low: 1e-2,
+    high: 1e4,
+    zero: None,
+    undefined: None,
+};
+
 fn number(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e4 || v.abs() < 1e-2) {
-        format!("{v:.4e}")
-    } else {
-        format!("{v:.4}")
-    }
+    NUMBERS.format(v)
 }
 
 fn model_lines(out: &mut String, m: &ModelFit) {

@@ -4,6 +4,7 @@
 use crate::sample::SampleRecord;
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
+use thermofrac_analysis::numbers::NumberStyle;
 use thermofrac_analysis::stats::Summary;
 
 /// The quantities summarised, in output order: the [`SampleRecord`] fields flagged
@@ -105,18 +106,20 @@ pub fn csv(document: &Value) -> String {
     )
 }
 
-/// A number for reading: 6 decimals, or 4 significant decimals in exponent form
-/// below 1e-3 and from 1e6; `—` for a missing value.
-pub fn readable_number(x: Option<f64>) -> String {
-    match x {
-        Some(v) if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-3) => format!("{v:.4e}"),
-        Some(v) => format!("{v:.6}"),
-        None => "—".into(),
-    }
-}
+/// How the run table writes numbers: 6 decimals, or 4 in exponent form below 1e-3 and
+/// from 1e6.
+const NUMBERS: NumberStyle = NumberStyle {
+    decimals: 6,
+    exponent_decimals: 4,
+    low: 1e-3,
+    high: 1e6,
+    zero: None,
+    undefined: None,
+};
 
+/// A number of the run table; `—` for a missing value.
 fn number(x: &Value) -> String {
-    readable_number(x.as_f64())
+    x.as_f64().map_or_else(|| "—".into(), |v| NUMBERS.format(v))
 }
 
 /// A readable summary: parameters, then one line per quantity.

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Duration;
 use thermofrac_analysis::figure::Figure;
+use thermofrac_analysis::numbers::NumberStyle;
 
 /// A figure's file stem and caption.
 #[derive(Debug, Clone, Serialize)]
@@ -34,17 +35,18 @@ pub struct Report {
     pub figures: Vec<FigureEntry>,
 }
 
+/// How the report writes numbers.
+const NUMBERS: NumberStyle = NumberStyle {
+    decimals: 4,
+    exponent_decimals: 3,
+    low: 1e-3,
+    high: 1e5,
+    zero: Some("0"),
+    undefined: Some("undefined"),
+};
+
 fn number(v: f64) -> String {
-    let a = v.abs();
-    if !v.is_finite() {
-        "undefined".into()
-    } else if v == 0.0 {
-        "0".into()
-    } else if (1e-3..1e5).contains(&a) {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.3e}")
-    }
+    NUMBERS.format(v)
 }
 
 fn value(v: f64, err: Option<f64>) -> String {

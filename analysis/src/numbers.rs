@@ -1,0 +1,63 @@
+//! The one number formatter for text meant to be read (tables, reports, fit
+//! summaries): fixed decimals inside a range of magnitudes, exponent form outside it.
+//! Each output keeps its own [`NumberStyle`].
+
+/// How numbers are written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NumberStyle {
+    /// Decimals in fixed form.
+    pub decimals: usize,
+    /// Decimals of the mantissa in exponent form.
+    pub exponent_decimals: usize,
+    /// Magnitudes in `[low, high)` are written in fixed form.
+    pub low: f64,
+    /// See `low`.
+    pub high: f64,
+    /// How zero is written (`None`: in fixed form).
+    pub zero: Option<&'static str>,
+    /// How NaN and infinities are written (`None`: as Rust writes them).
+    pub undefined: Option<&'static str>,
+}
+
+impl NumberStyle {
+    /// `v` in this style.
+    pub fn format(&self, v: f64) -> String {
+        match (self.undefined, self.zero) {
+            (Some(text), _) if !v.is_finite() => text.to_string(),
+            (_, Some(text)) if v == 0.0 => text.to_string(),
+            _ if v == 0.0 || (self.low..self.high).contains(&v.abs()) => {
+                format!("{v:.*}", self.decimals)
+            }
+            _ => format!("{v:.*e}", self.exponent_decimals),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_inside_the_range_exponent_outside() {
+        let style = NumberStyle {
+            decimals: 4,
+            exponent_decimals: 3,
+            low: 1e-3,
+            high: 1e5,
+            zero: Some("0"),
+            undefined: Some("undefined"),
+        };
+        assert_eq!(style.format(0.25), "0.2500");
+        assert_eq!(style.format(-2.5e-4), "-2.500e-4");
+        assert_eq!(style.format(123456.0), "1.235e5");
+        assert_eq!(style.format(0.0), "0");
+        assert_eq!(style.format(f64::NAN), "undefined");
+        let plain = NumberStyle {
+            zero: None,
+            undefined: None,
+            ..style
+        };
+        assert_eq!(plain.format(0.0), "0.0000");
+        assert_eq!(plain.format(f64::INFINITY), "inf");
+    }
+}
