@@ -26,6 +26,9 @@ fn bad_inputs_exit_2_with_a_message_naming_the_flag() {
         (vec!["--kt", "-1"], "--kt"),
         (vec!["--samples", "0"], "--samples"),
         (vec!["--backend", "lapack"], "--backend"),
+        (vec!["--ensemble", "frozen"], "--ensemble"),
+        (vec!["--lateral", "open"], "--lateral"),
+        (vec!["--dynamics", "langevin"], "--dynamics"),
         (vec!["--force", "0"], "--force"),
         (vec!["--force", "-1"], "--force"),
         (vec!["--force", "NaN"], "--force"),
@@ -183,6 +186,29 @@ fn fixed_network_shares_the_pattern() {
         .collect();
     assert!(fc.iter().all(|&f| f == fc[0]), "{fc:?}");
     assert_eq!(doc["parameters"]["ensemble"], "fixed");
+    // `--ensemble fixed`, the name plans use, is the same run; the two spellings
+    // cannot be combined.
+    let named = json(&[
+        "strength",
+        "--size",
+        "10",
+        "--porosity",
+        "0.2",
+        "--samples",
+        "3",
+        "--ensemble",
+        "fixed",
+    ]);
+    assert_eq!(named["parameters"], doc["parameters"]);
+    let fc_named: Vec<f64> = named["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["critical_force"].as_f64().unwrap())
+        .collect();
+    assert_eq!(fc_named, fc);
+    let out = thermofrac(&["strength", "--ensemble", "fixed", "--fixed-network"]);
+    assert_eq!(out.status.code(), Some(2));
 }
 
 #[test]
