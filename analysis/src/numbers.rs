@@ -40,24 +40,24 @@ mod tests {
     #[test]
     fn fixed_inside_the_range_exponent_outside() {
         let style = NumberStyle {
-            decimals: 4,
-            exponent_decimals: 3,
-            low: 1e-3,
-            high: 1e5,
-            zero: Some("0"),
-            undefined: Some("undefined"),
+            decimals: 2,
+            exponent_decimals: 1,
+            low: 0.1,
+            high: 10.0,
+            zero: Some("zero"),
+            undefined: Some("n/a"),
         };
-        assert_eq!(style.format(0.25), "0.2500");
-        assert_eq!(style.format(-2.5e-4), "-2.500e-4");
-        assert_eq!(style.format(123456.0), "1.235e5");
-        assert_eq!(style.format(0.0), "0");
-        assert_eq!(style.format(f64::NAN), "undefined");
+        assert_eq!(style.format(0.25), "0.25");
+        assert_eq!(style.format(-0.05), "-5.0e-2");
+        assert_eq!(style.format(12.0), "1.2e1");
+        assert_eq!(style.format(0.0), "zero");
+        assert_eq!(style.format(f64::NAN), "n/a");
         let plain = NumberStyle {
             zero: None,
             undefined: None,
             ..style
         };
-        assert_eq!(plain.format(0.0), "0.0000");
+        assert_eq!(plain.format(0.0), "0.00");
         assert_eq!(plain.format(f64::INFINITY), "inf");
     }
 }

@@ -168,16 +168,20 @@ fn sample_i_does_not_depend_on_samples_or_threads() {
 
 #[test]
 fn fixed_network_shares_the_pattern() {
-    let doc = json(&[
-        "strength",
-        "--size",
-        "10",
-        "--porosity",
-        "0.2",
-        "--samples",
-        "3",
-        "--fixed-network",
-    ]);
+    let strength = |ensemble: &[&str]| {
+        let mut args = vec![
+            "strength",
+            "--size",
+            "10",
+            "--porosity",
+            "0.2",
+            "--samples",
+            "3",
+        ];
+        args.extend(ensemble);
+        json(&args)
+    };
+    let doc = strength(&["--fixed-network"]);
     let fc: Vec<f64> = doc["samples"]
         .as_array()
         .unwrap()
@@ -188,17 +192,7 @@ fn fixed_network_shares_the_pattern() {
     assert_eq!(doc["parameters"]["ensemble"], "fixed");
     // `--ensemble fixed`, the name plans use, is the same run; the two spellings
     // cannot be combined.
-    let named = json(&[
-        "strength",
-        "--size",
-        "10",
-        "--porosity",
-        "0.2",
-        "--samples",
-        "3",
-        "--ensemble",
-        "fixed",
-    ]);
+    let named = strength(&["--ensemble", "fixed"]);
     assert_eq!(named["parameters"], doc["parameters"]);
     let fc_named: Vec<f64> = named["samples"]
         .as_array()

@@ -115,21 +115,8 @@ fn a_killed_sweep_resumes_to_the_uninterrupted_result() {
     assert!(status.contains("300/300 (100.0%) — complete"), "{status}");
 }
 
-/// A lifetime plan with a target load (so calibration runs too).
-const LIFETIME_PLAN: &str = r#"
-name = "tiny-lifetimes"
-observable = "lifetime"
-samples = 7
-seed = 5
-[grid]
-size = [10]
-porosity = [0.0, 0.1]
-kt = [0.01, 0.03]
-ensemble = ["redrawn", "fixed"]
-[load]
-target = [0.5, 1.5]
-calibration_samples = 6
-"#;
+/// A lifetime plan with a target load (so calibration runs too): 16 points × 7.
+const LIFETIME_PLAN: &str = include_str!("../../sweep/tests/fixtures/tiny-lifetimes.toml");
 
 #[test]
 fn slurm_shards_merge_to_the_unsharded_run() {

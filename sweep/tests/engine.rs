@@ -11,20 +11,7 @@ use thermofrac_sweep::store::sample_columns;
 use thermofrac_sweep::{Plan, RunOptions, Shard, Store, StoreError, SweepError, run};
 
 /// A lifetime plan with a target load (so calibration runs too): 16 points × 7.
-const LIFETIME_PLAN: &str = r#"
-name = "tiny-lifetimes"
-observable = "lifetime"
-samples = 7
-seed = 5
-[grid]
-size = [10]
-porosity = [0.0, 0.1]
-kt = [0.01, 0.03]
-ensemble = ["redrawn", "fixed"]
-[load]
-target = [0.5, 1.5]
-calibration_samples = 6
-"#;
+const LIFETIME_PLAN: &str = include_str!("fixtures/tiny-lifetimes.toml");
 
 fn workdir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("thermofrac-engine-{name}-{}", std::process::id()));
