@@ -3,82 +3,15 @@
 //! figure written to a directory.
 
 use crate::args::{FitArgs, FitFormat};
-use crate::{Failure, bad_input};
-use rusqlite::types::Value;
+use crate::failure::{Failure, bad_input};
 use serde_json::json;
-use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use thermofrac_analysis::creep_figure::lifetime_figure;
-use thermofrac_analysis::data::{Dataset, Defaults, RawRow, observations, read_csv};
+use thermofrac_analysis::data::{Dataset, Defaults, read_csv};
 use thermofrac_analysis::lifetime::{LifetimeFits, ModelFit, Units, fit_lifetimes, porosities};
 use thermofrac_analysis::numbers::NumberStyle;
-use thermofrac_sweep::Store;
-
-/// Columns of a sweep's samples that feed the fit, under the names the fit reads.
-const SWEEP_COLUMNS: [(&str, &str); 4] = [
-    ("porosity", "porosity"),
-    ("force", "stress"),
-    ("kt", "kt"),
-    ("lifetime", "lifetime"),
-];
-
-/// Lifetimes of a sweep database: ruptured lifetime samples, with the sample's own
-/// `F_c` and `E` when measured, else those that set its load.
-fn read_sweep(db: &Path, defaults: Defaults) -> Result<Dataset, Failure> {
-    let store = Store::open(db)?;
-    let table = store.samples()?;
-    let at = |name: &str| table.columns.iter().position(|c| c == name);
-    let number = |row: &[Value], name: &str| match at(name).map(|i| &row[i]) {
-        Some(Value::Real(v)) => Some(*v),
-        Some(Value::Integer(v)) => Some(*v as f64),
-        _ => None,
-    };
-    let mut rows = Vec::new();
-    for (i, row) in table.rows.iter().enumerate() {
-        if !matches!(at("observable").map(|c| &row[c]), Some(Value::Text(t)) if t == "lifetime") {
-            continue;
-        }
-        let Some(lifetime) = number(row, "lifetime") else {
-            continue; // censored
-        };
-        let mut values = HashMap::new();
-        for (column, name) in SWEEP_COLUMNS {
-            if let Some(v) = number(row, column) {
-                values.insert(name, v);
-            }
-        }
-        values.insert("lifetime", lifetime);
-        let strength = number(row, "critical_force").or(number(row, "reference_critical_force"));
-        let modulus = number(row, "modulus").or(number(row, "reference_modulus"));
-        if let Some(f) = strength {
-            values.insert("strength", f);
-        }
-        if let Some(e) = modulus {
-            values.insert("modulus", e);
-        }
-        rows.push(RawRow {
-            row: i + 1,
-            line: 0,
-            values,
-        });
-    }
-    if rows.is_empty() {
-        return Err(bad_input(format!(
-            "{}: no ruptured lifetime samples to fit",
-            db.display()
-        )));
-    }
-    let has = |c: &str| rows.iter().all(|r| r.values.contains_key(c));
-    let mut columns = vec!["porosity", "stress", "kt", "lifetime"];
-    if has("strength") {
-        columns.push("strength");
-    }
-    if has("modulus") {
-        columns.push("modulus");
-    }
-    observations(db, &columns, &rows, defaults).map_err(|e| bad_input(e.to_string()))
-}
+use thermofrac_sweep::export::{LifetimeDataError, lifetime_dataset};
 
 /// How the fit summary writes numbers.
 const NUMBERS: NumberStyle = NumberStyle {
@@ -196,7 +129,13 @@ pub fn execute(args: FitArgs) -> Result<(), Failure> {
             path.clone(),
             read_csv(path, defaults).map_err(|e| bad_input(e.to_string()))?,
         ),
-        (None, Some(db)) => (db.clone(), read_sweep(db, defaults)?),
+        (None, Some(db)) => (
+            db.clone(),
+            lifetime_dataset(db, defaults).map_err(|e| match e {
+                LifetimeDataError::Store(e) => Failure::from(e),
+                other => bad_input(other.to_string()),
+            })?,
+        ),
         _ => return Err(bad_input("give a CSV file or --db, not both".into())),
     };
     let fits = fit_lifetimes(&data.observations, data.units)

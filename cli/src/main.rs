@@ -1,26 +1,18 @@
 //! `thermofrac`: the command-line front end of the simulator.
 
 mod args;
+mod failure;
 mod fit;
 mod sweep;
 
 use args::{Cli, Command, Common, Format};
 use clap::Parser;
+use failure::{Failure, bad_input};
 use serde_json::json;
 use std::process::ExitCode;
 use thermofrac_model::{Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::{Observable, ProgressLine, Runner, output, run_sample};
-
-/// A failure with its exit code: 2 for bad input, 1 for a failed computation.
-struct Failure {
-    code: u8,
-    message: String,
-}
-
-fn bad_input(message: String) -> Failure {
-    Failure { code: 2, message }
-}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -2,37 +2,11 @@
 //! (`thermofrac_sweep`) and prints what it returns.
 
 use crate::args::SweepCommand;
-use crate::{Failure, bad_input};
+use crate::failure::{Failure, bad_input};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use thermofrac_sweep::{Plan, ProgressLine, RunOptions, Shard, Store, StoreError, SweepError};
+use thermofrac_sweep::{Plan, ProgressLine, RunOptions, Shard, Store};
 use thermofrac_sweep::{export, slurm};
-
-impl From<StoreError> for Failure {
-    fn from(e: StoreError) -> Self {
-        let code = match e {
-            StoreError::Sqlite { .. } => 1,
-            _ => 2,
-        };
-        Failure {
-            code,
-            message: e.to_string(),
-        }
-    }
-}
-
-impl From<SweepError> for Failure {
-    fn from(e: SweepError) -> Self {
-        match e {
-            SweepError::Plan(e) => bad_input(e.to_string()),
-            SweepError::Store(e) => e.into(),
-            other => Failure {
-                code: 1,
-                message: other.to_string(),
-            },
-        }
-    }
-}
 
 /// The default store of a plan: beside it, with the extension `.sqlite`.
 pub fn default_db(plan_file: &Path) -> PathBuf {

@@ -1,12 +1,16 @@
-//! Reading a store out: tidy per-sample rows, per-point summaries (CSV or JSON), and
-//! the status of a sweep.
+//! Reading a store out: tidy per-sample rows, per-point summaries (CSV or JSON), the
+//! status of a sweep, and its lifetimes as a dataset for the lifetime-law fits.
 
 use crate::output::{csv_text, quantities};
 use crate::schema::from_sql;
 use crate::store::{Store, StoreError, StoredPoint, Table};
+use rusqlite::types::Value;
 use serde_json::{Map, Value as Json, json};
+use std::collections::HashMap;
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use thermofrac_analysis::data::{DataError, Dataset, Defaults, RawRow, observations};
 use thermofrac_analysis::stats::Summary;
 
 /// Rows as JSON objects, in column order.
@@ -197,6 +201,82 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
         );
     }
     Ok(out)
+}
+
+/// Columns of a sweep's samples that feed the fit, under the names the fit reads.
+const SWEEP_COLUMNS: [(&str, &str); 4] = [
+    ("porosity", "porosity"),
+    ("force", "stress"),
+    ("kt", "kt"),
+    ("lifetime", "lifetime"),
+];
+
+/// Why a store's lifetimes cannot be fitted.
+#[derive(Debug, thiserror::Error)]
+pub enum LifetimeDataError {
+    /// The store cannot be read.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// It holds no ruptured lifetime sample.
+    #[error("{0}: no ruptured lifetime samples to fit")]
+    Empty(PathBuf),
+    /// Its lifetimes are not fit to fit.
+    #[error(transparent)]
+    Data(#[from] DataError),
+}
+
+/// The lifetimes of a sweep database, for `thermofrac fit --db`: its ruptured lifetime
+/// samples, each with its own `F_c` and `E` when measured, else those that set its load.
+pub fn lifetime_dataset(db: &Path, defaults: Defaults) -> Result<Dataset, LifetimeDataError> {
+    let store = Store::open(db)?;
+    let table = store.samples()?;
+    let at = |name: &str| table.columns.iter().position(|c| c == name);
+    let number = |row: &[Value], name: &str| match at(name).map(|i| &row[i]) {
+        Some(Value::Real(v)) => Some(*v),
+        Some(Value::Integer(v)) => Some(*v as f64),
+        _ => None,
+    };
+    let mut rows = Vec::new();
+    for (i, row) in table.rows.iter().enumerate() {
+        if !matches!(at("observable").map(|c| &row[c]), Some(Value::Text(t)) if t == "lifetime") {
+            continue;
+        }
+        let Some(lifetime) = number(row, "lifetime") else {
+            continue; // censored
+        };
+        let mut values = HashMap::new();
+        for (column, name) in SWEEP_COLUMNS {
+            if let Some(v) = number(row, column) {
+                values.insert(name, v);
+            }
+        }
+        values.insert("lifetime", lifetime);
+        let strength = number(row, "critical_force").or(number(row, "reference_critical_force"));
+        let modulus = number(row, "modulus").or(number(row, "reference_modulus"));
+        if let Some(f) = strength {
+            values.insert("strength", f);
+        }
+        if let Some(e) = modulus {
+            values.insert("modulus", e);
+        }
+        rows.push(RawRow {
+            row: i + 1,
+            line: 0,
+            values,
+        });
+    }
+    if rows.is_empty() {
+        return Err(LifetimeDataError::Empty(db.to_path_buf()));
+    }
+    let has = |c: &str| rows.iter().all(|r| r.values.contains_key(c));
+    let mut columns = vec!["porosity", "stress", "kt", "lifetime"];
+    if has("strength") {
+        columns.push("strength");
+    }
+    if has("modulus") {
+        columns.push("modulus");
+    }
+    Ok(observations(db, &columns, &rows, defaults)?)
 }
 
 #[cfg(test)]
