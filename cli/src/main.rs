@@ -12,7 +12,8 @@ use serde_json::json;
 use std::process::ExitCode;
 use thermofrac_model::{Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
-use thermofrac_sweep::{Observable, ProgressLine, Runner, output, run_sample};
+use thermofrac_sweep::batch::{Batch, BatchError, Samples};
+use thermofrac_sweep::{Observable, ProgressLine, output};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -98,36 +99,26 @@ fn simulate(
         ensemble: ensemble_kind,
     })
     .map_err(|e| invalid(common, e))?;
-    let lattice = scenario.lattice();
-    let ensemble = scenario.ensemble(common.seed);
-    let requested = common.backend;
-    let backend = requested.concrete(ensemble.system().dofs());
-    // Refuse a backend that cannot take this size before any work starts.
-    backend
-        .create(ensemble.system())
-        .map_err(|e| bad_input(format!("invalid value for --backend: {e}")))?;
-    let samples: Vec<(u64, u64)> = match common.sample_seed {
-        Some(seed) => vec![(0, seed)],
-        None => (0..common.samples)
-            .map(|i| (i, ensemble.sample_seed(i)))
-            .collect(),
+    let lattice = std::sync::Arc::clone(scenario.lattice());
+    let batch = Batch {
+        scenario,
+        seed: common.seed,
+        backend: common.backend,
+        observable,
+        samples: match common.sample_seed {
+            Some(seed) => Samples::Replay(seed),
+            None => Samples::First(common.samples),
+        },
+        threads: common.threads.map(|t| t as usize),
     };
-    let failed = |message: String| Failure { code: 1, message };
-    let runner =
-        Runner::new(common.threads.map(|t| t as usize)).map_err(|e| failed(e.to_string()))?;
-    let threads = runner.threads();
-    let records = runner
-        .run(
-            "samples",
-            &samples,
-            &ProgressLine::default(),
-            |&(index, seed), backends| {
-                backends.with(backend, &ensemble, |b| {
-                    run_sample(&ensemble, observable, index, seed, b)
-                })
-            },
-        )
-        .map_err(|e| failed(e.to_string()))?;
+    let results = batch.run(&ProgressLine::default()).map_err(|e| match e {
+        BatchError::Backend(e) => bad_input(format!("invalid value for --backend: {e}")),
+        other => Failure {
+            code: 1,
+            message: other.to_string(),
+        },
+    })?;
+    let records = &results.records;
     let mut parameters = json!({
         "lattice": lattice.description(),
         "width": width,
@@ -137,17 +128,17 @@ fn simulate(
         "porosity": common.porosity,
         "absent_springs": thermofrac_model::porosity::absent_count(lattice.spring_count(), common.porosity).unwrap_or(0),
         "ensemble": ensemble_kind,
-        "samples": samples.len(),
+        "samples": records.len(),
         "seed": common.seed,
         "sample_seed": common.sample_seed,
-        "backend": backend.name(),
-        "backend_requested": requested.name(),
-        "threads": threads,
+        "backend": results.backend.name(),
+        "backend_requested": common.backend.name(),
+        "threads": results.threads,
     });
     if let (Some(p), Some(e)) = (parameters.as_object_mut(), extra.as_object()) {
         p.extend(e.clone());
     }
-    let document = output::json_document(command, parameters, &records);
+    let document = output::json_document(command, parameters, records);
     match common.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&document).expect("json")),
         Format::Csv => print!("{}", output::csv(&document)),

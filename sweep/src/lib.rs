@@ -1,5 +1,6 @@
 //! Campaigns of thermofrac samples, as a library: the one-sample runner
-//! ([`sample`]), the parallel runner ([`runner`]), the output schema ([`schema`]) and
+//! ([`sample`]), the parallel runner ([`runner`]), batches of one scenario's samples
+//! ([`batch`], what the command line's simulation commands run), the output schema ([`schema`]) and
 //! writers ([`output`]), and sweeps — TOML [`plan`]s run ([`execute`]) into an SQLite
 //! [`store`] that survives interruption, exported ([`export`]) and split into Slurm job
 //! arrays ([`slurm`]). The `thermofrac` command line is a thin layer over it.
@@ -30,6 +31,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod batch;
 pub mod execute;
 pub mod export;
 pub mod output;
