@@ -1,0 +1,87 @@
+//! `bench-report`: the self-timed backend comparison, each measurement in its own
+//! process (`bench-one`), written as Markdown and JSON.
+
+use std::path::PathBuf;
+use std::process::Command;
+use thermofrac_benches::report;
+use thermofrac_solvers::BackendKind;
+
+/// Measures one backend at one size and prints the row as JSON.
+pub fn bench_one(backend: &str, side: usize) -> bool {
+    let kind = match backend.parse::<BackendKind>() {
+        Ok(kind) if kind != BackendKind::Auto => kind,
+        _ => {
+            eprintln!("error: unknown backend {backend}");
+            return false;
+        }
+    };
+    match serde_json::to_string(&report::measure(kind, side)) {
+        Ok(json) => {
+            println!("{json}");
+            true
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            false
+        }
+    }
+}
+
+/// Runs `bench-report`.
+pub fn bench_report(sizes: Option<Vec<usize>>, out: Option<PathBuf>) -> bool {
+    let sizes = sizes.unwrap_or_else(|| report::DEFAULT_SIZES.to_vec());
+    if let Some(bad) = sizes.iter().find(|&&s| !(4..=4096).contains(&s)) {
+        eprintln!("error: --sizes: {bad} is outside 4..=4096");
+        return false;
+    }
+    let out = out.unwrap_or_else(|| PathBuf::from("target/bench-report"));
+    let Ok(exe) = std::env::current_exe() else {
+        eprintln!("error: cannot find the xtask executable to measure in child processes");
+        return false;
+    };
+    let mut rows = Vec::new();
+    for &side in &sizes {
+        for kind in BackendKind::CONCRETE
+            .into_iter()
+            .filter(|&k| side <= report::size_limit(k))
+        {
+            eprint!("bench-report: {} at L = {side} … ", kind.name());
+            let output = Command::new(&exe)
+                .args(["bench-one", kind.name(), &side.to_string()])
+                .output();
+            let row = output.map_err(|e| e.to_string()).and_then(|o| {
+                if o.status.success() {
+                    serde_json::from_slice::<report::Row>(&o.stdout).map_err(|e| e.to_string())
+                } else {
+                    Err(String::from_utf8_lossy(&o.stderr).into_owned())
+                }
+            });
+            match row {
+                Ok(row) => {
+                    eprintln!("{:.3e} s per break", row.per_break_seconds);
+                    rows.push(row);
+                }
+                Err(e) => {
+                    eprintln!("failed: {e}");
+                    return false;
+                }
+            }
+        }
+    }
+    eprintln!("bench-report: event-driven vs stepped dynamics at L = 50 …");
+    let report = report::Report::new(rows, report::compare_dynamics(3));
+    let markdown = report.markdown();
+    let written = std::fs::create_dir_all(&out)
+        .and_then(|()| std::fs::write(out.join("report.md"), &markdown))
+        .and_then(|()| {
+            let json = serde_json::to_string_pretty(&report).map_err(std::io::Error::other)?;
+            std::fs::write(out.join("report.json"), json)
+        });
+    if let Err(e) = written {
+        eprintln!("error: writing {}: {e}", out.display());
+        return false;
+    }
+    print!("{markdown}");
+    println!("\nreport: {}", out.join("report.md").display());
+    true
+}
