@@ -13,6 +13,7 @@
 use crate::lsq::{ConstrainedFit, Constraint, LsqError, constrained_least_squares};
 use nalgebra::DMatrix;
 use serde::Serialize;
+use thermofrac_model::parameters::reduced_load;
 
 /// Units of a dataset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -44,7 +45,7 @@ pub struct Observation {
 impl Observation {
     /// `x = (F_c − F0)²/(2E k_BT)`.
     pub fn x(&self) -> f64 {
-        (self.strength - self.stress).powi(2) / (2.0 * self.modulus * self.kt)
+        reduced_load(self.strength, self.modulus, self.kt, self.stress)
     }
 
     /// `z = E²/(k_BT F0⁴)`, so Pomeau's exponent is `Γ³ z`.

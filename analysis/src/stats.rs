@@ -1,5 +1,7 @@
 //! The project's statistics: summaries and moments, Kolmogorov–Smirnov tests and rank
-//! correlation (least squares are in [`crate::lsq`]).
+//! correlation (least squares are in [`crate::lsq`]). They are written here rather than
+//! taken from a crate: none of the well-kept ones (statrs among them) has the
+//! two-sample KS test with its asymptotic p-value, and the rest are a few lines each.
 
 use serde::Serialize;
 

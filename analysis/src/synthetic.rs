@@ -7,6 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use std::fmt::Write as _;
+use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
 
 /// The parameters the example was generated from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,9 +97,12 @@ pub fn creep_example(t: &CreepTruth) -> String {
         for i in 0..LOADS {
             let target = X_RANGE.0 + (X_RANGE.1 - X_RANGE.0) * i as f64 / (LOADS - 1) as f64;
             // Loads as an experimenter sets them (3 significant digits); x from the load set.
-            let stress_text = format!("{:.2e}", strength - (2.0 * modulus * kt * target).sqrt());
+            let stress_text = format!(
+                "{:.2e}",
+                force_at_reduced_load(strength, modulus, kt, target)
+            );
             let stress: f64 = stress_text.parse().expect("formatted number");
-            let x = (strength - stress).powi(2) / (2.0 * modulus * kt);
+            let x = reduced_load(strength, modulus, kt, stress);
             let lifetime = (t.ln_tau0 + g * x + scatter.sample(&mut rng)).exp();
             let _ = writeln!(out, "{phi},{stress_text},{},{lifetime:.3e}", t.temperature);
         }

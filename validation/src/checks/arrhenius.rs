@@ -23,6 +23,7 @@ use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lifetime::{Observation, Units, fit_lifetimes};
 use thermofrac_analysis::lsq::{LinearFit, weighted_least_squares};
 use thermofrac_analysis::stats::Summary;
+use thermofrac_model::parameters::reduced_load;
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{Dynamics, PorosityEnsemble};
 use thermofrac_sweep::Backends;
@@ -227,7 +228,8 @@ fn usable_targets(
     kt: f64,
 ) -> Result<Vec<f64>, ValidationError> {
     let b = baseline.at(porosity)?;
-    let x_max = b.critical_force.mean.powi(2) / (2.0 * b.modulus.mean * kt);
+    // The x of F0 = 0: the largest a load can reach.
+    let x_max = reduced_load(b.critical_force.mean, b.modulus.mean, kt, 0.0);
     Ok(profile
         .targets
         .iter()
