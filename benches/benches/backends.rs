@@ -100,6 +100,7 @@ fn lifetime(c: &mut Criterion) {
         force: 0.3,
         kt: 0.01,
         max_steps: None,
+        criterion: Default::default(),
     };
     for dynamics in [Dynamics::Event, Dynamics::Stepped] {
         let label = match dynamics {

@@ -173,6 +173,7 @@ fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
         force,
         kt,
         max_steps: None,
+        criterion: Default::default(),
     };
     let mut events = EventCandidates::new();
     let mut times: Vec<f64> = (0..FLOOR_REPEATS)
@@ -232,6 +233,7 @@ pub fn compare_dynamics(samples: usize) -> DynamicsComparison {
             force,
             kt,
             max_steps: None,
+            criterion: Default::default(),
         };
         let start = Instant::now();
         let out = run_lifetime(&mut eq, load, dynamics, &mut ens.noise(seed)).expect("solvable");

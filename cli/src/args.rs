@@ -6,7 +6,9 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use thermofrac_model::parameters::{self, POROSITY, POSITIVE, TEMPERATURE};
-use thermofrac_model::{Dynamics, LateralBoundary, Named, PorosityEnsemble};
+use thermofrac_model::{
+    BreakingCriterion, Dynamics, LateralBoundary, Named, PoreSites, PorosityEnsemble,
+};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::Shard;
 use thermofrac_sweep::export::ExportFormat;
@@ -181,6 +183,10 @@ pub struct Common {
     /// drawn from --seed, for all samples; only the noise differs).
     #[arg(long, value_parser = named::<PorosityEnsemble>(), default_value_t = PorosityEnsemble::Redrawn)]
     pub ensemble: PorosityEnsemble,
+    /// Which springs porosity may remove (a reading of the paper): `all` (bar springs
+    /// included) or `interior` (springs between two free nodes only).
+    #[arg(long, value_parser = named::<PoreSites>(), default_value_t = PoreSites::All)]
+    pub pore_sites: PoreSites,
     /// The same as `--ensemble fixed` (the older spelling).
     #[arg(long, conflicts_with = "ensemble")]
     pub fixed_network: bool,
@@ -247,6 +253,10 @@ pub struct LifetimeArgs {
     /// intact spring per step).
     #[arg(long, value_parser = named::<Dynamics>(), default_value_t = Dynamics::Event)]
     pub dynamics: Dynamics,
+    /// When the noise breaks a spring (a reading of the paper): `two-sided`
+    /// (`|f + δ| > f_c`) or `one-sided` (`|f| + δ > f_c`).
+    #[arg(long, value_parser = named::<BreakingCriterion>(), default_value_t = BreakingCriterion::TwoSided)]
+    pub criterion: BreakingCriterion,
     /// Censor samples still intact after N steps (default: 1000000 for stepped, no cap for event).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: Option<u64>,

@@ -46,14 +46,20 @@ fn execute(command: Command) -> Result<(), Failure> {
             json!({"plastic_bound": args.plastic_bound}),
         ),
         Command::Lifetime(args) => {
-            let thermal =
-                ThermalParameters::new(args.force, args.kt, args.dynamics, args.max_steps)
-                    .map_err(|e| invalid(&args.common, e))?;
+            let thermal = ThermalParameters::new(
+                args.force,
+                args.kt,
+                args.dynamics,
+                args.max_steps,
+                args.criterion,
+            )
+            .map_err(|e| invalid(&args.common, e))?;
             let extra = json!({
                 "force": args.force,
                 "kt": args.kt,
                 "dynamics": thermal.dynamics,
                 "max_steps": thermal.max_steps,
+                "criterion": thermal.criterion,
                 "with_strength": args.with_strength,
             });
             let observable = Observable::Lifetime {
@@ -97,6 +103,7 @@ fn simulate(
         lateral: common.lateral,
         porosity: common.porosity,
         ensemble: ensemble_kind,
+        pore_sites: common.pore_sites,
     })
     .map_err(|e| invalid(common, e))?;
     let lattice = std::sync::Arc::clone(scenario.lattice());
@@ -128,6 +135,7 @@ fn simulate(
         "porosity": common.porosity,
         "absent_springs": thermofrac_model::porosity::absent_count(lattice.spring_count(), common.porosity).unwrap_or(0),
         "ensemble": ensemble_kind,
+        "pore_sites": common.pore_sites,
         "samples": records.len(),
         "seed": common.seed,
         "sample_seed": common.sample_seed,

@@ -29,6 +29,8 @@ fn bad_inputs_exit_2_with_a_message_naming_the_flag() {
         (vec!["--ensemble", "frozen"], "--ensemble"),
         (vec!["--lateral", "open"], "--lateral"),
         (vec!["--dynamics", "langevin"], "--dynamics"),
+        (vec!["--criterion", "sideways"], "--criterion"),
+        (vec!["--pore-sites", "bars"], "--pore-sites"),
         (vec!["--force", "0"], "--force"),
         (vec!["--force", "-1"], "--force"),
         (vec!["--force", "NaN"], "--force"),
@@ -203,6 +205,41 @@ fn fixed_network_shares_the_pattern() {
     assert_eq!(fc_named, fc);
     let out = thermofrac(&["strength", "--ensemble", "fixed", "--fixed-network"]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn readings_are_options_reported_with_the_parameters() {
+    let base = [
+        "lifetime",
+        "--size",
+        "8",
+        "--porosity",
+        "0.1",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.05",
+        "--samples",
+        "4",
+    ];
+    let default = json(&base);
+    assert_eq!(default["parameters"]["criterion"], "two-sided");
+    assert_eq!(default["parameters"]["pore_sites"], "all");
+    let mut args = base.to_vec();
+    args.extend(["--criterion", "one-sided", "--pore-sites", "interior"]);
+    let read = json(&args);
+    assert_eq!(read["parameters"]["criterion"], "one-sided");
+    assert_eq!(read["parameters"]["pore_sites"], "interior");
+    // Another reading, other lifetimes (same seeds).
+    let lifetimes = |doc: &Value| -> Vec<Value> {
+        doc["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["lifetime"].clone())
+            .collect()
+    };
+    assert_ne!(lifetimes(&read), lifetimes(&default));
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use crate::equilibrium::Equilibrium;
 use crate::geometry::SpringId;
-use crate::normal::{BreakHazard, ln_add_exp};
+use crate::normal::{BreakHazard, BreakingCriterion, ln_add_exp};
 use crate::solver::SolverError;
 use rand::Rng;
 use rand_distr::{Exp1, StandardNormal};
@@ -25,7 +25,7 @@ crate::named_enum!(Dynamics {
 });
 
 /// Load, temperature and limits of one thermal run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThermalLoad {
     /// Per-column force `F0`.
     pub force: f64,
@@ -33,6 +33,8 @@ pub struct ThermalLoad {
     pub kt: f64,
     /// Censor a sample still intact after this many steps (`None`: no cap).
     pub max_steps: Option<f64>,
+    /// When the noise breaks a spring.
+    pub criterion: BreakingCriterion,
 }
 
 /// How a thermal run ended.
@@ -164,7 +166,11 @@ fn run_stepped<R: Rng + ?Sized>(
             } else {
                 0.0
             };
-            if (static_force + noise).abs() > thresholds.get(s) {
+            let strained = match load.criterion {
+                BreakingCriterion::TwoSided => (static_force + noise).abs(),
+                BreakingCriterion::OneSided => static_force.abs() + noise,
+            };
+            if strained > thresholds.get(s) {
                 log.record(s, static_force, thresholds.get(s));
             }
         }
@@ -380,7 +386,8 @@ impl EventCandidates {
                 least_bounded = least_bounded.min(a);
                 Length::Bounded(a)
             } else {
-                let hazard = BreakHazard::new(f * load.force, thresholds.get(s), sigma);
+                let hazard =
+                    BreakHazard::new(f * load.force, thresholds.get(s), sigma, load.criterion);
                 if hazard.ln_p == f64::NEG_INFINITY {
                     continue;
                 }
@@ -454,7 +461,13 @@ fn run_event<R: Rng + ?Sized>(
                 let static_force = eq.unit_forces()[spring] * load.force;
                 if let Length::Bounded(a) = length {
                     let ln_r_bound = bound_ln_r(a);
-                    let ln_p = BreakHazard::new(static_force, thresholds.get(spring), sigma).ln_p;
+                    let ln_p = BreakHazard::new(
+                        static_force,
+                        thresholds.get(spring),
+                        sigma,
+                        load.criterion,
+                    )
+                    .ln_p;
                     // p̄ = 1 − e^{−r̄}: ln p̄ = ln r̄ + ln((1 − e^{−r̄})/r̄), r̄ < 0.003.
                     let r_bound = ln_r_bound.exp();
                     let ln_p_bound = if r_bound > 0.0 {
@@ -543,7 +556,8 @@ mod tests {
                     // threshold − |f| = aσ with |f| = share · threshold.
                     let threshold = a * sigma / (1.0 - force_share).max(1e-3);
                     let force = threshold - a * sigma;
-                    let exact = BreakHazard::new(force, threshold, sigma).ln_r;
+                    let exact =
+                        BreakHazard::new(force, threshold, sigma, BreakingCriterion::TwoSided).ln_r;
                     let bound = bound_ln_r(a);
                     assert!(bound >= exact, "σ = {sigma}, a = {a}, f = {force}");
                     assert!(
@@ -560,7 +574,9 @@ mod tests {
     fn skipped_springs_are_negligible_next_to_the_weakest() {
         // σ = 0.01, threshold 1: a spring with margin z carries f = 1 − 0.01 z > 0.
         let sigma = 0.01;
-        let hazard = |z: f64| BreakHazard::new(1.0 - sigma * z, 1.0, sigma).ln_p;
+        let hazard = |z: f64| {
+            BreakHazard::new(1.0 - sigma * z, 1.0, sigma, BreakingCriterion::TwoSided).ln_p
+        };
         for least in [-3.0, 0.0, 0.5, 2.0, 5.0, 10.0, 30.0] {
             let cut = negligible_margin(least);
             assert!(cut > least.max(0.0));

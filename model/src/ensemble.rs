@@ -3,8 +3,11 @@
 
 use crate::equilibrium::Equilibrium;
 use crate::geometry::Lattice;
+use crate::geometry::SpringId;
 use crate::network::{Network, NetworkError};
-use crate::porosity::{PorosityError, check_porosity, draw_absent};
+use crate::porosity::{
+    PoreSites, PorosityError, check_porosity, draw_absent_among, pore_candidates,
+};
 use crate::rng::{Stream, sample_seed, stream_rng};
 use crate::solver::{LinearBackend, SolverError};
 use crate::system::SparsityPattern;
@@ -59,6 +62,9 @@ pub struct Ensemble {
     thresholds: Arc<Thresholds>,
     porosity: f64,
     master_seed: u64,
+    pore_sites: PoreSites,
+    /// The springs porosity may remove (`None`: all).
+    candidates: Option<Arc<Vec<SpringId>>>,
     fixed: Option<Network>,
 }
 
@@ -79,6 +85,8 @@ impl Ensemble {
             thresholds,
             porosity,
             master_seed,
+            pore_sites: PoreSites::All,
+            candidates: None,
             fixed: None,
         };
         if pattern == PorosityEnsemble::Fixed {
@@ -105,9 +113,30 @@ impl Ensemble {
         )
     }
 
+    /// The same ensemble with porosity drawn from `sites` (the fixed pattern, if any,
+    /// drawn again).
+    pub fn with_pore_sites(mut self, sites: PoreSites) -> Result<Self, EnsembleError> {
+        self.pore_sites = sites;
+        self.candidates = pore_candidates(&self.lattice, sites).map(Arc::new);
+        if self.fixed.is_some() {
+            self.fixed = Some(self.draw_network(self.master_seed)?);
+        }
+        Ok(self)
+    }
+
+    /// Which springs porosity may remove.
+    pub fn pore_sites(&self) -> PoreSites {
+        self.pore_sites
+    }
+
     fn draw_network(&self, seed: u64) -> Result<Network, EnsembleError> {
         let mut rng = stream_rng(seed, Stream::Porosity);
-        let absent = draw_absent(self.lattice.spring_count(), self.porosity, &mut rng)?;
+        let absent = draw_absent_among(
+            self.lattice.spring_count(),
+            self.candidates.as_deref().map(Vec::as_slice),
+            self.porosity,
+            &mut rng,
+        )?;
         Ok(Network::new(
             Arc::clone(&self.lattice),
             Arc::clone(&self.thresholds),

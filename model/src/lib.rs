@@ -31,11 +31,13 @@ pub use equilibrium::{Equilibrium, most_loaded_spring};
 pub use geometry::{LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
 pub use names::{Named, UnknownName};
 pub use network::{Network, Removal};
+pub use normal::BreakingCriterion;
 pub use observables::{Strength, critical_force, young_modulus};
 pub use parameters::{
     Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters, force_at_reduced_load,
     reduced_load,
 };
+pub use porosity::PoreSites;
 pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError};
 pub use system::SparsityPattern;
 pub use thresholds::Thresholds;

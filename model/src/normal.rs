@@ -134,9 +134,29 @@ const TINY_LN_P: f64 = -18.420_680_743_952_367;
 /// Below this `ln p` (p < 1e-4), `ln r` comes from the series of `−ln(1 − p)/p`.
 const SERIES_LN_P: f64 = -9.210_340_371_976_184;
 
+/// When the noise breaks a spring — a reading of the paper, which writes
+/// `f + δ > f_c` once and means the magnitude elsewhere (MODEL.md, "Readings of the
+/// paper").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum BreakingCriterion {
+    /// `|f + δ| > f_c`: the noise can break a spring in either direction,
+    /// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)` (the default, MODEL.md).
+    #[default]
+    TwoSided,
+    /// `|f| + δ > f_c`: the noise breaks a spring only by adding to its force,
+    /// `p = Q((f_c − |f|)/σ)`.
+    OneSided,
+}
+
+crate::named_enum!(BreakingCriterion {
+    TwoSided => "two-sided",
+    OneSided => "one-sided",
+});
+
 /// Per-step breaking statistics of one spring with static force `force`, threshold
 /// `threshold` and noise standard deviation `sigma`:
-/// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)`, the probability that `|f + δ| > f_c`.
+/// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)`, the probability that `|f + δ| > f_c`
+/// (two-sided), or `p = Q((f_c − |f|)/σ)` (one-sided).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BreakHazard {
     /// `ln p`.
@@ -148,7 +168,7 @@ pub struct BreakHazard {
 impl BreakHazard {
     /// The hazard of one spring. `sigma = 0` gives the deterministic limit: `p = 1`
     /// when `|f| > f_c`, else `p = 0`.
-    pub fn new(force: f64, threshold: f64, sigma: f64) -> Self {
+    pub fn new(force: f64, threshold: f64, sigma: f64, criterion: BreakingCriterion) -> Self {
         let f = force.abs();
         if sigma == 0.0 {
             return if f > threshold {
@@ -172,7 +192,8 @@ impl BreakHazard {
         // cost of the hazard pass for loaded springs.
         // ln(1 + a) ≤ a settles most springs without the logarithm.
         let gap = 0.5 * (b - a) * (b + a) - 0.23 - 40.0;
-        let negligible_b = ln_qa < -0.0625 && (gap > a.max(0.0) || gap > (1.0 + a.max(0.0)).ln());
+        let negligible_b = criterion == BreakingCriterion::OneSided
+            || ln_qa < -0.0625 && (gap > a.max(0.0) || gap > (1.0 + a.max(0.0)).ln());
         let ln_qb = if negligible_b {
             f64::NEG_INFINITY
         } else {
@@ -192,7 +213,8 @@ impl BreakHazard {
             let p = ln_p.exp();
             ln_p + (p * (0.5 + p * (1.0 / 3.0 + p * (0.25 + p * 0.2)))).ln_1p()
         } else {
-            // 1 − p = Q(−a) − Q(b), and Q(b) < Q(−a) because b + a = 2 f_c/σ > 0.
+            // 1 − p = Q(−a) − Q(b) (Q(b) = 0 one-sided), and Q(b) < Q(−a) because
+            // b + a = 2 f_c/σ > 0.
             let ln_q_neg_a = ln_upper_tail(-a);
             let ln_survive = ln_q_neg_a + (-(ln_qb - ln_q_neg_a).exp()).ln_1p();
             (-ln_survive).ln()
@@ -270,20 +292,26 @@ mod tests {
     #[test]
     fn hazard_of_unloaded_and_overloaded_springs() {
         let sigma = 0.1;
-        let idle = BreakHazard::new(0.0, 1.0, sigma);
+        let idle = BreakHazard::new(0.0, 1.0, sigma, BreakingCriterion::TwoSided);
         assert_relative_eq!(
             idle.ln_p,
             (2.0f64).ln() + ln_upper_tail(10.0),
             max_relative = 1e-14
         );
         assert_eq!(idle.ln_r, idle.ln_p);
-        let over = BreakHazard::new(1.2, 1.0, sigma);
+        let over = BreakHazard::new(1.2, 1.0, sigma, BreakingCriterion::TwoSided);
         // p = Q(−2) + Q(22) ≈ 0.97725; r = −ln(1 − p).
         let p = 1.0 - 0.022_750_131_948_179_195;
         assert_relative_eq!(over.ln_p.exp(), p, max_relative = 1e-12);
         assert_relative_eq!(over.ln_r.exp(), -(1.0 - p).ln(), max_relative = 1e-9);
-        assert_eq!(BreakHazard::new(1.0, 1.0, 0.0).ln_p, f64::NEG_INFINITY);
-        assert_eq!(BreakHazard::new(1.0 + 1e-12, 1.0, 0.0).ln_p, 0.0);
+        assert_eq!(
+            BreakHazard::new(1.0, 1.0, 0.0, BreakingCriterion::TwoSided).ln_p,
+            f64::NEG_INFINITY
+        );
+        assert_eq!(
+            BreakHazard::new(1.0 + 1e-12, 1.0, 0.0, BreakingCriterion::TwoSided).ln_p,
+            0.0
+        );
     }
 
     #[test]
@@ -297,7 +325,7 @@ mod tests {
                 let (ln_qa, ln_qb) = (ln_upper_tail(a), ln_upper_tail(b));
                 let ln_p = ln_add_exp(ln_qa, ln_qb);
                 let ln_r = (-(-ln_p.exp()).ln_1p()).ln();
-                let h = BreakHazard::new(force, 1.0, sigma);
+                let h = BreakHazard::new(force, 1.0, sigma, BreakingCriterion::TwoSided);
                 assert_eq!(h.ln_p, ln_p, "σ = {sigma}, f = {force}");
                 if (-40.0..SERIES_LN_P).contains(&ln_p) {
                     assert_relative_eq!(h.ln_r, ln_r, max_relative = 1e-15);

@@ -9,6 +9,8 @@
 use crate::dynamics::{Dynamics, ThermalLoad};
 use crate::ensemble::{Ensemble, PorosityEnsemble};
 use crate::geometry::{GeometryError, LateralBoundary, Lattice, MAX_SIDE};
+use crate::normal::BreakingCriterion;
+use crate::porosity::PoreSites;
 use std::fmt;
 use std::sync::Arc;
 
@@ -148,6 +150,8 @@ pub struct ScenarioSpec {
     pub porosity: f64,
     /// Porosity ensemble.
     pub ensemble: PorosityEnsemble,
+    /// Which springs porosity may remove.
+    pub pore_sites: PoreSites,
 }
 
 /// A checked lattice, porosity and porosity ensemble: everything a sample's network
@@ -197,6 +201,7 @@ impl Scenario {
             seed,
             self.spec.ensemble,
         )
+        .and_then(|e| e.with_pore_sites(self.spec.pore_sites))
         .expect("the porosity was checked and every spring id drawn is on the lattice")
     }
 }
@@ -210,6 +215,8 @@ pub struct ThermalParameters {
     pub dynamics: Dynamics,
     /// The step cap as a whole number (`None`: no cap).
     pub max_steps: Option<u64>,
+    /// When the noise breaks a spring.
+    pub criterion: BreakingCriterion,
 }
 
 impl ThermalParameters {
@@ -220,6 +227,7 @@ impl ThermalParameters {
         kt: f64,
         dynamics: Dynamics,
         max_steps: Option<u64>,
+        criterion: BreakingCriterion,
     ) -> Result<Self, ParameterError> {
         let error = |field, problem| ParameterError { field, problem };
         POSITIVE.check(force).map_err(|p| error(Field::Force, p))?;
@@ -238,9 +246,11 @@ impl ThermalParameters {
                 force,
                 kt,
                 max_steps: max_steps.map(|m| m as f64),
+                criterion,
             },
             dynamics,
             max_steps,
+            criterion,
         })
     }
 }
@@ -275,6 +285,7 @@ mod tests {
             lateral: LateralBoundary::Periodic,
             porosity: 0.1,
             ensemble: PorosityEnsemble::Redrawn,
+            pore_sites: PoreSites::All,
         };
         assert!(Scenario::new(spec).is_ok());
         let e = Scenario::new(ScenarioSpec { height: 0, ..spec }).unwrap_err();
@@ -287,9 +298,23 @@ mod tests {
         })
         .unwrap_err();
         assert_eq!(e.field, Field::Porosity);
-        let e = ThermalParameters::new(0.3, -1.0, Dynamics::Event, None).unwrap_err();
+        let e = ThermalParameters::new(
+            0.3,
+            -1.0,
+            Dynamics::Event,
+            None,
+            BreakingCriterion::TwoSided,
+        )
+        .unwrap_err();
         assert_eq!(e.field, Field::Temperature);
-        let t = ThermalParameters::new(0.3, 0.01, Dynamics::Stepped, None).unwrap();
+        let t = ThermalParameters::new(
+            0.3,
+            0.01,
+            Dynamics::Stepped,
+            None,
+            BreakingCriterion::OneSided,
+        )
+        .unwrap();
         assert_eq!(t.max_steps, Some(STEPPED_DEFAULT_MAX_STEPS));
     }
 

@@ -1,8 +1,43 @@
 //! Porosity: the springs absent before loading.
 
-use crate::geometry::SpringId;
+use crate::geometry::{Lattice, SpringId, Terminal};
 use rand::Rng;
 use thiserror::Error;
+
+/// Which springs porosity may remove — a reading of the paper, which does not say
+/// (MODEL.md, "Readings of the paper").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum PoreSites {
+    /// Any spring, bar springs included: `round(Φ N)` of all `N` (the default, MODEL.md).
+    #[default]
+    All,
+    /// Only springs between two free nodes: `round(Φ N_int)` of the `N_int` interior
+    /// springs; no bar spring is ever absent.
+    Interior,
+}
+
+crate::named_enum!(PoreSites {
+    All => "all",
+    Interior => "interior",
+});
+
+/// The springs porosity may remove, ascending (`None`: every spring).
+pub fn pore_candidates(lattice: &Lattice, sites: PoreSites) -> Option<Vec<SpringId>> {
+    match sites {
+        PoreSites::All => None,
+        PoreSites::Interior => Some(
+            lattice
+                .springs()
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| {
+                    matches!(s.lower, Terminal::Node(_)) && matches!(s.upper, Terminal::Node(_))
+                })
+                .map(|(id, _)| id)
+                .collect(),
+        ),
+    }
+}
 
 /// A porosity outside `[0, 1)`.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -25,7 +60,8 @@ pub fn absent_count(spring_count: usize, porosity: f64) -> Result<usize, Porosit
 }
 
 /// Draws exactly `round(Φ N)` of the `N` springs uniformly without replacement;
-/// returned sorted by id.
+/// returned sorted by id. With `candidates`, draws `round(Φ n)` of those `n` springs
+/// instead (the ids map through the list).
 pub fn draw_absent<R: Rng + ?Sized>(
     spring_count: usize,
     porosity: f64,
@@ -35,6 +71,23 @@ pub fn draw_absent<R: Rng + ?Sized>(
     let mut absent = rand::seq::index::sample(rng, spring_count, count).into_vec();
     absent.sort_unstable();
     Ok(absent)
+}
+
+/// [`draw_absent`] among `candidates` (ascending spring ids) when given, else among all
+/// `spring_count` springs.
+pub fn draw_absent_among<R: Rng + ?Sized>(
+    spring_count: usize,
+    candidates: Option<&[SpringId]>,
+    porosity: f64,
+    rng: &mut R,
+) -> Result<Vec<SpringId>, PorosityError> {
+    match candidates {
+        None => draw_absent(spring_count, porosity, rng),
+        Some(list) => Ok(draw_absent(list.len(), porosity, rng)?
+            .into_iter()
+            .map(|i| list[i])
+            .collect()),
+    }
 }
 
 #[cfg(test)]
@@ -51,6 +104,33 @@ mod tests {
         assert!(absent_count(10, 1.0).is_err());
         assert!(absent_count(10, -0.1).is_err());
         assert!(absent_count(10, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn interior_pores_never_remove_a_bar_spring() {
+        use crate::geometry::LateralBoundary;
+        let lattice = Lattice::square(12, 10, LateralBoundary::Periodic).unwrap();
+        let interior = pore_candidates(&lattice, PoreSites::Interior).unwrap();
+        // 12 columns of 11 vertical springs, 2 of them bar springs; 10 rows of 12.
+        assert_eq!(interior.len(), 12 * 9 + 10 * 12);
+        assert!(pore_candidates(&lattice, PoreSites::All).is_none());
+        let is_bar = |id: SpringId| {
+            let s = lattice.spring(id);
+            !(matches!(s.lower, Terminal::Node(_)) && matches!(s.upper, Terminal::Node(_)))
+        };
+        for seed in 0..50 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let absent =
+                draw_absent_among(lattice.spring_count(), Some(&interior), 0.5, &mut rng).unwrap();
+            // round(0.5 · 228) of the interior springs, none of them a bar spring.
+            assert_eq!(absent.len(), 114);
+            assert!(absent.windows(2).all(|w| w[0] < w[1]));
+            assert!(absent.iter().all(|&id| !is_bar(id)));
+        }
+        // Drawn from all springs, half of them include bar springs.
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let all = draw_absent_among(lattice.spring_count(), None, 0.5, &mut rng).unwrap();
+        assert!(all.iter().any(|&id| is_bar(id)));
     }
 
     #[test]

@@ -7,7 +7,8 @@ use std::sync::Arc;
 use thermofrac_analysis::stats::{Summary, ks_two_sample};
 use thermofrac_model::normal::ln_upper_tail;
 use thermofrac_model::{
-    Dynamics, Ensemble, Fate, LateralBoundary, Lattice, PorosityEnsemble, ThermalLoad, run_lifetime,
+    BreakingCriterion, Dynamics, Ensemble, Fate, LateralBoundary, Lattice, PorosityEnsemble,
+    ThermalLoad, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -40,46 +41,63 @@ fn lifetimes(ensemble: &Ensemble, count: u64, load: ThermalLoad, dynamics: Dynam
 #[test]
 fn single_column_lifetime_is_geometric() {
     // One column of Ly + 1 = 10 springs in series, each carrying F0: the sample dies
-    // at the first break, so τ is geometric with per-step survival (1 − p)^10,
-    // p = Q((1 − F0)/σ) + Q((1 + F0)/σ). F0 = 0.75 puts the springs 2.5σ from breaking
-    // (exact hazards on the event line), F0 = 0.68 3.2σ (bounded, thinned hazards).
+    // at the first break, so τ is geometric with per-step survival (1 − p)^10, where
+    // p = Q((1 − F0)/σ) + Q((1 + F0)/σ) two-sided (|f + δ| > f_c) and
+    // p = Q((1 − F0)/σ) one-sided (|f| + δ > f_c). F0 = 0.75 at k_BT = 0.01 puts the
+    // springs 2.5σ from breaking (exact hazards on the event line), F0 = 0.68 3.2σ
+    // (bounded, thinned hazards); there Q((1 + F0)/σ) < 1e-60 and the criteria agree.
+    // F0 = 0.1 at k_BT = 0.1225 (σ = 0.35) has Q(b)/Q(a) ≈ 0.17, so the two criteria
+    // give lifetimes 16% apart — about 10 standard errors of the mean below — and
+    // the test tells them apart.
     let height = 9;
-    let kt = 0.01;
-    let sigma = f64::sqrt(kt);
     let lattice = Arc::new(Lattice::square(1, height, LateralBoundary::Free).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.0, 11, PorosityEnsemble::Redrawn).unwrap();
-    for force in [0.75, 0.68] {
-        let p =
-            ln_upper_tail((1.0 - force) / sigma).exp() + ln_upper_tail((1.0 + force) / sigma).exp();
-        let survival = (1.0 - p).powi(height as i32 + 1);
-        let mean = 1.0 / (1.0 - survival);
-        let std = survival.sqrt() / (1.0 - survival);
-        let load = ThermalLoad {
-            force,
-            kt,
-            max_steps: None,
-        };
-        let n = 4000;
-        for dynamics in [Dynamics::Stepped, Dynamics::Event] {
-            let taus = lifetimes(&ensemble, n, load, dynamics);
-            let s = Summary::of(&taus);
-            // ⟨τ⟩ ≈ 16.6 (σ(τ) ≈ 16.1) and 146 (σ ≈ 146): the standard error of the
-            // mean over 4000 samples is 1.6% of it; 4 standard errors leave a
-            // false-alarm chance of 6e-5 per case. The geometric law's σ(τ) has a
-            // standard error of about 2.3% here: 10% is over 4 of them.
-            let tolerance = 4.0 * std / (n as f64).sqrt();
-            assert!(
-                (s.mean - mean).abs() < tolerance,
-                "F0 = {force} {dynamics:?}: ⟨τ⟩ = {} ± {}, exact {mean} (tolerance {tolerance})",
-                s.mean,
-                s.stderr
-            );
-            assert!(
-                (s.std - std).abs() < 0.1 * std,
-                "F0 = {force} {dynamics:?}: σ(τ) = {}, exact {std}",
-                s.std
-            );
-            assert!(taus.iter().all(|&t| t >= 1.0 && t.fract() == 0.0));
+    for (force, kt) in [(0.75, 0.01), (0.68, 0.01), (0.1, 0.1225)] {
+        let sigma = f64::sqrt(kt);
+        let qa = ln_upper_tail((1.0 - force) / sigma).exp();
+        let qb = ln_upper_tail((1.0 + force) / sigma).exp();
+        for (criterion, p) in [
+            (BreakingCriterion::TwoSided, qa + qb),
+            (BreakingCriterion::OneSided, qa),
+        ] {
+            let survival = (1.0 - p).powi(height as i32 + 1);
+            let mean = 1.0 / (1.0 - survival);
+            let std = survival.sqrt() / (1.0 - survival);
+            let load = ThermalLoad {
+                force,
+                kt,
+                max_steps: None,
+                criterion,
+            };
+            let n = 4000;
+            for dynamics in [Dynamics::Stepped, Dynamics::Event] {
+                let taus = lifetimes(&ensemble, n, load, dynamics);
+                let s = Summary::of(&taus);
+                // ⟨τ⟩ ≈ 16.6 (σ(τ) ≈ 16.1), 146 (σ ≈ 146) and 17–20: the standard
+                // error of the mean over 4000 samples is 1.6% of it; 4 standard errors
+                // leave a false-alarm chance of 6e-5 per case. The geometric law's
+                // σ(τ) has a standard error of about 2.3% here: 10% is over 4 of them.
+                let tolerance = 4.0 * std / (n as f64).sqrt();
+                assert!(
+                    (s.mean - mean).abs() < tolerance,
+                    "F0 = {force} {criterion} {dynamics:?}: ⟨τ⟩ = {} ± {}, exact {mean} \
+                     (tolerance {tolerance})",
+                    s.mean,
+                    s.stderr
+                );
+                assert!(
+                    (s.std - std).abs() < 0.1 * std,
+                    "F0 = {force} {criterion} {dynamics:?}: σ(τ) = {}, exact {std}",
+                    s.std
+                );
+                assert!(taus.iter().all(|&t| t >= 1.0 && t.fract() == 0.0));
+            }
+        }
+        if force == 0.1 {
+            // The two criteria's exact means differ by more than twice the tolerance.
+            let mean = |p: f64| 1.0 / (1.0 - (1.0 - p).powi(height as i32 + 1));
+            let (two, one) = (mean(qa + qb), mean(qa));
+            assert!((one - two) > 8.0 * one / (4000f64).sqrt(), "{one} vs {two}");
         }
     }
 }
@@ -93,6 +111,7 @@ fn stepped_and_event_dynamics_agree_in_distribution() {
         force: 0.45,
         kt: 0.01,
         max_steps: None,
+        criterion: Default::default(),
     };
     let n = 500;
     let stepped =
@@ -131,11 +150,13 @@ fn zero_temperature_is_deterministic() {
         force: 0.99,
         kt: 0.0,
         max_steps: None,
+        criterion: Default::default(),
     };
     let above = ThermalLoad {
         force: 1.01,
         kt: 0.0,
         max_steps: None,
+        criterion: Default::default(),
     };
     for dynamics in [Dynamics::Stepped, Dynamics::Event] {
         let (mut eq, mut noise) = first_sample(&ensemble);
@@ -164,6 +185,7 @@ fn event_dynamics_reaches_astronomical_lifetimes() {
         force: 0.5,
         kt: 1e-4,
         max_steps: None,
+        criterion: Default::default(),
     };
     let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut noise).unwrap();
     let Fate::Ruptured { log_lifetime, .. } = out.fate else {

@@ -182,6 +182,7 @@ fn calibrate(
                                 p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT,
                                 PorosityEnsemble::Redrawn,
                             )
+                            .and_then(|e| e.with_pore_sites(p.pore_sites))
                             .expect("the ensemble was built with these parameters"),
                         ),
                         runs,
@@ -315,6 +316,7 @@ fn observable(plan: &Plan, task: &Task) -> Observable {
                 force,
                 kt: t.kt,
                 max_steps: plan.max_steps(t.dynamics).map(|m| m as f64),
+                criterion: t.criterion,
             },
             dynamics: t.dynamics,
             with_strength: plan.spec.measure_strength,

@@ -3,7 +3,7 @@
 
 use crate::output::{csv_text, quantities};
 use crate::schema::from_sql;
-use crate::store::{Store, StoreError, StoredPoint, Table};
+use crate::store::{Store, StoreError, Table, point_columns};
 use rusqlite::types::Value;
 use serde_json::{Map, Value as Json, json};
 use std::collections::HashMap;
@@ -42,7 +42,7 @@ fn point_summaries(samples: &[Map<String, Json>]) -> Vec<Map<String, Json>> {
         .map(|rows| {
             let first = rows[0];
             let mut out = Map::new();
-            for c in StoredPoint::FIELDS.iter().filter(|f| f.describes_point()) {
+            for c in point_columns() {
                 out.insert(
                     c.name.into(),
                     first.get(c.name).cloned().unwrap_or(Json::Null),

@@ -9,7 +9,9 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use thermofrac_model::parameters::{self, POROSITY, POSITIVE, Rule, TEMPERATURE};
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{Dynamics, LateralBoundary, PorosityEnsemble, ScenarioSpec};
+use thermofrac_model::{
+    BreakingCriterion, Dynamics, LateralBoundary, PoreSites, PorosityEnsemble, ScenarioSpec,
+};
 use thermofrac_solvers::BackendKind;
 
 /// A plan that cannot be used, with the file and key at fault.
@@ -75,6 +77,13 @@ pub struct Grid {
     /// Porosity-pattern ensembles: `redrawn` per replica, or one `fixed` pattern.
     #[serde(default = "default_ensemble")]
     pub ensemble: Vec<PorosityEnsemble>,
+    /// Which springs porosity may remove (a reading of the paper; default `all`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pore_sites: Option<Vec<PoreSites>>,
+    /// When the noise breaks a spring (lifetime plans only; a reading of the paper;
+    /// default `two-sided`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub criterion: Option<Vec<BreakingCriterion>>,
 }
 
 fn default_lateral() -> Vec<LateralBoundary> {
@@ -174,6 +183,8 @@ thermofrac_model::named_enum!(LoadKind {
 pub struct ThermalPoint {
     /// Dynamics.
     pub dynamics: Dynamics,
+    /// When the noise breaks a spring.
+    pub criterion: BreakingCriterion,
     /// Temperature.
     pub kt: f64,
     /// How the load is given …
@@ -196,12 +207,19 @@ pub struct Point {
     pub lateral: LateralBoundary,
     /// Porosity.
     pub porosity: f64,
-    /// PorosityEnsemble ensemble.
+    /// Porosity ensemble.
     pub ensemble: PorosityEnsemble,
+    /// Which springs porosity may remove.
+    pub pore_sites: PoreSites,
     /// Backend.
     pub backend: BackendKind,
     /// Lifetime points only.
     pub thermal: Option<ThermalPoint>,
+}
+
+/// Every combination of two axes, the first varying slowest.
+fn pairs<'a, A, B>(a: &'a [A], b: &'a [B]) -> impl Iterator<Item = (&'a A, &'a B)> {
+    a.iter().flat_map(move |x| b.iter().map(move |y| (x, y)))
 }
 
 /// FNV-1a of a string: a stable 64-bit label (the standard library's hasher is not
@@ -214,14 +232,20 @@ fn fnv1a(text: &str) -> u64 {
 
 impl Point {
     /// The ensemble's identity: size, lateral boundary, porosity and pattern ensemble.
+    /// A reading other than the default is named; the default adds nothing, so the
+    /// keys and seeds of plans written before the readings existed are unchanged.
     pub fn ensemble_key(&self) -> String {
-        format!(
+        let mut key = format!(
             "size={};lateral={};porosity={};ensemble={}",
             self.size,
             self.lateral.name(),
             self.porosity,
             self.ensemble.name()
-        )
+        );
+        if self.pore_sites != PoreSites::default() {
+            key.push_str(&format!(";pore_sites={}", self.pore_sites));
+        }
+        key
     }
 
     /// The point's lattice, porosity and porosity ensemble, to be checked by
@@ -233,6 +257,7 @@ impl Point {
             lateral: self.lateral,
             porosity: self.porosity,
             ensemble: self.ensemble,
+            pore_sites: self.pore_sites,
         }
     }
 
@@ -346,6 +371,9 @@ impl Plan {
         self.check_numbers("grid.porosity", &g.porosity, POROSITY)?;
         self.check_list("grid.backend", &g.backend)?;
         self.check_list("grid.ensemble", &g.ensemble)?;
+        if let Some(sites) = &g.pore_sites {
+            self.check_list("grid.pore_sites", sites)?;
+        }
         let lifetime = s.observable == ObservableName::Lifetime;
         if s.plastic_bound && s.observable != ObservableName::Strength {
             return Err(self.error(
@@ -360,6 +388,9 @@ impl Plan {
             }
             if g.dynamics.is_some() {
                 return Err(self.error("grid.dynamics", only));
+            }
+            if g.criterion.is_some() {
+                return Err(self.error("grid.criterion", only));
             }
             if s.load.is_some() {
                 return Err(self.error("load", only));
@@ -378,6 +409,9 @@ impl Plan {
         self.check_numbers("grid.kt", kt, TEMPERATURE)?;
         if let Some(d) = &g.dynamics {
             self.check_list("grid.dynamics", d)?;
+        }
+        if let Some(c) = &g.criterion {
+            self.check_list("grid.criterion", c)?;
         }
         if s.max_steps == Some(0) {
             return Err(self.error("max_steps", "0 is not allowed: at least 1 step"));
@@ -431,11 +465,16 @@ impl Plan {
         let g = &self.spec.grid;
         let mut points = Vec::new();
         let dynamics = g.dynamics.clone().unwrap_or(vec![Dynamics::Event]);
+        let criteria = g
+            .criterion
+            .clone()
+            .unwrap_or(vec![BreakingCriterion::default()]);
+        let sites = g.pore_sites.clone().unwrap_or(vec![PoreSites::default()]);
         let kts = g.kt.clone().unwrap_or_default();
         for &size in &g.size {
             for &lateral in &g.lateral {
                 for &porosity in &g.porosity {
-                    for &ensemble in &g.ensemble {
+                    for (&ensemble, &pore_sites) in pairs(&g.ensemble, &sites) {
                         for &backend in &g.backend {
                             let base = Point {
                                 index: 0,
@@ -444,6 +483,7 @@ impl Plan {
                                 lateral,
                                 porosity,
                                 ensemble,
+                                pore_sites,
                                 backend,
                                 thermal: None,
                             };
@@ -451,12 +491,13 @@ impl Plan {
                                 points.push(base);
                                 continue;
                             };
-                            for &d in &dynamics {
+                            for (&d, &criterion) in pairs(&dynamics, &criteria) {
                                 for &kt in &kts {
                                     for &load_value in values {
                                         points.push(Point {
                                             thermal: Some(ThermalPoint {
                                                 dynamics: d,
+                                                criterion,
                                                 kt,
                                                 load_kind,
                                                 load_value,
@@ -497,6 +538,9 @@ impl Plan {
                     .map_or_else(|| "none".into(), |m| m.to_string()),
                 s.measure_strength
             ));
+            if t.criterion != BreakingCriterion::default() {
+                key.push_str(&format!(";criterion={}", t.criterion));
+            }
             if t.load_kind != LoadKind::Force {
                 let n = s.load.as_ref().map_or(0, |l| l.calibration_samples);
                 key.push_str(&format!(";calibration_samples={n}"));

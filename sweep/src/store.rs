@@ -17,8 +17,18 @@ use thiserror::Error;
 
 /// `PRAGMA application_id` of a thermofrac store ("TFRC").
 pub const APPLICATION_ID: i64 = 0x5446_5243;
-/// `PRAGMA user_version`: the schema's version.
-const SCHEMA_VERSION: i64 = 1;
+/// `PRAGMA user_version`: the schema's version. Version 1 (before the readings'
+/// columns) is brought up to date when opened.
+const SCHEMA_VERSION: i64 = 2;
+
+/// What turns a version-1 store into a version-2 one: the readings' columns, with the
+/// defaults every version-1 sample was run with.
+const MIGRATE_FROM_1: &str = "BEGIN;
+    ALTER TABLE samples ADD COLUMN pore_sites TEXT NOT NULL DEFAULT 'all';
+    ALTER TABLE samples ADD COLUMN criterion TEXT;
+    UPDATE samples SET criterion = 'two-sided' WHERE observable = 'lifetime';
+    PRAGMA user_version = 2;
+    COMMIT;";
 
 /// A store that cannot be used.
 #[derive(Debug, Error)]
@@ -105,12 +115,33 @@ crate::record! {
     }
 }
 
-/// Columns of the `samples` table, in order: a [`StoredPoint`], then the stored
-/// fields of a [`SampleRecord`].
+crate::record! {
+    /// The readings of the paper a stored sample was run with (MODEL.md, "Readings of
+    /// the paper"): the last columns of a stored row, added in schema version 2.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct StoredReadings {
+        /// Which springs porosity may remove.
+        pore_sites: &'static str => ("TEXT NOT NULL DEFAULT 'all'", POINT),
+        /// When the noise breaks a spring (lifetime points).
+        criterion: Option<&'static str> => ("TEXT", POINT),
+    }
+}
+
+/// Columns of the `samples` table, in order: a [`StoredPoint`], the stored fields of a
+/// [`SampleRecord`], then [`StoredReadings`].
 pub fn sample_columns() -> impl Iterator<Item = &'static FieldSpec> {
     StoredPoint::FIELDS
         .iter()
         .chain(SampleRecord::FIELDS.iter().filter(|f| f.stored()))
+        .chain(StoredReadings::FIELDS)
+}
+
+/// The columns that describe a point, in the order a summary export gives them.
+pub fn point_columns() -> impl Iterator<Item = &'static FieldSpec> {
+    StoredPoint::FIELDS
+        .iter()
+        .chain(StoredReadings::FIELDS)
+        .filter(|f| f.describes_point())
 }
 
 /// Columns of the `calibrations` table.
@@ -180,6 +211,14 @@ impl SampleRow {
         }
     }
 
+    /// The readings it was run with.
+    pub fn stored_readings(&self) -> StoredReadings {
+        StoredReadings {
+            pore_sites: self.point.pore_sites.name(),
+            criterion: self.point.thermal.map(|t| t.criterion.name()),
+        }
+    }
+
     /// The values of [`sample_columns`], in order.
     fn values(&self) -> Vec<Value> {
         let stored = SampleRecord::FIELDS
@@ -190,6 +229,11 @@ impl SampleRow {
             .iter()
             .zip(self.stored_point().cells())
             .chain(stored)
+            .chain(
+                StoredReadings::FIELDS
+                    .iter()
+                    .zip(self.stored_readings().cells()),
+            )
             .map(|(f, v)| to_sql(v.as_ref(), f.sql))
             .collect()
     }
@@ -261,6 +305,13 @@ impl Store {
         let store = Self::connect(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
         match store.identity()? {
             (APPLICATION_ID, SCHEMA_VERSION) => Ok(store),
+            (APPLICATION_ID, 1) => {
+                store
+                    .conn
+                    .execute_batch(MIGRATE_FROM_1)
+                    .map_err(store.sqlite())?;
+                Ok(store)
+            }
             (APPLICATION_ID, v) => Err(StoreError::Foreign {
                 path: path.to_path_buf(),
                 reason: format!(

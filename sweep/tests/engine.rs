@@ -140,3 +140,98 @@ fn foreign_files_and_changed_plans_are_refused_untouched() {
         "{status}"
     );
 }
+
+#[test]
+fn readings_are_plan_axes_stored_with_each_sample() {
+    let dir = workdir("readings");
+    let text = r#"
+observable = "lifetime"
+samples = 3
+seed = 2
+[grid]
+size = [6]
+porosity = [0.2]
+kt = [0.05]
+pore_sites = ["all", "interior"]
+criterion = ["two-sided", "one-sided"]
+[load]
+force = [0.3]
+"#;
+    let plan = plan(text);
+    assert_eq!(plan.points().len(), 4);
+    let db = dir.join("readings.sqlite");
+    assert_eq!(
+        run(&plan, &db, &options(2, Shard::ALL)).unwrap().written,
+        12
+    );
+    let summary = export(&Store::open(&db).unwrap(), ExportFormat::Csv, true).unwrap();
+    let mut rows = csv::Reader::from_reader(summary.as_bytes());
+    let header = rows.headers().unwrap().clone();
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let seen: Vec<(String, String)> = rows
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            (
+                r[at("pore_sites")].to_string(),
+                r[at("criterion")].to_string(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        seen,
+        [
+            ("all", "two-sided"),
+            ("all", "one-sided"),
+            ("interior", "two-sided"),
+            ("interior", "one-sided")
+        ]
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+    );
+    // The default readings add nothing to a point's key: plans written before the
+    // readings existed keep their keys, seeds and stored samples.
+    let points = plan.points();
+    assert!(!points[0].key.contains("criterion") && !points[0].key.contains("pore_sites"));
+    assert!(points[1].key.contains(";criterion=one-sided"));
+    assert!(points[2].ensemble_key().contains(";pore_sites=interior"));
+    // A criterion is a lifetime setting.
+    let e = Plan::parse(
+        Path::new("s.toml"),
+        "observable = \"strength\"\nsamples = 1\nseed = 1\n[grid]\nsize = [4]\n\
+         porosity = [0.0]\ncriterion = [\"one-sided\"]\n",
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("grid.criterion: only a lifetime plan"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_version_1_store_is_brought_up_to_date_with_its_samples_kept() {
+    let dir = workdir("migrate");
+    let plan = plan(LIFETIME_PLAN);
+    let db = dir.join("v1.sqlite");
+    run(&plan, &db, &options(2, Shard::ALL)).unwrap();
+    let before = results(&db);
+    // Make it what an older thermofrac wrote: no readings' columns, version 1.
+    Connection::open(&db)
+        .unwrap()
+        .execute_batch(
+            "ALTER TABLE samples DROP COLUMN pore_sites;
+             ALTER TABLE samples DROP COLUMN criterion;
+             PRAGMA user_version = 1;",
+        )
+        .unwrap();
+    let after = results(&db);
+    assert_eq!(after, before, "the defaults fill the new columns");
+    let version: i64 = Connection::open(&db)
+        .unwrap()
+        .query_row("PRAGMA user_version", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(version, 2);
+    // A resumed run finds every sample stored.
+    let outcome = run(&plan, &db, &options(1, Shard::ALL)).unwrap();
+    assert_eq!((outcome.already, outcome.written), (112, 0));
+}

@@ -197,6 +197,7 @@ pub fn thermal_run(
         force,
         kt,
         max_steps: None,
+        criterion: Default::default(),
     };
     let run = run_lifetime(&mut eq, thermal, dynamics, &mut ensemble.noise(seed))?;
     match run.fate {
