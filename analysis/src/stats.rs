@@ -114,6 +114,30 @@ pub fn normal_cdf(z: f64) -> f64 {
     0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)
 }
 
+/// The probability that a χ² variable with `dof` degrees of freedom exceeds `chi2`:
+/// exact for even `dof` (`e^{−x/2} Σ_{i<dof/2} (x/2)^i / i!`), the Wilson–Hilferty
+/// normal approximation for odd `dof` (within 0.01 in p for dof ≥ 3 at p ≥ 1e-3).
+pub fn chi_square_p_value(chi2: f64, dof: usize) -> f64 {
+    if dof == 0 || !chi2.is_finite() {
+        return f64::NAN;
+    }
+    if chi2 <= 0.0 {
+        return 1.0;
+    }
+    if dof % 2 == 0 {
+        let half = 0.5 * chi2;
+        let (mut term, mut sum) = (1.0, 1.0);
+        for i in 1..dof / 2 {
+            term *= half / i as f64;
+            sum += term;
+        }
+        return (-half).exp() * sum;
+    }
+    let k = dof as f64;
+    let z = ((chi2 / k).cbrt() - (1.0 - 2.0 / (9.0 * k))) / (2.0 / (9.0 * k)).sqrt();
+    1.0 - normal_cdf(z)
+}
+
 /// Spearman rank correlation of paired values (no tie correction; NaN for n < 2).
 pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
     let rank = |v: &[f64]| {
@@ -170,6 +194,17 @@ mod tests {
         let far = ks_two_sample(&a, &shifted);
         assert!((far.statistic - 0.3).abs() < 1e-12);
         assert!(far.p_value < 1e-6);
+    }
+
+    #[test]
+    fn chi_square_tails_of_known_values() {
+        // dof 2: p = e^{−x/2}; dof 4 at x = 9.4877: p = 0.05 (tables).
+        assert!((chi_square_p_value(2.0, 2) - (-1.0f64).exp()).abs() < 1e-15);
+        assert!((chi_square_p_value(9.4877, 4) - 0.05).abs() < 1e-4);
+        // dof 3 at x = 7.8147: 0.05; dof 5 at x = 15.086: 0.01 (approximation).
+        assert!((chi_square_p_value(7.8147, 3) - 0.05).abs() < 0.002);
+        assert!((chi_square_p_value(15.086, 5) - 0.01).abs() < 0.001);
+        assert_eq!(chi_square_p_value(0.0, 2), 1.0);
     }
 
     #[test]

@@ -90,4 +90,8 @@ pub struct CheckResult {
     pub finding: String,
     /// Figure file stems.
     pub figures: Vec<String>,
+    /// Values behind the measurements that a table would not hold (per-pattern
+    /// values, for instance); absent for most checks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub data: Option<serde_json::Value>,
 }

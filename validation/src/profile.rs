@@ -31,6 +31,10 @@ pub struct Profile {
     pub defect_sides: Vec<usize>,
     /// Runs per dynamics in the stepped-vs-event anchor.
     pub dynamics_runs: usize,
+    /// Fixed porosity patterns per porosity in the quenched average of `g(Φ)`.
+    pub quenched_patterns: usize,
+    /// Runs per pattern and target there (noise redrawn).
+    pub quenched_runs: usize,
 }
 
 impl Profile {
@@ -49,6 +53,8 @@ impl Profile {
             precursor_runs: 10,
             defect_sides: vec![8, 16, 32, 64],
             dynamics_runs: 200,
+            quenched_patterns: 6,
+            quenched_runs: 32,
         }
     }
 
@@ -68,6 +74,8 @@ impl Profile {
             precursor_runs: 20,
             defect_sides: vec![8, 16, 32, 64, 128],
             dynamics_runs: 500,
+            quenched_patterns: 16,
+            quenched_runs: 60,
         }
     }
 }

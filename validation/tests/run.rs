@@ -18,6 +18,8 @@ fn tiny() -> Profile {
         precursor_runs: 3,
         defect_sides: vec![8, 16],
         dynamics_runs: 30,
+        quenched_patterns: 3,
+        quenched_runs: 6,
     }
 }
 
@@ -42,7 +44,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
         assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
-    assert_eq!(a.checks.len(), 15);
+    assert_eq!(a.checks.len(), 16);
     for (x, y) in a.checks.iter().zip(&b.checks) {
         assert_eq!(x.id, y.id);
         assert_eq!(x.verdict, y.verdict, "{}", x.id);
@@ -74,7 +76,31 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["checks"].as_array().unwrap().len(), 15);
+    assert_eq!(json["checks"].as_array().unwrap().len(), 16);
+    // fig3-law carries, per porosity, every pattern's g and their mean, standard error
+    // and spread.
+    let law = json["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["id"] == "fig3-law")
+        .unwrap();
+    let per_porosity = law["data"]["per_porosity"].as_array().unwrap();
+    assert_eq!(per_porosity.len(), 4);
+    for p in per_porosity {
+        let g: Vec<f64> = p["g"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(g.len(), 3, "quenched_patterns of the tiny profile");
+        let mean = g.iter().sum::<f64>() / 3.0;
+        let spread = (g.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+        assert!((p["mean_g"].as_f64().unwrap() - mean).abs() < 1e-12);
+        assert!((p["spread_g"].as_f64().unwrap() - spread).abs() < 1e-12);
+        assert!((p["stderr_g"].as_f64().unwrap() - spread / 3f64.sqrt()).abs() < 1e-12);
+    }
     let _ = std::fs::remove_dir_all(&one);
     let _ = std::fs::remove_dir_all(&two);
 }

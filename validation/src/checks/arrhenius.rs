@@ -13,6 +13,7 @@
 //! when `g ≳ 2`.
 
 use super::baseline::Baseline;
+use super::quenched;
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
@@ -36,12 +37,12 @@ const HOMOGENEOUS_SEED: u64 = 8_001;
 /// Fig. 2: Φ = 10% at these temperatures.
 const FIG2_KT: [f64; 5] = [0.001, 0.002, 0.005, 0.01, 0.02];
 /// Fig. 3: these porosities…
-const FIG3_POROSITY: [f64; 4] = [0.05, 0.10, 0.20, 0.28];
+pub(crate) const FIG3_POROSITY: [f64; 4] = [0.05, 0.10, 0.20, 0.28];
 /// … at these temperatures (Fig. 3b).
 const FIG3_KT: [f64; 4] = [0.001, 0.005, 0.01, 0.02];
 /// The paper's law `g = γ(χΦ + 1)`.
-const PAPER_GAMMA: f64 = 0.75;
-const PAPER_CHI: f64 = 27.6;
+pub(crate) const PAPER_GAMMA: f64 = 0.75;
+pub(crate) const PAPER_CHI: f64 = 27.6;
 /// Homogenisation is checked at these porosities, at `k_BT = 0.01`.
 const HOMOGENISED_POROSITY: [f64; 2] = [0.10, 0.20];
 /// Relative tolerance for "the same g": L = 50 networks and the finite set of targets
@@ -50,14 +51,14 @@ const SAME_G: f64 = 0.10;
 
 /// One lifetime point: a target `x` and its runs.
 #[derive(Debug, Clone)]
-struct Point {
-    target: f64,
-    tau: Summary,
+pub(crate) struct Point {
+    pub(crate) target: f64,
+    pub(crate) tau: Summary,
     clamped: usize,
     /// `F_c` of the line's fixed pattern.
-    critical_force: f64,
+    pub(crate) critical_force: f64,
     /// `E` of the line's fixed pattern.
-    modulus: f64,
+    pub(crate) modulus: f64,
 }
 
 impl Point {
@@ -117,7 +118,7 @@ impl Line {
 
 /// The weighted fit `ln⟨τ⟩ = ln τ0 + g x`; `None` when a point has no spread (every
 /// run failed in the same step) or there are too few points.
-fn fit_points(points: &[Point]) -> Option<LinearFit> {
+pub(crate) fn fit_points(points: &[Point]) -> Option<LinearFit> {
     let design: Vec<Vec<f64>> = points.iter().map(|p| vec![1.0, p.target]).collect();
     let y: Vec<f64> = points.iter().map(Point::ln_tau).collect();
     let s: Vec<f64> = points.iter().map(Point::ln_err).collect();
@@ -136,14 +137,14 @@ const TOP_UP_ROUNDS: usize = 3;
 /// per point, then, when the profile asks for a relative standard error of `⟨τ⟩`, more
 /// runs for the points that miss it (the count from their measured CV, capped at
 /// `MAX_TOP_UP` times). Deterministic: each round depends only on the runs before it.
-fn measure(
-    profile: &Profile,
+pub(crate) fn measure(
     runner: &Runner,
     what: &str,
     specs: &[(f64, f64, std::sync::Arc<thermofrac_model::Ensemble>)],
     targets: &[Vec<f64>],
+    runs: usize,
+    stderr_goal: Option<f64>,
 ) -> Result<Vec<Vec<Point>>, ValidationError> {
-    let runs = profile.lifetime_runs;
     // Every spec is one fixed pattern: its strength is measured once, not per run.
     let mut backends = Backends::default();
     let strengths = specs
@@ -180,7 +181,7 @@ fn measure(
     let first = run_jobs(what, &jobs)?;
     let mut per_point: Vec<Vec<sampling::LifetimeSample>> =
         first.chunks(runs).map(<[_]>::to_vec).collect();
-    if let Some(goal) = profile.lifetime_stderr {
+    if let Some(goal) = stderr_goal {
         // The CV estimate moves as runs are added, so top up in rounds.
         for round in 1..=TOP_UP_ROUNDS {
             let mut extra = Vec::new();
@@ -269,7 +270,14 @@ pub fn run(
         ));
         targets.push(ts);
     }
-    let points = measure(profile, runner, "figs 2-4: lifetimes", &specs, &targets)?;
+    let points = measure(
+        runner,
+        "figs 2-4: lifetimes",
+        &specs,
+        &targets,
+        profile.lifetime_runs,
+        profile.lifetime_stderr,
+    )?;
     let mut lines = Vec::new();
     for ((porosity, kt, _), points) in specs.iter().zip(points) {
         let fit = fit_points(&points).ok_or_else(|| {
@@ -297,9 +305,13 @@ pub fn run(
     let (r, f) = fig2(&lines, &ensemble);
     results.push(r);
     figures.extend(f);
-    let (r, f, law) = fig3(&lines, &ensemble);
+    let (r, f, single) = fig3(&lines, &ensemble);
+    results.push(r);
+    figures.extend(f);
+    let (r, f) = quenched::fig3_law(profile, runner, &lattice, baseline, single.as_ref())?;
     results.extend(r);
     figures.extend(f);
+    let law = single.map(|s| s.law);
     let (r, f) = fig4(profile, &lines, law, &ensemble);
     results.push(r);
     figures.push(f);
@@ -518,20 +530,46 @@ fn fig2(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>) {
     )
 }
 
+/// `γ = a` and `χ = b/a` of a fit `g = a + bΦ`, each with its standard error (χ's
+/// by the delta method, with the covariance of `a` and `b`).
+pub(crate) fn gamma_chi(f: &LinearFit) -> ((f64, f64), (f64, f64)) {
+    let (a, b) = (f.params[0], f.params[1]);
+    let (sa, sb, cab) = (f.error(0), f.error(1), f.covariance[0][1]);
+    let chi = b / a;
+    let chi_err = ((sb / a).powi(2) + (b * sa / (a * a)).powi(2) - 2.0 * b * cab / a.powi(3))
+        .max(0.0)
+        .sqrt();
+    ((a, sa), (chi, chi_err))
+}
+
 /// The fitted law `g = a + bΦ` (`γ = a`, `χ = b/a`).
 #[derive(Debug, Clone, Copy)]
-struct Law {
-    a: f64,
-    b: f64,
+pub(crate) struct Law {
+    pub(crate) a: f64,
+    pub(crate) b: f64,
 }
 
 impl Law {
-    fn g(&self, porosity: f64) -> f64 {
+    pub(crate) fn g(&self, porosity: f64) -> f64 {
         self.a + self.b * porosity
     }
 }
 
-fn fig3(lines: &[Line], ensemble: &str) -> (Vec<CheckResult>, Vec<Figure>, Option<Law>) {
+/// The one-pattern-per-porosity fit of `g(Φ) = a + bΦ` over every temperature (the
+/// law `fig3-law` measured before its quenched average; kept beside it).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SinglePatternLaw {
+    /// The fitted law.
+    pub(crate) law: Law,
+    /// `γ ± σ`.
+    pub(crate) gamma: (f64, f64),
+    /// `χ ± σ`.
+    pub(crate) chi: (f64, f64),
+    /// `χ²/dof`.
+    pub(crate) reduced_chi2: f64,
+}
+
+fn fig3(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>, Option<SinglePatternLaw>) {
     let at = |phi: f64, kt: f64| lines.iter().find(|l| l.porosity == phi && l.kt == kt);
     // Fig. 3a: k_BT = 0.01.
     let mut series_a = Vec::new();
@@ -648,59 +686,16 @@ fn fig3(lines: &[Line], ensemble: &str) -> (Vec<CheckResult>, Vec<Figure>, Optio
         ),
         &["fig3a_lifetime_vs_porosity", "fig3b_g_of_porosity"],
     );
-    let law_check = match &fit {
-        Some(f) => {
-            let (a, b) = (f.params[0], f.params[1]);
-            let (sa, sb, cab) = (f.error(0), f.error(1), f.covariance[0][1]);
-            let chi = b / a;
-            let chi_err = ((sb / a).powi(2) + (b * sa / (a * a)).powi(2)
-                - 2.0 * b * cab / a.powi(3))
-            .max(0.0)
-            .sqrt();
-            let near = |v: f64, e: f64, paper: f64| (v - paper).abs() <= (3.0 * e).max(0.2 * paper);
-            let holds = near(a, sa, PAPER_GAMMA) && near(chi, chi_err, PAPER_CHI);
-            result(
-                "fig3-law",
-                "g(Φ) = γ(χΦ + 1) with γ = 0.75, χ = 27.6 on 50×50 networks (Fig. 3b).",
-                ensemble,
-                "γ and χ each within 3σ or 20% of the paper's values (20%: the paper gives no \
-                 error and its boundary conditions are not stated).",
-                vec![
-                    Measurement::new("γ", Some("0.75"), a, sa),
-                    Measurement::new("χ", Some("27.6"), chi, chi_err),
-                    Measurement::exact("χ²/dof of the linear fit", None, f.reduced_chi2()),
-                ],
-                Verdict::from(holds, Verdict::DiffersFromPaper),
-                format!(
-                    "Fitted g = ({a:.3} ± {sa:.3}) ({chi:.1} ± {chi_err:.1} Φ + 1) over all \
-                     porosities and temperatures. {}",
-                    if holds {
-                        "Consistent with the paper.".to_string()
-                    } else {
-                        format!(
-                            "The model as specified does not give the paper's law: intercept \
-                             γ = {a:.2} against 0.75 and slope γχ = {b:.1} against {:.1}; the \
-                             paper's loads, averaging and boundaries are not given, and here F0 \
-                             is set from each sample's own F_c.",
-                            PAPER_GAMMA * PAPER_CHI
-                        )
-                    }
-                ),
-                &["fig3b_g_of_porosity"],
-            )
+    let single = fit.as_ref().zip(law).map(|(f, law)| {
+        let (gamma, chi) = gamma_chi(f);
+        SinglePatternLaw {
+            law,
+            gamma,
+            chi,
+            reduced_chi2: f.reduced_chi2(),
         }
-        None => result(
-            "fig3-law",
-            "g(Φ) = γ(χΦ + 1) with γ = 0.75, χ = 27.6.",
-            ensemble,
-            "A linear fit of g(Φ) exists.",
-            vec![],
-            Verdict::Fail,
-            "The linear fit of g(Φ) could not be made.".into(),
-            &[],
-        ),
-    };
-    (vec![t_check, law_check], figures, law)
+    });
+    (t_check, figures, single)
 }
 
 fn fig4(
@@ -843,7 +838,14 @@ fn homogenisation(
         targets.push(line.points.iter().map(|p| p.target).collect::<Vec<_>>());
         porous.push(line);
     }
-    let homogeneous = measure(profile, runner, "homogenised networks", &specs, &targets)?;
+    let homogeneous = measure(
+        runner,
+        "homogenised networks",
+        &specs,
+        &targets,
+        profile.lifetime_runs,
+        profile.lifetime_stderr,
+    )?;
     let mut measurements = Vec::new();
     let mut series = Vec::new();
     let mut holds = true;

@@ -9,6 +9,7 @@ pub mod distribution;
 pub mod elastic;
 pub mod plastic;
 pub mod precursors;
+pub mod quenched;
 
 use crate::check::{CheckResult, Measurement, Verdict};
 use thermofrac_analysis::figure::Figure;
@@ -37,5 +38,6 @@ pub(crate) fn result(
         verdict,
         finding,
         figures: figures.iter().map(|f| f.to_string()).collect(),
+        data: None,
     }
 }
