@@ -34,6 +34,10 @@ use thermofrac_sweep::Backends;
 const SEED: u64 = 3_001;
 /// Master seed of the homogenised networks.
 const HOMOGENEOUS_SEED: u64 = 8_001;
+/// Targets of the homogenised network's own law, as fractions of the `x` of `F0 = 0`:
+/// its lifetimes exceed a step only from x ≈ ln L² (about 7 at L = 50, where the `x` of
+/// `F0 = 0` is about 15).
+const HOMOGENISED_OWN_TARGETS: [f64; 5] = [0.5, 0.6, 0.7, 0.8, 0.9];
 /// Fig. 2: Φ = 10% at these temperatures.
 const FIG2_KT: [f64; 5] = [0.001, 0.002, 0.005, 0.01, 0.02];
 /// Fig. 3: these porosities…
@@ -846,13 +850,37 @@ fn homogenisation(
         profile.lifetime_runs,
         profile.lifetime_stderr,
     )?;
+    // The homogenised network's own law ln τ = ln τ0 + a x, on the targets where its
+    // lifetimes are longer than a step: with E = 1 and f_c = F_c, x = ((F_c − F0)/σ)²/2,
+    // and the hazard of its ~L² loaded springs makes ln τ ≈ x − ln L² + O(ln x).
+    let own_targets: Vec<Vec<f64>> = specs
+        .iter()
+        .zip(&porous)
+        .map(|(_, line)| {
+            let threshold = line.points[0].critical_force;
+            let x_max = reduced_load(threshold, 1.0, kt, 0.0);
+            HOMOGENISED_OWN_TARGETS
+                .iter()
+                .map(|f| (100.0 * f * x_max).round() / 100.0)
+                .collect()
+        })
+        .collect();
+    let own = measure(
+        runner,
+        "homogenised networks (own x)",
+        &specs,
+        &own_targets,
+        profile.lifetime_runs,
+        profile.lifetime_stderr,
+    )?;
     let mut measurements = Vec::new();
     let mut series = Vec::new();
     let mut holds = true;
     let mut notes = Vec::new();
-    for (k, (p, h)) in porous.iter().zip(&homogeneous).enumerate() {
+    for (k, ((p, h), o)) in porous.iter().zip(&homogeneous).zip(&own).enumerate() {
         let (gp, gpe) = p.g();
         let (gh, ghe) = fit_points(h).map_or((f64::NAN, f64::NAN), |f| (f.params[1], f.error(1)));
+        let (a, ae) = fit_points(o).map_or((f64::NAN, f64::NAN), |f| (f.params[1], f.error(1)));
         let d: Vec<f64> = p
             .points
             .iter()
@@ -862,7 +890,7 @@ fn homogenisation(
         let rms = (d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64).sqrt();
         let mean_ratio = (d.iter().sum::<f64>() / d.len() as f64).exp();
         // A NaN slope (homogenised lifetimes without spread) fails the comparison.
-        let ok = (gp / gh - 1.0).abs() <= 0.2 && rms <= std::f64::consts::LN_2;
+        let ok = (gp / a - 1.0).abs() <= 0.2 && rms <= std::f64::consts::LN_2;
         holds &= ok;
         let phi = HOMOGENISED_POROSITY[k];
         measurements.push(Measurement::new(
@@ -883,13 +911,31 @@ fn homogenisation(
             Some("≈ 0"),
             rms,
         ));
+        let (x_lo, x_hi) = own_targets[k]
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
+        measurements.push(Measurement::new(
+            format!("a of the homogenised network on its own x = {x_lo}…{x_hi}, Φ = {phi:.2}"),
+            None,
+            a,
+            ae,
+        ));
+        // σ(g/a) by the delta method (g and a measured on independent runs).
+        let ratio_err = (gp / a) * ((gpe / gp).powi(2) + (ae / a).powi(2)).sqrt();
+        measurements.push(Measurement::new(
+            format!("g(Φ)/a, Φ = {phi:.2}"),
+            Some("1 (same law)"),
+            gp / a,
+            ratio_err,
+        ));
         let (h_lo, h_hi) = h.iter().fold((f64::MAX, f64::MIN), |(a, b), q| {
             (a.min(q.tau.mean), b.max(q.tau.mean))
         });
         notes.push(format!(
-            "Φ = {:.0}%: g {gp:.2} (porous) vs {} (homogenised; its ⟨τ⟩ runs from {h_lo:.3} \
-             to {h_hi:.3} steps{}), porous lifetimes {mean_ratio:.3e}× the homogenised ones on \
-             average (rms Δln τ {rms:.2})",
+            "Φ = {:.0}%: g {gp:.2} (porous) vs {} (homogenised at the same x; its ⟨τ⟩ runs from \
+             {h_lo:.3} to {h_hi:.3} steps{}), porous lifetimes {mean_ratio:.3e}× the homogenised \
+             ones on average (rms Δln τ {rms:.2}); on its own range x = {x_lo}…{x_hi} the \
+             homogenised network has a = {a:.2} ± {ae:.2}, so g/a = {:.2} ± {ratio_err:.2}",
             100.0 * phi,
             if gh.is_finite() {
                 format!("{gh:.2}")
@@ -900,7 +946,8 @@ fn homogenisation(
                 ": every run fails in its first step"
             } else {
                 ""
-            }
+            },
+            gp / a
         ));
         for (points, (label, c)) in [
             (&p.points, ("porous", 2 * k)),
@@ -937,8 +984,9 @@ fn homogenisation(
                 side = profile.lifetime_side,
                 runs = profile.lifetime_runs
             ),
-            "Slopes agree within 20% and the lifetimes at matched x within a factor 2 (rms of \
-             Δln⟨τ⟩ ≤ ln 2).",
+            "The same law: the porous g(Φ) within 20% of the homogenised network's slope a \
+             (each on the x where its lifetimes are measurable), and the lifetimes at matched x \
+             within a factor 2 (rms of Δln⟨τ⟩ ≤ ln 2).",
             measurements,
             Verdict::from(holds, Verdict::DiffersFromPaper),
             format!(
