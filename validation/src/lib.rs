@@ -10,6 +10,7 @@ pub mod checks;
 pub mod profile;
 pub mod report;
 pub mod sampling;
+pub mod study;
 
 pub use check::{CheckResult, Measurement, Verdict};
 pub use profile::Profile;

@@ -8,8 +8,9 @@ use std::sync::Arc;
 use std::time::Instant;
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
-    Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, PorosityEnsemble, Strength,
-    ThermalLoad, Thresholds, critical_force, force_at_reduced_load, run_lifetime,
+    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice,
+    PorosityEnsemble, Strength, ThermalLoad, Thresholds, critical_force, force_at_reduced_load,
+    run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::{Backends, ProgressLine};
@@ -170,7 +171,28 @@ pub fn lifetime(
     kt: f64,
     dynamics: Dynamics,
 ) -> Result<LifetimeSample, ValidationError> {
-    let (sample, eq) = thermal_run(backends, ensemble, index, load, kt, dynamics)?;
+    lifetime_by(
+        backends,
+        ensemble,
+        index,
+        load,
+        kt,
+        dynamics,
+        BreakingCriterion::TwoSided,
+    )
+}
+
+/// [`lifetime`] with a breaking criterion (a reading of the paper).
+pub fn lifetime_by(
+    backends: &mut Backends,
+    ensemble: &Ensemble,
+    index: u64,
+    load: Load,
+    kt: f64,
+    dynamics: Dynamics,
+    criterion: BreakingCriterion,
+) -> Result<LifetimeSample, ValidationError> {
+    let (sample, eq) = run_thermal(backends, ensemble, index, load, kt, dynamics, criterion)?;
     backends.keep(BACKEND, ensemble, eq.into_backend());
     Ok(sample)
 }
@@ -183,6 +205,26 @@ pub fn thermal_run(
     load: Load,
     kt: f64,
     dynamics: Dynamics,
+) -> Result<(LifetimeSample, Equilibrium), ValidationError> {
+    run_thermal(
+        backends,
+        ensemble,
+        index,
+        load,
+        kt,
+        dynamics,
+        BreakingCriterion::TwoSided,
+    )
+}
+
+fn run_thermal(
+    backends: &mut Backends,
+    ensemble: &Ensemble,
+    index: u64,
+    load: Load,
+    kt: f64,
+    dynamics: Dynamics,
+    criterion: BreakingCriterion,
 ) -> Result<(LifetimeSample, Equilibrium), ValidationError> {
     let force = match load {
         Load::Absolute(f) => f,
@@ -197,7 +239,7 @@ pub fn thermal_run(
         force,
         kt,
         max_steps: None,
-        criterion: Default::default(),
+        criterion,
     };
     let run = run_lifetime(&mut eq, thermal, dynamics, &mut ensemble.noise(seed))?;
     match run.fate {

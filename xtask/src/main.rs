@@ -7,6 +7,9 @@
 //!   (per-break cost, its ratio to the triangular-solve floor and to refactoring, whole
 //!   `F_c` runs, peak memory, the recommended backend per size), as Markdown and JSON
 //!   (default `target/bench-report/`).
+//! - `study [--small] [--out DIR] [--threads N] [--docs]`: the fidelity study (g(Φ)
+//!   against size, under each reading of the paper, Fig. 5's CV, homogenisation),
+//!   resumable from the stages it keeps (default `target/study/<profile>/`).
 //! - `ci`: the checks CI runs — `cargo fmt --check`, `cargo clippy -D warnings` on
 //!   every target, the test suite (`cargo test --workspace --release`) and
 //!   `validate --quick`.
@@ -14,6 +17,7 @@
 mod bench;
 mod ci;
 mod example_data;
+mod study;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -59,6 +63,21 @@ enum Task {
         /// Lattice side.
         side: usize,
     },
+    /// The fidelity study: g(Φ) against size and under each reading of the paper.
+    Study {
+        /// The small profile (seconds; what the tests recompute).
+        #[arg(long)]
+        small: bool,
+        /// Output directory [default: target/study/<profile>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads [default: all cores]; results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Also write the committed copies in docs/.
+        #[arg(long)]
+        docs: bool,
+    },
     /// Regenerate the synthetic creep dataset `examples/creep-synthetic.csv`.
     ExampleData,
     /// fmt check, clippy -D warnings, the test suite and `validate --quick`.
@@ -75,6 +94,12 @@ fn main() -> ExitCode {
         } => validate::validate(quick, out, threads),
         Task::BenchReport { sizes, out } => bench::bench_report(sizes, out),
         Task::BenchOne { backend, side } => bench::bench_one(&backend, side),
+        Task::Study {
+            small,
+            out,
+            threads,
+            docs,
+        } => study::study(small, out, threads, docs),
         Task::ExampleData => example_data::example_data(),
         Task::Ci => ci::ci(),
     };

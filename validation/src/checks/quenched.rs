@@ -208,22 +208,22 @@ fn measure_ensemble(
 
 /// The law `g = γ(χΦ + 1)` fitted through `(Φ, g, σ)`.
 #[derive(Debug, Clone, Copy)]
-struct FittedLaw {
+pub(crate) struct FittedLaw {
     /// `γ ±` its error from the stated `σ` alone.
-    gamma: (f64, f64),
+    pub(crate) gamma: (f64, f64),
     /// `χ ±` its error from the stated `σ` alone.
-    chi: (f64, f64),
+    pub(crate) chi: (f64, f64),
     /// `χ²/dof` of the straight line.
-    reduced_chi2: f64,
+    pub(crate) reduced_chi2: f64,
     /// The probability of a `χ²` at least this large were the law linear.
-    p_linear: f64,
-    law: Law,
+    pub(crate) p_linear: f64,
+    pub(crate) law: Law,
 }
 
 impl FittedLaw {
     /// The criterion of both checks: the law is linear (`p ≥ 0.01`) and γ and χ are
     /// each within 3 standard errors of the paper's.
-    fn agrees(&self) -> bool {
+    pub(crate) fn agrees(&self) -> bool {
         self.p_linear >= 0.01
             && (self.gamma.0 - PAPER_GAMMA).abs() <= 3.0 * self.gamma.1
             && (self.chi.0 - PAPER_CHI).abs() <= 3.0 * self.chi.1
@@ -252,7 +252,7 @@ impl FittedLaw {
 /// `g = a + bΦ` fitted to `(Φ, g, σ)`, with errors from the `σ` alone (not widened by
 /// the fit's `χ²/dof`: curvature is tested, not absorbed); `None` with fewer than
 /// three points.
-fn law_of(points: &[(f64, f64, f64)]) -> Option<FittedLaw> {
+pub(crate) fn law_of(points: &[(f64, f64, f64)]) -> Option<FittedLaw> {
     if points.len() < 3 {
         return None;
     }

@@ -1,0 +1,1147 @@
+//! The fidelity study (`cargo xtask study`): why the paper's headline numbers are or
+//! are not reproduced. It measures the lifetime law `g(Φ) = γ(χΦ + 1)` as an ensemble
+//! property (many fixed patterns per porosity) against the lattice size, under each
+//! reading of the paper (MODEL.md, "Readings of the paper": the breaking criterion,
+//! the springs porosity removes, the lateral boundary, own or ensemble `F_c` and `E`,
+//! and `⟨τ⟩`, `⟨ln τ⟩` or the median), the CV of Fig. 5 under each reading, and the
+//! homogenised network's own law. Each stage is kept in `stages/` of the output
+//! directory as it finishes, so an interrupted study resumes where it stopped.
+
+use crate::ValidationError;
+use crate::checks::quenched::{FittedLaw, law_of};
+use crate::sampling::{self, LifetimeSample, Load, Runner};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::stats::{Summary, chi_square_p_value, coefficient_of_variation};
+use thermofrac_model::rng::sample_seed;
+use thermofrac_model::{
+    BreakingCriterion, Dynamics, Ensemble, LateralBoundary, Lattice, PoreSites, PorosityEnsemble,
+    Strength, reduced_load,
+};
+
+/// The porosities of the lifetime law (the paper's Fig. 3).
+const POROSITIES: [f64; 4] = [0.05, 0.10, 0.20, 0.28];
+/// The porosities of Fig. 5's CV.
+const CV_POROSITIES: [f64; 4] = [0.0, 0.14, 0.22, 0.28];
+/// The paper's law.
+const PAPER_GAMMA: f64 = 0.75;
+const PAPER_CHI: f64 = 27.6;
+/// The paper's CV of τ, `0.56 ± 0.1`.
+const PAPER_CV: (f64, f64) = (0.56, 0.1);
+/// The temperature of the study.
+const KT: f64 = 0.01;
+/// Master seed of the study's patterns.
+const SEED: u64 = 9_001;
+
+/// Sizes and sample counts of one study.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyProfile {
+    /// `full` or `small`.
+    pub name: &'static str,
+    /// Lattice sides of the size study.
+    pub sizes: Vec<usize>,
+    /// Fixed patterns per porosity and size.
+    pub size_patterns: usize,
+    /// Runs per pattern and target in the size study.
+    pub size_runs: usize,
+    /// Lattice side of the readings.
+    pub reading_side: usize,
+    /// Fixed patterns per porosity and reading.
+    pub reading_patterns: usize,
+    /// Runs per pattern and target in the readings (and per target with redrawn
+    /// patterns: that many per pattern count).
+    pub reading_runs: usize,
+    /// Runs per porosity and ensemble for Fig. 5's CV.
+    pub cv_runs: usize,
+    /// Targets `x` (up to half the `x` of `F0 = 0` of each pattern).
+    pub targets: Vec<f64>,
+}
+
+impl StudyProfile {
+    /// The study of `docs/fidelity.md` (well under an hour on two cores).
+    pub fn full() -> Self {
+        Self {
+            name: "full",
+            sizes: vec![16, 24, 32, 50, 64, 100],
+            size_patterns: 8,
+            size_runs: 40,
+            reading_side: 50,
+            reading_patterns: 8,
+            reading_runs: 40,
+            cv_runs: 300,
+            targets: vec![0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+        }
+    }
+
+    /// A small study (seconds): what the tests recompute against the committed
+    /// `docs/fidelity-small.json`.
+    pub fn small() -> Self {
+        Self {
+            name: "small",
+            sizes: vec![8, 10, 12],
+            size_patterns: 3,
+            size_runs: 6,
+            reading_side: 10,
+            reading_patterns: 3,
+            reading_runs: 6,
+            cv_runs: 12,
+            targets: vec![0.5, 1.5, 2.5],
+        }
+    }
+}
+
+/// A reading of the paper: the model's options a fidelity study varies.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Reading {
+    /// Its name in the tables.
+    pub name: &'static str,
+    /// When the noise breaks a spring.
+    pub criterion: BreakingCriterion,
+    /// Which springs porosity removes.
+    pub pore_sites: PoreSites,
+    /// Lateral boundary.
+    pub lateral: LateralBoundary,
+}
+
+/// The readings studied: the default (MODEL.md), each alternative alone, and all
+/// alternatives together.
+pub const READINGS: [Reading; 5] = [
+    Reading {
+        name: "default",
+        criterion: BreakingCriterion::TwoSided,
+        pore_sites: PoreSites::All,
+        lateral: LateralBoundary::Periodic,
+    },
+    Reading {
+        name: "one-sided criterion",
+        criterion: BreakingCriterion::OneSided,
+        pore_sites: PoreSites::All,
+        lateral: LateralBoundary::Periodic,
+    },
+    Reading {
+        name: "interior pores",
+        criterion: BreakingCriterion::TwoSided,
+        pore_sites: PoreSites::Interior,
+        lateral: LateralBoundary::Periodic,
+    },
+    Reading {
+        name: "free lateral boundary",
+        criterion: BreakingCriterion::TwoSided,
+        pore_sites: PoreSites::All,
+        lateral: LateralBoundary::Free,
+    },
+    Reading {
+        name: "all three alternatives",
+        criterion: BreakingCriterion::OneSided,
+        pore_sites: PoreSites::Interior,
+        lateral: LateralBoundary::Free,
+    },
+];
+
+/// How lifetimes at one `x` are averaged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+enum Average {
+    /// `ln⟨τ⟩`, `σ = stderr/⟨τ⟩`.
+    MeanTau,
+    /// `⟨ln τ⟩`, `σ` its standard error.
+    MeanLogTau,
+    /// `ln median τ`, `σ ≈ 1.2533 σ(ln τ)/√n` (the median's large-sample error).
+    Median,
+}
+
+impl Average {
+    const ALL: [Average; 3] = [Average::MeanTau, Average::MeanLogTau, Average::Median];
+
+    fn name(self) -> &'static str {
+        match self {
+            Average::MeanTau => "ln⟨τ⟩",
+            Average::MeanLogTau => "⟨ln τ⟩",
+            Average::Median => "ln median τ",
+        }
+    }
+
+    /// `(y, σ)` of the lifetimes `tau` (all positive) and their logs.
+    fn of(self, tau: &[f64], ln_tau: &[f64]) -> (f64, f64) {
+        let n = tau.len() as f64;
+        match self {
+            Average::MeanTau => {
+                let s = Summary::of(tau);
+                (s.mean.ln(), s.stderr / s.mean)
+            }
+            Average::MeanLogTau => {
+                let s = Summary::of(ln_tau);
+                (s.mean, s.stderr)
+            }
+            Average::Median => {
+                let mut sorted = ln_tau.to_vec();
+                sorted.sort_by(f64::total_cmp);
+                let m = sorted.len();
+                let median = if m % 2 == 1 {
+                    sorted[m / 2]
+                } else {
+                    0.5 * (sorted[m / 2 - 1] + sorted[m / 2])
+                };
+                (median, 1.2533 * Summary::of(ln_tau).std / n.sqrt())
+            }
+        }
+    }
+}
+
+/// The lifetimes of one pattern (or of a redrawn ensemble) at its targets.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Lifetimes {
+    /// `F_c` and `E` that set the loads.
+    critical_force: f64,
+    modulus: f64,
+    /// `(x, τ of each run)`, runs broken before loading left out.
+    targets: Vec<(f64, Vec<f64>)>,
+}
+
+impl Lifetimes {
+    /// The slope of `average` against `x`, its error, and the linearity p-value.
+    fn slope(&self, average: Average) -> Option<(f64, f64, f64)> {
+        let (mut design, mut y, mut s) = (Vec::new(), Vec::new(), Vec::new());
+        for (x, taus) in &self.targets {
+            if taus.len() < 2 {
+                continue;
+            }
+            let ln: Vec<f64> = taus.iter().map(|t| t.ln()).collect();
+            let (v, e) = average.of(taus, &ln);
+            if !(e.is_finite() && e > 0.0) {
+                continue;
+            }
+            design.push(vec![1.0, *x]);
+            y.push(v);
+            s.push(e);
+        }
+        if y.len() < 3 {
+            return None;
+        }
+        let fit = weighted_least_squares(&design, &y, &s)?;
+        Some((
+            fit.params[1],
+            fit.error(1),
+            chi_square_p_value(fit.chi2, fit.dof),
+        ))
+    }
+}
+
+/// Targets usable with this `F_c` and `E`: up to half the `x` of `F0 = 0`.
+fn usable(profile: &StudyProfile, critical_force: f64, modulus: f64) -> Vec<f64> {
+    let x_max = reduced_load(critical_force, modulus, KT, 0.0);
+    profile
+        .targets
+        .iter()
+        .copied()
+        .filter(|&x| x <= 0.5 * x_max)
+        .collect()
+}
+
+fn ensemble(
+    side: usize,
+    reading: &Reading,
+    porosity: f64,
+    seed: u64,
+    pattern: PorosityEnsemble,
+) -> Result<Arc<Ensemble>, ValidationError> {
+    let lattice = Lattice::square(side, side, reading.lateral)
+        .map_err(|e| ValidationError::Setup(e.to_string()))?;
+    Ensemble::homogeneous(Arc::new(lattice), porosity, seed, pattern)
+        .and_then(|e| e.with_pore_sites(reading.pore_sites))
+        .map(Arc::new)
+        .map_err(|e| ValidationError::Setup(e.to_string()))
+}
+
+/// Runs `runs` lifetimes of each ensemble at each of its targets (`F0` from `loads`).
+fn lifetimes(
+    runner: &Runner,
+    label: &str,
+    ensembles: &[Arc<Ensemble>],
+    loads: &[Strength],
+    targets: &[Vec<f64>],
+    runs: usize,
+    criterion: BreakingCriterion,
+) -> Result<Vec<Lifetimes>, ValidationError> {
+    let jobs: Vec<(usize, usize, u64)> = targets
+        .iter()
+        .enumerate()
+        .flat_map(|(k, ts)| {
+            (0..ts.len()).flat_map(move |t| (0..runs as u64).map(move |r| (k, t, r)))
+        })
+        .collect();
+    let samples: Vec<LifetimeSample> = runner.run(label, &jobs, |&(k, t, r), backends| {
+        let load = Load::Target {
+            x: targets[k][t],
+            strength: loads[k],
+        };
+        // Each target draws its own samples (redrawn ensembles: its own patterns).
+        let index = ((t as u64) << 32) + r;
+        sampling::lifetime_by(
+            backends,
+            &ensembles[k],
+            index,
+            load,
+            KT,
+            Dynamics::Event,
+            criterion,
+        )
+    })?;
+    let mut at = 0;
+    Ok(targets
+        .iter()
+        .zip(loads)
+        .map(|(ts, load)| Lifetimes {
+            critical_force: load.critical_force,
+            modulus: load.modulus,
+            targets: ts
+                .iter()
+                .map(|&x| {
+                    let chunk = &samples[at..at + runs];
+                    at += runs;
+                    let taus = chunk.iter().map(|s| s.lifetime).filter(|&t| t > 0.0);
+                    (x, taus.collect())
+                })
+                .collect(),
+        })
+        .collect())
+}
+
+/// `patterns` fixed patterns per porosity of one reading at one size, with their
+/// lifetimes: `[porosity][pattern]`.
+fn quenched(
+    runner: &Runner,
+    side: usize,
+    reading: &Reading,
+    patterns: usize,
+    runs: usize,
+    profile: &StudyProfile,
+) -> Result<Vec<Vec<Lifetimes>>, ValidationError> {
+    let mut ensembles = Vec::new();
+    for &phi in &POROSITIES {
+        for m in 0..patterns {
+            let seed = sample_seed(
+                SEED,
+                ((side as u64) << 40) + ((1000.0 * phi) as u64) * 1000 + m as u64,
+            );
+            ensembles.push(ensemble(side, reading, phi, seed, PorosityEnsemble::Fixed)?);
+        }
+    }
+    let label = format!("study L = {side}, {}: F_c", reading.name);
+    let strengths = runner.run(&label, &ensembles, |e, backends| {
+        sampling::strength(backends, e, 0)
+    })?;
+    let targets: Vec<Vec<f64>> = strengths
+        .iter()
+        .map(|s| usable(profile, s.critical_force, s.modulus))
+        .collect();
+    let label = format!("study L = {side}, {}: lifetimes", reading.name);
+    let all = lifetimes(
+        runner,
+        &label,
+        &ensembles,
+        &strengths,
+        &targets,
+        runs,
+        reading.criterion,
+    )?;
+    Ok(all.chunks(patterns).map(<[_]>::to_vec).collect())
+}
+
+/// Redrawn patterns at one reading, `F0` from the quenched patterns' mean `F_c`, `E`:
+/// `[porosity]`.
+fn redrawn(
+    runner: &Runner,
+    reading: &Reading,
+    quenched: &[Vec<Lifetimes>],
+    profile: &StudyProfile,
+) -> Result<Vec<Lifetimes>, ValidationError> {
+    let side = profile.reading_side;
+    let mut ensembles = Vec::new();
+    let mut loads = Vec::new();
+    let mut targets = Vec::new();
+    for (k, (&phi, patterns)) in POROSITIES.iter().zip(quenched).enumerate() {
+        let mean =
+            |f: fn(&Lifetimes) -> f64| patterns.iter().map(f).sum::<f64>() / patterns.len() as f64;
+        let load = Strength {
+            critical_force: mean(|l| l.critical_force),
+            modulus: mean(|l| l.modulus),
+            breaks_to_rupture: 0,
+        };
+        let seed = sample_seed(SEED ^ 0x5EED, k as u64);
+        ensembles.push(ensemble(
+            side,
+            reading,
+            phi,
+            seed,
+            PorosityEnsemble::Redrawn,
+        )?);
+        targets.push(usable(profile, load.critical_force, load.modulus));
+        loads.push(load);
+    }
+    let label = format!("study {}: redrawn", reading.name);
+    let runs = profile.reading_runs * profile.reading_patterns;
+    lifetimes(
+        runner,
+        &label,
+        &ensembles,
+        &loads,
+        &targets,
+        runs,
+        reading.criterion,
+    )
+}
+
+/// One row of the readings table.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LawRow {
+    /// The reading.
+    pub reading: String,
+    /// Own `F_c`, `E` per pattern (quenched) or the ensemble's (redrawn).
+    pub ensemble: String,
+    /// The average of the lifetimes at each `x`.
+    pub average: String,
+    /// `(Φ, ⟨g⟩, its error)`.
+    pub g: Vec<(f64, f64, f64)>,
+    /// `γ ± σ`.
+    pub gamma: (f64, f64),
+    /// `χ ± σ`.
+    pub chi: (f64, f64),
+    /// `χ²/dof` of the straight line through `g`.
+    pub reduced_chi2: f64,
+    /// p of that χ² (linearity).
+    pub p_linear: f64,
+    /// `g` rises with Φ (every step up by more than its error).
+    pub rises: bool,
+    /// Fraction of slopes whose `ln τ`-against-`x` line has p ≥ 0.01 (the Arrhenius form).
+    pub arrhenius: f64,
+    /// γ, χ and linearity within the criterion of `fig3-law`.
+    pub agrees: bool,
+}
+
+fn law_row(
+    reading: &str,
+    ensemble: &str,
+    average: Average,
+    slopes: &[Vec<(f64, f64, f64)>],
+    quenched: bool,
+) -> Option<LawRow> {
+    // slopes[porosity] = (g, error, p) of each pattern (or the one redrawn line).
+    let mut g = Vec::new();
+    let (mut linear, mut total) = (0usize, 0usize);
+    for (phi, s) in POROSITIES.iter().zip(slopes) {
+        if s.is_empty() {
+            return None;
+        }
+        total += s.len();
+        linear += s.iter().filter(|x| x.2 >= 0.01).count();
+        if quenched {
+            let sum = Summary::of(&s.iter().map(|x| x.0).collect::<Vec<_>>());
+            g.push((*phi, sum.mean, sum.stderr));
+        } else {
+            g.push((*phi, s[0].0, s[0].1));
+        }
+    }
+    let law: FittedLaw = law_of(&g)?;
+    let rises = g
+        .windows(2)
+        .all(|w| w[1].1 - w[0].1 > (w[0].2.powi(2) + w[1].2.powi(2)).sqrt());
+    Some(LawRow {
+        reading: reading.into(),
+        ensemble: ensemble.into(),
+        average: average.name().into(),
+        g,
+        gamma: law.gamma,
+        chi: law.chi,
+        reduced_chi2: law.reduced_chi2,
+        p_linear: law.p_linear,
+        rises,
+        arrhenius: linear as f64 / total as f64,
+        agrees: law.agrees(),
+    })
+}
+
+/// Fig. 5's CV at one reading, porosity and ensemble.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CvRow {
+    /// The reading.
+    pub reading: String,
+    /// `fixed` or `redrawn`.
+    pub ensemble: String,
+    /// Porosity.
+    pub porosity: f64,
+    /// `σ(τ)/⟨τ⟩ ± σ`.
+    pub cv: (f64, f64),
+    /// Within the paper's `0.56 ± 0.1` (porous samples only).
+    pub agrees: bool,
+}
+
+fn cv_rows(
+    runner: &Runner,
+    reading: &Reading,
+    quenched: &[Vec<Lifetimes>],
+    profile: &StudyProfile,
+) -> Result<Vec<CvRow>, ValidationError> {
+    let side = profile.reading_side;
+    // One load for every porosity: half the mean F_c at Φ = 28% (as `fig5`).
+    let at28 = &quenched[POROSITIES.len() - 1];
+    let force = 0.5 * at28.iter().map(|l| l.critical_force).sum::<f64>() / at28.len() as f64;
+    let mut specs = Vec::new();
+    for (k, &phi) in CV_POROSITIES.iter().enumerate() {
+        for pattern in [PorosityEnsemble::Fixed, PorosityEnsemble::Redrawn] {
+            let seed = sample_seed(
+                SEED ^ 0xC5,
+                (2 * k + usize::from(pattern == PorosityEnsemble::Redrawn)) as u64,
+            );
+            specs.push((phi, pattern, ensemble(side, reading, phi, seed, pattern)?));
+        }
+    }
+    let jobs: Vec<(usize, u64)> = (0..specs.len())
+        .flat_map(|s| (0..profile.cv_runs as u64).map(move |r| (s, r)))
+        .collect();
+    let label = format!("study {}: Fig. 5 CV", reading.name);
+    let samples = runner.run(&label, &jobs, |&(s, r), backends| {
+        let e = &specs[s].2;
+        sampling::lifetime_by(
+            backends,
+            e,
+            r,
+            Load::Absolute(force),
+            KT,
+            Dynamics::Event,
+            reading.criterion,
+        )
+    })?;
+    Ok(specs
+        .iter()
+        .zip(samples.chunks(profile.cv_runs))
+        .map(|((phi, pattern, _), chunk)| {
+            let taus: Vec<f64> = chunk
+                .iter()
+                .map(|s| s.lifetime)
+                .filter(|&t| t > 0.0)
+                .collect();
+            let cv = coefficient_of_variation(&taus);
+            CvRow {
+                reading: reading.name.into(),
+                ensemble: pattern.name().into(),
+                porosity: *phi,
+                cv,
+                agrees: (cv.0 - PAPER_CV.0).abs() <= PAPER_CV.1 + 2.0 * cv.1,
+            }
+        })
+        .collect())
+}
+
+/// `⟨g⟩` at one size and porosity (default reading, `ln⟨τ⟩`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SizeRow {
+    /// Lattice side.
+    pub side: usize,
+    /// Porosity.
+    pub porosity: f64,
+    /// `⟨g⟩`, its standard error, the spread and the pattern count.
+    pub g: (f64, f64, f64, usize),
+}
+
+/// The trend of `g` with `L` at one porosity.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SizeTrend {
+    /// Porosity.
+    pub porosity: f64,
+    /// `g = a + b ln L`: `(a, b, χ²/dof)`.
+    pub log_law: (f64, f64, f64),
+    /// `g = g∞ + c L^−ω`: `(g∞, c, ω, χ²/dof)`.
+    pub power_law: (f64, f64, f64, f64),
+    /// The law with the smaller AIC (`log` or `power`).
+    pub preferred: String,
+    /// The paper's `g(Φ)`.
+    pub paper_g: f64,
+    /// The side at which the preferred law gives the paper's `g(Φ)`, if any.
+    pub paper_met_at: Option<f64>,
+}
+
+fn size_trend(porosity: f64, rows: &[&SizeRow]) -> Option<SizeTrend> {
+    let pts: Vec<(f64, f64, f64)> = rows
+        .iter()
+        .map(|r| (r.side as f64, r.g.0, r.g.1.max(1e-9)))
+        .collect();
+    if pts.len() < 3 {
+        return None;
+    }
+    let fit = |f: &dyn Fn(f64) -> f64| {
+        let design: Vec<Vec<f64>> = pts.iter().map(|p| vec![1.0, f(p.0)]).collect();
+        let y: Vec<f64> = pts.iter().map(|p| p.1).collect();
+        let s: Vec<f64> = pts.iter().map(|p| p.2).collect();
+        weighted_least_squares(&design, &y, &s)
+    };
+    let log = fit(&|l: f64| l.ln())?;
+    // ω on a grid (the law is linear in g∞ and c at fixed ω).
+    let power = (1..=400)
+        .map(|i| i as f64 * 0.01)
+        .filter_map(|omega| fit(&|l: f64| l.powf(-omega)).map(|f| (omega, f)))
+        .min_by(|a, b| a.1.chi2.total_cmp(&b.1.chi2))?;
+    let aic_log = log.chi2 + 2.0 * 2.0;
+    let aic_power = power.1.chi2 + 2.0 * 3.0;
+    let paper_g = PAPER_GAMMA * (PAPER_CHI * porosity + 1.0);
+    let (preferred, met) = if aic_log <= aic_power {
+        let (a, b) = (log.params[0], log.params[1]);
+        let l = ((paper_g - a) / b).exp();
+        ("log", (b != 0.0 && l.is_finite() && l >= 2.0).then_some(l))
+    } else {
+        let (g_inf, c, omega) = (power.1.params[0], power.1.params[1], power.0);
+        let ratio = (paper_g - g_inf) / c;
+        let l = ratio.powf(-1.0 / omega);
+        (
+            "power",
+            (ratio > 0.0 && l.is_finite() && l >= 2.0).then_some(l),
+        )
+    };
+    Some(SizeTrend {
+        porosity,
+        log_law: (log.params[0], log.params[1], log.reduced_chi2()),
+        power_law: (
+            power.1.params[0],
+            power.1.params[1],
+            power.0,
+            power.1.chi2 / (pts.len() as f64 - 3.0).max(1.0),
+        ),
+        preferred: preferred.into(),
+        paper_g,
+        paper_met_at: met,
+    })
+}
+
+/// The homogenised network's own law beside the porous `⟨g⟩` (default reading).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct HomogenisedRow {
+    /// Porosity.
+    pub porosity: f64,
+    /// The porous `⟨g⟩ ± σ` (patterns' own `F_c`, `E`; `ln⟨τ⟩`).
+    pub porous_g: (f64, f64),
+    /// Uniform threshold `f_c` = the porous patterns' mean `F_c`.
+    pub threshold: f64,
+    /// The intact network's slope `a ± σ` on its own `x` (50–90% of the `x` of `F0 = 0`).
+    pub a: (f64, f64),
+    /// `g/a ± σ`.
+    pub ratio: (f64, f64),
+}
+
+fn homogenised(
+    runner: &Runner,
+    quenched: &[Vec<Lifetimes>],
+    profile: &StudyProfile,
+) -> Result<Vec<HomogenisedRow>, ValidationError> {
+    let side = profile.reading_side;
+    let lattice = sampling::square(side)?;
+    let mut ensembles = Vec::new();
+    let mut loads = Vec::new();
+    let mut targets = Vec::new();
+    for (k, patterns) in quenched.iter().enumerate() {
+        let threshold =
+            patterns.iter().map(|l| l.critical_force).sum::<f64>() / patterns.len() as f64;
+        ensembles.push(sampling::uniform_threshold_ensemble(
+            &lattice,
+            threshold,
+            sample_seed(SEED ^ 0x40, k as u64),
+        )?);
+        loads.push(Strength {
+            critical_force: threshold,
+            modulus: 1.0,
+            breaks_to_rupture: 0,
+        });
+        let x_max = reduced_load(threshold, 1.0, KT, 0.0);
+        targets.push(
+            [0.5, 0.6, 0.7, 0.8, 0.9]
+                .iter()
+                .map(|f| (100.0 * f * x_max).round() / 100.0)
+                .collect(),
+        );
+    }
+    let runs = profile.reading_runs * 2;
+    let own = lifetimes(
+        runner,
+        "study: homogenised",
+        &ensembles,
+        &loads,
+        &targets,
+        runs,
+        BreakingCriterion::TwoSided,
+    )?;
+    Ok(POROSITIES
+        .iter()
+        .zip(quenched)
+        .zip(&own)
+        .map(|((&porosity, patterns), h)| {
+            let gs: Vec<f64> = patterns
+                .iter()
+                .filter_map(|l| l.slope(Average::MeanTau).map(|s| s.0))
+                .collect();
+            let g = Summary::of(&gs);
+            let (a, ae, _) = h
+                .slope(Average::MeanTau)
+                .unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+            let ratio = g.mean / a;
+            HomogenisedRow {
+                porosity,
+                porous_g: (g.mean, g.stderr),
+                threshold: h.critical_force,
+                a: (a, ae),
+                ratio: (
+                    ratio,
+                    ratio * ((g.stderr / g.mean).powi(2) + (ae / a).powi(2)).sqrt(),
+                ),
+            }
+        })
+        .collect())
+}
+
+/// Everything the study measured.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Study {
+    /// The profile's name.
+    pub profile: String,
+    /// `⟨g⟩` by size and porosity.
+    pub sizes: Vec<SizeRow>,
+    /// Its trend with size, per porosity.
+    pub trends: Vec<SizeTrend>,
+    /// The law under each reading and average.
+    pub laws: Vec<LawRow>,
+    /// Fig. 5's CV under each reading.
+    pub cvs: Vec<CvRow>,
+    /// The homogenised network's own law.
+    pub homogenised: Vec<HomogenisedRow>,
+}
+
+/// Loads a finished stage from `dir`, or computes and stores it.
+fn stage<T: Serialize + DeserializeOwned>(
+    dir: &Path,
+    key: &str,
+    compute: impl FnOnce() -> Result<T, ValidationError>,
+) -> Result<T, ValidationError> {
+    let path = dir.join(format!("{key}.json"));
+    if let Ok(text) = std::fs::read_to_string(&path)
+        && let Ok(value) = serde_json::from_str(&text)
+    {
+        eprintln!("{key:>40}: kept from an earlier run");
+        return Ok(value);
+    }
+    let value = compute()?;
+    let text = serde_json::to_string(&value).map_err(|e| ValidationError::Output(e.to_string()))?;
+    let partial = dir.join(format!(".{key}.json.partial"));
+    std::fs::write(&partial, text)
+        .and_then(|()| std::fs::rename(&partial, &path))
+        .map_err(|e| ValidationError::Output(format!("{}: {e}", path.display())))?;
+    Ok(value)
+}
+
+/// Runs the study on `threads` workers (`None`: all cores), keeping finished stages in
+/// `out/stages/` (a rerun with the same profile resumes from them).
+pub fn run(
+    profile: &StudyProfile,
+    threads: Option<usize>,
+    out: &Path,
+) -> Result<Study, ValidationError> {
+    let stages = out.join("stages");
+    std::fs::create_dir_all(&stages)
+        .map_err(|e| ValidationError::Output(format!("{}: {e}", stages.display())))?;
+    let runner = Runner::new(threads)?;
+    let default = &READINGS[0];
+    let mut sizes = Vec::new();
+    for &side in &profile.sizes {
+        let q = stage(&stages, &format!("{}-size-{side}", profile.name), || {
+            quenched(
+                &runner,
+                side,
+                default,
+                profile.size_patterns,
+                profile.size_runs,
+                profile,
+            )
+        })?;
+        for (&phi, patterns) in POROSITIES.iter().zip(&q) {
+            let gs: Vec<f64> = patterns
+                .iter()
+                .filter_map(|l| l.slope(Average::MeanTau).map(|s| s.0))
+                .collect();
+            let s = Summary::of(&gs);
+            sizes.push(SizeRow {
+                side,
+                porosity: phi,
+                g: (s.mean, s.stderr, s.std, s.n),
+            });
+        }
+    }
+    let trends = POROSITIES
+        .iter()
+        .filter_map(|&phi| {
+            let rows: Vec<&SizeRow> = sizes.iter().filter(|r| r.porosity == phi).collect();
+            size_trend(phi, &rows)
+        })
+        .collect();
+    let mut laws = Vec::new();
+    let mut cvs = Vec::new();
+    let mut homogenised_rows = Vec::new();
+    for (r, reading) in READINGS.iter().enumerate() {
+        let key = format!("{}-reading-{r}", profile.name);
+        let q = stage(&stages, &format!("{key}-quenched"), || {
+            quenched(
+                &runner,
+                profile.reading_side,
+                reading,
+                profile.reading_patterns,
+                profile.reading_runs,
+                profile,
+            )
+        })?;
+        let red = stage(&stages, &format!("{key}-redrawn"), || {
+            redrawn(&runner, reading, &q, profile)
+        })?;
+        for average in Average::ALL {
+            let slopes: Vec<Vec<(f64, f64, f64)>> = q
+                .iter()
+                .map(|patterns| patterns.iter().filter_map(|l| l.slope(average)).collect())
+                .collect();
+            laws.extend(law_row(
+                reading.name,
+                "own F_c, E (fixed patterns)",
+                average,
+                &slopes,
+                true,
+            ));
+            let slopes: Vec<Vec<(f64, f64, f64)>> = red
+                .iter()
+                .map(|l| l.slope(average).into_iter().collect())
+                .collect();
+            laws.extend(law_row(
+                reading.name,
+                "⟨F_c⟩, ⟨E⟩ (redrawn patterns)",
+                average,
+                &slopes,
+                false,
+            ));
+        }
+        cvs.extend(stage(&stages, &format!("{key}-cv"), || {
+            cv_rows(&runner, reading, &q, profile)
+        })?);
+        if r == 0 {
+            homogenised_rows = stage(&stages, &format!("{key}-homogenised"), || {
+                homogenised(&runner, &q, profile)
+            })?;
+        }
+    }
+    Ok(Study {
+        profile: profile.name.into(),
+        sizes,
+        trends,
+        laws,
+        cvs,
+        homogenised: homogenised_rows,
+    })
+}
+
+impl Study {
+    /// The figures: `g` against `L` per porosity, and `⟨g⟩(Φ)` per reading.
+    pub fn figures(&self) -> Vec<Figure> {
+        let mut by_size = Vec::new();
+        for (c, &phi) in POROSITIES.iter().enumerate() {
+            let rows: Vec<&SizeRow> = self.sizes.iter().filter(|r| r.porosity == phi).collect();
+            by_size.push(Series::points(
+                &format!("Φ = {:.0}%", 100.0 * phi),
+                rows.iter().map(|r| (r.side as f64, r.g.0)).collect(),
+                Some(rows.iter().map(|r| r.g.1).collect()),
+                c,
+            ));
+            if let Some(t) = self.trends.iter().find(|t| t.porosity == phi) {
+                let (lo, hi) = (rows[0].side as f64, rows[rows.len() - 1].side as f64);
+                let curve: Vec<(f64, f64)> = (0..=20)
+                    .map(|i| lo * (hi / lo).powf(i as f64 / 20.0))
+                    .map(|l| {
+                        let g = if t.preferred == "log" {
+                            t.log_law.0 + t.log_law.1 * l.ln()
+                        } else {
+                            t.power_law.0 + t.power_law.1 * l.powf(-t.power_law.2)
+                        };
+                        (l, g)
+                    })
+                    .collect();
+                by_size.push(Series::line("", curve, c));
+                by_size.push(Series::line(
+                    if c == 0 { "paper's g(Φ)" } else { "" },
+                    vec![(lo, t.paper_g), (hi, t.paper_g)],
+                    6,
+                ));
+            }
+        }
+        let mut by_reading = Vec::new();
+        for (c, row) in self
+            .laws
+            .iter()
+            .filter(|l| l.average == Average::MeanTau.name() && l.ensemble.starts_with("own"))
+            .enumerate()
+        {
+            by_reading.push(Series::points(
+                &row.reading,
+                row.g.iter().map(|g| (g.0, g.1)).collect(),
+                Some(row.g.iter().map(|g| g.2).collect()),
+                c,
+            ));
+        }
+        by_reading.push(Series::line(
+            "paper: g = 0.75 (27.6 Φ + 1)",
+            (0..=30)
+                .map(|k| k as f64 / 100.0)
+                .map(|p| (p, PAPER_GAMMA * (PAPER_CHI * p + 1.0)))
+                .collect(),
+            6,
+        ));
+        vec![
+            Figure::single(
+                "fidelity_g_against_size",
+                "⟨g⟩ over fixed patterns (± standard error) against the lattice side L at k_BT = 0.01, \
+                 the preferred trend fit per porosity, and the paper's g(Φ) (grey lines).",
+                Panel {
+                    title: "g(Φ) against L".into(),
+                    x: Axis::log("lattice side L"),
+                    y: Axis::linear("⟨g⟩"),
+                    series: by_size,
+                },
+            ),
+            Figure::single(
+                "fidelity_g_by_reading",
+                "⟨g⟩(Φ) over fixed patterns (own F_c and E, ln⟨τ⟩) under each reading of the paper, \
+                 and the paper's law.",
+                Panel {
+                    title: "g(Φ) under each reading".into(),
+                    x: Axis::linear("porosity Φ"),
+                    y: Axis::linear("⟨g⟩"),
+                    series: by_reading,
+                },
+            ),
+        ]
+    }
+
+    /// The plain conclusion.
+    pub fn conclusion(&self) -> String {
+        let matching: Vec<&LawRow> = self.laws.iter().filter(|l| l.agrees).collect();
+        let rises = self.laws.iter().filter(|l| l.rises).count();
+        let arrhenius = self
+            .laws
+            .iter()
+            .map(|l| l.arrhenius)
+            .fold(f64::INFINITY, f64::min);
+        let cv_ok = self
+            .cvs
+            .iter()
+            .filter(|c| c.porosity > 0.0 && c.agrees)
+            .count();
+        let cv_all = self.cvs.iter().filter(|c| c.porosity > 0.0).count();
+        let mut s = String::new();
+        if matching.is_empty() {
+            let _ = write!(
+                s,
+                "**No reading reproduces the paper's γ = 0.75, χ = 27.6**: in none of the {} \
+                 combinations of reading, ensemble and average are γ and χ within 3 standard \
+                 errors of the paper's with ⟨g⟩(Φ) linear. ",
+                self.laws.len()
+            );
+        } else {
+            let _ = write!(
+                s,
+                "**{} of {} combinations reproduce the paper's law**: {}. ",
+                matching.len(),
+                self.laws.len(),
+                matching
+                    .iter()
+                    .map(|l| format!("{} / {} / {}", l.reading, l.ensemble, l.average))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            );
+        }
+        let _ = write!(
+            s,
+            "Robust to every reading: g rises with Φ in {rises} of {} combinations; the \
+             Arrhenius form (ln τ linear in x) holds for at least {:.0}% of the slopes in every \
+             combination. The paper's CV of 0.56 ± 0.1 is met in {cv_ok} of {cv_all} porous \
+             cases. ",
+            self.laws.len(),
+            100.0 * arrhenius
+        );
+        let met: Vec<String> = self
+            .trends
+            .iter()
+            .map(|t| match t.paper_met_at {
+                Some(l) => format!("Φ = {:.0}%: L ≈ {l:.0}", 100.0 * t.porosity),
+                None => format!("Φ = {:.0}%: at no size", 100.0 * t.porosity),
+            })
+            .collect();
+        if !met.is_empty() {
+            let _ = write!(
+                s,
+                "With size, the paper's g(Φ) would be met (preferred trend, extrapolated) at {}.",
+                met.join("; ")
+            );
+        }
+        s
+    }
+
+    /// The study as Markdown, figures embedded as PNG.
+    pub fn markdown(&self, profile: &StudyProfile) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "# Fidelity: the paper's lifetime law under its readings\n"
+        );
+        let _ = writeln!(
+            s,
+            "Generated by `cargo xtask study` ({} profile: sizes {:?} with {} fixed patterns per \
+             porosity and {} runs per pattern and target; readings at L = {} with {} patterns and \
+             {} runs; Fig. 5 CV from {} runs per porosity and ensemble; k_BT = {KT}; event-driven \
+             dynamics). Every g is the slope of the lifetime average against \
+             x = (F_c − F0)²/(2E k_BT); ⟨g⟩ is its mean over the fixed patterns of a porosity, \
+             ± the standard error of that mean (the pattern-to-pattern spread over √M).\n",
+            profile.name,
+            profile.sizes,
+            profile.size_patterns,
+            profile.size_runs,
+            profile.reading_side,
+            profile.reading_patterns,
+            profile.reading_runs,
+            profile.cv_runs
+        );
+        let _ = writeln!(s, "## Conclusion\n\n{}\n", self.conclusion());
+        let _ = writeln!(
+            s,
+            "## Size dependence (default reading, own F_c and E, ln⟨τ⟩)\n"
+        );
+        let _ = write!(s, "| Φ |");
+        for side in &profile.sizes {
+            let _ = write!(s, " L = {side} |");
+        }
+        let _ = writeln!(s, " paper |");
+        let _ = writeln!(s, "|---|{}---|", "---|".repeat(profile.sizes.len()));
+        for &phi in &POROSITIES {
+            let _ = write!(s, "| {:.0}% |", 100.0 * phi);
+            for side in &profile.sizes {
+                if let Some(r) = self
+                    .sizes
+                    .iter()
+                    .find(|r| r.side == *side && r.porosity == phi)
+                {
+                    let _ = write!(s, " {:.2} ± {:.2} |", r.g.0, r.g.1);
+                }
+            }
+            let _ = writeln!(s, " {:.2} |", PAPER_GAMMA * (PAPER_CHI * phi + 1.0));
+        }
+        let _ = writeln!(
+            s,
+            "\n| Φ | g = a + b ln L (a, b, χ²/dof) | g = g∞ + c L^−ω (g∞, c, ω, χ²/dof) | preferred (AIC) | paper's g met at |\n|---|---|---|---|---|"
+        );
+        for t in &self.trends {
+            let _ = writeln!(
+                s,
+                "| {:.0}% | {:.2}, {:.2}, {:.1} | {:.2}, {:.2}, {:.2}, {:.1} | {} | {} |",
+                100.0 * t.porosity,
+                t.log_law.0,
+                t.log_law.1,
+                t.log_law.2,
+                t.power_law.0,
+                t.power_law.1,
+                t.power_law.2,
+                t.power_law.3,
+                t.preferred,
+                t.paper_met_at
+                    .map_or("no size".into(), |l| format!("L ≈ {l:.0} (extrapolated)"))
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\n![g against L](fidelity/fidelity_g_against_size.png)\n"
+        );
+        let _ = writeln!(s, "## Readings of the paper\n");
+        let _ = writeln!(
+            s,
+            "γ and χ from the straight line g = γ(χΦ + 1) through ⟨g⟩ at Φ = 5, 10, 20, 28% \
+             (errors from the stated errors of ⟨g⟩ alone); p: the χ² probability of that line; \
+             Arrhenius: the fraction of slopes whose ln τ against x is a straight line (p ≥ 0.01); \
+             verdict: `fig3-law`'s criterion (linear, γ and χ within 3σ of 0.75 and 27.6).\n"
+        );
+        let _ = writeln!(
+            s,
+            "| reading | F_c, E | average | γ | χ | χ²/dof | p | g rises | Arrhenius | verdict |\n|---|---|---|---|---|---|---|---|---|---|"
+        );
+        for l in &self.laws {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.2} ± {:.2} | {:.1} ± {:.1} | {:.1} | {:.1e} | {} | {:.0}% | {} |",
+                l.reading,
+                l.ensemble,
+                l.average,
+                l.gamma.0,
+                l.gamma.1,
+                l.chi.0,
+                l.chi.1,
+                l.reduced_chi2,
+                l.p_linear,
+                if l.rises { "yes" } else { "no" },
+                100.0 * l.arrhenius,
+                if l.agrees {
+                    "**matches the paper**"
+                } else {
+                    "differs"
+                }
+            );
+        }
+        let _ = writeln!(s, "\n![g by reading](fidelity/fidelity_g_by_reading.png)\n");
+        let _ = writeln!(s, "## Fig. 5: the CV of τ (paper: 0.56 ± 0.1)\n");
+        let _ = write!(s, "| reading | ensemble |");
+        for phi in CV_POROSITIES {
+            let _ = write!(s, " Φ = {:.0}% |", 100.0 * phi);
+        }
+        let _ = writeln!(s, "\n|---|---|{}", "---|".repeat(CV_POROSITIES.len()));
+        for reading in &READINGS {
+            for ensemble in ["fixed", "redrawn"] {
+                let _ = write!(s, "| {} | {ensemble} |", reading.name);
+                for phi in CV_POROSITIES {
+                    if let Some(c) = self.cvs.iter().find(|c| {
+                        c.reading == reading.name && c.ensemble == ensemble && c.porosity == phi
+                    }) {
+                        let _ = write!(s, " {:.2} ± {:.2} |", c.cv.0, c.cv.1);
+                    }
+                }
+                let _ = writeln!(s);
+            }
+        }
+        let _ = writeln!(s, "\n## Homogenisation, as the paper states it\n");
+        let _ = writeln!(
+            s,
+            "The paper says a porous network's lifetime follows the law of a homogeneous network \
+             whose thresholds all equal F_c(Φ). Here the intact network with f_c = ⟨F_c⟩ of the \
+             patterns has its own law ln τ = ln τ0 + a x (fitted on 50–90% of the x of F0 = 0, where \
+             its lifetimes exceed a step); the same law means g(Φ)/a = 1.\n"
+        );
+        let _ = writeln!(
+            s,
+            "| Φ | porous ⟨g⟩ | f_c | homogenised a | g/a |\n|---|---|---|---|---|"
+        );
+        for h in &self.homogenised {
+            let _ = writeln!(
+                s,
+                "| {:.0}% | {:.2} ± {:.2} | {:.3} | {:.2} ± {:.2} | {:.2} ± {:.2} |",
+                100.0 * h.porosity,
+                h.porous_g.0,
+                h.porous_g.1,
+                h.threshold,
+                h.a.0,
+                h.a.1,
+                h.ratio.0,
+                h.ratio.1
+            );
+        }
+        s
+    }
+}
