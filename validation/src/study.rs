@@ -926,64 +926,130 @@ impl Study {
     }
 
     /// The plain conclusion.
-    pub fn conclusion(&self) -> String {
+    pub fn conclusion(&self, profile: &StudyProfile) -> String {
+        let range = |f: &dyn Fn(&LawRow) -> f64| {
+            self.laws
+                .iter()
+                .map(f)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+        };
+        let (g_lo, g_hi) = range(&|l| l.gamma.0);
+        let (c_lo, c_hi) = range(&|l| l.chi.0);
         let matching: Vec<&LawRow> = self.laws.iter().filter(|l| l.agrees).collect();
-        let rises = self.laws.iter().filter(|l| l.rises).count();
-        let arrhenius = self
-            .laws
-            .iter()
-            .map(|l| l.arrhenius)
-            .fold(f64::INFINITY, f64::min);
-        let cv_ok = self
-            .cvs
-            .iter()
-            .filter(|c| c.porosity > 0.0 && c.agrees)
-            .count();
-        let cv_all = self.cvs.iter().filter(|c| c.porosity > 0.0).count();
+        let n = self.laws.len();
         let mut s = String::new();
         if matching.is_empty() {
             let _ = write!(
                 s,
-                "**No reading reproduces the paper's γ = 0.75, χ = 27.6**: in none of the {} \
+                "**No reading reproduces the paper's γ = 0.75, χ = 27.6**: in none of the {n} \
                  combinations of reading, ensemble and average are γ and χ within 3 standard \
-                 errors of the paper's with ⟨g⟩(Φ) linear. ",
-                self.laws.len()
+                 errors of the paper's with ⟨g⟩(Φ) linear. "
             );
         } else {
+            let rows: Vec<String> = matching
+                .iter()
+                .map(|l| {
+                    format!(
+                        "{} / {} / {} (γ {:.1}σ and χ {:.1}σ from the paper's, p = {:.2})",
+                        l.reading,
+                        l.ensemble,
+                        l.average,
+                        (l.gamma.0 - PAPER_GAMMA).abs() / l.gamma.1,
+                        (l.chi.0 - PAPER_CHI).abs() / l.chi.1,
+                        l.p_linear
+                    )
+                })
+                .collect();
             let _ = write!(
                 s,
-                "**{} of {} combinations reproduce the paper's law**: {}. ",
+                "**{} of {n} combinations of reading, ensemble and average meet the paper's law \
+                 within the criterion**: {}. With {n} combinations tried, a pass at the edge \
+                 of 3σ is what chance gives about once; it is not a reproduction unless the \
+                 neighbouring averages of the same reading agree. ",
                 matching.len(),
-                self.laws.len(),
-                matching
-                    .iter()
-                    .map(|l| format!("{} / {} / {}", l.reading, l.ensemble, l.average))
-                    .collect::<Vec<_>>()
-                    .join("; ")
+                rows.join("; ")
             );
         }
+        let above = self
+            .laws
+            .iter()
+            .filter(|l| {
+                l.g.iter()
+                    .all(|&(phi, g, _)| g > PAPER_GAMMA * (PAPER_CHI * phi + 1.0))
+            })
+            .count();
         let _ = write!(
             s,
-            "Robust to every reading: g rises with Φ in {rises} of {} combinations; the \
-             Arrhenius form (ln τ linear in x) holds for at least {:.0}% of the slopes in every \
-             combination. The paper's CV of 0.56 ± 0.1 is met in {cv_ok} of {cv_all} porous \
-             cases. ",
-            self.laws.len(),
+            "Over every combination γ = {g_lo:.2} … {g_hi:.2} (paper 0.75) and χ = {c_lo:.1} … \
+             {c_hi:.1} (paper 27.6); in {above} of {n} combinations g is above the paper's \
+             g(Φ) at every porosity. "
+        );
+        let rises = self.laws.iter().filter(|l| l.rises).count();
+        let arrhenius = self.laws.iter().map(|l| l.arrhenius).fold(f64::INFINITY, f64::min);
+        let _ = write!(
+            s,
+            "Robust to every reading: g rises with Φ ({rises} of {n} combinations), and ln τ is \
+             linear in x (the Arrhenius form of eq. (1)) for most slopes (at least {:.0}% in \
+             every combination; the temperature independence of g is checked at the default \
+             reading by the validation's `fig3`). ",
             100.0 * arrhenius
+        );
+        let porous = |e: &str| {
+            self.cvs
+                .iter()
+                .filter(|c| c.porosity > 0.0 && c.ensemble == e)
+                .map(|c| c.cv.0)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+        };
+        let (f_lo, f_hi) = porous("fixed");
+        let (r_lo, r_hi) = porous("redrawn");
+        let _ = write!(
+            s,
+            "Fig. 5's CV of τ is {f_lo:.2} … {f_hi:.2} with one pattern and {r_lo:.2} … \
+             {r_hi:.2} with patterns redrawn (paper 0.56 ± 0.1): the paper's value is a \
+             fixed-pattern value. "
+        );
+        let (min_side, max_side) = (
+            profile.sizes.iter().copied().min().unwrap_or(0) as f64,
+            profile.sizes.iter().copied().max().unwrap_or(0) as f64,
         );
         let met: Vec<String> = self
             .trends
             .iter()
             .map(|t| match t.paper_met_at {
+                Some(l) if l < min_side => format!(
+                    "Φ = {:.0}%: L ≈ {l:.0}, below the smallest size measured",
+                    100.0 * t.porosity
+                ),
+                Some(l) if l > max_side => format!(
+                    "Φ = {:.0}%: L ≈ {l:.0}, beyond the largest size measured",
+                    100.0 * t.porosity
+                ),
                 Some(l) => format!("Φ = {:.0}%: L ≈ {l:.0}", 100.0 * t.porosity),
                 None => format!("Φ = {:.0}%: at no size", 100.0 * t.porosity),
             })
             .collect();
-        if !met.is_empty() {
+        if let Some(t) = self.trends.first() {
+            let slopes: Vec<String> = self
+                .trends
+                .iter()
+                .map(|t| format!("{:.2}", t.log_law.1))
+                .collect();
             let _ = write!(
                 s,
-                "With size, the paper's g(Φ) would be met (preferred trend, extrapolated) at {}.",
-                met.join("; ")
+                "With size, g grows (preferred trend at Φ = {:.0}%: {}; the slopes b of \
+                 g = a + b ln L are {}), and the paper's g(Φ) would be met at {}. The \
+                 homogenised network's own slope a is far below the porous g (g/a = {}): the \
+                 porous network does not follow the homogeneous network's law.",
+                100.0 * t.porosity,
+                t.preferred,
+                slopes.join(", "),
+                met.join("; "),
+                self.homogenised
+                    .iter()
+                    .map(|h| format!("{:.1}", h.ratio.0))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             );
         }
         s
@@ -1013,7 +1079,7 @@ impl Study {
             profile.reading_runs,
             profile.cv_runs
         );
-        let _ = writeln!(s, "## Conclusion\n\n{}\n", self.conclusion());
+        let _ = writeln!(s, "## Conclusion\n\n{}\n", self.conclusion(profile));
         let _ = writeln!(
             s,
             "## Size dependence (default reading, own F_c and E, ln⟨τ⟩)\n"
