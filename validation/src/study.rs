@@ -8,6 +8,7 @@
 //! directory as it finishes, so an interrupted study resumes where it stopped.
 
 use crate::ValidationError;
+use crate::checks::arrhenius::within_reach;
 use crate::checks::quenched::{FittedLaw, law_of};
 use crate::sampling::{self, LifetimeSample, Load, Runner};
 use serde::de::DeserializeOwned;
@@ -233,13 +234,7 @@ impl Lifetimes {
 
 /// Targets usable with this `F_c` and `E`: up to half the `x` of `F0 = 0`.
 fn usable(profile: &StudyProfile, critical_force: f64, modulus: f64) -> Vec<f64> {
-    let x_max = reduced_load(critical_force, modulus, KT, 0.0);
-    profile
-        .targets
-        .iter()
-        .copied()
-        .filter(|&x| x <= 0.5 * x_max)
-        .collect()
+    within_reach(&profile.targets, critical_force, modulus, KT)
 }
 
 fn ensemble(
@@ -931,7 +926,9 @@ impl Study {
             self.laws
                 .iter()
                 .map(f)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v), hi.max(v))
+                })
         };
         let (g_lo, g_hi) = range(&|l| l.gamma.0);
         let (c_lo, c_hi) = range(&|l| l.chi.0);
@@ -985,7 +982,11 @@ impl Study {
              g(Φ) at every porosity. "
         );
         let rises = self.laws.iter().filter(|l| l.rises).count();
-        let arrhenius = self.laws.iter().map(|l| l.arrhenius).fold(f64::INFINITY, f64::min);
+        let arrhenius = self
+            .laws
+            .iter()
+            .map(|l| l.arrhenius)
+            .fold(f64::INFINITY, f64::min);
         let _ = write!(
             s,
             "Robust to every reading: g rises with Φ ({rises} of {n} combinations), and ln τ is \
@@ -999,7 +1000,9 @@ impl Study {
                 .iter()
                 .filter(|c| c.porosity > 0.0 && c.ensemble == e)
                 .map(|c| c.cv.0)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v), hi.max(v))
+                })
         };
         let (f_lo, f_hi) = porous("fixed");
         let (r_lo, r_hi) = porous("redrawn");

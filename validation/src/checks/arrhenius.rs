@@ -233,14 +233,28 @@ fn usable_targets(
     kt: f64,
 ) -> Result<Vec<f64>, ValidationError> {
     let b = baseline.at(porosity)?;
-    // The x of F0 = 0: the largest a load can reach.
-    let x_max = reduced_load(b.critical_force.mean, b.modulus.mean, kt, 0.0);
-    Ok(profile
-        .targets
+    Ok(within_reach(
+        &profile.targets,
+        b.critical_force.mean,
+        b.modulus.mean,
+        kt,
+    ))
+}
+
+/// The targets `x` up to half the `x` of `F0 = 0` (the largest a load can reach) for a
+/// network of strength `critical_force` and modulus `modulus` at `k_BT = kt`.
+pub(crate) fn within_reach(
+    targets: &[f64],
+    critical_force: f64,
+    modulus: f64,
+    kt: f64,
+) -> Vec<f64> {
+    let x_max = reduced_load(critical_force, modulus, kt, 0.0);
+    targets
         .iter()
         .copied()
         .filter(|&x| x <= 0.5 * x_max)
-        .collect())
+        .collect()
 }
 
 /// Runs Figs. 2, 3, 4 and the homogenisation check.

@@ -6,6 +6,7 @@
 
 use super::arrhenius::{
     FIG3_POROSITY, Law, PAPER_CHI, PAPER_GAMMA, SinglePatternLaw, fit_points, gamma_chi, measure,
+    within_reach,
 };
 use super::baseline::Baseline;
 use super::{Checked, result};
@@ -60,13 +61,7 @@ impl Quenched {
 
 /// Targets of a pattern: the profile's targets up to half the `x` of `F0 = 0`.
 fn targets(profile: &Profile, s: &Strength) -> Vec<f64> {
-    let x_max = thermofrac_model::reduced_load(s.critical_force, s.modulus, KT, 0.0);
-    profile
-        .targets
-        .iter()
-        .copied()
-        .filter(|&x| x <= 0.5 * x_max)
-        .collect()
+    within_reach(&profile.targets, s.critical_force, s.modulus, KT)
 }
 
 fn measure_quenched(
