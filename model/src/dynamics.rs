@@ -401,6 +401,13 @@ impl EventCandidates {
         if least_bounded.is_finite() {
             ln_scale = ln_scale.max(bound_ln_r(least_bounded));
         }
+        if ln_scale == f64::NEG_INFINITY {
+            // No finite hazard: every margin's tail underflows (k_BT down to 5e-324), so
+            // only sure breaks remain; with none, nothing can ever break.
+            self.candidates
+                .retain(|c| matches!(c.length, Length::Exact(r) if r == f64::INFINITY));
+            ln_scale = 0.0;
+        }
         let scaled = self.candidates.iter().map(|c| match c.length {
             Length::Exact(ln_r) if ln_r == f64::INFINITY => f64::INFINITY,
             Length::Exact(ln_r) => (ln_r - ln_scale).exp(),

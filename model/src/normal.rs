@@ -216,6 +216,14 @@ impl BreakHazard {
             // 1 − p = Q(−a) − Q(b) (Q(b) = 0 one-sided), and Q(b) < Q(−a) because
             // b + a = 2 f_c/σ > 0.
             let ln_q_neg_a = ln_upper_tail(-a);
+            if ln_q_neg_a == f64::NEG_INFINITY {
+                // Q(−a) underflows (a force ~1e154 σ beyond its threshold): the spring
+                // surely breaks, r = ∞.
+                return Self {
+                    ln_p,
+                    ln_r: f64::INFINITY,
+                };
+            }
             let ln_survive = ln_q_neg_a + (-(ln_qb - ln_q_neg_a).exp()).ln_1p();
             (-ln_survive).ln()
         };

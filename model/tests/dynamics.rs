@@ -198,3 +198,42 @@ fn event_dynamics_reaches_astronomical_lifetimes() {
     );
     assert!(out.thermal_breaks >= 1);
 }
+
+#[test]
+fn extreme_loads_and_temperatures_end() {
+    // Forces past 1e154 σ made ln(1 − p) NaN, and a k_BT whose margins' squares overflow
+    // left no finite hazard: both used to spin forever. Now the first ruptures in its
+    // first step (every loaded spring surely breaks) and the second is stable (no
+    // spring can break within f64's range), with either dynamics and any step cap.
+    let lattice = Arc::new(Lattice::square(8, 8, LateralBoundary::Periodic).unwrap());
+    let ensemble = Ensemble::homogeneous(lattice, 0.1, 3, PorosityEnsemble::Redrawn).unwrap();
+    for (force, kt) in [(1e300, 0.01), (1.3e154, 0.01), (1e200, 1e-300)] {
+        for max_steps in [None, Some(10.0)] {
+            for dynamics in [Dynamics::Stepped, Dynamics::Event] {
+                let (mut eq, mut noise) = first_sample(&ensemble);
+                let load = ThermalLoad {
+                    force,
+                    kt,
+                    max_steps,
+                    criterion: Default::default(),
+                };
+                let out = run_lifetime(&mut eq, load, dynamics, &mut noise).unwrap();
+                assert!(
+                    matches!(out.fate, Fate::Ruptured { lifetime, .. } if lifetime == 1.0),
+                    "F0 = {force}, k_BT = {kt}, {dynamics:?}: {out:?}"
+                );
+            }
+        }
+    }
+    for kt in [5e-324, 1e-310, 1e-320] {
+        let (mut eq, mut noise) = first_sample(&ensemble);
+        let load = ThermalLoad {
+            force: 0.3,
+            kt,
+            max_steps: None,
+            criterion: Default::default(),
+        };
+        let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut noise).unwrap();
+        assert_eq!(out.fate, Fate::Stable, "k_BT = {kt}");
+    }
+}

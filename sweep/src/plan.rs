@@ -334,9 +334,19 @@ impl Plan {
         serde_json::to_string(&self.spec).expect("plans serialise")
     }
 
-    fn check_list<T>(&self, key: &str, values: &[T]) -> Result<(), PlanError> {
+    /// A list must be non-empty and without repeats (a repeated value would make two
+    /// points of one identity, counted twice by `status` and stored once).
+    fn check_list<T: PartialEq>(&self, key: &str, values: &[T]) -> Result<(), PlanError> {
         if values.is_empty() {
             return Err(self.error(key, "empty list: give at least one value"));
+        }
+        for (i, v) in values.iter().enumerate() {
+            if let Some(j) = values[..i].iter().position(|w| w == v) {
+                return Err(self.error(
+                    format!("{key}[{i}]"),
+                    format!("repeats {key}[{j}]: every value of a list must be distinct"),
+                ));
+            }
         }
         Ok(())
     }
@@ -651,5 +661,18 @@ target = [1.0, 2.0, 3.0]
         assert!(e.contains("grid.kt: only a lifetime plan"), "{e}");
         let e = problem(&LIFETIME.replace("size = [8, 12]", "size = [2]"));
         assert!(e.contains("grid.size[0]: 2 is not allowed"), "{e}");
+        // Repeated grid values would be one point counted twice.
+        let e = problem(&LIFETIME.replace("size = [8, 12]", "size = [8, 8]"));
+        assert_eq!(
+            e,
+            "study.toml: grid.size[1]: repeats grid.size[0]: every value of a list must be distinct"
+        );
+        let e = problem(&LIFETIME.replace("[0.0, 0.1]", "[0.1, 0.1]"));
+        assert!(
+            e.contains("grid.porosity[1]: repeats grid.porosity[0]"),
+            "{e}"
+        );
+        let e = problem(&LIFETIME.replace("target = [1.0, 2.0, 3.0]", "target = [1.0, 1.0]"));
+        assert!(e.contains("load.target[1]: repeats"), "{e}");
     }
 }
