@@ -517,15 +517,17 @@ pub(crate) fn fig3_law(
             .map(|p| (p, law.g(p)))
             .collect::<Vec<_>>()
     };
-    let mut series = vec![Series::points(
+    let mut each = Series::points(
         "g of each pattern",
         quenched
             .iter()
             .flat_map(|q| q.slopes.iter().map(move |s| (q.porosity, s.g)))
             .collect(),
         None,
-        7,
-    )];
+        0,
+    );
+    each.colour = None; // grey, behind the means
+    let mut series = vec![each];
     series.push(Series::points(
         &format!("⟨g⟩ over {m} patterns (± σ/√M)"),
         averaged.iter().map(|p| (p.0, p.1)).collect(),
