@@ -208,6 +208,37 @@ fn fixed_network_shares_the_pattern() {
 }
 
 #[test]
+fn every_row_of_a_run_has_the_same_columns() {
+    // Sample 0 ruptures, sample 1 is censored at the cap: the header still has
+    // censored_after, and the censored row carries its value.
+    let out = thermofrac(&[
+        "lifetime",
+        "--size",
+        "8",
+        "--force",
+        "0.5",
+        "--kt",
+        "0.01",
+        "--format",
+        "csv",
+        "--samples",
+        "2",
+        "--max-steps",
+        "30000",
+    ]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut rows = csv::Reader::from_reader(text.as_bytes());
+    let header = rows.headers().unwrap().clone();
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let records: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
+    assert_eq!(records.len(), 2);
+    assert_eq!(&records[0][at("censored")], "false");
+    assert_eq!(&records[0][at("censored_after")], "");
+    assert_eq!(&records[1][at("censored")], "true");
+    assert_eq!(&records[1][at("censored_after")], "30000.0");
+}
+
+#[test]
 fn readings_are_options_reported_with_the_parameters() {
     let base = [
         "lifetime",

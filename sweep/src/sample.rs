@@ -57,7 +57,7 @@ crate::record! {
         log_lifetime: Option<Option<f64>> => ("REAL", SUMMARY),
         /// The sample did not rupture within the step cap (or can never rupture).
         censored: Option<bool> => ("INTEGER", PLAIN),
-        /// Steps simulated without rupture when censored (null when no spring can ever break).
+        /// Steps simulated without rupture when censored (null when not censored, or when no spring can ever break).
         censored_after: Option<Option<f64>> => ("REAL", PLAIN),
         /// Breaks of springs whose static force was below threshold.
         thermal_breaks: Option<u64> => ("INTEGER", SUMMARY),
@@ -179,7 +179,9 @@ pub fn run_sample(
             record.lifetime = Some(lifetime.and_then(finite));
             record.log_lifetime = Some(log_lifetime.and_then(finite));
             record.censored = Some(censored_after.is_some());
-            record.censored_after = censored_after.map(finite);
+            // Present for every lifetime sample (null unless censored after a finite
+            // cap), so every row of a run has the same columns.
+            record.censored_after = Some(censored_after.and_then(finite));
             record.thermal_breaks = Some(out.thermal_breaks);
             record.overload_breaks = Some(out.overload_breaks);
         }
