@@ -10,7 +10,7 @@ use clap::Parser;
 use failure::{Failure, bad_input};
 use serde_json::json;
 use std::process::ExitCode;
-use thermofrac_model::{Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters};
+use thermofrac_model::{Field, ParameterError, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{Batch, BatchError, Samples};
 use thermofrac_sweep::{Observable, ProgressLine, output};
@@ -97,16 +97,14 @@ fn simulate(
 ) -> Result<(), Failure> {
     let (width, height) = common.dimensions();
     let ensemble_kind = common.porosity_ensemble();
-    let scenario = Scenario::new(ScenarioSpec {
+    let scenario = ScenarioSpec {
         width,
         height,
         lateral: common.lateral,
         porosity: common.porosity,
         ensemble: ensemble_kind,
         pore_sites: common.pore_sites,
-    })
-    .map_err(|e| invalid(common, e))?;
-    let lattice = std::sync::Arc::clone(scenario.lattice());
+    };
     let batch = Batch {
         scenario,
         seed: common.seed,
@@ -119,6 +117,15 @@ fn simulate(
         threads: common.threads.map(|t| t as usize),
     };
     let results = batch.run(&ProgressLine::default()).map_err(|e| match e {
+        BatchError::Parameter(e) => invalid(common, e),
+        BatchError::TooLarge { what, .. } => {
+            let flag = if what == "size" {
+                common.width_flag()
+            } else {
+                "--samples"
+            };
+            bad_input(format!("invalid value for {flag}: {e}"))
+        }
         BatchError::Backend(e) => bad_input(format!("invalid value for --backend: {e}")),
         other => Failure {
             code: 1,
@@ -126,6 +133,7 @@ fn simulate(
         },
     })?;
     let records = &results.records;
+    let lattice = &results.lattice;
     let mut parameters = json!({
         "lattice": lattice.description(),
         "width": width,

@@ -208,6 +208,41 @@ fn fixed_network_shares_the_pattern() {
 }
 
 #[test]
+fn runs_that_would_not_fit_in_memory_are_refused_up_front() {
+    // These used to panic (capacity overflow) or abort on a failed allocation; now
+    // the estimate refuses them before the lattice is built.
+    for (args, flag) in [
+        (
+            vec![
+                "modulus",
+                "--size",
+                "3",
+                "--samples",
+                "18446744073709551615",
+            ],
+            "--samples",
+        ),
+        (
+            vec!["modulus", "--size", "8", "--samples", "1099511627776"],
+            "--samples",
+        ),
+        (vec!["strength", "--size", "8192"], "--size"),
+        (
+            vec!["strength", "--width", "8192", "--height", "8192"],
+            "--width",
+        ),
+    ] {
+        let out = thermofrac(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(flag) && stderr.contains("GiB"),
+            "{args:?}: the message names {flag} and the estimate: {stderr}"
+        );
+    }
+}
+
+#[test]
 fn every_row_of_a_run_has_the_same_columns() {
     // Sample 0 ruptures, sample 1 is censored at the cap: the header still has
     // censored_after, and the censored row carries its value.

@@ -3,7 +3,8 @@
 
 use crate::runner::{Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, SampleRecord, run_sample};
-use thermofrac_model::{Scenario, SolverError};
+use std::sync::Arc;
+use thermofrac_model::{Lattice, ParameterError, Scenario, ScenarioSpec, SolverError};
 use thermofrac_solvers::BackendKind;
 use thiserror::Error;
 
@@ -19,8 +20,8 @@ pub enum Samples {
 /// A batch to run.
 #[derive(Debug, Clone)]
 pub struct Batch {
-    /// Lattice, porosity and porosity ensemble.
-    pub scenario: Scenario,
+    /// Lattice, porosity and porosity ensemble (checked by [`Batch::run`]).
+    pub scenario: ScenarioSpec,
     /// Master seed.
     pub seed: u64,
     /// Backend asked for.
@@ -42,11 +43,68 @@ pub struct BatchResults {
     pub backend: BackendKind,
     /// Worker threads used.
     pub threads: usize,
+    /// The lattice.
+    pub lattice: Arc<Lattice>,
+}
+
+/// Bytes a batch keeps per sample until it returns (its record, its job and its share
+/// of the JSON or CSV written from it), measured generously.
+const BYTES_PER_SAMPLE: f64 = 2048.0;
+/// Bytes of the `cholesky` factor and its workspace per unknown at L = 1024 (2.6 GB peak
+/// for 1.05e6 unknowns, README), growing with `ln n` (nested-dissection fill).
+const FACTOR_BYTES_PER_UNKNOWN: f64 = 2480.0;
+
+/// The memory this machine has available (Linux's `MemAvailable`), if it can tell.
+fn available_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuses a batch whose results or factors (one per worker) would not fit in memory,
+/// before anything is allocated.
+fn check_memory(samples: u64, unknowns: f64, threads: usize) -> Result<(), BatchError> {
+    let Some(available) = available_memory() else {
+        return Ok(());
+    };
+    let n = unknowns;
+    let factor = FACTOR_BYTES_PER_UNKNOWN * n * (n.max(2.0).ln() / (1.05e6f64).ln());
+    let needs = [
+        ("samples", samples as f64 * BYTES_PER_SAMPLE),
+        ("size", factor * threads.min(samples.max(1) as usize) as f64),
+    ];
+    for (what, bytes) in needs {
+        if bytes > available {
+            return Err(BatchError::TooLarge {
+                what,
+                needed_gib: bytes / f64::from(1u32 << 30),
+                available_gib: available / f64::from(1u32 << 30),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Why a batch did not run.
 #[derive(Debug, Error)]
 pub enum BatchError {
+    /// A parameter is not allowed: bad input.
+    #[error(transparent)]
+    Parameter(ParameterError),
+    /// It would need more memory than the machine has: bad input.
+    #[error(
+        "the {what} would need about {needed_gib:.1} GiB of memory; this machine has \
+         {available_gib:.1} GiB available"
+    )]
+    TooLarge {
+        /// `samples` (their results) or `size` (the factor per worker).
+        what: &'static str,
+        /// The estimate.
+        needed_gib: f64,
+        /// What the machine has.
+        available_gib: f64,
+    },
     /// The backend refuses the problem (its size): bad input.
     #[error(transparent)]
     Backend(SolverError),
@@ -61,7 +119,18 @@ pub enum BatchError {
 impl Batch {
     /// Runs every sample; results in sample order, whatever the thread count.
     pub fn run(&self, progress: &dyn Progress) -> Result<BatchResults, BatchError> {
-        let ensemble = self.scenario.ensemble(self.seed);
+        let count = match self.samples {
+            Samples::Replay(_) => 1,
+            Samples::First(n) => n,
+        };
+        let unknowns = (self.scenario.width as f64) * (self.scenario.height as f64) + 1.0;
+        let threads = self
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        // Before the lattice is built: at the largest sizes it alone takes gigabytes.
+        check_memory(count, unknowns, threads)?;
+        let scenario = Scenario::new(self.scenario).map_err(BatchError::Parameter)?;
+        let ensemble = scenario.ensemble(self.seed);
         let backend = self.backend.concrete(ensemble.system().dofs());
         // Refuse a backend that cannot take this size before any work starts.
         backend
@@ -81,6 +150,7 @@ impl Batch {
             records,
             backend,
             threads: runner.threads(),
+            lattice: Arc::clone(scenario.lattice()),
         })
     }
 }
