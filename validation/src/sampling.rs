@@ -192,32 +192,14 @@ pub fn lifetime_by(
     dynamics: Dynamics,
     criterion: BreakingCriterion,
 ) -> Result<LifetimeSample, ValidationError> {
-    let (sample, eq) = run_thermal(backends, ensemble, index, load, kt, dynamics, criterion)?;
+    let (sample, eq) = thermal_run(backends, ensemble, index, load, kt, dynamics, criterion)?;
     backends.keep(BACKEND, ensemble, eq.into_backend());
     Ok(sample)
 }
 
-/// [`lifetime`], also returning the ruptured network's equilibrium (with the backend).
+/// [`lifetime_by`], also returning the ruptured network's equilibrium (with the
+/// backend).
 pub fn thermal_run(
-    backends: &mut Backends,
-    ensemble: &Ensemble,
-    index: u64,
-    load: Load,
-    kt: f64,
-    dynamics: Dynamics,
-) -> Result<(LifetimeSample, Equilibrium), ValidationError> {
-    run_thermal(
-        backends,
-        ensemble,
-        index,
-        load,
-        kt,
-        dynamics,
-        BreakingCriterion::TwoSided,
-    )
-}
-
-fn run_thermal(
     backends: &mut Backends,
     ensemble: &Ensemble,
     index: u64,

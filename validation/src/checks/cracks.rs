@@ -6,6 +6,7 @@ use crate::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};
+use thermofrac_model::BreakingCriterion;
 use thermofrac_model::{Dynamics, Network, Orientation, Terminal};
 
 /// Master seed (porosity `k` uses `sample_seed(SEED, k)`).
@@ -29,8 +30,15 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
             x: TARGET,
             strength: sampling::strength(backends, &ensembles[k], 0)?,
         };
-        let (sample, eq) =
-            sampling::thermal_run(backends, &ensembles[k], 0, load, KT, Dynamics::Event)?;
+        let (sample, eq) = sampling::thermal_run(
+            backends,
+            &ensembles[k],
+            0,
+            load,
+            KT,
+            Dynamics::Event,
+            BreakingCriterion::TwoSided,
+        )?;
         Ok((initial, eq.network().clone(), sample))
     })?;
     let figures = runs
