@@ -1,6 +1,6 @@
 //! The one number formatter for text meant to be read (tables, reports, fit
 //! summaries): fixed decimals inside a range of magnitudes, exponent form outside it.
-//! Each output keeps its own [`NumberStyle`].
+//! Each output keeps its own [`NumberStyle`]; [`count`] writes "1 sample", "2 samples".
 
 /// How numbers are written.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,9 +33,25 @@ impl NumberStyle {
     }
 }
 
+/// `n` things, in words: `1 sample`, `3 samples` (the plural adds `s`).
+pub fn count(n: u64, thing: &str) -> String {
+    if n == 1 {
+        format!("1 {thing}")
+    } else {
+        format!("{n} {thing}s")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_agree_in_number() {
+        assert_eq!(count(1, "thread"), "1 thread");
+        assert_eq!(count(0, "point"), "0 points");
+        assert_eq!(count(2, "array task"), "2 array tasks");
+    }
 
     #[test]
     fn fixed_inside_the_range_exponent_outside() {

@@ -5,8 +5,9 @@ use crate::args::SweepCommand;
 use crate::failure::{Failure, bad_input};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use thermofrac_analysis::numbers::count;
 use thermofrac_sweep::{Plan, ProgressLine, RunOptions, Shard, Store};
-use thermofrac_sweep::{export, slurm};
+use thermofrac_sweep::{export, merge, slurm};
 
 /// The default store of a plan: beside it, with the extension `.sqlite`.
 pub fn default_db(plan_file: &Path) -> PathBuf {
@@ -55,7 +56,7 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
             println!(
                 "{}: {} of {} samples stored ({} by this run)",
                 db.display(),
-                outcome.already + outcome.written,
+                outcome.stored,
                 outcome.planned,
                 outcome.written
             );
@@ -90,42 +91,54 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
                 time: args.time,
                 partition: args.partition,
             };
-            write_out(
-                args.out.as_deref(),
-                &slurm::script(&plan, &plan_file, &program, &job),
-            )
+            thermofrac_sweep::execute::check(&plan).map_err(|e| bad_input(e.to_string()))?;
+            let script = slurm::script(&plan, &plan_file, &program, &job)
+                .map_err(|e| bad_input(e.to_string()))?;
+            if let Some(warning) = slurm::warning(&plan, &job) {
+                eprintln!("{warning}");
+            }
+            write_out(args.out.as_deref(), &script)
         }
         SweepCommand::Merge { out, shards } => {
-            for shard in &shards {
-                let same = |a: &Path, b: &Path| {
-                    a.canonicalize()
-                        .ok()
-                        .is_some_and(|a| b.canonicalize().ok() == Some(a))
-                };
-                if same(shard, &out) {
-                    return Err(bad_input(format!(
-                        "{}: cannot merge a database into itself",
-                        shard.display()
-                    )));
-                }
-            }
-            let first = Store::open(&shards[0])?.plan()?;
-            // A new OUT takes the first shard's plan; every input must match it.
-            let mut store = if std::fs::metadata(&out).is_ok_and(|m| m.len() > 0) {
-                Store::open(&out)?
-            } else {
-                Store::for_plan(&out, &first, false)?
-            };
-            store.prepare_for_writing()?;
-            for shard in &shards {
-                let count = store.merge(shard)?;
+            let report = merge::merge(&out, &shards)?;
+            for input in &report.inputs {
+                let shard = input
+                    .shard
+                    .map_or_else(String::new, |s| format!(" (shard {s})"));
                 println!(
-                    "{}: {} samples added, {} duplicates dropped",
-                    shard.display(),
-                    count.added,
-                    count.duplicates
+                    "{}{shard}: {} added, {} dropped",
+                    input.path.display(),
+                    count(input.count.added as u64, "sample"),
+                    count(input.count.duplicates as u64, "duplicate")
                 );
             }
+            for input in report.partial() {
+                eprintln!(
+                    "warning: {} holds {} of the {} of {}: rerun that task (its samples \
+                     merge in later)",
+                    input.path.display(),
+                    input.stored.0,
+                    count(input.stored.1, "sample"),
+                    input
+                        .shard
+                        .map_or_else(|| "the plan".into(), |s| format!("shard {s}"))
+                );
+            }
+            if !report.missing.is_empty() {
+                let names: Vec<String> = report.missing.iter().map(|s| s.to_string()).collect();
+                eprintln!(
+                    "warning: no store given for {} {}",
+                    if names.len() == 1 { "shard" } else { "shards" },
+                    names.join(", ")
+                );
+            }
+            let (have, want) = report.stored;
+            println!(
+                "{}: {have} of {} of the plan{}",
+                out.display(),
+                count(want, "sample"),
+                if have >= want { " — complete" } else { "" }
+            );
             Ok(())
         }
     }

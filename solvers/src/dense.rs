@@ -41,13 +41,7 @@ fn singular() -> SolverError {
 impl DenseLu {
     /// A dense backend for this pattern, or [`SolverError::TooLarge`].
     pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
-        if pattern.dofs() > DENSE_LIMIT {
-            return Err(SolverError::TooLarge {
-                backend: BackendKind::DenseLu.name(),
-                unknowns: pattern.dofs(),
-                limit: DENSE_LIMIT,
-            });
-        }
+        BackendKind::DenseLu.accepts(pattern.dofs())?;
         let n = pattern.dofs();
         Ok(Self {
             values: vec![0.0; pattern.nonzeros()],

@@ -101,6 +101,19 @@ impl BackendKind {
         }
     }
 
+    /// Whether this kind takes a system with `unknowns` unknowns, or why not (the size
+    /// limits, checked before any work: `dense-lu` stops at [`DENSE_LIMIT`]).
+    pub fn accepts(self, unknowns: usize) -> Result<(), SolverError> {
+        match self.concrete(unknowns) {
+            BackendKind::DenseLu if unknowns > DENSE_LIMIT => Err(SolverError::TooLarge {
+                backend: BackendKind::DenseLu.name(),
+                unknowns,
+                limit: DENSE_LIMIT,
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// A fresh backend for systems of this pattern; refuses sizes the backend cannot
     /// handle.
     pub fn create(

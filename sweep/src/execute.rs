@@ -2,15 +2,16 @@
 //! samples, runs the rest (or one shard of them) in parallel, and commits each batch of
 //! completed samples as they arrive.
 
-use crate::plan::{LoadKind, ObservableName, Plan, PlanError, Point};
+use crate::plan::{LoadKind, LoadSpec, ObservableName, Plan, PlanError, Point};
 use crate::runner::{Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, run_sample};
+use crate::shard::Shard;
 use crate::store::{Calibration, SampleRow, Store, StoreError};
 use std::collections::HashMap;
-use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
+use thermofrac_analysis::numbers::count;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
 use thermofrac_model::{Ensemble, PorosityEnsemble, Scenario, ThermalLoad};
@@ -40,50 +41,6 @@ pub enum SweepError {
     Threads(#[from] RunnerError),
 }
 
-/// One of `N` deterministic slices of a plan's samples (`I/N`, `1 ≤ I ≤ N`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// Which slice, from 1.
-    pub index: u64,
-    /// Slices in all.
-    pub count: u64,
-}
-
-impl Shard {
-    /// Every sample.
-    pub const ALL: Shard = Shard { index: 1, count: 1 };
-
-    /// Whether the sample at position `g` of the plan's order is in this shard
-    /// (round robin, so every shard gets a share of every point).
-    pub fn contains(self, g: u64) -> bool {
-        g % self.count == self.index - 1
-    }
-}
-
-impl fmt::Display for Shard {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if *self == Shard::ALL {
-            write!(f, "all")
-        } else {
-            write!(f, "{}/{}", self.index, self.count)
-        }
-    }
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("'{s}' is not a shard: write I/N with 1 ≤ I ≤ N, e.g. 3/8");
-        let (i, n) = s.split_once('/').ok_or_else(bad)?;
-        let index: u64 = i.trim().parse().map_err(|_| bad())?;
-        let count: u64 = n.trim().parse().map_err(|_| bad())?;
-        if index == 0 || index > count {
-            return Err(bad());
-        }
-        Ok(Shard { index, count })
-    }
-}
-
 /// What a run did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RunOutcome {
@@ -93,6 +50,9 @@ pub struct RunOutcome {
     pub already: u64,
     /// Samples this run stored.
     pub written: u64,
+    /// Samples of the plan (this shard) stored when the run ended, by any run
+    /// (another run into the same store may have added some meanwhile).
+    pub stored: u64,
 }
 
 /// Salt of the calibration ensembles' seeds (distinct from every replica's network).
@@ -102,25 +62,36 @@ const CALIBRATION_SALT: u64 = 0xC411_B4A7_E000_0001;
 struct Ensembles(HashMap<String, Arc<Ensemble>>);
 
 impl Ensembles {
+    /// Builds every point's ensemble and checks that its backend takes that size.
     fn build(plan: &Plan, points: &[Point]) -> Result<Self, PlanError> {
-        let mut map = HashMap::new();
+        use std::collections::hash_map::Entry;
+        let error = |key: &str, problem: String| PlanError {
+            file: plan.file.clone(),
+            key: key.into(),
+            problem,
+        };
+        let mut map: HashMap<String, Arc<Ensemble>> = HashMap::new();
         for p in points {
-            let key = p.ensemble_key();
-            if map.contains_key(&key) {
-                continue;
-            }
-            let scenario = Scenario::new(p.scenario()).map_err(|e| PlanError {
-                file: plan.file.clone(),
-                key: "grid".into(),
-                problem: format!(
-                    "size {} with a {} boundary: {}",
-                    p.size,
-                    p.lateral.name(),
-                    e.problem
-                ),
-            })?;
-            let ensemble = scenario.ensemble(p.ensemble_seed(plan.spec.seed));
-            map.insert(key, Arc::new(ensemble));
+            let ensemble = match map.entry(p.ensemble_key()) {
+                Entry::Occupied(e) => e.into_mut(),
+                Entry::Vacant(e) => {
+                    let scenario = Scenario::new(p.scenario()).map_err(|e| {
+                        error(
+                            "grid",
+                            format!(
+                                "size {} with a {} boundary: {}",
+                                p.size,
+                                p.lateral.name(),
+                                e.problem
+                            ),
+                        )
+                    })?;
+                    e.insert(Arc::new(scenario.ensemble(p.ensemble_seed(plan.spec.seed))))
+                }
+            };
+            p.backend
+                .accepts(ensemble.system().dofs())
+                .map_err(|e| error("grid.backend", format!("at size {}: {e}", p.size)))?;
         }
         Ok(Self(map))
     }
@@ -131,7 +102,11 @@ impl Ensembles {
 }
 
 fn calibration_key(plan: &Plan, p: &Point) -> String {
-    let runs = plan.spec.load.as_ref().map_or(0, |l| l.calibration_samples);
+    let runs = plan
+        .spec
+        .load
+        .as_ref()
+        .map_or(0, LoadSpec::calibration_runs);
     format!(
         "seed={};{};runs={runs}",
         plan.spec.seed,
@@ -156,7 +131,11 @@ fn calibrate(
     if kind == LoadKind::Force {
         return Ok(found);
     }
-    let runs = plan.spec.load.as_ref().map_or(1, |l| l.calibration_samples);
+    let runs = plan
+        .spec
+        .load
+        .as_ref()
+        .map_or(1, LoadSpec::calibration_runs);
     // Ensembles without a stored calibration: (point, key, ensemble, strength runs).
     let mut seen = std::collections::HashSet::new();
     let mut missing = Vec::new();
@@ -354,15 +333,22 @@ impl Default for RunOptions<'_> {
     }
 }
 
+/// Checks what [`Plan::parse`] cannot: that every point's lattice can be built and its
+/// backend takes its size. [`run`] does this before it creates the store.
+pub fn check(plan: &Plan) -> Result<(), PlanError> {
+    Ensembles::build(plan, &plan.points()).map(drop)
+}
+
 /// Runs `plan` (the samples of the shard not yet stored) into the store at `db`.
 pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, SweepError> {
     let shard = options.shard;
     let runner = Runner::new(options.threads)?;
     let threads = runner.threads();
+    let points = plan.points();
+    // Every point is checked before the store is created or touched.
+    let ensembles = Ensembles::build(plan, &points)?;
     let mut store = Store::for_plan(db, plan, options.replan)?;
     store.prepare_for_writing()?;
-    let points = plan.points();
-    let ensembles = Ensembles::build(plan, &points)?;
     let calibrations = calibrate(plan, &points, &ensembles, &store, &runner, options.progress)?;
     let loads = points
         .iter()
@@ -389,11 +375,13 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
     }
     let already = planned - tasks.len() as u64;
     options.progress.message(&format!(
-        "sweep {}: {} points × {replicas} replicas; shard {shard}: {planned} samples, \
-         {already} already stored, {} to run on {threads} threads → {}",
+        "sweep {}: {} × {}; shard {shard}: {}, {already} already stored, {} to run on {} → {}",
         plan.spec.name,
-        points.len(),
+        count(points.len() as u64, "point"),
+        count(replicas, "replica"),
+        count(planned, "sample"),
         tasks.len(),
+        count(threads as u64, "thread"),
         db.display()
     ));
     let run_id = store.begin_run(&shard.to_string(), threads)?;
@@ -443,36 +431,27 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
     store.log_run(run_id, written, failure.is_none())?;
     if let Some(e) = failure {
         options.progress.message(&format!(
-            "sweep {}: stopped after storing {written} samples",
-            plan.spec.name
+            "sweep {}: stopped after storing {}",
+            plan.spec.name,
+            count(written as u64, "sample")
         ));
         return Err(e);
     }
     options.progress.message(&format!(
-        "sweep {}: stored {written} samples in {:.1} s",
+        "sweep {}: stored {} in {:.1} s",
         plan.spec.name,
+        count(written as u64, "sample"),
         started.elapsed().as_secs_f64()
     ));
+    let now = store.completed()?;
+    let missing = tasks
+        .iter()
+        .filter(|t| !now.contains(&(t.point.key.clone(), t.replica)))
+        .count() as u64;
     Ok(RunOutcome {
         planned,
         already,
         written: written as u64,
+        stored: planned - missing,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn shards_partition_the_samples() {
-        let shards: Vec<Shard> = (1..=3).map(|i| format!("{i}/3").parse().unwrap()).collect();
-        for g in 0..30 {
-            assert_eq!(shards.iter().filter(|s| s.contains(g)).count(), 1);
-        }
-        assert!("0/3".parse::<Shard>().is_err());
-        assert!("4/3".parse::<Shard>().is_err());
-        assert!("x".parse::<Shard>().is_err());
-        assert!(Shard::ALL.contains(17));
-    }
 }

@@ -3,14 +3,16 @@
 
 use crate::output::{csv_text, quantities};
 use crate::schema::from_sql;
-use crate::store::{Store, StoreError, Table, point_columns};
+use crate::shard::Shard;
+use crate::store::{Store, StoreError, Table, point_columns, shard_of};
 use rusqlite::types::Value;
 use serde_json::{Map, Value as Json, json};
+use std::collections::BTreeMap;
 use std::collections::HashMap;
-use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use thermofrac_analysis::data::{DataError, Dataset, Defaults, RawRow, observations};
+use thermofrac_analysis::numbers::count;
 use thermofrac_analysis::stats::Summary;
 
 /// Rows as JSON objects, in column order.
@@ -134,60 +136,70 @@ pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<Stri
 pub fn status(store: &Store) -> Result<String, StoreError> {
     let plan = store.plan()?;
     let points = plan.points();
-    let done = store.completed()?;
     let replicas = plan.spec.samples;
-    let planned = points.len() as u64 * replicas;
-    let keys: HashSet<&str> = points.iter().map(|p| p.key.as_str()).collect();
-    let stored_in_plan = done
-        .iter()
-        .filter(|(k, _)| keys.contains(k.as_str()))
-        .count() as u64;
+    let runs = store.runs()?;
+    // A store that only shard I/N ever ran into is measured against that shard.
+    let shard = shard_of(&runs).unwrap_or(Shard::ALL);
+    let mut have: HashMap<&str, u64> = points.iter().map(|p| (p.key.as_str(), 0)).collect();
+    let mut outside = 0u64;
+    for (key, replica) in store.completed()? {
+        match have.get_mut(key.as_str()) {
+            Some(n) if replica < replicas => *n += 1,
+            _ => outside += 1,
+        }
+    }
+    let wanted = |p: &crate::plan::Point| shard.samples_of(p.index as u64, replicas);
+    let planned: u64 = points.iter().map(wanted).sum();
+    let stored_in_plan: u64 = have.values().sum();
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "plan {} ({}), observable {}: {} points × {replicas} replicas = {planned} samples",
+        "plan {} ({}), observable {}: {} × {} = {}",
         plan.spec.name,
         plan.file.display(),
         plan.spec.observable.name(),
-        points.len()
+        count(points.len() as u64, "point"),
+        count(replicas, "replica"),
+        count(plan.sample_count(), "sample"),
     );
+    if shard != Shard::ALL {
+        let _ = writeln!(
+            out,
+            "this store holds shard {shard} of the plan ({} of them; merge the shards for the whole)",
+            count(planned, "sample")
+        );
+    }
     let _ = writeln!(
         out,
         "stored: {stored_in_plan}/{planned} ({:.1}%){}",
         100.0 * stored_in_plan as f64 / planned.max(1) as f64,
-        if stored_in_plan == planned {
+        if stored_in_plan >= planned {
             " — complete"
         } else {
             ""
         }
     );
-    let outside = done.len() as u64 - stored_in_plan;
     if outside > 0 {
         let _ = writeln!(
             out,
-            "also stored: {outside} samples of points no longer in the plan"
+            "also stored: {} of points no longer in the plan",
+            count(outside, "sample")
         );
     }
-    let incomplete: Vec<(usize, u64)> = points
+    let incomplete: Vec<(usize, u64, u64)> = points
         .iter()
-        .map(|p| {
-            let have = (0..replicas)
-                .filter(|&r| done.contains(&(p.key.clone(), r)))
-                .count() as u64;
-            (p.index, have)
-        })
-        .filter(|&(_, have)| have < replicas)
+        .map(|p| (p.index, have[p.key.as_str()], wanted(p)))
+        .filter(|&(_, have, want)| have < want)
         .collect();
     if !incomplete.is_empty() {
         let _ = writeln!(out, "incomplete points: {}", incomplete.len());
-        for (index, have) in incomplete.iter().take(10) {
-            let _ = writeln!(out, "  {have}/{replicas}  {}", points[*index].key);
+        for (index, have, want) in incomplete.iter().take(10) {
+            let _ = writeln!(out, "  {have}/{want}  {}", points[*index].key);
         }
         if incomplete.len() > 10 {
             let _ = writeln!(out, "  … and {} more", incomplete.len() - 10);
         }
     }
-    let runs = store.runs()?;
     let _ = writeln!(out, "runs: {}", runs.len());
     for r in &runs {
         let end = match r.seconds {
@@ -196,8 +208,11 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
         };
         let _ = writeln!(
             out,
-            "  {}  shard {:<7} {:>3} threads  {:>7} samples  {end}",
-            r.started, r.shard, r.threads, r.written
+            "  {}  shard {:<7} {:>12}  {:>15}  {end}",
+            r.started,
+            r.shard,
+            count(r.threads, "thread"),
+            count(r.written, "sample")
         );
     }
     Ok(out)

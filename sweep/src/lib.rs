@@ -2,8 +2,8 @@
 //! ([`sample`]), the parallel runner ([`runner`]), batches of one scenario's samples
 //! ([`batch`], what the command line's simulation commands run), the output schema ([`schema`]) and
 //! writers ([`output`]), and sweeps — TOML [`plan`]s run ([`execute`]) into an SQLite
-//! [`store`] that survives interruption, exported ([`export`]) and split into Slurm job
-//! arrays ([`slurm`]). The `thermofrac` command line is a thin layer over it.
+//! [`store`] that survives interruption, exported ([`export`]), merged ([`merge`]), split into [`shard`]s and
+//! Slurm job arrays ([`slurm`]). The `thermofrac` command line is a thin layer over it.
 //!
 //! Running a plan from Rust:
 //!
@@ -34,16 +34,19 @@
 pub mod batch;
 pub mod execute;
 pub mod export;
+pub mod merge;
 pub mod output;
 pub mod plan;
 pub mod runner;
 pub mod sample;
 pub mod schema;
+pub mod shard;
 pub mod slurm;
 pub mod store;
 
-pub use execute::{RunOptions, RunOutcome, Shard, SweepError, run};
+pub use execute::{RunOptions, RunOutcome, SweepError, run};
 pub use plan::{Plan, PlanError, Point};
 pub use runner::{Backends, Progress, ProgressLine, Runner, RunnerError, Silent};
 pub use sample::{Observable, RunError, SampleRecord, run_sample};
+pub use shard::Shard;
 pub use store::{Store, StoreError};

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
+use thermofrac_analysis::numbers::count;
 use thermofrac_model::parameters::{self, POROSITY, POSITIVE, Rule, TEMPERATURE};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
@@ -95,9 +96,12 @@ fn default_backend() -> Vec<BackendKind> {
 fn default_ensemble() -> Vec<PorosityEnsemble> {
     vec![PorosityEnsemble::Redrawn]
 }
-fn default_calibration() -> u64 {
-    20
-}
+/// Strength runs of a calibration when the plan does not say.
+const DEFAULT_CALIBRATION: u64 = 20;
+
+/// The most samples a plan may hold (its task list and the set of stored samples are
+/// kept in memory while it runs, about 100 bytes a sample): split larger campaigns.
+pub const MAX_PLAN_SAMPLES: u64 = 10_000_000;
 
 /// The load of a lifetime plan (`[load]`): exactly one of `force`, `relative`, `target`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -113,12 +117,22 @@ pub struct LoadSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target: Option<Vec<f64>>,
     /// Strength runs per ensemble that measure `⟨F_c⟩` and `⟨E⟩` for relative and
-    /// target loads (a fixed pattern needs one).
-    #[serde(default = "default_calibration")]
-    pub calibration_samples: u64,
+    /// target loads (a fixed pattern needs one; default 20). A force load has none.
+    /// The canonical form writes the value in effect, as it always has.
+    #[serde(default, serialize_with = "serialize_calibration")]
+    pub calibration_samples: Option<u64>,
+}
+
+fn serialize_calibration<S: serde::Serializer>(n: &Option<u64>, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_u64(n.unwrap_or(DEFAULT_CALIBRATION))
 }
 
 impl LoadSpec {
+    /// Strength runs per calibration.
+    pub fn calibration_runs(&self) -> u64 {
+        self.calibration_samples.unwrap_or(DEFAULT_CALIBRATION)
+    }
+
     /// The load lists given, with their kinds (a checked plan has exactly one).
     fn given(&self) -> Vec<(LoadKind, &[f64])> {
         [
@@ -301,6 +315,17 @@ impl Plan {
     /// Parses and checks a plan's text; `path` names it in messages and gives the
     /// default name.
     pub fn parse(path: &Path, source: &str) -> Result<Self, PlanError> {
+        Self::parse_checked(path, source, false)
+    }
+
+    /// Parses a plan that a store holds: as [`Plan::parse`], except that what earlier
+    /// versions accepted and ignored (`calibration_samples` with a force load) is still
+    /// read, so that no store becomes unreadable.
+    pub fn parse_stored(path: &Path, source: &str) -> Result<Self, PlanError> {
+        Self::parse_checked(path, source, true)
+    }
+
+    fn parse_checked(path: &Path, source: &str, stored: bool) -> Result<Self, PlanError> {
         let mut spec: PlanSpec = toml::from_str(source).map_err(|e| PlanError {
             file: path.to_path_buf(),
             key: String::new(),
@@ -316,7 +341,7 @@ impl Plan {
             spec,
             source: source.to_string(),
         };
-        plan.check()?;
+        plan.check(stored)?;
         Ok(plan)
     }
 
@@ -360,7 +385,48 @@ impl Plan {
         Ok(())
     }
 
-    fn check(&self) -> Result<(), PlanError> {
+    fn check(&self, stored: bool) -> Result<(), PlanError> {
+        self.check_grid(stored)?;
+        let (points, samples) = (self.point_count(), self.spec.samples);
+        // A stored plan is read whatever its size, so that its samples stay readable.
+        if !stored && points.saturating_mul(samples) > MAX_PLAN_SAMPLES {
+            return Err(self.error(
+                "samples",
+                format!(
+                    "{} × {} is more than the {MAX_PLAN_SAMPLES} samples a plan may hold: \
+                     split the campaign into several plans",
+                    count(points, "point"),
+                    count(samples, "replica")
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Points in the grid, counted without expanding it (saturating).
+    fn point_count(&self) -> u64 {
+        let g = &self.spec.grid;
+        let len = |n: Option<usize>| n.map_or(1, |n| n as u64);
+        let mut axes = vec![
+            g.size.len() as u64,
+            g.lateral.len() as u64,
+            g.porosity.len() as u64,
+            g.ensemble.len() as u64,
+            len(g.pore_sites.as_ref().map(Vec::len)),
+            g.backend.len() as u64,
+        ];
+        if let Some((_, values)) = self.load() {
+            axes.extend([
+                len(g.dynamics.as_ref().map(Vec::len)),
+                len(g.criterion.as_ref().map(Vec::len)),
+                len(g.kt.as_ref().map(Vec::len)),
+                values.len() as u64,
+            ]);
+        }
+        axes.into_iter().fold(1, u64::saturating_mul)
+    }
+
+    fn check_grid(&self, stored: bool) -> Result<(), PlanError> {
         let s = &self.spec;
         if s.samples == 0 {
             return Err(self.error("samples", "0 is not allowed: at least 1 replica per point"));
@@ -444,7 +510,13 @@ impl Plan {
         };
         let key = format!("load.{}", kind.name());
         self.check_numbers(&key, values, POSITIVE)?;
-        if *kind != LoadKind::Force && load.calibration_samples == 0 {
+        if *kind == LoadKind::Force && load.calibration_samples.is_some() && !stored {
+            return Err(self.error(
+                "load.calibration_samples",
+                "only a relative or target load has it (a force load needs no calibration)",
+            ));
+        }
+        if *kind != LoadKind::Force && load.calibration_runs() == 0 {
             return Err(self.error(
                 "load.calibration_samples",
                 "0 is not allowed: ⟨F_c⟩ needs at least 1 strength run",
@@ -552,7 +624,7 @@ impl Plan {
                 key.push_str(&format!(";criterion={}", t.criterion));
             }
             if t.load_kind != LoadKind::Force {
-                let n = s.load.as_ref().map_or(0, |l| l.calibration_samples);
+                let n = s.load.as_ref().map_or(0, LoadSpec::calibration_runs);
                 key.push_str(&format!(";calibration_samples={n}"));
             }
         }
@@ -561,7 +633,7 @@ impl Plan {
 
     /// Samples in the plan.
     pub fn sample_count(&self) -> u64 {
-        self.points().len() as u64 * self.spec.samples
+        self.point_count().saturating_mul(self.spec.samples)
     }
 }
 

@@ -9,11 +9,16 @@
 use crate::plan::{Plan, Point};
 use crate::sample::SampleRecord;
 use crate::schema::{FieldSpec, PLAIN, POINT, to_sql};
+use crate::shard::Shard;
 use rusqlite::types::Value;
 use rusqlite::{Connection, OpenFlags, OptionalExtension, params};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
+
+/// How long a store waits for another process's write (a concurrent run, a merge)
+/// before giving up.
+pub const LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
 
 /// `PRAGMA application_id` of a thermofrac store ("TFRC").
 pub const APPLICATION_ID: i64 = 0x5446_5243;
@@ -44,6 +49,9 @@ pub enum StoreError {
     /// The file does not exist.
     #[error("{0}: no such sweep database")]
     Missing(PathBuf),
+    /// The directory to hold it does not exist.
+    #[error("{0}: no such directory to hold the database (create it first)")]
+    NoDirectory(PathBuf),
     /// The plan differs from the stored one.
     #[error(
         "{path} holds the samples of another plan (stored from {stored}); refusing to mix them: \
@@ -64,6 +72,14 @@ pub enum StoreError {
         /// What differs.
         problem: String,
     },
+    /// Another process kept the database locked for [`LOCK_WAIT`].
+    #[error(
+        "{path}: another process kept the database locked for {secs} s; this command stored \
+         nothing more (what is stored is kept)",
+        path = .0.display(),
+        secs = LOCK_WAIT.as_secs()
+    )]
+    Busy(PathBuf),
     /// SQLite failed.
     #[error("{path}: {source}")]
     Sqlite {
@@ -272,6 +288,16 @@ pub struct RunLog {
     pub written: u64,
 }
 
+/// The shard `I/N` that every logged run ran, if they all ran one and the same shard
+/// (a shard's own store); `None` for a store of the whole plan, a merged one, or one
+/// without runs.
+pub fn shard_of(runs: &[RunLog]) -> Option<Shard> {
+    let first: Shard = runs.first()?.shard.parse().ok()?;
+    runs.iter()
+        .all(|r| r.shard == runs[0].shard)
+        .then_some(first)
+}
+
 /// An open store.
 pub struct Store {
     conn: Connection,
@@ -286,9 +312,14 @@ fn now() -> f64 {
 
 /// Wraps an SQLite error with the store's path.
 fn sqlite_error(path: &Path) -> impl Fn(rusqlite::Error) -> StoreError + Copy + '_ {
-    move |source| StoreError::Sqlite {
-        path: path.to_path_buf(),
-        source,
+    move |source| match source.sqlite_error_code() {
+        Some(rusqlite::ErrorCode::DatabaseBusy | rusqlite::ErrorCode::DatabaseLocked) => {
+            StoreError::Busy(path.to_path_buf())
+        }
+        _ => StoreError::Sqlite {
+            path: path.to_path_buf(),
+            source,
+        },
     }
 }
 
@@ -335,15 +366,24 @@ impl Store {
     /// `replan`, which stores the new one.
     pub fn for_plan(path: &Path, plan: &Plan, replan: bool) -> Result<Self, StoreError> {
         let flags = OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_CREATE;
-        if std::fs::metadata(path).map_or(true, |m| m.len() == 0) {
-            let store = Self::connect(path, flags)?;
-            store.create(plan)?;
-            return Ok(store);
-        }
-        let blank = Self::connect(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
+        let blank = Self::connect(path, flags)?;
+        // A file that is not a database fails here, before anything is written.
         if blank.identity()? == (0, 0) && blank.is_empty()? {
-            blank.create(plan)?;
-            return Ok(blank);
+            // Two runs may meet here on a new file: the write lock makes one create the
+            // store while the other waits, then finds it made.
+            blank
+                .conn
+                .execute_batch("BEGIN IMMEDIATE")
+                .map_err(blank.sqlite())?;
+            if blank.identity()? == (0, 0) && blank.is_empty()? {
+                blank.create(plan)?;
+                blank.prepare_for_writing()?;
+                return Ok(blank);
+            }
+            blank
+                .conn
+                .execute_batch("ROLLBACK")
+                .map_err(blank.sqlite())?;
         }
         drop(blank);
         let store = Self::open(path)?;
@@ -366,9 +406,12 @@ impl Store {
     }
 
     fn connect(path: &Path, flags: OpenFlags) -> Result<Self, StoreError> {
+        let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+        if let Some(dir) = parent.filter(|d| !d.is_dir()) {
+            return Err(StoreError::NoDirectory(dir.to_path_buf()));
+        }
         let conn = Connection::open_with_flags(path, flags).map_err(sqlite_error(path))?;
-        conn.busy_timeout(std::time::Duration::from_secs(30))
-            .map_err(sqlite_error(path))?;
+        conn.busy_timeout(LOCK_WAIT).map_err(sqlite_error(path))?;
         Ok(Self {
             conn,
             path: path.to_path_buf(),
@@ -399,9 +442,9 @@ impl Store {
         Ok(tables == 0)
     }
 
-    /// Marks the file as a store, creates the tables and stores the plan, all in one
-    /// transaction: a process killed meanwhile leaves an empty file, never a marked one
-    /// without its plan.
+    /// Marks the file as a store, creates the tables and stores the plan, inside the
+    /// caller's transaction, which it commits: a process killed meanwhile leaves an
+    /// empty file, never a marked one without its plan.
     fn create(&self, plan: &Plan) -> Result<(), StoreError> {
         let columns = |cols: &[(&str, &str)]| {
             cols.iter()
@@ -410,9 +453,7 @@ impl Store {
                 .join(", ")
         };
         let sql = format!(
-            "PRAGMA journal_mode = WAL;
-             BEGIN;
-             PRAGMA application_id = {APPLICATION_ID};
+            "PRAGMA application_id = {APPLICATION_ID};
              PRAGMA user_version = {SCHEMA_VERSION};
              CREATE TABLE plan (id INTEGER PRIMARY KEY CHECK (id = 1), name TEXT NOT NULL,
                  file TEXT NOT NULL, source TEXT NOT NULL, canonical TEXT NOT NULL);
@@ -463,7 +504,7 @@ impl Store {
                 Ok((r.get(0)?, r.get(1)?))
             })
             .map_err(self.sqlite())?;
-        Plan::parse(Path::new(&file), &source).map_err(|e| StoreError::Mismatch {
+        Plan::parse_stored(Path::new(&file), &source).map_err(|e| StoreError::Mismatch {
             path: self.path.clone(),
             problem: format!("its stored plan no longer reads: {e}"),
         })
@@ -494,7 +535,10 @@ impl Store {
             names.join(", "),
             holes.join(", ")
         );
-        let tx = self.conn.transaction().map_err(err)?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(rusqlite::TransactionBehavior::Immediate)
+            .map_err(err)?;
         let mut added = 0;
         {
             let mut stmt = tx.prepare_cached(&sql).map_err(err)?;
@@ -609,116 +653,190 @@ impl Store {
         Ok(Table { columns, rows })
     }
 
-    /// Copies the samples, calibrations and run log of another store of the same plan.
-    /// A sample present in both must have the same results (timings aside); it is kept
-    /// once.
-    pub fn merge(&mut self, other: &Path) -> Result<MergeCount, StoreError> {
-        let source = Self::open(other)?;
-        let (ours, theirs): (String, String) = (
-            self.conn
-                .query_row("SELECT canonical FROM plan", [], |r| r.get(0))
-                .map_err(self.sqlite())?,
-            source
-                .conn
-                .query_row("SELECT canonical FROM plan", [], |r| r.get(0))
-                .map_err(source.sqlite())?,
-        );
-        if ours != theirs {
-            return Err(StoreError::Mismatch {
-                path: other.to_path_buf(),
-                problem: format!(
-                    "its plan differs from the plan of {}; refusing to merge",
-                    self.path.display()
-                ),
-            });
-        }
-        drop(source);
-        let path = self.path.clone();
-        let err = sqlite_error(&path);
-        self.conn
-            .execute("ATTACH DATABASE ?1 AS shard", [other.display().to_string()])
-            .map_err(err)?;
-        let result = self.merge_attached(other);
-        self.conn
-            .execute("DETACH DATABASE shard", [])
-            .map_err(err)?;
-        result
+    /// Closes the connection (checkpointing its journal into the file).
+    pub(crate) fn close(self) -> Result<(), StoreError> {
+        let path = self.path;
+        self.conn.close().map_err(|(_, e)| sqlite_error(&path)(e))
     }
 
-    fn merge_attached(&mut self, other: &Path) -> Result<MergeCount, StoreError> {
+    /// The stored plan's canonical form.
+    pub(crate) fn canonical(&self) -> Result<String, StoreError> {
+        self.conn
+            .query_row("SELECT canonical FROM plan", [], |r| r.get(0))
+            .map_err(self.sqlite())
+    }
+
+    /// Copies the samples, calibrations and run log of other stores of the same plan,
+    /// all in one transaction: a conflict or failure anywhere leaves this store as it
+    /// was. A sample (or calibration) present twice must have the same results,
+    /// timings aside, and is kept once; a run already in the log is not logged again,
+    /// so merging the same inputs twice changes nothing.
+    pub(crate) fn absorb(&mut self, sources: &[Store]) -> Result<Vec<MergeCount>, StoreError> {
         let err = sqlite_error(&self.path);
-        let same = |cols: &mut dyn Iterator<Item = &str>| {
-            cols.map(|c| format!("s.{c} IS m.{c}"))
-                .collect::<Vec<_>>()
-                .join(" AND ")
-        };
-        let sample_results = same(&mut sample_columns().filter(|f| !f.timing()).map(|f| f.name));
-        let calibration_results = same(&mut CALIBRATION_COLUMNS.iter().map(|c| c.0));
-        let tx = self.conn.transaction().map_err(err)?;
-        let conflict: Option<(String, i64)> = tx
-            .query_row(
-                &format!(
-                    "SELECT s.point_key, s.replica FROM shard.samples s
-                     JOIN main.samples m USING (point_key, replica)
-                     WHERE NOT ({sample_results}) LIMIT 1"
-                ),
-                [],
-                |r| Ok((r.get(0)?, r.get(1)?)),
-            )
-            .optional()
+        let tx = self
+            .conn
+            .transaction_with_behavior(rusqlite::TransactionBehavior::Immediate)
             .map_err(err)?;
-        if let Some((key, replica)) = conflict {
-            return Err(StoreError::Mismatch {
-                path: other.to_path_buf(),
-                problem: format!(
-                    "replica {replica} of point `{key}` has other results than in {}; refusing to merge",
-                    self.path.display()
-                ),
+        let mut counts = Vec::with_capacity(sources.len());
+        for source in sources {
+            let samples = copy_rows(
+                &tx,
+                &self.path,
+                source,
+                "samples",
+                &sample_columns()
+                    .map(|f| (f.name, !f.timing()))
+                    .collect::<Vec<_>>(),
+                2,
+            )?;
+            if let Some(row) = samples.conflict {
+                return Err(StoreError::Mismatch {
+                    path: source.path.clone(),
+                    problem: format!(
+                        "replica {} of point `{}` has other results than in {}; refusing to \
+                         merge (nothing was written)",
+                        row[1],
+                        row[0],
+                        self.path.display()
+                    ),
+                });
+            }
+            let calibrations = copy_rows(
+                &tx,
+                &self.path,
+                source,
+                "calibrations",
+                &CALIBRATION_COLUMNS.map(|(name, _)| (name, true)),
+                1,
+            )?;
+            if let Some(row) = calibrations.conflict {
+                return Err(StoreError::Mismatch {
+                    path: source.path.clone(),
+                    problem: format!(
+                        "its calibration `{}` differs from the one in {}; refusing to merge \
+                         (nothing was written)",
+                        row[0],
+                        self.path.display()
+                    ),
+                });
+            }
+            let log = [
+                "started", "finished", "shard", "threads", "written", "version",
+            ];
+            copy_rows(
+                &tx,
+                &self.path,
+                source,
+                "runs",
+                &log.map(|c| (c, true)),
+                log.len(),
+            )?;
+            counts.push(MergeCount {
+                added: samples.added,
+                duplicates: samples.offered - samples.added,
             });
         }
-        let conflict: Option<String> = tx
-            .query_row(
-                &format!(
-                    "SELECT s.calibration_key FROM shard.calibrations s
-                     JOIN main.calibrations m USING (calibration_key)
-                     WHERE NOT ({calibration_results}) LIMIT 1"
-                ),
-                [],
-                |r| r.get(0),
-            )
-            .optional()
-            .map_err(err)?;
-        if let Some(key) = conflict {
-            return Err(StoreError::Mismatch {
-                path: other.to_path_buf(),
-                problem: format!("its calibration `{key}` differs; refusing to merge"),
-            });
-        }
-        let offered: i64 = tx
-            .query_row("SELECT count(*) FROM shard.samples", [], |r| r.get(0))
-            .map_err(err)?;
-        let added = tx
-            .execute(
-                "INSERT OR IGNORE INTO main.samples SELECT * FROM shard.samples",
-                [],
-            )
-            .map_err(err)?;
-        tx.execute(
-            "INSERT OR IGNORE INTO main.calibrations SELECT * FROM shard.calibrations",
-            [],
-        )
-        .map_err(err)?;
-        tx.execute(
-            "INSERT INTO main.runs (started, finished, shard, threads, written, version)
-             SELECT started, finished, shard, threads, written, version FROM shard.runs",
-            [],
-        )
-        .map_err(err)?;
         tx.commit().map_err(err)?;
-        Ok(MergeCount {
-            added,
-            duplicates: offered as usize - added,
-        })
+        Ok(counts)
+    }
+}
+
+/// What copying one table did.
+struct Copied {
+    offered: usize,
+    added: usize,
+    /// The key of a row present in both with other results.
+    conflict: Option<Vec<String>>,
+}
+
+/// Copies the rows of `table` from `source` into the open transaction `tx` on the
+/// store at `target`: a row whose first `key` columns are already there is kept once,
+/// and must agree on every column flagged `true` (compared; the others are timings).
+fn copy_rows(
+    tx: &rusqlite::Transaction,
+    target: &Path,
+    source: &Store,
+    table: &str,
+    columns: &[(&str, bool)],
+    key: usize,
+) -> Result<Copied, StoreError> {
+    let names: Vec<&str> = columns.iter().map(|c| c.0).collect();
+    let list = names.join(", ");
+    let holes: Vec<String> = (1..=names.len()).map(|i| format!("?{i}")).collect();
+    let matches = |cols: &[&str]| {
+        cols.iter()
+            .enumerate()
+            .map(|(i, c)| format!("{c} IS ?{}", i + 1))
+            .collect::<Vec<_>>()
+            .join(" AND ")
+    };
+    let insert = format!(
+        "INSERT INTO main.{table} ({list}) SELECT {} WHERE NOT EXISTS \
+             (SELECT 1 FROM main.{table} WHERE {})",
+        holes.join(", "),
+        matches(&names[..key])
+    );
+    let compared: Vec<&str> = columns.iter().filter(|c| c.1).map(|c| c.0).collect();
+    let agree = format!(
+        "SELECT {} FROM main.{table} WHERE {}",
+        compared.join(", "),
+        matches(&names[..key])
+    );
+    let theirs = sqlite_error(&source.path);
+    let ours = sqlite_error(target);
+    let mut read = source
+        .conn
+        .prepare(&format!("SELECT {list} FROM {table}"))
+        .map_err(theirs)?;
+    let mut write = tx.prepare(&insert).map_err(ours)?;
+    let mut existing = tx.prepare(&agree).map_err(ours)?;
+    let mut rows = read.query([]).map_err(theirs)?;
+    let mut copied = Copied {
+        offered: 0,
+        added: 0,
+        conflict: None,
+    };
+    while let Some(row) = rows.next().map_err(theirs)? {
+        let values: Vec<Value> = (0..names.len())
+            .map(|i| row.get::<_, Value>(i))
+            .collect::<Result<_, _>>()
+            .map_err(theirs)?;
+        copied.offered += 1;
+        if write
+            .execute(rusqlite::params_from_iter(&values))
+            .map_err(ours)?
+            == 1
+        {
+            copied.added += 1;
+            continue;
+        }
+        let present: Vec<Value> = existing
+            .query_row(rusqlite::params_from_iter(&values[..key]), |r| {
+                (0..compared.len()).map(|i| r.get::<_, Value>(i)).collect()
+            })
+            .map_err(ours)?;
+        let offered: Vec<&Value> = columns
+            .iter()
+            .zip(&values)
+            .filter(|(c, _)| c.1)
+            .map(|(_, v)| v)
+            .collect();
+        if present.iter().ne(offered) {
+            copied.conflict = Some(values[..key].iter().map(text_of).collect());
+            return Ok(copied);
+        }
+    }
+    Ok(copied)
+}
+
+/// A key value as text, for messages.
+fn text_of(v: &Value) -> String {
+    match v {
+        Value::Text(t) => t.clone(),
+        Value::Integer(i) => i.to_string(),
+        Value::Real(x) => x.to_string(),
+        Value::Null => "null".into(),
+        Value::Blob(_) => "(blob)".into(),
     }
 }
 

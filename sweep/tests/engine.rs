@@ -6,7 +6,8 @@
 use rusqlite::Connection;
 use rusqlite::types::Value;
 use std::path::{Path, PathBuf};
-use thermofrac_sweep::export::{ExportFormat, export};
+use thermofrac_sweep::export::{ExportFormat, export, status};
+use thermofrac_sweep::merge::merge;
 use thermofrac_sweep::store::sample_columns;
 use thermofrac_sweep::{Plan, RunOptions, Shard, Store, StoreError, SweepError, run};
 
@@ -61,20 +62,38 @@ fn shards_merge_to_the_whole_run_whatever_the_threads() {
     let again = run(&plan, &whole, &options(2, Shard::ALL)).unwrap();
     assert_eq!((again.already, again.written), (112, 0));
 
-    let merged = dir.join("merged.sqlite");
-    let mut store = Store::for_plan(&merged, &plan, false).unwrap();
+    let shards: Vec<PathBuf> = (1..=3)
+        .map(|i| dir.join(format!("shard-{i}.sqlite")))
+        .collect();
+    let mut written = Vec::new();
     for (i, threads) in [(1, 2), (2, 1), (3, 3)] {
         let shard = Shard { index: i, count: 3 };
-        let db = dir.join(format!("shard-{i}.sqlite"));
-        let outcome = run(&plan, &db, &options(threads, shard)).unwrap();
+        let outcome = run(&plan, &shards[i as usize - 1], &options(threads, shard)).unwrap();
         assert!(outcome.written > 0 && outcome.written < 112);
-        let count = store.merge(&db).unwrap();
-        assert_eq!(count.added as u64, outcome.written);
+        // A shard's own store is measured against its shard: complete.
+        let status = status(&Store::open(&shards[i as usize - 1]).unwrap()).unwrap();
+        let line = format!("stored: {0}/{0} (100.0%) — complete", outcome.written);
+        assert!(status.contains(&line), "{status}");
+        assert!(status.contains(&format!("holds shard {i}/3")), "{status}");
+        written.push(outcome.written as usize);
     }
-    // A shard merged again adds nothing: exact duplicates are dropped.
-    let count = store.merge(&dir.join("shard-1.sqlite")).unwrap();
-    assert_eq!(count.added, 0);
-    drop(store);
+    // Two shards of three: the third is named missing.
+    let merged = dir.join("merged.sqlite");
+    let report = merge(&merged, &shards[..2]).unwrap();
+    assert_eq!(report.missing, vec![Shard { index: 3, count: 3 }]);
+    assert_eq!(report.stored.0 as usize, written[0] + written[1]);
+    assert_eq!(report.stored.1, 112);
+    let report = merge(&merged, &shards).unwrap();
+    assert!(report.missing.is_empty());
+    assert_eq!(report.stored, (112, 112));
+    let added: Vec<usize> = report.inputs.iter().map(|i| i.count.added).collect();
+    assert_eq!(added, vec![0, 0, written[2]]);
+    // Merging again changes nothing, the run log included.
+    let runs = Store::open(&merged).unwrap().runs().unwrap().len();
+    assert_eq!(runs, 3);
+    let report = merge(&merged, &shards).unwrap();
+    assert!(report.inputs.iter().all(|i| i.count.added == 0));
+    assert_eq!(Store::open(&merged).unwrap().runs().unwrap().len(), runs);
     assert_eq!(results(&merged), results(&whole));
 
     let store = Store::open(&merged).unwrap();
@@ -134,7 +153,7 @@ fn foreign_files_and_changed_plans_are_refused_untouched() {
     };
     let outcome = run(&changed, &blank, &replan).unwrap();
     assert_eq!((outcome.planned, outcome.written), (56, 0));
-    let status = thermofrac_sweep::export::status(&Store::open(&blank).unwrap()).unwrap();
+    let status = status(&Store::open(&blank).unwrap()).unwrap();
     assert!(
         status.contains("also stored: 56 samples of points no longer in the plan"),
         "{status}"
@@ -234,4 +253,47 @@ fn a_version_1_store_is_brought_up_to_date_with_its_samples_kept() {
     // A resumed run finds every sample stored.
     let outcome = run(&plan, &db, &options(1, Shard::ALL)).unwrap();
     assert_eq!((outcome.already, outcome.written), (112, 0));
+}
+
+#[test]
+fn a_refused_merge_writes_nothing() {
+    let dir = workdir("refused-merge");
+    let plan = plan(LIFETIME_PLAN);
+    let shards: Vec<PathBuf> = (1..=2).map(|i| dir.join(format!("s{i}.sqlite"))).collect();
+    for (i, db) in shards.iter().enumerate() {
+        let shard = Shard {
+            index: i as u64 + 1,
+            count: 2,
+        };
+        run(&plan, db, &options(1, shard)).unwrap();
+    }
+    // A missing input: no output is created.
+    let out = dir.join("out.sqlite");
+    let e = merge(&out, &[shards[0].clone(), dir.join("missing.sqlite")]).unwrap_err();
+    assert!(matches!(e, StoreError::Missing(_)), "{e}");
+    assert!(!out.exists());
+    // A conflict in the second input: a new output is not created, an existing one is
+    // left as it was.
+    let tampered = dir.join("tampered.sqlite");
+    std::fs::copy(&shards[1], &tampered).unwrap();
+    Connection::open(&tampered)
+        .unwrap()
+        .execute_batch("UPDATE samples SET lifetime = 12345.0 WHERE rowid = 1")
+        .unwrap();
+    let conflicted = [shards[1].clone(), tampered.clone()];
+    let e = merge(&out, &conflicted).unwrap_err();
+    assert!(e.to_string().contains("other results"), "{e}");
+    assert!(!out.exists());
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(!names.iter().any(|n| n.contains("merging")), "{names:?}");
+    merge(&out, &shards[..1]).unwrap();
+    let before = results(&out);
+    let e = merge(&out, &conflicted).unwrap_err();
+    assert!(e.to_string().contains("nothing was written"), "{e}");
+    assert_eq!(results(&out), before);
+    let e = merge(&out, &[shards[0].clone(), shards[0].clone()]).unwrap_err();
+    assert!(e.to_string().contains("given twice"), "{e}");
 }

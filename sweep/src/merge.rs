@@ -1,0 +1,204 @@
+//! Merging the stores of one plan (the shards of a job array) into one: every input is
+//! checked before anything is written, the copy is one transaction (into a temporary
+//! file renamed into place when the output is new), merging again changes nothing, and
+//! the report names the shards that are missing or only partly run.
+
+use crate::plan::Plan;
+use crate::shard::Shard;
+use crate::store::{MergeCount, Store, StoreError, shard_of};
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+/// One input of a merge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MergedInput {
+    /// Its file.
+    pub path: PathBuf,
+    /// What was copied from it.
+    pub count: MergeCount,
+    /// The shard it holds, if it is one shard's store.
+    pub shard: Option<Shard>,
+    /// Samples of its shard (or of the plan) it holds, and how many there are.
+    pub stored: (u64, u64),
+}
+
+/// What a merge did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MergeReport {
+    /// Per input, in the order given.
+    pub inputs: Vec<MergedInput>,
+    /// Shards `I/N` of an array some of whose shards were given, that none was.
+    pub missing: Vec<Shard>,
+    /// Samples of the plan in the merged store, and how many the plan has.
+    pub stored: (u64, u64),
+}
+
+impl MergeReport {
+    /// Inputs holding only part of their shard.
+    pub fn partial(&self) -> impl Iterator<Item = &MergedInput> {
+        self.inputs.iter().filter(|i| i.stored.0 < i.stored.1)
+    }
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Samples of `plan` in `store` that belong to `shard`, and how many the shard has.
+fn coverage(plan: &Plan, store: &Store, shard: Shard) -> Result<(u64, u64), StoreError> {
+    let replicas = plan.spec.samples;
+    let points = plan.points();
+    let index: HashMap<&str, u64> = points
+        .iter()
+        .map(|p| (p.key.as_str(), p.index as u64))
+        .collect();
+    let have = store
+        .completed()?
+        .iter()
+        .filter(|(key, r)| {
+            *r < replicas
+                && index
+                    .get(key.as_str())
+                    .is_some_and(|&i| shard.contains(i * replicas + r))
+        })
+        .count() as u64;
+    let want = points
+        .iter()
+        .map(|p| shard.samples_of(p.index as u64, replicas))
+        .sum();
+    Ok((have, want))
+}
+
+/// Removes a file and SQLite's companions of it (what a failed merge into a new
+/// output leaves).
+fn remove_store_files(path: &Path) {
+    for suffix in ["", "-wal", "-shm", "-journal"] {
+        let mut name = path.as_os_str().to_owned();
+        name.push(suffix);
+        let _ = std::fs::remove_file(PathBuf::from(name));
+    }
+}
+
+/// Merges `inputs` (stores of one plan) into `out`, created when missing. Refuses,
+/// writing nothing, when an input is missing, not a store, `out` itself, given twice,
+/// of another plan, or disagrees with another on a sample's results.
+pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> {
+    let mismatch = |path: &Path, problem: String| StoreError::Mismatch {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let Some(first) = inputs.first() else {
+        return Err(mismatch(out, "no stores to merge into it".into()));
+    };
+    let mut sources = Vec::with_capacity(inputs.len());
+    for (i, path) in inputs.iter().enumerate() {
+        if same_file(path, out) {
+            return Err(mismatch(path, "cannot merge a database into itself".into()));
+        }
+        if let Some(j) = inputs[..i].iter().position(|p| same_file(p, path)) {
+            return Err(mismatch(
+                path,
+                format!("given twice (as input {} and {})", j + 1, i + 1),
+            ));
+        }
+        sources.push(Store::open(path)?);
+    }
+    let canonical = sources[0].canonical()?;
+    for (path, source) in inputs.iter().zip(&sources).skip(1) {
+        if source.canonical()? != canonical {
+            return Err(mismatch(
+                path,
+                format!(
+                    "its plan differs from the plan of {}; refusing to merge (nothing was written)",
+                    first.display()
+                ),
+            ));
+        }
+    }
+    let plan = sources[0].plan()?;
+    let exists = std::fs::metadata(out).is_ok_and(|m| m.len() > 0);
+    let mut report = MergeReport {
+        inputs: Vec::new(),
+        missing: Vec::new(),
+        stored: (0, 0),
+    };
+    for (path, source) in inputs.iter().zip(&sources) {
+        let shard = shard_of(&source.runs()?);
+        report.inputs.push(MergedInput {
+            path: path.clone(),
+            count: MergeCount {
+                added: 0,
+                duplicates: 0,
+            },
+            shard,
+            stored: coverage(&plan, source, shard.unwrap_or(Shard::ALL))?,
+        });
+    }
+    let mut arrays: BTreeMap<u64, Vec<u64>> = BTreeMap::new();
+    for shard in report.inputs.iter().filter_map(|i| i.shard) {
+        arrays.entry(shard.count).or_default().push(shard.index);
+    }
+    for (count, given) in arrays {
+        report.missing.extend(
+            (1..=count)
+                .filter(|i| !given.contains(i))
+                .map(|index| Shard { index, count }),
+        );
+    }
+    let counts = if exists {
+        let mut store = Store::open(out)?;
+        if store.canonical()? != canonical {
+            return Err(mismatch(
+                out,
+                format!(
+                    "its plan differs from the plan of {}; refusing to merge (nothing was written)",
+                    first.display()
+                ),
+            ));
+        }
+        store.prepare_for_writing()?;
+        let counts = store.absorb(&sources)?;
+        report.stored = coverage(&plan, &store, Shard::ALL)?;
+        counts
+    } else {
+        // A new output is written under a temporary name and renamed into place, so
+        // a failure (or a kill) leaves no half-merged file under its name.
+        let name = out
+            .file_name()
+            .ok_or_else(|| mismatch(out, "not a file name".into()))?;
+        let partial = out.with_file_name(format!(".{}.merging", name.to_string_lossy()));
+        remove_store_files(&partial);
+        let merged = (|| {
+            let mut store = Store::for_plan(&partial, &plan, false)?;
+            let counts = store.absorb(&sources)?;
+            let stored = coverage(&plan, &store, Shard::ALL)?;
+            store.close()?;
+            Ok::<_, StoreError>((counts, stored))
+        })();
+        match merged.and_then(|done| {
+            std::fs::rename(&partial, out).map_err(|e| {
+                mismatch(
+                    out,
+                    format!("cannot rename the merged file into place: {e}"),
+                )
+            })?;
+            Ok(done)
+        }) {
+            Ok((counts, stored)) => {
+                report.stored = stored;
+                counts
+            }
+            Err(e) => {
+                remove_store_files(&partial);
+                return Err(e);
+            }
+        }
+    };
+    for (input, count) in report.inputs.iter_mut().zip(counts) {
+        input.count = count;
+    }
+    Ok(report)
+}
