@@ -4,7 +4,7 @@
 //! `porosity`, `stress` (the applied `F0`), `lifetime`, and either `temperature` (K:
 //! SI units, `k_BT = k_B T`) or `kt` (the model's units); optionally `strength` (`F_c`)
 //! and `modulus` (`E`). Without them `E = (1 − 2Φ) E_solid` and `F_c` comes from a
-//! [`StrengthLaw`].
+//! [`StrengthLaw`]. Other columns are ignored.
 
 use crate::lifetime::{Observation, Units};
 use serde::Serialize;
@@ -141,19 +141,58 @@ pub struct RawRow<'a> {
     pub values: HashMap<&'a str, f64>,
 }
 
-/// Reads and checks a lifetime CSV file.
+/// The columns a lifetime file may have; any other column is ignored.
+pub const COLUMNS: [&str; 7] = [
+    "porosity",
+    "stress",
+    "lifetime",
+    "temperature",
+    "kt",
+    "strength",
+    "modulus",
+];
+
+/// Reads and checks a lifetime CSV file. Columns other than [`COLUMNS`] (a note, a
+/// sample name) are ignored, as are empty cells past the header's last column (a
+/// trailing comma); a column named twice is refused. Line numbers count every line
+/// of the file, whatever its line endings.
 pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| DataError::at(path, None, None, format!("cannot read: {e}")))?;
+    // Lines end at '\n' (a '\r' before it is part of the ending), so that positions
+    // are the lines an editor shows, for LF and CRLF files alike.
+    let text = String::from_utf8_lossy(&bytes).replace("\r\n", "\n");
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| DataError::at(path, None, None, format!("cannot read: {e}")))?;
+        .flexible(true)
+        .from_reader(text.as_bytes());
     let header: Vec<String> = reader
         .headers()
         .map_err(|e| DataError::at(path, None, None, format!("cannot read the header: {e}")))?
         .iter()
         .map(str::to_string)
         .collect();
+    // The known columns and where they are.
+    let mut used: Vec<(usize, &str)> = Vec::new();
+    for (i, name) in header.iter().enumerate() {
+        let Some(known) = COLUMNS.iter().find(|c| **c == name.as_str()) else {
+            continue;
+        };
+        if let Some((j, _)) = used.iter().find(|(_, c)| c == known) {
+            return Err(DataError::at(
+                path,
+                None,
+                Some(known),
+                format!(
+                    "named twice in the header (columns {} and {}): keep one",
+                    j + 1,
+                    i + 1
+                ),
+            ));
+        }
+        used.push((i, known));
+    }
     let mut rows = Vec::new();
     for (i, record) in reader.records().enumerate() {
         let record = record.map_err(|e| {
@@ -161,10 +200,39 @@ pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
             DataError::at(path, Some((i + 1, line)), None, e.to_string())
         })?;
         let at = Some((i + 1, record.position().map_or(0, |p| p.line())));
+        if record.len() < header.len() {
+            return Err(DataError::at(
+                path,
+                at,
+                None,
+                format!(
+                    "{} cells, but the header names {} columns",
+                    record.len(),
+                    header.len()
+                ),
+            ));
+        }
+        if let Some(extra) = record.iter().skip(header.len()).find(|c| !c.is_empty()) {
+            return Err(DataError::at(
+                path,
+                at,
+                None,
+                format!(
+                    "'{extra}' lies past the header's {} columns: name its column in the header",
+                    header.len()
+                ),
+            ));
+        }
         let mut values = HashMap::new();
-        for (name, cell) in header.iter().zip(record.iter()) {
+        for &(c, name) in &used {
+            let cell = &record[c];
             let v: f64 = cell.parse().map_err(|_| {
-                DataError::at(path, at, Some(name), format!("'{cell}' is not a number"))
+                let problem = if cell.is_empty() {
+                    "empty cell: every row needs a value here".to_string()
+                } else {
+                    format!("'{cell}' is not a number")
+                };
+                DataError::at(path, at, Some(name), problem)
             })?;
             if !v.is_finite() {
                 return Err(DataError::at(
@@ -174,7 +242,7 @@ pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
                     format!("{cell} is not a finite number"),
                 ));
             }
-            values.insert(name.as_str(), v);
+            values.insert(name, v);
         }
         rows.push(RawRow {
             row: i + 1,
@@ -182,7 +250,7 @@ pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
             values,
         });
     }
-    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    let names: Vec<&str> = used.iter().map(|&(_, c)| c).collect();
     observations(path, &names, &rows, defaults)
 }
 
@@ -271,8 +339,15 @@ pub fn observations(
         )?;
         let stress = get("stress").unwrap_or(f64::NAN);
         need("stress", stress > 0.0, "the applied stress must be > 0")?;
-        let lifetime = get("lifetime").unwrap_or(f64::NAN);
-        need("lifetime", lifetime > 0.0, "lifetimes must be > 0")?;
+        // A lifetime, or (from a sweep database) its logarithm where τ overflowed.
+        let (lifetime, log_lifetime) = match (get("lifetime"), get("log_lifetime")) {
+            (Some(t), _) => {
+                need("lifetime", t > 0.0, "lifetimes must be > 0")?;
+                (t, t.ln())
+            }
+            (None, Some(l)) => (l.exp(), l),
+            (None, None) => (f64::NAN, f64::NAN),
+        };
         let kt = match units {
             Units::Si => {
                 let t = get("temperature").unwrap_or(f64::NAN);
@@ -318,6 +393,7 @@ pub fn observations(
             stress,
             kt,
             lifetime,
+            log_lifetime,
             strength,
             modulus,
         });
@@ -335,8 +411,11 @@ pub fn observations(
 mod tests {
     use super::*;
 
+    /// Writes `text` to a file of its own (tests run in parallel) and reads it.
     fn read(name: &str, text: &str, defaults: Defaults) -> Result<Dataset, DataError> {
-        let dir = std::env::temp_dir().join(format!("thermofrac-data-{}", std::process::id()));
+        static FILES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = FILES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("thermofrac-data-{}-{n}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
@@ -394,6 +473,56 @@ mod tests {
         let e = problem(&GOOD.replace("2.8e7", "9e7"), with_law());
         assert!(
             e.contains("row 1 (line 3), column `porosity`: the strength"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn other_columns_and_a_trailing_comma_are_ignored() {
+        let plain = read("plain.csv", GOOD, with_law()).unwrap();
+        let noted = GOOD
+            .replace("lifetime\n", "lifetime,note\n")
+            .replace(",120\n", ",120,cracked early\n")
+            .replace(",3000\n", ",3000,\n");
+        assert_eq!(read("noted.csv", &noted, with_law()).unwrap(), plain);
+        let trailing = GOOD.replace(",120\n", ",120,\n");
+        assert_eq!(read("trailing.csv", &trailing, with_law()).unwrap(), plain);
+        // A value past the header's columns has no name: refused.
+        let e = problem(&GOOD.replace(",120\n", ",120,7\n"), with_law());
+        assert!(
+            e.contains("row 1 (line 3): '7' lies past the header's 4 columns"),
+            "{e}"
+        );
+        let e = problem(&GOOD.replace(",120\n", "\n"), with_law());
+        assert!(
+            e.contains("row 1 (line 3): 3 cells, but the header names 4"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_column_named_twice_is_refused() {
+        let e = problem(
+            &GOOD
+                .replace("lifetime\n", "lifetime,stress\n")
+                .replace(",120\n", ",120,1\n")
+                .replace(",3000\n", ",3000,1\n"),
+            with_law(),
+        );
+        assert!(
+            e.contains("column `stress`: named twice in the header (columns 2 and 5)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn crlf_files_report_the_lines_an_editor_shows() {
+        let crlf = GOOD.replace('\n', "\r\n").replace(",3000", ",-3");
+        let e = problem(&crlf, with_law());
+        assert!(e.contains("row 2 (line 4), column `lifetime`"), "{e}");
+        let e = problem(&crlf.replace(",120", ","), with_law());
+        assert!(
+            e.contains("row 1 (line 3), column `lifetime`: empty cell"),
             "{e}"
         );
     }

@@ -34,8 +34,10 @@ pub struct Observation {
     pub stress: f64,
     /// `k_BT`.
     pub kt: f64,
-    /// Lifetime `τ`.
+    /// Lifetime `τ` (may be `+∞` where only its logarithm fits in an `f64`).
     pub lifetime: f64,
+    /// `ln τ`, what the laws are fitted to.
+    pub log_lifetime: f64,
     /// Strength `F_c`.
     pub strength: f64,
     /// Young modulus `E`.
@@ -259,7 +261,7 @@ fn fit_activated(
     units: Units,
 ) -> Result<(ModelFit, Vec<Activation>), LsqError> {
     let phis = porosities(obs);
-    let y: Vec<f64> = obs.iter().map(|o| o.lifetime.ln()).collect();
+    let y: Vec<f64> = obs.iter().map(|o| o.log_lifetime).collect();
     let u = unit_names(units);
     if phis.len() < 2 {
         let x = line_design(obs.iter(), Observation::x);
@@ -333,7 +335,7 @@ fn fit_activated(
 
 /// Pomeau's eq. (2).
 fn fit_pomeau(obs: &[Observation], units: Units) -> Result<(ModelFit, PomeauEnergy), LsqError> {
-    let y: Vec<f64> = obs.iter().map(|o| o.lifetime.ln()).collect();
+    let y: Vec<f64> = obs.iter().map(|o| o.log_lifetime).collect();
     let x = line_design(obs.iter(), Observation::z);
     let fit = constrained_least_squares(&x, &y, &[Constraint::lower_bound(2, 1, 0.0)])?;
     let cube = fit.estimate[1];
@@ -389,7 +391,7 @@ fn slopes(obs: &[Observation]) -> Vec<PorositySlope> {
         .filter_map(|phi| {
             let at: Vec<&Observation> = obs.iter().filter(|o| o.porosity == phi).collect();
             let x = line_design(at.iter().copied(), Observation::x);
-            let y: Vec<f64> = at.iter().map(|o| o.lifetime.ln()).collect();
+            let y: Vec<f64> = at.iter().map(|o| o.log_lifetime).collect();
             let fit = constrained_least_squares(&x, &y, &[]).ok()?;
             Some(PorositySlope {
                 porosity: phi,
@@ -442,10 +444,12 @@ mod tests {
                     stress: 0.2 + 0.05 * i as f64,
                     kt: 0.01,
                     lifetime: 1.0,
+                    log_lifetime: 0.0,
                     strength: 0.8 * (-2.0 * phi).exp(),
                     modulus: 1.0 - 2.0 * phi,
                 };
-                o.lifetime = (law(&o) + noise.sample(&mut rng)).exp();
+                o.log_lifetime = law(&o) + noise.sample(&mut rng);
+                o.lifetime = o.log_lifetime.exp();
                 obs.push(o);
             }
         }

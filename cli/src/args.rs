@@ -156,7 +156,7 @@ pub struct Common {
     #[arg(long, value_name = "LY", value_parser = side, requires = "width")]
     pub height: Option<usize>,
     /// Porosity Φ: fraction of springs absent before loading, in [0, 1).
-    #[arg(long, value_name = "PHI", default_value_t = 0.0, value_parser = |s: &str| POROSITY.parse(s))]
+    #[arg(long, value_name = "PHI", default_value_t = 0.0, allow_hyphen_values = true, value_parser = |s: &str| POROSITY.parse(s))]
     pub porosity: f64,
     /// Lateral boundary condition.
     #[arg(long, value_parser = named::<LateralBoundary>(), default_value_t = LateralBoundary::Periodic)]
@@ -203,7 +203,7 @@ pub struct FitArgs {
     #[arg(long, value_name = "FILE")]
     pub db: Option<PathBuf>,
     /// E_solid for E = (1 − 2Φ) E_solid when there is no modulus column (model units: 1).
-    #[arg(long, value_name = "E", value_parser = |s: &str| POSITIVE.parse(s))]
+    #[arg(long, value_name = "E", allow_hyphen_values = true, value_parser = |s: &str| POSITIVE.parse(s))]
     pub solid_modulus: Option<f64>,
     /// F_c(Φ) when there is no strength column: log:A,B (A + B ln Φ) or exp:F0,NU (F0 e^(−NU Φ)).
     #[arg(long, value_name = "LAW")]
@@ -244,10 +244,10 @@ pub struct LifetimeArgs {
     #[command(flatten)]
     pub common: Common,
     /// Per-column force F0 (> 0).
-    #[arg(long, value_name = "F0", value_parser = |s: &str| POSITIVE.parse(s))]
+    #[arg(long, value_name = "F0", allow_hyphen_values = true, value_parser = |s: &str| POSITIVE.parse(s))]
     pub force: f64,
     /// Temperature k_BT, the variance of the force noise (≥ 0).
-    #[arg(long, value_name = "KT", value_parser = |s: &str| TEMPERATURE.parse(s))]
+    #[arg(long, value_name = "KT", allow_hyphen_values = true, value_parser = |s: &str| TEMPERATURE.parse(s))]
     pub kt: f64,
     /// Dynamics: `event` (exact event-driven sampling) or `stepped` (one Gaussian per
     /// intact spring per step).
@@ -265,12 +265,21 @@ pub struct LifetimeArgs {
     pub with_strength: bool,
 }
 
+/// A lattice side: a whole number in the allowed range, with a message that says which
+/// way a refused one is out of it.
 fn side(s: &str) -> Result<usize, String> {
-    let v: usize = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("'{s}' is not a whole number"))?;
-    parameters::check_side(v, 1)
+    let text = s.trim();
+    match text.parse::<usize>() {
+        Ok(v) => parameters::check_side(v, 1),
+        Err(_) if text.parse::<i128>().is_ok_and(|v| v < 0) || text.starts_with('-') => Err(
+            format!("'{s}' is not allowed: a side is a positive whole number"),
+        ),
+        Err(_) if !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit()) => Err(format!(
+            "'{s}' is not allowed: it must be at most {}",
+            thermofrac_model::geometry::MAX_SIDE
+        )),
+        Err(_) => Err(format!("'{s}' is not a whole number")),
+    }
 }
 
 impl Common {

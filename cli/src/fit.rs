@@ -11,6 +11,7 @@ use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::data::{Dataset, Defaults, read_csv};
 use thermofrac_analysis::lifetime::{LifetimeFits, ModelFit, Units, fit_lifetimes, porosities};
 use thermofrac_analysis::numbers::NumberStyle;
+use thermofrac_analysis::numbers::count;
 use thermofrac_sweep::export::{LifetimeDataError, lifetime_dataset};
 
 /// How the fit summary writes numbers.
@@ -129,13 +130,24 @@ pub fn execute(args: FitArgs) -> Result<(), Failure> {
             path.clone(),
             read_csv(path, defaults).map_err(|e| bad_input(e.to_string()))?,
         ),
-        (None, Some(db)) => (
-            db.clone(),
-            lifetime_dataset(db, defaults).map_err(|e| match e {
+        (None, Some(db)) => {
+            let lifetimes = lifetime_dataset(db, defaults).map_err(|e| match e {
                 LifetimeDataError::Store(e) => Failure::from(e),
                 other => bad_input(other.to_string()),
-            })?,
-        ),
+            })?;
+            let left_out = lifetimes.left_out();
+            if !left_out.is_empty() {
+                eprintln!(
+                    "{}: fitting {}; left out: {left_out}",
+                    db.display(),
+                    count(
+                        lifetimes.dataset.observations.len() as u64,
+                        "ruptured sample"
+                    )
+                );
+            }
+            (db.clone(), lifetimes.dataset)
+        }
         _ => return Err(bad_input("give a CSV file or --db, not both".into())),
     };
     let fits = fit_lifetimes(&data.observations, data.units)

@@ -146,6 +146,38 @@ target = [0.5, 1.0, 1.5, 2.0]
     assert_eq!(gamma["name"], "gamma");
     assert!(gamma["value"].as_f64().unwrap() > 0.0 && gamma["at_bound"] == false);
     assert!(dir.join("plan-fit/lifetime-fit.svg").is_file());
+
+    // A lifetime too long for an f64 is fitted on its logarithm; censored samples are
+    // left out and counted; an unfit sample is named by point and replica.
+    let conn = rusqlite::Connection::open(&db).unwrap();
+    conn.execute_batch(
+        "UPDATE samples SET lifetime = NULL, log_lifetime = 800.0 WHERE rowid = 1;
+         UPDATE samples SET lifetime = NULL, log_lifetime = NULL, censored = 1,
+             censored_after = 1000.0 WHERE rowid IN (2, 3);",
+    )
+    .unwrap();
+    let out = thermofrac(&["fit", "--db", db.to_str().unwrap(), "--format", "json"]);
+    assert!(out.status.success());
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let observations = doc["observations"].as_array().unwrap();
+    assert_eq!(observations.len(), 94);
+    assert!(observations.iter().any(|o| o["log_lifetime"] == 800.0));
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains("fitting 94 ruptured samples; left out: 2 samples censored"),
+        "{said}"
+    );
+    conn.execute_batch("UPDATE samples SET force = -1.0 WHERE rowid = 4")
+        .unwrap();
+    let out = thermofrac(&["fit", "--db", db.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains("replica")
+            && said.contains("of point `seed=9;")
+            && said.contains(", force: -1 is not allowed"),
+        "{said}"
+    );
 }
 
 #[test]

@@ -1,49 +1,13 @@
 //! End-to-end tests of `thermofrac sweep`: kill and resume, shards and merge through
 //! the generated Slurm script, and refusal of bad plans and foreign files.
 
-use rusqlite::types::Value;
-use rusqlite::{Connection, OpenFlags};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{BIN, ok, refused, s, thermofrac, workdir};
-
-/// Columns that hold timings, which differ between runs of the same sample.
-const TIMING: [&str; 3] = ["factor_seconds", "solve_seconds", "wall_seconds"];
-
-/// Runs `plan` into `db` on `threads` threads.
-fn run_plan(plan: &Path, db: &Path, threads: &str) -> String {
-    ok(&["sweep", "run", s(plan), "--db", s(db), "--threads", threads])
-}
-
-/// The samples of a store without timing columns, sorted by key: what must be equal
-/// between two runs of one plan.
-fn results(db: &Path) -> Vec<Vec<Value>> {
-    let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY).unwrap();
-    let mut stmt = conn
-        .prepare("SELECT * FROM samples ORDER BY point_key, replica")
-        .unwrap();
-    let keep: Vec<usize> = stmt
-        .column_names()
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| !TIMING.contains(c))
-        .map(|(i, _)| i)
-        .collect();
-    stmt.query_map([], |r| keep.iter().map(|&i| r.get::<_, Value>(i)).collect())
-        .unwrap()
-        .collect::<Result<_, _>>()
-        .unwrap()
-}
-
-fn count(db: &Path) -> i64 {
-    let conn = Connection::open_with_flags(db, OpenFlags::SQLITE_OPEN_READ_ONLY).unwrap();
-    conn.query_row("SELECT count(*) FROM samples", [], |r| r.get(0))
-        .unwrap_or(0)
-}
+use common::{BIN, LIFETIME_PLAN, count, ok, refused, results, run_plan, s, thermofrac, workdir};
 
 /// Strength samples: each takes milliseconds, so a run of this plan lasts seconds.
 const STRENGTH_PLAN: &str = r#"
@@ -114,9 +78,6 @@ fn a_killed_sweep_resumes_to_the_uninterrupted_result() {
     let status = ok(&["sweep", "status", s(&db)]);
     assert!(status.contains("300/300 (100.0%) — complete"), "{status}");
 }
-
-/// A lifetime plan with a target load (so calibration runs too): 16 points × 7.
-const LIFETIME_PLAN: &str = include_str!("../../sweep/tests/fixtures/tiny-lifetimes.toml");
 
 #[test]
 fn slurm_shards_merge_to_the_unsharded_run() {

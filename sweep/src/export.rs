@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use thermofrac_analysis::data::{DataError, Dataset, Defaults, RawRow, observations};
+use thermofrac_analysis::data::{Dataset, Defaults, RawRow, observations};
 use thermofrac_analysis::numbers::count;
 use thermofrac_analysis::stats::Summary;
 
@@ -218,12 +218,15 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
     Ok(out)
 }
 
-/// Columns of a sweep's samples that feed the fit, under the names the fit reads.
-const SWEEP_COLUMNS: [(&str, &str); 4] = [
+/// Columns of a sweep's samples that feed the fit, under the names the fit reads
+/// (`critical_force` and `modulus` fall back on the calibration's `reference_*`).
+const SWEEP_COLUMNS: [(&str, &str); 6] = [
     ("porosity", "porosity"),
     ("force", "stress"),
     ("kt", "kt"),
-    ("lifetime", "lifetime"),
+    ("log_lifetime", "log_lifetime"),
+    ("critical_force", "strength"),
+    ("modulus", "modulus"),
 ];
 
 /// Why a store's lifetimes cannot be fitted.
@@ -233,16 +236,72 @@ pub enum LifetimeDataError {
     #[error(transparent)]
     Store(#[from] StoreError),
     /// It holds no ruptured lifetime sample.
-    #[error("{0}: no ruptured lifetime samples to fit")]
-    Empty(PathBuf),
-    /// Its lifetimes are not fit to fit.
-    #[error(transparent)]
-    Data(#[from] DataError),
+    #[error("{0}: no ruptured lifetime samples to fit ({1})")]
+    Empty(PathBuf, String),
+    /// A sample is not fit to fit.
+    #[error("{db}: replica {replica} of point `{point}`, {column}: {problem}")]
+    Sample {
+        /// The store.
+        db: PathBuf,
+        /// The sample's point key.
+        point: String,
+        /// Its replica.
+        replica: i64,
+        /// The store's column at fault (or what is missing).
+        column: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The store as a whole is not fit to fit (a column missing everywhere).
+    #[error("{db}: {problem}")]
+    Unfit {
+        /// The store.
+        db: PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
 }
 
-/// The lifetimes of a sweep database, for `thermofrac fit --db`: its ruptured lifetime
-/// samples, each with its own `F_c` and `E` when measured, else those that set its load.
-pub fn lifetime_dataset(db: &Path, defaults: Defaults) -> Result<Dataset, LifetimeDataError> {
+/// The lifetimes of a sweep database that a fit takes, and those it leaves out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepLifetimes {
+    /// The ruptured samples, each with its own `F_c` and `E` when measured, else those
+    /// of the calibration that set its load; `ln τ` is fitted, so a lifetime too long
+    /// for an `f64` counts with its logarithm.
+    pub dataset: Dataset,
+    /// Lifetime samples left out as censored (no rupture within the step cap, or a
+    /// stable network).
+    pub censored: u64,
+    /// Lifetime samples left out as broken at start (their lifetime is 0).
+    pub broken_at_start: u64,
+}
+
+impl SweepLifetimes {
+    /// What was left out, in words (empty when nothing was).
+    pub fn left_out(&self) -> String {
+        left_out(self.censored, self.broken_at_start)
+    }
+}
+
+fn left_out(censored: u64, broken_at_start: u64) -> String {
+    let mut parts = Vec::new();
+    if censored > 0 {
+        parts.push(format!("{} censored", count(censored, "sample")));
+    }
+    if broken_at_start > 0 {
+        parts.push(format!(
+            "{} broken at start",
+            count(broken_at_start, "sample")
+        ));
+    }
+    parts.join(", ")
+}
+
+/// The lifetimes of a sweep database, for `thermofrac fit --db`.
+pub fn lifetime_dataset(
+    db: &Path,
+    defaults: Defaults,
+) -> Result<SweepLifetimes, LifetimeDataError> {
     let store = Store::open(db)?;
     let table = store.samples()?;
     let at = |name: &str| table.columns.iter().position(|c| c == name);
@@ -251,37 +310,50 @@ pub fn lifetime_dataset(db: &Path, defaults: Defaults) -> Result<Dataset, Lifeti
         Some(Value::Integer(v)) => Some(*v as f64),
         _ => None,
     };
+    let text = |row: &[Value], name: &str| match at(name).map(|i| &row[i]) {
+        Some(Value::Text(t)) => t.clone(),
+        _ => String::new(),
+    };
     let mut rows = Vec::new();
-    for (i, row) in table.rows.iter().enumerate() {
-        if !matches!(at("observable").map(|c| &row[c]), Some(Value::Text(t)) if t == "lifetime") {
+    let mut samples = Vec::new();
+    let (mut censored, mut broken_at_start) = (0, 0);
+    for row in &table.rows {
+        if text(row, "observable") != "lifetime" {
             continue;
         }
-        let Some(lifetime) = number(row, "lifetime") else {
-            continue; // censored
-        };
+        if number(row, "censored").is_some_and(|c| c != 0.0) {
+            censored += 1;
+            continue;
+        }
+        if number(row, "broken_at_start").is_some_and(|b| b != 0.0) {
+            broken_at_start += 1;
+            continue;
+        }
         let mut values = HashMap::new();
         for (column, name) in SWEEP_COLUMNS {
-            if let Some(v) = number(row, column) {
+            let reference = format!("reference_{column}");
+            if let Some(v) = number(row, column).or_else(|| number(row, &reference)) {
                 values.insert(name, v);
             }
         }
-        values.insert("lifetime", lifetime);
-        let strength = number(row, "critical_force").or(number(row, "reference_critical_force"));
-        let modulus = number(row, "modulus").or(number(row, "reference_modulus"));
-        if let Some(f) = strength {
-            values.insert("strength", f);
-        }
-        if let Some(e) = modulus {
-            values.insert("modulus", e);
-        }
+        samples.push((
+            text(row, "point_key"),
+            number(row, "replica").unwrap_or(0.0) as i64,
+        ));
         rows.push(RawRow {
-            row: i + 1,
+            row: rows.len() + 1,
             line: 0,
             values,
         });
     }
     if rows.is_empty() {
-        return Err(LifetimeDataError::Empty(db.to_path_buf()));
+        let left = left_out(censored, broken_at_start);
+        let why = if left.is_empty() {
+            "none stored".to_string()
+        } else {
+            format!("left out: {left}")
+        };
+        return Err(LifetimeDataError::Empty(db.to_path_buf(), why));
     }
     let has = |c: &str| rows.iter().all(|r| r.values.contains_key(c));
     let mut columns = vec!["porosity", "stress", "kt", "lifetime"];
@@ -291,7 +363,37 @@ pub fn lifetime_dataset(db: &Path, defaults: Defaults) -> Result<Dataset, Lifeti
     if has("modulus") {
         columns.push("modulus");
     }
-    Ok(observations(db, &columns, &rows, defaults)?)
+    // The fit's words for a row and its columns, put back into the store's.
+    let dataset = observations(db, &columns, &rows, defaults).map_err(|e| {
+        let column = e.column.as_deref().map_or_else(String::new, |c| {
+            SWEEP_COLUMNS
+                .iter()
+                .find(|(_, name)| *name == c || (c == "lifetime" && *name == "log_lifetime"))
+                .map_or(c, |(column, _)| column)
+                .to_string()
+        });
+        match e.row {
+            Some((row, _)) => {
+                let (point, replica) = samples[row - 1].clone();
+                LifetimeDataError::Sample {
+                    db: db.to_path_buf(),
+                    point,
+                    replica,
+                    column,
+                    problem: e.problem,
+                }
+            }
+            None => LifetimeDataError::Unfit {
+                db: db.to_path_buf(),
+                problem: format!("{column}: {}", e.problem),
+            },
+        }
+    })?;
+    Ok(SweepLifetimes {
+        dataset,
+        censored,
+        broken_at_start,
+    })
 }
 
 #[cfg(test)]

@@ -361,6 +361,7 @@ fn simulated_laws(
                     stress: p.critical_force - (2.0 * p.modulus * kt * p.target).sqrt(),
                     kt,
                     lifetime: p.tau.mean,
+                    log_lifetime: p.tau.mean.ln(),
                     strength: p.critical_force,
                     modulus: p.modulus,
                 })
