@@ -12,15 +12,16 @@ dir="${SLURM_LOCAL:-/tmp/thermofrac-slurm}"
 conf="$dir/slurm.conf"
 
 stop() {
-    for pid in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munged.pid"; do
-        if [[ -s "$pid" ]]; then
-            kill "$(cat "$pid")" 2>/dev/null || true
-            for _ in $(seq 50); do
-                kill -0 "$(cat "$pid")" 2>/dev/null || break
-                sleep 0.1
-            done
-            rm -f "$pid"
-        fi
+    for file in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munge/munged.pid"; do
+        local pid
+        pid=$(cat "$file" 2>/dev/null) || continue
+        [[ -n "$pid" ]] || continue
+        kill "$pid" 2>/dev/null || true
+        for _ in $(seq 50); do
+            kill -0 "$pid" 2>/dev/null || break
+            sleep 0.1
+        done
+        rm -f "$file"
     done
 }
 
@@ -39,9 +40,9 @@ start() {
     fi
     chown munge:munge /etc/munge/munge.key
     chmod 400 /etc/munge/munge.key
-    mkdir -p /run/munge /var/lib/munge /var/log/munge
-    chown munge:munge /run/munge /var/lib/munge /var/log/munge
-    runuser -u munge -- munged --pid-file="$dir/munged.pid" --force
+    mkdir -p /run/munge /var/lib/munge /var/log/munge "$dir/munge"
+    chown munge:munge /run/munge /var/lib/munge /var/log/munge "$dir/munge"
+    runuser -u munge -- munged --pid-file="$dir/munge/munged.pid" --force
     node=$(slurmd -C | head -n 1)
     host=$(hostname -s)
     cat >"$conf" <<CONF
