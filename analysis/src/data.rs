@@ -352,6 +352,11 @@ pub fn observations(
             Units::Si => {
                 let t = get("temperature").unwrap_or(f64::NAN);
                 need("temperature", t > 0.0, "temperatures (K) must be > 0")?;
+                need(
+                    "temperature",
+                    BOLTZMANN * t > 0.0,
+                    "k_BT = k_B T underflows to 0: temperatures are in kelvin",
+                )?;
                 BOLTZMANN * t
             }
             Units::Model => {
@@ -361,7 +366,15 @@ pub fn observations(
             }
         };
         let modulus = match solid {
-            Some(e) => (1.0 - 2.0 * porosity) * e,
+            Some(e) => {
+                let modulus = (1.0 - 2.0 * porosity) * e;
+                need(
+                    "porosity",
+                    modulus > 0.0 && modulus.is_finite(),
+                    "E = (1 − 2Φ) E_solid must be a positive finite number",
+                )?;
+                modulus
+            }
             None => {
                 let e = get("modulus").unwrap_or(f64::NAN);
                 need("modulus", e > 0.0, "the modulus must be > 0")?;

@@ -34,6 +34,14 @@ fn bad_inputs_exit_2_with_a_message_naming_the_flag() {
         (vec!["--force", "0"], "--force"),
         (vec!["--force", "-1"], "--force"),
         (vec!["--force", "NaN"], "--force"),
+        // Values clap would take for flags, and sizes out of range either way.
+        (vec!["--porosity", "-inf"], "--porosity"),
+        (vec!["--force", "-inf"], "--force"),
+        (vec!["--kt", "-inf"], "--kt"),
+        (vec!["--size", "-5"], "positive whole number"),
+        (vec!["--size", "99999999999999999999999"], "at most 8192"),
+        (vec!["--size", "8193"], "--size"),
+        (vec!["--size", "ten"], "not a whole number"),
     ];
     for (extra, flag) in cases {
         let mut args: Vec<&str> = base.to_vec();

@@ -1,6 +1,7 @@
 //! End-to-end tests of `thermofrac sweep`: kill and resume, shards and merge through
 //! the generated Slurm script, and refusal of bad plans and foreign files.
 
+use rusqlite::Connection;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -233,4 +234,127 @@ fn foreign_files_and_changed_plans_are_refused_untouched() {
         status.contains("also stored: 56 samples of points no longer in the plan"),
         "{status}"
     );
+}
+
+/// Plans that must be refused (exit 2) before a store exists, with what the message says.
+#[test]
+fn hostile_plans_are_refused_before_a_store_exists() {
+    let dir = workdir("sweep-hostile");
+    let strength =
+        "observable = \"strength\"\nsamples = 2\nseed = 1\n[grid]\nsize = [8]\nporosity = [0.1]\n";
+    let cases: Vec<(&str, String, &str)> = vec![
+        (
+            "huge-samples",
+            strength.replace("samples = 2", "samples = 9223372036854775807"),
+            "more than the 10000000 samples a plan may hold",
+        ),
+        (
+            "repeated-size",
+            strength.replace("size = [8]", "size = [8, 8]"),
+            "grid.size[1]: repeats grid.size[0]",
+        ),
+        (
+            "dense-lu-too-large",
+            strength.replace("size = [8]", "size = [8, 64]") + "backend = [\"dense-lu\"]\n",
+            "grid.backend: at size 64: backend dense-lu refuses 4097 unknowns",
+        ),
+        (
+            "calibration-with-force",
+            LIFETIME_PLAN.replace("target = [0.5, 1.5]", "force = [0.2]"),
+            "load.calibration_samples: only a relative or target load has it",
+        ),
+    ];
+    for (name, text, expected) in cases {
+        let plan = dir.join(format!("{name}.toml"));
+        std::fs::write(&plan, text).unwrap();
+        let err = refused(&["sweep", "run", s(&plan)]);
+        assert!(
+            err.contains(expected),
+            "{name}: expected `{expected}` in {err}"
+        );
+        assert!(
+            !dir.join(format!("{name}.sqlite")).exists(),
+            "{name}: a store was created"
+        );
+        // The job script is refused for the same plan, and no script is written.
+        let script = dir.join(format!("{name}.sbatch"));
+        let err = refused(&[
+            "sweep",
+            "slurm",
+            s(&plan),
+            "--array",
+            "2",
+            "--out",
+            s(&script),
+        ]);
+        assert!(err.contains(expected), "{name}: {err}");
+        assert!(!script.exists());
+    }
+    // A --db in a directory that does not exist.
+    let plan = dir.join("fine.toml");
+    std::fs::write(&plan, strength).unwrap();
+    let missing = dir.join("no-such-dir/x.sqlite");
+    let err = refused(&["sweep", "run", s(&plan), "--db", s(&missing)]);
+    assert!(
+        err.contains("no such directory to hold the database"),
+        "{err}"
+    );
+    // Job-script values that sbatch would not read, or that would inject shell lines.
+    for (flag, value, expected) in [
+        ("--time", "bogus", "is not a wall time"),
+        ("--time", "01:00:00\nrm -rf ~", "is not a wall time"),
+        ("--partition", "gpu\necho owned", "is not a partition name"),
+    ] {
+        let script = dir.join("bad.sbatch");
+        let err = refused(&[
+            "sweep",
+            "slurm",
+            s(&plan),
+            "--array",
+            "2",
+            flag,
+            value,
+            "--out",
+            s(&script),
+        ]);
+        assert!(err.contains(expected), "{flag} {value:?}: {err}");
+        assert!(!script.exists());
+    }
+    let out = thermofrac(&["sweep", "slurm", s(&plan), "--array", "5"]);
+    assert!(out.status.success());
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains("warning: 5 array tasks for 2 samples: 3 tasks will have nothing to run"),
+        "{said}"
+    );
+}
+
+/// An extreme load ends (every spring breaks at once), and the status of a store whose
+/// stored plan has an enormous replica count answers at once.
+#[test]
+fn extreme_plans_end_and_their_status_answers() {
+    let dir = workdir("sweep-extreme");
+    let plan = dir.join("extreme.toml");
+    let text = LIFETIME_PLAN
+        .replace("target = [0.5, 1.5]", "force = [1e200]")
+        .replace("calibration_samples = 6\n", "");
+    std::fs::write(&plan, text).unwrap();
+    let db = dir.join("extreme.sqlite");
+    let said = run_plan(&plan, &db, "2");
+    assert!(said.contains("56 of 56 samples stored"), "{said}");
+    // A plan stored by an older thermofrac, before plans were bounded.
+    let conn = Connection::open(&db).unwrap();
+    conn.execute(
+        "UPDATE plan SET source = replace(source, 'samples = 7', 'samples = 9223372036854775807')",
+        [],
+    )
+    .unwrap();
+    let start = Instant::now();
+    let status = ok(&["sweep", "status", s(&db)]);
+    assert!(
+        start.elapsed() < Duration::from_secs(20),
+        "status took {:?}",
+        start.elapsed()
+    );
+    assert!(status.contains("stored: 56/"), "{status}");
 }

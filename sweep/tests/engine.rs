@@ -297,3 +297,27 @@ fn a_refused_merge_writes_nothing() {
     let e = merge(&out, &[shards[0].clone(), shards[0].clone()]).unwrap_err();
     assert!(e.to_string().contains("given twice"), "{e}");
 }
+
+#[test]
+fn concurrent_runs_on_one_new_store_wait_for_each_other() {
+    let dir = workdir("concurrent");
+    let plan = plan(LIFETIME_PLAN);
+    let whole = dir.join("whole.sqlite");
+    run(&plan, &whole, &options(2, Shard::ALL)).unwrap();
+    // Four runs started together on a file that does not exist yet: one creates the
+    // store, the others wait for it; each ends with every sample stored, once.
+    for round in 0..3 {
+        let db = dir.join(format!("shared-{round}.sqlite"));
+        let outcomes: Vec<_> = std::thread::scope(|scope| {
+            let runs: Vec<_> = (0..4)
+                .map(|_| scope.spawn(|| run(&plan, &db, &options(1, Shard::ALL))))
+                .collect();
+            runs.into_iter().map(|r| r.join().unwrap()).collect()
+        });
+        for outcome in outcomes {
+            let outcome = outcome.unwrap_or_else(|e| panic!("round {round}: {e}"));
+            assert_eq!(outcome.stored, 112, "the last line counts what is stored");
+        }
+        assert_eq!(results(&db), results(&whole));
+    }
+}
