@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use thermofrac_model::parameters::{self, POROSITY, POSITIVE, TEMPERATURE};
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, LateralBoundary, Named, PoreSites, PorosityEnsemble,
+    BreakingCriterion, Dynamics, LateralBoundary, Named, PoreSites, PorosityEnsemble, ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::Shard;
@@ -187,6 +187,12 @@ pub struct Common {
     /// included) or `interior` (springs between two free nodes only).
     #[arg(long, value_parser = named::<PoreSites>(), default_value_t = PoreSites::All)]
     pub pore_sites: PoreSites,
+    /// Breaking thresholds: `homogeneous` (f_c = 1), or drawn per spring and sample
+    /// from `uniform:D` (on [1−D, 1+D]), `gaussian:S` (mean 1, sd S, > 0) or
+    /// `weibull:K` (shape K, scale 1).
+    #[arg(long, value_name = "LAW", default_value_t = ThresholdLaw::Homogeneous,
+          value_parser = |s: &str| s.parse::<ThresholdLaw>())]
+    pub thresholds: ThresholdLaw,
     /// The same as `--ensemble fixed` (the older spelling).
     #[arg(long, conflicts_with = "ensemble")]
     pub fixed_network: bool,

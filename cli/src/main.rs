@@ -81,6 +81,7 @@ fn invalid(common: &Common, e: ParameterError) -> Failure {
         Field::Force => "--force",
         Field::Temperature => "--kt",
         Field::MaxSteps => "--max-steps",
+        Field::Thresholds => "--thresholds",
     };
     let context = match e.field {
         Field::Width | Field::Height => format!(" ({} lateral boundary)", common.lateral),
@@ -104,6 +105,7 @@ fn simulate(
         porosity: common.porosity,
         ensemble: ensemble_kind,
         pore_sites: common.pore_sites,
+        thresholds: common.thresholds,
     };
     let batch = Batch {
         scenario,
@@ -144,6 +146,7 @@ fn simulate(
         "absent_springs": thermofrac_model::porosity::absent_count(lattice.spring_count(), common.porosity).unwrap_or(0),
         "ensemble": ensemble_kind,
         "pore_sites": common.pore_sites,
+        "thresholds": common.thresholds,
         "samples": records.len(),
         "seed": common.seed,
         "sample_seed": common.sample_seed,

@@ -385,3 +385,95 @@ fn stepped_dynamics_is_censored_at_the_cap() {
     assert_eq!(s["censored_after"], 50.0);
     assert_eq!(doc["summary"]["censored"], 1);
 }
+
+#[test]
+fn threshold_disorder_is_an_option_of_every_command() {
+    let strength = |extra: &[&str]| {
+        let mut args = vec![
+            "strength",
+            "--size",
+            "12",
+            "--porosity",
+            "0.05",
+            "--samples",
+            "6",
+        ];
+        args.extend(extra);
+        json(&args)
+    };
+    let values = |doc: &Value, q: &str| -> Vec<f64> {
+        doc["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s[q].as_f64().unwrap())
+            .collect()
+    };
+    // The default is the paper's medium, bit for bit.
+    let plain = strength(&[]);
+    let homogeneous = strength(&["--thresholds", "homogeneous"]);
+    assert_eq!(plain["parameters"]["thresholds"], "homogeneous");
+    assert_eq!(
+        values(&plain, "critical_force"),
+        values(&homogeneous, "critical_force")
+    );
+    // Disorder changes every sample's F_c but not its modulus (thresholds do not enter
+    // the elastic problem), and a sample replays from its seed.
+    let disordered = strength(&["--thresholds", "uniform:0.5"]);
+    assert_eq!(disordered["parameters"]["thresholds"], "uniform:0.5");
+    assert_eq!(values(&plain, "modulus"), values(&disordered, "modulus"));
+    let (a, b) = (
+        values(&plain, "critical_force"),
+        values(&disordered, "critical_force"),
+    );
+    assert!(a.iter().zip(&b).all(|(x, y)| x != y), "{a:?} {b:?}");
+    let seed = disordered["samples"][2]["seed"]
+        .as_u64()
+        .unwrap()
+        .to_string();
+    let replay = json(&[
+        "strength",
+        "--size",
+        "12",
+        "--porosity",
+        "0.05",
+        "--thresholds",
+        "uniform:0.5",
+        "--sample-seed",
+        &seed,
+    ]);
+    assert_eq!(
+        replay["samples"][0]["critical_force"],
+        disordered["samples"][2]["critical_force"]
+    );
+    // Lifetimes and moduli take it too.
+    let life = json(&[
+        "lifetime",
+        "--size",
+        "8",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.02",
+        "--thresholds",
+        "weibull:4",
+        "--samples",
+        "2",
+    ]);
+    assert_eq!(life["parameters"]["thresholds"], "weibull:4");
+    // Bad laws are refused with the allowed range.
+    for (law, says) in [
+        ("uniform:1.2", "0 ≤ D < 1"),
+        ("gaussian:-1", "S ≥ 0"),
+        ("weibull:0", "0.1 ≤ K ≤ 1000"),
+        ("foo:1", "is not a threshold law"),
+    ] {
+        let out = thermofrac(&["modulus", "--size", "8", "--thresholds", law]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{law}: {err}");
+        assert!(
+            err.contains("--thresholds") && err.contains(says),
+            "{law}: {err}"
+        );
+    }
+}

@@ -3,7 +3,7 @@
 //!
 //! It needs a running Slurm, so it is ignored by the plain test command; `.ci/run`
 //! starts a one-node Slurm (`scripts/slurm-local.sh start`) and runs it with
-//! `cargo test --release -p thermofrac --test slurm -- --ignored`. Without Slurm it
+//! `cargo test --workspace --release --test slurm -- --ignored`. Without Slurm it
 //! fails (sbatch is not found): it never passes without having run the array.
 
 use std::process::Command;

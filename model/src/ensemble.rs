@@ -11,7 +11,7 @@ use crate::porosity::{
 use crate::rng::{Stream, sample_seed, stream_rng};
 use crate::solver::{LinearBackend, SolverError};
 use crate::system::SparsityPattern;
-use crate::thresholds::Thresholds;
+use crate::thresholds::{ThresholdLaw, Thresholds};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use thiserror::Error;
@@ -60,6 +60,8 @@ pub struct Ensemble {
     lattice: Arc<Lattice>,
     pattern: Arc<SparsityPattern>,
     thresholds: Arc<Thresholds>,
+    /// Thresholds drawn per sample (`Homogeneous`: the shared `thresholds`).
+    threshold_law: ThresholdLaw,
     porosity: f64,
     master_seed: u64,
     pore_sites: PoreSites,
@@ -83,6 +85,7 @@ impl Ensemble {
             lattice,
             pattern: system,
             thresholds,
+            threshold_law: ThresholdLaw::Homogeneous,
             porosity,
             master_seed,
             pore_sites: PoreSites::All,
@@ -129,6 +132,22 @@ impl Ensemble {
         self.pore_sites
     }
 
+    /// The same ensemble with thresholds drawn from `law` for every sample, from the
+    /// sample's own stream (the fixed pattern, if any, drawn again with its thresholds
+    /// from the master seed). A homogeneous law keeps the ensemble's thresholds.
+    pub fn with_threshold_law(mut self, law: ThresholdLaw) -> Result<Self, EnsembleError> {
+        self.threshold_law = law;
+        if self.fixed.is_some() {
+            self.fixed = Some(self.draw_network(self.master_seed)?);
+        }
+        Ok(self)
+    }
+
+    /// How the thresholds are drawn.
+    pub fn threshold_law(&self) -> ThresholdLaw {
+        self.threshold_law
+    }
+
     fn draw_network(&self, seed: u64) -> Result<Network, EnsembleError> {
         let mut rng = stream_rng(seed, Stream::Porosity);
         let absent = draw_absent_among(
@@ -137,11 +156,30 @@ impl Ensemble {
             self.porosity,
             &mut rng,
         )?;
+        let thresholds = if self.threshold_law.is_homogeneous() {
+            Arc::clone(&self.thresholds)
+        } else {
+            let mut rng = stream_rng(seed, Stream::Thresholds);
+            Arc::new(
+                self.threshold_law
+                    .draw(self.lattice.spring_count(), &mut rng),
+            )
+        };
         Ok(Network::new(
             Arc::clone(&self.lattice),
-            Arc::clone(&self.thresholds),
+            thresholds,
             &absent,
         )?)
+    }
+
+    /// The same redrawn ensemble (lattice, porosity, sites, threshold law) under
+    /// another master seed: samples of their own, e.g. to calibrate on.
+    pub fn reseeded(&self, master_seed: u64) -> Self {
+        Self {
+            master_seed,
+            fixed: None,
+            ..self.clone()
+        }
     }
 
     /// The lattice.

@@ -40,4 +40,4 @@ pub use parameters::{
 pub use porosity::PoreSites;
 pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError};
 pub use system::SparsityPattern;
-pub use thresholds::Thresholds;
+pub use thresholds::{ThresholdLaw, Thresholds};

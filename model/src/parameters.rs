@@ -11,6 +11,7 @@ use crate::ensemble::{Ensemble, PorosityEnsemble};
 use crate::geometry::{GeometryError, LateralBoundary, Lattice, MAX_SIDE};
 use crate::normal::BreakingCriterion;
 use crate::porosity::PoreSites;
+use crate::thresholds::ThresholdLaw;
 use std::fmt;
 use std::sync::Arc;
 
@@ -30,6 +31,8 @@ pub enum Field {
     Temperature,
     /// The step cap of a thermal run.
     MaxSteps,
+    /// The threshold law.
+    Thresholds,
 }
 
 /// A parameter that is not allowed, with what is wrong with it.
@@ -152,6 +155,8 @@ pub struct ScenarioSpec {
     pub ensemble: PorosityEnsemble,
     /// Which springs porosity may remove.
     pub pore_sites: PoreSites,
+    /// How each sample's breaking thresholds are drawn.
+    pub thresholds: ThresholdLaw,
 }
 
 /// A checked lattice, porosity and porosity ensemble: everything a sample's network
@@ -169,6 +174,9 @@ impl Scenario {
         POROSITY
             .check(spec.porosity)
             .map_err(|p| error(Field::Porosity, p))?;
+        spec.thresholds
+            .check()
+            .map_err(|p| error(Field::Thresholds, p))?;
         let lattice = Lattice::square(spec.width, spec.height, spec.lateral).map_err(|e| {
             let field = match e {
                 GeometryError::TooSmall { name: "Ly", .. }
@@ -193,7 +201,7 @@ impl Scenario {
         &self.lattice
     }
 
-    /// The homogeneous-threshold ensemble of this scenario with master seed `seed`.
+    /// The ensemble of this scenario with master seed `seed`.
     pub fn ensemble(&self, seed: u64) -> Ensemble {
         Ensemble::homogeneous(
             Arc::clone(&self.lattice),
@@ -202,6 +210,7 @@ impl Scenario {
             self.spec.ensemble,
         )
         .and_then(|e| e.with_pore_sites(self.spec.pore_sites))
+        .and_then(|e| e.with_threshold_law(self.spec.thresholds))
         .expect("the porosity was checked and every spring id drawn is on the lattice")
     }
 }
@@ -286,8 +295,15 @@ mod tests {
             porosity: 0.1,
             ensemble: PorosityEnsemble::Redrawn,
             pore_sites: PoreSites::All,
+            thresholds: ThresholdLaw::Homogeneous,
         };
         assert!(Scenario::new(spec).is_ok());
+        let e = Scenario::new(ScenarioSpec {
+            thresholds: ThresholdLaw::Uniform(1.5),
+            ..spec
+        })
+        .unwrap_err();
+        assert_eq!(e.field, Field::Thresholds);
         let e = Scenario::new(ScenarioSpec { height: 0, ..spec }).unwrap_err();
         assert_eq!(e.field, Field::Height);
         let e = Scenario::new(ScenarioSpec { width: 2, ..spec }).unwrap_err();

@@ -3,7 +3,8 @@
 //! Every sample has its own 64-bit *sample seed*, derived from the run's master seed
 //! and the sample's index, so sample `i` is the same whatever the number of samples or
 //! threads. From a sample seed, ChaCha8 streams (one per [`Stream`]) give the porosity
-//! pattern and the thermal noise independently of each other.
+//! pattern, the thermal noise and the disordered thresholds independently of each
+//! other.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -15,6 +16,8 @@ pub enum Stream {
     Porosity = 0,
     /// Thermal force noise.
     Noise = 1,
+    /// Disordered breaking thresholds.
+    Thresholds = 2,
 }
 
 /// The SplitMix64 finaliser: a bijective 64-bit mix.

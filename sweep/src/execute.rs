@@ -155,14 +155,9 @@ fn calibrate(
                     PorosityEnsemble::Fixed => (Arc::clone(ensembles.of(p)), 1),
                     PorosityEnsemble::Redrawn => (
                         Arc::new(
-                            Ensemble::homogeneous(
-                                Arc::clone(ensembles.of(p).lattice()),
-                                p.porosity,
-                                p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT,
-                                PorosityEnsemble::Redrawn,
-                            )
-                            .and_then(|e| e.with_pore_sites(p.pore_sites))
-                            .expect("the ensemble was built with these parameters"),
+                            ensembles
+                                .of(p)
+                                .reseeded(p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT),
                         ),
                         runs,
                     ),

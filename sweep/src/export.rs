@@ -219,11 +219,13 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
 }
 
 /// Columns of a sweep's samples that feed the fit, under the names the fit reads
-/// (`critical_force` and `modulus` fall back on the calibration's `reference_*`).
-const SWEEP_COLUMNS: [(&str, &str); 6] = [
+/// (`critical_force` and `modulus` fall back on the calibration's `reference_*`; the
+/// fit takes `ln τ` from `lifetime`, or from `log_lifetime` where `τ` overflowed).
+const SWEEP_COLUMNS: [(&str, &str); 7] = [
     ("porosity", "porosity"),
     ("force", "stress"),
     ("kt", "kt"),
+    ("lifetime", "lifetime"),
     ("log_lifetime", "log_lifetime"),
     ("critical_force", "strength"),
     ("modulus", "modulus"),
@@ -368,7 +370,7 @@ pub fn lifetime_dataset(
         let column = e.column.as_deref().map_or_else(String::new, |c| {
             SWEEP_COLUMNS
                 .iter()
-                .find(|(_, name)| *name == c || (c == "lifetime" && *name == "log_lifetime"))
+                .find(|(_, name)| *name == c)
                 .map_or(c, |(column, _)| column)
                 .to_string()
         });

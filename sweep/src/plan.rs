@@ -12,6 +12,7 @@ use thermofrac_model::parameters::{self, POROSITY, POSITIVE, Rule, TEMPERATURE};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
     BreakingCriterion, Dynamics, LateralBoundary, PoreSites, PorosityEnsemble, ScenarioSpec,
+    ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -81,6 +82,9 @@ pub struct Grid {
     /// Which springs porosity may remove (a reading of the paper; default `all`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pore_sites: Option<Vec<PoreSites>>,
+    /// Threshold laws (quenched disorder; default `homogeneous`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thresholds: Option<Vec<ThresholdLaw>>,
     /// When the noise breaks a spring (lifetime plans only; a reading of the paper;
     /// default `two-sided`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -225,6 +229,8 @@ pub struct Point {
     pub ensemble: PorosityEnsemble,
     /// Which springs porosity may remove.
     pub pore_sites: PoreSites,
+    /// How each sample's thresholds are drawn.
+    pub thresholds: ThresholdLaw,
     /// Backend.
     pub backend: BackendKind,
     /// Lifetime points only.
@@ -259,6 +265,9 @@ impl Point {
         if self.pore_sites != PoreSites::default() {
             key.push_str(&format!(";pore_sites={}", self.pore_sites));
         }
+        if !self.thresholds.is_homogeneous() {
+            key.push_str(&format!(";thresholds={}", self.thresholds));
+        }
         key
     }
 
@@ -272,6 +281,7 @@ impl Point {
             porosity: self.porosity,
             ensemble: self.ensemble,
             pore_sites: self.pore_sites,
+            thresholds: self.thresholds,
         }
     }
 
@@ -413,6 +423,7 @@ impl Plan {
             g.porosity.len() as u64,
             g.ensemble.len() as u64,
             len(g.pore_sites.as_ref().map(Vec::len)),
+            len(g.thresholds.as_ref().map(Vec::len)),
             g.backend.len() as u64,
         ];
         if let Some((_, values)) = self.load() {
@@ -449,6 +460,9 @@ impl Plan {
         self.check_list("grid.ensemble", &g.ensemble)?;
         if let Some(sites) = &g.pore_sites {
             self.check_list("grid.pore_sites", sites)?;
+        }
+        if let Some(laws) = &g.thresholds {
+            self.check_list("grid.thresholds", laws)?;
         }
         let lifetime = s.observable == ObservableName::Lifetime;
         if s.plastic_bound && s.observable != ObservableName::Strength {
@@ -552,10 +566,14 @@ impl Plan {
             .clone()
             .unwrap_or(vec![BreakingCriterion::default()]);
         let sites = g.pore_sites.clone().unwrap_or(vec![PoreSites::default()]);
+        let laws = g
+            .thresholds
+            .clone()
+            .unwrap_or(vec![ThresholdLaw::default()]);
         let kts = g.kt.clone().unwrap_or_default();
         for &size in &g.size {
             for &lateral in &g.lateral {
-                for &porosity in &g.porosity {
+                for (&porosity, &thresholds) in pairs(&g.porosity, &laws) {
                     for (&ensemble, &pore_sites) in pairs(&g.ensemble, &sites) {
                         for &backend in &g.backend {
                             let base = Point {
@@ -566,6 +584,7 @@ impl Plan {
                                 porosity,
                                 ensemble,
                                 pore_sites,
+                                thresholds,
                                 backend,
                                 thermal: None,
                             };

@@ -22,9 +22,9 @@ pub const LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
 
 /// `PRAGMA application_id` of a thermofrac store ("TFRC").
 pub const APPLICATION_ID: i64 = 0x5446_5243;
-/// `PRAGMA user_version`: the schema's version. Version 1 (before the readings'
-/// columns) is brought up to date when opened.
-const SCHEMA_VERSION: i64 = 2;
+/// `PRAGMA user_version`: the schema's version. Versions 1 (before the readings'
+/// columns) and 2 (before the medium's) are brought up to date when opened.
+const SCHEMA_VERSION: i64 = 3;
 
 /// What turns a version-1 store into a version-2 one: the readings' columns, with the
 /// defaults every version-1 sample was run with.
@@ -33,6 +33,13 @@ const MIGRATE_FROM_1: &str = "BEGIN;
     ALTER TABLE samples ADD COLUMN criterion TEXT;
     UPDATE samples SET criterion = 'two-sided' WHERE observable = 'lifetime';
     PRAGMA user_version = 2;
+    COMMIT;";
+
+/// What turns a version-2 store into a version-3 one: the medium's columns, with the
+/// homogeneous thresholds every version-2 sample was run with.
+const MIGRATE_FROM_2: &str = "BEGIN;
+    ALTER TABLE samples ADD COLUMN thresholds TEXT NOT NULL DEFAULT 'homogeneous';
+    PRAGMA user_version = 3;
     COMMIT;";
 
 /// A store that cannot be used.
@@ -143,13 +150,24 @@ crate::record! {
     }
 }
 
+crate::record! {
+    /// The medium a stored sample was drawn from (MODEL.md, "Extensions"): columns
+    /// added in schema version 3, after [`StoredReadings`].
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct StoredMedium {
+        /// How its thresholds were drawn (`homogeneous`, `gaussian:0.1`, …).
+        thresholds: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT),
+    }
+}
+
 /// Columns of the `samples` table, in order: a [`StoredPoint`], the stored fields of a
-/// [`SampleRecord`], then [`StoredReadings`].
+/// [`SampleRecord`], then [`StoredReadings`] and [`StoredMedium`].
 pub fn sample_columns() -> impl Iterator<Item = &'static FieldSpec> {
     StoredPoint::FIELDS
         .iter()
         .chain(SampleRecord::FIELDS.iter().filter(|f| f.stored()))
         .chain(StoredReadings::FIELDS)
+        .chain(StoredMedium::FIELDS)
 }
 
 /// The columns that describe a point, in the order a summary export gives them.
@@ -157,6 +175,7 @@ pub fn point_columns() -> impl Iterator<Item = &'static FieldSpec> {
     StoredPoint::FIELDS
         .iter()
         .chain(StoredReadings::FIELDS)
+        .chain(StoredMedium::FIELDS)
         .filter(|f| f.describes_point())
 }
 
@@ -235,6 +254,13 @@ impl SampleRow {
         }
     }
 
+    /// The medium it was drawn from.
+    pub fn stored_medium(&self) -> StoredMedium {
+        StoredMedium {
+            thresholds: self.point.thresholds.to_string(),
+        }
+    }
+
     /// The values of [`sample_columns`], in order.
     fn values(&self) -> Vec<Value> {
         let stored = SampleRecord::FIELDS
@@ -249,6 +275,11 @@ impl SampleRow {
                 StoredReadings::FIELDS
                     .iter()
                     .zip(self.stored_readings().cells()),
+            )
+            .chain(
+                StoredMedium::FIELDS
+                    .iter()
+                    .zip(self.stored_medium().cells()),
             )
             .map(|(f, v)| to_sql(v.as_ref(), f.sql))
             .collect()
@@ -336,11 +367,11 @@ impl Store {
         let store = Self::connect(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
         match store.identity()? {
             (APPLICATION_ID, SCHEMA_VERSION) => Ok(store),
-            (APPLICATION_ID, 1) => {
-                store
-                    .conn
-                    .execute_batch(MIGRATE_FROM_1)
-                    .map_err(store.sqlite())?;
+            (APPLICATION_ID, old @ (1 | 2)) => {
+                let steps = [MIGRATE_FROM_1, MIGRATE_FROM_2];
+                for step in &steps[old as usize - 1..] {
+                    store.conn.execute_batch(step).map_err(store.sqlite())?;
+                }
                 Ok(store)
             }
             (APPLICATION_ID, v) => Err(StoreError::Foreign {

@@ -228,28 +228,41 @@ force = [0.3]
 }
 
 #[test]
-fn a_version_1_store_is_brought_up_to_date_with_its_samples_kept() {
+fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
     let dir = workdir("migrate");
     let plan = plan(LIFETIME_PLAN);
     let db = dir.join("v1.sqlite");
     run(&plan, &db, &options(2, Shard::ALL)).unwrap();
     let before = results(&db);
-    // Make it what an older thermofrac wrote: no readings' columns, version 1.
+    // Make it what an older thermofrac wrote: version 2 had no medium's columns,
+    // version 1 no readings' columns either.
+    let version = || -> i64 {
+        Connection::open(&db)
+            .unwrap()
+            .query_row("PRAGMA user_version", [], |r| r.get(0))
+            .unwrap()
+    };
     Connection::open(&db)
         .unwrap()
         .execute_batch(
-            "ALTER TABLE samples DROP COLUMN pore_sites;
+            "ALTER TABLE samples DROP COLUMN thresholds;
+             PRAGMA user_version = 2;",
+        )
+        .unwrap();
+    assert_eq!(results(&db), before, "the defaults fill the new columns");
+    assert_eq!(version(), 3);
+    Connection::open(&db)
+        .unwrap()
+        .execute_batch(
+            "ALTER TABLE samples DROP COLUMN thresholds;
+             ALTER TABLE samples DROP COLUMN pore_sites;
              ALTER TABLE samples DROP COLUMN criterion;
              PRAGMA user_version = 1;",
         )
         .unwrap();
     let after = results(&db);
     assert_eq!(after, before, "the defaults fill the new columns");
-    let version: i64 = Connection::open(&db)
-        .unwrap()
-        .query_row("PRAGMA user_version", [], |r| r.get(0))
-        .unwrap();
-    assert_eq!(version, 2);
+    assert_eq!(version(), 3);
     // A resumed run finds every sample stored.
     let outcome = run(&plan, &db, &options(1, Shard::ALL)).unwrap();
     assert_eq!((outcome.already, outcome.written), (112, 0));
@@ -320,4 +333,75 @@ fn concurrent_runs_on_one_new_store_wait_for_each_other() {
         }
         assert_eq!(results(&db), results(&whole));
     }
+}
+
+#[test]
+fn threshold_laws_are_a_plan_axis_stored_with_each_sample() {
+    let dir = workdir("thresholds");
+    let text = r#"
+observable = "strength"
+samples = 4
+seed = 3
+[grid]
+size = [8]
+porosity = [0.0, 0.1]
+thresholds = ["homogeneous", "gaussian:0.1"]
+"#;
+    let plan = plan(text);
+    let points = plan.points();
+    assert_eq!(points.len(), 4);
+    // The default adds nothing to a key (old stores keep their samples).
+    assert!(!points[0].key.contains("thresholds"));
+    assert!(
+        points[1]
+            .ensemble_key()
+            .ends_with(";thresholds=gaussian:0.1")
+    );
+    let db = dir.join("t.sqlite");
+    run(&plan, &db, &options(2, Shard::ALL)).unwrap();
+    let csv = export(&Store::open(&db).unwrap(), ExportFormat::Csv, true).unwrap();
+    let mut rows = csv::Reader::from_reader(csv.as_bytes());
+    let header = rows.headers().unwrap().clone();
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let laws: Vec<String> = rows
+        .records()
+        .map(|r| r.unwrap()[at("thresholds")].to_string())
+        .collect();
+    assert_eq!(
+        laws,
+        ["homogeneous", "gaussian:0.1", "homogeneous", "gaussian:0.1"]
+    );
+    // Homogeneous points equal a plan without the axis, sample for sample.
+    let plain = self::plan(&text.replace("thresholds = [\"homogeneous\", \"gaussian:0.1\"]\n", ""));
+    let plain_db = dir.join("plain.sqlite");
+    run(&plain, &plain_db, &options(1, Shard::ALL)).unwrap();
+    let strengths = |db: &Path, law: &str| -> Vec<Value> {
+        Connection::open(db)
+            .unwrap()
+            .prepare("SELECT critical_force FROM samples WHERE thresholds = ?1 ORDER BY porosity, replica")
+            .unwrap()
+            .query_map([law], |r| r.get(0))
+            .unwrap()
+            .collect::<Result<_, _>>()
+            .unwrap()
+    };
+    assert_eq!(
+        strengths(&db, "homogeneous"),
+        strengths(&plain_db, "homogeneous")
+    );
+    assert_ne!(
+        strengths(&db, "gaussian:0.1"),
+        strengths(&db, "homogeneous")
+    );
+    // A bad law in a plan names its key.
+    let e = Plan::parse(
+        Path::new("s.toml"),
+        &text.replace("gaussian:0.1", "gaussian:-1"),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("'gaussian:-1' is not allowed: it needs S ≥ 0"),
+        "{e}"
+    );
 }
