@@ -5,9 +5,10 @@
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
-use thermofrac_model::parameters::{self, POROSITY, POSITIVE, TEMPERATURE};
+use thermofrac_model::parameters::{POROSITY, POSITIVE, TEMPERATURE};
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, LateralBoundary, Named, PoreSites, PorosityEnsemble, ThresholdLaw,
+    BreakingCriterion, Dynamics, Geometry, LateralBoundary, Named, PoreSites, PorosityEnsemble,
+    ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::Shard;
@@ -145,7 +146,12 @@ pub enum Format {
 /// Options shared by every simulation command.
 #[derive(Debug, Clone, Args)]
 pub struct Common {
-    /// Lattice side L (Lx = Ly = L); at least 3 with a periodic lateral boundary.
+    /// Network geometry: the paper's `square` lattice, or the equal-load-sharing
+    /// fibre `bundle` (its `--size` is the number of fibres).
+    #[arg(long, value_parser = named::<Geometry>(), default_value_t = Geometry::Square)]
+    pub geometry: Geometry,
+    /// Lattice side L (Lx = Ly = L; at least 3 with a periodic lateral boundary, at
+    /// most 8192), or a bundle's fibres N (at most 10⁸).
     #[arg(long, value_name = "L", default_value_t = 50, value_parser = side,
           conflicts_with_all = ["width", "height"])]
     pub size: usize,
@@ -275,15 +281,20 @@ pub struct LifetimeArgs {
 /// way a refused one is out of it.
 fn side(s: &str) -> Result<usize, String> {
     let text = s.trim();
+    let most = thermofrac_model::geometry::MAX_FIBRES;
     match text.parse::<usize>() {
-        Ok(v) => parameters::check_side(v, 1),
+        // Each geometry checks its own range (a lattice side, a bundle's fibres).
+        Ok(0) => Err(format!(
+            "'{s}' is not allowed: a size is a positive whole number"
+        )),
+        Ok(v) if v > most => Err(format!("'{s}' is not allowed: it must be at most {most}")),
+        Ok(v) => Ok(v),
         Err(_) if text.parse::<i128>().is_ok_and(|v| v < 0) || text.starts_with('-') => Err(
             format!("'{s}' is not allowed: a side is a positive whole number"),
         ),
-        Err(_) if !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit()) => Err(format!(
-            "'{s}' is not allowed: it must be at most {}",
-            thermofrac_model::geometry::MAX_SIDE
-        )),
+        Err(_) if !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit()) => {
+            Err(format!("'{s}' is not allowed: it must be at most {most}"))
+        }
         Err(_) => Err(format!("'{s}' is not a whole number")),
     }
 }

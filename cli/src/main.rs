@@ -99,6 +99,7 @@ fn simulate(
     let (width, height) = common.dimensions();
     let ensemble_kind = common.porosity_ensemble();
     let scenario = ScenarioSpec {
+        geometry: common.geometry,
         width,
         height,
         lateral: common.lateral,
@@ -145,6 +146,7 @@ fn simulate(
         "porosity": common.porosity,
         "absent_springs": thermofrac_model::porosity::absent_count(lattice.spring_count(), common.porosity).unwrap_or(0),
         "ensemble": ensemble_kind,
+        "geometry": common.geometry,
         "pore_sites": common.pore_sites,
         "thresholds": common.thresholds,
         "samples": records.len(),

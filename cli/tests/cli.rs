@@ -39,7 +39,10 @@ fn bad_inputs_exit_2_with_a_message_naming_the_flag() {
         (vec!["--force", "-inf"], "--force"),
         (vec!["--kt", "-inf"], "--kt"),
         (vec!["--size", "-5"], "positive whole number"),
-        (vec!["--size", "99999999999999999999999"], "at most 8192"),
+        (
+            vec!["--size", "99999999999999999999999"],
+            "at most 100000000",
+        ),
         (vec!["--size", "8193"], "--size"),
         (vec!["--size", "ten"], "not a whole number"),
     ];
@@ -475,5 +478,87 @@ fn threshold_disorder_is_an_option_of_every_command() {
             err.contains("--thresholds") && err.contains(says),
             "{law}: {err}"
         );
+    }
+}
+
+#[test]
+fn the_fibre_bundle_runs_every_command() {
+    let value = |doc: &Value, i: usize, q: &str| doc["samples"][i][q].as_f64().unwrap();
+    // E is the intact fraction: exactly 0.8 with 20% of 100 fibres absent.
+    let doc = json(&[
+        "modulus",
+        "--geometry",
+        "bundle",
+        "--size",
+        "100",
+        "--porosity",
+        "0.2",
+    ]);
+    assert_eq!(doc["parameters"]["geometry"], "bundle");
+    assert_eq!(
+        doc["parameters"]["lattice"],
+        "bundle of 100 fibres (equal load sharing)"
+    );
+    assert!((value(&doc, 0, "modulus") - 0.8).abs() < 1e-15);
+    // Homogeneous fibres all break at F0 = 1; uniform:0.5 thresholds near Daniels'
+    // (1 + D)²/(8D) = 0.5625 (N = 10⁴: finite-size shift and spread ~ 1%).
+    let doc = json(&["strength", "--geometry", "bundle", "--size", "10000"]);
+    assert!((value(&doc, 0, "critical_force") - 1.0).abs() < 1e-12);
+    let doc = json(&[
+        "strength",
+        "--geometry",
+        "bundle",
+        "--size",
+        "10000",
+        "--thresholds",
+        "uniform:0.5",
+    ]);
+    assert!(
+        (value(&doc, 0, "critical_force") - 0.5625).abs() < 0.02,
+        "{doc}"
+    );
+    for dynamics in ["event", "stepped"] {
+        let doc = json(&[
+            "lifetime",
+            "--geometry",
+            "bundle",
+            "--size",
+            "50",
+            "--force",
+            "0.5",
+            "--kt",
+            "0.05",
+            "--dynamics",
+            dynamics,
+            "--samples",
+            "3",
+        ]);
+        for i in 0..3 {
+            assert!(value(&doc, i, "lifetime") >= 1.0);
+            let breaks = value(&doc, i, "thermal_breaks") + value(&doc, i, "overload_breaks");
+            assert_eq!(breaks, 50.0, "every fibre breaks once");
+        }
+    }
+    // A bundle has only a size; a square lattice keeps its own limit.
+    for (args, says) in [
+        (
+            vec![
+                "modulus",
+                "--geometry",
+                "bundle",
+                "--width",
+                "5",
+                "--height",
+                "6",
+            ],
+            "a bundle has no height",
+        ),
+        (vec!["modulus", "--size", "9000"], "8192"),
+        (vec!["modulus", "--geometry", "tree"], "--geometry"),
+    ] {
+        let out = thermofrac(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
     }
 }

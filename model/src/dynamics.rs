@@ -111,7 +111,9 @@ impl BreakLog {
 }
 
 /// Runs one sample to rupture (or the cap) with the chosen dynamics, drawing noise
-/// from `rng`. Both dynamics give the same lifetime distribution.
+/// from `rng`. Both dynamics give the same lifetime distribution. A fibre bundle whose
+/// intact fibres share one threshold runs on its own load-sharing path
+/// ([`crate::bundle::lifetime`]): the same process, at a cost per break step.
 pub fn run_lifetime<R: Rng + ?Sized>(
     eq: &mut Equilibrium,
     load: ThermalLoad,
@@ -123,6 +125,9 @@ pub fn run_lifetime<R: Rng + ?Sized>(
             lifetime: 0.0,
             log_lifetime: f64::NEG_INFINITY,
         }));
+    }
+    if let Some(lifetime) = crate::bundle::lifetime(eq.network(), load, dynamics, rng) {
+        return Ok(lifetime);
     }
     match dynamics {
         Dynamics::Stepped => run_stepped(eq, load, rng),
@@ -427,6 +432,21 @@ impl EventCandidates {
 /// such step is again geometric. Each break costs one bound per spring (an exponential
 /// and a division, [`EventCandidates`]) and exact hazards only for the few springs
 /// drawn.
+/// Steps to the next step with a break when the steps are independent with total
+/// log-survival `R = e^{ln_total}` per step: geometric with `P(K > k) = e^{−R k}`,
+/// sampled as `K = ⌈X / R⌉`, `X ~ Exp(1)`. Returns `(K, ln K)`; past 2^53 steps `K` is
+/// `X / R` (the rounding is below `f64` precision) and only `ln K` is exact.
+pub(crate) fn steps_to_next<R: Rng + ?Sized>(rng: &mut R, ln_total: f64) -> (f64, f64) {
+    let x: f64 = rng.sample(Exp1);
+    let ln_wait = x.ln() - ln_total;
+    if ln_wait < (2f64.powi(53)).ln() {
+        let k = ln_wait.exp().ceil().max(1.0);
+        (k, k.ln())
+    } else {
+        (ln_wait.exp(), ln_wait)
+    }
+}
+
 fn run_event<R: Rng + ?Sized>(
     eq: &mut Equilibrium,
     load: ThermalLoad,
@@ -448,14 +468,7 @@ fn run_event<R: Rng + ?Sized>(
         // P(K > k) = e^{−R̄ k}, sampled as K = ceil(X / R̄) with X ~ Exp(1).
         let ln_total = events.line.ln_total();
         while log.batch.is_empty() {
-            let x: f64 = rng.sample(Exp1);
-            let ln_wait = x.ln() - ln_total;
-            let (wait, ln_wait) = if ln_wait < (2f64.powi(53)).ln() {
-                let k = ln_wait.exp().ceil().max(1.0);
-                (k, k.ln())
-            } else {
-                (ln_wait.exp(), ln_wait)
-            };
+            let (wait, ln_wait) = steps_to_next(rng, ln_total);
             if load.max_steps.is_some_and(|cap| time + wait > cap) {
                 let cap = load.max_steps.unwrap_or(f64::INFINITY);
                 return Ok(log.finish(Fate::Censored { after_steps: cap }));

@@ -88,6 +88,25 @@ pub enum GeometryError {
 /// Largest lattice side accepted (keeps node and spring counts far below `u32`).
 pub const MAX_SIDE: usize = 8192;
 
+/// Most fibres of a bundle (about 100 bytes each while a sample runs).
+pub const MAX_FIBRES: usize = 100_000_000;
+
+/// The spring network's geometry (MODEL.md: the paper's lattice, and the extensions).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Geometry {
+    /// The 2D square lattice of the paper (the default).
+    #[default]
+    Square,
+    /// The equal-load-sharing fibre bundle: `N` fibres in parallel between the bars,
+    /// no free nodes (the lattice with no rows).
+    Bundle,
+}
+
+crate::named_enum!(Geometry {
+    Square => "square",
+    Bundle => "bundle",
+});
+
 /// The spring graph of a sample before porosity: nodes, springs, incidence, and the
 /// two numbers that turn a displacement into strain and a per-column force into the
 /// total load.
@@ -195,6 +214,45 @@ impl Lattice {
             height + 1,
             (width, height),
         ))
+    }
+
+    /// The equal-load-sharing bundle of MODEL.md: `fibres` springs in parallel from the
+    /// bottom bar to the top bar, no free nodes; the load is `F0 · fibres`, so `F0` is
+    /// the force per fibre of the intact bundle. Spring id = fibre index.
+    pub fn bundle(fibres: usize) -> Result<Self, GeometryError> {
+        if fibres < 1 {
+            return Err(GeometryError::TooSmall {
+                name: "N",
+                value: fibres,
+                min: 1,
+            });
+        }
+        if fibres > MAX_FIBRES {
+            return Err(GeometryError::TooLarge {
+                name: "N",
+                value: fibres,
+                max: MAX_FIBRES,
+            });
+        }
+        let fibre = Spring {
+            lower: Terminal::Bottom,
+            upper: Terminal::Top,
+            orientation: Orientation::Vertical,
+        };
+        Ok(Self::from_springs(
+            format!("bundle of {fibres} fibres (equal load sharing)"),
+            0,
+            vec![fibre; fibres],
+            fibres,
+            1,
+            (fibres, 0),
+        ))
+    }
+
+    /// Whether this is a fibre bundle (no free nodes: every intact spring carries the
+    /// same force).
+    pub fn is_bundle(&self) -> bool {
+        self.node_count == 0
     }
 
     /// Builds a lattice from any spring list. `load_columns` multiplies the

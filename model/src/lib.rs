@@ -9,6 +9,7 @@
 //! [`LinearBackend`], and measure [`young_modulus`], [`critical_force`] or
 //! [`run_lifetime`].
 
+pub mod bundle;
 pub mod dynamics;
 pub mod ensemble;
 pub mod equilibrium;
@@ -28,11 +29,11 @@ pub mod thresholds;
 pub use dynamics::{Dynamics, EventCandidates, Fate, Lifetime, ThermalLoad, run_lifetime};
 pub use ensemble::{Ensemble, EnsembleError, PorosityEnsemble, SampleError};
 pub use equilibrium::{Equilibrium, most_loaded_spring};
-pub use geometry::{LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
+pub use geometry::{Geometry, LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
 pub use names::{Named, UnknownName};
 pub use network::{Network, Removal};
-pub use normal::BreakingCriterion;
-pub use observables::{Strength, critical_force, young_modulus};
+pub use normal::{BreakHazard, BreakingCriterion};
+pub use observables::{Strength, critical_force, quasi_static_search, young_modulus};
 pub use parameters::{
     Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters, force_at_reduced_load,
     reduced_load,

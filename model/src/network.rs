@@ -57,9 +57,18 @@ pub struct Network {
     active_spring: Vec<bool>,
     active_node: Vec<bool>,
     spanning: bool,
+    /// Whether a cluster of free nodes touches both bars.
+    nodes_span: bool,
+    /// Intact springs joining the two bars directly (a bundle's fibres).
+    bridges: usize,
     absent_at_start: usize,
     intact_count: usize,
     search: Search,
+}
+
+/// Whether a spring joins the two bars directly.
+fn is_bridge(spring: &crate::geometry::Spring) -> bool {
+    !matches!(spring.lower, Terminal::Node(_)) && !matches!(spring.upper, Terminal::Node(_))
 }
 
 /// Scratch of the local connectivity search in [`Network::break_springs`]: a stamp per
@@ -97,10 +106,15 @@ impl Network {
             thresholds,
             intact,
             spanning: false,
+            nodes_span: false,
+            bridges: 0,
             absent_at_start: n - intact_count,
             intact_count,
             search: Search::default(),
         };
+        network.bridges = (0..n)
+            .filter(|&s| network.intact[s] && is_bridge(network.lattice.spring(s)))
+            .count();
         network.update_connectivity();
         Ok(network)
     }
@@ -166,18 +180,27 @@ impl Network {
     /// and only the broken springs leave the system; otherwise the clusters are
     /// recomputed.
     pub fn break_springs(&mut self, springs: &[SpringId]) -> Removal {
+        let lattice = Arc::clone(&self.lattice);
         for &s in springs {
             debug_assert!(self.intact[s], "spring {s} broken twice");
             if self.intact[s] {
                 self.intact[s] = false;
                 self.intact_count -= 1;
+                if is_bridge(lattice.spring(s)) {
+                    self.bridges -= 1;
+                }
             }
         }
-        let lattice = Arc::clone(&self.lattice);
+        // A bridge joins no clusters: removing one changes nothing while the bars stay
+        // joined (by another bridge or a cluster).
         let unchanged = !self.spanning
             || springs.iter().all(|&s| {
                 let spring = lattice.spring(s);
-                self.still_joined(spring.lower, spring.upper)
+                if is_bridge(spring) {
+                    self.bridges > 0 || self.nodes_span
+                } else {
+                    self.still_joined(spring.lower, spring.upper)
+                }
             });
         if unchanged {
             // Marking springs broken does not touch the activity masks yet.
@@ -347,7 +370,8 @@ impl Network {
             self.active_node[n] = bottom && top;
             spanning |= bottom && top;
         }
-        self.spanning = spanning;
+        self.nodes_span = spanning;
+        self.spanning = spanning || self.bridges > 0;
         let lattice = Arc::clone(&self.lattice);
         for (s, spring) in lattice.springs().iter().enumerate() {
             self.active_spring[s] = self.intact[s]

@@ -8,7 +8,7 @@
 
 use crate::dynamics::{Dynamics, ThermalLoad};
 use crate::ensemble::{Ensemble, PorosityEnsemble};
-use crate::geometry::{GeometryError, LateralBoundary, Lattice, MAX_SIDE};
+use crate::geometry::{Geometry, GeometryError, LateralBoundary, Lattice, MAX_FIBRES, MAX_SIDE};
 use crate::normal::BreakingCriterion;
 use crate::porosity::PoreSites;
 use crate::thresholds::ThresholdLaw;
@@ -111,7 +111,8 @@ pub fn max_steps(dynamics: Dynamics, requested: Option<u64>) -> Option<u64> {
     })
 }
 
-/// Checks a lattice side against the smallest a boundary allows and [`MAX_SIDE`].
+/// Checks a square lattice's side against the smallest a boundary allows and
+/// [`MAX_SIDE`].
 pub fn check_side(side: usize, least: usize) -> Result<usize, String> {
     if side < least || side > MAX_SIDE {
         Err(format!(
@@ -143,9 +144,11 @@ pub fn force_at_reduced_load(critical_force: f64, modulus: f64, kt: f64, x: f64)
 /// The unchecked parameters of a [`Scenario`], as a front end collects them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScenarioSpec {
-    /// Free nodes per row, `Lx`.
+    /// The network's geometry.
+    pub geometry: Geometry,
+    /// Free nodes per row, `Lx` (a bundle: its fibres `N`).
     pub width: usize,
-    /// Rows of free nodes, `Ly`.
+    /// Rows of free nodes, `Ly` (a bundle: equal to `width`, as `--size N` gives it).
     pub height: usize,
     /// Lateral boundary.
     pub lateral: LateralBoundary,
@@ -157,6 +160,56 @@ pub struct ScenarioSpec {
     pub pore_sites: PoreSites,
     /// How each sample's breaking thresholds are drawn.
     pub thresholds: ThresholdLaw,
+}
+
+impl ScenarioSpec {
+    /// Checks the dimensions against the geometry, without building anything (so a
+    /// front end can refuse a size before estimating its memory).
+    pub fn check_dimensions(&self) -> Result<(), ParameterError> {
+        let error = |field, problem| ParameterError { field, problem };
+        match self.geometry {
+            Geometry::Square => {
+                check_side(self.width, least_width(self.lateral))
+                    .map_err(|p| error(Field::Width, p))?;
+                check_side(self.height, 1).map_err(|p| error(Field::Height, p))?;
+            }
+            Geometry::Bundle => {
+                if self.height != self.width {
+                    return Err(error(
+                        Field::Height,
+                        "a bundle has no height: give its fibres as the size N".into(),
+                    ));
+                }
+                if !(1..=MAX_FIBRES).contains(&self.width) {
+                    return Err(error(
+                        Field::Width,
+                        format!(
+                            "{} is not allowed: a bundle has 1 to {MAX_FIBRES} fibres",
+                            self.width
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Unknowns of the linear system (free nodes and the top bar).
+    pub fn unknowns(&self) -> f64 {
+        match self.geometry {
+            Geometry::Square => self.width as f64 * self.height as f64 + 1.0,
+            Geometry::Bundle => 1.0,
+        }
+    }
+
+    /// Springs of the network before porosity.
+    pub fn springs(&self) -> f64 {
+        let (w, h) = (self.width as f64, self.height as f64);
+        match self.geometry {
+            Geometry::Square => w * (h + 1.0) + w * h,
+            Geometry::Bundle => w,
+        }
+    }
 }
 
 /// A checked lattice, porosity and porosity ensemble: everything a sample's network
@@ -177,7 +230,12 @@ impl Scenario {
         spec.thresholds
             .check()
             .map_err(|p| error(Field::Thresholds, p))?;
-        let lattice = Lattice::square(spec.width, spec.height, spec.lateral).map_err(|e| {
+        spec.check_dimensions()?;
+        let lattice = match spec.geometry {
+            Geometry::Square => Lattice::square(spec.width, spec.height, spec.lateral),
+            Geometry::Bundle => Lattice::bundle(spec.width),
+        }
+        .map_err(|e| {
             let field = match e {
                 GeometryError::TooSmall { name: "Ly", .. }
                 | GeometryError::TooLarge { name: "Ly", .. } => Field::Height,
@@ -289,6 +347,7 @@ mod tests {
     #[test]
     fn a_scenario_names_the_field_at_fault() {
         let spec = ScenarioSpec {
+            geometry: Geometry::Square,
             width: 8,
             height: 8,
             lateral: LateralBoundary::Periodic,

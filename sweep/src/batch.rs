@@ -54,6 +54,10 @@ const BYTES_PER_SAMPLE: f64 = 2048.0;
 /// for 1.05e6 unknowns, README), growing with `ln n` (nested-dissection fill).
 const FACTOR_BYTES_PER_UNKNOWN: f64 = 2480.0;
 
+/// Bytes a sample's network keeps per spring (its masks, thresholds, forces and the
+/// system's entries), measured generously.
+const BYTES_PER_SPRING: f64 = 200.0;
+
 /// The memory this machine has available (Linux's `MemAvailable`), if it can tell.
 fn available_memory() -> Option<f64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -64,15 +68,19 @@ fn available_memory() -> Option<f64> {
 
 /// Refuses a batch whose results or factors (one per worker) would not fit in memory,
 /// before anything is allocated.
-fn check_memory(samples: u64, unknowns: f64, threads: usize) -> Result<(), BatchError> {
+fn check_memory(samples: u64, scenario: &ScenarioSpec, threads: usize) -> Result<(), BatchError> {
     let Some(available) = available_memory() else {
         return Ok(());
     };
-    let n = unknowns;
+    let n = scenario.unknowns();
     let factor = FACTOR_BYTES_PER_UNKNOWN * n * (n.max(2.0).ln() / (1.05e6f64).ln());
+    let network = BYTES_PER_SPRING * scenario.springs();
     let needs = [
         ("samples", samples as f64 * BYTES_PER_SAMPLE),
-        ("size", factor * threads.min(samples.max(1) as usize) as f64),
+        (
+            "size",
+            (factor + network) * threads.min(samples.max(1) as usize) as f64,
+        ),
     ];
     for (what, bytes) in needs {
         if bytes > available {
@@ -123,12 +131,14 @@ impl Batch {
             Samples::Replay(_) => 1,
             Samples::First(n) => n,
         };
-        let unknowns = (self.scenario.width as f64) * (self.scenario.height as f64) + 1.0;
         let threads = self
             .threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
         // Before the lattice is built: at the largest sizes it alone takes gigabytes.
-        check_memory(count, unknowns, threads)?;
+        self.scenario
+            .check_dimensions()
+            .map_err(BatchError::Parameter)?;
+        check_memory(count, &self.scenario, threads)?;
         let scenario = Scenario::new(self.scenario).map_err(BatchError::Parameter)?;
         let ensemble = scenario.ensemble(self.seed);
         let backend = self.backend.concrete(ensemble.system().dofs());

@@ -11,8 +11,8 @@ use thermofrac_analysis::numbers::count;
 use thermofrac_model::parameters::{self, POROSITY, POSITIVE, Rule, TEMPERATURE};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, LateralBoundary, PoreSites, PorosityEnsemble, ScenarioSpec,
-    ThresholdLaw,
+    BreakingCriterion, Dynamics, Geometry, LateralBoundary, PoreSites, PorosityEnsemble,
+    ScenarioSpec, ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -60,7 +60,10 @@ thermofrac_model::named_enum!(ObservableName {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Grid {
-    /// Lattice sides L (L × L nodes).
+    /// Geometries (default `square`; a bundle's size is its fibres).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<Vec<Geometry>>,
+    /// Lattice sides L (L × L nodes), or a bundle's fibres.
     pub size: Vec<usize>,
     /// Porosities Φ in [0, 1).
     pub porosity: Vec<f64>,
@@ -219,7 +222,9 @@ pub struct Point {
     /// Its identity in the store: every parameter and plan setting that its samples
     /// depend on, in a fixed text form.
     pub key: String,
-    /// Lattice side.
+    /// Geometry.
+    pub geometry: Geometry,
+    /// Lattice side (a bundle's fibres).
     pub size: usize,
     /// Lateral boundary.
     pub lateral: LateralBoundary,
@@ -262,6 +267,9 @@ impl Point {
             self.porosity,
             self.ensemble.name()
         );
+        if self.geometry != Geometry::default() {
+            key.push_str(&format!(";geometry={}", self.geometry));
+        }
         if self.pore_sites != PoreSites::default() {
             key.push_str(&format!(";pore_sites={}", self.pore_sites));
         }
@@ -275,6 +283,7 @@ impl Point {
     /// [`thermofrac_model::Scenario::new`].
     pub fn scenario(&self) -> ScenarioSpec {
         ScenarioSpec {
+            geometry: self.geometry,
             width: self.size,
             height: self.size,
             lateral: self.lateral,
@@ -418,6 +427,7 @@ impl Plan {
         let g = &self.spec.grid;
         let len = |n: Option<usize>| n.map_or(1, |n| n as u64);
         let mut axes = vec![
+            len(g.geometry.as_ref().map(Vec::len)),
             g.size.len() as u64,
             g.lateral.len() as u64,
             g.porosity.len() as u64,
@@ -445,15 +455,31 @@ impl Plan {
         let g = &s.grid;
         self.check_list("grid.size", &g.size)?;
         self.check_list("grid.lateral", &g.lateral)?;
-        let least = g
-            .lateral
-            .iter()
-            .map(|&l| parameters::least_width(l))
-            .max()
-            .unwrap_or(1);
-        for (i, &side) in g.size.iter().enumerate() {
-            parameters::check_side(side, least)
-                .map_err(|problem| self.error(format!("grid.size[{i}]"), problem))?;
+        if let Some(geometries) = &g.geometry {
+            self.check_list("grid.geometry", geometries)?;
+        }
+        for &geometry in g.geometry.as_deref().unwrap_or(&[Geometry::Square]) {
+            for &lateral in &g.lateral {
+                for (i, &size) in g.size.iter().enumerate() {
+                    let spec = ScenarioSpec {
+                        geometry,
+                        width: size,
+                        height: size,
+                        lateral,
+                        porosity: 0.0,
+                        ensemble: PorosityEnsemble::Redrawn,
+                        pore_sites: PoreSites::All,
+                        thresholds: ThresholdLaw::Homogeneous,
+                    };
+                    spec.check_dimensions().map_err(|e| {
+                        let what = match geometry {
+                            Geometry::Square => format!("a {lateral} square lattice"),
+                            Geometry::Bundle => "a bundle".into(),
+                        };
+                        self.error(format!("grid.size[{i}]"), format!("{} ({what})", e.problem))
+                    })?;
+                }
+            }
         }
         self.check_numbers("grid.porosity", &g.porosity, POROSITY)?;
         self.check_list("grid.backend", &g.backend)?;
@@ -571,7 +597,8 @@ impl Plan {
             .clone()
             .unwrap_or(vec![ThresholdLaw::default()]);
         let kts = g.kt.clone().unwrap_or_default();
-        for &size in &g.size {
+        let geometries = g.geometry.clone().unwrap_or(vec![Geometry::default()]);
+        for (&geometry, &size) in pairs(&geometries, &g.size) {
             for &lateral in &g.lateral {
                 for (&porosity, &thresholds) in pairs(&g.porosity, &laws) {
                     for (&ensemble, &pore_sites) in pairs(&g.ensemble, &sites) {
@@ -579,6 +606,7 @@ impl Plan {
                             let base = Point {
                                 index: 0,
                                 key: String::new(),
+                                geometry,
                                 size,
                                 lateral,
                                 porosity,

@@ -36,8 +36,9 @@ const MIGRATE_FROM_1: &str = "BEGIN;
     COMMIT;";
 
 /// What turns a version-2 store into a version-3 one: the medium's columns, with the
-/// homogeneous thresholds every version-2 sample was run with.
+/// square lattice and homogeneous thresholds every version-2 sample was run with.
 const MIGRATE_FROM_2: &str = "BEGIN;
+    ALTER TABLE samples ADD COLUMN geometry TEXT NOT NULL DEFAULT 'square';
     ALTER TABLE samples ADD COLUMN thresholds TEXT NOT NULL DEFAULT 'homogeneous';
     PRAGMA user_version = 3;
     COMMIT;";
@@ -155,6 +156,8 @@ crate::record! {
     /// added in schema version 3, after [`StoredReadings`].
     #[derive(Debug, Clone, PartialEq)]
     pub struct StoredMedium {
+        /// Its geometry (`square`, `bundle`).
+        geometry: &'static str => ("TEXT NOT NULL DEFAULT 'square'", POINT),
         /// How its thresholds were drawn (`homogeneous`, `gaussian:0.1`, …).
         thresholds: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT),
     }
@@ -257,6 +260,7 @@ impl SampleRow {
     /// The medium it was drawn from.
     pub fn stored_medium(&self) -> StoredMedium {
         StoredMedium {
+            geometry: self.point.geometry.name(),
             thresholds: self.point.thresholds.to_string(),
         }
     }

@@ -246,6 +246,7 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
         .unwrap()
         .execute_batch(
             "ALTER TABLE samples DROP COLUMN thresholds;
+             ALTER TABLE samples DROP COLUMN geometry;
              PRAGMA user_version = 2;",
         )
         .unwrap();
@@ -255,6 +256,7 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
         .unwrap()
         .execute_batch(
             "ALTER TABLE samples DROP COLUMN thresholds;
+             ALTER TABLE samples DROP COLUMN geometry;
              ALTER TABLE samples DROP COLUMN pore_sites;
              ALTER TABLE samples DROP COLUMN criterion;
              PRAGMA user_version = 1;",
@@ -403,5 +405,55 @@ thresholds = ["homogeneous", "gaussian:0.1"]
         e.to_string()
             .contains("'gaussian:-1' is not allowed: it needs S ≥ 0"),
         "{e}"
+    );
+}
+
+#[test]
+fn geometry_is_a_plan_axis_with_its_own_sizes() {
+    let dir = workdir("geometry");
+    let text = r#"
+observable = "strength"
+samples = 3
+seed = 4
+[grid]
+geometry = ["square", "bundle"]
+size = [8]
+porosity = [0.1]
+thresholds = ["uniform:0.5"]
+"#;
+    let plan = plan(text);
+    let points = plan.points();
+    assert_eq!(points.len(), 2);
+    assert!(!points[0].key.contains("geometry"));
+    assert!(points[1].ensemble_key().contains(";geometry=bundle"));
+    let db = dir.join("g.sqlite");
+    run(&plan, &db, &options(2, Shard::ALL)).unwrap();
+    let conn = Connection::open(&db).unwrap();
+    let moduli: Vec<(String, f64)> = conn
+        .prepare("SELECT geometry, modulus FROM samples ORDER BY point, replica")
+        .unwrap()
+        .query_map([], |r| Ok((r.get(0)?, r.get(1)?)))
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(moduli.len(), 6);
+    // A bundle of 8 fibres with round(0.8) = 1 absent: E = 7/8 exactly.
+    for (geometry, modulus) in &moduli[3..] {
+        assert_eq!((geometry.as_str(), *modulus), ("bundle", 7.0 / 8.0));
+    }
+    assert!(moduli[..3].iter().all(|(g, _)| g == "square"));
+    // A million fibres is a bundle's size, not a lattice's.
+    let big = text.replace("size = [8]", "size = [1000000]");
+    let e = Plan::parse(Path::new("g.toml"), &big).unwrap_err();
+    assert!(
+        e.to_string().contains("grid.size[0]: 1000000 is not allowed: it must be in [3, 8192] (a periodic square lattice)"),
+        "{e}"
+    );
+    let bundle_only = big.replace("[\"square\", \"bundle\"]", "[\"bundle\"]");
+    assert_eq!(
+        Plan::parse(Path::new("g.toml"), &bundle_only)
+            .unwrap()
+            .sample_count(),
+        3
     );
 }

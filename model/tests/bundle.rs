@@ -1,0 +1,203 @@
+//! The equal-load-sharing fibre bundle against its exact results (MODEL.md, anchors
+//! (a) and (b)): the Markov chain's mean and variance of the lifetime, for both
+//! dynamics and the bundle's own path as well as the general one; the sorted `F_c`
+//! against the general quasi-static search; and Daniels' `F_c` for uniform thresholds.
+
+use std::sync::Arc;
+use thermofrac_analysis::stats::Summary;
+use thermofrac_model::{
+    BreakHazard, BreakingCriterion, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble,
+    ThermalLoad, ThresholdLaw, Thresholds, critical_force, quasi_static_search, run_lifetime,
+};
+use thermofrac_solvers::BackendKind;
+
+/// `(⟨τ⟩, Var τ)` of the stepped chain on the intact count from `fibres` intact
+/// fibres of threshold 1: from `n`, `k ~ Binomial(n, p_n)` break in a step,
+/// `p_n = p(N F0 / n)`. With `B_k` the binomial weights, `T(0) = S(0) = 0`,
+/// `T(n) = (1 + Σ_{k≥1} B_k T(n−k)) / (1 − B_0)` and
+/// `S(n) = (1 + 2 B_0 T(n) + Σ_{k≥1} B_k (2 T(n−k) + S(n−k))) / (1 − B_0)` for
+/// `S = E[τ²]`.
+fn exact_moments(fibres: usize, force: f64, kt: f64) -> (f64, f64) {
+    let (mut t, mut s) = (vec![0.0; fibres + 1], vec![0.0; fibres + 1]);
+    for n in 1..=fibres {
+        let f = fibres as f64 * force / n as f64;
+        let p = BreakHazard::new(f, 1.0, kt.sqrt(), BreakingCriterion::TwoSided)
+            .ln_p
+            .exp();
+        // Binomial weights B_k = C(n, k) p^k (1 − p)^{n−k}, by the ratio recurrence
+        // (p = 1: every fibre breaks).
+        let mut b = vec![(1.0 - p).powi(n as i32); n + 1];
+        for k in 1..=n {
+            b[k] = if p < 1.0 {
+                b[k - 1] * (n - k + 1) as f64 / k as f64 * p / (1.0 - p)
+            } else {
+                f64::from(u8::from(k == n))
+            };
+        }
+        let stay = 1.0 - b[0];
+        t[n] = (1.0 + (1..=n).map(|k| b[k] * t[n - k]).sum::<f64>()) / stay;
+        s[n] = (1.0
+            + 2.0 * b[0] * t[n]
+            + (1..=n)
+                .map(|k| b[k] * (2.0 * t[n - k] + s[n - k]))
+                .sum::<f64>())
+            / stay;
+    }
+    (t[fibres], s[fibres] - t[fibres] * t[fibres])
+}
+
+/// Lifetimes of `count` samples of a bundle ensemble.
+fn lifetimes(ensemble: &Ensemble, count: u64, load: ThermalLoad, dynamics: Dynamics) -> Vec<f64> {
+    (0..count)
+        .map(|i| {
+            let seed = ensemble.sample_seed(i);
+            let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
+            let mut eq = ensemble.equilibrium(seed, backend).unwrap();
+            match run_lifetime(&mut eq, load, dynamics, &mut ensemble.noise(seed))
+                .unwrap()
+                .fate
+            {
+                Fate::Ruptured { lifetime, .. } => lifetime,
+                other => panic!("sample {i}: {other:?}"),
+            }
+        })
+        .collect()
+}
+
+fn load(force: f64, kt: f64) -> ThermalLoad {
+    ThermalLoad {
+        force,
+        kt,
+        max_steps: None,
+        criterion: BreakingCriterion::TwoSided,
+    }
+}
+
+/// Mean and variance of the lifetime against the chain, for several N, F0 and k_BT and
+/// both dynamics. With M = 3000 samples the mean's standard error is √(Var/M); the
+/// sample variance's is at most Var √(8/M) (the lifetime is no heavier-tailed than an
+/// exponential, kurtosis ≤ 9), 5% here: the tolerances are 5 standard errors.
+#[test]
+fn lifetimes_follow_the_exact_markov_chain() {
+    let m = 3000;
+    for (fibres, force, kt) in [
+        (1, 0.6, 0.05),
+        (5, 0.5, 0.05),
+        (20, 0.4, 0.08),
+        (12, 0.7, 0.02),
+    ] {
+        let (mean, var) = exact_moments(fibres, force, kt);
+        let lattice = Arc::new(Lattice::bundle(fibres).unwrap());
+        let ensemble =
+            Ensemble::homogeneous(lattice, 0.0, fibres as u64, PorosityEnsemble::Redrawn).unwrap();
+        for dynamics in [Dynamics::Event, Dynamics::Stepped] {
+            let taus = lifetimes(&ensemble, m, load(force, kt), dynamics);
+            let s = Summary::of(&taus);
+            let se = (var / m as f64).sqrt();
+            assert!(
+                (s.mean - mean).abs() < 5.0 * se,
+                "N={fibres} F0={force} kT={kt} {dynamics}: ⟨τ⟩ = {} vs exact {mean} (se {se})",
+                s.mean
+            );
+            let v = s.std * s.std;
+            assert!(
+                (v - var).abs() < 5.0 * var * (8.0 / m as f64).sqrt(),
+                "N={fibres} F0={force} kT={kt} {dynamics}: Var τ = {v} vs exact {var}"
+            );
+        }
+    }
+}
+
+/// The general per-fibre dynamics (taken when the thresholds differ, here by 1e-12 on
+/// one fibre) gives the same chain: its mean within 5 standard errors of the exact one.
+#[test]
+fn the_general_path_agrees_with_the_chain() {
+    let (fibres, force, kt, m) = (8, 0.5, 0.05, 2000);
+    let (mean, var) = exact_moments(fibres, force, kt);
+    let mut values = vec![1.0; fibres];
+    values[3] = 1.0 - 1e-12;
+    let lattice = Arc::new(Lattice::bundle(fibres).unwrap());
+    let thresholds = Arc::new(Thresholds::from_values(values).unwrap());
+    let ensemble = Ensemble::new(lattice, thresholds, 0.0, 4, PorosityEnsemble::Redrawn).unwrap();
+    for dynamics in [Dynamics::Event, Dynamics::Stepped] {
+        let s = Summary::of(&lifetimes(&ensemble, m, load(force, kt), dynamics));
+        let se = (var / m as f64).sqrt();
+        assert!(
+            (s.mean - mean).abs() < 5.0 * se,
+            "{dynamics}: {} vs {mean}",
+            s.mean
+        );
+    }
+}
+
+/// The sorted F_c equals the general quasi-static search (largest |f|/f_c first) on
+/// bundles with disordered thresholds and porosity, to rounding.
+#[test]
+fn sorted_strength_equals_the_quasi_static_search() {
+    for (fibres, law, porosity) in [
+        (30, ThresholdLaw::Uniform(0.5), 0.0),
+        (50, ThresholdLaw::Gaussian(0.2), 0.2),
+        (17, ThresholdLaw::Weibull(3.0), 0.1),
+    ] {
+        let lattice = Arc::new(Lattice::bundle(fibres).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, porosity, 9, PorosityEnsemble::Redrawn)
+            .unwrap()
+            .with_threshold_law(law)
+            .unwrap();
+        for i in 0..5 {
+            let seed = ensemble.sample_seed(i);
+            let make = || {
+                let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
+                ensemble.equilibrium(seed, backend).unwrap()
+            };
+            let fast = critical_force(&mut make()).unwrap();
+            let general = quasi_static_search(&mut make()).unwrap();
+            let (fc, breaks) = (general.critical_force, general.breaks_to_rupture);
+            assert!(
+                (fast.critical_force - fc).abs() < 1e-12,
+                "{law}: {} vs {fc}",
+                fast.critical_force
+            );
+            assert_eq!(fast.breaks_to_rupture, breaks);
+            let intact = (fibres as f64 - (porosity * fibres as f64).round()) / fibres as f64;
+            assert!((fast.modulus - intact).abs() < 1e-15);
+        }
+    }
+}
+
+/// Daniels: with thresholds uniform on [1 − D, 1 + D], F_c per fibre tends to
+/// (1 + D)²/(8D) for D ≥ 1/3, and is 1 − D (the first break ruptures) below. The
+/// finite-N correction is of order N^{−2/3} (Smith; 0.2% at N = 10⁵, below the
+/// 1% allowed) and the sample-to-sample spread of F_c is of order N^{−1/2} (0.3%):
+/// 5 samples at N = 10⁵.
+#[test]
+fn daniels_strength_of_uniform_thresholds() {
+    let fibres = 100_000;
+    let lattice = Arc::new(Lattice::bundle(fibres).unwrap());
+    for d in [0.5, 0.8, 0.2] {
+        let limit = if d >= 1.0 / 3.0 {
+            (1.0 + d) * (1.0 + d) / (8.0 * d)
+        } else {
+            1.0 - d
+        };
+        let ensemble =
+            Ensemble::homogeneous(Arc::clone(&lattice), 0.0, 21, PorosityEnsemble::Redrawn)
+                .unwrap()
+                .with_threshold_law(ThresholdLaw::Uniform(d))
+                .unwrap();
+        let strengths: Vec<f64> = (0..5)
+            .map(|i| {
+                let seed = ensemble.sample_seed(i);
+                let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
+                critical_force(&mut ensemble.equilibrium(seed, backend).unwrap())
+                    .unwrap()
+                    .critical_force
+            })
+            .collect();
+        let mean = Summary::of(&strengths).mean;
+        assert!(
+            (mean - limit).abs() < 0.01 * limit,
+            "D = {d}: ⟨F_c⟩ = {mean}, Daniels {limit}"
+        );
+    }
+}
