@@ -1,13 +1,19 @@
 //! Criterion benchmarks, one group per operation, ids `backend/L`:
 //! `solve` (load and solve a fresh network), `break_and_resolve` (one break along the
 //! real breaking sequence, with its re-solve), `strength` (a whole `F_c` run) and
-//! `lifetime` (a whole thermal sample at L = 50, both dynamics).
+//! `lifetime` (a whole thermal sample at L = 50, both dynamics), and `bundle` (the
+//! fibre bundle's own path: a thermal lifetime of homogeneous fibres and `F_c` with
+//! `uniform:0.5` thresholds, by N).
 
 use criterion::{Bencher, BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use thermofrac_benches::{backends_for, breaking_sequence, ensemble, equilibrium, spanning_seed};
-use thermofrac_model::{Dynamics, Ensemble, ThermalLoad, critical_force, run_lifetime};
+use thermofrac_benches::{
+    BUNDLE_LOAD, backends_for, breaking_sequence, bundle, ensemble, equilibrium, spanning_seed,
+};
+use thermofrac_model::{
+    Dynamics, Ensemble, ThermalLoad, ThresholdLaw, critical_force, run_lifetime,
+};
 use thermofrac_solvers::BackendKind;
 
 const SIDES: [usize; 5] = [16, 32, 64, 128, 256];
@@ -128,5 +134,46 @@ fn lifetime(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, solve, break_and_resolve, strength, lifetime);
+fn fibre_bundle(c: &mut Criterion) {
+    let mut group = c.benchmark_group("bundle");
+    group.sample_size(10);
+    for fibres in [10_000, 100_000, 1_000_000] {
+        let homogeneous = bundle(fibres, ThresholdLaw::Homogeneous);
+        group.bench_function(BenchmarkId::new("lifetime-event", fibres), |b| {
+            b.iter_batched(
+                || {
+                    (
+                        equilibrium(&homogeneous, 0, BackendKind::Cholesky),
+                        homogeneous.noise(0),
+                    )
+                },
+                |(mut eq, mut noise)| {
+                    black_box(
+                        run_lifetime(&mut eq, BUNDLE_LOAD, Dynamics::Event, &mut noise)
+                            .expect("solvable"),
+                    )
+                },
+                criterion::BatchSize::PerIteration,
+            )
+        });
+        let disordered = bundle(fibres, ThresholdLaw::Uniform(0.5));
+        group.bench_function(BenchmarkId::new("strength-uniform-0.5", fibres), |b| {
+            b.iter_batched(
+                || equilibrium(&disordered, 0, BackendKind::Cholesky),
+                |mut eq| black_box(critical_force(&mut eq).expect("solvable")),
+                criterion::BatchSize::PerIteration,
+            )
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    solve,
+    break_and_resolve,
+    strength,
+    lifetime,
+    fibre_bundle
+);
 criterion_main!(benches);

@@ -5,12 +5,22 @@ pub mod report;
 
 use std::sync::Arc;
 use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, most_loaded_spring,
+    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, ThresholdLaw,
+    most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
 
 /// Porosity of every benchmark network (the paper's Fig. 2 value).
 pub const POROSITY: f64 = 0.1;
+
+/// The load of the bundle's lifetime benchmark: F0 = 0.3 per fibre at k_BT = 0.01
+/// (⟨τ⟩ of about 10¹⁰ steps, every fibre broken one break step at a time at first).
+pub const BUNDLE_LOAD: thermofrac_model::ThermalLoad = thermofrac_model::ThermalLoad {
+    force: 0.3,
+    kt: 0.01,
+    max_steps: None,
+    criterion: thermofrac_model::BreakingCriterion::TwoSided,
+};
 
 /// The benchmark ensemble at side `side` (periodic, Φ = 0.1, master seed 2026).
 pub fn ensemble(side: usize) -> Ensemble {
@@ -19,6 +29,15 @@ pub fn ensemble(side: usize) -> Ensemble {
     );
     Ensemble::homogeneous(lattice, POROSITY, 2026, PorosityEnsemble::Redrawn)
         .expect("valid porosity")
+}
+
+/// The benchmark bundle of `fibres` fibres (intact, master seed 2026), with thresholds
+/// drawn from `law`.
+pub fn bundle(fibres: usize, law: ThresholdLaw) -> Ensemble {
+    let lattice = Arc::new(Lattice::bundle(fibres).expect("benchmark sizes are valid"));
+    Ensemble::homogeneous(lattice, 0.0, 2026, PorosityEnsemble::Redrawn)
+        .and_then(|e| e.with_threshold_law(law))
+        .expect("valid law")
 }
 
 /// The first spanning sample's seed.

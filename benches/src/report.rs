@@ -277,11 +277,66 @@ pub fn compare_dynamics(samples: usize) -> DynamicsComparison {
     }
 }
 
+/// The fibre bundle's own path at one size: medians of timed runs (the equilibrium's
+/// set-up included, as a command runs it).
+#[derive(Debug, Clone, Serialize)]
+pub struct BundleRow {
+    /// Fibres `N`.
+    pub fibres: usize,
+    /// A thermal lifetime of homogeneous fibres ([`crate::BUNDLE_LOAD`], event-driven).
+    pub lifetime_seconds: f64,
+    /// `F_c` with `uniform:0.5` thresholds.
+    pub strength_seconds: f64,
+    /// That `F_c` (Daniels' limit: 0.5625).
+    pub critical_force: f64,
+}
+
+/// Sizes of the bundle rows.
+pub const BUNDLE_SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
+
+/// Times the bundle's own path at `fibres` fibres.
+pub fn measure_bundle(fibres: usize) -> BundleRow {
+    use thermofrac_model::{Dynamics, ThresholdLaw, critical_force, run_lifetime};
+    let homogeneous = crate::bundle(fibres, ThresholdLaw::Homogeneous);
+    let lifetime_seconds = median_run_time(|| {
+        let start = Instant::now();
+        let mut eq = crate::equilibrium(&homogeneous, 0, BackendKind::Cholesky);
+        run_lifetime(
+            &mut eq,
+            crate::BUNDLE_LOAD,
+            Dynamics::Event,
+            &mut homogeneous.noise(0),
+        )
+        .expect("solvable");
+        start.elapsed().as_secs_f64()
+    });
+    let disordered = crate::bundle(fibres, ThresholdLaw::Uniform(0.5));
+    let mut critical = 0.0;
+    let strength_seconds = median_run_time(|| {
+        let start = Instant::now();
+        let mut eq = crate::equilibrium(
+            &disordered,
+            disordered.sample_seed(0),
+            BackendKind::Cholesky,
+        );
+        critical = critical_force(&mut eq).expect("solvable").critical_force;
+        start.elapsed().as_secs_f64()
+    });
+    BundleRow {
+        fibres,
+        lifetime_seconds,
+        strength_seconds,
+        critical_force: critical,
+    }
+}
+
 /// The whole report.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
     /// Every measurement.
     pub rows: Vec<Row>,
+    /// The fibre bundle by N.
+    pub bundle: Vec<BundleRow>,
     /// The recommended backend per side: the fastest whole `F_c` run, else the
     /// cheapest break.
     pub recommended: Vec<(usize, String)>,
@@ -296,7 +351,7 @@ pub const SCIPY_REFERENCE: [(usize, f64); 2] = [(100, 1.0), (256, 29.0)];
 
 impl Report {
     /// Assembles the report from the rows.
-    pub fn new(rows: Vec<Row>, dynamics: DynamicsComparison) -> Self {
+    pub fn new(rows: Vec<Row>, bundle: Vec<BundleRow>, dynamics: DynamicsComparison) -> Self {
         let mut sides: Vec<usize> = rows.iter().map(|r| r.side).collect();
         sides.dedup();
         let recommended = sides
@@ -320,6 +375,7 @@ impl Report {
             .collect();
         Self {
             rows,
+            bundle,
             recommended,
             dynamics,
         }
@@ -417,6 +473,24 @@ impl Report {
         );
         let _ = writeln!(
             s,
+            "\nThe fibre bundle's own path (no linear system; one thread; the median of up to \
+             {STRENGTH_REPEATS} runs, network set-up included): a thermal lifetime of homogeneous \
+             fibres at F0 = 0.3, k_BT = 0.01 (event-driven, the Markov chain of the intact \
+             count), and F_c with uniform:0.5 thresholds (sorted; Daniels' limit 0.5625):\n"
+        );
+        let _ = writeln!(s, "| N | lifetime | F_c run | F_c |\n|---|---|---|---|");
+        for b in &self.bundle {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.4} |",
+                b.fibres,
+                seconds(b.lifetime_seconds),
+                seconds(b.strength_seconds),
+                b.critical_force
+            );
+        }
+        let _ = writeln!(
+            s,
             "\nAgainst SciPy + CHOLMOD refactoring per break (reference times given for this machine, not measured here):\n"
         );
         for (side, reference) in SCIPY_REFERENCE {
@@ -470,7 +544,11 @@ mod tests {
             event_seconds: 0.01,
             stepped_seconds: 10.0,
         };
-        let report = Report::new(rows.clone(), dynamics);
+        // The bundle's row: its F_c near Daniels' 0.5625 at N = 1000 (finite-size shift
+        // and spread of a few percent).
+        let bundle = measure_bundle(1_000);
+        assert!((bundle.critical_force - 0.5625).abs() < 0.05, "{bundle:?}");
+        let report = Report::new(rows.clone(), vec![bundle], dynamics);
         let fastest = rows
             .iter()
             .min_by(|a, b| a.strength_seconds.partial_cmp(&b.strength_seconds).unwrap())
@@ -481,5 +559,6 @@ mod tests {
             assert!(md.contains(&format!("| {} | 12 |", r.backend)), "{md}");
         }
         assert!(md.contains("1000× faster"), "{md}");
+        assert!(md.contains("| 1000 | "), "{md}");
     }
 }

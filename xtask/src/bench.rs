@@ -68,8 +68,15 @@ pub fn bench_report(sizes: Option<Vec<usize>>, out: Option<PathBuf>) -> bool {
             }
         }
     }
+    let bundle = report::BUNDLE_SIZES
+        .iter()
+        .map(|&n| {
+            eprintln!("bench-report: fibre bundle, N = {n} …");
+            report::measure_bundle(n)
+        })
+        .collect();
     eprintln!("bench-report: event-driven vs stepped dynamics at L = 50 …");
-    let report = report::Report::new(rows, report::compare_dynamics(3));
+    let report = report::Report::new(rows, bundle, report::compare_dynamics(3));
     let markdown = report.markdown();
     let written = std::fs::create_dir_all(&out)
         .and_then(|()| std::fs::write(out.join("report.md"), &markdown))
