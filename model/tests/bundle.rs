@@ -5,45 +5,28 @@
 
 use std::sync::Arc;
 use thermofrac_analysis::stats::Summary;
+use thermofrac_model::exact::{bundle_lifetime_moments, daniels_strength};
 use thermofrac_model::{
     BreakHazard, BreakingCriterion, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble,
     ThermalLoad, ThresholdLaw, Thresholds, critical_force, quasi_static_search, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 
-/// `(⟨τ⟩, Var τ)` of the stepped chain on the intact count from `fibres` intact
-/// fibres of threshold 1: from `n`, `k ~ Binomial(n, p_n)` break in a step,
-/// `p_n = p(N F0 / n)`. With `B_k` the binomial weights, `T(0) = S(0) = 0`,
-/// `T(n) = (1 + Σ_{k≥1} B_k T(n−k)) / (1 − B_0)` and
-/// `S(n) = (1 + 2 B_0 T(n) + Σ_{k≥1} B_k (2 T(n−k) + S(n−k))) / (1 − B_0)` for
-/// `S = E[τ²]`.
+/// The chain's moments (`model::exact`), two-sided criterion.
 fn exact_moments(fibres: usize, force: f64, kt: f64) -> (f64, f64) {
-    let (mut t, mut s) = (vec![0.0; fibres + 1], vec![0.0; fibres + 1]);
-    for n in 1..=fibres {
-        let f = fibres as f64 * force / n as f64;
-        let p = BreakHazard::new(f, 1.0, kt.sqrt(), BreakingCriterion::TwoSided)
-            .ln_p
-            .exp();
-        // Binomial weights B_k = C(n, k) p^k (1 − p)^{n−k}, by the ratio recurrence
-        // (p = 1: every fibre breaks).
-        let mut b = vec![(1.0 - p).powi(n as i32); n + 1];
-        for k in 1..=n {
-            b[k] = if p < 1.0 {
-                b[k - 1] * (n - k + 1) as f64 / k as f64 * p / (1.0 - p)
-            } else {
-                f64::from(u8::from(k == n))
-            };
-        }
-        let stay = 1.0 - b[0];
-        t[n] = (1.0 + (1..=n).map(|k| b[k] * t[n - k]).sum::<f64>()) / stay;
-        s[n] = (1.0
-            + 2.0 * b[0] * t[n]
-            + (1..=n)
-                .map(|k| b[k] * (2.0 * t[n - k] + s[n - k]))
-                .sum::<f64>())
-            / stay;
-    }
-    (t[fibres], s[fibres] - t[fibres] * t[fibres])
+    bundle_lifetime_moments(fibres, force, kt, BreakingCriterion::TwoSided)
+}
+
+/// The recursion itself: one fibre dies at its first break, so τ is geometric with
+/// mean 1/p and variance (1 − p)/p².
+#[test]
+fn the_recursion_of_one_fibre_is_geometric() {
+    let p = BreakHazard::new(0.6, 1.0, 0.05f64.sqrt(), BreakingCriterion::TwoSided)
+        .ln_p
+        .exp();
+    let (mean, var) = exact_moments(1, 0.6, 0.05);
+    assert!((mean - 1.0 / p).abs() < 1e-12 * mean);
+    assert!((var - (1.0 - p) / (p * p)).abs() < 1e-9 * var);
 }
 
 /// Lifetimes of `count` samples of a bundle ensemble.
@@ -175,11 +158,7 @@ fn daniels_strength_of_uniform_thresholds() {
     let fibres = 100_000;
     let lattice = Arc::new(Lattice::bundle(fibres).unwrap());
     for d in [0.5, 0.8, 0.2] {
-        let limit = if d >= 1.0 / 3.0 {
-            (1.0 + d) * (1.0 + d) / (8.0 * d)
-        } else {
-            1.0 - d
-        };
+        let limit = daniels_strength(d);
         let ensemble =
             Ensemble::homogeneous(Arc::clone(&lattice), 0.0, 21, PorosityEnsemble::Redrawn)
                 .unwrap()

@@ -77,6 +77,7 @@ pub fn run(
     add(checks::distribution::run(profile, &runner, &baseline)?)?;
     add(checks::precursors::run(profile, &runner, &baseline)?)?;
     add(checks::cracks::run(profile, &runner)?)?;
+    add(checks::bundle::run(profile)?)?;
     Ok(Report::new(
         profile,
         runner.threads(),

@@ -35,6 +35,10 @@ pub struct Profile {
     pub quenched_patterns: usize,
     /// Runs per pattern and target there (noise redrawn).
     pub quenched_runs: usize,
+    /// Lifetimes per case and dynamics in the bundle's Markov-chain anchor.
+    pub bundle_runs: usize,
+    /// Bundle sizes of Daniels' anchor.
+    pub daniels_fibres: Vec<usize>,
 }
 
 impl Profile {
@@ -55,6 +59,8 @@ impl Profile {
             dynamics_runs: 200,
             quenched_patterns: 6,
             quenched_runs: 32,
+            bundle_runs: 1000,
+            daniels_fibres: vec![1_000, 10_000, 100_000],
         }
     }
 
@@ -76,6 +82,8 @@ impl Profile {
             dynamics_runs: 500,
             quenched_patterns: 16,
             quenched_runs: 60,
+            bundle_runs: 4000,
+            daniels_fibres: vec![1_000, 10_000, 100_000, 1_000_000],
         }
     }
 }

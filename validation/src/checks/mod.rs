@@ -4,6 +4,7 @@
 pub mod anchors;
 pub mod arrhenius;
 pub mod baseline;
+pub mod bundle;
 pub mod cracks;
 pub mod distribution;
 pub mod elastic;
