@@ -18,14 +18,14 @@
 use crate::dynamics::{Dynamics, Fate, Lifetime, ThermalLoad, steps_to_next};
 use crate::network::Network;
 use crate::normal::{BreakHazard, ln_add_exp};
-use crate::observables::Strength;
+use crate::observables::{Burst, Strength};
 use rand::Rng;
 use rand_distr::{Binomial, Distribution};
 
-/// `F_c`, `E` and the breaks to rupture of a bundle, by sorting its intact fibres'
-/// thresholds (ties broken by the lower id, as the general quasi-static search does).
-/// `None` for a network that is not a bundle.
-pub fn strength(net: &Network) -> Option<Strength> {
+/// `F_c`, `E`, the breaks to rupture and the bursts of a bundle, by sorting its
+/// intact fibres' thresholds (ties broken by the lower id, as the general quasi-static
+/// search does). `None` for a network that is not a bundle.
+pub fn strength(net: &Network) -> Option<(Strength, Vec<Burst>)> {
     let lattice = net.lattice();
     if !lattice.is_bundle() {
         return None;
@@ -38,16 +38,13 @@ pub fn strength(net: &Network) -> Option<Strength> {
         .collect();
     intact.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let n = intact.len();
-    let critical_force = intact
+    // The k-th weakest breaks when the share N F0 / (n − k) reaches its threshold.
+    let loads: Vec<f64> = intact
         .iter()
         .enumerate()
         .map(|(k, &(f, _))| f * (n - k) as f64 / fibres)
-        .fold(0.0, f64::max);
-    Some(Strength {
-        critical_force,
-        modulus: n as f64 / fibres,
-        breaks_to_rupture: n,
-    })
+        .collect();
+    Some(Strength::from_loads(n as f64 / fibres, &loads))
 }
 
 /// The one threshold of a bundle's intact fibres, if they share one.

@@ -33,7 +33,10 @@ pub use geometry::{Geometry, LateralBoundary, Lattice, Orientation, Spring, Spri
 pub use names::{Named, UnknownName};
 pub use network::{Network, Removal};
 pub use normal::{BreakHazard, BreakingCriterion};
-pub use observables::{Strength, critical_force, quasi_static_search, young_modulus};
+pub use observables::{
+    Burst, Strength, bursts, critical_force, critical_force_with_bursts, quasi_static_search,
+    young_modulus,
+};
 pub use parameters::{
     Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters, force_at_reduced_load,
     reduced_load,

@@ -7,8 +7,9 @@ use std::sync::Arc;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::exact::{bundle_lifetime_moments, daniels_strength};
 use thermofrac_model::{
-    BreakHazard, BreakingCriterion, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble,
-    ThermalLoad, ThresholdLaw, Thresholds, critical_force, quasi_static_search, run_lifetime,
+    BreakHazard, BreakingCriterion, Burst, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble,
+    ThermalLoad, ThresholdLaw, Thresholds, critical_force, critical_force_with_bursts,
+    quasi_static_search, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -113,8 +114,8 @@ fn the_general_path_agrees_with_the_chain() {
     }
 }
 
-/// The sorted F_c equals the general quasi-static search (largest |f|/f_c first) on
-/// bundles with disordered thresholds and porosity, to rounding.
+/// The sorted F_c and bursts equal the general quasi-static search's (largest |f|/f_c
+/// first) on bundles with disordered thresholds and porosity, to rounding.
 #[test]
 fn sorted_strength_equals_the_quasi_static_search() {
     for (fibres, law, porosity) in [
@@ -133,15 +134,22 @@ fn sorted_strength_equals_the_quasi_static_search() {
                 let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
                 ensemble.equilibrium(seed, backend).unwrap()
             };
-            let fast = critical_force(&mut make()).unwrap();
-            let general = quasi_static_search(&mut make()).unwrap();
-            let (fc, breaks) = (general.critical_force, general.breaks_to_rupture);
+            let (fast, fast_bursts) = critical_force_with_bursts(&mut make()).unwrap();
+            let (general, general_bursts) = quasi_static_search(&mut make()).unwrap();
+            let fc = general.critical_force;
             assert!(
                 (fast.critical_force - fc).abs() < 1e-12,
                 "{law}: {} vs {fc}",
                 fast.critical_force
             );
-            assert_eq!(fast.breaks_to_rupture, breaks);
+            assert_eq!(fast.breaks_to_rupture, general.breaks_to_rupture);
+            // The same bursts: sizes equal, loads to rounding.
+            let sizes = |b: &[Burst]| b.iter().map(|b| b.size).collect::<Vec<_>>();
+            assert_eq!(sizes(&fast_bursts), sizes(&general_bursts), "{law}");
+            for (a, b) in fast_bursts.iter().zip(&general_bursts) {
+                assert!((a.load - b.load).abs() < 1e-12);
+            }
+            assert_eq!(fast, critical_force(&mut make()).unwrap());
             let intact = (fibres as f64 - (porosity * fibres as f64).round()) / fibres as f64;
             assert!((fast.modulus - intact).abs() < 1e-15);
         }

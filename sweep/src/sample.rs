@@ -51,6 +51,12 @@ crate::record! {
         plastic_bound: Option<f64> => ("REAL", SUMMARY),
         /// Springs broken one at a time until rupture in the `F_c` run.
         breaks_to_rupture: Option<usize> => ("INTEGER", PLAIN),
+        /// Quasi-static bursts (avalanches) before the one that ruptures the sample.
+        bursts: Option<usize> => ("INTEGER", SUMMARY),
+        /// The largest of those bursts (springs).
+        largest_burst: Option<usize> => ("INTEGER", SUMMARY),
+        /// Springs in the burst that ruptures the sample, at `F_c`.
+        rupture_burst: Option<usize> => ("INTEGER", PLAIN),
         /// Lifetime `τ` in steps (null when censored).
         lifetime: Option<Option<f64>> => ("REAL", SUMMARY),
         /// `ln τ`.
@@ -111,6 +117,9 @@ fn measure_strength(eq: &mut Equilibrium, record: &mut SampleRecord) -> Result<(
     record.modulus = Some(s.modulus);
     record.critical_force = Some(s.critical_force);
     record.breaks_to_rupture = Some(s.breaks_to_rupture);
+    record.bursts = Some(s.bursts);
+    record.largest_burst = Some(s.largest_burst);
+    record.rupture_burst = Some(s.rupture_burst);
     Ok(())
 }
 
@@ -132,6 +141,9 @@ pub fn run_sample(
         critical_force: None,
         plastic_bound: None,
         breaks_to_rupture: None,
+        bursts: None,
+        largest_burst: None,
+        rupture_burst: None,
         lifetime: None,
         log_lifetime: None,
         censored: None,

@@ -35,9 +35,13 @@ const MIGRATE_FROM_1: &str = "BEGIN;
     PRAGMA user_version = 2;
     COMMIT;";
 
-/// What turns a version-2 store into a version-3 one: the medium's columns, with the
-/// square lattice and homogeneous thresholds every version-2 sample was run with.
+/// What turns a version-2 store into a version-3 one: the bursts' columns (null: not
+/// recorded then) and the medium's, with the square lattice and homogeneous thresholds
+/// every version-2 sample was run with.
 const MIGRATE_FROM_2: &str = "BEGIN;
+    ALTER TABLE samples ADD COLUMN bursts INTEGER;
+    ALTER TABLE samples ADD COLUMN largest_burst INTEGER;
+    ALTER TABLE samples ADD COLUMN rupture_burst INTEGER;
     ALTER TABLE samples ADD COLUMN geometry TEXT NOT NULL DEFAULT 'square';
     ALTER TABLE samples ADD COLUMN thresholds TEXT NOT NULL DEFAULT 'homogeneous';
     PRAGMA user_version = 3;
@@ -675,9 +679,15 @@ impl Store {
 
     /// Every stored sample, ordered by point and replica.
     pub fn samples(&self) -> Result<Table, StoreError> {
+        // Named columns, in the schema's order (a migrated store has its added columns
+        // last).
+        let names: Vec<&str> = sample_columns().map(|f| f.name).collect();
         let mut stmt = self
             .conn
-            .prepare("SELECT * FROM samples ORDER BY point, replica")
+            .prepare(&format!(
+                "SELECT {} FROM samples ORDER BY point, replica",
+                names.join(", ")
+            ))
             .map_err(self.sqlite())?;
         let columns: Vec<String> = stmt.column_names().iter().map(|c| c.to_string()).collect();
         let n = columns.len();

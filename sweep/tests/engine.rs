@@ -234,8 +234,8 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
     let db = dir.join("v1.sqlite");
     run(&plan, &db, &options(2, Shard::ALL)).unwrap();
     let before = results(&db);
-    // Make it what an older thermofrac wrote: version 2 had no medium's columns,
-    // version 1 no readings' columns either.
+    // Make it what an older thermofrac wrote: version 2 had no bursts' or medium's
+    // columns, version 1 no readings' columns either.
     let version = || -> i64 {
         Connection::open(&db)
             .unwrap()
@@ -247,6 +247,9 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
         .execute_batch(
             "ALTER TABLE samples DROP COLUMN thresholds;
              ALTER TABLE samples DROP COLUMN geometry;
+             ALTER TABLE samples DROP COLUMN bursts;
+             ALTER TABLE samples DROP COLUMN largest_burst;
+             ALTER TABLE samples DROP COLUMN rupture_burst;
              PRAGMA user_version = 2;",
         )
         .unwrap();
@@ -257,6 +260,9 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
         .execute_batch(
             "ALTER TABLE samples DROP COLUMN thresholds;
              ALTER TABLE samples DROP COLUMN geometry;
+             ALTER TABLE samples DROP COLUMN bursts;
+             ALTER TABLE samples DROP COLUMN largest_burst;
+             ALTER TABLE samples DROP COLUMN rupture_burst;
              ALTER TABLE samples DROP COLUMN pore_sites;
              ALTER TABLE samples DROP COLUMN criterion;
              PRAGMA user_version = 1;",

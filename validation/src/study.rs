@@ -362,11 +362,7 @@ fn redrawn(
     for (k, (&phi, patterns)) in POROSITIES.iter().zip(quenched).enumerate() {
         let mean =
             |f: fn(&Lifetimes) -> f64| patterns.iter().map(f).sum::<f64>() / patterns.len() as f64;
-        let load = Strength {
-            critical_force: mean(|l| l.critical_force),
-            modulus: mean(|l| l.modulus),
-            breaks_to_rupture: 0,
-        };
+        let load = Strength::reference(mean(|l| l.critical_force), mean(|l| l.modulus));
         let seed = sample_seed(SEED ^ 0x5EED, k as u64);
         ensembles.push(ensemble(
             side,
@@ -644,11 +640,7 @@ fn homogenised(
             threshold,
             sample_seed(SEED ^ 0x40, k as u64),
         )?);
-        loads.push(Strength {
-            critical_force: threshold,
-            modulus: 1.0,
-            breaks_to_rupture: 0,
-        });
+        loads.push(Strength::reference(threshold, 1.0));
         let x_max = reduced_load(threshold, 1.0, KT, 0.0);
         targets.push(
             [0.5, 0.6, 0.7, 0.8, 0.9]

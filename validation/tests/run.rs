@@ -20,6 +20,8 @@ fn tiny() -> Profile {
         dynamics_runs: 30,
         quenched_patterns: 3,
         quenched_runs: 6,
+        bundle_runs: 200,
+        daniels_fibres: vec![1_000, 10_000],
     }
 }
 
@@ -39,12 +41,12 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     let b = run(&tiny(), Some(2), &two).unwrap();
     a.write(&one).unwrap();
     // Exact anchors hold at any size.
-    for id in ["anchor-intact", "anchor-defect"] {
+    for id in ["anchor-intact", "anchor-defect", "bundle-exact"] {
         let check = a.checks.iter().find(|c| c.id == id).unwrap();
         assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
-    assert_eq!(a.checks.len(), 16);
+    assert_eq!(a.checks.len(), 19);
     for (x, y) in a.checks.iter().zip(&b.checks) {
         assert_eq!(x.id, y.id);
         assert_eq!(x.verdict, y.verdict, "{}", x.id);
@@ -76,7 +78,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["checks"].as_array().unwrap().len(), 16);
+    assert_eq!(json["checks"].as_array().unwrap().len(), 19);
     // fig3-law carries, per porosity, every pattern's g and their mean, standard error
     // and spread.
     let law = json["checks"]

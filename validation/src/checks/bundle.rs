@@ -1,6 +1,7 @@
 //! The equal-load-sharing fibre bundle's exact anchors (MODEL.md, "Equal-load-sharing
-//! fibre bundle"): lifetimes against the Markov chain of the intact count, and
-//! Daniels' strength of uniform thresholds with its finite-size approach.
+//! fibre bundle"): lifetimes against the Markov chain of the intact count, Daniels'
+//! strength of uniform thresholds with its finite-size approach, and the mean-field
+//! burst sizes `Δ^{−5/2}` (Hemmer–Hansen), beside the lattice's.
 
 use super::{Checked, result};
 use crate::ValidationError;
@@ -8,11 +9,12 @@ use crate::check::{Measurement, Verdict};
 use crate::profile::Profile;
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::exact::{bundle_lifetime_moments, daniels_strength};
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble, ThermalLoad,
-    ThresholdLaw, critical_force, run_lifetime,
+    ThresholdLaw, critical_force, critical_force_with_bursts, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -25,11 +27,158 @@ const DANIELS_SPREADS: [f64; 3] = [0.2, 0.5, 0.8];
 /// Strength samples per size in Daniels' anchor.
 const DANIELS_SAMPLES: u64 = 5;
 
-/// Runs both anchors.
+/// Threshold spread of the burst check: uniform on [0.1, 1.9].
+const BURST_SPREAD: f64 = 0.9;
+/// Smallest burst size fitted: the sizes approach Δ^{−5/2} with corrections of relative
+/// order 1/Δ, which from Δ = 8 on shift the fitted exponent by less than its
+/// statistical error here (from 4 on, by about 0.15).
+const FIT_FROM: f64 = 8.0;
+/// Bundles and lattices of the burst check.
+const BURST_SAMPLES: u64 = 8;
+
+/// Runs the three anchors.
 pub fn run(profile: &Profile) -> Result<Checked, ValidationError> {
     let exact = chain(profile)?;
-    let (daniels, figure) = daniels(profile)?;
-    Ok((vec![exact, daniels], vec![figure]))
+    let (daniels, daniels_figure) = daniels(profile)?;
+    let (bursts, bursts_figure) = bursts(profile)?;
+    Ok((
+        vec![exact, daniels, bursts],
+        vec![daniels_figure, bursts_figure],
+    ))
+}
+
+/// Burst sizes (before the rupture burst) of `samples` samples of an ensemble.
+fn burst_sizes(ensemble: &Ensemble, samples: u64) -> Result<Vec<usize>, ValidationError> {
+    let mut sizes = Vec::new();
+    for i in 0..samples {
+        let mut eq = equilibrium(ensemble, ensemble.sample_seed(i))?;
+        let (_, bursts) = critical_force_with_bursts(&mut eq)?;
+        if let Some((_, before)) = bursts.split_last() {
+            sizes.extend(before.iter().map(|b| b.size));
+        }
+    }
+    Ok(sizes)
+}
+
+/// The burst-size density on log bins `[2^k, 2^{k+1})`: `(geometric centre, density,
+/// relative error 1/√count)` for bins with at least 10 bursts.
+fn log_histogram(sizes: &[usize]) -> Vec<(f64, f64, f64)> {
+    let total = sizes.len() as f64;
+    let mut counts = vec![0u64; 64];
+    for &s in sizes {
+        counts[s.ilog2() as usize] += 1;
+    }
+    counts
+        .iter()
+        .enumerate()
+        .filter(|&(_, &c)| c >= 10)
+        .map(|(k, &c)| {
+            let (lo, hi) = (2f64.powi(k as i32), 2f64.powi(k as i32 + 1));
+            // The integer sizes lo … hi − 1.
+            let centre = (lo * (hi - 1.0)).sqrt();
+            (
+                centre,
+                c as f64 / ((hi - lo) * total),
+                1.0 / (c as f64).sqrt(),
+            )
+        })
+        .collect()
+}
+
+/// The exponent of `D(Δ) ∝ Δ^{−a}` fitted to the bins from size `from` on: `(a, σ_a)`.
+fn burst_exponent(bins: &[(f64, f64, f64)], from: f64) -> Option<(f64, f64)> {
+    let used: Vec<&(f64, f64, f64)> = bins.iter().filter(|b| b.0 >= from).collect();
+    let design: Vec<Vec<f64>> = used.iter().map(|b| vec![1.0, b.0.ln()]).collect();
+    let y: Vec<f64> = used.iter().map(|b| b.1.ln()).collect();
+    let sigma: Vec<f64> = used.iter().map(|b| b.2).collect();
+    let fit = weighted_least_squares(&design, &y, &sigma)?;
+    (fit.dof > 0).then(|| (-fit.params[1], fit.error(1)))
+}
+
+fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationError> {
+    let fibres = *profile.daniels_fibres.last().expect("sizes are given");
+    let bundle = bundle_ensemble(fibres, ThresholdLaw::Uniform(BURST_SPREAD))?;
+    let bundle_sizes = burst_sizes(&bundle, BURST_SAMPLES)?;
+    let bundle_bins = log_histogram(&bundle_sizes);
+    let (a, sigma) = burst_exponent(&bundle_bins, FIT_FROM).ok_or_else(|| {
+        ValidationError::Unexpected("too few bundle bursts to fit their sizes".into())
+    })?;
+    let holds = (a - 2.5).abs() < (3.0 * sigma).max(0.1);
+    // The lattice with the same disorder, measured and shown.
+    let side = profile.lifetime_side;
+    let lattice = crate::sampling::square(side)?;
+    let square = Ensemble::homogeneous(lattice, 0.0, SEED, PorosityEnsemble::Redrawn)
+        .and_then(|e| e.with_threshold_law(ThresholdLaw::Uniform(BURST_SPREAD)))
+        .map_err(|e| ValidationError::Setup(e.to_string()))?;
+    let square_sizes = burst_sizes(&square, BURST_SAMPLES)?;
+    let square_bins = log_histogram(&square_sizes);
+    let lattice_exponent = burst_exponent(&square_bins, 2.0);
+    let first = bundle_bins.first().copied().unwrap_or((1.0, 1.0, 0.0));
+    let series = vec![
+        Series::points(
+            &format!("bundle, N = {fibres}"),
+            bundle_bins.iter().map(|b| (b.0, b.1)).collect(),
+            None,
+            0,
+        ),
+        Series::line(
+            "Δ^(−5/2)",
+            bundle_bins
+                .iter()
+                .map(|b| (b.0, first.1 * (b.0 / first.0).powf(-2.5)))
+                .collect(),
+            2,
+        ),
+        Series::points(
+            &format!("square lattice, {side} × {side}"),
+            square_bins.iter().map(|b| (b.0, b.1)).collect(),
+            None,
+            1,
+        ),
+    ];
+    let figure = Figure::single(
+        "bursts",
+        &format!(
+            "Quasi-static burst sizes (every burst before the one that ruptures the sample), \
+             thresholds uniform:{BURST_SPREAD}: {BURST_SAMPLES} bundles and {BURST_SAMPLES} \
+             lattices, log bins."
+        ),
+        Panel {
+            title: "burst-size density D(Δ)".into(),
+            x: Axis::log("burst size Δ (springs)"),
+            y: Axis::log("D(Δ)"),
+            series,
+        },
+    );
+    let mut measurements = vec![
+        Measurement::new("bundle exponent a, D(Δ) ∝ Δ^−a", Some("5/2"), a, sigma),
+        Measurement::exact("bundle bursts", None, bundle_sizes.len() as f64),
+        Measurement::exact("lattice bursts", None, square_sizes.len() as f64),
+    ];
+    if let Some((b, sb)) = lattice_exponent {
+        measurements.push(Measurement::new("lattice exponent a", None, b, sb));
+    }
+    let lattice_words = lattice_exponent.map_or_else(
+        || "too few lattice bursts to fit theirs".to_string(),
+        |(b, sb)| format!("the {side} × {side} lattice's as Δ^−({b:.2} ± {sb:.2})"),
+    );
+    let check = result(
+        "bursts-mean-field",
+        "The bundle's quasi-static burst sizes follow D(Δ) ∝ Δ^(−5/2) (Hemmer–Hansen; \
+         MODEL.md anchor (c)).",
+        &format!(
+            "{BURST_SAMPLES} intact bundles of N = {fibres} with uniform:{BURST_SPREAD} \
+             thresholds (every burst but the rupturing one); beside them {BURST_SAMPLES} \
+             {side} × {side} lattices with the same thresholds."
+        ),
+        "The exponent fitted to log-binned densities from Δ = 8 on (weights from the bin \
+         counts) within 3 standard errors of 5/2, or 0.1 if that is larger.",
+        measurements,
+        Verdict::from(holds, Verdict::Fail),
+        format!("The bundle's bursts fall as Δ^−({a:.2} ± {sigma:.2}); {lattice_words}."),
+        &["bursts"],
+    );
+    Ok((check, figure))
 }
 
 fn bundle_ensemble(fibres: usize, law: ThresholdLaw) -> Result<Ensemble, ValidationError> {

@@ -136,11 +136,7 @@ fn measure_ensemble(
     let mut lines = Vec::new();
     for (k, &phi) in FIG3_POROSITY.iter().enumerate() {
         let b = baseline.at(phi)?;
-        let mean = Strength {
-            critical_force: b.critical_force.mean,
-            modulus: b.modulus.mean,
-            breaks_to_rupture: 0,
-        };
+        let mean = Strength::reference(b.critical_force.mean, b.modulus.mean);
         let ensemble = sampling::ensemble(
             lattice,
             phi,
