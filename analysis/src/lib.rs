@@ -7,6 +7,7 @@
 pub mod creep_figure;
 pub mod data;
 pub mod figure;
+pub mod files;
 pub mod lifetime;
 pub mod lsq;
 pub mod numbers;

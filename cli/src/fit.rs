@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::data::{Dataset, Defaults, read_csv};
+use thermofrac_analysis::files::write_whole;
 use thermofrac_analysis::lifetime::{LifetimeFits, ModelFit, Units, fit_lifetimes, porosities};
 use thermofrac_analysis::numbers::NumberStyle;
 use thermofrac_analysis::numbers::count;
@@ -176,7 +177,7 @@ pub fn execute(args: FitArgs) -> Result<(), Failure> {
     });
     let text = serde_json::to_string_pretty(&document).expect("json") + "\n";
     let json_path: PathBuf = out_dir.join("fit.json");
-    std::fs::write(&json_path, &text)
+    write_whole(&json_path, &text)
         .map_err(|e| fail(format!("cannot write {}: {e}", json_path.display())))?;
     let figure = lifetime_figure("lifetime-fit", &data.observations, &fits)
         .save(&out_dir)

@@ -5,6 +5,7 @@ use crate::args::SweepCommand;
 use crate::failure::{Failure, bad_input};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use thermofrac_analysis::files::write_whole;
 use thermofrac_analysis::numbers::count;
 use thermofrac_sweep::{Plan, ProgressLine, RunOptions, Shard, Store};
 use thermofrac_sweep::{export, merge, slurm};
@@ -31,12 +32,10 @@ fn write_out(out: Option<&Path>, text: &str) -> Result<(), Failure> {
         code: 1,
         message: format!("cannot write {}: {e}", path.display()),
     };
-    let name = path
-        .file_name()
-        .ok_or_else(|| bad_input(format!("{}: not a file name", path.display())))?;
-    let tmp = path.with_file_name(format!(".{}.partial", name.to_string_lossy()));
-    std::fs::write(&tmp, text).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(fail)
+    if path.file_name().is_none() {
+        return Err(bad_input(format!("{}: not a file name", path.display())));
+    }
+    write_whole(path, text).map_err(fail)
 }
 
 /// Runs one `sweep` subcommand.

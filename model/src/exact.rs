@@ -107,3 +107,50 @@ pub fn daniels_strength(d: f64) -> f64 {
         1.0 - d
     }
 }
+
+/// The exact burst-size distribution of a large equal-load-sharing bundle under
+/// quasi-static loading up to `F_c`, for thresholds uniform on `[1 − D, 1 + D]`
+/// (Hemmer & Hansen; MODEL.md anchor (c)): per fibre,
+/// `D(Δ) = Δ^{Δ−1}/Δ! ∫ p(x) r(x)^{Δ−1} (1 − r(x)) e^{−Δ r(x)} dx` over the thresholds
+/// `x` from `1 − D` to the critical `x_c`, with `r = x p(x)/(1 − P(x))` — here
+/// `r = x/(1 + D − x)` and `x_c = (1 + D)/2`. Returns the probabilities that a burst
+/// has `Δ = 1 …= max` springs (normalised over that range: the tail beyond falls as
+/// `Δ^{−3/2}` of `max`). Asymptotically `D(Δ) ∝ Δ^{−5/2}`. Needs `D > 1/3` (else there
+/// are no bursts before the one that ruptures the bundle).
+pub fn bundle_burst_distribution(d: f64, max: usize) -> Vec<f64> {
+    let (lo, hi) = (1.0 - d, 1.0 + d);
+    let x_c = hi / 2.0;
+    let density = 1.0 / (hi - lo);
+    // Simpson's rule on a grid fine enough for the peak near x_c of width ~ Δ^{−1/2}.
+    let steps = 40_000;
+    let h = (x_c - lo) / steps as f64;
+    let grid: Vec<(f64, f64)> = (0..=steps)
+        .map(|i| {
+            let x = lo + i as f64 * h;
+            let r = x / (hi - x);
+            let weight = if i == 0 || i == steps {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            (r, weight * h / 3.0 * density)
+        })
+        .collect();
+    let mut ln_factorial = 0.0;
+    let mut out = Vec::with_capacity(max);
+    for size in 1..=max {
+        let n = size as f64;
+        ln_factorial += n.ln();
+        let ln_prefactor = (n - 1.0) * n.ln() - ln_factorial;
+        let integral: f64 = grid
+            .iter()
+            .filter(|(r, _)| *r < 1.0 && *r > 0.0)
+            .map(|&(r, w)| w * (ln_prefactor + (n - 1.0) * r.ln() - n * r + (-r).ln_1p()).exp())
+            .sum();
+        out.push(integral);
+    }
+    let total: f64 = out.iter().sum();
+    out.iter().map(|p| p / total).collect()
+}

@@ -5,7 +5,9 @@
 
 use std::sync::Arc;
 use thermofrac_analysis::stats::Summary;
-use thermofrac_model::exact::{bundle_lifetime_moments, daniels_strength};
+use thermofrac_model::exact::{
+    bundle_burst_distribution, bundle_lifetime_moments, daniels_strength,
+};
 use thermofrac_model::{
     BreakHazard, BreakingCriterion, Burst, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble,
     ThermalLoad, ThresholdLaw, Thresholds, critical_force, critical_force_with_bursts,
@@ -187,4 +189,19 @@ fn daniels_strength_of_uniform_thresholds() {
             "D = {d}: ⟨F_c⟩ = {mean}, Daniels {limit}"
         );
     }
+}
+
+/// Hemmer–Hansen's exact distribution tends to Δ^{−5/2}: the local exponent between
+/// Δ = 1000 and 2000 is within 0.02 of 5/2, and between 8 and 16 it is still steeper.
+#[test]
+fn the_exact_burst_distribution_tends_to_five_halves() {
+    let p = bundle_burst_distribution(0.9, 2000);
+    assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    let local = |a: usize, b: usize| -(p[b - 1] / p[a - 1]).ln() / (b as f64 / a as f64).ln();
+    assert!(
+        (local(1000, 2000) - 2.5).abs() < 0.02,
+        "{}",
+        local(1000, 2000)
+    );
+    assert!(local(8, 16) > 2.5, "{}", local(8, 16));
 }

@@ -107,15 +107,18 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
         sources.push(Store::open(path)?);
     }
     let canonical = sources[0].canonical()?;
+    let other_plan = |path: &Path| {
+        mismatch(
+            path,
+            format!(
+                "its plan differs from the plan of {}; refusing to merge (nothing was written)",
+                first.display()
+            ),
+        )
+    };
     for (path, source) in inputs.iter().zip(&sources).skip(1) {
         if source.canonical()? != canonical {
-            return Err(mismatch(
-                path,
-                format!(
-                    "its plan differs from the plan of {}; refusing to merge (nothing was written)",
-                    first.display()
-                ),
-            ));
+            return Err(other_plan(path));
         }
     }
     let plan = sources[0].plan()?;
@@ -151,13 +154,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
     let counts = if exists {
         let mut store = Store::open(out)?;
         if store.canonical()? != canonical {
-            return Err(mismatch(
-                out,
-                format!(
-                    "its plan differs from the plan of {}; refusing to merge (nothing was written)",
-                    first.display()
-                ),
-            ));
+            return Err(other_plan(out));
         }
         store.prepare_for_writing()?;
         let counts = store.absorb(&sources)?;

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Duration;
 use thermofrac_analysis::figure::Figure;
+use thermofrac_analysis::files::write_whole;
 use thermofrac_analysis::numbers::NumberStyle;
 
 /// A figure's file stem and caption.
@@ -196,11 +197,11 @@ impl Report {
             ValidationError::Output(format!("{}: {e}", path.display()))
         };
         let md = dir.join("report.md");
-        std::fs::write(&md, self.markdown()).map_err(|e| io(&md, e))?;
+        write_whole(&md, self.markdown()).map_err(|e| io(&md, e))?;
         let json = dir.join("report.json");
         let text = serde_json::to_string_pretty(self)
             .map_err(|e| ValidationError::Output(e.to_string()))?;
-        std::fs::write(&json, text).map_err(|e| io(&json, e))?;
+        write_whole(&json, text).map_err(|e| io(&json, e))?;
         Ok(())
     }
 }

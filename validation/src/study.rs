@@ -17,6 +17,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::files::write_whole;
 use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_analysis::stats::{Summary, chi_square_p_value, coefficient_of_variation};
 use thermofrac_model::rng::sample_seed;
@@ -719,9 +720,7 @@ fn stage<T: Serialize + DeserializeOwned>(
     }
     let value = compute()?;
     let text = serde_json::to_string(&value).map_err(|e| ValidationError::Output(e.to_string()))?;
-    let partial = dir.join(format!(".{key}.json.partial"));
-    std::fs::write(&partial, text)
-        .and_then(|()| std::fs::rename(&partial, &path))
+    write_whole(&path, text)
         .map_err(|e| ValidationError::Output(format!("{}: {e}", path.display())))?;
     Ok(value)
 }

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 use std::process::Command;
+use thermofrac_analysis::files::write_whole;
 use thermofrac_benches::report;
 use thermofrac_solvers::BackendKind;
 
@@ -79,10 +80,10 @@ pub fn bench_report(sizes: Option<Vec<usize>>, out: Option<PathBuf>) -> bool {
     let report = report::Report::new(rows, bundle, report::compare_dynamics(3));
     let markdown = report.markdown();
     let written = std::fs::create_dir_all(&out)
-        .and_then(|()| std::fs::write(out.join("report.md"), &markdown))
+        .and_then(|()| write_whole(&out.join("report.md"), &markdown))
         .and_then(|()| {
             let json = serde_json::to_string_pretty(&report).map_err(std::io::Error::other)?;
-            std::fs::write(out.join("report.json"), json)
+            write_whole(&out.join("report.json"), json)
         });
     if let Err(e) = written {
         eprintln!("error: writing {}: {e}", out.display());

@@ -5,7 +5,7 @@ pub fn example_data() -> bool {
     use thermofrac_analysis::synthetic::{EXAMPLE, creep_example};
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/creep-synthetic.csv");
-    match std::fs::write(&path, creep_example(&EXAMPLE)) {
+    match thermofrac_analysis::files::write_whole(&path, creep_example(&EXAMPLE)) {
         Ok(()) => {
             println!("wrote {}", path.display());
             true

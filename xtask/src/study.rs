@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use thermofrac_validation::study::{self, StudyProfile};
 
 fn write(path: &Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+    thermofrac_analysis::files::write_whole(path, text)
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Runs the study; true when it finished and was written.

@@ -10,8 +10,10 @@ use crate::profile::Profile;
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
-use thermofrac_analysis::stats::Summary;
-use thermofrac_model::exact::{bundle_lifetime_moments, daniels_strength};
+use thermofrac_analysis::stats::{Summary, chi_square_p_value};
+use thermofrac_model::exact::{
+    bundle_burst_distribution, bundle_lifetime_moments, daniels_strength,
+};
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble, ThermalLoad,
     ThresholdLaw, critical_force, critical_force_with_bursts, run_lifetime,
@@ -29,9 +31,8 @@ const DANIELS_SAMPLES: u64 = 5;
 
 /// Threshold spread of the burst check: uniform on [0.1, 1.9].
 const BURST_SPREAD: f64 = 0.9;
-/// Smallest burst size fitted: the sizes approach Δ^{−5/2} with corrections of relative
-/// order 1/Δ, which from Δ = 8 on shift the fitted exponent by less than its
-/// statistical error here (from 4 on, by about 0.15).
+/// Smallest burst size of the exponent fits (the verdict compares with the exact
+/// distribution at every size).
 const FIT_FROM: f64 = 8.0;
 /// Bundles and lattices of the burst check.
 const BURST_SAMPLES: u64 = 8;
@@ -60,10 +61,22 @@ fn burst_sizes(ensemble: &Ensemble, samples: u64) -> Result<Vec<usize>, Validati
     Ok(sizes)
 }
 
-/// The burst-size density on log bins `[2^k, 2^{k+1})`: `(geometric centre, density,
-/// relative error 1/√count)` for bins with at least 10 bursts.
-fn log_histogram(sizes: &[usize]) -> Vec<(f64, f64, f64)> {
-    let total = sizes.len() as f64;
+/// A log bin `[lo, hi)` of burst sizes and how many bursts fell in it.
+struct Bin {
+    lo: usize,
+    hi: usize,
+    count: u64,
+}
+
+impl Bin {
+    /// Geometric centre of the integer sizes `lo … hi − 1`.
+    fn centre(&self) -> f64 {
+        (self.lo as f64 * (self.hi - 1) as f64).sqrt()
+    }
+}
+
+/// Bursts on log bins `[2^k, 2^{k+1})`, those with at least 10 bursts.
+fn log_bins(sizes: &[usize]) -> Vec<Bin> {
     let mut counts = vec![0u64; 64];
     for &s in sizes {
         counts[s.ilog2() as usize] += 1;
@@ -72,25 +85,31 @@ fn log_histogram(sizes: &[usize]) -> Vec<(f64, f64, f64)> {
         .iter()
         .enumerate()
         .filter(|&(_, &c)| c >= 10)
-        .map(|(k, &c)| {
-            let (lo, hi) = (2f64.powi(k as i32), 2f64.powi(k as i32 + 1));
-            // The integer sizes lo … hi − 1.
-            let centre = (lo * (hi - 1.0)).sqrt();
-            (
-                centre,
-                c as f64 / ((hi - lo) * total),
-                1.0 / (c as f64).sqrt(),
-            )
+        .map(|(k, &count)| Bin {
+            lo: 1 << k,
+            hi: 1 << (k + 1),
+            count,
         })
         .collect()
 }
 
-/// The exponent of `D(Δ) ∝ Δ^{−a}` fitted to the bins from size `from` on: `(a, σ_a)`.
-fn burst_exponent(bins: &[(f64, f64, f64)], from: f64) -> Option<(f64, f64)> {
-    let used: Vec<&(f64, f64, f64)> = bins.iter().filter(|b| b.0 >= from).collect();
-    let design: Vec<Vec<f64>> = used.iter().map(|b| vec![1.0, b.0.ln()]).collect();
-    let y: Vec<f64> = used.iter().map(|b| b.1.ln()).collect();
-    let sigma: Vec<f64> = used.iter().map(|b| b.2).collect();
+/// Per bin from size `from` on: `(centre, density, relative error)`, the density being
+/// `share / width` for the bin's share of all bursts.
+fn densities(bins: &[Bin], share: impl Fn(&Bin) -> f64, from: f64) -> Vec<(f64, f64, f64)> {
+    bins.iter()
+        .filter(|b| b.centre() >= from)
+        .map(|b| {
+            let width = (b.hi - b.lo) as f64;
+            (b.centre(), share(b) / width, 1.0 / (b.count as f64).sqrt())
+        })
+        .collect()
+}
+
+/// The exponent of `D(Δ) ∝ Δ^{−a}` fitted to `(centre, density, relative error)`.
+fn burst_exponent(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
+    let design: Vec<Vec<f64>> = points.iter().map(|b| vec![1.0, b.0.ln()]).collect();
+    let y: Vec<f64> = points.iter().map(|b| b.1.ln()).collect();
+    let sigma: Vec<f64> = points.iter().map(|b| b.2).collect();
     let fit = weighted_least_squares(&design, &y, &sigma)?;
     (fit.dof > 0).then(|| (-fit.params[1], fit.error(1)))
 }
@@ -99,11 +118,29 @@ fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
     let fibres = *profile.daniels_fibres.last().expect("sizes are given");
     let bundle = bundle_ensemble(fibres, ThresholdLaw::Uniform(BURST_SPREAD))?;
     let bundle_sizes = burst_sizes(&bundle, BURST_SAMPLES)?;
-    let bundle_bins = log_histogram(&bundle_sizes);
-    let (a, sigma) = burst_exponent(&bundle_bins, FIT_FROM).ok_or_else(|| {
-        ValidationError::Unexpected("too few bundle bursts to fit their sizes".into())
-    })?;
-    let holds = (a - 2.5).abs() < (3.0 * sigma).max(0.1);
+    let total = bundle_sizes.len() as f64;
+    // Bursts near F_c are cut off at sizes of order N^{2/3}: compare below √N.
+    let cutoff = (fibres as f64).sqrt() as usize;
+    let bins: Vec<Bin> = log_bins(&bundle_sizes)
+        .into_iter()
+        .filter(|b| b.hi <= cutoff)
+        .collect();
+    let largest = bins.last().map_or(1, |b| b.hi);
+    let exact = bundle_burst_distribution(BURST_SPREAD, largest);
+    let expected = |b: &Bin| exact[b.lo - 1..b.hi - 1].iter().sum::<f64>();
+    let chi2: f64 = bins
+        .iter()
+        .map(|b| {
+            let e = total * expected(b);
+            (b.count as f64 - e).powi(2) / e
+        })
+        .sum();
+    let p = chi_square_p_value(chi2, bins.len());
+    let holds = p > 1e-3;
+    let measured = densities(&bins, |b| b.count as f64 / total, FIT_FROM);
+    let predicted = densities(&bins, expected, FIT_FROM);
+    let fitted = burst_exponent(&measured);
+    let exact_fit = burst_exponent(&predicted);
     // The lattice with the same disorder, measured and shown.
     let side = profile.lifetime_side;
     let lattice = crate::sampling::square(side)?;
@@ -111,27 +148,33 @@ fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
         .and_then(|e| e.with_threshold_law(ThresholdLaw::Uniform(BURST_SPREAD)))
         .map_err(|e| ValidationError::Setup(e.to_string()))?;
     let square_sizes = burst_sizes(&square, BURST_SAMPLES)?;
-    let square_bins = log_histogram(&square_sizes);
-    let lattice_exponent = burst_exponent(&square_bins, 2.0);
-    let first = bundle_bins.first().copied().unwrap_or((1.0, 1.0, 0.0));
+    let square_bins = log_bins(&square_sizes);
+    let square_total = square_sizes.len() as f64;
+    let square_points = densities(&square_bins, |b| b.count as f64 / square_total, 1.0);
+    let lattice_exponent = burst_exponent(&densities(
+        &square_bins,
+        |b| b.count as f64 / square_total,
+        2.0,
+    ));
+    let all = densities(&bins, |b| b.count as f64 / total, 1.0);
     let series = vec![
         Series::points(
             &format!("bundle, N = {fibres}"),
-            bundle_bins.iter().map(|b| (b.0, b.1)).collect(),
+            all.iter().map(|b| (b.0, b.1)).collect(),
             None,
             0,
         ),
         Series::line(
-            "Δ^(−5/2)",
-            bundle_bins
+            "Hemmer–Hansen, exact",
+            densities(&bins, expected, 1.0)
                 .iter()
-                .map(|b| (b.0, first.1 * (b.0 / first.0).powf(-2.5)))
+                .map(|b| (b.0, b.1))
                 .collect(),
             2,
         ),
         Series::points(
             &format!("square lattice, {side} × {side}"),
-            square_bins.iter().map(|b| (b.0, b.1)).collect(),
+            square_points.iter().map(|b| (b.0, b.1)).collect(),
             None,
             1,
         ),
@@ -140,8 +183,9 @@ fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
         "bursts",
         &format!(
             "Quasi-static burst sizes (every burst before the one that ruptures the sample), \
-             thresholds uniform:{BURST_SPREAD}: {BURST_SAMPLES} bundles and {BURST_SAMPLES} \
-             lattices, log bins."
+             thresholds uniform:{BURST_SPREAD}: {BURST_SAMPLES} bundles of N = {fibres} with \
+             Hemmer–Hansen's exact distribution (it tends to Δ^(−5/2)), and {BURST_SAMPLES} \
+             {side} × {side} lattices; log bins."
         ),
         Panel {
             title: "burst-size density D(Δ)".into(),
@@ -151,31 +195,57 @@ fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
         },
     );
     let mut measurements = vec![
-        Measurement::new("bundle exponent a, D(Δ) ∝ Δ^−a", Some("5/2"), a, sigma),
-        Measurement::exact("bundle bursts", None, bundle_sizes.len() as f64),
-        Measurement::exact("lattice bursts", None, square_sizes.len() as f64),
+        Measurement::exact(
+            format!(
+                "χ² against the exact distribution, {} bins (Δ < √N)",
+                bins.len()
+            ),
+            None,
+            chi2,
+        ),
+        Measurement::exact("p-value", None, p),
+        Measurement::exact("bundle bursts", None, total),
     ];
+    if let (Some((a, sa)), Some((e, _))) = (fitted, exact_fit) {
+        measurements.push(Measurement::new(
+            format!("bundle exponent, D ∝ Δ^−a fitted from Δ = {FIT_FROM} to √N"),
+            Some(&format!("{e:.3} (exact, same bins); 5/2 as Δ → ∞")),
+            a,
+            sa,
+        ));
+    }
+    measurements.push(Measurement::exact("lattice bursts", None, square_total));
     if let Some((b, sb)) = lattice_exponent {
         measurements.push(Measurement::new("lattice exponent a", None, b, sb));
     }
+    let exponents = match (fitted, exact_fit) {
+        (Some((a, sa)), Some((e, _))) => format!(
+            "fitted from Δ = {FIT_FROM} on they fall as Δ^−({a:.3} ± {sa:.3}), the exact \
+             distribution as Δ^−{e:.3} on the same bins (it reaches 5/2 only at Δ ~ 10³)"
+        ),
+        _ => "too few bins to fit an exponent".into(),
+    };
     let lattice_words = lattice_exponent.map_or_else(
         || "too few lattice bursts to fit theirs".to_string(),
-        |(b, sb)| format!("the {side} × {side} lattice's as Δ^−({b:.2} ± {sb:.2})"),
+        |(b, sb)| format!("the {side} × {side} lattice's fall as Δ^−({b:.2} ± {sb:.2})"),
     );
     let check = result(
         "bursts-mean-field",
-        "The bundle's quasi-static burst sizes follow D(Δ) ∝ Δ^(−5/2) (Hemmer–Hansen; \
-         MODEL.md anchor (c)).",
+        "The bundle's quasi-static burst sizes follow Hemmer–Hansen's distribution, \
+         D(Δ) ∝ Δ^(−5/2) for large bursts (MODEL.md anchor (c)).",
         &format!(
             "{BURST_SAMPLES} intact bundles of N = {fibres} with uniform:{BURST_SPREAD} \
              thresholds (every burst but the rupturing one); beside them {BURST_SAMPLES} \
              {side} × {side} lattices with the same thresholds."
         ),
-        "The exponent fitted to log-binned densities from Δ = 8 on (weights from the bin \
-         counts) within 3 standard errors of 5/2, or 0.1 if that is larger.",
+        "The log-binned counts below √N (bursts near F_c are cut off at sizes of order \
+         N^(2/3)) against the exact distribution's: Pearson χ² with p > 0.001.",
         measurements,
         Verdict::from(holds, Verdict::Fail),
-        format!("The bundle's bursts fall as Δ^−({a:.2} ± {sigma:.2}); {lattice_words}."),
+        format!(
+            "χ² = {chi2:.1} on {} bins (p = {p:.3}); {exponents}; {lattice_words}.",
+            bins.len()
+        ),
         &["bursts"],
     );
     Ok((check, figure))
