@@ -10,7 +10,7 @@ use clap::Parser;
 use failure::{Failure, bad_input};
 use serde_json::json;
 use std::process::ExitCode;
-use thermofrac_model::{Field, ParameterError, ScenarioSpec, ThermalParameters};
+use thermofrac_model::{Field, Geometry, ParameterError, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{Batch, BatchError, Samples};
 use thermofrac_sweep::{Observable, ProgressLine, output};
@@ -84,7 +84,9 @@ fn invalid(common: &Common, e: ParameterError) -> Failure {
         Field::Thresholds => "--thresholds",
     };
     let context = match e.field {
-        Field::Width | Field::Height => format!(" ({} lateral boundary)", common.lateral),
+        Field::Width | Field::Height if common.geometry == Geometry::Square => {
+            format!(" ({} lateral boundary)", common.lateral)
+        }
         _ => String::new(),
     };
     bad_input(format!("invalid value for {flag}: {}{context}", e.problem))

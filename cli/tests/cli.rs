@@ -555,6 +555,23 @@ fn the_fibre_bundle_runs_every_command() {
         ),
         (vec!["modulus", "--size", "9000"], "8192"),
         (vec!["modulus", "--geometry", "tree"], "--geometry"),
+        // Disordered thermal bundles follow every fibre: bounded in size.
+        (
+            vec![
+                "lifetime",
+                "--geometry",
+                "bundle",
+                "--size",
+                "200000",
+                "--force",
+                "0.3",
+                "--kt",
+                "0.01",
+                "--thresholds",
+                "uniform:0.5",
+            ],
+            "takes at most 100000 fibres",
+        ),
     ] {
         let out = thermofrac(&args);
         let err = String::from_utf8_lossy(&out.stderr);

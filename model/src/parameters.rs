@@ -162,6 +162,10 @@ pub struct ScenarioSpec {
     pub thresholds: ThresholdLaw,
 }
 
+/// Most fibres of a thermal run of a bundle with disordered thresholds (see
+/// [`ScenarioSpec::check_thermal`]).
+pub const MAX_DISORDERED_THERMAL_FIBRES: usize = 100_000;
+
 impl ScenarioSpec {
     /// Checks the dimensions against the geometry, without building anything (so a
     /// front end can refuse a size before estimating its memory).
@@ -190,6 +194,28 @@ impl ScenarioSpec {
                     ));
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// Checks what a thermal run adds: a bundle with disordered thresholds runs on the
+    /// general per-fibre dynamics, whose cost grows as `N²` (70 s at 10⁵ fibres on one
+    /// core), so it is limited to [`MAX_DISORDERED_THERMAL_FIBRES`]; homogeneous fibres
+    /// take the bundle's own path at any size.
+    pub fn check_thermal(&self) -> Result<(), ParameterError> {
+        if self.geometry == Geometry::Bundle
+            && !self.thresholds.is_homogeneous()
+            && self.width > MAX_DISORDERED_THERMAL_FIBRES
+        {
+            return Err(ParameterError {
+                field: Field::Width,
+                problem: format!(
+                    "{} is not allowed: a thermal run of a bundle with disordered thresholds \
+                     follows every fibre (its cost grows as N², about 70 s at N = 10⁵), so it \
+                     takes at most {MAX_DISORDERED_THERMAL_FIBRES} fibres",
+                    self.width
+                ),
+            });
         }
         Ok(())
     }

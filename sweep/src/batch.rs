@@ -138,6 +138,11 @@ impl Batch {
         self.scenario
             .check_dimensions()
             .map_err(BatchError::Parameter)?;
+        if matches!(self.observable, Observable::Lifetime { .. }) {
+            self.scenario
+                .check_thermal()
+                .map_err(BatchError::Parameter)?;
+        }
         check_memory(count, &self.scenario, threads)?;
         let scenario = Scenario::new(self.scenario).map_err(BatchError::Parameter)?;
         let ensemble = scenario.ensemble(self.seed);

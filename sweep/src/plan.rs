@@ -11,8 +11,8 @@ use thermofrac_analysis::numbers::count;
 use thermofrac_model::parameters::{self, POROSITY, POSITIVE, Rule, TEMPERATURE};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, Geometry, LateralBoundary, PoreSites, PorosityEnsemble,
-    ScenarioSpec, ThresholdLaw,
+    BreakingCriterion, Dynamics, Geometry, LateralBoundary, ParameterError, PoreSites,
+    PorosityEnsemble, ScenarioSpec, ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -471,13 +471,21 @@ impl Plan {
                         pore_sites: PoreSites::All,
                         thresholds: ThresholdLaw::Homogeneous,
                     };
-                    spec.check_dimensions().map_err(|e| {
-                        let what = match geometry {
-                            Geometry::Square => format!("a {lateral} square lattice"),
-                            Geometry::Bundle => "a bundle".into(),
-                        };
+                    let what = match geometry {
+                        Geometry::Square => format!("a {lateral} square lattice"),
+                        Geometry::Bundle => "a bundle".into(),
+                    };
+                    let at = |e: ParameterError| {
                         self.error(format!("grid.size[{i}]"), format!("{} ({what})", e.problem))
-                    })?;
+                    };
+                    spec.check_dimensions().map_err(at)?;
+                    if s.observable == ObservableName::Lifetime {
+                        for &thresholds in g.thresholds.as_deref().unwrap_or(&[]) {
+                            ScenarioSpec { thresholds, ..spec }
+                                .check_thermal()
+                                .map_err(at)?;
+                        }
+                    }
                 }
             }
         }

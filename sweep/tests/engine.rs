@@ -462,4 +462,9 @@ thresholds = ["uniform:0.5"]
             .sample_count(),
         3
     );
+    // A thermal run of a million disordered fibres would follow each: refused.
+    let thermal = bundle_only.replace("observable = \"strength\"", "observable = \"lifetime\"")
+        + "kt = [0.01]\n[load]\nforce = [0.3]\n";
+    let e = Plan::parse(Path::new("g.toml"), &thermal).unwrap_err();
+    assert!(e.to_string().contains("takes at most 100000 fibres"), "{e}");
 }
