@@ -247,6 +247,10 @@ pub struct StrengthArgs {
     /// the bars, a linear program) as `plastic_bound`.
     #[arg(long)]
     pub plastic_bound: bool,
+    /// Also write every burst of every sample's quasi-static run to this CSV file
+    /// (sample, seed, burst, load, size, ruptures), for histograms.
+    #[arg(long, value_name = "FILE")]
+    pub bursts: Option<PathBuf>,
 }
 
 /// Options of `lifetime`.

@@ -9,7 +9,9 @@ use args::{Cli, Command, Common, Format};
 use clap::Parser;
 use failure::{Failure, bad_input};
 use serde_json::json;
+use std::path::Path;
 use std::process::ExitCode;
+use thermofrac_analysis::files::write_whole;
 use thermofrac_model::{Field, Geometry, ParameterError, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{Batch, BatchError, Samples};
@@ -37,14 +39,17 @@ fn execute(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Modulus(common) => simulate("modulus", &common, Observable::Modulus, json!({})),
-        Command::Strength(args) => simulate(
-            "strength",
-            &args.common,
-            Observable::Strength {
+        Command::Strength(args) => {
+            let observable = Observable::Strength {
                 plastic_bound: args.plastic_bound,
-            },
-            json!({"plastic_bound": args.plastic_bound}),
-        ),
+            };
+            let extra = json!({"plastic_bound": args.plastic_bound});
+            simulate("strength", &args.common, observable, extra)?;
+            match &args.bursts {
+                Some(path) => write_bursts(&args.common, observable, path),
+                None => Ok(()),
+            }
+        }
         Command::Lifetime(args) => {
             let thermal = ThermalParameters::new(
                 args.force,
@@ -92,25 +97,20 @@ fn invalid(common: &Common, e: ParameterError) -> Failure {
     bad_input(format!("invalid value for {flag}: {}{context}", e.problem))
 }
 
-fn simulate(
-    command: &str,
-    common: &Common,
-    observable: Observable,
-    extra: serde_json::Value,
-) -> Result<(), Failure> {
+/// The batch a simulation command runs.
+fn batch(common: &Common, observable: Observable) -> Batch {
     let (width, height) = common.dimensions();
-    let ensemble_kind = common.porosity_ensemble();
     let scenario = ScenarioSpec {
         geometry: common.geometry,
         width,
         height,
         lateral: common.lateral,
         porosity: common.porosity,
-        ensemble: ensemble_kind,
+        ensemble: common.porosity_ensemble(),
         pore_sites: common.pore_sites,
         thresholds: common.thresholds,
     };
-    let batch = Batch {
+    Batch {
         scenario,
         seed: common.seed,
         backend: common.backend,
@@ -120,8 +120,12 @@ fn simulate(
             None => Samples::First(common.samples),
         },
         threads: common.threads.map(|t| t as usize),
-    };
-    let results = batch.run(&ProgressLine::default()).map_err(|e| match e {
+    }
+}
+
+/// A batch that did not run, as the command line reports it.
+fn batch_failure(common: &Common, e: BatchError) -> Failure {
+    match e {
         BatchError::Parameter(e) => invalid(common, e),
         BatchError::TooLarge { what, .. } => {
             let flag = if what == "size" {
@@ -136,7 +140,41 @@ fn simulate(
             code: 1,
             message: other.to_string(),
         },
-    })?;
+    }
+}
+
+/// Writes every burst of the batch's samples as CSV (written whole).
+fn write_bursts(common: &Common, observable: Observable, path: &Path) -> Result<(), Failure> {
+    let samples = batch(common, observable)
+        .bursts(&ProgressLine::default())
+        .map_err(|e| batch_failure(common, e))?;
+    let mut text = String::from("sample,seed,burst,load,size,ruptures\n");
+    for s in &samples {
+        for (k, b) in s.bursts.iter().enumerate() {
+            let ruptures = k + 1 == s.bursts.len();
+            text.push_str(&format!(
+                "{},{},{k},{:?},{},{ruptures}\n",
+                s.index, s.seed, b.load, b.size
+            ));
+        }
+    }
+    write_whole(path, text).map_err(|e| Failure {
+        code: 1,
+        message: format!("cannot write {}: {e}", path.display()),
+    })
+}
+
+fn simulate(
+    command: &str,
+    common: &Common,
+    observable: Observable,
+    extra: serde_json::Value,
+) -> Result<(), Failure> {
+    let (width, height) = common.dimensions();
+    let ensemble_kind = common.porosity_ensemble();
+    let results = batch(common, observable)
+        .run(&ProgressLine::default())
+        .map_err(|e| batch_failure(common, e))?;
     let records = &results.records;
     let lattice = &results.lattice;
     let mut parameters = json!({

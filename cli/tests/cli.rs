@@ -579,3 +579,50 @@ fn the_fibre_bundle_runs_every_command() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn strength_writes_every_burst_on_request() {
+    let dir = common::workdir("bursts");
+    let file = dir.join("bursts.csv");
+    let doc = json(&[
+        "strength",
+        "--geometry",
+        "bundle",
+        "--size",
+        "500",
+        "--thresholds",
+        "uniform:0.6",
+        "--samples",
+        "3",
+        "--bursts",
+        file.to_str().unwrap(),
+    ]);
+    let mut rows = csv::Reader::from_path(&file).unwrap();
+    assert_eq!(
+        rows.headers().unwrap().iter().collect::<Vec<_>>(),
+        ["sample", "seed", "burst", "load", "size", "ruptures"]
+    );
+    let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
+    for (i, sample) in doc["samples"].as_array().unwrap().iter().enumerate() {
+        let mine: Vec<&csv::StringRecord> =
+            rows.iter().filter(|r| r[0] == *i.to_string()).collect();
+        // One row per burst, the rupturing one last; sizes add up to every break, and
+        // the record loads rise.
+        assert_eq!(mine.len() as u64, sample["bursts"].as_u64().unwrap() + 1);
+        let sizes: u64 = mine.iter().map(|r| r[4].parse::<u64>().unwrap()).sum();
+        assert_eq!(sizes, sample["breaks_to_rupture"].as_u64().unwrap());
+        let last = mine.last().unwrap();
+        assert_eq!(&last[5], "true");
+        assert_eq!(
+            last[4].parse::<u64>().unwrap(),
+            sample["rupture_burst"].as_u64().unwrap()
+        );
+        assert_eq!(last[1], sample["seed"].as_u64().unwrap().to_string());
+        let loads: Vec<f64> = mine.iter().map(|r| r[3].parse().unwrap()).collect();
+        assert!(loads.windows(2).all(|w| w[1] > w[0]));
+        assert_eq!(
+            *loads.last().unwrap(),
+            sample["critical_force"].as_f64().unwrap()
+        );
+    }
+}

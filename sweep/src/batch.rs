@@ -4,7 +4,9 @@
 use crate::runner::{Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, SampleRecord, run_sample};
 use std::sync::Arc;
-use thermofrac_model::{Lattice, ParameterError, Scenario, ScenarioSpec, SolverError};
+use thermofrac_model::{
+    Burst, Lattice, ParameterError, Scenario, ScenarioSpec, SolverError, critical_force_with_bursts,
+};
 use thermofrac_solvers::BackendKind;
 use thiserror::Error;
 
@@ -124,9 +126,30 @@ pub enum BatchError {
     Sample(#[from] RunError),
 }
 
+/// What every way of running a batch needs, checked and built.
+struct Prepared {
+    scenario: Scenario,
+    ensemble: thermofrac_model::Ensemble,
+    backend: BackendKind,
+    samples: Vec<(u64, u64)>,
+    runner: Runner,
+}
+
+/// Every burst of one sample's quasi-static run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleBursts {
+    /// The sample's index in the batch.
+    pub index: u64,
+    /// Its sample seed.
+    pub seed: u64,
+    /// Its bursts in order; the last is the one that ruptures it.
+    pub bursts: Vec<Burst>,
+}
+
 impl Batch {
-    /// Runs every sample; results in sample order, whatever the thread count.
-    pub fn run(&self, progress: &dyn Progress) -> Result<BatchResults, BatchError> {
+    /// Checks the batch (sizes and memory before the lattice is built, the backend's
+    /// limits before any work) and builds its ensemble and runner.
+    fn prepare(&self) -> Result<Prepared, BatchError> {
         let count = match self.samples {
             Samples::Replay(_) => 1,
             Samples::First(n) => n,
@@ -155,17 +178,58 @@ impl Batch {
             Samples::Replay(seed) => vec![(0, seed)],
             Samples::First(n) => (0..n).map(|i| (i, ensemble.sample_seed(i))).collect(),
         };
-        let runner = Runner::new(self.threads)?;
-        let records = runner.run("samples", &samples, progress, |&(index, seed), backends| {
-            backends.with(backend, &ensemble, |b| {
-                run_sample(&ensemble, self.observable, index, seed, b)
-            })
-        })?;
+        Ok(Prepared {
+            scenario,
+            ensemble,
+            backend,
+            samples,
+            runner: Runner::new(self.threads)?,
+        })
+    }
+
+    /// Runs every sample; results in sample order, whatever the thread count.
+    pub fn run(&self, progress: &dyn Progress) -> Result<BatchResults, BatchError> {
+        let p = self.prepare()?;
+        let records = p.runner.run(
+            "samples",
+            &p.samples,
+            progress,
+            |&(index, seed), backends| {
+                backends.with(p.backend, &p.ensemble, |b| {
+                    run_sample(&p.ensemble, self.observable, index, seed, b)
+                })
+            },
+        )?;
         Ok(BatchResults {
             records,
-            backend,
-            threads: runner.threads(),
-            lattice: Arc::clone(scenario.lattice()),
+            backend: p.backend,
+            threads: p.runner.threads(),
+            lattice: Arc::clone(p.scenario.lattice()),
         })
+    }
+
+    /// Every sample's quasi-static run again, keeping all its bursts (what `strength
+    /// --bursts FILE` writes), in sample order.
+    pub fn bursts(&self, progress: &dyn Progress) -> Result<Vec<SampleBursts>, BatchError> {
+        let p = self.prepare()?;
+        Ok(p.runner.run(
+            "bursts",
+            &p.samples,
+            progress,
+            |&(index, seed), backends| {
+                backends.with(p.backend, &p.ensemble, |b| {
+                    let mut eq = p.ensemble.equilibrium(seed, b)?;
+                    let (_, bursts) = critical_force_with_bursts(&mut eq)?;
+                    Ok::<_, RunError>((
+                        SampleBursts {
+                            index,
+                            seed,
+                            bursts,
+                        },
+                        eq.into_backend(),
+                    ))
+                })
+            },
+        )?)
     }
 }
