@@ -3,15 +3,18 @@
 //! dynamics and the bundle's own path as well as the general one; the sorted `F_c`
 //! against the general quasi-static search; and Daniels' `F_c` for uniform thresholds.
 
+mod common;
+
+use common::lifetimes;
 use std::sync::Arc;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::exact::{
     bundle_burst_distribution, bundle_lifetime_moments, daniels_strength,
 };
 use thermofrac_model::{
-    BreakHazard, BreakingCriterion, Burst, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble,
+    BreakHazard, BreakingCriterion, Burst, Dynamics, Ensemble, Lattice, PorosityEnsemble,
     ThermalLoad, ThresholdLaw, Thresholds, critical_force, critical_force_with_bursts,
-    quasi_static_search, run_lifetime,
+    quasi_static_search,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -30,24 +33,6 @@ fn the_recursion_of_one_fibre_is_geometric() {
     let (mean, var) = exact_moments(1, 0.6, 0.05);
     assert!((mean - 1.0 / p).abs() < 1e-12 * mean);
     assert!((var - (1.0 - p) / (p * p)).abs() < 1e-9 * var);
-}
-
-/// Lifetimes of `count` samples of a bundle ensemble.
-fn lifetimes(ensemble: &Ensemble, count: u64, load: ThermalLoad, dynamics: Dynamics) -> Vec<f64> {
-    (0..count)
-        .map(|i| {
-            let seed = ensemble.sample_seed(i);
-            let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
-            let mut eq = ensemble.equilibrium(seed, backend).unwrap();
-            match run_lifetime(&mut eq, load, dynamics, &mut ensemble.noise(seed))
-                .unwrap()
-                .fate
-            {
-                Fate::Ruptured { lifetime, .. } => lifetime,
-                other => panic!("sample {i}: {other:?}"),
-            }
-        })
-        .collect()
 }
 
 fn load(force: f64, kt: f64) -> ThermalLoad {

@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::lifetimes;
+
 use std::sync::Arc;
 use thermofrac_analysis::stats::{Summary, ks_two_sample};
 use thermofrac_model::normal::ln_upper_tail;
@@ -20,22 +22,6 @@ fn first_sample(ensemble: &Ensemble) -> (thermofrac_model::Equilibrium, rand_cha
         ensemble.equilibrium(seed, backend).unwrap(),
         ensemble.noise(seed),
     )
-}
-
-/// Lifetimes of samples `0..count` of an ensemble.
-fn lifetimes(ensemble: &Ensemble, count: u64, load: ThermalLoad, dynamics: Dynamics) -> Vec<f64> {
-    (0..count)
-        .map(|i| {
-            let seed = ensemble.sample_seed(i);
-            let backend = BackendKind::Auto.create(ensemble.system()).unwrap();
-            let mut eq = ensemble.equilibrium(seed, backend).unwrap();
-            let outcome = run_lifetime(&mut eq, load, dynamics, &mut ensemble.noise(seed)).unwrap();
-            match outcome.fate {
-                Fate::Ruptured { lifetime, .. } => lifetime,
-                other => panic!("sample {i} did not rupture: {other:?}"),
-            }
-        })
-        .collect()
 }
 
 #[test]

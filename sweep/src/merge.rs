@@ -47,29 +47,46 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Samples of `plan` in `store` that belong to `shard`, and how many the shard has.
-fn coverage(plan: &Plan, store: &Store, shard: Shard) -> Result<(u64, u64), StoreError> {
-    let replicas = plan.spec.samples;
-    let points = plan.points();
-    let index: HashMap<&str, u64> = points
-        .iter()
-        .map(|p| (p.key.as_str(), p.index as u64))
-        .collect();
-    let have = store
-        .completed()?
-        .iter()
-        .filter(|(key, r)| {
-            *r < replicas
-                && index
-                    .get(key.as_str())
-                    .is_some_and(|&i| shard.contains(i * replicas + r))
-        })
-        .count() as u64;
-    let want = points
-        .iter()
-        .map(|p| shard.samples_of(p.index as u64, replicas))
-        .sum();
-    Ok((have, want))
+/// The plan's points by key, expanded once for every store a merge measures.
+struct Coverage {
+    replicas: u64,
+    index: HashMap<String, u64>,
+}
+
+impl Coverage {
+    fn new(plan: &Plan) -> Self {
+        Self {
+            replicas: plan.spec.samples,
+            index: plan
+                .points()
+                .into_iter()
+                .map(|p| (p.key, p.index as u64))
+                .collect(),
+        }
+    }
+
+    /// Samples of the plan in `store` that belong to `shard`, and how many the shard
+    /// has.
+    fn of(&self, store: &Store, shard: Shard) -> Result<(u64, u64), StoreError> {
+        let replicas = self.replicas;
+        let have = store
+            .completed()?
+            .iter()
+            .filter(|(key, r)| {
+                *r < replicas
+                    && self
+                        .index
+                        .get(key.as_str())
+                        .is_some_and(|&i| shard.contains(i * replicas + r))
+            })
+            .count() as u64;
+        let want = self
+            .index
+            .values()
+            .map(|&i| shard.samples_of(i, replicas))
+            .sum();
+        Ok((have, want))
+    }
 }
 
 /// Removes a file and SQLite's companions of it (what a failed merge into a new
@@ -122,6 +139,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
         }
     }
     let plan = sources[0].plan()?;
+    let coverage = Coverage::new(&plan);
     let exists = std::fs::metadata(out).is_ok_and(|m| m.len() > 0);
     let mut report = MergeReport {
         inputs: Vec::new(),
@@ -137,7 +155,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
                 duplicates: 0,
             },
             shard,
-            stored: coverage(&plan, source, shard.unwrap_or(Shard::ALL))?,
+            stored: coverage.of(source, shard.unwrap_or(Shard::ALL))?,
         });
     }
     let mut arrays: BTreeMap<u64, Vec<u64>> = BTreeMap::new();
@@ -158,7 +176,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
         }
         store.prepare_for_writing()?;
         let counts = store.absorb(&sources)?;
-        report.stored = coverage(&plan, &store, Shard::ALL)?;
+        report.stored = coverage.of(&store, Shard::ALL)?;
         counts
     } else {
         // A new output is written under a temporary name and renamed into place, so
@@ -171,7 +189,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
         let merged = (|| {
             let mut store = Store::for_plan(&partial, &plan, false)?;
             let counts = store.absorb(&sources)?;
-            let stored = coverage(&plan, &store, Shard::ALL)?;
+            let stored = coverage.of(&store, Shard::ALL)?;
             store.close()?;
             Ok::<_, StoreError>((counts, stored))
         })();

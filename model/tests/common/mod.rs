@@ -3,7 +3,8 @@
 
 use std::sync::Arc;
 use thermofrac_model::{
-    Equilibrium, LateralBoundary, Lattice, Network, SparsityPattern, Thresholds,
+    Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, Network, SparsityPattern,
+    ThermalLoad, Thresholds, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -39,4 +40,25 @@ pub fn exact_equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
         other => other.create(&pattern).unwrap(),
     };
     Equilibrium::new(network, backend, pattern).unwrap()
+}
+
+/// Lifetimes of samples `0..count` of an ensemble (each must rupture).
+pub fn lifetimes(
+    ensemble: &Ensemble,
+    count: u64,
+    load: ThermalLoad,
+    dynamics: Dynamics,
+) -> Vec<f64> {
+    (0..count)
+        .map(|i| {
+            let seed = ensemble.sample_seed(i);
+            let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
+            let mut eq = ensemble.equilibrium(seed, backend).unwrap();
+            let outcome = run_lifetime(&mut eq, load, dynamics, &mut ensemble.noise(seed)).unwrap();
+            match outcome.fate {
+                Fate::Ruptured { lifetime, .. } => lifetime,
+                other => panic!("sample {i} did not rupture: {other:?}"),
+            }
+        })
+        .collect()
 }
