@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use thermofrac_model::parameters::{POROSITY, POSITIVE, TEMPERATURE};
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Geometry, LateralBoundary, Named, PoreSites, PorosityEnsemble,
-    ThresholdLaw,
+    StiffnessLaw, ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::Shard;
@@ -199,6 +199,12 @@ pub struct Common {
     #[arg(long, value_name = "LAW", default_value_t = ThresholdLaw::Homogeneous,
           value_parser = |s: &str| s.parse::<ThresholdLaw>())]
     pub thresholds: ThresholdLaw,
+    /// Spring stiffnesses: `homogeneous` (k = 1), or drawn per spring and sample from
+    /// `two-phase:H,P` (k = H with probability P, else 1) or `log-uniform:W`
+    /// (ln k uniform on [−W, W]).
+    #[arg(long, value_name = "LAW", default_value_t = StiffnessLaw::Homogeneous,
+          value_parser = |s: &str| s.parse::<StiffnessLaw>())]
+    pub stiffness: StiffnessLaw,
     /// The same as `--ensemble fixed` (the older spelling).
     #[arg(long, conflicts_with = "ensemble")]
     pub fixed_network: bool,

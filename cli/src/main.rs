@@ -87,6 +87,7 @@ fn invalid(common: &Common, e: ParameterError) -> Failure {
         Field::Temperature => "--kt",
         Field::MaxSteps => "--max-steps",
         Field::Thresholds => "--thresholds",
+        Field::Stiffness => "--stiffness",
     };
     let context = match e.field {
         Field::Width | Field::Height if common.geometry == Geometry::Square => {
@@ -109,6 +110,7 @@ fn batch(common: &Common, observable: Observable) -> Batch {
         ensemble: common.porosity_ensemble(),
         pore_sites: common.pore_sites,
         thresholds: common.thresholds,
+        stiffness: common.stiffness,
     };
     Batch {
         scenario,
@@ -189,6 +191,7 @@ fn simulate(
         "geometry": common.geometry,
         "pore_sites": common.pore_sites,
         "thresholds": common.thresholds,
+        "stiffness": common.stiffness,
         "samples": records.len(),
         "seed": common.seed,
         "sample_seed": common.sample_seed,

@@ -482,6 +482,105 @@ fn threshold_disorder_is_an_option_of_every_command() {
 }
 
 #[test]
+fn stiffness_laws_reach_every_command() {
+    let moduli = |doc: &Value| -> Vec<f64> {
+        doc["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["modulus"].as_f64().unwrap())
+            .collect()
+    };
+    let modulus = |extra: &[&str]| {
+        let mut args = vec!["modulus", "--size", "16", "--samples", "4"];
+        args.extend(extra);
+        json(&args)
+    };
+    // The default is the paper's unit springs, bit for bit.
+    let plain = modulus(&[]);
+    assert_eq!(plain["parameters"]["stiffness"], "homogeneous");
+    assert_eq!(
+        moduli(&plain),
+        moduli(&modulus(&["--stiffness", "homogeneous"]))
+    );
+    // Every spring at k = 2: E doubles exactly, on every backend.
+    for backend in ["dense-lu", "cg", "cholesky", "cholesky-refactor"] {
+        let doubled = modulus(&["--stiffness", "two-phase:2,1", "--backend", backend]);
+        assert_eq!(doubled["parameters"]["stiffness"], "two-phase:2,1");
+        for (e, e2) in moduli(&plain).iter().zip(moduli(&doubled)) {
+            assert!((e2 / e - 2.0).abs() < 1e-9, "{backend}: {e2} vs 2 × {e}");
+        }
+    }
+    // Strength and lifetime take it too; a disordered sample replays from its seed.
+    let strength = json(&[
+        "strength",
+        "--size",
+        "12",
+        "--stiffness",
+        "log-uniform:1",
+        "--samples",
+        "3",
+    ]);
+    let seed = strength["samples"][1]["seed"].as_u64().unwrap().to_string();
+    let replay = json(&[
+        "strength",
+        "--size",
+        "12",
+        "--stiffness",
+        "log-uniform:1",
+        "--sample-seed",
+        &seed,
+    ]);
+    assert_eq!(
+        replay["samples"][0]["critical_force"],
+        strength["samples"][1]["critical_force"]
+    );
+    let life = json(&[
+        "lifetime",
+        "--size",
+        "8",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.02",
+        "--stiffness",
+        "two-phase:0.5,0.3",
+        "--samples",
+        "2",
+    ]);
+    assert_eq!(life["parameters"]["stiffness"], "two-phase:0.5,0.3");
+    // Bad laws are refused with the allowed range, and a bundle refuses any disorder
+    // of its stiffnesses.
+    for (args, says) in [
+        (
+            vec!["--stiffness", "two-phase:0,0.5"],
+            "10⁻⁶ ≤ H ≤ 10⁶ and 0 ≤ P ≤ 1",
+        ),
+        (
+            vec!["--stiffness", "two-phase:0.1,2"],
+            "10⁻⁶ ≤ H ≤ 10⁶ and 0 ≤ P ≤ 1",
+        ),
+        (vec!["--stiffness", "log-uniform:-1"], "0 ≤ W ≤ 10"),
+        (
+            vec!["--stiffness", "two-phase:0.1"],
+            "is not a stiffness law",
+        ),
+        (
+            vec!["--stiffness", "log-uniform:1", "--geometry", "bundle"],
+            "stiffness disorder is for the lattice",
+        ),
+    ] {
+        let out = thermofrac(&[&["modulus", "--size", "8"][..], &args].concat());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("--stiffness") && err.contains(says),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
 fn the_fibre_bundle_runs_every_command() {
     let value = |doc: &Value, i: usize, q: &str| doc["samples"][i][q].as_f64().unwrap();
     // E is the intact fraction: exactly 0.8 with 20% of 100 fibres absent.

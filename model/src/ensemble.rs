@@ -1,4 +1,4 @@
-//! An ensemble of samples of one lattice, porosity and threshold law: builds the
+//! An ensemble of samples of one lattice, porosity, threshold and stiffness law: builds the
 //! network and the noise stream of sample `i`.
 
 use crate::equilibrium::Equilibrium;
@@ -10,6 +10,7 @@ use crate::porosity::{
 };
 use crate::rng::{Stream, sample_seed, stream_rng};
 use crate::solver::{LinearBackend, SolverError};
+use crate::stiffness::StiffnessLaw;
 use crate::system::SparsityPattern;
 use crate::thresholds::{ThresholdLaw, Thresholds};
 use rand_chacha::ChaCha8Rng;
@@ -62,6 +63,8 @@ pub struct Ensemble {
     thresholds: Arc<Thresholds>,
     /// Thresholds drawn per sample (`Homogeneous`: the shared `thresholds`).
     threshold_law: ThresholdLaw,
+    /// Stiffnesses drawn per sample (`Homogeneous`: all 1).
+    stiffness_law: StiffnessLaw,
     porosity: f64,
     master_seed: u64,
     pore_sites: PoreSites,
@@ -86,6 +89,7 @@ impl Ensemble {
             pattern: system,
             thresholds,
             threshold_law: ThresholdLaw::Homogeneous,
+            stiffness_law: StiffnessLaw::Homogeneous,
             porosity,
             master_seed,
             pore_sites: PoreSites::All,
@@ -148,6 +152,21 @@ impl Ensemble {
         self.threshold_law
     }
 
+    /// The same ensemble with stiffnesses drawn from `law` for every sample, from the
+    /// sample's own stream (the fixed pattern, if any, drawn again).
+    pub fn with_stiffness_law(mut self, law: StiffnessLaw) -> Result<Self, EnsembleError> {
+        self.stiffness_law = law;
+        if self.fixed.is_some() {
+            self.fixed = Some(self.draw_network(self.master_seed)?);
+        }
+        Ok(self)
+    }
+
+    /// How the stiffnesses are drawn.
+    pub fn stiffness_law(&self) -> StiffnessLaw {
+        self.stiffness_law
+    }
+
     fn draw_network(&self, seed: u64) -> Result<Network, EnsembleError> {
         let mut rng = stream_rng(seed, Stream::Porosity);
         let absent = draw_absent_among(
@@ -165,14 +184,18 @@ impl Ensemble {
                     .draw(self.lattice.spring_count(), &mut rng),
             )
         };
-        Ok(Network::new(
-            Arc::clone(&self.lattice),
-            thresholds,
-            &absent,
-        )?)
+        let network = Network::new(Arc::clone(&self.lattice), thresholds, &absent)?;
+        if self.stiffness_law.is_homogeneous() {
+            return Ok(network);
+        }
+        let mut rng = stream_rng(seed, Stream::Stiffness);
+        let stiffnesses = self
+            .stiffness_law
+            .draw(self.lattice.spring_count(), &mut rng);
+        Ok(network.with_stiffnesses(Arc::new(stiffnesses))?)
     }
 
-    /// The same redrawn ensemble (lattice, porosity, sites, threshold law) under
+    /// The same redrawn ensemble (lattice, porosity, sites, threshold and stiffness laws) under
     /// another master seed: samples of their own, e.g. to calibrate on.
     pub fn reseeded(&self, master_seed: u64) -> Self {
         Self {

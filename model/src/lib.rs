@@ -23,6 +23,7 @@ pub mod parameters;
 pub mod porosity;
 pub mod rng;
 pub mod solver;
+pub mod stiffness;
 pub mod system;
 pub mod thresholds;
 
@@ -43,5 +44,6 @@ pub use parameters::{
 };
 pub use porosity::PoreSites;
 pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError};
+pub use stiffness::{StiffnessLaw, Stiffnesses};
 pub use system::SparsityPattern;
 pub use thresholds::{ThresholdLaw, Thresholds};

@@ -2,6 +2,7 @@
 //! force (lie in a cluster joined to both bars).
 
 use crate::geometry::{Lattice, SpringId, Terminal};
+use crate::stiffness::Stiffnesses;
 use crate::thresholds::Thresholds;
 use std::sync::Arc;
 use thiserror::Error;
@@ -20,6 +21,14 @@ pub enum NetworkError {
     /// An absent spring id is not a spring of the lattice.
     #[error("absent spring {0} does not exist")]
     UnknownSpring(SpringId),
+    /// The stiffness list does not have one value per spring.
+    #[error("{given} stiffnesses given for {expected} springs")]
+    StiffnessCount {
+        /// Springs in the lattice.
+        expected: usize,
+        /// Stiffnesses given.
+        given: usize,
+    },
 }
 
 /// What one call to [`Network::break_springs`] changed, in the terms a linear
@@ -53,6 +62,8 @@ impl Removal {
 pub struct Network {
     lattice: Arc<Lattice>,
     thresholds: Arc<Thresholds>,
+    /// `None`: every spring has `k = 1`.
+    stiffnesses: Option<Arc<Stiffnesses>>,
     intact: Vec<bool>,
     active_spring: Vec<bool>,
     active_node: Vec<bool>,
@@ -104,6 +115,7 @@ impl Network {
             active_node: vec![false; lattice.node_count()],
             lattice,
             thresholds,
+            stiffnesses: None,
             intact,
             spanning: false,
             nodes_span: false,
@@ -119,9 +131,33 @@ impl Network {
         Ok(network)
     }
 
+    /// The same network with spring stiffnesses `stiffnesses` (one per spring id)
+    /// instead of 1.
+    pub fn with_stiffnesses(mut self, stiffnesses: Arc<Stiffnesses>) -> Result<Self, NetworkError> {
+        let expected = self.lattice.spring_count();
+        if stiffnesses.values().len() != expected {
+            return Err(NetworkError::StiffnessCount {
+                expected,
+                given: stiffnesses.values().len(),
+            });
+        }
+        self.stiffnesses = Some(stiffnesses);
+        Ok(self)
+    }
+
     /// The lattice.
     pub fn lattice(&self) -> &Arc<Lattice> {
         &self.lattice
+    }
+
+    /// The stiffnesses, when they are not all 1.
+    pub fn stiffnesses(&self) -> Option<&Arc<Stiffnesses>> {
+        self.stiffnesses.as_ref()
+    }
+
+    /// Stiffness `k_s` of spring `s`.
+    pub fn stiffness(&self, s: SpringId) -> f64 {
+        self.stiffnesses.as_ref().map_or(1.0, |k| k.get(s))
     }
 
     /// The thresholds.

@@ -11,6 +11,7 @@ use crate::ensemble::{Ensemble, PorosityEnsemble};
 use crate::geometry::{Geometry, GeometryError, LateralBoundary, Lattice, MAX_FIBRES, MAX_SIDE};
 use crate::normal::BreakingCriterion;
 use crate::porosity::PoreSites;
+use crate::stiffness::StiffnessLaw;
 use crate::thresholds::ThresholdLaw;
 use std::fmt;
 use std::sync::Arc;
@@ -33,6 +34,8 @@ pub enum Field {
     MaxSteps,
     /// The threshold law.
     Thresholds,
+    /// The stiffness law.
+    Stiffness,
 }
 
 /// A parameter that is not allowed, with what is wrong with it.
@@ -160,6 +163,8 @@ pub struct ScenarioSpec {
     pub pore_sites: PoreSites,
     /// How each sample's breaking thresholds are drawn.
     pub thresholds: ThresholdLaw,
+    /// How each sample's spring stiffnesses are drawn.
+    pub stiffness: StiffnessLaw,
 }
 
 /// Most fibres of a thermal run of a bundle with disordered thresholds (see
@@ -256,6 +261,19 @@ impl Scenario {
         spec.thresholds
             .check()
             .map_err(|p| error(Field::Thresholds, p))?;
+        spec.stiffness
+            .check()
+            .map_err(|p| error(Field::Stiffness, p))?;
+        if spec.geometry == Geometry::Bundle && !spec.stiffness.is_homogeneous() {
+            return Err(error(
+                Field::Stiffness,
+                format!(
+                    "'{}' is not allowed: the equal-load-sharing bundle's fibres share the load \
+                     equally whatever their stiffness (stiffness disorder is for the lattice)",
+                    spec.stiffness
+                ),
+            ));
+        }
         spec.check_dimensions()?;
         let lattice = match spec.geometry {
             Geometry::Square => Lattice::square(spec.width, spec.height, spec.lateral),
@@ -295,6 +313,7 @@ impl Scenario {
         )
         .and_then(|e| e.with_pore_sites(self.spec.pore_sites))
         .and_then(|e| e.with_threshold_law(self.spec.thresholds))
+        .and_then(|e| e.with_stiffness_law(self.spec.stiffness))
         .expect("the porosity was checked and every spring id drawn is on the lattice")
     }
 }
@@ -381,8 +400,26 @@ mod tests {
             ensemble: PorosityEnsemble::Redrawn,
             pore_sites: PoreSites::All,
             thresholds: ThresholdLaw::Homogeneous,
+            stiffness: StiffnessLaw::Homogeneous,
         };
         assert!(Scenario::new(spec).is_ok());
+        let e = Scenario::new(ScenarioSpec {
+            stiffness: StiffnessLaw::LogUniform(20.0),
+            ..spec
+        })
+        .unwrap_err();
+        assert_eq!(e.field, Field::Stiffness);
+        let e = Scenario::new(ScenarioSpec {
+            geometry: Geometry::Bundle,
+            stiffness: StiffnessLaw::LogUniform(1.0),
+            ..spec
+        })
+        .unwrap_err();
+        assert!(
+            e.field == Field::Stiffness
+                && e.problem.contains("stiffness disorder is for the lattice"),
+            "{e}"
+        );
         let e = Scenario::new(ScenarioSpec {
             thresholds: ThresholdLaw::Uniform(1.5),
             ..spec

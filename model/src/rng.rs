@@ -3,7 +3,7 @@
 //! Every sample has its own 64-bit *sample seed*, derived from the run's master seed
 //! and the sample's index, so sample `i` is the same whatever the number of samples or
 //! threads. From a sample seed, ChaCha8 streams (one per [`Stream`]) give the porosity
-//! pattern, the thermal noise and the disordered thresholds independently of each
+//! pattern, the thermal noise, the disordered thresholds and stiffnesses independently of each
 //! other.
 
 use rand::SeedableRng;
@@ -18,6 +18,8 @@ pub enum Stream {
     Noise = 1,
     /// Disordered breaking thresholds.
     Thresholds = 2,
+    /// Disordered spring stiffnesses.
+    Stiffness = 3,
 }
 
 /// The SplitMix64 finaliser: a bijective 64-bit mix.

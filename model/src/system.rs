@@ -134,34 +134,44 @@ impl SparsityPattern {
         (dof(a), dof(b))
     }
 
-    /// Fills `forces` with each spring's force `u_upper − u_lower` at displacement
-    /// `displacement` (unit stiffness; the bottom bar does not move), zero for the
-    /// springs of `network` that carry no force.
+    /// Fills `forces` with each spring's force `k_s (u_upper − u_lower)` at
+    /// displacement `displacement` (the bottom bar does not move), zero for the springs
+    /// of `network` that carry no force.
     pub fn spring_forces(&self, network: &Network, displacement: &[f64], forces: &mut [f64]) {
         let u = |d: usize| displacement.get(d).copied().unwrap_or(0.0);
-        for ((f, &[a, b]), &active) in forces
+        let springs = forces
             .iter_mut()
             .zip(&self.spring_ends)
-            .zip(network.active_mask())
-        {
-            *f = if active { u(b) - u(a) } else { 0.0 };
+            .zip(network.active_mask());
+        match network.stiffnesses() {
+            None => {
+                for ((f, &[a, b]), &active) in springs {
+                    *f = if active { u(b) - u(a) } else { 0.0 };
+                }
+            }
+            Some(k) => {
+                for (((f, &[a, b]), &active), &k) in springs.zip(k.values()) {
+                    *f = if active { k * (u(b) - u(a)) } else { 0.0 };
+                }
+            }
         }
     }
 
     /// Fills `values` (length [`nonzeros`](Self::nonzeros)) with the stiffness matrix
-    /// of `network`: unit springs for every active spring, unit diagonal for every
-    /// inactive dof.
+    /// of `network`: `k_s` for every active spring, unit diagonal for every inactive
+    /// dof.
     pub fn assemble(&self, network: &Network, values: &mut [f64]) {
         values.fill(0.0);
         for (s, slots) in self.spring_slots.iter().enumerate() {
             if !network.is_active_spring(s) {
                 continue;
             }
-            values[slots[0]] += 1.0;
+            let k = network.stiffness(s);
+            values[slots[0]] += k;
             if slots[1] != NO_SLOT {
-                values[slots[1]] += 1.0;
-                values[slots[2]] -= 1.0;
-                values[slots[3]] -= 1.0;
+                values[slots[1]] += k;
+                values[slots[2]] -= k;
+                values[slots[3]] -= k;
             }
         }
         for &slot in &self.diagonal {

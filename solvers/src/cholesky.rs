@@ -81,13 +81,24 @@ struct Change {
     len: usize,
 }
 
-/// The active springs of the network last loaded and, after it was loaded twice, its
-/// factor: the matrix depends only on which springs are active, so an equal mask
-/// means an equal factor (copied bit for bit instead of recomputed).
+/// The active springs and stiffnesses of the network last loaded and, after it was
+/// loaded twice, its factor: the matrix depends only on which springs are active and
+/// on their stiffnesses, so an equal mask and equal stiffnesses mean an equal factor
+/// (copied bit for bit instead of recomputed).
 #[derive(Default)]
 struct LoadedFactor {
     active_springs: Vec<bool>,
+    /// `None`: every `k_s = 1`.
+    stiffnesses: Option<Vec<f64>>,
     factor: Option<Vec<f64>>,
+}
+
+impl LoadedFactor {
+    /// Whether `network` has the matrix of the network last loaded.
+    fn holds(&self, network: &Network) -> bool {
+        self.active_springs == network.active_mask()
+            && self.stiffnesses.as_deref() == network.stiffnesses().map(|k| k.values())
+    }
 }
 
 /// What rank-1 updating needs besides the factor.
@@ -309,8 +320,9 @@ impl SparseCholesky {
     /// Factors a network about to be loaded, or copies its factor when it is the
     /// network loaded last time.
     fn factorise_loaded(&mut self, network: &Network) -> Result<(), SolverError> {
-        if self.loaded.active_springs != network.active_mask() {
+        if !self.loaded.holds(network) {
             self.loaded.active_springs = network.active_mask().to_vec();
+            self.loaded.stiffnesses = network.stiffnesses().map(|k| k.values().to_vec());
             self.loaded.factor = None;
             return self.factorise(network);
         }
@@ -476,7 +488,7 @@ impl LinearBackend for SparseCholesky {
             state.search_forward = Some(search.lend_forward());
         }
         let start = Instant::now();
-        let applied = state.apply(&self.pattern, &mut self.factor, removal);
+        let applied = state.apply(&self.pattern, network, &mut self.factor, removal);
         if applied {
             self.report.updates += modifications;
             self.report.update_time += start.elapsed();
@@ -780,9 +792,15 @@ impl UpdateState {
     }
 
     /// Grounds the detached nodes (+e_d e_dᵀ) first, then removes every deactivated
-    /// spring (−w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
+    /// spring (−k_s w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
     /// definite, because each cluster keeps a grounded node.
-    fn apply(&mut self, pattern: &SparsityPattern, values: &mut [f64], removal: &Removal) -> bool {
+    fn apply(
+        &mut self,
+        pattern: &SparsityPattern,
+        network: &Network,
+        values: &mut [f64],
+        removal: &Removal,
+    ) -> bool {
         let alone = removal.detached_nodes.len() + removal.deactivated_springs.len() == 1;
         for &d in &removal.detached_nodes {
             let ground = Change {
@@ -797,7 +815,7 @@ impl UpdateState {
         for &s in &removal.deactivated_springs {
             let (a, b) = pattern.spring_dofs(s);
             let mut cut = Change {
-                sigma: -1.0,
+                sigma: -network.stiffness(s),
                 w: [(0, 0.0); 2],
                 len: 0,
             };
@@ -819,7 +837,7 @@ impl UpdateState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use thermofrac_model::{Ensemble, LateralBoundary, Lattice, PorosityEnsemble};
+    use thermofrac_model::{Ensemble, LateralBoundary, Lattice, PorosityEnsemble, StiffnessLaw};
 
     #[test]
     fn supernodal_route_gives_the_simplicial_factor() {
@@ -905,13 +923,40 @@ mod tests {
         // maximum-principle bound, which is at most its subtree's bound, below the
         // largest ratio; and the maximum principle behind it. Free lateral edges and high
         // porosity give subtrees on the grounded bottom row and detached clusters; the
-        // last case has disordered thresholds (f_c = 0.5 or 1.5 at random, so that the
-        // largest 1/f_c, 2, enters the bounds).
+        // third case has disordered thresholds (f_c = 0.5 or 1.5 at random, so that the
+        // largest 1/f_c, 2, enters the bounds); the last two have disordered stiffnesses
+        // (the maximum principle holds for any positive k_s, the bounds scale with the
+        // largest k_s/f_c,s).
         let (mut checked, mut hull_checks) = (0, 0);
-        for (lateral, porosity, disordered) in [
-            (LateralBoundary::Periodic, 0.1, false),
-            (LateralBoundary::Free, 0.3, false),
-            (LateralBoundary::Periodic, 0.1, true),
+        for (lateral, porosity, disordered, stiffness) in [
+            (
+                LateralBoundary::Periodic,
+                0.1,
+                false,
+                StiffnessLaw::Homogeneous,
+            ),
+            (LateralBoundary::Free, 0.3, false, StiffnessLaw::Homogeneous),
+            (
+                LateralBoundary::Periodic,
+                0.1,
+                true,
+                StiffnessLaw::Homogeneous,
+            ),
+            (
+                LateralBoundary::Periodic,
+                0.1,
+                true,
+                StiffnessLaw::LogUniform(2.0),
+            ),
+            (
+                LateralBoundary::Free,
+                0.2,
+                false,
+                StiffnessLaw::TwoPhase {
+                    hard: 0.01,
+                    fraction: 0.5,
+                },
+            ),
         ] {
             let lattice = Arc::new(Lattice::square(48, 48, lateral).unwrap());
             let thresholds = (0..lattice.spring_count())
@@ -925,6 +970,7 @@ mod tests {
                 Arc::new(thermofrac_model::Thresholds::from_values(thresholds).unwrap());
             let ensemble =
                 Ensemble::new(lattice, thresholds, porosity, 11, PorosityEnsemble::Redrawn)
+                    .and_then(|e| e.with_stiffness_law(stiffness))
                     .unwrap();
             let system = ensemble.system();
             let (seed, mut reference) = (0..)
@@ -1019,7 +1065,8 @@ mod tests {
                             let ratio = forces[s].abs() / thresholds.get(s);
                             let margin = 1e-9 * largest;
                             assert!(ratio <= node_bound + margin, "{ratio} > {node_bound}");
-                            let moved = (forces[s] - then[s]).abs();
+                            // A force moves by k_s × its elongation's change.
+                            let moved = (forces[s] - then[s]).abs() / network.stiffness(s);
                             assert!(moved <= widening + tolerance, "{moved} > {widening}");
                             checked += 1;
                         }
@@ -1080,5 +1127,30 @@ mod tests {
         backend.load(&second).unwrap();
         assert_eq!(backend.report().factorisations, 1);
         assert_ne!(backend.factor, fresh);
+    }
+
+    #[test]
+    fn the_same_springs_with_other_stiffnesses_are_factorised_afresh() {
+        // Intact networks all share one mask; their stiffnesses differ per sample.
+        let lattice = Arc::new(Lattice::square(12, 12, LateralBoundary::Periodic).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.0, 2, PorosityEnsemble::Redrawn)
+            .and_then(|e| e.with_stiffness_law(StiffnessLaw::LogUniform(1.0)))
+            .unwrap();
+        let (first, second) = (
+            ensemble.network(ensemble.sample_seed(0)).unwrap(),
+            ensemble.network(ensemble.sample_seed(1)).unwrap(),
+        );
+        assert_eq!(first.active_mask(), second.active_mask());
+        let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+        let mut factor_of = |net: &Network| {
+            backend.load(net).unwrap();
+            backend.load(net).unwrap();
+            backend.factor.clone()
+        };
+        let (a, b) = (factor_of(&first), factor_of(&second));
+        assert_ne!(a, b);
+        let mut fresh = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+        fresh.load(&second).unwrap();
+        assert_eq!(fresh.factor, b);
     }
 }

@@ -108,7 +108,7 @@ impl LinearBackend for DenseLu {
     }
 
     /// Grounds detached nodes (`+e_d e_dᵀ`) first, then removes each deactivated spring
-    /// (`−w wᵀ`, `w = e_a − e_b`), as the Cholesky updates do: every intermediate
+    /// (`−k_s w wᵀ`, `w = e_a − e_b`), as the Cholesky updates do: every intermediate
     /// matrix stays non-singular.
     fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
         let modifications = removal.detached_nodes.len() + removal.deactivated_springs.len();
@@ -129,7 +129,7 @@ impl LinearBackend for DenseLu {
                 .into_iter()
                 .filter_map(|(dof, sign)| dof.map(|d| (d, sign)))
                 .collect();
-            ok = ok && Self::sherman_morrison(inverse, -1.0, &w);
+            ok = ok && Self::sherman_morrison(inverse, -network.stiffness(s), &w);
         }
         if !ok {
             return self.factorise(network);

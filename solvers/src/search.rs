@@ -5,7 +5,7 @@
 //! With the factor in postorder, the subtree of elimination-tree node `j` is the range
 //! `j + 1 − size(j) ..= j`, and its rows couple to the rest only through `pat(j)` (the
 //! off-diagonal rows of column `j`, all ancestors). The stiffness matrix is an
-//! M-matrix (unit springs, grounded by the bottom bar; inactive dofs have a unit
+//! M-matrix (springs of any positive stiffness, grounded by the bottom bar; inactive dofs have a unit
 //! diagonal and no coupling, and stay at 0), so after a change elsewhere the change `δ`
 //! of the solution on a subtree `D` solves `K_DD δ_D = −K_D,pat δ_pat`: by the discrete
 //! maximum principle it lies within the hull of `δ` over `pat(j)`, and of 0 too when
@@ -69,8 +69,9 @@ pub struct Search {
     owned: Vec<OwnedSpring>,
     /// Whether the state below belongs to the network last loaded or modified.
     active: bool,
-    /// The largest `1 / f_c,s`: a force change of `Δ` changes a ratio by at most this × `Δ`.
-    max_inverse_threshold: f64,
+    /// The largest `k_s / f_c,s`: an elongation change of `Δ` changes a ratio by at most
+    /// this × `Δ`.
+    max_stiffness_over_threshold: f64,
     /// `L⁻¹ b` in the factor's order.
     y: Vec<f64>,
     /// The solution in the factor's order, exact where `solved_at` is the current
@@ -157,7 +158,7 @@ impl Search {
             owned_ptr,
             owned,
             active: false,
-            max_inverse_threshold: 0.0,
+            max_stiffness_over_threshold: 0.0,
             y: vec![0.0; n],
             x: vec![0.0; n + 1],
             previous: vec![0.0; n],
@@ -225,7 +226,13 @@ impl Search {
     ) {
         let n = self.y.len();
         let thresholds = network.thresholds().values();
-        self.max_inverse_threshold = thresholds.iter().fold(0.0, |m, &t| m.max(1.0 / t));
+        self.max_stiffness_over_threshold = match network.stiffnesses() {
+            None => thresholds.iter().fold(0.0, |m, &t| m.max(1.0 / t)),
+            Some(k) => thresholds
+                .iter()
+                .zip(k.values())
+                .fold(0.0, |m, (&t, &k)| m.max(k / t)),
+        };
         self.y.fill(0.0);
         self.y[self.top] = network.lattice().load_columns() as f64;
         for j in 0..n {
@@ -314,14 +321,14 @@ impl Search {
         while above > bottom {
             let j = above - 1;
             if j + 1 != top && self.on_path[j] != next && self.size[j] > ALWAYS_SOLVED_UP_TO {
-                let slack = (threshold - self.bound[j]) / self.max_inverse_threshold;
+                let slack = (threshold - self.bound[j]) / self.max_stiffness_over_threshold;
                 let widen = if slack > 0.0 {
                     self.hull_within(factor, j, slack)
                 } else {
                     None
                 };
                 if let Some(widen) = widen {
-                    let bound = self.bound[j] + self.max_inverse_threshold * widen;
+                    let bound = self.bound[j] + self.max_stiffness_over_threshold * widen;
                     if bound < threshold {
                         self.skipped.push(Skipped {
                             node: j as u32,
@@ -390,6 +397,7 @@ impl Search {
             return None;
         }
         let thresholds = network.thresholds().values();
+        let stiffnesses = network.stiffnesses().map(|k| k.values());
         let active = network.active_mask();
         let mut best: Option<SpringId> = None;
         for &j in &self.solved {
@@ -400,7 +408,7 @@ impl Search {
             for s in self.owned_springs(j) {
                 let id = s.id as usize;
                 if active[id]
-                    && self.spring_ratio(s, thresholds[id]) == self.largest
+                    && self.spring_ratio(s, stiffnesses, thresholds[id]) == self.largest
                     && best.is_none_or(|b| id < b)
                 {
                     best = Some(id);
@@ -454,11 +462,11 @@ impl Search {
     }
 
     /// For an unsolved node, the bound the maximum principle gives its own springs:
-    /// their largest ratio when it was last solved, plus the largest `1 / f_c` times
+    /// their largest ratio when it was last solved, plus the largest `k / f_c` times
     /// its summed widening (see [`Self::unsolved_node`]).
     #[cfg(test)]
     pub fn node_bound(&self, j: usize) -> f64 {
-        self.ratio[j] + self.max_inverse_threshold * self.unsolved_node(j).1
+        self.ratio[j] + self.max_stiffness_over_threshold * self.unsolved_node(j).1
     }
 
     /// The current state.
@@ -496,7 +504,7 @@ impl Search {
         let (first, last) = (self.child_ptr[j] as usize, self.child_ptr[j + 1] as usize);
         for &c in &self.children[first..last] {
             self.widening[c as usize] += w;
-            self.bound[c as usize] += self.max_inverse_threshold * w;
+            self.bound[c as usize] += self.max_stiffness_over_threshold * w;
         }
     }
 
@@ -528,20 +536,26 @@ impl Search {
         &self.owned[self.owned_ptr[j] as usize..self.owned_ptr[j + 1] as usize]
     }
 
-    /// `|f_s| / f_c,s` from the current solution.
-    fn spring_ratio(&self, s: &OwnedSpring, threshold: f64) -> f64 {
-        (self.x[s.other as usize] - self.x[s.owner as usize]).abs() / threshold
+    /// `|f_s| / f_c,s` from the current solution, `f_s = k_s` × the elongation
+    /// (`stiffnesses` `None`: all 1), rounded as the full solve's forces are.
+    fn spring_ratio(&self, s: &OwnedSpring, stiffnesses: Option<&[f64]>, threshold: f64) -> f64 {
+        let elongation = self.x[s.other as usize] - self.x[s.owner as usize];
+        match stiffnesses {
+            None => elongation.abs() / threshold,
+            Some(k) => (k[s.id as usize] * elongation).abs() / threshold,
+        }
     }
 
     /// The largest ratio of the active springs node `j` owns.
     fn owned_ratio(&self, j: usize, network: &Network) -> f64 {
         let thresholds = network.thresholds().values();
+        let stiffnesses = network.stiffnesses().map(|k| k.values());
         let active = network.active_mask();
         self.owned_springs(j)
             .iter()
             .filter(|s| active[s.id as usize])
             .fold(0.0, |m, s| {
-                m.max(self.spring_ratio(s, thresholds[s.id as usize]))
+                m.max(self.spring_ratio(s, stiffnesses, thresholds[s.id as usize]))
             })
     }
 }

@@ -57,7 +57,8 @@ pub fn children(parent: &[usize]) -> (Vec<u32>, Vec<u32>) {
     (ptr, children)
 }
 
-/// Replaces `L` by the factor of `L Lᵀ + σ w wᵀ` (`σ = ±1`) in place. `w` is given by
+/// Replaces `L` by the factor of `L Lᵀ + σ w wᵀ` (any real `σ`; a spring of stiffness
+/// `k` leaves with `σ = −k`) in place. `w` is given by
 /// its nonzeros `(row, value)`, whose rows must lie on the elimination-tree path from
 /// the smallest one (true when `w wᵀ` fits in the pattern of `L Lᵀ`). `work` is a
 /// dense scratch vector of the factor's dimension. With `solved`, also gives

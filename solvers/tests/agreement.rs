@@ -5,7 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, Thresholds,
+    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, StiffnessLaw, Thresholds,
     most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
@@ -128,6 +128,40 @@ fn backends_agree_on_porous_networks_and_along_breaking_sequences() {
     );
 }
 
+/// Disordered stiffnesses (a contrast of 100 in two phases, and e⁴ spread
+/// log-uniformly) on porous networks: every backend gives the same forces on the
+/// network and along its quasi-static breaking sequence (rank-1 downdates by `k_s`).
+/// The contrast raises the condition number by about the contrast, so CG's 1e-10
+/// residual still leaves force errors below 1e-9.
+#[test]
+fn backends_agree_with_disordered_stiffnesses() {
+    let mut removals = 0;
+    for stiffness in [
+        StiffnessLaw::TwoPhase {
+            hard: 0.01,
+            fraction: 0.5,
+        },
+        StiffnessLaw::LogUniform(2.0),
+    ] {
+        let lattice = Arc::new(Lattice::square(16, 16, LateralBoundary::Free).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.2, 3, PorosityEnsemble::Redrawn)
+            .and_then(|e| e.with_stiffness_law(stiffness))
+            .unwrap();
+        for index in 0..6 {
+            let mut eqs = equilibria(&ensemble, ensemble.sample_seed(index));
+            if !eqs[0].1.network().is_spanning() {
+                continue;
+            }
+            let context = format!("{stiffness} sample {index}");
+            assert_agree(&eqs, &context);
+            removals += break_along(&mut eqs, &context, |eq, _| {
+                most_loaded_spring(eq).map(|(s, _)| s)
+            });
+        }
+    }
+    assert!(removals >= 120, "too few removals checked ({removals})");
+}
+
 #[test]
 fn dense_backend_refuses_large_systems() {
     let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());
@@ -149,15 +183,58 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
     // every spring give, with the same ratio to 1e-10 (both are the same backward
     // solve up to rounding, ~1e-13 here) — or, rarely, another spring whose ratio is
     // the same up to rounding (1e-12).
-    // The last case has disordered thresholds (uniform on [0.5, 1.5]): the bounds use
-    // the largest 1/f_c, which uniform thresholds leave at 1.
+    // The fifth case has disordered thresholds (uniform on [0.5, 1.5]): the bounds use
+    // the largest 1/f_c, which uniform thresholds leave at 1; the last two disordered
+    // stiffnesses as well (the bounds then use the largest k/f_c).
     let (mut breaks, mut near_ties) = (0, 0);
-    for (side, lateral, porosity, disordered) in [
-        (40, LateralBoundary::Periodic, 0.1, false),
-        (40, LateralBoundary::Free, 0.3, false),
-        (64, LateralBoundary::Periodic, 0.05, false),
-        (96, LateralBoundary::Periodic, 0.2, false),
-        (64, LateralBoundary::Periodic, 0.1, true),
+    let two_phase = StiffnessLaw::TwoPhase {
+        hard: 0.01,
+        fraction: 0.5,
+    };
+    for (side, lateral, porosity, disordered, stiffness) in [
+        (
+            40,
+            LateralBoundary::Periodic,
+            0.1,
+            false,
+            StiffnessLaw::Homogeneous,
+        ),
+        (
+            40,
+            LateralBoundary::Free,
+            0.3,
+            false,
+            StiffnessLaw::Homogeneous,
+        ),
+        (
+            64,
+            LateralBoundary::Periodic,
+            0.05,
+            false,
+            StiffnessLaw::Homogeneous,
+        ),
+        (
+            96,
+            LateralBoundary::Periodic,
+            0.2,
+            false,
+            StiffnessLaw::Homogeneous,
+        ),
+        (
+            64,
+            LateralBoundary::Periodic,
+            0.1,
+            true,
+            StiffnessLaw::Homogeneous,
+        ),
+        (
+            64,
+            LateralBoundary::Periodic,
+            0.1,
+            true,
+            StiffnessLaw::LogUniform(2.0),
+        ),
+        (48, LateralBoundary::Free, 0.0, false, two_phase),
     ] {
         let lattice = Arc::new(Lattice::square(side, side, lateral).unwrap());
         let mut rng = ChaCha8Rng::seed_from_u64(5);
@@ -171,8 +248,9 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
             })
             .collect();
         let thresholds = Arc::new(Thresholds::from_values(thresholds).unwrap());
-        let ensemble =
-            Ensemble::new(lattice, thresholds, porosity, 7, PorosityEnsemble::Redrawn).unwrap();
+        let ensemble = Ensemble::new(lattice, thresholds, porosity, 7, PorosityEnsemble::Redrawn)
+            .and_then(|e| e.with_stiffness_law(stiffness))
+            .unwrap();
         let create = || BackendKind::Cholesky.create(ensemble.system()).unwrap();
         let (seed, mut reference) = (0..)
             .map(|i| ensemble.sample_seed(i))
@@ -190,7 +268,7 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
                 .most_loaded_spring(&network)
                 .unwrap();
             let context = format!(
-                "L = {side} {lateral:?} Φ = {porosity} disordered {disordered}, break {breaks}"
+                "L = {side} {lateral:?} Φ = {porosity} disordered {disordered} {stiffness}, break {breaks}"
             );
             let spring = match (expected, found) {
                 (Some((s, r)), Some((t, q))) => {

@@ -56,7 +56,7 @@ const BYTES_PER_SAMPLE: f64 = 2048.0;
 /// for 1.05e6 unknowns, README), growing with `ln n` (nested-dissection fill).
 const FACTOR_BYTES_PER_UNKNOWN: f64 = 2480.0;
 
-/// Bytes a sample's network keeps per spring (its masks, thresholds, forces and the
+/// Bytes a sample's network keeps per spring (its masks, thresholds, stiffnesses, forces and the
 /// system's entries), measured generously.
 const BYTES_PER_SPRING: f64 = 200.0;
 

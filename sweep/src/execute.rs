@@ -14,7 +14,7 @@ use std::time::Instant;
 use thermofrac_analysis::numbers::count;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
-use thermofrac_model::{Ensemble, PorosityEnsemble, Scenario, ThermalLoad};
+use thermofrac_model::{Ensemble, Field, PorosityEnsemble, Scenario, ThermalLoad};
 use thiserror::Error;
 
 /// A sweep that could not run.
@@ -77,7 +77,11 @@ impl Ensembles {
                 Entry::Vacant(e) => {
                     let scenario = Scenario::new(p.scenario()).map_err(|e| {
                         error(
-                            "grid",
+                            match e.field {
+                                Field::Stiffness => "grid.stiffness",
+                                Field::Thresholds => "grid.thresholds",
+                                _ => "grid",
+                            },
                             format!(
                                 "size {} with a {} boundary: {}",
                                 p.size,

@@ -12,7 +12,7 @@ use thermofrac_model::parameters::{self, POROSITY, POSITIVE, Rule, TEMPERATURE};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Geometry, LateralBoundary, ParameterError, PoreSites,
-    PorosityEnsemble, ScenarioSpec, ThresholdLaw,
+    PorosityEnsemble, ScenarioSpec, StiffnessLaw, ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -88,6 +88,9 @@ pub struct Grid {
     /// Threshold laws (quenched disorder; default `homogeneous`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thresholds: Option<Vec<ThresholdLaw>>,
+    /// Stiffness laws (quenched disorder; default `homogeneous`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<Vec<StiffnessLaw>>,
     /// When the noise breaks a spring (lifetime plans only; a reading of the paper;
     /// default `two-sided`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -236,6 +239,8 @@ pub struct Point {
     pub pore_sites: PoreSites,
     /// How each sample's thresholds are drawn.
     pub thresholds: ThresholdLaw,
+    /// How each sample's stiffnesses are drawn.
+    pub stiffness: StiffnessLaw,
     /// Backend.
     pub backend: BackendKind,
     /// Lifetime points only.
@@ -276,6 +281,9 @@ impl Point {
         if !self.thresholds.is_homogeneous() {
             key.push_str(&format!(";thresholds={}", self.thresholds));
         }
+        if !self.stiffness.is_homogeneous() {
+            key.push_str(&format!(";stiffness={}", self.stiffness));
+        }
         key
     }
 
@@ -291,6 +299,7 @@ impl Point {
             ensemble: self.ensemble,
             pore_sites: self.pore_sites,
             thresholds: self.thresholds,
+            stiffness: self.stiffness,
         }
     }
 
@@ -434,6 +443,7 @@ impl Plan {
             g.ensemble.len() as u64,
             len(g.pore_sites.as_ref().map(Vec::len)),
             len(g.thresholds.as_ref().map(Vec::len)),
+            len(g.stiffness.as_ref().map(Vec::len)),
             g.backend.len() as u64,
         ];
         if let Some((_, values)) = self.load() {
@@ -470,6 +480,7 @@ impl Plan {
                         ensemble: PorosityEnsemble::Redrawn,
                         pore_sites: PoreSites::All,
                         thresholds: ThresholdLaw::Homogeneous,
+                        stiffness: StiffnessLaw::Homogeneous,
                     };
                     let what = match geometry {
                         Geometry::Square => format!("a {lateral} square lattice"),
@@ -497,6 +508,9 @@ impl Plan {
         }
         if let Some(laws) = &g.thresholds {
             self.check_list("grid.thresholds", laws)?;
+        }
+        if let Some(laws) = &g.stiffness {
+            self.check_list("grid.stiffness", laws)?;
         }
         let lifetime = s.observable == ObservableName::Lifetime;
         if s.plastic_bound && s.observable != ObservableName::Strength {
@@ -604,11 +618,14 @@ impl Plan {
             .thresholds
             .clone()
             .unwrap_or(vec![ThresholdLaw::default()]);
+        let stiffnesses = g.stiffness.clone().unwrap_or(vec![StiffnessLaw::default()]);
+        let media: Vec<(ThresholdLaw, StiffnessLaw)> =
+            pairs(&laws, &stiffnesses).map(|(&t, &k)| (t, k)).collect();
         let kts = g.kt.clone().unwrap_or_default();
         let geometries = g.geometry.clone().unwrap_or(vec![Geometry::default()]);
         for (&geometry, &size) in pairs(&geometries, &g.size) {
             for &lateral in &g.lateral {
-                for (&porosity, &thresholds) in pairs(&g.porosity, &laws) {
+                for (&porosity, &(thresholds, stiffness)) in pairs(&g.porosity, &media) {
                     for (&ensemble, &pore_sites) in pairs(&g.ensemble, &sites) {
                         for &backend in &g.backend {
                             let base = Point {
@@ -621,6 +638,7 @@ impl Plan {
                                 ensemble,
                                 pore_sites,
                                 thresholds,
+                                stiffness,
                                 backend,
                                 thermal: None,
                             };

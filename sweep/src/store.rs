@@ -23,29 +23,37 @@ pub const LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
 /// `PRAGMA application_id` of a thermofrac store ("TFRC").
 pub const APPLICATION_ID: i64 = 0x5446_5243;
 /// `PRAGMA user_version`: the schema's version. Versions 1 (before the readings'
-/// columns) and 2 (before the medium's) are brought up to date when opened.
-const SCHEMA_VERSION: i64 = 3;
+/// columns), 2 (before the medium's) and 3 (before the stiffness column) are brought
+/// up to date when opened.
+const SCHEMA_VERSION: i64 = 4;
 
 /// What turns a version-1 store into a version-2 one: the readings' columns, with the
 /// defaults every version-1 sample was run with.
-const MIGRATE_FROM_1: &str = "BEGIN;
+const MIGRATE_FROM_1: &str = "
     ALTER TABLE samples ADD COLUMN pore_sites TEXT NOT NULL DEFAULT 'all';
     ALTER TABLE samples ADD COLUMN criterion TEXT;
     UPDATE samples SET criterion = 'two-sided' WHERE observable = 'lifetime';
-    PRAGMA user_version = 2;
-    COMMIT;";
+    PRAGMA user_version = 2;";
 
 /// What turns a version-2 store into a version-3 one: the bursts' columns (null: not
 /// recorded then) and the medium's, with the square lattice and homogeneous thresholds
 /// every version-2 sample was run with.
-const MIGRATE_FROM_2: &str = "BEGIN;
+const MIGRATE_FROM_2: &str = "
     ALTER TABLE samples ADD COLUMN bursts INTEGER;
     ALTER TABLE samples ADD COLUMN largest_burst INTEGER;
     ALTER TABLE samples ADD COLUMN rupture_burst INTEGER;
     ALTER TABLE samples ADD COLUMN geometry TEXT NOT NULL DEFAULT 'square';
     ALTER TABLE samples ADD COLUMN thresholds TEXT NOT NULL DEFAULT 'homogeneous';
-    PRAGMA user_version = 3;
-    COMMIT;";
+    PRAGMA user_version = 3;";
+
+/// What turns a version-3 store into a version-4 one: the stiffness column, with the
+/// unit springs every version-3 sample was run with.
+const MIGRATE_FROM_3: &str = "
+    ALTER TABLE samples ADD COLUMN stiffness TEXT NOT NULL DEFAULT 'homogeneous';
+    PRAGMA user_version = 4;";
+
+/// The migrations, by the version they start from (1, 2, …).
+const MIGRATIONS: [&str; 3] = [MIGRATE_FROM_1, MIGRATE_FROM_2, MIGRATE_FROM_3];
 
 /// A store that cannot be used.
 #[derive(Debug, Error)]
@@ -157,13 +165,15 @@ crate::record! {
 
 crate::record! {
     /// The medium a stored sample was drawn from (MODEL.md, "Extensions"): columns
-    /// added in schema version 3, after [`StoredReadings`].
+    /// added in schema versions 3 and 4 (stiffness), after [`StoredReadings`].
     #[derive(Debug, Clone, PartialEq)]
     pub struct StoredMedium {
         /// Its geometry (`square`, `bundle`).
         geometry: &'static str => ("TEXT NOT NULL DEFAULT 'square'", POINT),
         /// How its thresholds were drawn (`homogeneous`, `gaussian:0.1`, …).
         thresholds: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT),
+        /// How its stiffnesses were drawn (`homogeneous`, `two-phase:0.1,0.5`, …).
+        stiffness: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT),
     }
 }
 
@@ -266,6 +276,7 @@ impl SampleRow {
         StoredMedium {
             geometry: self.point.geometry.name(),
             thresholds: self.point.thresholds.to_string(),
+            stiffness: self.point.stiffness.to_string(),
         }
     }
 
@@ -375,11 +386,8 @@ impl Store {
         let store = Self::connect(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
         match store.identity()? {
             (APPLICATION_ID, SCHEMA_VERSION) => Ok(store),
-            (APPLICATION_ID, old @ (1 | 2)) => {
-                let steps = [MIGRATE_FROM_1, MIGRATE_FROM_2];
-                for step in &steps[old as usize - 1..] {
-                    store.conn.execute_batch(step).map_err(store.sqlite())?;
-                }
+            (APPLICATION_ID, 1..SCHEMA_VERSION) => {
+                store.migrate()?;
                 Ok(store)
             }
             (APPLICATION_ID, v) => Err(StoreError::Foreign {
@@ -459,6 +467,32 @@ impl Store {
 
     /// `(application_id, user_version)`; reading the header of a file that is not a
     /// database fails here, before anything is written.
+    /// Brings an older store up to date, one version per write transaction that
+    /// re-reads the version under the lock: a run that opened the same old store at the
+    /// same time and migrated it first leaves nothing to do.
+    fn migrate(&self) -> Result<(), StoreError> {
+        loop {
+            self.conn
+                .execute_batch("BEGIN IMMEDIATE")
+                .map_err(self.sqlite())?;
+            let step = match self.identity() {
+                Ok((_, v @ 1..SCHEMA_VERSION)) => MIGRATIONS[v as usize - 1],
+                done => {
+                    self.conn.execute_batch("COMMIT").map_err(self.sqlite())?;
+                    return done.map(drop);
+                }
+            };
+            let result = self
+                .conn
+                .execute_batch(step)
+                .and_then(|()| self.conn.execute_batch("COMMIT"));
+            if let Err(e) = result {
+                let _ = self.conn.execute_batch("ROLLBACK");
+                return Err(self.sqlite()(e));
+            }
+        }
+    }
+
     fn identity(&self) -> Result<(i64, i64), StoreError> {
         let read = |pragma: &str| {
             self.conn

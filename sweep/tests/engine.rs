@@ -234,43 +234,53 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
     let db = dir.join("v1.sqlite");
     run(&plan, &db, &options(2, Shard::ALL)).unwrap();
     let before = results(&db);
-    // Make it what an older thermofrac wrote: version 2 had no bursts' or medium's
-    // columns, version 1 no readings' columns either.
+    // Make it what an older thermofrac wrote: version 3 had no stiffness column,
+    // version 2 no bursts' or medium's columns, version 1 no readings' columns either.
     let version = || -> i64 {
         Connection::open(&db)
             .unwrap()
             .query_row("PRAGMA user_version", [], |r| r.get(0))
             .unwrap()
     };
-    Connection::open(&db)
-        .unwrap()
-        .execute_batch(
-            "ALTER TABLE samples DROP COLUMN thresholds;
-             ALTER TABLE samples DROP COLUMN geometry;
-             ALTER TABLE samples DROP COLUMN bursts;
-             ALTER TABLE samples DROP COLUMN largest_burst;
-             ALTER TABLE samples DROP COLUMN rupture_burst;
-             PRAGMA user_version = 2;",
-        )
-        .unwrap();
+    let downgrade = |to: i64| {
+        let mut sql = String::from("ALTER TABLE samples DROP COLUMN stiffness;");
+        if to <= 2 {
+            sql.push_str(
+                "ALTER TABLE samples DROP COLUMN thresholds;
+                 ALTER TABLE samples DROP COLUMN geometry;
+                 ALTER TABLE samples DROP COLUMN bursts;
+                 ALTER TABLE samples DROP COLUMN largest_burst;
+                 ALTER TABLE samples DROP COLUMN rupture_burst;",
+            );
+        }
+        if to <= 1 {
+            sql.push_str(
+                "ALTER TABLE samples DROP COLUMN pore_sites;
+                 ALTER TABLE samples DROP COLUMN criterion;",
+            );
+        }
+        sql.push_str(&format!("PRAGMA user_version = {to};"));
+        Connection::open(&db).unwrap().execute_batch(&sql).unwrap();
+    };
+    downgrade(3);
+    // Runs that open the same old store at once: one migrates, the others find it
+    // done (none fails on a column added twice).
+    let opened: Vec<bool> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..4)
+            .map(|_| scope.spawn(|| Store::open(&db).is_ok()))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(opened, [true; 4]);
+    assert_eq!(version(), 4);
     assert_eq!(results(&db), before, "the defaults fill the new columns");
-    assert_eq!(version(), 3);
-    Connection::open(&db)
-        .unwrap()
-        .execute_batch(
-            "ALTER TABLE samples DROP COLUMN thresholds;
-             ALTER TABLE samples DROP COLUMN geometry;
-             ALTER TABLE samples DROP COLUMN bursts;
-             ALTER TABLE samples DROP COLUMN largest_burst;
-             ALTER TABLE samples DROP COLUMN rupture_burst;
-             ALTER TABLE samples DROP COLUMN pore_sites;
-             ALTER TABLE samples DROP COLUMN criterion;
-             PRAGMA user_version = 1;",
-        )
-        .unwrap();
+    downgrade(2);
+    assert_eq!(results(&db), before, "the defaults fill the new columns");
+    assert_eq!(version(), 4);
+    downgrade(1);
     let after = results(&db);
     assert_eq!(after, before, "the defaults fill the new columns");
-    assert_eq!(version(), 3);
+    assert_eq!(version(), 4);
     // A resumed run finds every sample stored.
     let outcome = run(&plan, &db, &options(1, Shard::ALL)).unwrap();
     assert_eq!((outcome.already, outcome.written), (112, 0));
@@ -412,6 +422,74 @@ thresholds = ["homogeneous", "gaussian:0.1"]
             .contains("'gaussian:-1' is not allowed: it needs S ≥ 0"),
         "{e}"
     );
+}
+
+#[test]
+fn stiffness_laws_are_a_plan_axis_stored_with_each_sample() {
+    let dir = workdir("stiffness");
+    let text = r#"
+observable = "strength"
+samples = 3
+seed = 6
+[grid]
+size = [10]
+porosity = [0.05]
+stiffness = ["homogeneous", "two-phase:0.1,0.5"]
+"#;
+    let plan = plan(text);
+    let points = plan.points();
+    assert_eq!(points.len(), 2);
+    assert!(!points[0].key.contains("stiffness"));
+    assert!(
+        points[1]
+            .ensemble_key()
+            .ends_with(";stiffness=two-phase:0.1,0.5")
+    );
+    let db = dir.join("k.sqlite");
+    run(&plan, &db, &options(2, Shard::ALL)).unwrap();
+    let conn = Connection::open(&db).unwrap();
+    let moduli = |law: &str| -> Vec<f64> {
+        conn.prepare("SELECT modulus FROM samples WHERE stiffness = ?1 ORDER BY replica")
+            .unwrap()
+            .query_map([law], |r| r.get(0))
+            .unwrap()
+            .collect::<Result<_, _>>()
+            .unwrap()
+    };
+    let (unit, soft) = (moduli("homogeneous"), moduli("two-phase:0.1,0.5"));
+    assert_eq!((unit.len(), soft.len()), (3, 3));
+    // Half the springs at k = 0.1: E near √0.1 ≈ 0.32 (Keller–Dykhne), far below 1.
+    assert!(soft.iter().all(|&e| e > 0.2 && e < 0.45), "{soft:?}");
+    assert!(unit.iter().all(|&e| e > 0.8), "{unit:?}");
+    // The homogeneous point equals a plan without the axis.
+    let plain =
+        self::plan(&text.replace("stiffness = [\"homogeneous\", \"two-phase:0.1,0.5\"]\n", ""));
+    let plain_db = dir.join("plain.sqlite");
+    run(&plain, &plain_db, &options(1, Shard::ALL)).unwrap();
+    let plain_moduli: Vec<f64> = Connection::open(&plain_db)
+        .unwrap()
+        .prepare("SELECT modulus FROM samples ORDER BY replica")
+        .unwrap()
+        .query_map([], |r| r.get(0))
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(plain_moduli, unit);
+    // A bad law names its key and range; a bundle with stiffness disorder is refused
+    // before a store exists.
+    let e = Plan::parse(Path::new("k.toml"), &text.replace("0.1,0.5", "0,0.5")).unwrap_err();
+    assert!(
+        e.to_string().contains("'two-phase:0,0.5' is not allowed"),
+        "{e}"
+    );
+    let bundle = self::plan(&format!("{text}geometry = [\"bundle\"]\n"));
+    let bundle_db = dir.join("bundle.sqlite");
+    let e = run(&bundle, &bundle_db, &options(1, Shard::ALL)).unwrap_err();
+    assert!(
+        e.to_string().contains("grid.stiffness") && e.to_string().contains("for the lattice"),
+        "{e}"
+    );
+    assert!(!bundle_db.exists());
 }
 
 #[test]

@@ -78,6 +78,7 @@ pub fn run(
     add(checks::precursors::run(profile, &runner, &baseline)?)?;
     add(checks::cracks::run(profile, &runner)?)?;
     add(checks::bundle::run(profile)?)?;
+    add(checks::disorder::run(profile, &runner)?)?;
     Ok(Report::new(
         profile,
         runner.threads(),

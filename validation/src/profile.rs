@@ -39,6 +39,10 @@ pub struct Profile {
     pub bundle_runs: usize,
     /// Bundle sizes of Daniels' anchor.
     pub daniels_fibres: Vec<usize>,
+    /// Lattice sides of the Keller–Dykhne anchor (stiffness disorder).
+    pub dual_sides: Vec<usize>,
+    /// Samples per side and law there.
+    pub dual_runs: usize,
 }
 
 impl Profile {
@@ -61,6 +65,8 @@ impl Profile {
             quenched_runs: 32,
             bundle_runs: 1000,
             daniels_fibres: vec![1_000, 10_000, 100_000],
+            dual_sides: vec![16, 32, 64],
+            dual_runs: 16,
         }
     }
 
@@ -84,6 +90,8 @@ impl Profile {
             quenched_runs: 60,
             bundle_runs: 4000,
             daniels_fibres: vec![1_000, 10_000, 100_000, 1_000_000],
+            dual_sides: vec![16, 32, 64, 128, 256],
+            dual_runs: 32,
         }
     }
 }

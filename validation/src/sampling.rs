@@ -10,7 +10,7 @@ use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice,
     PorosityEnsemble, Strength, ThermalLoad, Thresholds, critical_force, force_at_reduced_load,
-    run_lifetime,
+    run_lifetime, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::{Backends, ProgressLine};
@@ -129,6 +129,19 @@ pub fn strength(
         let mut eq = ensemble.equilibrium(seed, backend)?;
         let strength = critical_force(&mut eq)?;
         Ok((strength, eq.into_backend()))
+    })
+}
+
+/// `E` of sample `index` (no break), on one of the worker's `backends`.
+pub fn modulus(
+    backends: &mut Backends,
+    ensemble: &Ensemble,
+    index: u64,
+) -> Result<f64, ValidationError> {
+    let seed = ensemble.sample_seed(index);
+    backends.with(BACKEND, ensemble, |backend| {
+        let eq = ensemble.equilibrium(seed, backend)?;
+        Ok((young_modulus(&eq), eq.into_backend()))
     })
 }
 
