@@ -285,6 +285,11 @@ pub struct LifetimeArgs {
     /// Also measure each sample's own F_c and E (on a copy of its network).
     #[arg(long)]
     pub with_strength: bool,
+    /// Also write every cascade of every sample's thermal run to this CSV file
+    /// (sample, seed, cascade, time, size, ruptures): each starts with a thermal break
+    /// and takes the overload breaks after it, for histograms.
+    #[arg(long, value_name = "FILE")]
+    pub cascades: Option<PathBuf>,
 }
 
 /// A lattice side: a whole number in the allowed range, with a message that says which

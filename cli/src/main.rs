@@ -14,7 +14,7 @@ use std::process::ExitCode;
 use thermofrac_analysis::files::write_whole;
 use thermofrac_model::{Field, Geometry, ParameterError, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
-use thermofrac_sweep::batch::{Batch, BatchError, Samples};
+use thermofrac_sweep::batch::{Batch, BatchError, SampleEvents, Samples};
 use thermofrac_sweep::{Observable, ProgressLine, output};
 
 fn main() -> ExitCode {
@@ -46,7 +46,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             let extra = json!({"plastic_bound": args.plastic_bound});
             simulate("strength", &args.common, observable, extra)?;
             match &args.bursts {
-                Some(path) => write_bursts(&args.common, observable, path),
+                Some(path) => write_events(&args.common, observable, path),
                 None => Ok(()),
             }
         }
@@ -72,7 +72,11 @@ fn execute(command: Command) -> Result<(), Failure> {
                 dynamics: thermal.dynamics,
                 with_strength: args.with_strength,
             };
-            simulate("lifetime", &args.common, observable, extra)
+            simulate("lifetime", &args.common, observable, extra)?;
+            match &args.cascades {
+                Some(path) => write_events(&args.common, observable, path),
+                None => Ok(()),
+            }
         }
     }
 }
@@ -145,25 +149,45 @@ fn batch_failure(common: &Common, e: BatchError) -> Failure {
     }
 }
 
-/// Writes every burst of the batch's samples as CSV (written whole).
-fn write_bursts(common: &Common, observable: Observable, path: &Path) -> Result<(), Failure> {
-    let samples = batch(common, observable)
-        .bursts(&ProgressLine::default())
-        .map_err(|e| batch_failure(common, e))?;
-    let mut text = String::from("sample,seed,burst,load,size,ruptures\n");
-    for s in &samples {
-        for (k, b) in s.bursts.iter().enumerate() {
-            let ruptures = k + 1 == s.bursts.len();
-            text.push_str(&format!(
-                "{},{},{k},{:?},{},{ruptures}\n",
-                s.index, s.seed, b.load, b.size
-            ));
+/// Writes every burst (strength) or cascade (lifetime) of the batch's samples as CSV,
+/// written whole: a row per event with its sample, `when` (the load of a burst, the step
+/// of a cascade), size and whether it ruptured the sample.
+fn write_events(common: &Common, observable: Observable, path: &Path) -> Result<(), Failure> {
+    let batch = batch(common, observable);
+    let progress = ProgressLine::default();
+    let failed = |e| batch_failure(common, e);
+    let (header, rows) = match observable {
+        Observable::Lifetime { .. } => {
+            let samples = batch.cascades(&progress).map_err(failed)?;
+            let rows = event_rows(&samples, |c| (c.time, c.size));
+            ("sample,seed,cascade,time,size,ruptures", rows)
         }
-    }
-    write_whole(path, text).map_err(|e| Failure {
+        _ => {
+            let samples = batch.bursts(&progress).map_err(failed)?;
+            let rows = event_rows(&samples, |b| (b.load, b.size as u64));
+            ("sample,seed,burst,load,size,ruptures", rows)
+        }
+    };
+    write_whole(path, format!("{header}\n{rows}")).map_err(|e| Failure {
         code: 1,
         message: format!("cannot write {}: {e}", path.display()),
     })
+}
+
+/// The CSV rows of every sample's events, each given as `(when, size)`.
+fn event_rows<E>(samples: &[SampleEvents<E>], row: impl Fn(&E) -> (f64, u64)) -> String {
+    let mut text = String::new();
+    for s in samples {
+        for (k, event) in s.events.iter().enumerate() {
+            let ruptures = s.ruptured && k + 1 == s.events.len();
+            let (when, size) = row(event);
+            text.push_str(&format!(
+                "{},{},{k},{when:?},{size},{ruptures}\n",
+                s.index, s.seed
+            ));
+        }
+    }
+    text
 }
 
 fn simulate(

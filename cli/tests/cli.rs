@@ -725,3 +725,56 @@ fn strength_writes_every_burst_on_request() {
         );
     }
 }
+
+#[test]
+fn lifetime_writes_every_cascade_on_request() {
+    let dir = common::workdir("cascades");
+    let file = dir.join("cascades.csv");
+    let doc = json(&[
+        "lifetime",
+        "--size",
+        "12",
+        "--porosity",
+        "0.1",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.01",
+        "--samples",
+        "4",
+        "--cascades",
+        file.to_str().unwrap(),
+    ]);
+    let mut rows = csv::Reader::from_path(&file).unwrap();
+    assert_eq!(
+        rows.headers().unwrap().iter().collect::<Vec<_>>(),
+        ["sample", "seed", "cascade", "time", "size", "ruptures"]
+    );
+    let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
+    for (i, sample) in doc["samples"].as_array().unwrap().iter().enumerate() {
+        let mine: Vec<&csv::StringRecord> =
+            rows.iter().filter(|r| r[0] == *i.to_string()).collect();
+        // One row per cascade, the rupturing one last at the lifetime; sizes add up to
+        // every break; the record's counts are the file's.
+        assert_eq!(mine.len() as u64, sample["cascades"].as_u64().unwrap() + 1);
+        let sizes: Vec<u64> = mine.iter().map(|r| r[4].parse().unwrap()).collect();
+        let breaks = sample["thermal_breaks"].as_u64().unwrap()
+            + sample["overload_breaks"].as_u64().unwrap();
+        assert_eq!(sizes.iter().sum::<u64>(), breaks);
+        let last = mine.last().unwrap();
+        assert_eq!(&last[5], "true");
+        assert!(mine[..mine.len() - 1].iter().all(|r| &r[5] == "false"));
+        assert_eq!(
+            sizes[sizes.len() - 1],
+            sample["rupture_cascade"].as_u64().unwrap()
+        );
+        let before = &sizes[..sizes.len() - 1];
+        assert_eq!(
+            before.iter().max().copied().unwrap_or(0),
+            sample["largest_cascade"].as_u64().unwrap()
+        );
+        let times: Vec<f64> = mine.iter().map(|r| r[3].parse().unwrap()).collect();
+        assert!(times.windows(2).all(|w| w[1] >= w[0]));
+        assert!(*times.last().unwrap() <= sample["lifetime"].as_f64().unwrap());
+    }
+}

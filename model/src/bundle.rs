@@ -15,7 +15,7 @@
 //! Bundles with disordered thresholds run their thermal dynamics on the general path
 //! (each fibre its own hazard), which handles any network.
 
-use crate::dynamics::{Dynamics, Fate, Lifetime, ThermalLoad, steps_to_next};
+use crate::dynamics::{CascadeLog, Dynamics, Fate, Lifetime, ThermalLoad, steps_to_next};
 use crate::network::Network;
 use crate::normal::{BreakHazard, ln_add_exp};
 use crate::observables::{Burst, Strength};
@@ -77,26 +77,20 @@ pub fn lifetime<R: Rng + ?Sized>(
     let (threshold, mut n) = shared_threshold(net)?;
     let fibres = net.lattice().load_columns() as f64;
     let sigma = load.kt.sqrt();
-    let (mut thermal, mut overload) = (0u64, 0u64);
+    let mut log = CascadeLog::default();
     let mut time = 0.0f64;
     let mut log_time = f64::NEG_INFINITY;
-    let end = |fate, thermal, overload| Lifetime {
-        fate,
-        thermal_breaks: thermal,
-        overload_breaks: overload,
-    };
     loop {
         let force = fibres * load.force / n as f64;
         let hazard = BreakHazard::new(force, threshold, sigma, load.criterion);
         if hazard.ln_p == f64::NEG_INFINITY {
-            return Some(end(Fate::Stable, thermal, overload));
+            return Some(log.finish(Fate::Stable));
         }
         let p = hazard.ln_p.exp();
         let broken = match dynamics {
             Dynamics::Stepped => loop {
                 if load.max_steps.is_some_and(|cap| time >= cap) {
-                    let fate = Fate::Censored { after_steps: time };
-                    return Some(end(fate, thermal, overload));
+                    return Some(log.finish(Fate::Censored { after_steps: time }));
                 }
                 time += 1.0;
                 let k = Binomial::new(n, p).expect("p is a probability").sample(rng);
@@ -115,7 +109,7 @@ pub fn lifetime<R: Rng + ?Sized>(
                 };
                 if load.max_steps.is_some_and(|cap| time + wait > cap) {
                     let cap = load.max_steps.unwrap_or(f64::INFINITY);
-                    return Some(end(Fate::Censored { after_steps: cap }, thermal, overload));
+                    return Some(log.finish(Fate::Censored { after_steps: cap }));
                 }
                 time += wait;
                 log_time = ln_add_exp(log_time, ln_wait);
@@ -123,17 +117,16 @@ pub fn lifetime<R: Rng + ?Sized>(
             }
         };
         if force < threshold {
-            thermal += broken;
+            log.step(time, broken, 0);
         } else {
-            overload += broken;
+            log.step(time, 0, broken);
         }
         n -= broken;
         if n == 0 {
-            let fate = Fate::Ruptured {
+            return Some(log.finish(Fate::Ruptured {
                 lifetime: time,
                 log_lifetime: log_time,
-            };
-            return Some(end(fate, thermal, overload));
+            }));
         }
     }
 }

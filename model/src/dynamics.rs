@@ -59,8 +59,19 @@ pub enum Fate {
     Stable,
 }
 
-/// Result of one thermal run.
+/// One cascade of a thermal run (the paper's precursors; the experiment's acoustic
+/// emission): the springs broken by the noise in one step, and every spring that
+/// breaks already overloaded after them until the noise breaks another.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Cascade {
+    /// The step at which its first springs broke.
+    pub time: f64,
+    /// How many springs it broke.
+    pub size: u64,
+}
+
+/// Result of one thermal run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Lifetime {
     /// How it ended.
     pub fate: Fate,
@@ -68,13 +79,60 @@ pub struct Lifetime {
     pub thermal_breaks: u64,
     /// Breaks of springs already overloaded statically.
     pub overload_breaks: u64,
+    /// Its cascades in order; after a rupture the last is the one that ruptured it.
+    pub cascades: Vec<Cascade>,
 }
 
-/// Counts breaks by kind and applies them.
+/// Counts breaks by kind and groups them into cascades.
+#[derive(Debug, Default)]
+pub(crate) struct CascadeLog {
+    thermal: u64,
+    overload: u64,
+    cascades: Vec<Cascade>,
+}
+
+impl CascadeLog {
+    /// Breaks of one step at `time`: `overload` springs that were overloaded before
+    /// it (they finish the current cascade, or start one when none has begun — a
+    /// sample overloaded from the start) and `thermal` springs the noise broke (they
+    /// start the next).
+    pub(crate) fn step(&mut self, time: f64, thermal: u64, overload: u64) {
+        self.thermal += thermal;
+        self.overload += overload;
+        if overload > 0 {
+            match self.cascades.last_mut() {
+                Some(current) => current.size += overload,
+                None => self.cascades.push(Cascade {
+                    time,
+                    size: overload,
+                }),
+            }
+        }
+        if thermal > 0 {
+            self.cascades.push(Cascade {
+                time,
+                size: thermal,
+            });
+        }
+    }
+
+    /// The run's result.
+    pub(crate) fn finish(self, fate: Fate) -> Lifetime {
+        Lifetime {
+            fate,
+            thermal_breaks: self.thermal,
+            overload_breaks: self.overload,
+            cascades: self.cascades,
+        }
+    }
+}
+
+/// The springs one step breaks, by kind, before they are applied.
 struct BreakLog {
     thermal: u64,
     overload: u64,
     batch: Vec<SpringId>,
+    cascades: CascadeLog,
 }
 
 impl BreakLog {
@@ -83,6 +141,7 @@ impl BreakLog {
             thermal: 0,
             overload: 0,
             batch: Vec::new(),
+            cascades: CascadeLog::default(),
         }
     }
 
@@ -95,18 +154,17 @@ impl BreakLog {
         self.batch.push(spring);
     }
 
-    fn apply(&mut self, eq: &mut Equilibrium) -> Result<(), SolverError> {
+    /// Breaks the step's springs, at step `time`.
+    fn apply(&mut self, eq: &mut Equilibrium, time: f64) -> Result<(), SolverError> {
         eq.break_springs(&self.batch)?;
+        self.cascades.step(time, self.thermal, self.overload);
+        (self.thermal, self.overload) = (0, 0);
         self.batch.clear();
         Ok(())
     }
 
     fn finish(self, fate: Fate) -> Lifetime {
-        Lifetime {
-            fate,
-            thermal_breaks: self.thermal,
-            overload_breaks: self.overload,
-        }
+        self.cascades.finish(fate)
     }
 }
 
@@ -181,7 +239,7 @@ fn run_stepped<R: Rng + ?Sized>(
         }
         step += 1.0;
         if !log.batch.is_empty() {
-            log.apply(eq)?;
+            log.apply(eq, step)?;
             if !eq.network().is_spanning() {
                 return Ok(log.finish(Fate::Ruptured {
                     lifetime: step,
@@ -502,7 +560,7 @@ fn run_event<R: Rng + ?Sized>(
                 log.record(spring, static_force, thresholds.get(spring));
             }
         }
-        log.apply(eq)?;
+        log.apply(eq, time)?;
         if !eq.network().is_spanning() {
             return Ok(log.finish(Fate::Ruptured {
                 lifetime: time,

@@ -27,7 +27,7 @@ pub mod stiffness;
 pub mod system;
 pub mod thresholds;
 
-pub use dynamics::{Dynamics, EventCandidates, Fate, Lifetime, ThermalLoad, run_lifetime};
+pub use dynamics::{Cascade, Dynamics, EventCandidates, Fate, Lifetime, ThermalLoad, run_lifetime};
 pub use ensemble::{Ensemble, EnsembleError, PorosityEnsemble, SampleError};
 pub use equilibrium::{Equilibrium, most_loaded_spring};
 pub use geometry::{Geometry, LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};

@@ -223,3 +223,54 @@ fn extreme_loads_and_temperatures_end() {
         assert_eq!(out.fate, Fate::Stable, "k_BT = {kt}");
     }
 }
+
+/// Cascades partition a run's breaks: their sizes add up to every thermal and overload
+/// break, they come in time order, and each but an initial overload starts with a
+/// thermal break. A bundle of N homogeneous fibres at F0 = 0.95 is overloaded once one
+/// fibre has gone (0.95 N/(N − 1) > 1 for N ≤ 19), so its whole life is one cascade of
+/// N fibres, the one that ruptures it — on the bundle's own path, under both dynamics;
+/// the lattice runs the general path.
+#[test]
+fn cascades_partition_the_breaks() {
+    let check = |ensemble: &Ensemble, load: ThermalLoad, dynamics: Dynamics| {
+        let mut shapes = Vec::new();
+        for i in 0..20 {
+            let seed = ensemble.sample_seed(i);
+            let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
+            let mut eq = ensemble.equilibrium(seed, backend).unwrap();
+            let run = run_lifetime(&mut eq, load, dynamics, &mut ensemble.noise(seed)).unwrap();
+            assert!(matches!(run.fate, Fate::Ruptured { .. }), "{:?}", run.fate);
+            let total: u64 = run.cascades.iter().map(|c| c.size).sum();
+            assert_eq!(total, run.thermal_breaks + run.overload_breaks);
+            assert!(run.cascades.windows(2).all(|w| w[0].time <= w[1].time));
+            assert!(run.cascades.iter().all(|c| c.size > 0));
+            assert!(run.cascades.len() as u64 <= run.thermal_breaks.max(1));
+            shapes.push(run.cascades.iter().map(|c| c.size).collect::<Vec<_>>());
+        }
+        shapes
+    };
+    let fibres = 12;
+    let bundle = Arc::new(Lattice::bundle(fibres).unwrap());
+    let ensemble = Ensemble::homogeneous(bundle, 0.0, 4, PorosityEnsemble::Redrawn).unwrap();
+    let load = ThermalLoad {
+        force: 0.95,
+        kt: 0.002,
+        max_steps: None,
+        criterion: BreakingCriterion::TwoSided,
+    };
+    for dynamics in [Dynamics::Event, Dynamics::Stepped] {
+        for shape in check(&ensemble, load, dynamics) {
+            assert_eq!(shape, [fibres as u64], "{dynamics}");
+        }
+    }
+    let lattice = Arc::new(Lattice::square(12, 12, LateralBoundary::Periodic).unwrap());
+    let ensemble = Ensemble::homogeneous(lattice, 0.1, 4, PorosityEnsemble::Redrawn).unwrap();
+    let load = ThermalLoad {
+        force: 0.3,
+        kt: 0.01,
+        ..load
+    };
+    let shapes = check(&ensemble, load, Dynamics::Event);
+    // The lattice's lives have several cascades, not one.
+    assert!(shapes.iter().all(|s| s.len() > 1), "{shapes:?}");
+}

@@ -1,11 +1,13 @@
 //! A batch: `n` samples (or one replayed sample) of one scenario, run in parallel —
-//! what `thermofrac modulus|strength|lifetime` runs.
+//! what `thermofrac modulus|strength|lifetime` runs, and the events of its samples'
+//! runs (bursts, cascades) when they are asked for.
 
 use crate::runner::{Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, SampleRecord, run_sample};
 use std::sync::Arc;
 use thermofrac_model::{
-    Burst, Lattice, ParameterError, Scenario, ScenarioSpec, SolverError, critical_force_with_bursts,
+    Burst, Cascade, Ensemble, Equilibrium, Fate, Lattice, ParameterError, Scenario, ScenarioSpec,
+    SolverError, critical_force_with_bursts, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 use thiserror::Error;
@@ -135,15 +137,18 @@ struct Prepared {
     runner: Runner,
 }
 
-/// Every burst of one sample's quasi-static run.
+/// Every event of one sample's run: the bursts of a quasi-static run, or the
+/// cascades of a thermal one.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SampleBursts {
+pub struct SampleEvents<E> {
     /// The sample's index in the batch.
     pub index: u64,
     /// Its sample seed.
     pub seed: u64,
-    /// Its bursts in order; the last is the one that ruptures it.
-    pub bursts: Vec<Burst>,
+    /// Its events in order.
+    pub events: Vec<E>,
+    /// Whether the last event ruptured the sample (not when a thermal run was censored).
+    pub ruptured: bool,
 }
 
 impl Batch {
@@ -210,26 +215,55 @@ impl Batch {
 
     /// Every sample's quasi-static run again, keeping all its bursts (what `strength
     /// --bursts FILE` writes), in sample order.
-    pub fn bursts(&self, progress: &dyn Progress) -> Result<Vec<SampleBursts>, BatchError> {
+    pub fn bursts(&self, progress: &dyn Progress) -> Result<Vec<SampleEvents<Burst>>, BatchError> {
+        self.events("bursts", progress, |_, _, eq| {
+            let bursts = critical_force_with_bursts(eq)?.1;
+            let ruptured = !bursts.is_empty();
+            Ok((bursts, ruptured))
+        })
+    }
+
+    /// Every sample's thermal run again, keeping all its cascades (what `lifetime
+    /// --cascades FILE` writes), in sample order; no cascades for another observable.
+    pub fn cascades(
+        &self,
+        progress: &dyn Progress,
+    ) -> Result<Vec<SampleEvents<Cascade>>, BatchError> {
+        let Observable::Lifetime { load, dynamics, .. } = self.observable else {
+            return Ok(Vec::new());
+        };
+        self.events("cascades", progress, |ensemble, seed, eq| {
+            let run = run_lifetime(eq, load, dynamics, &mut ensemble.noise(seed))?;
+            let ruptured = matches!(run.fate, Fate::Ruptured { .. }) && !run.cascades.is_empty();
+            Ok((run.cascades, ruptured))
+        })
+    }
+
+    /// `run` on every sample's network in equilibrium, in parallel, in sample order:
+    /// its events and whether the last ruptured the sample.
+    #[allow(clippy::type_complexity)]
+    fn events<E: Send>(
+        &self,
+        what: &str,
+        progress: &dyn Progress,
+        run: impl Fn(&Ensemble, u64, &mut Equilibrium) -> Result<(Vec<E>, bool), RunError> + Sync,
+    ) -> Result<Vec<SampleEvents<E>>, BatchError> {
         let p = self.prepare()?;
-        Ok(p.runner.run(
-            "bursts",
-            &p.samples,
-            progress,
-            |&(index, seed), backends| {
+        Ok(p.runner
+            .run(what, &p.samples, progress, |&(index, seed), backends| {
                 backends.with(p.backend, &p.ensemble, |b| {
                     let mut eq = p.ensemble.equilibrium(seed, b)?;
-                    let (_, bursts) = critical_force_with_bursts(&mut eq)?;
+                    let (events, ruptured) = run(&p.ensemble, seed, &mut eq)?;
                     Ok::<_, RunError>((
-                        SampleBursts {
+                        SampleEvents {
                             index,
                             seed,
-                            bursts,
+                            events,
+                            ruptured,
                         },
                         eq.into_backend(),
                     ))
                 })
-            },
-        )?)
+            })?)
     }
 }

@@ -69,6 +69,12 @@ crate::record! {
         thermal_breaks: Option<u64> => ("INTEGER", SUMMARY),
         /// Breaks of statically overloaded springs.
         overload_breaks: Option<u64> => ("INTEGER", SUMMARY),
+        /// Thermal cascades (a thermal break and the overload breaks after it) before the one that ruptures the sample (all of them when it did not rupture).
+        cascades: Option<usize> => ("INTEGER", SUMMARY),
+        /// The largest of those cascades (springs).
+        largest_cascade: Option<u64> => ("INTEGER", SUMMARY),
+        /// Springs in the cascade that ruptures the sample (null when it did not).
+        rupture_cascade: Option<Option<u64>> => ("INTEGER", PLAIN),
         /// Backend that solved it.
         backend: &'static str => ("TEXT NOT NULL", PLAIN),
         /// Unknowns of its linear system.
@@ -150,6 +156,9 @@ pub fn run_sample(
         censored_after: None,
         thermal_breaks: None,
         overload_breaks: None,
+        cascades: None,
+        largest_cascade: None,
+        rupture_cascade: None,
         backend: "",
         unknowns: 0,
         factorisations: 0,
@@ -196,6 +205,14 @@ pub fn run_sample(
             record.censored_after = Some(censored_after.and_then(finite));
             record.thermal_breaks = Some(out.thermal_breaks);
             record.overload_breaks = Some(out.overload_breaks);
+            let ruptured = matches!(out.fate, Fate::Ruptured { .. });
+            let (before, rupture) = match out.cascades.split_last() {
+                Some((last, before)) if ruptured => (before, Some(last.size)),
+                _ => (&out.cascades[..], None),
+            };
+            record.cascades = Some(before.len());
+            record.largest_cascade = Some(before.iter().map(|c| c.size).max().unwrap_or(0));
+            record.rupture_cascade = Some(rupture);
         }
     }
     reports.push(eq.backend_report());

@@ -81,11 +81,16 @@ impl Cell for String {
     }
 }
 
-impl Cell for Option<Option<f64>> {
-    fn cell(&self) -> Option<Json> {
-        self.map(|v| v.map_or(Json::Null, Json::from))
-    }
+macro_rules! nullable_cells {
+    ($($ty:ty),*) => {$(
+        impl Cell for Option<Option<$ty>> {
+            fn cell(&self) -> Option<Json> {
+                self.map(|v| v.map_or(Json::Null, Json::from))
+            }
+        }
+    )*};
 }
+nullable_cells!(f64, u64);
 
 /// The value of a JSON cell as the store holds it in a column of type `sql`: booleans as
 /// integers, whole numbers in `TEXT` columns (seeds, which are u64) as decimal text.

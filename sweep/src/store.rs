@@ -23,8 +23,8 @@ pub const LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
 /// `PRAGMA application_id` of a thermofrac store ("TFRC").
 pub const APPLICATION_ID: i64 = 0x5446_5243;
 /// `PRAGMA user_version`: the schema's version. Versions 1 (before the readings'
-/// columns), 2 (before the medium's) and 3 (before the stiffness column) are brought
-/// up to date when opened.
+/// columns), 2 (before the medium's) and 3 (before the cascades' and stiffness
+/// columns) are brought up to date when opened.
 const SCHEMA_VERSION: i64 = 4;
 
 /// What turns a version-1 store into a version-2 one: the readings' columns, with the
@@ -46,9 +46,13 @@ const MIGRATE_FROM_2: &str = "
     ALTER TABLE samples ADD COLUMN thresholds TEXT NOT NULL DEFAULT 'homogeneous';
     PRAGMA user_version = 3;";
 
-/// What turns a version-3 store into a version-4 one: the stiffness column, with the
-/// unit springs every version-3 sample was run with.
+/// What turns a version-3 store into a version-4 one: the thermal cascades' columns
+/// (null: not recorded then) and the stiffness column, with the unit springs every
+/// version-3 sample was run with.
 const MIGRATE_FROM_3: &str = "
+    ALTER TABLE samples ADD COLUMN cascades INTEGER;
+    ALTER TABLE samples ADD COLUMN largest_cascade INTEGER;
+    ALTER TABLE samples ADD COLUMN rupture_cascade INTEGER;
     ALTER TABLE samples ADD COLUMN stiffness TEXT NOT NULL DEFAULT 'homogeneous';
     PRAGMA user_version = 4;";
 

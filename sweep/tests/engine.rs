@@ -233,6 +233,13 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
     let plan = plan(LIFETIME_PLAN);
     let db = dir.join("v1.sqlite");
     run(&plan, &db, &options(2, Shard::ALL)).unwrap();
+    // Cascades were not recorded before version 4: a migrated store holds nulls there.
+    Connection::open(&db)
+        .unwrap()
+        .execute_batch(
+            "UPDATE samples SET cascades = NULL, largest_cascade = NULL, rupture_cascade = NULL",
+        )
+        .unwrap();
     let before = results(&db);
     // Make it what an older thermofrac wrote: version 3 had no stiffness column,
     // version 2 no bursts' or medium's columns, version 1 no readings' columns either.
@@ -243,7 +250,12 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
             .unwrap()
     };
     let downgrade = |to: i64| {
-        let mut sql = String::from("ALTER TABLE samples DROP COLUMN stiffness;");
+        let mut sql = String::from(
+            "ALTER TABLE samples DROP COLUMN stiffness;
+             ALTER TABLE samples DROP COLUMN cascades;
+             ALTER TABLE samples DROP COLUMN largest_cascade;
+             ALTER TABLE samples DROP COLUMN rupture_cascade;",
+        );
         if to <= 2 {
             sql.push_str(
                 "ALTER TABLE samples DROP COLUMN thresholds;
