@@ -430,40 +430,7 @@ fn threshold_disorder_is_an_option_of_every_command() {
         values(&disordered, "critical_force"),
     );
     assert!(a.iter().zip(&b).all(|(x, y)| x != y), "{a:?} {b:?}");
-    let seed = disordered["samples"][2]["seed"]
-        .as_u64()
-        .unwrap()
-        .to_string();
-    let replay = json(&[
-        "strength",
-        "--size",
-        "12",
-        "--porosity",
-        "0.05",
-        "--thresholds",
-        "uniform:0.5",
-        "--sample-seed",
-        &seed,
-    ]);
-    assert_eq!(
-        replay["samples"][0]["critical_force"],
-        disordered["samples"][2]["critical_force"]
-    );
-    // Lifetimes and moduli take it too.
-    let life = json(&[
-        "lifetime",
-        "--size",
-        "8",
-        "--force",
-        "0.3",
-        "--kt",
-        "0.02",
-        "--thresholds",
-        "weibull:4",
-        "--samples",
-        "2",
-    ]);
-    assert_eq!(life["parameters"]["thresholds"], "weibull:4");
+    law_replays_and_reaches_lifetimes("--thresholds", "uniform:0.5", "weibull:4");
     // Bad laws are refused with the allowed range.
     for (law, says) in [
         ("uniform:1.2", "0 ≤ D < 1"),
@@ -479,6 +446,33 @@ fn threshold_disorder_is_an_option_of_every_command() {
             "{law}: {err}"
         );
     }
+}
+
+/// A disordered strength sample replays alone from its seed (its law drawn from its own
+/// stream), and a lifetime run takes the law and names it.
+fn law_replays_and_reaches_lifetimes(flag: &str, strength_law: &str, lifetime_law: &str) {
+    let common = ["--size", "12", "--porosity", "0.05", flag, strength_law];
+    let runs = json(&[&["strength"][..], &common, &["--samples", "3"]].concat());
+    let seed = runs["samples"][1]["seed"].as_u64().unwrap().to_string();
+    let replay = json(&[&["strength"][..], &common, &["--sample-seed", &seed]].concat());
+    assert_eq!(
+        replay["samples"][0]["critical_force"],
+        runs["samples"][1]["critical_force"]
+    );
+    let life = json(&[
+        "lifetime",
+        "--size",
+        "8",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.02",
+        flag,
+        lifetime_law,
+        "--samples",
+        "2",
+    ]);
+    assert_eq!(life["parameters"][&flag[2..]], lifetime_law);
 }
 
 #[test]
@@ -511,44 +505,7 @@ fn stiffness_laws_reach_every_command() {
             assert!((e2 / e - 2.0).abs() < 1e-9, "{backend}: {e2} vs 2 × {e}");
         }
     }
-    // Strength and lifetime take it too; a disordered sample replays from its seed.
-    let strength = json(&[
-        "strength",
-        "--size",
-        "12",
-        "--stiffness",
-        "log-uniform:1",
-        "--samples",
-        "3",
-    ]);
-    let seed = strength["samples"][1]["seed"].as_u64().unwrap().to_string();
-    let replay = json(&[
-        "strength",
-        "--size",
-        "12",
-        "--stiffness",
-        "log-uniform:1",
-        "--sample-seed",
-        &seed,
-    ]);
-    assert_eq!(
-        replay["samples"][0]["critical_force"],
-        strength["samples"][1]["critical_force"]
-    );
-    let life = json(&[
-        "lifetime",
-        "--size",
-        "8",
-        "--force",
-        "0.3",
-        "--kt",
-        "0.02",
-        "--stiffness",
-        "two-phase:0.5,0.3",
-        "--samples",
-        "2",
-    ]);
-    assert_eq!(life["parameters"]["stiffness"], "two-phase:0.5,0.3");
+    law_replays_and_reaches_lifetimes("--stiffness", "log-uniform:1", "two-phase:0.5,0.3");
     // Bad laws are refused with the allowed range, and a bundle refuses any disorder
     // of its stiffnesses.
     for (args, says) in [

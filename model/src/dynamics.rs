@@ -83,6 +83,19 @@ pub struct Lifetime {
     pub cascades: Vec<Cascade>,
 }
 
+impl Lifetime {
+    /// The cascades before the one that ruptured the sample (the precursors), and
+    /// that one; every cascade and `None` when it did not rupture.
+    pub fn precursors(&self) -> (&[Cascade], Option<&Cascade>) {
+        match self.cascades.split_last() {
+            Some((last, before)) if matches!(self.fate, Fate::Ruptured { .. }) => {
+                (before, Some(last))
+            }
+            _ => (&self.cascades, None),
+        }
+    }
+}
+
 /// Counts breaks by kind and groups them into cascades.
 #[derive(Debug, Default)]
 pub(crate) struct CascadeLog {

@@ -15,6 +15,7 @@ pub mod ensemble;
 pub mod equilibrium;
 pub mod exact;
 pub mod geometry;
+mod laws;
 pub mod names;
 pub mod network;
 pub mod normal;

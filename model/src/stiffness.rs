@@ -125,13 +125,8 @@ impl std::str::FromStr for StiffnessLaw {
         if text == "homogeneous" {
             return Ok(StiffnessLaw::Homogeneous);
         }
-        let (name, values) = text.split_once(':').ok_or_else(bad)?;
-        let numbers: Vec<f64> = values
-            .split(',')
-            .map(|v| v.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| bad())?;
-        let law = match (name.trim(), numbers.as_slice()) {
+        let (name, numbers) = crate::laws::split(text).ok_or_else(bad)?;
+        let law = match (name, numbers.as_slice()) {
             ("two-phase", &[hard, fraction]) => StiffnessLaw::TwoPhase { hard, fraction },
             ("log-uniform", &[w]) => StiffnessLaw::LogUniform(w),
             _ => return Err(bad()),
@@ -143,18 +138,7 @@ impl std::str::FromStr for StiffnessLaw {
     }
 }
 
-impl serde::Serialize for StiffnessLaw {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(self)
-    }
-}
-
-impl<'de> serde::Deserialize<'de> for StiffnessLaw {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let text = String::deserialize(d)?;
-        text.parse().map_err(serde::de::Error::custom)
-    }
-}
+crate::laws::serde_as_text!(StiffnessLaw);
 
 #[cfg(test)]
 mod tests {

@@ -149,12 +149,11 @@ impl std::str::FromStr for ThresholdLaw {
         if text == "homogeneous" {
             return Ok(ThresholdLaw::Homogeneous);
         }
-        let (name, value) = text.split_once(':').ok_or_else(bad)?;
-        let value: f64 = value.trim().parse().map_err(|_| bad())?;
-        let law = match name.trim() {
-            "uniform" => ThresholdLaw::Uniform(value),
-            "gaussian" => ThresholdLaw::Gaussian(value),
-            "weibull" => ThresholdLaw::Weibull(value),
+        let (name, numbers) = crate::laws::split(text).ok_or_else(bad)?;
+        let law = match (name, numbers.as_slice()) {
+            ("uniform", &[d]) => ThresholdLaw::Uniform(d),
+            ("gaussian", &[s]) => ThresholdLaw::Gaussian(s),
+            ("weibull", &[k]) => ThresholdLaw::Weibull(k),
             _ => return Err(bad()),
         };
         match law.refusal(text) {
@@ -164,18 +163,7 @@ impl std::str::FromStr for ThresholdLaw {
     }
 }
 
-impl serde::Serialize for ThresholdLaw {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(self)
-    }
-}
-
-impl<'de> serde::Deserialize<'de> for ThresholdLaw {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let text = String::deserialize(d)?;
-        text.parse().map_err(serde::de::Error::custom)
-    }
-}
+crate::laws::serde_as_text!(ThresholdLaw);
 
 #[cfg(test)]
 mod tests {

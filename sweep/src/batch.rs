@@ -6,7 +6,7 @@ use crate::runner::{Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, SampleRecord, run_sample};
 use std::sync::Arc;
 use thermofrac_model::{
-    Burst, Cascade, Ensemble, Equilibrium, Fate, Lattice, ParameterError, Scenario, ScenarioSpec,
+    Burst, Cascade, Ensemble, Equilibrium, Lattice, ParameterError, Scenario, ScenarioSpec,
     SolverError, critical_force_with_bursts, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
@@ -234,7 +234,7 @@ impl Batch {
         };
         self.events("cascades", progress, |ensemble, seed, eq| {
             let run = run_lifetime(eq, load, dynamics, &mut ensemble.noise(seed))?;
-            let ruptured = matches!(run.fate, Fate::Ruptured { .. }) && !run.cascades.is_empty();
+            let ruptured = run.precursors().1.is_some();
             Ok((run.cascades, ruptured))
         })
     }

@@ -205,14 +205,10 @@ pub fn run_sample(
             record.censored_after = Some(censored_after.and_then(finite));
             record.thermal_breaks = Some(out.thermal_breaks);
             record.overload_breaks = Some(out.overload_breaks);
-            let ruptured = matches!(out.fate, Fate::Ruptured { .. });
-            let (before, rupture) = match out.cascades.split_last() {
-                Some((last, before)) if ruptured => (before, Some(last.size)),
-                _ => (&out.cascades[..], None),
-            };
+            let (before, rupture) = out.precursors();
             record.cascades = Some(before.len());
             record.largest_cascade = Some(before.iter().map(|c| c.size).max().unwrap_or(0));
-            record.rupture_cascade = Some(rupture);
+            record.rupture_cascade = Some(rupture.map(|c| c.size));
         }
     }
     reports.push(eq.backend_report());

@@ -172,6 +172,10 @@ pub struct LifetimeSample {
     pub log_lifetime: f64,
     /// Thermal breaks before rupture.
     pub thermal_breaks: u64,
+    /// Cascades before the one that ruptured it (its precursors).
+    pub cascades: usize,
+    /// The largest of those (springs; 0 when there is none).
+    pub largest_cascade: u64,
 }
 
 /// Sample `index` of `ensemble` at `k_BT = kt` under `load`, to rupture, with
@@ -237,6 +241,9 @@ pub fn thermal_run(
         criterion,
     };
     let run = run_lifetime(&mut eq, thermal, dynamics, &mut ensemble.noise(seed))?;
+    let (precursors, _) = run.precursors();
+    let cascades = precursors.len();
+    let largest_cascade = precursors.iter().map(|c| c.size).max().unwrap_or(0);
     match run.fate {
         Fate::Ruptured {
             lifetime,
@@ -247,6 +254,8 @@ pub fn thermal_run(
                 lifetime,
                 log_lifetime,
                 thermal_breaks: run.thermal_breaks,
+                cascades,
+                largest_cascade,
             },
             eq,
         )),

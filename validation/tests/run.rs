@@ -48,7 +48,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
         assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
-    assert_eq!(a.checks.len(), 20);
+    assert_eq!(a.checks.len(), 21);
     for (x, y) in a.checks.iter().zip(&b.checks) {
         assert_eq!(x.id, y.id);
         assert_eq!(x.verdict, y.verdict, "{}", x.id);
@@ -80,7 +80,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["checks"].as_array().unwrap().len(), 20);
+    assert_eq!(json["checks"].as_array().unwrap().len(), 21);
     // fig3-law carries, per porosity, every pattern's g and their mean, standard error
     // and spread.
     let law = json["checks"]

@@ -13,8 +13,8 @@
 //! when `g ≳ 2`.
 
 use super::baseline::Baseline;
-use super::quenched;
 use super::{Checked, result};
+use super::{disorder, quenched};
 use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
 use crate::profile::Profile;
@@ -326,7 +326,11 @@ pub fn run(
     let (r, f, single) = fig3(&lines, &ensemble);
     results.push(r);
     figures.extend(f);
-    let (r, f) = quenched::fig3_law(profile, runner, &lattice, baseline, single.as_ref())?;
+    let ((r, f), porous) =
+        quenched::fig3_law(profile, runner, &lattice, baseline, single.as_ref())?;
+    results.extend(r);
+    figures.extend(f);
+    let (r, f) = disorder::versus_porosity(profile, runner, &lattice, &porous)?;
     results.extend(r);
     figures.extend(f);
     let law = single.map(|s| s.law);

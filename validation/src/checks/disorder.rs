@@ -1,6 +1,10 @@
 //! Quenched disorder (MODEL.md, "Quenched disorder"): Keller–Dykhne's exact limit of
-//! the effective modulus for self-dual stiffness disorder (`keller-dykhne`).
+//! the effective modulus for self-dual stiffness disorder (`keller-dykhne`), and the
+//! paper's question — does porosity act on thermally activated rupture as threshold
+//! disorder does? — measured as the lifetime law of disordered networks beside the
+//! porous ones' at the same strength (`disorder-vs-porosity`).
 
+use super::quenched::{PatternSlope, Quenched};
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
@@ -8,9 +12,10 @@ use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
-use thermofrac_analysis::stats::Summary;
+use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::stats::{Summary, chi_square_p_value};
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{Ensemble, PorosityEnsemble, StiffnessLaw};
+use thermofrac_model::{Ensemble, Lattice, PorosityEnsemble, StiffnessLaw, ThresholdLaw};
 
 /// Master seed of the Keller–Dykhne anchor (law `l`, side `k`: `sample_seed(SEED,
 /// 100 l + k)`).
@@ -177,4 +182,357 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
         &["keller_dykhne"],
     );
     Ok((vec![check], vec![figure]))
+}
+
+/// Master seed of the disordered patterns (spread `a`, pattern `k`:
+/// `sample_seed(DISORDER_SEED, 1000 a + k)`, the same pattern at every temperature).
+const DISORDER_SEED: u64 = 12_101;
+/// The spreads `S` of `gaussian:S` thresholds: their `F_c` at L = 50 (0.69, 0.54, 0.44,
+/// about 0.37) reaches into the porous networks' (0.53 at Φ = 5% to 0.22 at 28%).
+const SPREADS: [f64; 4] = [0.1, 0.2, 0.3, 0.4];
+/// Temperatures: fig3-law's, and half of it to ask whether `g_d` depends on `T`.
+const DISORDER_KT: [f64; 2] = [0.01, 0.005];
+/// "The same g": within 3 standard errors or this fraction (as for Figs. 2 and 3).
+const SAME_G: f64 = 0.10;
+
+/// The disordered patterns of one spread at one temperature.
+struct Disordered {
+    spread: f64,
+    kt: f64,
+    slopes: Vec<PatternSlope>,
+}
+
+impl Disordered {
+    fn g(&self) -> Summary {
+        Summary::of(&self.slopes.iter().map(|s| s.g).collect::<Vec<_>>())
+    }
+
+    fn critical_force(&self) -> Summary {
+        Summary::of(
+            &self
+                .slopes
+                .iter()
+                .map(|s| s.critical_force)
+                .collect::<Vec<_>>(),
+        )
+    }
+
+    /// The pooled χ² and degrees of freedom of every pattern's line.
+    fn chi2(&self) -> (f64, usize) {
+        self.slopes
+            .iter()
+            .fold((0.0, 0), |(c, d), s| (c + s.chi2, d + s.dof))
+    }
+}
+
+/// `⟨g⟩` of the porous networks at strength `fc`, interpolated linearly in `⟨F_c⟩`
+/// between the two porosities around it (with the errors interpolated alike); `None`
+/// outside their range.
+fn porous_g_at(porous: &[(f64, Summary, Summary)], fc: f64) -> Option<(f64, f64)> {
+    let mut by_strength: Vec<(f64, f64, f64)> = porous
+        .iter()
+        .map(|(_, g, f)| (f.mean, g.mean, g.stderr))
+        .collect();
+    by_strength.sort_by(|a, b| a.0.total_cmp(&b.0));
+    by_strength.windows(2).find_map(|w| {
+        let (a, b) = (w[0], w[1]);
+        (a.0..=b.0).contains(&fc).then(|| {
+            let t = (fc - a.0) / (b.0 - a.0);
+            (a.1 + t * (b.1 - a.1), a.2 + t * (b.2 - a.2))
+        })
+    })
+}
+
+/// The lifetime law of `gaussian:S` threshold disorder at Φ = 0 (many fixed patterns
+/// per spread, as fig3-law's porosity patterns), at two temperatures, beside the porous
+/// networks' `⟨g⟩` of fig3-law (`porous`), against the sample strength.
+pub(crate) fn versus_porosity(
+    profile: &Profile,
+    runner: &Runner,
+    lattice: &Arc<Lattice>,
+    porous_lines: &[Quenched],
+) -> Result<Checked, ValidationError> {
+    let m = profile.quenched_patterns;
+    let mut specs = Vec::new();
+    for (a, &spread) in SPREADS.iter().enumerate() {
+        for &kt in &DISORDER_KT {
+            for k in 0..m {
+                let seed = sample_seed(DISORDER_SEED, 1000 * a as u64 + k as u64);
+                let ensemble =
+                    Ensemble::homogeneous(Arc::clone(lattice), 0.0, seed, PorosityEnsemble::Fixed)
+                        .and_then(|e| e.with_threshold_law(ThresholdLaw::Gaussian(spread)))
+                        .map_err(|e| ValidationError::Setup(e.to_string()))?;
+                specs.push((spread, kt, Arc::new(ensemble)));
+            }
+        }
+    }
+    let slopes = super::quenched::pattern_slopes(profile, runner, "disorder", &specs)?;
+    let lines: Vec<Disordered> = slopes
+        .chunks(m)
+        .zip(specs.iter().step_by(m))
+        .map(|(chunk, (spread, kt, _))| Disordered {
+            spread: *spread,
+            kt: *kt,
+            slopes: chunk.to_vec(),
+        })
+        .collect();
+    let porous: Vec<(f64, Summary, Summary)> = porous_lines
+        .iter()
+        .map(|q| (q.porosity, q.g(), q.critical_force()))
+        .collect();
+    let side = profile.lifetime_side;
+    let mut measurements = Vec::new();
+    // Linearity, per spread and temperature.
+    let mut linear = true;
+    for line in &lines {
+        let (chi2, dof) = line.chi2();
+        let p = chi_square_p_value(chi2, dof);
+        linear &= p >= 1e-3;
+        let g = line.g();
+        measurements.push(Measurement::new(
+            format!("⟨g_d⟩, gaussian:{}, k_BT = {}", line.spread, line.kt),
+            None,
+            g.mean,
+            g.stderr,
+        ));
+        measurements.push(Measurement::exact(
+            format!(
+                "pooled χ²/dof of the pattern lines, gaussian:{}, k_BT = {}",
+                line.spread, line.kt
+            ),
+            None,
+            chi2 / dof as f64,
+        ));
+    }
+    // The same measure for the porous patterns, as context: their lines' χ² too.
+    let (porous_chi2, porous_dof) = porous_lines
+        .iter()
+        .flat_map(|q| &q.slopes)
+        .fold((0.0, 0), |(c, d), s| (c + s.chi2, d + s.dof));
+    let porous_reduced = porous_chi2 / porous_dof as f64;
+    measurements.push(Measurement::exact(
+        "pooled χ²/dof of the porous pattern lines (fig3-law), for comparison",
+        None,
+        porous_reduced,
+    ));
+    // The same patterns at both temperatures: paired differences of g.
+    let mut same_in_t = true;
+    let mut t_words = Vec::new();
+    for pair in lines.chunks(DISORDER_KT.len()) {
+        let (hot, cold) = (&pair[0], &pair[1]);
+        let differences: Vec<f64> = hot
+            .slopes
+            .iter()
+            .zip(&cold.slopes)
+            .map(|(h, c)| c.g - h.g)
+            .collect();
+        let d = Summary::of(&differences);
+        let g = hot.g().mean;
+        let same = d.mean.abs() <= (3.0 * d.stderr).max(SAME_G * g.abs());
+        same_in_t &= same;
+        measurements.push(Measurement::new(
+            format!(
+                "g_d(k_BT = {}) − g_d(k_BT = {}), gaussian:{}, paired over patterns",
+                cold.kt, hot.kt, hot.spread
+            ),
+            Some("0 if g_d does not depend on T"),
+            d.mean,
+            d.stderr,
+        ));
+        t_words.push(format!("{:+.2} ± {:.2}", d.mean, d.stderr));
+    }
+    // How g_d falls with S, at fig3-law's temperature.
+    let hot: Vec<&Disordered> = lines.iter().filter(|l| l.kt == DISORDER_KT[0]).collect();
+    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, l.spread]).collect();
+    let y: Vec<f64> = hot.iter().map(|l| l.g().mean).collect();
+    let sigma: Vec<f64> = hot.iter().map(|l| l.g().stderr).collect();
+    let trend = weighted_least_squares(&design, &y, &sigma);
+    if let Some(fit) = &trend {
+        measurements.push(Measurement::new(
+            format!("d⟨g_d⟩/dS at k_BT = {}", DISORDER_KT[0]),
+            None,
+            fit.params[1],
+            fit.error(1),
+        ));
+    }
+    // At the same strength: the porous networks' ⟨g⟩ interpolated at each ⟨F_c⟩(S).
+    let mut compared = 0;
+    let mut alike = true;
+    let mut same_fc_words = Vec::new();
+    for line in &hot {
+        let fc = line.critical_force();
+        measurements.push(Measurement::new(
+            format!("⟨F_c⟩, gaussian:{}", line.spread),
+            None,
+            fc.mean,
+            fc.stderr,
+        ));
+        let g = line.g();
+        match porous_g_at(&porous, fc.mean) {
+            Some((gp, sp)) => {
+                compared += 1;
+                let z = (g.mean - gp) / (g.stderr.powi(2) + sp.powi(2)).sqrt();
+                alike &= z.abs() <= 3.0 || (g.mean - gp).abs() <= SAME_G * gp;
+                measurements.push(Measurement::new(
+                    format!("porous ⟨g⟩ at the F_c of gaussian:{}", line.spread),
+                    Some(&format!("{:.2} ± {:.2} (disordered)", g.mean, g.stderr)),
+                    gp,
+                    sp,
+                ));
+                same_fc_words.push(format!(
+                    "at F_c = {:.2} gaussian:{} has g_d = {:.2} ± {:.2}, the porous networks \
+                     {gp:.2} ± {sp:.2} ({z:+.1}σ)",
+                    fc.mean, line.spread, g.mean, g.stderr
+                ));
+            }
+            None => same_fc_words.push(format!(
+                "gaussian:{} (F_c = {:.2}) is outside the porous range",
+                line.spread, fc.mean
+            )),
+        }
+    }
+    let figure = disorder_figure(&lines, &porous, side, m);
+    let porous_alike = compared > 0 && alike;
+    let trend_words = trend.as_ref().map_or_else(
+        || "its trend with S could not be fitted".to_string(),
+        |f| {
+            format!(
+                "⟨g_d⟩ changes by {:+.1} ± {:.1} per unit S",
+                f.params[1],
+                f.error(1)
+            )
+        },
+    );
+    let hot_g: Vec<String> = hot
+        .iter()
+        .map(|l| {
+            let g = l.g();
+            format!("{:.2} ± {:.2}", g.mean, g.stderr)
+        })
+        .collect();
+    let reduced: Vec<String> = lines
+        .iter()
+        .map(|l| {
+            let (c, d) = l.chi2();
+            format!("{:.1}", c / d as f64)
+        })
+        .collect();
+    let finding = format!(
+        "ln⟨τ⟩ is {} in x for threshold disorder (pooled χ²/dof of the pattern lines {}, \
+         against {porous_reduced:.1} for the porous patterns measured alike); \
+         ⟨g_d⟩ at k_BT = {} for S = {:?}: {}; {trend_words}. Halving k_BT moves g_d by {} \
+         (paired over the same patterns): g_d {} on T. Against the strength: {}. {}",
+        if linear {
+            "linear"
+        } else {
+            "not strictly linear"
+        },
+        reduced.join(", "),
+        DISORDER_KT[0],
+        SPREADS,
+        hot_g.join(", "),
+        t_words.join(", "),
+        if same_in_t {
+            "does not depend"
+        } else {
+            "depends"
+        },
+        same_fc_words.join("; "),
+        if porous_alike {
+            "Where their strengths overlap, a porous network has the g of a disordered one \
+             of the same F_c."
+        } else if compared == 0 {
+            "No disorder reached the porous networks' strengths, so they cannot be compared \
+             at equal F_c."
+        } else {
+            "At equal F_c, a porous network's g is not a disordered network's: porosity does \
+             not act as this threshold disorder does."
+        }
+    );
+    let check = result(
+        "disorder-vs-porosity",
+        "Porosity acts on thermally activated rupture as quenched threshold disorder does \
+         (the paper's introduction): ln τ linear in x with a slope g_d(S) for disorder too, \
+         and at the same sample strength F_c the same g.",
+        &format!(
+            "{m} fixed {side}×{side} periodic patterns of gaussian:S thresholds (Φ = 0) per S \
+             ∈ {SPREADS:?}, the same patterns at k_BT ∈ {DISORDER_KT:?}, each with its own F_c, \
+             E and targets, {} runs per target (noise redrawn); beside them fig3-law's porous \
+             patterns (Φ ∈ 5…28%, k_BT = {}).",
+            profile.quenched_runs, DISORDER_KT[0]
+        ),
+        "Stated before measuring: linear when the pooled χ² of the pattern lines has \
+         p ≥ 0.001; g_d independent of T when the paired difference is within 3 standard \
+         errors or 10%; porosity like disorder when, at every ⟨F_c⟩(S) inside the porous \
+         range, the porous ⟨g⟩ (interpolated in ⟨F_c⟩) is within 3 combined standard errors \
+         or 10% of ⟨g_d⟩. Pass only if all three hold; otherwise the model differs from the \
+         paper's premise.",
+        measurements,
+        Verdict::from(
+            linear && same_in_t && porous_alike,
+            Verdict::DiffersFromPaper,
+        ),
+        finding,
+        &["disorder_vs_porosity"],
+    );
+    Ok((vec![check], vec![figure]))
+}
+
+/// `g` against `⟨F_c⟩` for disorder (both temperatures) and porosity, and `⟨g_d⟩`
+/// against `S`.
+fn disorder_figure(
+    lines: &[Disordered],
+    porous: &[(f64, Summary, Summary)],
+    side: usize,
+    patterns: usize,
+) -> Figure {
+    let mut against_strength = vec![Series::points(
+        "porosity Φ = 5…28% (fig3-law)",
+        porous.iter().map(|(_, g, f)| (f.mean, g.mean)).collect(),
+        Some(porous.iter().map(|(_, g, _)| g.stderr).collect()),
+        0,
+    )];
+    let mut against_spread = Vec::new();
+    for (c, &kt) in DISORDER_KT.iter().enumerate() {
+        let at: Vec<&Disordered> = lines.iter().filter(|l| l.kt == kt).collect();
+        against_strength.push(Series::points(
+            &format!("gaussian:S, k_BT = {kt}"),
+            at.iter()
+                .map(|l| (l.critical_force().mean, l.g().mean))
+                .collect(),
+            Some(at.iter().map(|l| l.g().stderr).collect()),
+            c + 1,
+        ));
+        against_spread.push(Series::points(
+            &format!("k_BT = {kt}"),
+            at.iter().map(|l| (l.spread, l.g().mean)).collect(),
+            Some(at.iter().map(|l| l.g().stderr).collect()),
+            c + 1,
+        ));
+    }
+    Figure {
+        name: "disorder_vs_porosity".into(),
+        caption: format!(
+            "Porosity against threshold disorder: the slope g of ln⟨τ⟩ against \
+             x = (F_c − F0)²/(2E k_BT), averaged over {patterns} fixed {side} × {side} \
+             patterns (± standard error over patterns), against the patterns' mean strength \
+             ⟨F_c⟩ — porous networks (fig3-law) and intact networks with gaussian:S \
+             thresholds, S ∈ {SPREADS:?} — and ⟨g_d⟩ against S."
+        ),
+        panels: vec![
+            Panel {
+                title: "g against the sample strength".into(),
+                x: Axis::linear("⟨F_c⟩"),
+                y: Axis::linear("⟨g⟩"),
+                series: against_strength,
+            },
+            Panel {
+                title: "threshold disorder".into(),
+                x: Axis::linear("S (gaussian:S)"),
+                y: Axis::linear("⟨g_d⟩"),
+                series: against_spread,
+            },
+        ],
+        columns: 2,
+    }
 }

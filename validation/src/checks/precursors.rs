@@ -1,5 +1,6 @@
 //! Check 7 (Fig. 7): the number of springs broken by thermal activation before rupture
-//! depends strongly on the temperature.
+//! depends strongly on the temperature; beside it, the cascades those breaks set off
+//! (measured and drawn, no claim of the paper).
 
 use super::baseline::Baseline;
 use super::{Checked, result};
@@ -67,20 +68,65 @@ pub fn run(
     })?;
     let mut measurements = Vec::new();
     let mut series = Vec::new();
+    let mut cascade_series = Vec::new();
+    let mut cascade_words = Vec::new();
     let mut holds = true;
     let mut signs = Vec::new();
     for (k, &(phi, _)) in CURVES.iter().enumerate() {
-        let means: Vec<Summary> = (0..TEMPERATURES.len())
-            .map(|t| {
-                let offset = (k * TEMPERATURES.len() + t) * runs;
-                Summary::of(
-                    &samples[offset..offset + runs]
-                        .iter()
-                        .map(|s| s.thermal_breaks as f64)
-                        .collect::<Vec<_>>(),
-                )
-            })
-            .collect();
+        let per_t = |q: &dyn Fn(&sampling::LifetimeSample) -> f64| -> Vec<Summary> {
+            (0..TEMPERATURES.len())
+                .map(|t| {
+                    let offset = (k * TEMPERATURES.len() + t) * runs;
+                    Summary::of(
+                        &samples[offset..offset + runs]
+                            .iter()
+                            .map(q)
+                            .collect::<Vec<_>>(),
+                    )
+                })
+                .collect()
+        };
+        let means = per_t(&|s| s.thermal_breaks as f64);
+        let largest = per_t(&|s| s.largest_cascade as f64);
+        let cascades = per_t(&|s| s.cascades as f64);
+        for ((t, c), l) in TEMPERATURES.iter().zip(&cascades).zip(&largest) {
+            measurements.push(Measurement::new(
+                format!(
+                    "precursor cascades, Φ = {:.0}%, F0 = {}, k_BT = {t}",
+                    100.0 * phi,
+                    loads[k]
+                ),
+                None,
+                c.mean,
+                c.stderr,
+            ));
+            measurements.push(Measurement::new(
+                format!(
+                    "largest precursor cascade, Φ = {:.0}%, F0 = {}, k_BT = {t}",
+                    100.0 * phi,
+                    loads[k]
+                ),
+                None,
+                l.mean,
+                l.stderr,
+            ));
+        }
+        cascade_words.push(format!(
+            "Φ = {:.0}%: the largest precursor cascade {:.1} → {:.1} springs",
+            100.0 * phi,
+            largest[0].mean,
+            largest[largest.len() - 1].mean
+        ));
+        cascade_series.push(Series::points(
+            &format!("Φ = {:.0}%, F0 = {}", 100.0 * phi, loads[k]),
+            TEMPERATURES
+                .iter()
+                .zip(&largest)
+                .map(|(&t, l)| (t, l.mean))
+                .collect(),
+            Some(largest.iter().map(|l| l.stderr).collect()),
+            k,
+        ));
         for (t, m) in TEMPERATURES.iter().zip(&means) {
             measurements.push(Measurement::new(
                 format!(
@@ -122,17 +168,29 @@ pub fn run(
             k,
         ));
     }
-    let figure = Figure::single(
-        "fig7_precursors",
-        "Fig. 7: springs broken by thermal activation before rupture against temperature \
-         (mean ± standard error).",
-        Panel {
-            title: "Fig. 7 — thermal breaks before rupture".into(),
-            x: Axis::log("temperature k_BT (units of f_c²)"),
-            y: Axis::log("thermal breaks before rupture"),
-            series,
-        },
-    );
+    let figure = Figure {
+        name: "fig7_precursors".into(),
+        caption: "Fig. 7: springs broken by thermal activation before rupture against \
+                  temperature (mean ± standard error); beside it, the largest cascade (a \
+                  thermal break and the overload breaks after it) before the one that \
+                  ruptures the sample."
+            .into(),
+        panels: vec![
+            Panel {
+                title: "Fig. 7 — thermal breaks before rupture".into(),
+                x: Axis::log("temperature k_BT (units of f_c²)"),
+                y: Axis::log("thermal breaks before rupture"),
+                series,
+            },
+            Panel {
+                title: "largest precursor cascade".into(),
+                x: Axis::log("temperature k_BT (units of f_c²)"),
+                y: Axis::linear("springs"),
+                series: cascade_series,
+            },
+        ],
+        columns: 2,
+    };
     let result = result(
         "fig7",
         "The number of thermally activated breaks before rupture depends strongly on T for \
@@ -146,7 +204,12 @@ pub fn run(
          mean at least twice the smallest.",
         measurements,
         Verdict::from(holds, Verdict::DiffersFromPaper),
-        format!("{}. {}", signs.join("; "), notes.join(" ")),
+        format!(
+            "{}. {} Cascades (measured, no claim): {}.",
+            signs.join("; "),
+            notes.join(" "),
+            cascade_words.join("; ")
+        ),
         &["fig7_precursors"],
     );
     Ok((vec![result], vec![figure]))

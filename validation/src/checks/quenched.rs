@@ -20,7 +20,7 @@ use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_analysis::stats::{Summary, chi_square_p_value, spearman};
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{Dynamics, Lattice, PorosityEnsemble, Strength};
+use thermofrac_model::{Dynamics, Ensemble, Lattice, PorosityEnsemble, Strength};
 
 /// Master seed of the quenched patterns (pattern `m` at porosity `Φ` uses
 /// `sample_seed(SEED, 1000 Φ · 1000 + m)`).
@@ -32,23 +32,38 @@ const KT: f64 = 0.01;
 
 /// `g` of one fixed pattern.
 #[derive(Debug, Clone, Copy)]
-struct PatternSlope {
-    g: f64,
-    error: f64,
-    critical_force: f64,
+pub(crate) struct PatternSlope {
+    pub(crate) g: f64,
+    pub(crate) error: f64,
+    pub(crate) critical_force: f64,
     modulus: f64,
+    /// χ² and degrees of freedom of the pattern's line through its `ln⟨τ⟩`.
+    pub(crate) chi2: f64,
+    pub(crate) dof: usize,
 }
 
 /// The patterns of one porosity.
 #[derive(Debug, Clone)]
-struct Quenched {
-    porosity: f64,
-    slopes: Vec<PatternSlope>,
+pub(crate) struct Quenched {
+    pub(crate) porosity: f64,
+    pub(crate) slopes: Vec<PatternSlope>,
 }
 
 impl Quenched {
-    fn g(&self) -> Summary {
+    /// `⟨g⟩` over the patterns, with its standard error and spread.
+    pub(crate) fn g(&self) -> Summary {
         Summary::of(&self.slopes.iter().map(|s| s.g).collect::<Vec<_>>())
+    }
+
+    /// `F_c` over the patterns.
+    pub(crate) fn critical_force(&self) -> Summary {
+        Summary::of(
+            &self
+                .slopes
+                .iter()
+                .map(|s| s.critical_force)
+                .collect::<Vec<_>>(),
+        )
     }
 
     /// Spearman correlation of `g` with the pattern's `F_c`.
@@ -59,9 +74,59 @@ impl Quenched {
     }
 }
 
-/// Targets of a pattern: the profile's targets up to half the `x` of `F0 = 0`.
-fn targets(profile: &Profile, s: &Strength) -> Vec<f64> {
-    within_reach(&profile.targets, s.critical_force, s.modulus, KT)
+/// Targets of a pattern at `k_BT = kt`: the profile's targets up to half the `x` of
+/// `F0 = 0`.
+fn targets(profile: &Profile, s: &Strength, kt: f64) -> Vec<f64> {
+    within_reach(&profile.targets, s.critical_force, s.modulus, kt)
+}
+
+/// `g` of every fixed pattern `(label, k_BT, ensemble)` of `specs`: its own `F_c`, `E`
+/// and targets, `profile.quenched_runs` runs per target, `ln⟨τ⟩` fitted against `x`.
+/// `what` names the runs in the progress lines.
+pub(crate) fn pattern_slopes(
+    profile: &Profile,
+    runner: &Runner,
+    what: &str,
+    specs: &[(f64, f64, Arc<Ensemble>)],
+) -> Result<Vec<PatternSlope>, ValidationError> {
+    let strengths = runner.run(
+        &format!("{what}: pattern F_c"),
+        specs,
+        |(_, _, e), backends| sampling::strength(backends, e, 0),
+    )?;
+    let targets: Vec<Vec<f64>> = strengths
+        .iter()
+        .zip(specs)
+        .map(|(s, (_, kt, _))| targets(profile, s, *kt))
+        .collect();
+    let points = measure(
+        runner,
+        &format!("{what}: quenched lifetimes"),
+        specs,
+        &targets,
+        profile.quenched_runs,
+        None,
+    )?;
+    specs
+        .iter()
+        .zip(points)
+        .zip(&strengths)
+        .map(|(((label, kt, _), points), strength)| {
+            let fit = fit_points(&points).ok_or_else(|| {
+                ValidationError::Unexpected(format!(
+                    "{what}: no lifetime fit for a pattern at {label}, k_BT = {kt}"
+                ))
+            })?;
+            Ok(PatternSlope {
+                g: fit.params[1],
+                error: fit.error(1),
+                critical_force: strength.critical_force,
+                modulus: strength.modulus,
+                chi2: fit.chi2,
+                dof: fit.dof,
+            })
+        })
+        .collect()
 }
 
 fn measure_quenched(
@@ -78,41 +143,15 @@ fn measure_quenched(
             specs.push((phi, KT, ensemble));
         }
     }
-    let strengths = runner.run("fig3-law: pattern F_c", &specs, |(_, _, e), backends| {
-        sampling::strength(backends, e, 0)
-    })?;
-    let targets: Vec<Vec<f64>> = strengths.iter().map(|s| targets(profile, s)).collect();
-    let points = measure(
-        runner,
-        "fig3-law: quenched lifetimes",
-        &specs,
-        &targets,
-        profile.quenched_runs,
-        None,
-    )?;
-    let mut out: Vec<Quenched> = FIG3_POROSITY
+    let slopes = pattern_slopes(profile, runner, "fig3-law", &specs)?;
+    Ok(FIG3_POROSITY
         .iter()
-        .map(|&porosity| Quenched {
+        .enumerate()
+        .map(|(k, &porosity)| Quenched {
             porosity,
-            slopes: Vec::new(),
+            slopes: slopes[k * m..(k + 1) * m].to_vec(),
         })
-        .collect();
-    for (((phi, _, _), points), strength) in specs.iter().zip(points).zip(&strengths) {
-        let fit = fit_points(&points).ok_or_else(|| {
-            ValidationError::Unexpected(format!("no lifetime fit for a pattern at Φ = {phi}"))
-        })?;
-        let q = out
-            .iter_mut()
-            .find(|q| q.porosity == *phi)
-            .expect("every spec's porosity is listed");
-        q.slopes.push(PatternSlope {
-            g: fit.params[1],
-            error: fit.error(1),
-            critical_force: strength.critical_force,
-            modulus: strength.modulus,
-        });
-    }
-    Ok(out)
+        .collect())
 }
 
 /// Slopes of `ln⟨τ⟩` and `⟨ln τ⟩` against `x` at one porosity, patterns redrawn per run.
@@ -143,7 +182,7 @@ fn measure_ensemble(
             sample_seed(ENSEMBLE_SEED, k as u64),
             PorosityEnsemble::Redrawn,
         )?;
-        lines.push((phi, mean, targets(profile, &mean), ensemble));
+        lines.push((phi, mean, targets(profile, &mean, KT), ensemble));
     }
     let jobs: Vec<(usize, usize, u64)> = lines
         .iter()
@@ -278,7 +317,7 @@ pub(crate) fn fig3_law(
     lattice: &Arc<Lattice>,
     baseline: &Baseline,
     single: Option<&SinglePatternLaw>,
-) -> Result<Checked, ValidationError> {
+) -> Result<(Checked, Vec<Quenched>), ValidationError> {
     let quenched = measure_quenched(profile, runner, lattice)?;
     let ensemble_slopes = measure_ensemble(profile, runner, lattice, baseline)?;
     let side = profile.lifetime_side;
@@ -592,7 +631,10 @@ pub(crate) fn fig3_law(
         },
     );
     Ok((
-        vec![law_check, ensemble_check],
-        vec![law_figure, strength_figure],
+        (
+            vec![law_check, ensemble_check],
+            vec![law_figure, strength_figure],
+        ),
+        quenched,
     ))
 }
