@@ -43,6 +43,10 @@ pub struct Profile {
     pub dual_sides: Vec<usize>,
     /// Samples per side and law there.
     pub dual_runs: usize,
+    /// Fixed threshold-disorder patterns per spread in `disorder-vs-porosity`.
+    pub disorder_patterns: usize,
+    /// Runs per pattern and target there (noise redrawn).
+    pub disorder_runs: usize,
 }
 
 impl Profile {
@@ -67,6 +71,8 @@ impl Profile {
             daniels_fibres: vec![1_000, 10_000, 100_000],
             dual_sides: vec![16, 32, 64],
             dual_runs: 16,
+            disorder_patterns: 4,
+            disorder_runs: 24,
         }
     }
 
@@ -92,6 +98,10 @@ impl Profile {
             daniels_fibres: vec![1_000, 10_000, 100_000, 1_000_000],
             dual_sides: vec![16, 32, 64, 128, 256],
             dual_runs: 32,
+            // Disordered lifetimes cost about 4× a porous one (more thermal breaks):
+            // 8 patterns × 30 runs keep the check near two minutes.
+            disorder_patterns: 8,
+            disorder_runs: 30,
         }
     }
 }

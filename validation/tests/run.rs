@@ -24,6 +24,8 @@ fn tiny() -> Profile {
         daniels_fibres: vec![1_000, 10_000],
         dual_sides: vec![8, 16],
         dual_runs: 8,
+        disorder_patterns: 2,
+        disorder_runs: 6,
     }
 }
 

@@ -252,7 +252,8 @@ pub(crate) fn versus_porosity(
     lattice: &Arc<Lattice>,
     porous_lines: &[Quenched],
 ) -> Result<Checked, ValidationError> {
-    let m = profile.quenched_patterns;
+    let m = profile.disorder_patterns;
+    let runs = profile.disorder_runs;
     let mut specs = Vec::new();
     for (a, &spread) in SPREADS.iter().enumerate() {
         for &kt in &DISORDER_KT {
@@ -266,7 +267,7 @@ pub(crate) fn versus_porosity(
             }
         }
     }
-    let slopes = super::quenched::pattern_slopes(profile, runner, "disorder", &specs)?;
+    let slopes = super::quenched::pattern_slopes(profile, runner, "disorder", &specs, runs)?;
     let lines: Vec<Disordered> = slopes
         .chunks(m)
         .zip(specs.iter().step_by(m))
@@ -457,9 +458,9 @@ pub(crate) fn versus_porosity(
         &format!(
             "{m} fixed {side}×{side} periodic patterns of gaussian:S thresholds (Φ = 0) per S \
              ∈ {SPREADS:?}, the same patterns at k_BT ∈ {DISORDER_KT:?}, each with its own F_c, \
-             E and targets, {} runs per target (noise redrawn); beside them fig3-law's porous \
-             patterns (Φ ∈ 5…28%, k_BT = {}).",
-            profile.quenched_runs, DISORDER_KT[0]
+             E and targets, {runs} runs per target (noise redrawn); beside them fig3-law's \
+             porous patterns ({} per Φ ∈ 5…28%, {} runs per target, k_BT = {}).",
+            profile.quenched_patterns, profile.quenched_runs, DISORDER_KT[0]
         ),
         "Stated before measuring: linear when the pooled χ² of the pattern lines has \
          p ≥ 0.001; g_d independent of T when the paired difference is within 3 standard \

@@ -81,13 +81,14 @@ fn targets(profile: &Profile, s: &Strength, kt: f64) -> Vec<f64> {
 }
 
 /// `g` of every fixed pattern `(label, k_BT, ensemble)` of `specs`: its own `F_c`, `E`
-/// and targets, `profile.quenched_runs` runs per target, `ln⟨τ⟩` fitted against `x`.
-/// `what` names the runs in the progress lines.
+/// and targets, `runs` runs per target, `ln⟨τ⟩` fitted against `x`. `what` names the
+/// runs in the progress lines.
 pub(crate) fn pattern_slopes(
     profile: &Profile,
     runner: &Runner,
     what: &str,
     specs: &[(f64, f64, Arc<Ensemble>)],
+    runs: usize,
 ) -> Result<Vec<PatternSlope>, ValidationError> {
     let strengths = runner.run(
         &format!("{what}: pattern F_c"),
@@ -104,7 +105,7 @@ pub(crate) fn pattern_slopes(
         &format!("{what}: quenched lifetimes"),
         specs,
         &targets,
-        profile.quenched_runs,
+        runs,
         None,
     )?;
     specs
@@ -143,7 +144,7 @@ fn measure_quenched(
             specs.push((phi, KT, ensemble));
         }
     }
-    let slopes = pattern_slopes(profile, runner, "fig3-law", &specs)?;
+    let slopes = pattern_slopes(profile, runner, "fig3-law", &specs, profile.quenched_runs)?;
     Ok(FIG3_POROSITY
         .iter()
         .enumerate()
