@@ -146,21 +146,28 @@ pub enum Format {
 /// Options shared by every simulation command.
 #[derive(Debug, Clone, Args)]
 pub struct Common {
-    /// Network geometry: the paper's `square` lattice, or the equal-load-sharing
-    /// fibre `bundle` (its `--size` is the number of fibres).
+    /// Network geometry: the paper's `square` lattice, the equal-load-sharing fibre
+    /// `bundle` (its `--size` is the number of fibres), or the 3D `cubic` lattice
+    /// (`--size L`: L × L × L free nodes, load along the height).
     #[arg(long, value_parser = named::<Geometry>(), default_value_t = Geometry::Square)]
     pub geometry: Geometry,
     /// Lattice side L (Lx = Ly = L; at least 3 with a periodic lateral boundary, at
-    /// most 8192), or a bundle's fibres N (at most 10⁸).
+    /// most 8192; cubic: Lx = Ly = Lz = L, at most 1024), or a bundle's fibres N (at
+    /// most 10⁸).
     #[arg(long, value_name = "L", default_value_t = 50, value_parser = side,
           conflicts_with_all = ["width", "height"])]
     pub size: usize,
     /// Lattice width Lx (nodes per row); use with --height.
     #[arg(long, value_name = "LX", value_parser = side, requires = "height")]
     pub width: Option<usize>,
-    /// Lattice height Ly (rows of nodes); use with --width.
+    /// Lattice height Ly (rows of nodes; cubic: the layers Lz, along the load); use
+    /// with --width.
     #[arg(long, value_name = "LY", value_parser = side, requires = "width")]
     pub height: Option<usize>,
+    /// Cubic only: the second lateral side Ly (with --width and --height; default
+    /// --width).
+    #[arg(long, value_name = "LY", value_parser = side, requires = "width")]
+    pub depth: Option<usize>,
     /// Porosity Φ: fraction of springs absent before loading, in [0, 1).
     #[arg(long, value_name = "PHI", default_value_t = 0.0, allow_hyphen_values = true, value_parser = |s: &str| POROSITY.parse(s))]
     pub porosity: f64,
@@ -315,11 +322,18 @@ fn side(s: &str) -> Result<usize, String> {
 }
 
 impl Common {
-    /// `(Lx, Ly)`.
-    pub fn dimensions(&self) -> (usize, usize) {
+    /// `(width, height, depth)`: `(Lx, Ly, 1)` in 2D, `(Lx, Lz, Ly)` for a cubic
+    /// lattice (the height is along the load).
+    pub fn dimensions(&self) -> (usize, usize, usize) {
         match (self.width, self.height) {
-            (Some(w), Some(h)) => (w, h),
-            _ => (self.size, self.size),
+            (Some(w), Some(h)) => {
+                let depth = match self.geometry {
+                    Geometry::Cubic => self.depth.unwrap_or(w),
+                    _ => self.depth.unwrap_or(1),
+                };
+                (w, h, depth)
+            }
+            _ => (self.size, self.size, self.geometry.depth_of(self.size)),
         }
     }
 

@@ -86,6 +86,7 @@ fn invalid(common: &Common, e: ParameterError) -> Failure {
     let flag = match e.field {
         Field::Width => common.width_flag(),
         Field::Height => "--height",
+        Field::Depth => "--depth",
         Field::Porosity => "--porosity",
         Field::Force => "--force",
         Field::Temperature => "--kt",
@@ -94,7 +95,10 @@ fn invalid(common: &Common, e: ParameterError) -> Failure {
         Field::Stiffness => "--stiffness",
     };
     let context = match e.field {
-        Field::Width | Field::Height if common.geometry == Geometry::Square => {
+        Field::Width | Field::Height if common.geometry != Geometry::Bundle => {
+            format!(" ({} lateral boundary)", common.lateral)
+        }
+        Field::Depth if common.geometry == Geometry::Cubic => {
             format!(" ({} lateral boundary)", common.lateral)
         }
         _ => String::new(),
@@ -104,11 +108,12 @@ fn invalid(common: &Common, e: ParameterError) -> Failure {
 
 /// The batch a simulation command runs.
 fn batch(common: &Common, observable: Observable) -> Batch {
-    let (width, height) = common.dimensions();
+    let (width, height, depth) = common.dimensions();
     let scenario = ScenarioSpec {
         geometry: common.geometry,
         width,
         height,
+        depth,
         lateral: common.lateral,
         porosity: common.porosity,
         ensemble: common.porosity_ensemble(),
@@ -196,7 +201,7 @@ fn simulate(
     observable: Observable,
     extra: serde_json::Value,
 ) -> Result<(), Failure> {
-    let (width, height) = common.dimensions();
+    let (width, height, depth) = common.dimensions();
     let ensemble_kind = common.porosity_ensemble();
     let results = batch(common, observable)
         .run(&ProgressLine::default())
@@ -224,6 +229,9 @@ fn simulate(
         "threads": results.threads,
     });
     if let (Some(p), Some(e)) = (parameters.as_object_mut(), extra.as_object()) {
+        if common.geometry == Geometry::Cubic {
+            p.insert("depth".into(), json!(depth));
+        }
         p.extend(e.clone());
     }
     let document = output::json_document(command, parameters, records);

@@ -735,3 +735,87 @@ fn lifetime_writes_every_cascade_on_request() {
         assert!(*times.last().unwrap() <= sample["lifetime"].as_f64().unwrap());
     }
 }
+
+#[test]
+fn the_cubic_lattice_runs_every_command() {
+    let value = |doc: &Value, q: &str| doc["samples"][0][q].as_f64().unwrap();
+    // Intact: E0 = 1 and F_c = 1 on L × L × L, named in the parameters.
+    let doc = json(&["strength", "--geometry", "cubic", "--size", "5"]);
+    assert!((value(&doc, "modulus") - 1.0).abs() < 1e-12);
+    assert!((value(&doc, "critical_force") - 1.0).abs() < 1e-12);
+    assert_eq!(doc["parameters"]["geometry"], "cubic");
+    assert_eq!(doc["parameters"]["depth"], 5);
+    assert_eq!(doc["parameters"]["springs"], 5 * 5 * 6 + 2 * 125);
+    // A non-cubic box, free lateral edges; a lifetime.
+    let doc = json(&[
+        "modulus",
+        "--geometry",
+        "cubic",
+        "--width",
+        "4",
+        "--depth",
+        "3",
+        "--height",
+        "6",
+        "--lateral",
+        "free",
+        "--porosity",
+        "0.1",
+        "--samples",
+        "2",
+    ]);
+    assert_eq!(
+        doc["parameters"]["lattice"],
+        "cubic 4x3x6, free lateral boundary"
+    );
+    let life = json(&[
+        "lifetime",
+        "--geometry",
+        "cubic",
+        "--size",
+        "4",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.02",
+        "--samples",
+        "2",
+    ]);
+    assert!(value(&life, "lifetime") > 0.0);
+    // 2D outputs carry no depth.
+    let flat = json(&["modulus", "--size", "4"]);
+    assert!(flat["parameters"].get("depth").is_none());
+    // Bad sizes name their flag and range.
+    for (args, says) in [
+        (
+            vec!["--geometry", "cubic", "--size", "2"],
+            "--size: 2 is not allowed",
+        ),
+        (
+            vec!["--geometry", "cubic", "--size", "2000"],
+            "must be in [3, 1024]",
+        ),
+        (
+            vec![
+                "--geometry",
+                "cubic",
+                "--width",
+                "4",
+                "--height",
+                "4",
+                "--depth",
+                "2",
+            ],
+            "--depth: 2 is not allowed",
+        ),
+        (
+            vec!["--width", "4", "--height", "4", "--depth", "4"],
+            "--depth: only a cubic lattice has a depth",
+        ),
+    ] {
+        let out = thermofrac(&[&["modulus"][..], &args].concat());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

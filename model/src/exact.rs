@@ -1,6 +1,6 @@
 //! Exact results the model must reproduce beyond the intact network (`E0 = 1`,
 //! `F_c = 1`): one missing spring in a large periodic lattice, whose infinite-lattice
-//! values come from the square lattice's Green's function.
+//! values come from the lattice Green's function (square and cubic).
 
 use crate::ensemble::{EnsembleError, SampleError};
 use crate::equilibrium::Equilibrium;
@@ -13,6 +13,10 @@ use std::sync::Arc;
 
 /// Infinite lattice: the jump across a missing bond is twice the far-field jump.
 pub const GAP_RATIO_INFINITE: f64 = 2.0;
+
+/// Infinite cubic lattice: the jump across a missing bond is 3/2 of the far-field jump
+/// (`1/(1 − 1/d)` in `d` dimensions: a bond's share of the lattice's resistance is `1/d`).
+pub const GAP_RATIO_CUBIC: f64 = 1.5;
 
 /// Infinite lattice: each nearest parallel bond of a missing bond carries `4/π` of the
 /// far-field force.
@@ -27,20 +31,22 @@ pub struct DefectResponse {
     pub neighbour_ratio: f64,
 }
 
-/// Solves `lattice` — a periodic `Lattice::square` — with the vertical spring below its
-/// middle node missing, using the backend `make_backend` builds. On an `L × L` lattice
-/// the ratios converge to the infinite-lattice values about as `L⁻³` (bars and
-/// periodic images at distance ~`L/2`).
+/// Solves `lattice` — a periodic `Lattice::square` or `Lattice::cubic` — with the
+/// vertical spring below its middle node missing, using the backend `make_backend`
+/// builds. On an `L × L` lattice the ratios converge to the infinite-lattice values
+/// about as `L⁻³` (bars and periodic images at distance ~`L/2`). The neighbour is the
+/// next column along `x`.
 pub fn single_missing_spring(
     lattice: Arc<Lattice>,
     make_backend: impl FnOnce(&Arc<SparsityPattern>) -> Result<Box<dyn LinearBackend>, SolverError>,
 ) -> Result<DefectResponse, SampleError> {
-    let (width, height) = (lattice.width(), lattice.height());
-    let (i, j) = (width / 2, height / 2);
-    // Lattice::square numbers the vertical spring below node (col, row) col (Ly + 1) + row
-    // and node (col, row) row Lx + col.
+    let (width, depth, height) = (lattice.width(), lattice.depth(), lattice.height());
+    // Both lattices number column c (c = j Lx + i; j = 0 in 2D) vertical spring below
+    // node (c, layer) c (height + 1) + layer, and that node layer Lx depth + c.
+    let columns = width * depth;
+    let (i, j) = ((depth / 2) * width + width / 2, height / 2);
     let spring = |col: usize, row: usize| col * (height + 1) + row;
-    let node = |col: usize, row: usize| row * width + col;
+    let node = |col: usize, row: usize| row * columns + col;
     let thresholds = Arc::new(
         Thresholds::homogeneous(lattice.spring_count(), 1.0).expect("1 is a valid threshold"),
     );

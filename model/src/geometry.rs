@@ -100,12 +100,30 @@ pub enum Geometry {
     /// The equal-load-sharing fibre bundle: `N` fibres in parallel between the bars,
     /// no free nodes (the lattice with no rows).
     Bundle,
+    /// The 3D simple cubic lattice (MODEL.md, "3D cubic lattice"): load along the
+    /// height, the lateral boundary in both lateral directions.
+    Cubic,
 }
 
 crate::named_enum!(Geometry {
     Square => "square",
     Bundle => "bundle",
+    Cubic => "cubic",
 });
+
+impl Geometry {
+    /// The second lateral side of an `L`-sized lattice of this geometry: `L` for a
+    /// cubic lattice (`L × L × L`), 1 for the others.
+    pub fn depth_of(self, size: usize) -> usize {
+        match self {
+            Geometry::Cubic => size,
+            Geometry::Square | Geometry::Bundle => 1,
+        }
+    }
+}
+
+/// Largest side of a cubic lattice (10⁹ free nodes at most, far below `u32`).
+pub const MAX_CUBIC_SIDE: usize = 1024;
 
 /// The spring graph of a sample before porosity: nodes, springs, incidence, and the
 /// two numbers that turn a displacement into strain and a per-column force into the
@@ -122,6 +140,8 @@ pub struct Lattice {
     load_columns: usize,
     bar_separation: usize,
     width: usize,
+    /// Nodes along the second lateral direction (1 in 2D).
+    depth: usize,
     height: usize,
 }
 
@@ -249,6 +269,103 @@ impl Lattice {
         ))
     }
 
+    /// The 3D simple cubic lattice of MODEL.md: `width × depth × height` free nodes
+    /// (`Lx × Ly × Lz`, load along the height), `height + 1` vertical springs per
+    /// column `(i, j)` (bar springs included), and in every layer the springs along `x`
+    /// and along `y`, periodic or free across the lateral edges in both directions.
+    ///
+    /// Node `(i, j, k)` is `(k Ly + j) Lx + i`. Spring ids: first the vertical springs,
+    /// column `c = j Lx + i` by column from the bottom bar (`id = c (Lz + 1) + k`), then
+    /// the `x` springs layer by layer (`(i, j, k)–(i+1, j, k)`), then the `y` springs
+    /// (`(i, j, k)–(i, j+1, k)`).
+    pub fn cubic(
+        width: usize,
+        depth: usize,
+        height: usize,
+        lateral: LateralBoundary,
+    ) -> Result<Self, GeometryError> {
+        let least = match lateral {
+            LateralBoundary::Periodic => 3,
+            LateralBoundary::Free => 1,
+        };
+        for (name, value, min) in [
+            ("Lx", width, least),
+            ("Ly", depth, least),
+            ("Lz", height, 1),
+        ] {
+            if value < min {
+                return Err(GeometryError::TooSmall { name, value, min });
+            }
+            if value > MAX_CUBIC_SIDE {
+                return Err(GeometryError::TooLarge {
+                    name,
+                    value,
+                    max: MAX_CUBIC_SIDE,
+                });
+            }
+        }
+        let node = |i: usize, j: usize, k: usize| Terminal::Node((k * depth + j) * width + i);
+        let mut springs = Vec::new();
+        for j in 0..depth {
+            for i in 0..width {
+                for k in 0..=height {
+                    springs.push(Spring {
+                        lower: if k == 0 {
+                            Terminal::Bottom
+                        } else {
+                            node(i, j, k - 1)
+                        },
+                        upper: if k == height {
+                            Terminal::Top
+                        } else {
+                            node(i, j, k)
+                        },
+                        orientation: Orientation::Vertical,
+                    });
+                }
+            }
+        }
+        let across = |n: usize| match lateral {
+            LateralBoundary::Periodic => n,
+            LateralBoundary::Free => n - 1,
+        };
+        for k in 0..height {
+            for j in 0..depth {
+                for i in 0..across(width) {
+                    springs.push(Spring {
+                        lower: node(i, j, k),
+                        upper: node((i + 1) % width, j, k),
+                        orientation: Orientation::Horizontal,
+                    });
+                }
+            }
+        }
+        for k in 0..height {
+            for j in 0..across(depth) {
+                for i in 0..width {
+                    springs.push(Spring {
+                        lower: node(i, j, k),
+                        upper: node(i, (j + 1) % depth, k),
+                        orientation: Orientation::Horizontal,
+                    });
+                }
+            }
+        }
+        let mut lattice = Self::from_springs(
+            format!(
+                "cubic {width}x{depth}x{height}, {} lateral boundary",
+                lateral.name()
+            ),
+            width * depth * height,
+            springs,
+            width * depth,
+            height + 1,
+            (width, height),
+        );
+        lattice.depth = depth;
+        Ok(lattice)
+    }
+
     /// Whether this is a fibre bundle (no free nodes: every intact spring carries the
     /// same force).
     pub fn is_bundle(&self) -> bool {
@@ -297,6 +414,7 @@ impl Lattice {
             load_columns,
             bar_separation,
             width,
+            depth: 1,
             height,
         }
     }
@@ -346,9 +464,14 @@ impl Lattice {
         self.width
     }
 
-    /// Height `Ly` (rows of free nodes).
+    /// Height `Ly` (rows of free nodes; `Lz`, the layers, of a cubic lattice).
     pub fn height(&self) -> usize {
         self.height
+    }
+
+    /// Nodes along the second lateral direction (`Ly` of a cubic lattice; 1 in 2D).
+    pub fn depth(&self) -> usize {
+        self.depth
     }
 
     /// Position `(column, row)` of a free node of a square lattice; used for drawing.
@@ -386,6 +509,30 @@ mod tests {
             (Terminal::Node(2), Terminal::Node(0))
         );
         assert_eq!(l.incident(0).len(), 4);
+    }
+
+    #[test]
+    fn cubic_counts_match_model() {
+        // Periodic: Lx Ly (Lz + 1) vertical, Lx Ly Lz along x and along y.
+        let l = Lattice::cubic(4, 3, 5, LateralBoundary::Periodic).unwrap();
+        assert_eq!(l.spring_count(), 4 * 3 * 6 + 2 * 4 * 3 * 5);
+        assert_eq!(
+            (l.node_count(), l.load_columns(), l.bar_separation()),
+            (60, 12, 6)
+        );
+        // Free: (Lx − 1) Ly Lz along x, Lx (Ly − 1) Lz along y.
+        let f = Lattice::cubic(4, 3, 5, LateralBoundary::Free).unwrap();
+        assert_eq!(f.spring_count(), 4 * 3 * 6 + 3 * 3 * 5 + 4 * 2 * 5);
+        // Every interior node of a periodic lattice has six springs; vertical ids run
+        // along a column from the bottom bar.
+        assert!((0..l.node_count()).all(|n| l.incident(n).len() == 6));
+        assert_eq!(l.spring(0).lower, Terminal::Bottom);
+        assert_eq!(l.spring(5).upper, Terminal::Top);
+        assert_eq!(l.spring(6).upper, Terminal::Node(1));
+        assert!(Lattice::cubic(2, 3, 3, LateralBoundary::Periodic).is_err());
+        assert!(Lattice::cubic(3, 3, 0, LateralBoundary::Free).is_err());
+        assert!(Lattice::cubic(1, 1, 3, LateralBoundary::Free).is_ok());
+        assert!(Lattice::cubic(MAX_CUBIC_SIDE + 1, 3, 3, LateralBoundary::Free).is_err());
     }
 
     #[test]

@@ -8,7 +8,9 @@
 
 use crate::dynamics::{Dynamics, ThermalLoad};
 use crate::ensemble::{Ensemble, PorosityEnsemble};
-use crate::geometry::{Geometry, GeometryError, LateralBoundary, Lattice, MAX_FIBRES, MAX_SIDE};
+use crate::geometry::{
+    Geometry, GeometryError, LateralBoundary, Lattice, MAX_CUBIC_SIDE, MAX_FIBRES, MAX_SIDE,
+};
 use crate::normal::BreakingCriterion;
 use crate::porosity::PoreSites;
 use crate::stiffness::StiffnessLaw;
@@ -22,8 +24,10 @@ use std::sync::Arc;
 pub enum Field {
     /// The lattice width `Lx` (or the side `L` of a square one).
     Width,
-    /// The lattice height `Ly`.
+    /// The lattice height `Ly` (`Lz` of a cubic lattice: along the load).
     Height,
+    /// The cubic lattice's second lateral side `Ly`.
+    Depth,
     /// The porosity `Φ`.
     Porosity,
     /// The per-column force `F0`.
@@ -126,6 +130,18 @@ pub fn check_side(side: usize, least: usize) -> Result<usize, String> {
     }
 }
 
+/// Checks a cubic lattice's side against the smallest a boundary allows and
+/// [`MAX_CUBIC_SIDE`].
+pub fn check_cubic_side(side: usize, least: usize) -> Result<usize, String> {
+    if side < least || side > MAX_CUBIC_SIDE {
+        Err(format!(
+            "{side} is not allowed: a cubic lattice's side must be in [{least}, {MAX_CUBIC_SIDE}]"
+        ))
+    } else {
+        Ok(side)
+    }
+}
+
 /// The smallest width a lateral boundary allows (periodic needs three columns).
 pub fn least_width(lateral: LateralBoundary) -> usize {
     match lateral {
@@ -151,8 +167,11 @@ pub struct ScenarioSpec {
     pub geometry: Geometry,
     /// Free nodes per row, `Lx` (a bundle: its fibres `N`).
     pub width: usize,
-    /// Rows of free nodes, `Ly` (a bundle: equal to `width`, as `--size N` gives it).
+    /// Rows of free nodes, `Ly` (a bundle: equal to `width`, as `--size N` gives it;
+    /// a cubic lattice: its layers `Lz`, along the load).
     pub height: usize,
+    /// A cubic lattice's second lateral side `Ly` (1 for the other geometries).
+    pub depth: usize,
     /// Lateral boundary.
     pub lateral: LateralBoundary,
     /// Porosity `Φ`.
@@ -176,11 +195,30 @@ impl ScenarioSpec {
     /// front end can refuse a size before estimating its memory).
     pub fn check_dimensions(&self) -> Result<(), ParameterError> {
         let error = |field, problem| ParameterError { field, problem };
+        if self.geometry != Geometry::Cubic && self.depth != 1 {
+            return Err(error(
+                Field::Depth,
+                format!(
+                    "only a cubic lattice has a depth ({} has none)",
+                    self.geometry
+                ),
+            ));
+        }
         match self.geometry {
             Geometry::Square => {
                 check_side(self.width, least_width(self.lateral))
                     .map_err(|p| error(Field::Width, p))?;
                 check_side(self.height, 1).map_err(|p| error(Field::Height, p))?;
+            }
+            Geometry::Cubic => {
+                let least = least_width(self.lateral);
+                for (field, value, min) in [
+                    (Field::Width, self.width, least),
+                    (Field::Depth, self.depth, least),
+                    (Field::Height, self.height, 1),
+                ] {
+                    check_cubic_side(value, min).map_err(|p| error(field, p))?;
+                }
             }
             Geometry::Bundle => {
                 if self.height != self.width {
@@ -230,6 +268,7 @@ impl ScenarioSpec {
         match self.geometry {
             Geometry::Square => self.width as f64 * self.height as f64 + 1.0,
             Geometry::Bundle => 1.0,
+            Geometry::Cubic => self.width as f64 * self.depth as f64 * self.height as f64 + 1.0,
         }
     }
 
@@ -239,6 +278,10 @@ impl ScenarioSpec {
         match self.geometry {
             Geometry::Square => w * (h + 1.0) + w * h,
             Geometry::Bundle => w,
+            Geometry::Cubic => {
+                let d = self.depth as f64;
+                w * d * (h + 1.0) + 2.0 * w * d * h
+            }
         }
     }
 }
@@ -278,6 +321,7 @@ impl Scenario {
         let lattice = match spec.geometry {
             Geometry::Square => Lattice::square(spec.width, spec.height, spec.lateral),
             Geometry::Bundle => Lattice::bundle(spec.width),
+            Geometry::Cubic => Lattice::cubic(spec.width, spec.depth, spec.height, spec.lateral),
         }
         .map_err(|e| {
             let field = match e {
@@ -395,6 +439,7 @@ mod tests {
             geometry: Geometry::Square,
             width: 8,
             height: 8,
+            depth: 1,
             lateral: LateralBoundary::Periodic,
             porosity: 0.1,
             ensemble: PorosityEnsemble::Redrawn,
@@ -403,6 +448,30 @@ mod tests {
             stiffness: StiffnessLaw::Homogeneous,
         };
         assert!(Scenario::new(spec).is_ok());
+        let e = Scenario::new(ScenarioSpec { depth: 4, ..spec }).unwrap_err();
+        assert!(
+            e.field == Field::Depth && e.problem.contains("only a cubic"),
+            "{e}"
+        );
+        let cubic = ScenarioSpec {
+            geometry: Geometry::Cubic,
+            depth: 8,
+            ..spec
+        };
+        assert_eq!(Scenario::new(cubic).unwrap().lattice().node_count(), 512);
+        for (bad, field) in [
+            (ScenarioSpec { depth: 2, ..cubic }, Field::Depth),
+            (ScenarioSpec { height: 0, ..cubic }, Field::Height),
+            (
+                ScenarioSpec {
+                    width: 1025,
+                    ..cubic
+                },
+                Field::Width,
+            ),
+        ] {
+            assert_eq!(Scenario::new(bad).unwrap_err().field, field);
+        }
         let e = Scenario::new(ScenarioSpec {
             stiffness: StiffnessLaw::LogUniform(20.0),
             ..spec

@@ -162,6 +162,29 @@ fn backends_agree_with_disordered_stiffnesses() {
     assert!(removals >= 120, "too few removals checked ({removals})");
 }
 
+/// The 3D cubic lattice: every backend gives the same forces to 1e-9 on porous
+/// networks (periodic and free) and along their quasi-static breaking sequences.
+#[test]
+fn backends_agree_on_cubic_networks() {
+    let mut removals = 0;
+    for lateral in [LateralBoundary::Periodic, LateralBoundary::Free] {
+        let lattice = Arc::new(Lattice::cubic(6, 5, 6, lateral).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.25, 8, PorosityEnsemble::Redrawn).unwrap();
+        for index in 0..3 {
+            let mut eqs = equilibria(&ensemble, ensemble.sample_seed(index));
+            if !eqs[0].1.network().is_spanning() {
+                continue;
+            }
+            let context = format!("cubic {lateral:?} sample {index}");
+            assert_agree(&eqs, &context);
+            removals += break_along(&mut eqs, &context, |eq, _| {
+                most_loaded_spring(eq).map(|(s, _)| s)
+            });
+        }
+    }
+    assert!(removals >= 100, "too few removals checked ({removals})");
+}
+
 #[test]
 fn dense_backend_refuses_large_systems() {
     let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());

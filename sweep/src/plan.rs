@@ -294,6 +294,7 @@ impl Point {
             geometry: self.geometry,
             width: self.size,
             height: self.size,
+            depth: self.geometry.depth_of(self.size),
             lateral: self.lateral,
             porosity: self.porosity,
             ensemble: self.ensemble,
@@ -475,6 +476,7 @@ impl Plan {
                         geometry,
                         width: size,
                         height: size,
+                        depth: geometry.depth_of(size),
                         lateral,
                         porosity: 0.0,
                         ensemble: PorosityEnsemble::Redrawn,
@@ -485,6 +487,7 @@ impl Plan {
                     let what = match geometry {
                         Geometry::Square => format!("a {lateral} square lattice"),
                         Geometry::Bundle => "a bundle".into(),
+                        Geometry::Cubic => format!("a {lateral} cubic lattice"),
                     };
                     let at = |e: ParameterError| {
                         self.error(format!("grid.size[{i}]"), format!("{} ({what})", e.problem))

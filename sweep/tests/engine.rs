@@ -558,3 +558,41 @@ thresholds = ["uniform:0.5"]
     let e = Plan::parse(Path::new("g.toml"), &thermal).unwrap_err();
     assert!(e.to_string().contains("takes at most 100000 fibres"), "{e}");
 }
+
+#[test]
+fn the_cubic_lattice_is_a_plan_geometry() {
+    let dir = workdir("cubic");
+    let text = r#"
+observable = "strength"
+samples = 2
+seed = 9
+[grid]
+geometry = ["square", "cubic"]
+size = [5]
+porosity = [0.0]
+"#;
+    let plan = plan(text);
+    let points = plan.points();
+    assert!(points[1].ensemble_key().contains(";geometry=cubic"));
+    let db = dir.join("c.sqlite");
+    run(&plan, &db, &options(2, Shard::ALL)).unwrap();
+    let conn = Connection::open(&db).unwrap();
+    let rows: Vec<(String, i64, f64)> = conn
+        .prepare("SELECT geometry, unknowns, critical_force FROM samples ORDER BY point, replica")
+        .unwrap()
+        .query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)))
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    // 5 × 5 + the bar, 5 × 5 × 5 + the bar; intact: F_c = 1 in both.
+    assert_eq!(rows[0].1, 26);
+    assert_eq!(rows[2].0, "cubic");
+    assert_eq!(rows[2].1, 126);
+    assert!(rows.iter().all(|r| (r.2 - 1.0).abs() < 1e-12), "{rows:?}");
+    let e = Plan::parse(
+        Path::new("c.toml"),
+        &text.replace("size = [5]", "size = [2000]"),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("grid.size[0]"), "{e}");
+}
