@@ -79,6 +79,7 @@ pub fn run(
     add(checks::cracks::run(profile, &runner)?)?;
     add(checks::bundle::run(profile)?)?;
     add(checks::disorder::run(profile, &runner)?)?;
+    add(checks::cubic::run(profile, &runner)?)?;
     Ok(Report::new(
         profile,
         runner.threads(),

@@ -47,6 +47,12 @@ pub struct Profile {
     pub disorder_patterns: usize,
     /// Runs per pattern and target there (noise redrawn).
     pub disorder_runs: usize,
+    /// Side of the 3D cubic lattice's elastic and percolation anchors.
+    pub cubic_side: usize,
+    /// Redrawn patterns per porosity there.
+    pub cubic_runs: usize,
+    /// Sides of the 3D single-missing-spring anchor.
+    pub cubic_defect_sides: Vec<usize>,
 }
 
 impl Profile {
@@ -73,6 +79,9 @@ impl Profile {
             dual_runs: 16,
             disorder_patterns: 4,
             disorder_runs: 24,
+            cubic_side: 10,
+            cubic_runs: 8,
+            cubic_defect_sides: vec![4, 8, 12],
         }
     }
 
@@ -102,6 +111,9 @@ impl Profile {
             // 8 patterns × 30 runs keep the check near two minutes.
             disorder_patterns: 8,
             disorder_runs: 30,
+            cubic_side: 16,
+            cubic_runs: 16,
+            cubic_defect_sides: vec![4, 8, 12, 16, 24],
         }
     }
 }

@@ -26,6 +26,9 @@ fn tiny() -> Profile {
         dual_runs: 8,
         disorder_patterns: 2,
         disorder_runs: 6,
+        cubic_side: 8,
+        cubic_runs: 3,
+        cubic_defect_sides: vec![4, 8],
     }
 }
 
@@ -45,12 +48,17 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     let b = run(&tiny(), Some(2), &two).unwrap();
     a.write(&one).unwrap();
     // Exact anchors hold at any size.
-    for id in ["anchor-intact", "anchor-defect", "bundle-exact"] {
+    for id in [
+        "anchor-intact",
+        "anchor-defect",
+        "bundle-exact",
+        "cubic-anchors",
+    ] {
         let check = a.checks.iter().find(|c| c.id == id).unwrap();
         assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
-    assert_eq!(a.checks.len(), 21);
+    assert_eq!(a.checks.len(), 22);
     for (x, y) in a.checks.iter().zip(&b.checks) {
         assert_eq!(x.id, y.id);
         assert_eq!(x.verdict, y.verdict, "{}", x.id);
@@ -82,7 +90,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["checks"].as_array().unwrap().len(), 21);
+    assert_eq!(json["checks"].as_array().unwrap().len(), 22);
     // fig3-law carries, per porosity, every pattern's g and their mean, standard error
     // and spread.
     let law = json["checks"]

@@ -35,7 +35,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     Ok((results, vec![defect_figure, dynamics_figure]))
 }
 
-fn exact_backend(
+pub(crate) fn exact_backend(
     kind: BackendKind,
     pattern: &Arc<SparsityPattern>,
 ) -> Result<Box<dyn LinearBackend>, SolverError> {

@@ -6,6 +6,7 @@ pub mod arrhenius;
 pub mod baseline;
 pub mod bundle;
 pub mod cracks;
+pub mod cubic;
 pub mod disorder;
 pub mod distribution;
 pub mod elastic;
