@@ -53,6 +53,12 @@ pub struct Profile {
     pub cubic_runs: usize,
     /// Sides of the 3D single-missing-spring anchor.
     pub cubic_defect_sides: Vec<usize>,
+    /// Side of the 3D lifetime law's lattices.
+    pub cubic_law_side: usize,
+    /// Fixed patterns per porosity there.
+    pub cubic_patterns: usize,
+    /// Runs per pattern and target there.
+    pub cubic_law_runs: usize,
 }
 
 impl Profile {
@@ -82,6 +88,9 @@ impl Profile {
             cubic_side: 10,
             cubic_runs: 8,
             cubic_defect_sides: vec![4, 8, 12],
+            cubic_law_side: 8,
+            cubic_patterns: 4,
+            cubic_law_runs: 16,
         }
     }
 
@@ -114,6 +123,9 @@ impl Profile {
             cubic_side: 16,
             cubic_runs: 16,
             cubic_defect_sides: vec![4, 8, 12, 16, 24],
+            cubic_law_side: 12,
+            cubic_patterns: 8,
+            cubic_law_runs: 30,
         }
     }
 }

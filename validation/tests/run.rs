@@ -29,6 +29,9 @@ fn tiny() -> Profile {
         cubic_side: 8,
         cubic_runs: 3,
         cubic_defect_sides: vec![4, 8],
+        cubic_law_side: 4,
+        cubic_patterns: 2,
+        cubic_law_runs: 4,
     }
 }
 
@@ -58,7 +61,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
         assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
-    assert_eq!(a.checks.len(), 22);
+    assert_eq!(a.checks.len(), 23);
     for (x, y) in a.checks.iter().zip(&b.checks) {
         assert_eq!(x.id, y.id);
         assert_eq!(x.verdict, y.verdict, "{}", x.id);
@@ -90,7 +93,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["checks"].as_array().unwrap().len(), 22);
+    assert_eq!(json["checks"].as_array().unwrap().len(), 23);
     // fig3-law carries, per porosity, every pattern's g and their mean, standard error
     // and spread.
     let law = json["checks"]

@@ -14,7 +14,7 @@
 
 use super::baseline::Baseline;
 use super::{Checked, result};
-use super::{disorder, quenched};
+use super::{cubic_law, disorder, quenched};
 use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
 use crate::profile::Profile;
@@ -331,6 +331,9 @@ pub fn run(
     results.extend(r);
     figures.extend(f);
     let (r, f) = disorder::versus_porosity(profile, runner, &lattice, &porous)?;
+    results.extend(r);
+    figures.extend(f);
+    let (r, f) = cubic_law::run(profile, runner, &porous)?;
     results.extend(r);
     figures.extend(f);
     let law = single.map(|s| s.law);

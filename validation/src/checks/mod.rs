@@ -7,6 +7,7 @@ pub mod baseline;
 pub mod bundle;
 pub mod cracks;
 pub mod cubic;
+pub mod cubic_law;
 pub mod disorder;
 pub mod distribution;
 pub mod elastic;

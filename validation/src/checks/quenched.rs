@@ -36,7 +36,7 @@ pub(crate) struct PatternSlope {
     pub(crate) g: f64,
     pub(crate) error: f64,
     pub(crate) critical_force: f64,
-    modulus: f64,
+    pub(crate) modulus: f64,
     /// χ² and degrees of freedom of the pattern's line through its `ln⟨τ⟩`.
     pub(crate) chi2: f64,
     pub(crate) dof: usize,

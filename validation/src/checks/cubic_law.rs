@@ -1,0 +1,338 @@
+//! The 3D lifetime law (`cubic-law`), which nobody has published: on the porous cubic
+//! lattice, is `ln τ` linear in `x = (F_c − F0)²/(2E k_BT)` with a slope `g₃(Φ)`
+//! independent of `T`, and what are `γ₃` and `χ₃` of `g₃ = γ₃(χ₃Φ + 1)` — beside 2D's
+//! (fig3-law's, measured alike) and the experiment's `χ_e = 3`. Many fixed patterns per
+//! porosity, each with its own `F_c`, `E` and targets, as fig3-law.
+
+use super::quenched::{FittedLaw, PatternSlope, Quenched, law_of, pattern_slopes};
+use super::{Checked, result};
+use crate::ValidationError;
+use crate::check::{Measurement, Verdict};
+use crate::profile::Profile;
+use crate::sampling::{self, Runner};
+use std::sync::Arc;
+use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
+use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::stats::Summary;
+use thermofrac_model::rng::sample_seed;
+use thermofrac_model::{LateralBoundary, Lattice, PorosityEnsemble};
+
+/// Master seed (porosity `a`, pattern `k`: `sample_seed(SEED, 1000 a + k)`, the same
+/// pattern at both temperatures).
+const SEED: u64 = 14_001;
+/// Porosities of the 3D law.
+const POROSITIES: [f64; 4] = [0.05, 0.10, 0.20, 0.30];
+/// Temperatures: fig3-law's, and half of it.
+const KT: [f64; 2] = [0.01, 0.005];
+/// The experiment's fitted `χ_e` (the paper, Section 5).
+const EXPERIMENT_CHI: f64 = 3.0;
+/// "The same g" at two temperatures: within 3 standard errors or this fraction.
+const SAME_G: f64 = 0.10;
+
+/// The patterns of one porosity at one temperature.
+struct Line {
+    porosity: f64,
+    kt: f64,
+    slopes: Vec<PatternSlope>,
+}
+
+impl Line {
+    fn g(&self) -> Summary {
+        Summary::of(&self.slopes.iter().map(|s| s.g).collect::<Vec<_>>())
+    }
+
+    fn critical_force(&self) -> Summary {
+        Summary::of(
+            &self
+                .slopes
+                .iter()
+                .map(|s| s.critical_force)
+                .collect::<Vec<_>>(),
+        )
+    }
+
+    fn modulus(&self) -> Summary {
+        Summary::of(&self.slopes.iter().map(|s| s.modulus).collect::<Vec<_>>())
+    }
+}
+
+/// `(Φ, ⟨g⟩, σ/√M)` of lines.
+fn averaged<'a>(lines: impl Iterator<Item = &'a Line>) -> Vec<(f64, f64, f64)> {
+    lines
+        .map(|l| {
+            let g = l.g();
+            (l.porosity, g.mean, g.stderr)
+        })
+        .collect()
+}
+
+/// Runs the 3D law beside the 2D one (`porous`: fig3-law's patterns).
+pub(crate) fn run(
+    profile: &Profile,
+    runner: &Runner,
+    porous: &[Quenched],
+) -> Result<Checked, ValidationError> {
+    let side = profile.cubic_law_side;
+    let lattice = Arc::new(
+        Lattice::cubic(side, side, side, LateralBoundary::Periodic)
+            .map_err(|e| ValidationError::Setup(e.to_string()))?,
+    );
+    let (m, runs) = (profile.cubic_patterns, profile.cubic_law_runs);
+    let mut specs = Vec::new();
+    for (a, &phi) in POROSITIES.iter().enumerate() {
+        for &kt in &KT {
+            for k in 0..m {
+                let seed = sample_seed(SEED, 1000 * a as u64 + k as u64);
+                let ensemble = sampling::ensemble(&lattice, phi, seed, PorosityEnsemble::Fixed)?;
+                specs.push((phi, kt, ensemble));
+            }
+        }
+    }
+    let slopes = pattern_slopes(profile, runner, "cubic-law", &specs, runs)?;
+    let lines: Vec<Line> = slopes
+        .chunks(m)
+        .zip(specs.iter().step_by(m))
+        .map(|(chunk, (phi, kt, _))| Line {
+            porosity: *phi,
+            kt: *kt,
+            slopes: chunk.to_vec(),
+        })
+        .collect();
+    let mut measurements = Vec::new();
+    for line in &lines {
+        let g = line.g();
+        measurements.push(Measurement::new(
+            format!("⟨g₃⟩ at Φ = {}, k_BT = {}", line.porosity, line.kt),
+            None,
+            g.mean,
+            g.stderr,
+        ));
+    }
+    // The same patterns at both temperatures.
+    let mut same_in_t = true;
+    let mut t_words = Vec::new();
+    for pair in lines.chunks(KT.len()) {
+        let (hot, cold) = (&pair[0], &pair[1]);
+        let d = Summary::of(
+            &hot.slopes
+                .iter()
+                .zip(&cold.slopes)
+                .map(|(h, c)| c.g - h.g)
+                .collect::<Vec<_>>(),
+        );
+        let g = hot.g().mean;
+        same_in_t &= d.mean.abs() <= (3.0 * d.stderr).max(SAME_G * g.abs());
+        measurements.push(Measurement::new(
+            format!(
+                "g₃(k_BT = {}) − g₃(k_BT = {}) at Φ = {}, paired",
+                cold.kt, hot.kt, hot.porosity
+            ),
+            Some("0 if g₃ does not depend on T"),
+            d.mean,
+            d.stderr,
+        ));
+        t_words.push(format!("{:+.2} ± {:.2}", d.mean, d.stderr));
+    }
+    // γ₃(χ₃Φ + 1) at fig3-law's temperature, and 2D's measured alike.
+    let hot: Vec<&Line> = lines.iter().filter(|l| l.kt == KT[0]).collect();
+    let law3 = law_of(&averaged(hot.iter().copied()));
+    let law2 = law_of(
+        &porous
+            .iter()
+            .map(|q| {
+                let g = q.g();
+                (q.porosity, g.mean, g.stderr)
+            })
+            .collect::<Vec<_>>(),
+    );
+    let mut linear = false;
+    let mut law_words = "the law could not be fitted".to_string();
+    if let Some(f) = &law3 {
+        linear = f.p_linear >= 0.01;
+        measurements.push(Measurement::new("γ₃", None, f.gamma.0, f.gamma.1));
+        measurements.push(Measurement::new(
+            "χ₃",
+            Some("χ_e = 3 (the experiment)"),
+            f.chi.0,
+            f.chi.1,
+        ));
+        measurements.push(Measurement::exact(
+            "p of γ₃(χ₃Φ + 1) through ⟨g₃⟩ were it linear",
+            None,
+            f.p_linear,
+        ));
+        law_words = format!(
+            "g₃(Φ) = ({:.2} ± {:.2})(({:.1} ± {:.1})Φ + 1), χ²/dof = {:.1}; χ₃ is {:.1} \
+             standard errors from the experiment's χ_e = {EXPERIMENT_CHI}{}",
+            f.gamma.0,
+            f.gamma.1,
+            f.chi.0,
+            f.chi.1,
+            f.reduced_chi2,
+            (f.chi.0 - EXPERIMENT_CHI).abs() / f.chi.1,
+            law2.as_ref().map_or(String::new(), |l| format!(
+                "; 2D measured alike: γ = {:.2} ± {:.2}, χ = {:.1} ± {:.1}",
+                l.gamma.0, l.gamma.1, l.chi.0, l.chi.1
+            ))
+        );
+    }
+    if let Some(l) = &law2 {
+        measurements.push(Measurement::new(
+            "χ in 2D (fig3-law)",
+            None,
+            l.chi.0,
+            l.chi.1,
+        ));
+    }
+    // F_c(Φ) of the 3D patterns, fitted as Fig. 1b: ln F_c = ln A − νΦ.
+    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, -l.porosity]).collect();
+    let y: Vec<f64> = hot.iter().map(|l| l.critical_force().mean.ln()).collect();
+    let sigma: Vec<f64> = hot
+        .iter()
+        .map(|l| {
+            let f = l.critical_force();
+            f.stderr / f.mean
+        })
+        .collect();
+    let strength_fit = weighted_least_squares(&design, &y, &sigma);
+    for line in &hot {
+        let (f, e) = (line.critical_force(), line.modulus());
+        measurements.push(Measurement::new(
+            format!("⟨F_c⟩ at Φ = {}", line.porosity),
+            None,
+            f.mean,
+            f.stderr,
+        ));
+        measurements.push(Measurement::new(
+            format!("⟨E⟩ at Φ = {}", line.porosity),
+            Some(&format!("{:.3} (1 − 3Φ/2)", 1.0 - 1.5 * line.porosity)),
+            e.mean,
+            e.stderr,
+        ));
+    }
+    let strength_words = strength_fit.as_ref().map_or_else(
+        || "F_c(Φ) could not be fitted".to_string(),
+        |f| {
+            measurements.push(Measurement::new(
+                "ν of F_c ≈ A e^(−νΦ), 3D",
+                None,
+                f.params[1],
+                f.error(1),
+            ));
+            format!(
+                "F_c ≈ {:.2} e^(−({:.2} ± {:.2})Φ)",
+                f.params[0].exp(),
+                f.params[1],
+                f.error(1)
+            )
+        },
+    );
+    let figure = figure(&lines, porous, law3.as_ref(), law2.as_ref(), side, m);
+    let holds = linear && same_in_t;
+    let check = result(
+        "cubic-law",
+        "The paper's lifetime law carries over to the 3D porous network (its stated future \
+         work): ln τ linear in x with g₃(Φ) independent of T, and g₃ = γ₃(χ₃Φ + 1); beside \
+         2D and the experiment's χ_e = 3.",
+        &format!(
+            "{m} fixed periodic {side}³ patterns per porosity Φ ∈ {POROSITIES:?}, the same \
+             patterns at k_BT ∈ {KT:?}, each with its own F_c, E and targets, {runs} runs per \
+             target (noise redrawn); ⟨g₃⟩ ± σ/√M; 2D: fig3-law's patterns."
+        ),
+        "Stated before measuring: ⟨g₃⟩(Φ) linear (p ≥ 0.01 for γ₃(χ₃Φ + 1) through the \
+         means) and g₃ independent of T (paired differences within 3 standard errors or \
+         10%). χ₃ is reported against χ_e and 2D, not judged.",
+        measurements,
+        Verdict::from(holds, Verdict::DiffersFromPaper),
+        format!(
+            "{law_words}. Halving k_BT moves g₃ by {} (paired): g₃ {} on T. {strength_words}.",
+            t_words.join(", "),
+            if same_in_t {
+                "does not depend"
+            } else {
+                "depends"
+            }
+        ),
+        &["cubic_law"],
+    );
+    Ok((vec![check], vec![figure]))
+}
+
+fn figure(
+    lines: &[Line],
+    porous: &[Quenched],
+    law3: Option<&FittedLaw>,
+    law2: Option<&FittedLaw>,
+    side: usize,
+    patterns: usize,
+) -> Figure {
+    let mut slopes: Vec<Series> = KT
+        .iter()
+        .enumerate()
+        .map(|(c, &kt)| {
+            let at: Vec<&Line> = lines.iter().filter(|l| l.kt == kt).collect();
+            Series::points(
+                &format!("3D {side}³, k_BT = {kt}"),
+                at.iter().map(|l| (l.porosity, l.g().mean)).collect(),
+                Some(at.iter().map(|l| l.g().stderr).collect()),
+                c,
+            )
+        })
+        .collect();
+    slopes.push(Series::points(
+        "2D (fig3-law)",
+        porous.iter().map(|q| (q.porosity, q.g().mean)).collect(),
+        Some(porous.iter().map(|q| q.g().stderr).collect()),
+        2,
+    ));
+    for (law, label, colour) in [(law3, "γ₃(χ₃Φ + 1)", 0), (law2, "γ(χΦ + 1), 2D", 2)] {
+        if let Some(f) = law {
+            slopes.push(Series::line(
+                label,
+                vec![(0.0, f.law.g(0.0)), (0.3, f.law.g(0.3))],
+                colour,
+            ));
+        }
+    }
+    let hot: Vec<&Line> = lines.iter().filter(|l| l.kt == KT[0]).collect();
+    let elastic = vec![
+        Series::points(
+            "⟨F_c⟩",
+            hot.iter()
+                .map(|l| (l.porosity, l.critical_force().mean))
+                .collect(),
+            Some(hot.iter().map(|l| l.critical_force().stderr).collect()),
+            0,
+        ),
+        Series::points(
+            "⟨E⟩",
+            hot.iter().map(|l| (l.porosity, l.modulus().mean)).collect(),
+            Some(hot.iter().map(|l| l.modulus().stderr).collect()),
+            1,
+        ),
+    ];
+    Figure {
+        name: "cubic_law".into(),
+        caption: format!(
+            "The 3D lifetime law: the slope g₃ of ln⟨τ⟩ against x = (F_c − F0)²/(2E k_BT), \
+             averaged over {patterns} fixed {side}³ patterns per porosity (± standard error), \
+             at two temperatures, beside 2D's (fig3-law) with both linear fits; and the 3D \
+             patterns' ⟨F_c⟩ and ⟨E⟩."
+        ),
+        panels: vec![
+            Panel {
+                title: "g(Φ): 3D against 2D".into(),
+                x: Axis::linear("porosity Φ"),
+                y: Axis::linear("⟨g⟩"),
+                series: slopes,
+            },
+            Panel {
+                title: "3D strength and modulus".into(),
+                x: Axis::linear("porosity Φ"),
+                y: Axis::linear("⟨F_c⟩, ⟨E⟩"),
+                series: elastic,
+            },
+        ],
+        columns: 2,
+    }
+}
