@@ -51,7 +51,7 @@ pub(crate) const PAPER_CHI: f64 = 27.6;
 const HOMOGENISED_POROSITY: [f64; 2] = [0.10, 0.20];
 /// Relative tolerance for "the same g": L = 50 networks and the finite set of targets
 /// leave prefactor effects of this order in a slope (stated before measuring).
-const SAME_G: f64 = 0.10;
+pub(crate) const SAME_G: f64 = 0.10;
 
 /// One lifetime point: a target `x` and its runs.
 #[derive(Debug, Clone)]

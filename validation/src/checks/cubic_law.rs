@@ -4,7 +4,8 @@
 //! (fig3-law's, measured alike) and the experiment's `χ_e = 3`. Many fixed patterns per
 //! porosity, each with its own `F_c`, `E` and targets, as fig3-law.
 
-use super::quenched::{FittedLaw, PatternSlope, Quenched, law_of, pattern_slopes};
+use super::arrhenius::SAME_G;
+use super::quenched::{FittedLaw, PatternSet, law_of, pattern_sets, pattern_slopes};
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
@@ -13,7 +14,6 @@ use crate::sampling::{self, Runner};
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
-use thermofrac_analysis::stats::Summary;
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{LateralBoundary, Lattice, PorosityEnsemble};
 
@@ -26,42 +26,13 @@ const POROSITIES: [f64; 4] = [0.05, 0.10, 0.20, 0.30];
 const KT: [f64; 2] = [0.01, 0.005];
 /// The experiment's fitted `χ_e` (the paper, Section 5).
 const EXPERIMENT_CHI: f64 = 3.0;
-/// "The same g" at two temperatures: within 3 standard errors or this fraction.
-const SAME_G: f64 = 0.10;
-
-/// The patterns of one porosity at one temperature.
-struct Line {
-    porosity: f64,
-    kt: f64,
-    slopes: Vec<PatternSlope>,
-}
-
-impl Line {
-    fn g(&self) -> Summary {
-        Summary::of(&self.slopes.iter().map(|s| s.g).collect::<Vec<_>>())
-    }
-
-    fn critical_force(&self) -> Summary {
-        Summary::of(
-            &self
-                .slopes
-                .iter()
-                .map(|s| s.critical_force)
-                .collect::<Vec<_>>(),
-        )
-    }
-
-    fn modulus(&self) -> Summary {
-        Summary::of(&self.slopes.iter().map(|s| s.modulus).collect::<Vec<_>>())
-    }
-}
 
 /// `(Φ, ⟨g⟩, σ/√M)` of lines.
-fn averaged<'a>(lines: impl Iterator<Item = &'a Line>) -> Vec<(f64, f64, f64)> {
+fn averaged<'a>(lines: impl Iterator<Item = &'a PatternSet>) -> Vec<(f64, f64, f64)> {
     lines
         .map(|l| {
             let g = l.g();
-            (l.porosity, g.mean, g.stderr)
+            (l.key, g.mean, g.stderr)
         })
         .collect()
 }
@@ -70,7 +41,7 @@ fn averaged<'a>(lines: impl Iterator<Item = &'a Line>) -> Vec<(f64, f64, f64)> {
 pub(crate) fn run(
     profile: &Profile,
     runner: &Runner,
-    porous: &[Quenched],
+    porous: &[PatternSet],
 ) -> Result<Checked, ValidationError> {
     let side = profile.cubic_law_side;
     let lattice = Arc::new(
@@ -89,20 +60,12 @@ pub(crate) fn run(
         }
     }
     let slopes = pattern_slopes(profile, runner, "cubic-law", &specs, runs)?;
-    let lines: Vec<Line> = slopes
-        .chunks(m)
-        .zip(specs.iter().step_by(m))
-        .map(|(chunk, (phi, kt, _))| Line {
-            porosity: *phi,
-            kt: *kt,
-            slopes: chunk.to_vec(),
-        })
-        .collect();
+    let lines = pattern_sets(&slopes, &specs, m);
     let mut measurements = Vec::new();
     for line in &lines {
         let g = line.g();
         measurements.push(Measurement::new(
-            format!("⟨g₃⟩ at Φ = {}, k_BT = {}", line.porosity, line.kt),
+            format!("⟨g₃⟩ at Φ = {}, k_BT = {}", line.key, line.kt),
             None,
             g.mean,
             g.stderr,
@@ -113,19 +76,13 @@ pub(crate) fn run(
     let mut t_words = Vec::new();
     for pair in lines.chunks(KT.len()) {
         let (hot, cold) = (&pair[0], &pair[1]);
-        let d = Summary::of(
-            &hot.slopes
-                .iter()
-                .zip(&cold.slopes)
-                .map(|(h, c)| c.g - h.g)
-                .collect::<Vec<_>>(),
-        );
+        let d = hot.paired_change(cold);
         let g = hot.g().mean;
         same_in_t &= d.mean.abs() <= (3.0 * d.stderr).max(SAME_G * g.abs());
         measurements.push(Measurement::new(
             format!(
                 "g₃(k_BT = {}) − g₃(k_BT = {}) at Φ = {}, paired",
-                cold.kt, hot.kt, hot.porosity
+                cold.kt, hot.kt, hot.key
             ),
             Some("0 if g₃ does not depend on T"),
             d.mean,
@@ -134,14 +91,14 @@ pub(crate) fn run(
         t_words.push(format!("{:+.2} ± {:.2}", d.mean, d.stderr));
     }
     // γ₃(χ₃Φ + 1) at fig3-law's temperature, and 2D's measured alike.
-    let hot: Vec<&Line> = lines.iter().filter(|l| l.kt == KT[0]).collect();
+    let hot: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == KT[0]).collect();
     let law3 = law_of(&averaged(hot.iter().copied()));
     let law2 = law_of(
         &porous
             .iter()
             .map(|q| {
                 let g = q.g();
-                (q.porosity, g.mean, g.stderr)
+                (q.key, g.mean, g.stderr)
             })
             .collect::<Vec<_>>(),
     );
@@ -185,7 +142,7 @@ pub(crate) fn run(
         ));
     }
     // F_c(Φ) of the 3D patterns, fitted as Fig. 1b: ln F_c = ln A − νΦ.
-    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, -l.porosity]).collect();
+    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, -l.key]).collect();
     let y: Vec<f64> = hot.iter().map(|l| l.critical_force().mean.ln()).collect();
     let sigma: Vec<f64> = hot
         .iter()
@@ -198,14 +155,14 @@ pub(crate) fn run(
     for line in &hot {
         let (f, e) = (line.critical_force(), line.modulus());
         measurements.push(Measurement::new(
-            format!("⟨F_c⟩ at Φ = {}", line.porosity),
+            format!("⟨F_c⟩ at Φ = {}", line.key),
             None,
             f.mean,
             f.stderr,
         ));
         measurements.push(Measurement::new(
-            format!("⟨E⟩ at Φ = {}", line.porosity),
-            Some(&format!("{:.3} (1 − 3Φ/2)", 1.0 - 1.5 * line.porosity)),
+            format!("⟨E⟩ at Φ = {}", line.key),
+            Some(&format!("{:.3} (1 − 3Φ/2)", 1.0 - 1.5 * line.key)),
             e.mean,
             e.stderr,
         ));
@@ -259,8 +216,8 @@ pub(crate) fn run(
 }
 
 fn figure(
-    lines: &[Line],
-    porous: &[Quenched],
+    lines: &[PatternSet],
+    porous: &[PatternSet],
     law3: Option<&FittedLaw>,
     law2: Option<&FittedLaw>,
     side: usize,
@@ -270,10 +227,10 @@ fn figure(
         .iter()
         .enumerate()
         .map(|(c, &kt)| {
-            let at: Vec<&Line> = lines.iter().filter(|l| l.kt == kt).collect();
+            let at: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == kt).collect();
             Series::points(
                 &format!("3D {side}³, k_BT = {kt}"),
-                at.iter().map(|l| (l.porosity, l.g().mean)).collect(),
+                at.iter().map(|l| (l.key, l.g().mean)).collect(),
                 Some(at.iter().map(|l| l.g().stderr).collect()),
                 c,
             )
@@ -281,7 +238,7 @@ fn figure(
         .collect();
     slopes.push(Series::points(
         "2D (fig3-law)",
-        porous.iter().map(|q| (q.porosity, q.g().mean)).collect(),
+        porous.iter().map(|q| (q.key, q.g().mean)).collect(),
         Some(porous.iter().map(|q| q.g().stderr).collect()),
         2,
     ));
@@ -294,19 +251,19 @@ fn figure(
             ));
         }
     }
-    let hot: Vec<&Line> = lines.iter().filter(|l| l.kt == KT[0]).collect();
+    let hot: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == KT[0]).collect();
     let elastic = vec![
         Series::points(
             "⟨F_c⟩",
             hot.iter()
-                .map(|l| (l.porosity, l.critical_force().mean))
+                .map(|l| (l.key, l.critical_force().mean))
                 .collect(),
             Some(hot.iter().map(|l| l.critical_force().stderr).collect()),
             0,
         ),
         Series::points(
             "⟨E⟩",
-            hot.iter().map(|l| (l.porosity, l.modulus().mean)).collect(),
+            hot.iter().map(|l| (l.key, l.modulus().mean)).collect(),
             Some(hot.iter().map(|l| l.modulus().stderr).collect()),
             1,
         ),

@@ -4,7 +4,8 @@
 //! disorder does? — measured as the lifetime law of disordered networks beside the
 //! porous ones' at the same strength (`disorder-vs-porosity`).
 
-use super::quenched::{PatternSlope, Quenched};
+use super::arrhenius::SAME_G;
+use super::quenched::{PatternSet, pattern_sets};
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
@@ -192,38 +193,6 @@ const DISORDER_SEED: u64 = 12_101;
 const SPREADS: [f64; 4] = [0.1, 0.2, 0.3, 0.4];
 /// Temperatures: fig3-law's, and half of it to ask whether `g_d` depends on `T`.
 const DISORDER_KT: [f64; 2] = [0.01, 0.005];
-/// "The same g": within 3 standard errors or this fraction (as for Figs. 2 and 3).
-const SAME_G: f64 = 0.10;
-
-/// The disordered patterns of one spread at one temperature.
-struct Disordered {
-    spread: f64,
-    kt: f64,
-    slopes: Vec<PatternSlope>,
-}
-
-impl Disordered {
-    fn g(&self) -> Summary {
-        Summary::of(&self.slopes.iter().map(|s| s.g).collect::<Vec<_>>())
-    }
-
-    fn critical_force(&self) -> Summary {
-        Summary::of(
-            &self
-                .slopes
-                .iter()
-                .map(|s| s.critical_force)
-                .collect::<Vec<_>>(),
-        )
-    }
-
-    /// The pooled χ² and degrees of freedom of every pattern's line.
-    fn chi2(&self) -> (f64, usize) {
-        self.slopes
-            .iter()
-            .fold((0.0, 0), |(c, d), s| (c + s.chi2, d + s.dof))
-    }
-}
 
 /// `⟨g⟩` of the porous networks at strength `fc`, interpolated linearly in `⟨F_c⟩`
 /// between the two porosities around it (with the errors interpolated alike); `None`
@@ -250,7 +219,7 @@ pub(crate) fn versus_porosity(
     profile: &Profile,
     runner: &Runner,
     lattice: &Arc<Lattice>,
-    porous_lines: &[Quenched],
+    porous_lines: &[PatternSet],
 ) -> Result<Checked, ValidationError> {
     let m = profile.disorder_patterns;
     let runs = profile.disorder_runs;
@@ -268,18 +237,10 @@ pub(crate) fn versus_porosity(
         }
     }
     let slopes = super::quenched::pattern_slopes(profile, runner, "disorder", &specs, runs)?;
-    let lines: Vec<Disordered> = slopes
-        .chunks(m)
-        .zip(specs.iter().step_by(m))
-        .map(|(chunk, (spread, kt, _))| Disordered {
-            spread: *spread,
-            kt: *kt,
-            slopes: chunk.to_vec(),
-        })
-        .collect();
+    let lines = pattern_sets(&slopes, &specs, m);
     let porous: Vec<(f64, Summary, Summary)> = porous_lines
         .iter()
-        .map(|q| (q.porosity, q.g(), q.critical_force()))
+        .map(|q| (q.key, q.g(), q.critical_force()))
         .collect();
     let side = profile.lifetime_side;
     let mut measurements = Vec::new();
@@ -291,7 +252,7 @@ pub(crate) fn versus_porosity(
         linear &= p >= 1e-3;
         let g = line.g();
         measurements.push(Measurement::new(
-            format!("⟨g_d⟩, gaussian:{}, k_BT = {}", line.spread, line.kt),
+            format!("⟨g_d⟩, gaussian:{}, k_BT = {}", line.key, line.kt),
             None,
             g.mean,
             g.stderr,
@@ -299,7 +260,7 @@ pub(crate) fn versus_porosity(
         measurements.push(Measurement::exact(
             format!(
                 "pooled χ²/dof of the pattern lines, gaussian:{}, k_BT = {}",
-                line.spread, line.kt
+                line.key, line.kt
             ),
             None,
             chi2 / dof as f64,
@@ -321,20 +282,14 @@ pub(crate) fn versus_porosity(
     let mut t_words = Vec::new();
     for pair in lines.chunks(DISORDER_KT.len()) {
         let (hot, cold) = (&pair[0], &pair[1]);
-        let differences: Vec<f64> = hot
-            .slopes
-            .iter()
-            .zip(&cold.slopes)
-            .map(|(h, c)| c.g - h.g)
-            .collect();
-        let d = Summary::of(&differences);
+        let d = hot.paired_change(cold);
         let g = hot.g().mean;
         let same = d.mean.abs() <= (3.0 * d.stderr).max(SAME_G * g.abs());
         same_in_t &= same;
         measurements.push(Measurement::new(
             format!(
                 "g_d(k_BT = {}) − g_d(k_BT = {}), gaussian:{}, paired over patterns",
-                cold.kt, hot.kt, hot.spread
+                cold.kt, hot.kt, hot.key
             ),
             Some("0 if g_d does not depend on T"),
             d.mean,
@@ -343,8 +298,8 @@ pub(crate) fn versus_porosity(
         t_words.push(format!("{:+.2} ± {:.2}", d.mean, d.stderr));
     }
     // How g_d falls with S, at fig3-law's temperature.
-    let hot: Vec<&Disordered> = lines.iter().filter(|l| l.kt == DISORDER_KT[0]).collect();
-    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, l.spread]).collect();
+    let hot: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == DISORDER_KT[0]).collect();
+    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, l.key]).collect();
     let y: Vec<f64> = hot.iter().map(|l| l.g().mean).collect();
     let sigma: Vec<f64> = hot.iter().map(|l| l.g().stderr).collect();
     let trend = weighted_least_squares(&design, &y, &sigma);
@@ -363,7 +318,7 @@ pub(crate) fn versus_porosity(
     for line in &hot {
         let fc = line.critical_force();
         measurements.push(Measurement::new(
-            format!("⟨F_c⟩, gaussian:{}", line.spread),
+            format!("⟨F_c⟩, gaussian:{}", line.key),
             None,
             fc.mean,
             fc.stderr,
@@ -375,7 +330,7 @@ pub(crate) fn versus_porosity(
                 let z = (g.mean - gp) / (g.stderr.powi(2) + sp.powi(2)).sqrt();
                 alike &= z.abs() <= 3.0 || (g.mean - gp).abs() <= SAME_G * gp;
                 measurements.push(Measurement::new(
-                    format!("porous ⟨g⟩ at the F_c of gaussian:{}", line.spread),
+                    format!("porous ⟨g⟩ at the F_c of gaussian:{}", line.key),
                     Some(&format!("{:.2} ± {:.2} (disordered)", g.mean, g.stderr)),
                     gp,
                     sp,
@@ -383,12 +338,12 @@ pub(crate) fn versus_porosity(
                 same_fc_words.push(format!(
                     "at F_c = {:.2} gaussian:{} has g_d = {:.2} ± {:.2}, the porous networks \
                      {gp:.2} ± {sp:.2} ({z:+.1}σ)",
-                    fc.mean, line.spread, g.mean, g.stderr
+                    fc.mean, line.key, g.mean, g.stderr
                 ));
             }
             None => same_fc_words.push(format!(
                 "gaussian:{} (F_c = {:.2}) is outside the porous range",
-                line.spread, fc.mean
+                line.key, fc.mean
             )),
         }
     }
@@ -482,7 +437,7 @@ pub(crate) fn versus_porosity(
 /// `g` against `⟨F_c⟩` for disorder (both temperatures) and porosity, and `⟨g_d⟩`
 /// against `S`.
 fn disorder_figure(
-    lines: &[Disordered],
+    lines: &[PatternSet],
     porous: &[(f64, Summary, Summary)],
     side: usize,
     patterns: usize,
@@ -495,7 +450,7 @@ fn disorder_figure(
     )];
     let mut against_spread = Vec::new();
     for (c, &kt) in DISORDER_KT.iter().enumerate() {
-        let at: Vec<&Disordered> = lines.iter().filter(|l| l.kt == kt).collect();
+        let at: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == kt).collect();
         against_strength.push(Series::points(
             &format!("gaussian:S, k_BT = {kt}"),
             at.iter()
@@ -506,7 +461,7 @@ fn disorder_figure(
         ));
         against_spread.push(Series::points(
             &format!("k_BT = {kt}"),
-            at.iter().map(|l| (l.spread, l.g().mean)).collect(),
+            at.iter().map(|l| (l.key, l.g().mean)).collect(),
             Some(at.iter().map(|l| l.g().stderr).collect()),
             c + 1,
         ));

@@ -42,26 +42,52 @@ pub(crate) struct PatternSlope {
     pub(crate) dof: usize,
 }
 
-/// The patterns of one porosity.
+/// Fixed patterns of one medium (a porosity, a disorder's spread) at one temperature,
+/// with their slopes.
 #[derive(Debug, Clone)]
-pub(crate) struct Quenched {
-    pub(crate) porosity: f64,
+pub(crate) struct PatternSet {
+    /// What labels the medium: its porosity, or its disorder's spread.
+    pub(crate) key: f64,
+    /// The temperature.
+    pub(crate) kt: f64,
     pub(crate) slopes: Vec<PatternSlope>,
 }
 
-impl Quenched {
+impl PatternSet {
     /// `⟨g⟩` over the patterns, with its standard error and spread.
     pub(crate) fn g(&self) -> Summary {
-        Summary::of(&self.slopes.iter().map(|s| s.g).collect::<Vec<_>>())
+        self.summary(|s| s.g)
     }
 
     /// `F_c` over the patterns.
     pub(crate) fn critical_force(&self) -> Summary {
+        self.summary(|s| s.critical_force)
+    }
+
+    /// `E` over the patterns.
+    pub(crate) fn modulus(&self) -> Summary {
+        self.summary(|s| s.modulus)
+    }
+
+    fn summary(&self, q: impl Fn(&PatternSlope) -> f64) -> Summary {
+        Summary::of(&self.slopes.iter().map(q).collect::<Vec<_>>())
+    }
+
+    /// The pooled χ² and degrees of freedom of every pattern's line.
+    pub(crate) fn chi2(&self) -> (f64, usize) {
+        self.slopes
+            .iter()
+            .fold((0.0, 0), |(c, d), s| (c + s.chi2, d + s.dof))
+    }
+
+    /// `g` at `colder` minus `g` here, paired over the same patterns.
+    pub(crate) fn paired_change(&self, colder: &PatternSet) -> Summary {
         Summary::of(
             &self
                 .slopes
                 .iter()
-                .map(|s| s.critical_force)
+                .zip(&colder.slopes)
+                .map(|(h, c)| c.g - h.g)
                 .collect::<Vec<_>>(),
         )
     }
@@ -72,6 +98,24 @@ impl Quenched {
         let fc: Vec<f64> = self.slopes.iter().map(|s| s.critical_force).collect();
         spearman(&g, &fc)
     }
+}
+
+/// The slopes of `specs` (each medium's `patterns` specs in a row, as
+/// [`pattern_slopes`] took them) grouped into one set per medium and temperature.
+pub(crate) fn pattern_sets(
+    slopes: &[PatternSlope],
+    specs: &[(f64, f64, Arc<Ensemble>)],
+    patterns: usize,
+) -> Vec<PatternSet> {
+    slopes
+        .chunks(patterns)
+        .zip(specs.iter().step_by(patterns))
+        .map(|(chunk, (key, kt, _))| PatternSet {
+            key: *key,
+            kt: *kt,
+            slopes: chunk.to_vec(),
+        })
+        .collect()
 }
 
 /// Targets of a pattern at `k_BT = kt`: the profile's targets up to half the `x` of
@@ -134,7 +178,7 @@ fn measure_quenched(
     profile: &Profile,
     runner: &Runner,
     lattice: &Arc<Lattice>,
-) -> Result<Vec<Quenched>, ValidationError> {
+) -> Result<Vec<PatternSet>, ValidationError> {
     let m = profile.quenched_patterns;
     let mut specs = Vec::new();
     for &phi in &FIG3_POROSITY {
@@ -145,14 +189,7 @@ fn measure_quenched(
         }
     }
     let slopes = pattern_slopes(profile, runner, "fig3-law", &specs, profile.quenched_runs)?;
-    Ok(FIG3_POROSITY
-        .iter()
-        .enumerate()
-        .map(|(k, &porosity)| Quenched {
-            porosity,
-            slopes: slopes[k * m..(k + 1) * m].to_vec(),
-        })
-        .collect())
+    Ok(pattern_sets(&slopes, &specs, m))
 }
 
 /// Slopes of `ln⟨τ⟩` and `⟨ln τ⟩` against `x` at one porosity, patterns redrawn per run.
@@ -318,7 +355,7 @@ pub(crate) fn fig3_law(
     lattice: &Arc<Lattice>,
     baseline: &Baseline,
     single: Option<&SinglePatternLaw>,
-) -> Result<(Checked, Vec<Quenched>), ValidationError> {
+) -> Result<(Checked, Vec<PatternSet>), ValidationError> {
     let quenched = measure_quenched(profile, runner, lattice)?;
     let ensemble_slopes = measure_ensemble(profile, runner, lattice, baseline)?;
     let side = profile.lifetime_side;
@@ -327,7 +364,7 @@ pub(crate) fn fig3_law(
         .iter()
         .map(|q| {
             let g = q.g();
-            (q.porosity, g.mean, g.stderr)
+            (q.key, g.mean, g.stderr)
         })
         .collect();
     let law = law_of(&averaged);
@@ -339,21 +376,18 @@ pub(crate) fn fig3_law(
         let g = q.g();
         let rho = q.g_strength_correlation();
         measurements.push(Measurement::new(
-            format!("⟨g⟩ at Φ = {:.2} ({} patterns)", q.porosity, g.n),
-            Some(&format!(
-                "{:.2}",
-                PAPER_GAMMA * (PAPER_CHI * q.porosity + 1.0)
-            )),
+            format!("⟨g⟩ at Φ = {:.2} ({} patterns)", q.key, g.n),
+            Some(&format!("{:.2}", PAPER_GAMMA * (PAPER_CHI * q.key + 1.0))),
             g.mean,
             g.stderr,
         ));
         measurements.push(Measurement::exact(
-            format!("spread σ(g) between patterns at Φ = {:.2}", q.porosity),
+            format!("spread σ(g) between patterns at Φ = {:.2}", q.key),
             None,
             g.std,
         ));
         measurements.push(Measurement::exact(
-            format!("Spearman ρ(g, F_c) over patterns at Φ = {:.2}", q.porosity),
+            format!("Spearman ρ(g, F_c) over patterns at Φ = {:.2}", q.key),
             None,
             rho,
         ));
@@ -361,7 +395,7 @@ pub(crate) fn fig3_law(
         lines.push(format!(
             "Φ = {:.0}%: ⟨g⟩ = {:.2} ± {:.2}, spread {:.2} ({:.0}% of ⟨g⟩; a pattern's own \
              fit error is {:.2}), ρ(g, F_c) = {rho:+.2}",
-            100.0 * q.porosity,
+            100.0 * q.key,
             g.mean,
             g.stderr,
             g.std,
@@ -369,7 +403,7 @@ pub(crate) fn fig3_law(
             mean_fit_error.mean,
         ));
         per_porosity.push(json!({
-            "porosity": q.porosity,
+            "porosity": q.key,
             "g": q.slopes.iter().map(|s| s.g).collect::<Vec<_>>(),
             "g_fit_error": q.slopes.iter().map(|s| s.error).collect::<Vec<_>>(),
             "critical_force": q.slopes.iter().map(|s| s.critical_force).collect::<Vec<_>>(),
@@ -557,7 +591,7 @@ pub(crate) fn fig3_law(
         "g of each pattern",
         quenched
             .iter()
-            .flat_map(|q| q.slopes.iter().map(move |s| (q.porosity, s.g)))
+            .flat_map(|q| q.slopes.iter().map(move |s| (q.key, s.g)))
             .collect(),
         None,
         0,
@@ -613,7 +647,7 @@ pub(crate) fn fig3_law(
         .enumerate()
         .map(|(c, q)| {
             Series::points(
-                &format!("Φ = {:.0}%", 100.0 * q.porosity),
+                &format!("Φ = {:.0}%", 100.0 * q.key),
                 q.slopes.iter().map(|s| (s.critical_force, s.g)).collect(),
                 Some(q.slopes.iter().map(|s| s.error).collect()),
                 c,
