@@ -5,7 +5,7 @@ pub mod report;
 
 use std::sync::Arc;
 use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, ThresholdLaw,
+    Ensemble, Equilibrium, Geometry, LateralBoundary, Lattice, PorosityEnsemble, ThresholdLaw,
     most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
@@ -24,9 +24,18 @@ pub const BUNDLE_LOAD: thermofrac_model::ThermalLoad = thermofrac_model::Thermal
 
 /// The benchmark ensemble at side `side` (periodic, Φ = 0.1, master seed 2026).
 pub fn ensemble(side: usize) -> Ensemble {
-    let lattice = Arc::new(
-        Lattice::square(side, side, LateralBoundary::Periodic).expect("benchmark sizes are valid"),
-    );
+    ensemble_of(Geometry::Square, side)
+}
+
+/// The benchmark ensemble of a geometry at side `side`: the periodic `L × L` square
+/// or `L³` cubic lattice, Φ = 0.1, master seed 2026.
+pub fn ensemble_of(geometry: Geometry, side: usize) -> Ensemble {
+    let periodic = LateralBoundary::Periodic;
+    let lattice = match geometry {
+        Geometry::Cubic => Lattice::cubic(side, side, side, periodic),
+        _ => Lattice::square(side, side, periodic),
+    };
+    let lattice = Arc::new(lattice.expect("benchmark sizes are valid"));
     Ensemble::homogeneous(lattice, POROSITY, 2026, PorosityEnsemble::Redrawn)
         .expect("valid porosity")
 }

@@ -5,19 +5,21 @@
 //! factor of the same network — the floor, one forward and one backward triangular
 //! solve.
 
-use crate::{ensemble, equilibrium, spanning_seed};
+use crate::{ensemble, ensemble_of, equilibrium, spanning_seed};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use thermofrac_model::{
-    Dynamics, EventCandidates, Fate, LinearBackend, ThermalLoad, critical_force,
+    Dynamics, EventCandidates, Fate, Geometry, LinearBackend, ThermalLoad, critical_force,
     most_loaded_spring, run_lifetime,
 };
 use thermofrac_solvers::{BackendKind, SparseCholesky};
 
 /// Sizes of the default report.
 pub const DEFAULT_SIZES: [usize; 7] = [16, 32, 64, 100, 128, 256, 512];
+/// Sides of the default report's 3D cubic rows (L³ free nodes).
+pub const DEFAULT_CUBIC_SIZES: [usize; 5] = [8, 12, 16, 24, 32];
 /// At most this many breaks are timed per `(backend, L)`…
 const MAX_BREAKS: usize = 200;
 /// … and no more than this much time is spent on them (at least 3 breaks).
@@ -35,6 +37,9 @@ const STRENGTH_BUDGET: Duration = Duration::from_secs(10);
 pub struct Row {
     /// Backend name.
     pub backend: String,
+    /// The lattice: `square` or `cubic`.
+    #[serde(default = "square")]
+    pub geometry: String,
     /// Lattice side.
     pub side: usize,
     /// Unknowns of the linear system.
@@ -62,21 +67,31 @@ pub struct Row {
     pub hazard_pass_seconds: Option<f64>,
 }
 
+fn square() -> String {
+    "square".into()
+}
+
 /// Largest side at which a whole `F_c` run of `kind` is timed.
-fn strength_limit(kind: BackendKind) -> usize {
-    match kind {
-        BackendKind::DenseLu => 32,
-        BackendKind::Cg | BackendKind::CgCholesky => 128,
-        BackendKind::CholeskyRefactor => 256,
+fn strength_limit(kind: BackendKind, geometry: Geometry) -> usize {
+    match (geometry, kind) {
+        (Geometry::Cubic, BackendKind::DenseLu) => 12,
+        (Geometry::Cubic, BackendKind::Cholesky) => usize::MAX,
+        (Geometry::Cubic, _) => 16,
+        (_, BackendKind::DenseLu) => 32,
+        (_, BackendKind::Cg | BackendKind::CgCholesky) => 128,
+        (_, BackendKind::CholeskyRefactor) => 256,
         _ => usize::MAX,
     }
 }
 
 /// Largest side at which `kind` is measured at all.
-pub fn size_limit(kind: BackendKind) -> usize {
-    match kind {
-        BackendKind::DenseLu => 48,
-        BackendKind::Cg | BackendKind::CgCholesky => 256,
+pub fn size_limit(kind: BackendKind, geometry: Geometry) -> usize {
+    match (geometry, kind) {
+        (Geometry::Cubic, BackendKind::DenseLu) => 15,
+        (Geometry::Cubic, BackendKind::Cholesky) => usize::MAX,
+        (Geometry::Cubic, _) => 24,
+        (_, BackendKind::DenseLu) => 48,
+        (_, BackendKind::Cg | BackendKind::CgCholesky) => 256,
         _ => usize::MAX,
     }
 }
@@ -92,9 +107,10 @@ fn backend_seconds(r: &thermofrac_model::BackendReport) -> f64 {
     (r.factor_time + r.update_time + r.solve_time).as_secs_f64()
 }
 
-/// Measures `kind` at side `side` (run in a process of its own by the report).
-pub fn measure(kind: BackendKind, side: usize) -> Row {
-    let ens = ensemble(side);
+/// Measures `kind` on the `geometry` lattice of side `side` (run in a process of its
+/// own by the report).
+pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
+    let ens = ensemble_of(geometry, side);
     let seed = spanning_seed(&ens);
     // Per break, along the quasi-static sequence chosen by this backend's own forces.
     let mut eq = equilibrium(&ens, seed, kind);
@@ -119,7 +135,7 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
         let eq = equilibrium(&ens, seed, kind);
         hazard_pass(&eq, 0.3, 0.01)
     });
-    let strength_seconds = (side <= strength_limit(kind)).then(|| {
+    let strength_seconds = (side <= strength_limit(kind, geometry)).then(|| {
         median_run_time(|| {
             let mut eq = equilibrium(&ens, seed, kind);
             let start = Instant::now();
@@ -139,6 +155,7 @@ pub fn measure(kind: BackendKind, side: usize) -> Row {
     });
     Row {
         backend: kind.name().into(),
+        geometry: geometry.to_string(),
         side,
         unknowns,
         breaks,
@@ -337,9 +354,11 @@ pub struct Report {
     pub rows: Vec<Row>,
     /// The fibre bundle by N.
     pub bundle: Vec<BundleRow>,
-    /// The recommended backend per side: the fastest whole `F_c` run, else the
-    /// cheapest break.
+    /// The recommended backend per side of the square lattice: the fastest whole `F_c`
+    /// run, else the cheapest break.
     pub recommended: Vec<(usize, String)>,
+    /// The same for the cubic lattice.
+    pub recommended_cubic: Vec<(usize, String)>,
     /// Event-driven vs stepped dynamics.
     pub dynamics: DynamicsComparison,
 }
@@ -349,42 +368,57 @@ pub struct Report {
 /// here): L = 100 and L = 256 at Φ = 0.1.
 pub const SCIPY_REFERENCE: [(usize, f64); 2] = [(100, 1.0), (256, 29.0)];
 
+/// Per side of `geometry`'s rows: the backend of the fastest whole `F_c` run, else of
+/// the cheapest break.
+fn recommend(rows: &[Row], geometry: &str) -> Vec<(usize, String)> {
+    let mut sides: Vec<usize> = rows
+        .iter()
+        .filter(|r| r.geometry == geometry)
+        .map(|r| r.side)
+        .collect();
+    sides.dedup();
+    sides
+        .iter()
+        .map(|&side| {
+            let at: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.geometry == geometry && r.side == side)
+                .collect();
+            let by_strength = at
+                .iter()
+                .filter(|r| r.strength_seconds.is_some())
+                .min_by(|a, b| {
+                    a.strength_seconds
+                        .partial_cmp(&b.strength_seconds)
+                        .expect("finite")
+                });
+            let best = by_strength.or_else(|| {
+                at.iter()
+                    .min_by(|a, b| a.per_break_seconds.total_cmp(&b.per_break_seconds))
+            });
+            (side, best.map_or_else(String::new, |r| r.backend.clone()))
+        })
+        .collect()
+}
+
 impl Report {
     /// Assembles the report from the rows.
     pub fn new(rows: Vec<Row>, bundle: Vec<BundleRow>, dynamics: DynamicsComparison) -> Self {
-        let mut sides: Vec<usize> = rows.iter().map(|r| r.side).collect();
-        sides.dedup();
-        let recommended = sides
-            .iter()
-            .map(|&side| {
-                let at: Vec<&Row> = rows.iter().filter(|r| r.side == side).collect();
-                let by_strength =
-                    at.iter()
-                        .filter(|r| r.strength_seconds.is_some())
-                        .min_by(|a, b| {
-                            a.strength_seconds
-                                .partial_cmp(&b.strength_seconds)
-                                .expect("finite")
-                        });
-                let best = by_strength.or_else(|| {
-                    at.iter()
-                        .min_by(|a, b| a.per_break_seconds.total_cmp(&b.per_break_seconds))
-                });
-                (side, best.map_or_else(String::new, |r| r.backend.clone()))
-            })
-            .collect();
+        let recommended = recommend(&rows, "square");
+        let recommended_cubic = recommend(&rows, "cubic");
         Self {
             rows,
             bundle,
             recommended,
+            recommended_cubic,
             dynamics,
         }
     }
 
-    fn at(&self, backend: &str, side: usize) -> Option<&Row> {
+    fn at(&self, geometry: &str, backend: &str, side: usize) -> Option<&Row> {
         self.rows
             .iter()
-            .find(|r| r.backend == backend && r.side == side)
+            .find(|r| r.geometry == geometry && r.backend == backend && r.side == side)
     }
 
     /// The Markdown report.
@@ -404,10 +438,12 @@ impl Report {
             s,
             "| backend | L | unknowns | per break | backend share | ÷ floor | refactor ÷ this | F_c run | peak memory |\n|---|---|---|---|---|---|---|---|---|"
         );
-        for r in &self.rows {
-            let floor = self.at("cholesky", r.side).and_then(|c| c.floor_seconds);
+        for r in self.rows.iter().filter(|r| r.geometry == "square") {
+            let floor = self
+                .at("square", "cholesky", r.side)
+                .and_then(|c| c.floor_seconds);
             let refactor = self
-                .at("cholesky-refactor", r.side)
+                .at("square", "cholesky-refactor", r.side)
                 .map(|c| c.per_break_seconds);
             let ratio = |x: Option<f64>| x.map_or("—".into(), |v| format!("{v:.2}"));
             let _ = writeln!(
@@ -437,7 +473,11 @@ impl Report {
             s,
             "| L | floor | hazard pass | cholesky per break | cholesky F_c run | with a full solve per break | ratio |\n|---|---|---|---|---|---|---|"
         );
-        for r in self.rows.iter().filter(|r| r.floor_seconds.is_some()) {
+        for r in self
+            .rows
+            .iter()
+            .filter(|r| r.geometry == "square" && r.floor_seconds.is_some())
+        {
             let full = r.full_field_strength_seconds;
             let _ = writeln!(
                 s,
@@ -459,6 +499,7 @@ impl Report {
         for (side, backend) in &self.recommended {
             let _ = writeln!(s, "- L = {side}: `{backend}`");
         }
+        self.cubic_markdown(&mut s);
         let d = &self.dynamics;
         let _ = writeln!(
             s,
@@ -494,7 +535,10 @@ impl Report {
             "\nAgainst SciPy + CHOLMOD refactoring per break (reference times given for this machine, not measured here):\n"
         );
         for (side, reference) in SCIPY_REFERENCE {
-            if let Some(t) = self.at("cholesky", side).and_then(|r| r.strength_seconds) {
+            if let Some(t) = self
+                .at("square", "cholesky", side)
+                .and_then(|r| r.strength_seconds)
+            {
                 let _ = writeln!(
                     s,
                     "- L = {side}: cholesky F_c run {} vs {reference} s — {:.1}× faster",
@@ -504,6 +548,47 @@ impl Report {
             }
         }
         s
+    }
+}
+
+impl Report {
+    /// The 3D rows: every backend per side, with the floor of the same network and the
+    /// recommendation.
+    fn cubic_markdown(&self, s: &mut String) {
+        let rows: Vec<&Row> = self.rows.iter().filter(|r| r.geometry == "cubic").collect();
+        if rows.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            s,
+            "\n## The 3D cubic lattice\n\nPeriodic L³ networks at Φ = 0.1, measured as above \
+             (F_c runs timed where the backend takes at most a few minutes):\n"
+        );
+        let _ = writeln!(
+            s,
+            "| backend | L | unknowns | per break | ÷ floor | F_c run | peak memory |\n|---|---|---|---|---|---|---|"
+        );
+        for r in rows {
+            let floor = self
+                .at("cubic", "cholesky", r.side)
+                .and_then(|c| c.floor_seconds);
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} |",
+                r.backend,
+                r.side,
+                r.unknowns,
+                seconds(r.per_break_seconds),
+                floor.map_or("—".into(), |f| format!("{:.2}", r.per_break_seconds / f)),
+                r.strength_seconds.map_or("—".into(), seconds),
+                r.peak_memory_bytes
+                    .map_or("—".into(), |b| format!("{:.0} MB", b as f64 / 1e6)),
+            );
+        }
+        let _ = writeln!(s, "\nRecommended backend in 3D:\n");
+        for (side, backend) in &self.recommended_cubic {
+            let _ = writeln!(s, "- L = {side}: `{backend}`");
+        }
     }
 }
 
@@ -525,7 +610,7 @@ mod tests {
     fn rows_ratios_and_recommendation_on_a_small_lattice() {
         let rows: Vec<Row> = BackendKind::CONCRETE
             .iter()
-            .map(|&k| measure(k, 12))
+            .map(|&k| measure(k, Geometry::Square, 12))
             .collect();
         for r in &rows {
             assert!(r.breaks >= 3 && r.per_break_seconds > 0.0, "{r:?}");
@@ -560,5 +645,17 @@ mod tests {
         }
         assert!(md.contains("1000× faster"), "{md}");
         assert!(md.contains("| 1000 | "), "{md}");
+        assert!(!md.contains("3D cubic"), "{md}");
+        // A cubic row gets its own table and recommendation.
+        let mut with_cubic = rows.clone();
+        with_cubic.push(measure(BackendKind::Cholesky, Geometry::Cubic, 5));
+        let report = Report::new(with_cubic, Vec::new(), report.dynamics.clone());
+        assert_eq!(report.recommended_cubic, vec![(5, "cholesky".to_string())]);
+        assert_eq!(report.recommended.len(), 1);
+        let md = report.markdown();
+        assert!(
+            md.contains("## The 3D cubic lattice") && md.contains("| cholesky | 5 | 126 |"),
+            "{md}"
+        );
     }
 }

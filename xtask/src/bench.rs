@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use std::process::Command;
 use thermofrac_analysis::files::write_whole;
 use thermofrac_benches::report;
+use thermofrac_model::Geometry;
 use thermofrac_solvers::BackendKind;
 
-/// Measures one backend at one size and prints the row as JSON.
-pub fn bench_one(backend: &str, side: usize) -> bool {
+/// Measures one backend at one size of one geometry and prints the row as JSON.
+pub fn bench_one(backend: &str, geometry: Geometry, side: usize) -> bool {
     let kind = match backend.parse::<BackendKind>() {
         Ok(kind) if kind != BackendKind::Auto => kind,
         _ => {
@@ -16,7 +17,7 @@ pub fn bench_one(backend: &str, side: usize) -> bool {
             return false;
         }
     };
-    match serde_json::to_string(&report::measure(kind, side)) {
+    match serde_json::to_string(&report::measure(kind, geometry, side)) {
         Ok(json) => {
             println!("{json}");
             true
@@ -28,11 +29,20 @@ pub fn bench_one(backend: &str, side: usize) -> bool {
     }
 }
 
-/// Runs `bench-report`.
-pub fn bench_report(sizes: Option<Vec<usize>>, out: Option<PathBuf>) -> bool {
+/// Runs `bench-report`: the square lattice at `sizes`, the cubic at `cubic_sizes`.
+pub fn bench_report(
+    sizes: Option<Vec<usize>>,
+    cubic_sizes: Option<Vec<usize>>,
+    out: Option<PathBuf>,
+) -> bool {
     let sizes = sizes.unwrap_or_else(|| report::DEFAULT_SIZES.to_vec());
+    let cubic_sizes = cubic_sizes.unwrap_or_else(|| report::DEFAULT_CUBIC_SIZES.to_vec());
     if let Some(bad) = sizes.iter().find(|&&s| !(4..=4096).contains(&s)) {
         eprintln!("error: --sizes: {bad} is outside 4..=4096");
+        return false;
+    }
+    if let Some(bad) = cubic_sizes.iter().find(|&&s| !(4..=128).contains(&s)) {
+        eprintln!("error: --cubic-sizes: {bad} is outside 4..=128");
         return false;
     }
     let out = out.unwrap_or_else(|| PathBuf::from("target/bench-report"));
@@ -41,14 +51,27 @@ pub fn bench_report(sizes: Option<Vec<usize>>, out: Option<PathBuf>) -> bool {
         return false;
     };
     let mut rows = Vec::new();
-    for &side in &sizes {
+    let cases = sizes
+        .iter()
+        .map(|&s| (Geometry::Square, s))
+        .chain(cubic_sizes.iter().map(|&s| (Geometry::Cubic, s)));
+    for (geometry, side) in cases {
         for kind in BackendKind::CONCRETE
             .into_iter()
-            .filter(|&k| side <= report::size_limit(k))
+            .filter(|&k| side <= report::size_limit(k, geometry))
         {
-            eprint!("bench-report: {} at L = {side} … ", kind.name());
+            eprint!(
+                "bench-report: {} at L = {side} ({geometry}) … ",
+                kind.name()
+            );
             let output = Command::new(&exe)
-                .args(["bench-one", kind.name(), &side.to_string()])
+                .args([
+                    "bench-one",
+                    kind.name(),
+                    &side.to_string(),
+                    "--geometry",
+                    geometry.name(),
+                ])
                 .output();
             let row = output.map_err(|e| e.to_string()).and_then(|o| {
                 if o.status.success() {

@@ -3,7 +3,7 @@
 //! - `validate [--quick] [--out DIR] [--threads N]`: the physics validation — every
 //!   claim of the paper checked, every figure drawn, `report.md` and `report.json`
 //!   written (default `target/validation/<profile>/`). Exits non-zero iff a check fails.
-//! - `bench-report [--sizes L,L,…] [--out DIR]`: the self-timed backend comparison
+//! - `bench-report [--sizes L,L,…] [--cubic-sizes L,L,…] [--out DIR]`: the self-timed backend comparison
 //!   (per-break cost, its ratio to the triangular-solve floor and to refactoring, whole
 //!   `F_c` runs, peak memory, the recommended backend per size), as Markdown and JSON
 //!   (default `target/bench-report/`).
@@ -50,6 +50,9 @@ enum Task {
         /// Lattice sides [default: 16,32,64,100,128,256,512].
         #[arg(long, value_delimiter = ',')]
         sizes: Option<Vec<usize>>,
+        /// Sides of the 3D cubic rows [default: 8,12,16,24,32].
+        #[arg(long, value_delimiter = ',')]
+        cubic_sizes: Option<Vec<usize>>,
         /// Output directory [default: target/bench-report].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -62,6 +65,9 @@ enum Task {
         backend: String,
         /// Lattice side.
         side: usize,
+        /// The lattice: square or cubic.
+        #[arg(long, default_value = "square")]
+        geometry: String,
     },
     /// The fidelity study: g(Φ) against size and under each reading of the paper.
     Study {
@@ -92,8 +98,22 @@ fn main() -> ExitCode {
             out,
             threads,
         } => validate::validate(quick, out, threads),
-        Task::BenchReport { sizes, out } => bench::bench_report(sizes, out),
-        Task::BenchOne { backend, side } => bench::bench_one(&backend, side),
+        Task::BenchReport {
+            sizes,
+            cubic_sizes,
+            out,
+        } => bench::bench_report(sizes, cubic_sizes, out),
+        Task::BenchOne {
+            backend,
+            side,
+            geometry,
+        } => match geometry.parse() {
+            Ok(geometry) => bench::bench_one(&backend, geometry, side),
+            Err(e) => {
+                eprintln!("error: {e}");
+                false
+            }
+        },
         Task::Study {
             small,
             out,
