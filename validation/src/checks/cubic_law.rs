@@ -5,17 +5,18 @@
 //! porosity, each with its own `F_c`, `E` and targets, as fig3-law.
 
 use super::arrhenius::SAME_G;
+use super::distribution::{Shape, histograms, shape};
 use super::quenched::{FittedLaw, PatternSet, law_of, pattern_sets, pattern_slopes};
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
 use crate::profile::Profile;
-use crate::sampling::{self, Runner};
+use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{LateralBoundary, Lattice, PorosityEnsemble};
+use thermofrac_model::{Dynamics, LateralBoundary, Lattice, PorosityEnsemble};
 
 /// Master seed (porosity `a`, pattern `k`: `sample_seed(SEED, 1000 a + k)`, the same
 /// pattern at both temperatures).
@@ -26,6 +27,8 @@ const POROSITIES: [f64; 4] = [0.05, 0.10, 0.20, 0.30];
 const KT: [f64; 2] = [0.01, 0.005];
 /// The experiment's fitted `χ_e` (the paper, Section 5).
 const EXPERIMENT_CHI: f64 = 3.0;
+/// Porosities of the 3D lifetime distributions (Fig. 5 in 3D).
+const DISTRIBUTION_POROSITIES: [f64; 4] = [0.0, 0.1, 0.2, 0.3];
 
 /// `(Φ, ⟨g⟩, σ/√M)` of lines.
 fn averaged<'a>(lines: impl Iterator<Item = &'a PatternSet>) -> Vec<(f64, f64, f64)> {
@@ -185,6 +188,34 @@ pub(crate) fn run(
         },
     );
     let figure = figure(&lines, porous, law3.as_ref(), law2.as_ref(), side, m);
+    // Fig. 5 in 3D: one load, half the 3D patterns' ⟨F_c⟩ at Φ = 30%.
+    let weakest = hot.last().map_or(0.0, |l| l.critical_force().mean);
+    let force = (50.0 * weakest).floor() / 100.0;
+    let (shapes, distribution) = distributions(profile, runner, &lattice, force)?;
+    let mut shape_words = Vec::new();
+    for (pattern, shapes) in &shapes {
+        for s in shapes {
+            let tag = format!("Φ = {:.0}%, {pattern}", 100.0 * s.porosity);
+            measurements.push(Measurement::new(
+                format!("3D CV, {tag}"),
+                None,
+                s.cv.0,
+                s.cv.1,
+            ));
+            measurements.push(Measurement::new(
+                format!("3D skewness, {tag}"),
+                None,
+                s.skew.0,
+                s.skew.1,
+            ));
+        }
+        let (first, last) = (&shapes[0], &shapes[shapes.len() - 1]);
+        shape_words.push(format!(
+            "{pattern}: CV {:.2} → {:.2}, skewness {:.2} → {:.2} from Φ = 0 to 30% (KS p vs \
+             normal at Φ = 0: {:.2})",
+            first.cv.0, last.cv.0, first.skew.0, last.skew.0, first.ks_normal
+        ));
+    }
     let holds = linear && same_in_t;
     let check = result(
         "cubic-law",
@@ -202,17 +233,89 @@ pub(crate) fn run(
         measurements,
         Verdict::from(holds, Verdict::DiffersFromPaper),
         format!(
-            "{law_words}. Halving k_BT moves g₃ by {} (paired): g₃ {} on T. {strength_words}.",
+            "{law_words}. Halving k_BT moves g₃ by {} (paired): g₃ {} on T. {strength_words}. \
+             Fig. 5 in 3D (F0 = {force}, k_BT = 0.01): {}.",
             t_words.join(", "),
             if same_in_t {
                 "does not depend"
             } else {
                 "depends"
-            }
+            },
+            shape_words.join("; ")
         ),
-        &["cubic_law"],
+        &["cubic_law", "cubic_fig5_fixed", "cubic_fig5_redrawn"],
     );
-    Ok((vec![check], vec![figure]))
+    let mut figures = vec![figure];
+    figures.extend(distribution);
+    Ok((vec![check], figures))
+}
+
+/// Fig. 5 in 3D: the lifetimes of `profile.distribution_runs / 2` runs per porosity at
+/// one load `force` and `k_BT = 0.01`, in both ensembles; their shapes and histograms.
+#[allow(clippy::type_complexity)]
+fn distributions(
+    profile: &Profile,
+    runner: &Runner,
+    lattice: &Arc<Lattice>,
+    force: f64,
+) -> Result<(Vec<(PorosityEnsemble, Vec<Shape>)>, Vec<Figure>), ValidationError> {
+    let n = profile.distribution_runs / 2;
+    let side = lattice.width();
+    let mut sets = Vec::new();
+    let mut figures = Vec::new();
+    for (e, pattern) in [PorosityEnsemble::Fixed, PorosityEnsemble::Redrawn]
+        .into_iter()
+        .enumerate()
+    {
+        let ensembles = DISTRIBUTION_POROSITIES
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| {
+                sampling::ensemble(
+                    lattice,
+                    p,
+                    sample_seed(SEED ^ 1, (4 * e + k) as u64),
+                    pattern,
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let jobs: Vec<(usize, u64)> = (0..DISTRIBUTION_POROSITIES.len())
+            .flat_map(|k| (0..n as u64).map(move |i| (k, i)))
+            .collect();
+        let samples = runner.run(&format!("cubic fig 5: {pattern}"), &jobs, |&(k, i), b| {
+            sampling::lifetime(
+                b,
+                &ensembles[k],
+                i,
+                Load::Absolute(force),
+                0.01,
+                Dynamics::Event,
+            )
+        })?;
+        let shapes: Vec<Shape> = DISTRIBUTION_POROSITIES
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| {
+                let taus: Vec<f64> = samples[k * n..(k + 1) * n]
+                    .iter()
+                    .map(|s| s.lifetime)
+                    .collect();
+                shape(p, &taus)
+            })
+            .collect();
+        let ensemble = format!(
+            "Periodic {side}³, k_BT = 0.01, one load F0 = {force} (half the 3D patterns' mean \
+             F_c at Φ = 30%), {n} runs per porosity, {pattern} patterns."
+        );
+        figures.push(histograms(
+            &format!("cubic_fig5_{pattern}"),
+            &format!("Fig. 5 in 3D ({pattern} patterns)"),
+            &shapes,
+            &ensemble,
+        ));
+        sets.push((pattern, shapes));
+    }
+    Ok((sets, figures))
 }
 
 fn figure(

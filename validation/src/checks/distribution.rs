@@ -29,16 +29,17 @@ const BIN: f64 = 0.5;
 
 /// Moments and tests of one set of lifetimes.
 #[derive(Debug, Clone)]
-struct Shape {
-    porosity: f64,
-    cv: (f64, f64),
-    skew: (f64, f64),
-    ks_normal: f64,
+pub(crate) struct Shape {
+    pub(crate) porosity: f64,
+    pub(crate) cv: (f64, f64),
+    pub(crate) skew: (f64, f64),
+    pub(crate) ks_normal: f64,
     ks_exponential: f64,
     normalised: Vec<f64>,
 }
 
-fn shape(porosity: f64, taus: &[f64]) -> Shape {
+/// The shape of the lifetimes `taus` of one porosity.
+pub(crate) fn shape(porosity: f64, taus: &[f64]) -> Shape {
     let s = Summary::of(taus);
     let n = taus.len() as f64;
     Shape {
@@ -166,7 +167,12 @@ pub fn run(
             first.skew.0,
             last.skew.0
         ));
-        figures.push(histograms(name, shapes, &ensemble));
+        figures.push(histograms(
+            &format!("fig5_distribution_{name}"),
+            &format!("Fig. 5 ({name} patterns)"),
+            shapes,
+            &ensemble,
+        ));
     }
     let stems: Vec<String> = figures.iter().map(|f| f.name.clone()).collect();
     let stems: Vec<&str> = stems.iter().map(String::as_str).collect();
@@ -201,7 +207,9 @@ pub fn run(
     Ok((results, figures))
 }
 
-fn histograms(name: &str, shapes: &[Shape], ensemble: &str) -> Figure {
+/// Histograms of the normalised lifetimes, a panel per porosity, as figure `stem`
+/// captioned `title`.
+pub(crate) fn histograms(stem: &str, title: &str, shapes: &[Shape], ensemble: &str) -> Figure {
     let panels = shapes
         .iter()
         .map(|s| {
@@ -260,9 +268,9 @@ fn histograms(name: &str, shapes: &[Shape], ensemble: &str) -> Figure {
         })
         .collect();
     Figure {
-        name: format!("fig5_distribution_{name}"),
+        name: stem.into(),
         caption: format!(
-            "Fig. 5 ({name} patterns): histograms of the normalised lifetime with the Gaussian \
+            "{title}: histograms of the normalised lifetime with the Gaussian \
              and the exponential of the same mean and width. {ensemble}"
         ),
         panels,
