@@ -812,6 +812,12 @@ fn the_cubic_lattice_runs_every_command() {
             vec!["--width", "4", "--height", "4", "--depth", "4"],
             "--depth: only a cubic lattice has a depth",
         ),
+        // 400³ needs terabytes for its factor (3D fill grows as n^(4/3)): refused
+        // before anything is built.
+        (
+            vec!["--geometry", "cubic", "--size", "400"],
+            "GiB of memory",
+        ),
     ] {
         let out = thermofrac(&[&["modulus"][..], &args].concat());
         let err = String::from_utf8_lossy(&out.stderr);

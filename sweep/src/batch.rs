@@ -6,8 +6,8 @@ use crate::runner::{Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, SampleRecord, run_sample};
 use std::sync::Arc;
 use thermofrac_model::{
-    Burst, Cascade, Ensemble, Equilibrium, Lattice, ParameterError, Scenario, ScenarioSpec,
-    SolverError, critical_force_with_bursts, run_lifetime,
+    Burst, Cascade, Ensemble, Equilibrium, Geometry, Lattice, ParameterError, Scenario,
+    ScenarioSpec, SolverError, critical_force_with_bursts, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 use thiserror::Error;
@@ -57,6 +57,9 @@ const BYTES_PER_SAMPLE: f64 = 2048.0;
 /// Bytes of the `cholesky` factor and its workspace per unknown at L = 1024 (2.6 GB peak
 /// for 1.05e6 unknowns, README), growing with `ln n` (nested-dissection fill).
 const FACTOR_BYTES_PER_UNKNOWN: f64 = 2480.0;
+/// The cubic lattice's factor and workspace in bytes per `n^{4/3}` (3D nested-dissection
+/// fill grows as `n^{4/3}`): 650 MB peak at 32³ (the bench report).
+const CUBIC_FACTOR_BYTES: f64 = 620.0;
 
 /// Bytes a sample's network keeps per spring (its masks, thresholds, stiffnesses, forces and the
 /// system's entries), measured generously.
@@ -77,7 +80,12 @@ fn check_memory(samples: u64, scenario: &ScenarioSpec, threads: usize) -> Result
         return Ok(());
     };
     let n = scenario.unknowns();
-    let factor = FACTOR_BYTES_PER_UNKNOWN * n * (n.max(2.0).ln() / (1.05e6f64).ln());
+    let factor = match scenario.geometry {
+        Geometry::Cubic => CUBIC_FACTOR_BYTES * n.powf(4.0 / 3.0),
+        Geometry::Square | Geometry::Bundle => {
+            FACTOR_BYTES_PER_UNKNOWN * n * (n.max(2.0).ln() / (1.05e6f64).ln())
+        }
+    };
     let network = BYTES_PER_SPRING * scenario.springs();
     let needs = [
         ("samples", samples as f64 * BYTES_PER_SAMPLE),
