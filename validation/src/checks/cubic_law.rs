@@ -15,8 +15,12 @@ use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::stats::Summary;
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{Dynamics, LateralBoundary, Lattice, PorosityEnsemble};
+use thermofrac_model::{
+    BreakingCriterion, Dynamics, LateralBoundary, Lattice, Network, PorosityEnsemble,
+};
+use thermofrac_sweep::Backends;
 
 /// Master seed (porosity `a`, pattern `k`: `sample_seed(SEED, 1000 a + k)`, the same
 /// pattern at both temperatures).
@@ -243,11 +247,121 @@ pub(crate) fn run(
             },
             shape_words.join("; ")
         ),
-        &["cubic_law", "cubic_fig5_fixed", "cubic_fig5_redrawn"],
+        &[
+            "cubic_law",
+            "cubic_fig5_fixed",
+            "cubic_fig5_redrawn",
+            "cubic_crack",
+        ],
     );
     let mut figures = vec![figure];
     figures.extend(distribution);
+    figures.push(crack_picture(&lattice)?);
     Ok((vec![check], figures))
+}
+
+/// Porosity and reduced load of the pictured 3D crack.
+const CRACK_POROSITY: f64 = 0.1;
+const CRACK_TARGET: f64 = 2.0;
+
+/// The crack of one ruptured 3D sample: per column `(i, j)`, its height — how many of
+/// the column's nodes stayed with the bottom bar — as a map (a colour per height), and
+/// the histogram of the heights.
+fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
+    let seed = sample_seed(SEED ^ 2, 0);
+    let ensemble = sampling::ensemble(lattice, CRACK_POROSITY, seed, PorosityEnsemble::Fixed)?;
+    let mut backends = Backends::default();
+    let strength = sampling::strength(&mut backends, &ensemble, 0)?;
+    let load = Load::Target {
+        x: CRACK_TARGET,
+        strength,
+    };
+    let (sample, eq) = sampling::thermal_run(
+        &mut backends,
+        &ensemble,
+        0,
+        load,
+        KT[0],
+        Dynamics::Event,
+        BreakingCriterion::TwoSided,
+    )?;
+    let heights = crack_heights(eq.network());
+    let (lx, ly, lz) = (lattice.width(), lattice.depth(), lattice.height());
+    // One series per height that occurs (a crack spans a few layers).
+    let map: Vec<Series> = (0..=lz)
+        .filter(|h| heights.contains(h))
+        .enumerate()
+        .map(|(colour, h)| {
+            let points = heights
+                .iter()
+                .enumerate()
+                .filter(|&(_, &x)| x == h)
+                .map(|(c, _)| ((c % lx) as f64, (c / lx) as f64))
+                .collect();
+            Series::points(&format!("height {h}"), points, None, colour)
+        })
+        .collect();
+    let mut counts = vec![0usize; lz + 1];
+    for &h in &heights {
+        counts[h] += 1;
+    }
+    let histogram = Series {
+        label: "columns".into(),
+        points: counts
+            .iter()
+            .enumerate()
+            .map(|(h, &c)| (h as f64, c as f64 / heights.len() as f64))
+            .collect(),
+        style: thermofrac_analysis::figure::Style::Bars { width: 0.8 },
+        colour: Some(0),
+    };
+    let h = Summary::of(&heights.iter().map(|&h| h as f64).collect::<Vec<_>>());
+    Ok(Figure {
+        name: "cubic_crack".into(),
+        caption: format!(
+            "The final crack of one {lx}×{ly}×{lz} sample (Φ = {:.0}%, k_BT = {}, F0 = {:.3}, \
+             τ = {:.3e} steps, {} thermal breaks): per column, the crack's height (the \
+             column's nodes left with the bottom bar), mean {:.2}, roughness (sd) {:.2} \
+             layers; and the heights' distribution.",
+            100.0 * CRACK_POROSITY,
+            KT[0],
+            sample.force,
+            sample.lifetime,
+            sample.thermal_breaks,
+            h.mean,
+            h.std
+        ),
+        panels: vec![
+            Panel {
+                title: "crack height over the base".into(),
+                x: Axis::linear("i"),
+                y: Axis::linear("j"),
+                series: map,
+            },
+            Panel {
+                title: "crack heights".into(),
+                x: Axis::linear("height (layers)"),
+                y: Axis::linear("fraction of columns"),
+                series: vec![histogram],
+            },
+        ],
+        columns: 2,
+    })
+}
+
+/// Per column `c = j Lx + i` of a ruptured cubic network, how many of its nodes, from
+/// the bottom, stay with the bottom bar before the first that does not.
+fn crack_heights(network: &Network) -> Vec<usize> {
+    let lattice = network.lattice();
+    let columns = lattice.width() * lattice.depth();
+    let contacts = network.bar_contacts();
+    (0..columns)
+        .map(|c| {
+            (0..lattice.height())
+                .take_while(|&k| contacts[k * columns + c].0)
+                .count()
+        })
+        .collect()
 }
 
 /// Fig. 5 in 3D: the lifetimes of `profile.distribution_runs / 2` runs per porosity at
