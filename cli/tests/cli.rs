@@ -636,6 +636,30 @@ fn the_fibre_bundle_runs_every_command() {
     }
 }
 
+/// The rows of an events file (`--bursts`, `--cascades`) with its header checked,
+/// grouped by the run's samples.
+fn events_per_sample(
+    file: &std::path::Path,
+    event: &str,
+    when: &str,
+    doc: &Value,
+) -> Vec<Vec<csv::StringRecord>> {
+    let mut reader = csv::Reader::from_path(file).unwrap();
+    assert_eq!(
+        reader.headers().unwrap().iter().collect::<Vec<_>>(),
+        ["sample", "seed", event, when, "size", "ruptures"]
+    );
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    (0..doc["samples"].as_array().unwrap().len())
+        .map(|i| {
+            rows.iter()
+                .filter(|r| r[0] == *i.to_string())
+                .cloned()
+                .collect()
+        })
+        .collect()
+}
+
 #[test]
 fn strength_writes_every_burst_on_request() {
     let dir = common::workdir("bursts");
@@ -653,15 +677,8 @@ fn strength_writes_every_burst_on_request() {
         "--bursts",
         file.to_str().unwrap(),
     ]);
-    let mut rows = csv::Reader::from_path(&file).unwrap();
-    assert_eq!(
-        rows.headers().unwrap().iter().collect::<Vec<_>>(),
-        ["sample", "seed", "burst", "load", "size", "ruptures"]
-    );
-    let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
-    for (i, sample) in doc["samples"].as_array().unwrap().iter().enumerate() {
-        let mine: Vec<&csv::StringRecord> =
-            rows.iter().filter(|r| r[0] == *i.to_string()).collect();
+    let per_sample = events_per_sample(&file, "burst", "load", &doc);
+    for (sample, mine) in doc["samples"].as_array().unwrap().iter().zip(&per_sample) {
         // One row per burst, the rupturing one last; sizes add up to every break, and
         // the record loads rise.
         assert_eq!(mine.len() as u64, sample["bursts"].as_u64().unwrap() + 1);
@@ -702,15 +719,8 @@ fn lifetime_writes_every_cascade_on_request() {
         "--cascades",
         file.to_str().unwrap(),
     ]);
-    let mut rows = csv::Reader::from_path(&file).unwrap();
-    assert_eq!(
-        rows.headers().unwrap().iter().collect::<Vec<_>>(),
-        ["sample", "seed", "cascade", "time", "size", "ruptures"]
-    );
-    let rows: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
-    for (i, sample) in doc["samples"].as_array().unwrap().iter().enumerate() {
-        let mine: Vec<&csv::StringRecord> =
-            rows.iter().filter(|r| r[0] == *i.to_string()).collect();
+    let per_sample = events_per_sample(&file, "cascade", "time", &doc);
+    for (sample, mine) in doc["samples"].as_array().unwrap().iter().zip(&per_sample) {
         // One row per cascade, the rupturing one last at the lifetime; sizes add up to
         // every break; the record's counts are the file's.
         assert_eq!(mine.len() as u64, sample["cascades"].as_u64().unwrap() + 1);
