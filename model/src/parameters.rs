@@ -121,21 +121,20 @@ pub fn max_steps(dynamics: Dynamics, requested: Option<u64>) -> Option<u64> {
 /// Checks a square lattice's side against the smallest a boundary allows and
 /// [`MAX_SIDE`].
 pub fn check_side(side: usize, least: usize) -> Result<usize, String> {
-    if side < least || side > MAX_SIDE {
-        Err(format!(
-            "{side} is not allowed: it must be in [{least}, {MAX_SIDE}]"
-        ))
-    } else {
-        Ok(side)
-    }
+    side_within(side, least, MAX_SIDE, "it")
 }
 
 /// Checks a cubic lattice's side against the smallest a boundary allows and
 /// [`MAX_CUBIC_SIDE`].
 pub fn check_cubic_side(side: usize, least: usize) -> Result<usize, String> {
-    if side < least || side > MAX_CUBIC_SIDE {
+    side_within(side, least, MAX_CUBIC_SIDE, "a cubic lattice's side")
+}
+
+/// `side` if it is in `[least, most]`, else why not (`what` names it in the message).
+fn side_within(side: usize, least: usize, most: usize, what: &str) -> Result<usize, String> {
+    if side < least || side > most {
         Err(format!(
-            "{side} is not allowed: a cubic lattice's side must be in [{least}, {MAX_CUBIC_SIDE}]"
+            "{side} is not allowed: {what} must be in [{least}, {most}]"
         ))
     } else {
         Ok(side)

@@ -66,6 +66,13 @@ pub fn square(side: usize) -> Result<Arc<Lattice>, ValidationError> {
         .map_err(|e| ValidationError::Setup(e.to_string()))
 }
 
+/// The periodic `side³` cubic lattice of MODEL.md.
+pub fn cube(side: usize) -> Result<Arc<Lattice>, ValidationError> {
+    Lattice::cubic(side, side, side, LateralBoundary::Periodic)
+        .map(Arc::new)
+        .map_err(|e| ValidationError::Setup(e.to_string()))
+}
+
 /// The homogeneous-threshold (`f_c = 1`) ensemble.
 pub fn ensemble(
     lattice: &Arc<Lattice>,

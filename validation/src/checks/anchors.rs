@@ -48,12 +48,16 @@ pub(crate) fn exact_backend(
     }
 }
 
-fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
+/// The largest `|E − 1|` and `|F_c − 1|` of the intact network of each lattice on
+/// every backend that takes it (CG at [`EXACT_CG_TOLERANCE`]), and the `backend@side`
+/// pairs tried.
+pub(crate) fn intact_deviations(
+    lattices: &[Arc<thermofrac_model::Lattice>],
+) -> Result<(f64, f64, Vec<String>), ValidationError> {
     let (mut worst_e, mut worst_f) = (0.0f64, 0.0f64);
     let mut tried = Vec::new();
-    for side in [16, profile.elastic_side] {
-        let lattice = sampling::square(side)?;
-        let pattern = Arc::new(SparsityPattern::new(&lattice));
+    for lattice in lattices {
+        let pattern = Arc::new(SparsityPattern::new(lattice));
         for kind in BackendKind::CONCRETE {
             let backend = match exact_backend(kind, &pattern) {
                 Ok(b) => b,
@@ -64,14 +68,23 @@ fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
                 Thresholds::homogeneous(lattice.spring_count(), 1.0)
                     .expect("1 is a valid threshold"),
             );
-            let network = Network::new(Arc::clone(&lattice), thresholds, &[])
+            let network = Network::new(Arc::clone(lattice), thresholds, &[])
                 .map_err(|e| ValidationError::Setup(e.to_string()))?;
             let mut eq = Equilibrium::new(network, backend, Arc::clone(&pattern))?;
             worst_e = worst_e.max((young_modulus(&eq) - 1.0).abs());
             worst_f = worst_f.max((critical_force(&mut eq)?.critical_force - 1.0).abs());
-            tried.push(format!("{}@{side}", kind.name()));
+            tried.push(format!("{}@{}", kind.name(), lattice.width()));
         }
     }
+    Ok((worst_e, worst_f, tried))
+}
+
+fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
+    let lattices = [
+        sampling::square(16)?,
+        sampling::square(profile.elastic_side)?,
+    ];
+    let (worst_e, worst_f, tried) = intact_deviations(&lattices)?;
     let holds = worst_e <= 1e-12 && worst_f <= 1e-12;
     Ok(result(
         "anchor-intact",

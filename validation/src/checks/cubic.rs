@@ -4,7 +4,7 @@
 //! effective-medium slope `dE/dΦ → −3/2` with `E(Φ)` up to Φ = 0.5, and the approach to
 //! the bond-percolation threshold `Φ_c ≈ 0.7512`.
 
-use super::anchors::exact_backend;
+use super::anchors::{exact_backend, intact_deviations};
 use super::{Checked, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
@@ -15,10 +15,7 @@ use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::exact::{GAP_RATIO_CUBIC, single_missing_spring};
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, SolverError, critical_force,
-    young_modulus,
-};
+use thermofrac_model::{Ensemble, Equilibrium, PorosityEnsemble};
 use thermofrac_solvers::BackendKind;
 
 /// Master seed (porosity `k` of the elastic curve: `sample_seed(SEED, k)`).
@@ -34,32 +31,13 @@ const PERCOLATION_SAMPLES: u64 = 200;
 /// Allowance for the second-order term of `E(Φ)` in the slope at Φ = 0.05.
 const SECOND_ORDER: f64 = 0.05;
 
-/// A periodic `L × L × L` lattice.
-fn cube(side: usize) -> Result<Arc<Lattice>, ValidationError> {
-    Lattice::cubic(side, side, side, LateralBoundary::Periodic)
-        .map(Arc::new)
-        .map_err(|e| ValidationError::Setup(e.to_string()))
-}
-
 /// Runs the anchors.
 pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let mut measurements = Vec::new();
     let mut findings = Vec::new();
     // The intact network, every backend.
-    let (mut worst_e, mut worst_f) = (0.0f64, 0.0f64);
-    for side in [6, profile.cubic_side] {
-        let ensemble = sampling::ensemble(&cube(side)?, 0.0, SEED, PorosityEnsemble::Fixed)?;
-        for kind in BackendKind::CONCRETE {
-            let backend = match exact_backend(kind, ensemble.system()) {
-                Ok(b) => b,
-                Err(SolverError::TooLarge { .. }) => continue,
-                Err(e) => return Err(e.into()),
-            };
-            let mut eq = ensemble.equilibrium(SEED, backend)?;
-            worst_e = worst_e.max((young_modulus(&eq) - 1.0).abs());
-            worst_f = worst_f.max((critical_force(&mut eq)?.critical_force - 1.0).abs());
-        }
-    }
+    let lattices = [sampling::cube(6)?, sampling::cube(profile.cubic_side)?];
+    let (worst_e, worst_f, _) = intact_deviations(&lattices)?;
     let intact = worst_e <= 1e-12 && worst_f <= 1e-12;
     measurements.push(Measurement::exact(
         "max |E − 1|, intact",
@@ -74,7 +52,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     // One missing spring.
     let mut gap_errors = Vec::new();
     for &side in &profile.cubic_defect_sides {
-        let r = single_missing_spring(cube(side)?, |p| BackendKind::Cholesky.create(p))?;
+        let r = single_missing_spring(sampling::cube(side)?, |p| BackendKind::Cholesky.create(p))?;
         let error = (r.gap_ratio - GAP_RATIO_CUBIC).abs();
         measurements.push(Measurement::exact(
             format!("|gap/far − 3/2| at L = {side}"),
@@ -97,7 +75,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
         agreement,
     ));
     // E(Φ) and the slope at small Φ.
-    let lattice = cube(profile.cubic_side)?;
+    let lattice = sampling::cube(profile.cubic_side)?;
     let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let runs = profile.cubic_runs;
     let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
@@ -134,7 +112,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     let sizes = [profile.cubic_side / 2, profile.cubic_side];
     let mut curves = Vec::new();
     for (s, &side) in sizes.iter().enumerate() {
-        let lattice = cube(side)?;
+        let lattice = sampling::cube(side)?;
         let mut curve = Vec::new();
         for (k, &phi) in NEAR_THRESHOLD.iter().enumerate() {
             let seed = sample_seed(SEED, 1000 + 100 * s as u64 + k as u64);
@@ -219,7 +197,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
 /// The largest force difference, relative to the largest force, between every
 /// backend's solution of one porous 8³ network.
 fn backends_agree() -> Result<f64, ValidationError> {
-    let ensemble = sampling::ensemble(&cube(8)?, 0.2, SEED, PorosityEnsemble::Fixed)?;
+    let ensemble = sampling::ensemble(&sampling::cube(8)?, 0.2, SEED, PorosityEnsemble::Fixed)?;
     let forces = BackendKind::CONCRETE
         .iter()
         .map(|&kind| {

@@ -17,9 +17,7 @@ use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{
-    BreakingCriterion, Dynamics, LateralBoundary, Lattice, Network, PorosityEnsemble,
-};
+use thermofrac_model::{BreakingCriterion, Dynamics, Lattice, Network, PorosityEnsemble};
 use thermofrac_sweep::Backends;
 
 /// Master seed (porosity `a`, pattern `k`: `sample_seed(SEED, 1000 a + k)`, the same
@@ -51,10 +49,7 @@ pub(crate) fn run(
     porous: &[PatternSet],
 ) -> Result<Checked, ValidationError> {
     let side = profile.cubic_law_side;
-    let lattice = Arc::new(
-        Lattice::cubic(side, side, side, LateralBoundary::Periodic)
-            .map_err(|e| ValidationError::Setup(e.to_string()))?,
-    );
+    let lattice = sampling::cube(side)?;
     let (m, runs) = (profile.cubic_patterns, profile.cubic_law_runs);
     let mut specs = Vec::new();
     for (a, &phi) in POROSITIES.iter().enumerate() {
