@@ -12,9 +12,11 @@ use serde_json::json;
 use std::path::Path;
 use std::process::ExitCode;
 use thermofrac_analysis::files::write_whole;
-use thermofrac_model::{Field, Geometry, ParameterError, ScenarioSpec, ThermalParameters};
+use thermofrac_model::{Field, ParameterError, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
-use thermofrac_sweep::batch::{Batch, BatchError, SampleEvents, Samples};
+use thermofrac_sweep::batch::{
+    Batch, BatchError, Input, SampleEvents, Samples, refusal, thermal_parameters,
+};
 use thermofrac_sweep::{Observable, ProgressLine, output};
 
 fn main() -> ExitCode {
@@ -59,14 +61,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 args.criterion,
             )
             .map_err(|e| invalid(&args.common, e))?;
-            let extra = json!({
-                "force": args.force,
-                "kt": args.kt,
-                "dynamics": thermal.dynamics,
-                "max_steps": thermal.max_steps,
-                "criterion": thermal.criterion,
-                "with_strength": args.with_strength,
-            });
+            let extra = thermal_parameters(&thermal, args.with_strength);
             let observable = Observable::Lifetime {
                 load: thermal.load,
                 dynamics: thermal.dynamics,
@@ -83,33 +78,34 @@ fn execute(command: Command) -> Result<(), Failure> {
 
 /// A refused parameter as the command line names it.
 fn invalid(common: &Common, e: ParameterError) -> Failure {
-    let flag = match e.field {
-        Field::Width => common.width_flag(),
-        Field::Height => "--height",
-        Field::Depth => "--depth",
-        Field::Porosity => "--porosity",
-        Field::Force => "--force",
-        Field::Temperature => "--kt",
-        Field::MaxSteps => "--max-steps",
-        Field::Thresholds => "--thresholds",
-        Field::Stiffness => "--stiffness",
-    };
-    let context = match e.field {
-        Field::Width | Field::Height if common.geometry != Geometry::Bundle => {
-            format!(" ({} lateral boundary)", common.lateral)
-        }
-        Field::Depth if common.geometry == Geometry::Cubic => {
-            format!(" ({} lateral boundary)", common.lateral)
-        }
-        _ => String::new(),
-    };
-    bad_input(format!("invalid value for {flag}: {}{context}", e.problem))
+    bad_input(refusal(
+        &e,
+        &batch_scenario(common),
+        flag(common, Input::Field(e.field)),
+    ))
 }
 
-/// The batch a simulation command runs.
-fn batch(common: &Common, observable: Observable) -> Batch {
+/// The flag that sets an input.
+fn flag(common: &Common, input: Input) -> &'static str {
+    match input {
+        Input::Field(Field::Width) => common.width_flag(),
+        Input::Field(Field::Height) => "--height",
+        Input::Field(Field::Depth) => "--depth",
+        Input::Field(Field::Porosity) => "--porosity",
+        Input::Field(Field::Force) => "--force",
+        Input::Field(Field::Temperature) => "--kt",
+        Input::Field(Field::MaxSteps) => "--max-steps",
+        Input::Field(Field::Thresholds) => "--thresholds",
+        Input::Field(Field::Stiffness) => "--stiffness",
+        Input::Samples => "--samples",
+        Input::Backend => "--backend",
+    }
+}
+
+/// The scenario of a simulation command.
+fn batch_scenario(common: &Common) -> ScenarioSpec {
     let (width, height, depth) = common.dimensions();
-    let scenario = ScenarioSpec {
+    ScenarioSpec {
         geometry: common.geometry,
         width,
         height,
@@ -120,9 +116,13 @@ fn batch(common: &Common, observable: Observable) -> Batch {
         pore_sites: common.pore_sites,
         thresholds: common.thresholds,
         stiffness: common.stiffness,
-    };
+    }
+}
+
+/// The batch a simulation command runs.
+fn batch(common: &Common, observable: Observable) -> Batch {
     Batch {
-        scenario,
+        scenario: batch_scenario(common),
         seed: common.seed,
         backend: common.backend,
         observable,
@@ -136,20 +136,11 @@ fn batch(common: &Common, observable: Observable) -> Batch {
 
 /// A batch that did not run, as the command line reports it.
 fn batch_failure(common: &Common, e: BatchError) -> Failure {
-    match e {
-        BatchError::Parameter(e) => invalid(common, e),
-        BatchError::TooLarge { what, .. } => {
-            let flag = if what == "size" {
-                common.width_flag()
-            } else {
-                "--samples"
-            };
-            bad_input(format!("invalid value for {flag}: {e}"))
-        }
-        BatchError::Backend(e) => bad_input(format!("invalid value for --backend: {e}")),
-        other => Failure {
+    match e.refusal(&batch_scenario(common), |input| flag(common, input).into()) {
+        Some(message) => bad_input(message),
+        None => Failure {
             code: 1,
-            message: other.to_string(),
+            message: e.to_string(),
         },
     }
 }
@@ -201,39 +192,12 @@ fn simulate(
     observable: Observable,
     extra: serde_json::Value,
 ) -> Result<(), Failure> {
-    let (width, height, depth) = common.dimensions();
-    let ensemble_kind = common.porosity_ensemble();
-    let results = batch(common, observable)
+    let batch = batch(common, observable);
+    let results = batch
         .run(&ProgressLine::default())
         .map_err(|e| batch_failure(common, e))?;
+    let parameters = batch.parameters(&results, extra);
     let records = &results.records;
-    let lattice = &results.lattice;
-    let mut parameters = json!({
-        "lattice": lattice.description(),
-        "width": width,
-        "height": height,
-        "lateral": common.lateral.name(),
-        "springs": lattice.spring_count(),
-        "porosity": common.porosity,
-        "absent_springs": thermofrac_model::porosity::absent_count(lattice.spring_count(), common.porosity).unwrap_or(0),
-        "ensemble": ensemble_kind,
-        "geometry": common.geometry,
-        "pore_sites": common.pore_sites,
-        "thresholds": common.thresholds,
-        "stiffness": common.stiffness,
-        "samples": records.len(),
-        "seed": common.seed,
-        "sample_seed": common.sample_seed,
-        "backend": results.backend.name(),
-        "backend_requested": common.backend.name(),
-        "threads": results.threads,
-    });
-    if let (Some(p), Some(e)) = (parameters.as_object_mut(), extra.as_object()) {
-        if common.geometry == Geometry::Cubic {
-            p.insert("depth".into(), json!(depth));
-        }
-        p.extend(e.clone());
-    }
     let document = output::json_document(command, parameters, records);
     match common.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&document).expect("json")),

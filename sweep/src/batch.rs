@@ -2,13 +2,15 @@
 //! what `thermofrac modulus|strength|lifetime` runs, and the events of its samples'
 //! runs (bursts, cascades) when they are asked for.
 
-use crate::runner::{Progress, Runner, RunnerError};
+use crate::runner::{Interrupted, Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, SampleRecord, run_sample};
+use serde_json::{Value, json};
 use std::sync::Arc;
 use thermofrac_model::{
     Burst, Cascade, Ensemble, Equilibrium, Geometry, Lattice, ParameterError, Scenario,
     ScenarioSpec, SolverError, critical_force_with_bursts, run_lifetime,
 };
+use thermofrac_model::{Field, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thiserror::Error;
 
@@ -134,6 +136,9 @@ pub enum BatchError {
     /// A sample failed.
     #[error(transparent)]
     Sample(#[from] RunError),
+    /// The run was interrupted (its progress was cancelled).
+    #[error(transparent)]
+    Interrupted(#[from] Interrupted),
 }
 
 /// What every way of running a batch needs, checked and built.
@@ -143,6 +148,72 @@ struct Prepared {
     backend: BackendKind,
     samples: Vec<(u64, u64)>,
     runner: Runner,
+}
+
+/// What a refused value is, for a front end to name it as its user wrote it (the
+/// command line's flags, Python's keyword arguments).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    /// A scenario or thermal parameter.
+    Field(Field),
+    /// The sample count.
+    Samples,
+    /// The backend.
+    Backend,
+}
+
+/// The message of a refused parameter, naming it `name`, with the lateral boundary
+/// where the rule depends on it (the smallest side).
+pub fn refusal(e: &ParameterError, scenario: &ScenarioSpec, name: &str) -> String {
+    let lateral = match e.field {
+        Field::Width | Field::Height => scenario.geometry != Geometry::Bundle,
+        Field::Depth => scenario.geometry == Geometry::Cubic,
+        _ => false,
+    };
+    let context = if lateral {
+        format!(" ({} lateral boundary)", scenario.lateral)
+    } else {
+        String::new()
+    };
+    format!("invalid value for {name}: {}{context}", e.problem)
+}
+
+impl BatchError {
+    /// The message of a refused input (the command line's exit code 2, Python's
+    /// `ValueError`), naming it with `name`; `None` when the batch failed while
+    /// computing.
+    pub fn refusal(
+        &self,
+        scenario: &ScenarioSpec,
+        name: impl Fn(Input) -> String,
+    ) -> Option<String> {
+        Some(match self {
+            BatchError::Parameter(e) => refusal(e, scenario, &name(Input::Field(e.field))),
+            BatchError::TooLarge { what, .. } => {
+                let input = if *what == "size" {
+                    Input::Field(Field::Width)
+                } else {
+                    Input::Samples
+                };
+                format!("invalid value for {}: {self}", name(input))
+            }
+            BatchError::Backend(e) => format!("invalid value for {}: {e}", name(Input::Backend)),
+            _ => return None,
+        })
+    }
+}
+
+/// The thermal parameters of a `lifetime` document, as [`Batch::parameters`]'s
+/// `extra`.
+pub fn thermal_parameters(thermal: &ThermalParameters, with_strength: bool) -> Value {
+    json!({
+        "force": thermal.load.force,
+        "kt": thermal.load.kt,
+        "dynamics": thermal.dynamics,
+        "max_steps": thermal.max_steps,
+        "criterion": thermal.criterion,
+        "with_strength": with_strength,
+    })
 }
 
 /// Every event of one sample's run: the bursts of a quasi-static run, or the
@@ -160,6 +231,44 @@ pub struct SampleEvents<E> {
 }
 
 impl Batch {
+    /// The `parameters` of its results' JSON document (what the command line prints,
+    /// what Python's results carry): the scenario, seeds, the backend asked for and
+    /// the one that ran, the threads, then `extra` (the observable's own parameters).
+    pub fn parameters(&self, results: &BatchResults, extra: Value) -> Value {
+        let spec = &self.scenario;
+        let lattice = &results.lattice;
+        let mut parameters = json!({
+            "lattice": lattice.description(),
+            "width": spec.width,
+            "height": spec.height,
+            "lateral": spec.lateral.name(),
+            "springs": lattice.spring_count(),
+            "porosity": spec.porosity,
+            "absent_springs": thermofrac_model::porosity::absent_count(lattice.spring_count(), spec.porosity).unwrap_or(0),
+            "ensemble": spec.ensemble,
+            "geometry": spec.geometry,
+            "pore_sites": spec.pore_sites,
+            "thresholds": spec.thresholds,
+            "stiffness": spec.stiffness,
+            "samples": results.records.len(),
+            "seed": self.seed,
+            "sample_seed": match self.samples {
+                Samples::Replay(seed) => Some(seed),
+                Samples::First(_) => None,
+            },
+            "backend": results.backend.name(),
+            "backend_requested": self.backend.name(),
+            "threads": results.threads,
+        });
+        if let (Some(p), Some(e)) = (parameters.as_object_mut(), extra.as_object()) {
+            if spec.geometry == Geometry::Cubic {
+                p.insert("depth".into(), json!(spec.depth));
+            }
+            p.extend(e.clone());
+        }
+        parameters
+    }
+
     /// Checks the batch (sizes and memory before the lattice is built, the backend's
     /// limits before any work) and builds its ensemble and runner.
     fn prepare(&self) -> Result<Prepared, BatchError> {
@@ -208,9 +317,11 @@ impl Batch {
             &p.samples,
             progress,
             |&(index, seed), backends| {
-                backends.with(p.backend, &p.ensemble, |b| {
-                    run_sample(&p.ensemble, self.observable, index, seed, b)
-                })
+                backends
+                    .with(p.backend, &p.ensemble, |b| {
+                        run_sample(&p.ensemble, self.observable, index, seed, b)
+                    })
+                    .map_err(BatchError::Sample)
             },
         )?;
         Ok(BatchResults {
@@ -257,21 +368,23 @@ impl Batch {
         run: impl Fn(&Ensemble, u64, &mut Equilibrium) -> Result<(Vec<E>, bool), RunError> + Sync,
     ) -> Result<Vec<SampleEvents<E>>, BatchError> {
         let p = self.prepare()?;
-        Ok(p.runner
+        p.runner
             .run(what, &p.samples, progress, |&(index, seed), backends| {
-                backends.with(p.backend, &p.ensemble, |b| {
-                    let mut eq = p.ensemble.equilibrium(seed, b)?;
-                    let (events, ruptured) = run(&p.ensemble, seed, &mut eq)?;
-                    Ok::<_, RunError>((
-                        SampleEvents {
-                            index,
-                            seed,
-                            events,
-                            ruptured,
-                        },
-                        eq.into_backend(),
-                    ))
-                })
-            })?)
+                backends
+                    .with(p.backend, &p.ensemble, |b| {
+                        let mut eq = p.ensemble.equilibrium(seed, b)?;
+                        let (events, ruptured) = run(&p.ensemble, seed, &mut eq)?;
+                        Ok::<_, RunError>((
+                            SampleEvents {
+                                index,
+                                seed,
+                                events,
+                                ruptured,
+                            },
+                            eq.into_backend(),
+                        ))
+                    })
+                    .map_err(BatchError::Sample)
+            })
     }
 }

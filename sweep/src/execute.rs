@@ -3,7 +3,7 @@
 //! completed samples as they arrive.
 
 use crate::plan::{LoadKind, LoadSpec, ObservableName, Plan, PlanError, Point};
-use crate::runner::{Progress, Runner, RunnerError};
+use crate::runner::{Interrupted, Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, run_sample};
 use crate::shard::Shard;
 use crate::store::{Calibration, SampleRow, Store, StoreError};
@@ -39,6 +39,9 @@ pub enum SweepError {
     /// The worker threads could not start.
     #[error(transparent)]
     Threads(#[from] RunnerError),
+    /// The run was interrupted; what it stored is kept, and a rerun resumes.
+    #[error(transparent)]
+    Interrupted(#[from] Interrupted),
 }
 
 /// What a run did.

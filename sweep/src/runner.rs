@@ -27,7 +27,18 @@ pub trait Progress: Sync {
     fn finish(&self);
     /// A line for the person watching (what a run will do, what it did).
     fn message(&self, _text: &str) {}
+    /// Whether the person watching asked the run to stop (Ctrl-C in a notebook): no
+    /// job starts after it says so, and the run ends with [`Interrupted`].
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
+
+/// A run stopped because its [`Progress`] asked it to; the jobs already finished are
+/// kept where the run keeps them (a sweep's store), the others were not started.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("interrupted")]
+pub struct Interrupted;
 
 /// Reports nothing.
 #[derive(Debug, Clone, Copy, Default)]
@@ -172,7 +183,8 @@ impl Runner {
     }
 
     /// `f` on every job in parallel, each worker with its own [`Backends`]; results in
-    /// job order; an error stops the run and is returned.
+    /// job order; an error (or [`Interrupted`], once `progress` is cancelled) stops
+    /// the run and is returned.
     pub fn run<J, R, E>(
         &self,
         label: &str,
@@ -183,12 +195,15 @@ impl Runner {
     where
         J: Sync,
         R: Send,
-        E: Send,
+        E: Send + From<Interrupted>,
     {
         progress.start(label, jobs.len() as u64);
         let out = self.pool.install(|| {
             jobs.par_iter()
                 .map_init(Backends::default, |backends, job| {
+                    if progress.cancelled() {
+                        return Err(Interrupted.into());
+                    }
                     let r = f(job, backends);
                     progress.advance(1);
                     r
@@ -202,7 +217,8 @@ impl Runner {
     /// `f` on every job in parallel; finished results reach `sink`, on the calling
     /// thread, in batches of at most [`BATCH`] in the order they complete. The first
     /// error of a job or of the sink stops the run (jobs not yet started are skipped)
-    /// and is returned, after every batch already finished has reached the sink.
+    /// and is returned, after every batch already finished has reached the sink; so
+    /// does a cancelled `progress`, with [`Interrupted`].
     pub fn stream<J, R, E>(
         &self,
         label: &str,
@@ -214,7 +230,7 @@ impl Runner {
     where
         J: Sync,
         R: Send,
-        E: Send,
+        E: Send + From<Interrupted>,
     {
         progress.start(label, jobs.len() as u64);
         let abort = AtomicBool::new(false);
@@ -230,7 +246,12 @@ impl Runner {
                             if abort.load(Ordering::Relaxed) {
                                 return;
                             }
-                            if sender.send(f(job, backends)).is_err() {
+                            let result = if progress.cancelled() {
+                                Err(Interrupted.into())
+                            } else {
+                                f(job, backends)
+                            };
+                            if sender.send(result).is_err() {
                                 abort.store(true, Ordering::Relaxed);
                             }
                         },
@@ -274,7 +295,9 @@ mod tests {
         for threads in [1, 2, 3] {
             let runner = Runner::new(Some(threads)).unwrap();
             let out: Vec<u64> = runner
-                .run("squares", &jobs, &Silent, |&j, _| Ok::<_, ()>(j * j))
+                .run("squares", &jobs, &Silent, |&j, _| {
+                    Ok::<_, Interrupted>(j * j)
+                })
                 .unwrap();
             assert_eq!(out, jobs.iter().map(|j| j * j).collect::<Vec<_>>());
         }
@@ -290,7 +313,7 @@ mod tests {
                 "all",
                 &jobs,
                 &Silent,
-                |&j, _| Ok::<_, String>(j),
+                |&j, _| Ok::<_, Failed>(j),
                 |b| {
                     assert!(b.len() <= BATCH);
                     seen.extend_from_slice(b);
@@ -305,14 +328,76 @@ mod tests {
             &jobs,
             &Silent,
             |&j, _| {
-                if j == 10 {
-                    Err(format!("job {j}"))
-                } else {
-                    Ok(j)
-                }
+                if j == 10 { Err(Failed::Job(j)) } else { Ok(j) }
             },
             |_| Ok(()),
         );
-        assert_eq!(e, Err("job 10".to_string()));
+        assert_eq!(e, Err(Failed::Job(10)));
+    }
+
+    /// A test run's error: a job failed, or the run was interrupted.
+    #[derive(Debug, PartialEq)]
+    enum Failed {
+        Job(u64),
+        Interrupted,
+    }
+
+    impl From<Interrupted> for Failed {
+        fn from(_: Interrupted) -> Self {
+            Failed::Interrupted
+        }
+    }
+
+    /// Cancels once `after` jobs have been reported done.
+    struct CancelAfter {
+        after: u64,
+        done: std::sync::atomic::AtomicU64,
+    }
+
+    impl Progress for CancelAfter {
+        fn start(&self, _: &str, _: u64) {}
+        fn advance(&self, n: u64) {
+            self.done.fetch_add(n, Ordering::SeqCst);
+        }
+        fn finish(&self) {}
+        fn cancelled(&self) -> bool {
+            self.done.load(Ordering::SeqCst) >= self.after
+        }
+    }
+
+    #[test]
+    fn a_cancelled_run_stops_starting_jobs_and_says_it_was_interrupted() {
+        let runner = Runner::new(Some(2)).unwrap();
+        let jobs: Vec<u64> = (0..10_000).collect();
+        let started = std::sync::atomic::AtomicU64::new(0);
+        let progress = CancelAfter {
+            after: 50,
+            done: Default::default(),
+        };
+        let out = runner.run("cancelled", &jobs, &progress, |&j, _| {
+            started.fetch_add(1, Ordering::SeqCst);
+            Ok::<_, Failed>(j)
+        });
+        assert_eq!(out, Err(Failed::Interrupted));
+        // At most the jobs in flight on the two workers start after the 50th ends.
+        assert!(started.load(Ordering::SeqCst) < 60);
+        let mut kept = Vec::new();
+        let progress = CancelAfter {
+            after: 300,
+            done: Default::default(),
+        };
+        let out = runner.stream(
+            "cancelled",
+            &jobs,
+            &progress,
+            |&j, _| Ok::<_, Failed>(j),
+            |b| {
+                kept.extend_from_slice(b);
+                Ok(())
+            },
+        );
+        assert_eq!(out, Err(Failed::Interrupted));
+        // Every finished batch reached the sink; most jobs never ran.
+        assert!(kept.len() >= 300 && kept.len() < jobs.len() / 2);
     }
 }

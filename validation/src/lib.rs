@@ -38,6 +38,12 @@ pub enum ValidationError {
     Output(String),
 }
 
+impl From<thermofrac_sweep::Interrupted> for ValidationError {
+    fn from(e: thermofrac_sweep::Interrupted) -> Self {
+        ValidationError::Unexpected(e.to_string())
+    }
+}
+
 impl From<SolverError> for ValidationError {
     fn from(e: SolverError) -> Self {
         ValidationError::Sample(e.into())

@@ -7,7 +7,7 @@
 use super::arrhenius::SAME_G;
 use super::distribution::{Shape, histograms, shape};
 use super::quenched::{FittedLaw, PatternSet, law_of, pattern_sets, pattern_slopes};
-use super::{Checked, result};
+use super::{Checked, cracks, result};
 use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
 use crate::profile::Profile;
@@ -261,10 +261,13 @@ const CRACK_TARGET: f64 = 2.0;
 
 /// The crack of one ruptured 3D sample: per column `(i, j)`, its height — how many of
 /// the column's nodes stayed with the bottom bar — as a map (a colour per height), and
-/// the histogram of the heights.
+/// the histogram of the heights, and two slices through it.
 fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
     let seed = sample_seed(SEED ^ 2, 0);
     let ensemble = sampling::ensemble(lattice, CRACK_POROSITY, seed, PorosityEnsemble::Fixed)?;
+    let initial = ensemble
+        .network(ensemble.sample_seed(0))
+        .map_err(thermofrac_model::SampleError::from)?;
     let mut backends = Backends::default();
     let strength = sampling::strength(&mut backends, &ensemble, 0)?;
     let load = Load::Target {
@@ -317,7 +320,8 @@ fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
             "The final crack of one {lx}×{ly}×{lz} sample (Φ = {:.0}%, k_BT = {}, F0 = {:.3}, \
              τ = {:.3e} steps, {} thermal breaks): per column, the crack's height (the \
              column's nodes left with the bottom bar), mean {:.2}, roughness (sd) {:.2} \
-             layers; and the heights' distribution.",
+             layers; the heights' distribution; and the two middle slices, x–z and y–z \
+             (intact springs grey, absent orange, broken blue, the final crack black).",
             100.0 * CRACK_POROSITY,
             KT[0],
             sample.force,
@@ -339,6 +343,8 @@ fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
                 y: Axis::linear("fraction of columns"),
                 series: vec![histogram],
             },
+            cracks::slice(&initial, eq.network(), false, ly / 2),
+            cracks::slice(&initial, eq.network(), true, lx / 2),
         ],
         columns: 2,
     })

@@ -1,0 +1,233 @@
+"""The Python package against the command line: the same numbers bit for bit, the
+same messages, the CSV's columns, plans and stores, and interruption."""
+
+import csv
+import io
+import json
+import math
+import os
+import subprocess
+import threading
+import time
+import _thread
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import thermofrac
+
+ROOT = Path(__file__).resolve().parents[2]
+BINARY = Path(os.environ.get("THERMOFRAC_BIN", ROOT / "target" / "release" / "thermofrac"))
+# Wall-clock fields differ from run to run; everything else must be identical.
+TIMINGS = {"factor_seconds", "solve_seconds", "wall_seconds"}
+
+
+def cli(*args, check=True):
+    if not BINARY.exists():
+        pytest.skip(f"the command line is not built ({BINARY}); run cargo build --release")
+    out = subprocess.run([str(BINARY), *args], capture_output=True, text=True)
+    if check:
+        assert out.returncode == 0, out.stderr
+    return out
+
+
+def cli_json(*args):
+    return json.loads(cli(*args, "--format", "json").stdout)
+
+
+def without_timings(samples):
+    return [{k: v for k, v in s.items() if k not in TIMINGS} for s in samples]
+
+
+@pytest.mark.parametrize(
+    "command, python, flags",
+    [
+        ("modulus", dict(size=12, porosity=0.2, samples=5, seed=3), ["--size", "12", "--porosity", "0.2", "--samples", "5", "--seed", "3"]),
+        (
+            "strength",
+            dict(size=16, porosity=0.1, samples=4, seed=7, thresholds="uniform:0.2"),
+            ["--size", "16", "--porosity", "0.1", "--samples", "4", "--seed", "7", "--thresholds", "uniform:0.2"],
+        ),
+        (
+            "lifetime",
+            dict(size=10, porosity=0.1, samples=4, seed=2, force=0.2, kt=0.02, with_strength=True),
+            ["--size", "10", "--porosity", "0.1", "--samples", "4", "--seed", "2", "--force", "0.2", "--kt", "0.02", "--with-strength"],
+        ),
+        (
+            "strength",
+            dict(geometry="cubic", size=5, porosity=0.1, samples=3, stiffness="log-uniform:1"),
+            ["--geometry", "cubic", "--size", "5", "--porosity", "0.1", "--samples", "3", "--stiffness", "log-uniform:1"],
+        ),
+        ("lifetime", dict(geometry="bundle", size=200, samples=3, force=0.5, kt=0.05), ["--geometry", "bundle", "--size", "200", "--samples", "3", "--force", "0.5", "--kt", "0.05"]),
+    ],
+)
+def test_results_equal_the_command_lines_bit_for_bit(command, python, flags):
+    result = getattr(thermofrac, command)(threads=2, **python)
+    document = cli_json(command, *flags, "--threads", "2")
+    assert without_timings(result.samples) == without_timings(document["samples"])
+    assert result.parameters == document["parameters"]
+    for quantity in ("modulus", "critical_force", "lifetime"):
+        if quantity in result.columns:
+            expected = [math.nan if s[quantity] is None else s[quantity] for s in document["samples"]]
+            assert np.array_equal(getattr(result, quantity), np.array(expected), equal_nan=True)
+
+
+def test_the_table_has_the_csv_columns_and_types():
+    result = thermofrac.lifetime(size=8, porosity=0.1, samples=3, force=0.2, kt=0.02)
+    header = next(csv.reader(io.StringIO(cli("lifetime", "--size", "8", "--porosity", "0.1", "--samples", "3", "--force", "0.2", "--kt", "0.02", "--format", "csv").stdout)))
+    frame = result.to_pandas()
+    assert list(frame.columns) == header == result.columns
+    assert len(frame) == 3
+    assert frame["seed"].dtype == np.uint64 and frame["censored"].dtype == bool
+    assert frame["lifetime"].dtype == np.float64 and frame["thermal_breaks"].dtype == np.int64
+    assert result.summary["lifetime"]["n"] == 3
+    with pytest.raises(AttributeError):
+        result.no_such_quantity
+
+
+def test_the_results_do_not_depend_on_the_thread_count():
+    one = thermofrac.strength(size=16, porosity=0.15, samples=6, threads=1)
+    two = thermofrac.strength(size=16, porosity=0.15, samples=6, threads=2)
+    assert np.array_equal(one.critical_force, two.critical_force)
+    assert np.array_equal(one.seed, two.seed)
+
+
+def cli_message(*args):
+    out = cli(*args, check=False)
+    assert out.returncode == 2, out.stderr
+    return out.stderr.strip().removeprefix("error: ")
+
+
+def test_a_bad_value_raises_value_error_with_the_command_lines_message():
+    # Rules checked on the scenario: the same sentence, the flag named as Python's keyword.
+    with pytest.raises(ValueError) as e:
+        thermofrac.strength(size=2)
+    assert str(e.value) == cli_message("strength", "--size", "2").replace("--size", "size")
+    with pytest.raises(ValueError) as e:
+        thermofrac.strength(size=70, backend="dense-lu")
+    assert str(e.value) == cli_message("strength", "--size", "70", "--backend", "dense-lu").replace("for --backend", "for backend")
+    with pytest.raises(ValueError) as e:
+        thermofrac.lifetime(size=8, force=-1.0, kt=0.01)
+    assert "-1 is not allowed" in str(e.value) and str(e.value).startswith("invalid value for force:")
+    # Rules the command line applies while parsing: the same rule text.
+    with pytest.raises(ValueError) as e:
+        thermofrac.modulus(porosity=1.5)
+    assert str(e.value).split(": ", 1)[1] in cli_message("modulus", "--porosity", "1.5")
+    with pytest.raises(ValueError, match="is not a threshold law"):
+        thermofrac.strength(size=8, thresholds="gamma:2")
+    with pytest.raises(ValueError, match="geometry"):
+        thermofrac.strength(geometry="hexagonal")
+    with pytest.raises(ValueError, match="samples"):
+        thermofrac.strength(samples=0)
+    with pytest.raises(ValueError, match="porosity"):
+        thermofrac.strength(porosity="lots")
+
+
+def test_a_network_is_the_command_lines_sample():
+    net = thermofrac.Network(size=16, porosity=0.1, seed=3)
+    reference = thermofrac.strength(size=16, porosity=0.1, seed=3)
+    assert net.seed == int(reference.seed[0])
+    assert net.modulus() == reference.modulus[0]
+    assert net.critical_force()["critical_force"] == reference.critical_force[0]
+    assert not net.spanning
+    again = thermofrac.Network(sample_seed=net.seed, size=16, porosity=0.1)
+    thermal = thermofrac.lifetime(sample_seed=net.seed, size=16, porosity=0.1, force=0.15, kt=0.02)
+    run = again.lifetime(force=0.15, kt=0.02)
+    assert run["lifetime"] == thermal.lifetime[0]
+    assert run["thermal_breaks"] == thermal.thermal_breaks[0]
+    assert run["cascades"].shape[1] == 2
+
+
+def test_the_intact_network_carries_the_load_exactly():
+    net = thermofrac.Network(size=12)
+    forces = net.forces
+    bottom = net.springs[:, 0] == -1
+    # Each of the 12 columns carries a per-column force of 1 through every row.
+    assert abs(forces[bottom].sum() - 12.0) < 1e-9
+    assert np.allclose(forces[net.vertical], 1.0, atol=1e-12)
+    assert np.allclose(forces[~net.vertical], 0.0, atol=1e-12)
+    assert abs(net.modulus() - 1.0) < 1e-12
+    assert net.positions.shape == (144, 3) and net.displacement.shape == (144,)
+    assert net.segments("all").shape == (net.spring_count, 2, 2)
+
+
+def test_breaking_by_hand_and_quasi_static_steps():
+    net = thermofrac.Network(size=10, porosity=0.05, seed=1)
+    spring, load = net.next_break()
+    assert net.step() == (spring, load)
+    assert not net.intact[spring]
+    with pytest.raises(ValueError, match="already broken"):
+        net.break_springs([spring])
+    with pytest.raises(ValueError, match="not a spring"):
+        net.break_springs([10**6])
+    intact = int(net.intact.sum())
+    net.break_springs(np.flatnonzero(net.intact)[:3])
+    assert int(net.intact.sum()) == intact - 3
+
+
+def test_a_plan_runs_into_a_store_that_loads_as_the_export(tmp_path):
+    plan = thermofrac.Plan({"observable": "strength", "samples": 4, "seed": 1, "grid": {"size": [8, 10], "porosity": [0.0, 0.1]}}, name="tiny")
+    assert plan.spec["samples"] == 4
+    db = tmp_path / "tiny.sqlite"
+    seen = []
+    outcome = thermofrac.run(plan, db, threads=2, progress=lambda label, done, total: seen.append((done, total)))
+    assert outcome == {"planned": 16, "already": 0, "written": 16, "stored": 16}
+    assert seen and seen[-1][0] == seen[-1][1]
+    assert thermofrac.run(plan, db, progress=False)["written"] == 0
+    samples = thermofrac.load(db)
+    export = json.loads(cli("sweep", "export", str(db), "--format", "json").stdout)
+    assert list(samples.columns) == list(export["samples"][0].keys())
+    assert samples["critical_force"].tolist() == [s["critical_force"] for s in export["samples"]]
+    points = thermofrac.load(db, points=True)
+    assert len(points) == 4 and "critical_force_mean" in points.columns
+    path = tmp_path / "tiny.toml"
+    path.write_text(plan.text)
+    assert thermofrac.Plan.from_toml(path).spec == plan.spec
+
+
+def test_bad_plans_and_stores_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="observable"):
+        thermofrac.Plan({"observable": "speed", "grid": {"size": [8], "porosity": [0.1]}})
+    with pytest.raises(ValueError, match="no such sweep database"):
+        thermofrac.load(tmp_path / "missing.sqlite")
+    garbage = tmp_path / "garbage.sqlite"
+    garbage.write_bytes(b"this is not a database" * 100)
+    with pytest.raises((thermofrac.SolverError, ValueError)):
+        thermofrac.load(garbage)
+
+
+def interrupt_after(seconds):
+    timer = threading.Timer(seconds, _thread.interrupt_main)
+    timer.start()
+    return timer
+
+
+def test_ctrl_c_stops_a_long_batch_soon():
+    # 400 samples at L = 40 take about a minute on two cores; Ctrl-C after 0.5 s must
+    # end the call within the samples in flight.
+    started = time.monotonic()
+    timer = interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        thermofrac.lifetime(size=40, porosity=0.1, samples=400, force=0.2, kt=0.01, threads=2)
+    timer.join()
+    assert time.monotonic() - started < 15
+
+
+def test_an_interrupted_sweep_keeps_what_it_stored_and_resumes(tmp_path):
+    plan = thermofrac.Plan({"observable": "strength", "samples": 4000, "seed": 5, "grid": {"size": [32], "porosity": [0.1]}}, name="long")
+    db = tmp_path / "long.sqlite"
+    timer = interrupt_after(1.0)
+    with pytest.raises(KeyboardInterrupt):
+        thermofrac.run(plan, db, threads=2, progress=False)
+    timer.join()
+    kept = len(thermofrac.load(db))
+    assert 0 < kept < 4000
+    small = thermofrac.Plan({"observable": "strength", "samples": 4000, "seed": 5, "grid": {"size": [32], "porosity": [0.1]}}, name="long")
+    outcome = thermofrac.run(small, db, threads=2, progress=False)
+    assert outcome["already"] == kept and outcome["stored"] == 4000
+
+
+def test_backends_are_listed():
+    names = list(thermofrac.backends())
+    assert names[0] == "auto" and "cholesky" in names and "dense-lu" in names

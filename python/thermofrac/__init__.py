@@ -1,0 +1,530 @@
+"""thermofrac: thermally activated fracture of porous spring networks, from Python.
+
+The engine is the same as the ``thermofrac`` command line's (Rust, through a native
+module): the same parameters, checked by the same rules, the same seeds and the same
+numbers, bit for bit.
+
+- :func:`modulus`, :func:`strength`, :func:`lifetime` run a batch of samples, as the
+  commands of the same names do, and return a :class:`Result` (NumPy arrays per
+  quantity, ``to_pandas()``, the summary).
+- :class:`Network` is one sample's network: its displacement field and spring forces
+  as arrays, broken by hand, one quasi-static step at a time, or by a thermal run.
+- :class:`Plan`, :func:`run` and :func:`load` run sweeps into an SQLite store and read
+  them back as pandas tables.
+
+A bad value raises ``ValueError`` with the command line's message; a failed
+computation raises :class:`SolverError`. Long runs release the GIL, use every core
+unless ``threads=`` says otherwise, and stop at Ctrl-C (the samples in flight finish
+first; a sweep keeps what it stored).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import pandas as pd
+
+from . import _native
+from ._native import SolverError
+
+__version__: str = _native.__version__
+
+__all__ = [
+    "Network",
+    "Plan",
+    "Result",
+    "SolverError",
+    "backends",
+    "lifetime",
+    "load",
+    "modulus",
+    "run",
+    "strength",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+Progress = Union[bool, Callable[[str, int, int], None], None]
+
+
+def backends() -> Dict[str, str]:
+    """The linear-solver backends, ``{name: description}``, ``auto`` first."""
+    return dict(_native.backends())
+
+
+class _Bar:
+    """A progress bar: tqdm when it is installed, else one line on stderr."""
+
+    def __init__(self) -> None:
+        self._label: Optional[str] = None
+        self._bar: Any = None
+        self._done = 0
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            tqdm = None
+        self._tqdm = tqdm
+
+    def __call__(self, label: str, done: int, total: int) -> None:
+        if label != self._label:
+            self.close()
+            self._label, self._done = label, 0
+            if self._tqdm is not None:
+                self._bar = self._tqdm(total=total, desc=label, unit="sample")
+        if self._bar is not None:
+            self._bar.update(done - self._done)
+        elif total:
+            sys.stderr.write(f"\r{label}: {done}/{total}")
+            if done >= total:
+                sys.stderr.write("\n")
+        self._done = done
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
+
+def _progress(progress: Progress) -> Tuple[Optional[Callable[[str, int, int], None]], Optional[_Bar]]:
+    """The native callback for ``progress=``: ``True`` a bar, a callable itself."""
+    if progress is True:
+        bar = _Bar()
+        return bar, bar
+    if callable(progress):
+        return progress, None
+    return None, None
+
+
+def _column(name: str, values: Sequence[Any]) -> np.ndarray:
+    """One quantity of every sample as a NumPy array (``None`` is NaN)."""
+    present = [v for v in values if v is not None]
+    if present and all(isinstance(v, bool) for v in present) and len(present) == len(values):
+        return np.array(values, dtype=bool)
+    if present and all(isinstance(v, str) for v in present):
+        return np.array(values, dtype=object)
+    if name == "seed":
+        return np.array(values, dtype=np.uint64)
+    if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
+        return np.array(values, dtype=np.int64)
+    return np.array([math.nan if v is None else v for v in values], dtype=np.float64)
+
+
+class Result:
+    """A batch's results: the command line's JSON document, as arrays.
+
+    Every per-sample quantity is an attribute holding a NumPy array, one entry per
+    sample in sample order (``result.lifetime``, ``result.critical_force``, …; NaN
+    where a sample has no value, e.g. the lifetime of a censored sample).
+    ``to_pandas()`` is one row per sample with the CSV's columns; ``summary`` and
+    ``parameters`` are the document's.
+    """
+
+    def __init__(self, document: Dict[str, Any]) -> None:
+        self.command: str = document["command"]
+        self.parameters: Dict[str, Any] = document["parameters"]
+        self.summary: Dict[str, Any] = document["summary"]
+        self.samples: List[Dict[str, Any]] = document["samples"]
+        self.columns: List[str] = list(self.samples[0].keys()) if self.samples else []
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        columns = self.__dict__.get("columns", [])
+        if name in columns:
+            return _column(name, [s.get(name) for s in self.samples])
+        raise AttributeError(f"{type(self).__name__} has no quantity {name!r}; it has {columns}")
+
+    def __dir__(self) -> List[str]:
+        return sorted(set(super().__dir__()) | set(self.columns))
+
+    def __len__(self) -> int:
+        return len(self.samples)
+
+    def to_pandas(self) -> pd.DataFrame:
+        """One row per sample, the CSV's columns in the CSV's order."""
+        return pd.DataFrame({c: _column(c, [s.get(c) for s in self.samples]) for c in self.columns})
+
+    def __repr__(self) -> str:
+        p = self.parameters
+        parts = [f"{len(self)} samples of {p.get('lattice')}, porosity {p.get('porosity')}"]
+        for q, s in self.summary.items():
+            if isinstance(s, dict) and s.get("mean") is not None:
+                parts.append(f"{q} = {s['mean']:.6g} ± {(s.get('stderr') or 0.0):.2g}")
+        return f"<thermofrac.Result {self.command}: " + "; ".join(parts) + ">"
+
+
+def _simulate(command: str, options: Dict[str, Any], progress: Progress) -> Result:
+    callback, bar = _progress(progress)
+    try:
+        text = _native.simulate(command, options, callback)
+    finally:
+        if bar is not None:
+            bar.close()
+    return Result(json.loads(text))
+
+
+def modulus(
+    *,
+    size: int = 50,
+    width: Optional[int] = None,
+    height: Optional[int] = None,
+    depth: Optional[int] = None,
+    geometry: str = "square",
+    porosity: float = 0.0,
+    lateral: str = "periodic",
+    samples: int = 1,
+    seed: int = 0,
+    sample_seed: Optional[int] = None,
+    backend: str = "auto",
+    threads: Optional[int] = None,
+    ensemble: str = "redrawn",
+    pore_sites: str = "all",
+    thresholds: str = "homogeneous",
+    stiffness: str = "homogeneous",
+    progress: Progress = False,
+) -> Result:
+    """Young modulus ``E`` of each sample (``E0 = 1`` for the intact network).
+
+    The keywords are the command line's flags (``thermofrac modulus --help``):
+    ``geometry`` ``square``, ``bundle`` or ``cubic``; ``size`` the side ``L`` (or
+    ``width``/``height``, and ``depth`` for a cubic box); ``porosity`` Φ in [0, 1);
+    ``lateral`` ``periodic`` or ``free``; ``samples`` from master ``seed`` (or the one
+    ``sample_seed`` a run reported); ``backend`` one of :func:`backends`; ``threads``
+    (default: every core); ``ensemble`` ``redrawn`` or ``fixed``; ``pore_sites``
+    ``all`` or ``interior``; ``thresholds`` and ``stiffness`` laws as on the command
+    line (``uniform:0.2``, ``log-uniform:1``, …); ``progress`` ``True`` for a bar, or a
+    callable ``(label, done, total)``.
+    """
+    options = dict(locals())
+    progress = options.pop("progress")
+    return _simulate("modulus", options, progress)
+
+
+def strength(
+    *,
+    size: int = 50,
+    width: Optional[int] = None,
+    height: Optional[int] = None,
+    depth: Optional[int] = None,
+    geometry: str = "square",
+    porosity: float = 0.0,
+    lateral: str = "periodic",
+    samples: int = 1,
+    seed: int = 0,
+    sample_seed: Optional[int] = None,
+    backend: str = "auto",
+    threads: Optional[int] = None,
+    ensemble: str = "redrawn",
+    pore_sites: str = "all",
+    thresholds: str = "homogeneous",
+    stiffness: str = "homogeneous",
+    plastic_bound: bool = False,
+    progress: Progress = False,
+) -> Result:
+    """Critical force ``F_c`` of each sample (quasi-static breaking at ``k_BT = 0``),
+    with ``E`` and the run's bursts; ``plastic_bound`` adds the plastic-limit bound
+    ``F_plastic ≥ F_c``. The other keywords are :func:`modulus`'s."""
+    options = dict(locals())
+    progress = options.pop("progress")
+    return _simulate("strength", options, progress)
+
+
+def lifetime(
+    *,
+    force: float,
+    kt: float,
+    size: int = 50,
+    width: Optional[int] = None,
+    height: Optional[int] = None,
+    depth: Optional[int] = None,
+    geometry: str = "square",
+    porosity: float = 0.0,
+    lateral: str = "periodic",
+    samples: int = 1,
+    seed: int = 0,
+    sample_seed: Optional[int] = None,
+    backend: str = "auto",
+    threads: Optional[int] = None,
+    ensemble: str = "redrawn",
+    pore_sites: str = "all",
+    thresholds: str = "homogeneous",
+    stiffness: str = "homogeneous",
+    dynamics: str = "event",
+    criterion: str = "two-sided",
+    max_steps: Optional[int] = None,
+    with_strength: bool = False,
+    progress: Progress = False,
+) -> Result:
+    """Thermal lifetime of each sample at per-column force ``force`` (F0 > 0) and
+    temperature ``kt`` (k_BT ≥ 0). ``dynamics`` ``event`` (exact) or ``stepped``;
+    ``criterion`` ``two-sided`` or ``one-sided``; ``max_steps`` censors samples still
+    intact after that many steps; ``with_strength`` also measures each sample's own
+    ``F_c`` and ``E``. The other keywords are :func:`modulus`'s."""
+    options = dict(locals())
+    progress = options.pop("progress")
+    return _simulate("lifetime", options, progress)
+
+
+def _array(data: bytes, dtype: Any, width: int = 1) -> np.ndarray:
+    values = np.frombuffer(data, dtype=dtype).copy()
+    return values.reshape(-1, width) if width > 1 else values
+
+
+class Network:
+    """One sample's network, kept in equilibrium by a backend.
+
+    ``Network(size=32, porosity=0.1, seed=1)`` is sample ``sample`` (default 0) of the
+    run ``thermofrac strength --size 32 --porosity 0.1 --seed 1`` would make (or the
+    sample with ``sample_seed``); the keywords are :func:`modulus`'s. Fields are at a
+    per-column force of 1 — they are linear in the load, so ``F0 * net.forces`` is the
+    field at ``F0``.
+    """
+
+    def __init__(
+        self,
+        *,
+        size: int = 50,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        depth: Optional[int] = None,
+        geometry: str = "square",
+        porosity: float = 0.0,
+        lateral: str = "periodic",
+        seed: int = 0,
+        sample: int = 0,
+        sample_seed: Optional[int] = None,
+        backend: str = "auto",
+        ensemble: str = "redrawn",
+        pore_sites: str = "all",
+        thresholds: str = "homogeneous",
+        stiffness: str = "homogeneous",
+    ) -> None:
+        options = dict(locals())
+        options.pop("self")
+        self._net = _native.Network(options)
+        ends, vertical = self._net.springs()
+        #: Per spring, its two ends: node ids, ``-1`` the bottom bar, ``-2`` the top bar.
+        self.springs: np.ndarray = _array(ends, np.int64, 2)
+        #: Per spring, whether it is along the load.
+        self.vertical: np.ndarray = _array(vertical, np.uint8).astype(bool)
+        #: Node coordinates ``(x, y, z)``: 2D ``(column, row, 0)``; cubic ``(i, j, k)``,
+        #: ``k`` along the load.
+        self.positions: np.ndarray = _array(self._net.positions(), np.float64, 3)
+
+    @property
+    def seed(self) -> int:
+        """The sample seed (``sample_seed=`` rebuilds this network)."""
+        return self._net.seed
+
+    @property
+    def shape(self) -> Tuple[int, int, int]:
+        """``(width, height, depth)`` of the lattice (depth 1 in 2D)."""
+        return self._net.shape
+
+    @property
+    def node_count(self) -> int:
+        """Free nodes."""
+        return self._net.node_count
+
+    @property
+    def spring_count(self) -> int:
+        """Springs of the lattice, intact or not."""
+        return self._net.spring_count
+
+    @property
+    def spanning(self) -> bool:
+        """Whether an intact path still joins the bars."""
+        return self._net.spanning
+
+    @property
+    def intact(self) -> np.ndarray:
+        """Per spring: intact (porosity and breaks remove springs)."""
+        return _array(self._net.intact(), np.uint8).astype(bool)
+
+    @property
+    def thresholds(self) -> np.ndarray:
+        """Per spring: its breaking threshold ``f_c``."""
+        return _array(self._net.thresholds(), np.float64)
+
+    @property
+    def stiffnesses(self) -> np.ndarray:
+        """Per spring: its stiffness ``k``."""
+        return _array(self._net.stiffnesses(), np.float64)
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """Displacement of each free node at unit per-column force (the top bar's is
+        :attr:`top_displacement`)."""
+        return _array(self._net.displacement(), np.float64)[:-1]
+
+    @property
+    def top_displacement(self) -> float:
+        """The top bar's displacement at unit per-column force."""
+        return float(_array(self._net.displacement(), np.float64)[-1])
+
+    @property
+    def forces(self) -> np.ndarray:
+        """Spring forces at unit per-column force (0 where a spring carries nothing)."""
+        return _array(self._net.forces(), np.float64)
+
+    def modulus(self) -> float:
+        """Young modulus ``E`` of the network as it is now."""
+        return self._net.modulus()
+
+    def break_springs(self, springs: Sequence[int]) -> None:
+        """Breaks these springs (each intact, none twice) and re-solves."""
+        self._net.break_springs([int(s) for s in springs])
+
+    def next_break(self) -> Optional[Tuple[int, float]]:
+        """``(spring, load)``: the spring that breaks first as the per-column force
+        rises, and that force; ``None`` once nothing carries force."""
+        return self._net.next_break()
+
+    def step(self) -> Optional[Tuple[int, float]]:
+        """One quasi-static step: breaks :meth:`next_break`'s spring and returns it."""
+        return self._net.step()
+
+    def critical_force(self) -> Dict[str, Any]:
+        """The quasi-static run to rupture (``strength``'s; the network is left
+        broken): ``critical_force``, ``modulus``, ``breaks_to_rupture``, ``bursts``, …"""
+        return json.loads(self._net.critical_force())
+
+    def lifetime(
+        self,
+        *,
+        force: float,
+        kt: float,
+        dynamics: str = "event",
+        criterion: str = "two-sided",
+        max_steps: Optional[int] = None,
+    ) -> Dict[str, Any]:
+        """A thermal run from the network as it is now, with the sample's own noise
+        (the network is left broken): ``lifetime`` (NaN when censored),
+        ``log_lifetime``, ``thermal_breaks``, ``overload_breaks`` and ``cascades``, an
+        array of ``(time, size)`` rows."""
+        options = {"force": force, "kt": kt, "dynamics": dynamics, "criterion": criterion, "max_steps": max_steps}
+        out = json.loads(self._net.run_lifetime(options))
+        out["cascades"] = np.array(out["cascades"], dtype=np.float64).reshape(-1, 2)
+        for key in ("lifetime", "log_lifetime", "censored_after"):
+            out[key] = math.nan if out[key] is None else out[key]
+        return out
+
+    def segments(self, which: str = "intact") -> np.ndarray:
+        """Line segments ``(n, 2, 2)`` of a 2D network's springs for matplotlib's
+        ``LineCollection``: ``which`` ``intact``, ``broken`` (not intact) or ``all``;
+        bars drawn at rows ``-1`` and ``height``, wrap springs as stubs."""
+        if self.shape[2] != 1 or self.node_count == 0:
+            raise ValueError("segments draws 2D square networks")
+        height = self.shape[1]
+        keep = {"intact": self.intact, "broken": ~self.intact, "all": np.ones(self.spring_count, bool)}[which]
+        out = []
+        for s in np.flatnonzero(keep):
+            a, b = self.springs[s]
+            node = a if a >= 0 else b
+            x = self.positions[node, 0]
+            ends = []
+            for t in (a, b):
+                if t >= 0:
+                    ends.append(self.positions[t, :2])
+                else:
+                    ends.append(np.array([x, -1.0 if t == -1 else float(height)]))
+            if abs(ends[1][0] - ends[0][0]) > 1:
+                ends[1] = np.array([max(ends[0][0], ends[1][0]) + 1.0, ends[0][1]])
+            out.append(ends)
+        return np.array(out, dtype=np.float64).reshape(-1, 2, 2)
+
+    def __repr__(self) -> str:
+        return f"<thermofrac.Network {self._net.description}, seed {self.seed}, {int(self.intact.sum())} intact springs>"
+
+
+def _toml_key(key: str) -> str:
+    bare = key and all(c.isalnum() or c in "_-" for c in key)
+    return key if bare else json.dumps(key)
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{_toml_key(k)} = {_toml_value(v)}" for k, v in value.items()) + "}"
+    raise ValueError(f"a plan holds numbers, strings, booleans, lists and tables, not {value!r}")
+
+
+def _toml(spec: Dict[str, Any]) -> str:
+    """A plan's dict as TOML: scalars first, then one ``[table]`` per dict value."""
+    lines = [f"{_toml_key(k)} = {_toml_value(v)}" for k, v in spec.items() if not isinstance(v, dict)]
+    for k, v in spec.items():
+        if isinstance(v, dict):
+            lines.append(f"\n[{_toml_key(k)}]")
+            lines.extend(f"{_toml_key(kk)} = {_toml_value(vv)}" for kk, vv in v.items())
+    return "\n".join(lines) + "\n"
+
+
+class Plan:
+    """A sweep plan, checked by the command line's rules (``docs`` of ``thermofrac
+    sweep``): ``Plan({"observable": "strength", "samples": 8, "grid": {"size": [16],
+    "porosity": [0.0, 0.1]}})`` or :meth:`from_toml`. ``spec`` is the plan with its
+    defaults filled in."""
+
+    def __init__(self, spec: Dict[str, Any], *, name: str = "plan") -> None:
+        self.file: str = f"{name}.toml"
+        self.text: str = _toml(spec)
+        self.spec: Dict[str, Any] = json.loads(_native.check_plan(self.file, self.text))
+
+    @classmethod
+    def from_toml(cls, path: PathLike) -> "Plan":
+        """Reads and checks a plan file."""
+        plan = cls.__new__(cls)
+        plan.file = os.fspath(path)
+        with open(plan.file, encoding="utf-8") as f:
+            plan.text = f.read()
+        plan.spec = json.loads(_native.check_plan(plan.file, plan.text))
+        return plan
+
+    def __repr__(self) -> str:
+        return f"<thermofrac.Plan {self.spec.get('name')!r}: {self.spec.get('observable')}>"
+
+
+def run(
+    plan: Plan,
+    db: PathLike,
+    *,
+    threads: Optional[int] = None,
+    shard: Optional[str] = None,
+    replan: bool = False,
+    progress: Progress = True,
+) -> Dict[str, int]:
+    """Runs what of ``plan`` the store ``db`` does not hold yet (``thermofrac sweep
+    run``): resumable, identical whatever the threads or shards (``shard="2/4"``).
+    Returns ``{planned, already, written, stored}``. Ctrl-C stops it; what it stored is
+    kept and a rerun resumes."""
+    callback, bar = _progress(progress)
+    try:
+        text = _native.run_plan(plan.file, plan.text, os.fspath(db), threads, shard, replan, callback)
+    finally:
+        if bar is not None:
+            bar.close()
+    return json.loads(text)
+
+
+def load(db: PathLike, *, points: bool = False) -> pd.DataFrame:
+    """A sweep store as a pandas table: one row per sample (the export's columns), or
+    with ``points=True`` one row per point (mean, std, stderr, n per quantity)."""
+    document = json.loads(_native.load_store(os.fspath(db)))
+    rows = document["points" if points else "samples"]
+    columns = list(rows[0].keys()) if rows else []
+    return pd.DataFrame({c: _column(c, [r.get(c) for r in rows]) for c in columns})
