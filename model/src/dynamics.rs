@@ -59,6 +59,21 @@ pub enum Fate {
     Stable,
 }
 
+impl Fate {
+    /// `(τ, ln τ, censored after)`: the lifetime and its log when the sample ruptured,
+    /// else the steps it was censored after (`inf` for a stable sample).
+    pub fn outcome(&self) -> (Option<f64>, Option<f64>, Option<f64>) {
+        match *self {
+            Fate::Ruptured {
+                lifetime,
+                log_lifetime,
+            } => (Some(lifetime), Some(log_lifetime), None),
+            Fate::Censored { after_steps } => (None, None, Some(after_steps)),
+            Fate::Stable => (None, None, Some(f64::INFINITY)),
+        }
+    }
+}
+
 /// One cascade of a thermal run (the paper's precursors; the experiment's acoustic
 /// emission): the springs broken by the noise in one step, and every spring that
 /// breaks already overloaded after them until the noise breaks another.

@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Duration;
 use thermofrac_model::parameters::POROSITY;
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Fate, Field, Geometry, LateralBoundary,
+    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Field, Geometry, LateralBoundary,
     PoreSites, PorosityEnsemble, Scenario, ScenarioSpec, StiffnessLaw, Terminal, ThermalParameters,
     ThresholdLaw, critical_force, most_loaded_spring, run_lifetime, young_modulus,
 };
@@ -38,9 +38,10 @@ pyo3::create_exception!(
 );
 
 /// The Python keyword that sets an input (the command line's flag, as Python spells
-/// it).
-fn keyword(input: Input) -> &'static str {
+/// it); the width is `width` when the call gave one, else `size`.
+fn keyword(input: Input, width_given: bool) -> &'static str {
     match input {
+        Input::Field(Field::Width) if width_given => "width",
         Input::Field(Field::Width) => "size",
         Input::Field(Field::Height) => "height",
         Input::Field(Field::Depth) => "depth",
@@ -187,7 +188,15 @@ impl<'py> Options<'py> {
             self.whole("max_steps")?,
             self.named("criterion", BreakingCriterion::TwoSided)?,
         )
-        .map_err(|e| PyValueError::new_err(refusal(&e, scenario, keyword(Input::Field(e.field)))))
+        .map_err(|e| {
+            PyValueError::new_err(refusal(&e, scenario, self.keyword(Input::Field(e.field))))
+        })
+    }
+
+    /// The keyword that set `input` in this call.
+    fn keyword(&self, input: Input) -> &'static str {
+        let width_given = matches!(self.dict.get_item("width"), Ok(Some(v)) if !v.is_none());
+        keyword(input, width_given)
     }
 
     /// Worker threads: `None` for one per core, else 1 to 1024.
@@ -297,11 +306,11 @@ fn detached<T: Send>(
 /// A batch that failed: `ValueError` for a refused input (the command line's
 /// message, with Python's keyword), `KeyboardInterrupt` when interrupted, else
 /// [`SolverError`].
-fn batch_error(e: BatchError, scenario: &ScenarioSpec) -> PyErr {
+fn batch_error(e: BatchError, scenario: &ScenarioSpec, options: &Options<'_>) -> PyErr {
     if let BatchError::Interrupted(_) = e {
         return PyKeyboardInterrupt::new_err("interrupted");
     }
-    match e.refusal(scenario, |input| keyword(input).into()) {
+    match e.refusal(scenario, |input| options.keyword(input).into()) {
         Some(message) => PyValueError::new_err(message),
         None => SolverError::new_err(e.to_string()),
     }
@@ -351,7 +360,7 @@ fn simulate(
         threads: options.threads()?,
     };
     let results = detached(py, progress.as_ref(), |watched| batch.run(watched))?
-        .map_err(|e| batch_error(e, &batch.scenario))?;
+        .map_err(|e| batch_error(e, &batch.scenario, &options))?;
     let parameters = batch.parameters(&results, extra);
     let document = output::json_document(command, parameters, &results.records);
     Ok(document.to_string())
@@ -403,7 +412,7 @@ impl Network {
         let options = Options { dict: options };
         let spec = options.scenario()?;
         let refused = |e: thermofrac_model::ParameterError| {
-            PyValueError::new_err(refusal(&e, &spec, keyword(Input::Field(e.field))))
+            PyValueError::new_err(refusal(&e, &spec, options.keyword(Input::Field(e.field))))
         };
         spec.check_dimensions().map_err(refused)?;
         let scenario = Scenario::new(spec).map_err(refused)?;
@@ -611,14 +620,7 @@ impl Network {
         let run = py
             .detach(|| self.with(|eq| run_lifetime(eq, thermal.load, thermal.dynamics, &mut noise)))
             .map_err(solver_error)?;
-        let (lifetime, log_lifetime, censored_after) = match run.fate {
-            Fate::Ruptured {
-                lifetime,
-                log_lifetime,
-            } => (Some(lifetime), Some(log_lifetime), None),
-            Fate::Censored { after_steps } => (None, None, Some(after_steps)),
-            Fate::Stable => (None, None, Some(f64::INFINITY)),
-        };
+        let (lifetime, log_lifetime, censored_after) = run.fate.outcome();
         let cascades: Vec<Value> = run
             .cascades
             .iter()

@@ -105,6 +105,9 @@ def test_a_bad_value_raises_value_error_with_the_command_lines_message():
         thermofrac.strength(size=2)
     assert str(e.value) == cli_message("strength", "--size", "2").replace("--size", "size")
     with pytest.raises(ValueError) as e:
+        thermofrac.strength(width=2, height=5)
+    assert str(e.value) == cli_message("strength", "--width", "2", "--height", "5").replace("--width", "width")
+    with pytest.raises(ValueError) as e:
         thermofrac.strength(size=70, backend="dense-lu")
     assert str(e.value) == cli_message("strength", "--size", "70", "--backend", "dense-lu").replace("for --backend", "for backend")
     with pytest.raises(ValueError) as e:
@@ -164,6 +167,8 @@ def test_breaking_by_hand_and_quasi_static_steps():
     intact = int(net.intact.sum())
     net.break_springs(np.flatnonzero(net.intact)[:3])
     assert int(net.intact.sum()) == intact - 3
+    broken = net.segments("broken")
+    assert len(broken) == 4 and len(net.segments("absent")) == int((~net.present).sum())
 
 
 def test_a_plan_runs_into_a_store_that_loads_as_the_export(tmp_path):

@@ -312,6 +312,8 @@ class Network:
         #: Node coordinates ``(x, y, z)``: 2D ``(column, row, 0)``; cubic ``(i, j, k)``,
         #: ``k`` along the load.
         self.positions: np.ndarray = _array(self._net.positions(), np.float64, 3)
+        #: Per spring: present when the network was built (porosity took the others).
+        self.present: np.ndarray = self.intact
 
     @property
     def seed(self) -> int:
@@ -413,12 +415,22 @@ class Network:
 
     def segments(self, which: str = "intact") -> np.ndarray:
         """Line segments ``(n, 2, 2)`` of a 2D network's springs for matplotlib's
-        ``LineCollection``: ``which`` ``intact``, ``broken`` (not intact) or ``all``;
-        bars drawn at rows ``-1`` and ``height``, wrap springs as stubs."""
+        ``LineCollection``: ``which`` ``intact``, ``broken`` (broken since the network
+        was built), ``absent`` (the pores) or ``all``; bars drawn at rows ``-1`` and
+        ``height``, wrap springs as stubs."""
         if self.shape[2] != 1 or self.node_count == 0:
             raise ValueError("segments draws 2D square networks")
         height = self.shape[1]
-        keep = {"intact": self.intact, "broken": ~self.intact, "all": np.ones(self.spring_count, bool)}[which]
+        intact = self.intact
+        masks = {
+            "intact": intact,
+            "broken": self.present & ~intact,
+            "absent": ~self.present,
+            "all": np.ones(self.spring_count, bool),
+        }
+        if which not in masks:
+            raise ValueError(f"which is one of {list(masks)}, not {which!r}")
+        keep = masks[which]
         out = []
         for s in np.flatnonzero(keep):
             a, b = self.springs[s]

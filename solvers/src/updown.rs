@@ -118,11 +118,34 @@ pub fn rank_one(
         values[start] = delta * values[start] + if sigma > 0.0 { gamma * work[j] } else { 0.0 };
         beta = beta2;
         let rows = &factor.row_idx[start + 1..end];
-        for (&row, l) in rows.iter().zip(&mut values[start + 1..end]) {
-            let w1 = work[row as usize];
-            let w2 = w1 - alpha * *l;
-            work[row as usize] = w2;
-            *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
+        let column = &mut values[start + 1..end];
+        match (rows.first(), rows.last()) {
+            // A column whose rows are one run (the dense top of a 3D factor): slices
+            // the compiler vectorises, without the row indices.
+            (Some(&first), Some(&last)) if (last - first) as usize + 1 == rows.len() => {
+                let w = &mut work[first as usize..=last as usize];
+                if sigma > 0.0 {
+                    for (w, l) in w.iter_mut().zip(column) {
+                        let w1 = *w;
+                        *w = w1 - alpha * *l;
+                        *l = delta * *l + gamma * w1;
+                    }
+                } else {
+                    for (w, l) in w.iter_mut().zip(column) {
+                        let w2 = *w - alpha * *l;
+                        *w = w2;
+                        *l = delta * *l + gamma * w2;
+                    }
+                }
+            }
+            _ => {
+                for (&row, l) in rows.iter().zip(column) {
+                    let w1 = work[row as usize];
+                    let w2 = w1 - alpha * *l;
+                    work[row as usize] = w2;
+                    *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
+                }
+            }
         }
         j = factor.parent[j];
     }

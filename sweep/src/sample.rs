@@ -5,7 +5,7 @@ use crate::schema::{PLAIN, SUMMARY, TIMING};
 use std::time::Instant;
 use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
-    Dynamics, Ensemble, Equilibrium, Fate, LinearBackend, SampleError, SolverError, ThermalLoad,
+    Dynamics, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError, ThermalLoad,
     critical_force, run_lifetime, young_modulus,
 };
 use thiserror::Error;
@@ -189,14 +189,7 @@ pub fn run_sample(
                 eq = ensemble.equilibrium(seed, eq.into_backend())?;
             }
             let out = run_lifetime(&mut eq, load, dynamics, &mut ensemble.noise(seed))?;
-            let (lifetime, log_lifetime, censored_after) = match out.fate {
-                Fate::Ruptured {
-                    lifetime,
-                    log_lifetime,
-                } => (Some(lifetime), Some(log_lifetime), None),
-                Fate::Censored { after_steps } => (None, None, Some(after_steps)),
-                Fate::Stable => (None, None, Some(f64::INFINITY)),
-            };
+            let (lifetime, log_lifetime, censored_after) = out.fate.outcome();
             record.lifetime = Some(lifetime.and_then(finite));
             record.log_lifetime = Some(log_lifetime.and_then(finite));
             record.censored = Some(censored_after.is_some());

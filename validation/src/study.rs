@@ -7,6 +7,8 @@
 //! homogenised network's own law. Each stage is kept in `stages/` of the output
 //! directory as it finishes, so an interrupted study resumes where it stopped.
 
+pub mod cubic;
+
 use crate::ValidationError;
 use crate::checks::arrhenius::within_reach;
 use crate::checks::quenched::{FittedLaw, law_of};
@@ -22,8 +24,8 @@ use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_analysis::stats::{Summary, chi_square_p_value, coefficient_of_variation};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, Ensemble, LateralBoundary, Lattice, PoreSites, PorosityEnsemble,
-    Strength, reduced_load,
+    BreakingCriterion, Dynamics, Ensemble, Geometry, LateralBoundary, Lattice, PoreSites,
+    PorosityEnsemble, Strength, reduced_load,
 };
 
 /// The porosities of the lifetime law (the paper's Fig. 3).
@@ -39,6 +41,8 @@ const PAPER_CV: (f64, f64) = (0.56, 0.1);
 const KT: f64 = 0.01;
 /// Master seed of the study's patterns.
 const SEED: u64 = 9_001;
+/// Mixed into the master seed of the cubic lattice's patterns.
+const CUBIC_SALT: u64 = 0x3D;
 
 /// Sizes and sample counts of one study.
 #[derive(Debug, Clone, Serialize)]
@@ -62,6 +66,12 @@ pub struct StudyProfile {
     pub cv_runs: usize,
     /// Targets `x` (up to half the `x` of `F0 = 0` of each pattern).
     pub targets: Vec<f64>,
+    /// Sides of the cubic lattice in the 3D size study ([`cubic`]).
+    pub cubic_sizes: Vec<usize>,
+    /// Fixed 3D patterns per porosity and side.
+    pub cubic_patterns: usize,
+    /// Runs per 3D pattern and target.
+    pub cubic_runs: usize,
 }
 
 impl StudyProfile {
@@ -77,6 +87,9 @@ impl StudyProfile {
             reading_runs: 40,
             cv_runs: 300,
             targets: vec![0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+            cubic_sizes: vec![6, 8, 10, 12, 16],
+            cubic_patterns: 8,
+            cubic_runs: 16,
         }
     }
 
@@ -93,6 +106,9 @@ impl StudyProfile {
             reading_runs: 6,
             cv_runs: 12,
             targets: vec![0.5, 1.5, 2.5],
+            cubic_sizes: vec![4, 5],
+            cubic_patterns: 3,
+            cubic_runs: 6,
         }
     }
 }
@@ -147,7 +163,7 @@ pub const READINGS: [Reading; 5] = [
 
 /// How lifetimes at one `x` are averaged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-enum Average {
+pub(crate) enum Average {
     /// `ln⟨τ⟩`, `σ = stderr/⟨τ⟩`.
     MeanTau,
     /// `⟨ln τ⟩`, `σ` its standard error.
@@ -196,7 +212,7 @@ impl Average {
 
 /// The lifetimes of one pattern (or of a redrawn ensemble) at its targets.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct Lifetimes {
+pub(crate) struct Lifetimes {
     /// `F_c` and `E` that set the loads.
     critical_force: f64,
     modulus: f64,
@@ -206,7 +222,7 @@ struct Lifetimes {
 
 impl Lifetimes {
     /// The slope of `average` against `x`, its error, and the linearity p-value.
-    fn slope(&self, average: Average) -> Option<(f64, f64, f64)> {
+    pub(crate) fn slope(&self, average: Average) -> Option<(f64, f64, f64)> {
         let (mut design, mut y, mut s) = (Vec::new(), Vec::new(), Vec::new());
         for (x, taus) in &self.targets {
             if taus.len() < 2 {
@@ -238,15 +254,21 @@ fn usable(profile: &StudyProfile, critical_force: f64, modulus: f64) -> Vec<f64>
     within_reach(&profile.targets, critical_force, modulus, KT)
 }
 
+/// An ensemble of one reading on the square lattice `side × side`, or the cubic one
+/// `side³`.
 fn ensemble(
+    geometry: Geometry,
     side: usize,
     reading: &Reading,
     porosity: f64,
     seed: u64,
     pattern: PorosityEnsemble,
 ) -> Result<Arc<Ensemble>, ValidationError> {
-    let lattice = Lattice::square(side, side, reading.lateral)
-        .map_err(|e| ValidationError::Setup(e.to_string()))?;
+    let lattice = match geometry {
+        Geometry::Cubic => Lattice::cubic(side, side, side, reading.lateral),
+        _ => Lattice::square(side, side, reading.lateral),
+    }
+    .map_err(|e| ValidationError::Setup(e.to_string()))?;
     Ensemble::homogeneous(Arc::new(lattice), porosity, seed, pattern)
         .and_then(|e| e.with_pore_sites(reading.pore_sites))
         .map(Arc::new)
@@ -309,8 +331,9 @@ fn lifetimes(
 
 /// `patterns` fixed patterns per porosity of one reading at one size, with their
 /// lifetimes: `[porosity][pattern]`.
-fn quenched(
+pub(crate) fn quenched(
     runner: &Runner,
+    geometry: Geometry,
     side: usize,
     reading: &Reading,
     patterns: usize,
@@ -320,14 +343,26 @@ fn quenched(
     let mut ensembles = Vec::new();
     for &phi in &POROSITIES {
         for m in 0..patterns {
+            // The cubic lattice's patterns draw from their own master seed.
+            let master = match geometry {
+                Geometry::Cubic => SEED ^ CUBIC_SALT,
+                _ => SEED,
+            };
             let seed = sample_seed(
-                SEED,
+                master,
                 ((side as u64) << 40) + ((1000.0 * phi) as u64) * 1000 + m as u64,
             );
-            ensembles.push(ensemble(side, reading, phi, seed, PorosityEnsemble::Fixed)?);
+            ensembles.push(ensemble(
+                geometry,
+                side,
+                reading,
+                phi,
+                seed,
+                PorosityEnsemble::Fixed,
+            )?);
         }
     }
-    let label = format!("study L = {side}, {}: F_c", reading.name);
+    let label = format!("study {geometry} L = {side}, {}: F_c", reading.name);
     let strengths = runner.run(&label, &ensembles, |e, backends| {
         sampling::strength(backends, e, 0)
     })?;
@@ -335,7 +370,7 @@ fn quenched(
         .iter()
         .map(|s| usable(profile, s.critical_force, s.modulus))
         .collect();
-    let label = format!("study L = {side}, {}: lifetimes", reading.name);
+    let label = format!("study {geometry} L = {side}, {}: lifetimes", reading.name);
     let all = lifetimes(
         runner,
         &label,
@@ -366,6 +401,7 @@ fn redrawn(
         let load = Strength::reference(mean(|l| l.critical_force), mean(|l| l.modulus));
         let seed = sample_seed(SEED ^ 0x5EED, k as u64);
         ensembles.push(ensemble(
+            Geometry::Square,
             side,
             reading,
             phi,
@@ -415,7 +451,7 @@ pub struct LawRow {
     pub agrees: bool,
 }
 
-fn law_row(
+pub(crate) fn law_row(
     reading: &str,
     ensemble: &str,
     average: Average,
@@ -489,7 +525,11 @@ fn cv_rows(
                 SEED ^ 0xC5,
                 (2 * k + usize::from(pattern == PorosityEnsemble::Redrawn)) as u64,
             );
-            specs.push((phi, pattern, ensemble(side, reading, phi, seed, pattern)?));
+            specs.push((
+                phi,
+                pattern,
+                ensemble(Geometry::Square, side, reading, phi, seed, pattern)?,
+            ));
         }
     }
     let jobs: Vec<(usize, u64)> = (0..specs.len())
@@ -706,7 +746,7 @@ pub struct Study {
 }
 
 /// Loads a finished stage from `dir`, or computes and stores it.
-fn stage<T: Serialize + DeserializeOwned>(
+pub(crate) fn stage<T: Serialize + DeserializeOwned>(
     dir: &Path,
     key: &str,
     compute: impl FnOnce() -> Result<T, ValidationError>,
@@ -725,6 +765,18 @@ fn stage<T: Serialize + DeserializeOwned>(
     Ok(value)
 }
 
+/// The stage directory `out/stages/` (made if missing) and a runner on `threads`
+/// workers.
+pub(crate) fn stages_and_runner(
+    out: &Path,
+    threads: Option<usize>,
+) -> Result<(std::path::PathBuf, Runner), ValidationError> {
+    let stages = out.join("stages");
+    std::fs::create_dir_all(&stages)
+        .map_err(|e| ValidationError::Output(format!("{}: {e}", stages.display())))?;
+    Ok((stages, Runner::new(threads)?))
+}
+
 /// Runs the study on `threads` workers (`None`: all cores), keeping finished stages in
 /// `out/stages/` (a rerun with the same profile resumes from them).
 pub fn run(
@@ -732,16 +784,14 @@ pub fn run(
     threads: Option<usize>,
     out: &Path,
 ) -> Result<Study, ValidationError> {
-    let stages = out.join("stages");
-    std::fs::create_dir_all(&stages)
-        .map_err(|e| ValidationError::Output(format!("{}: {e}", stages.display())))?;
-    let runner = Runner::new(threads)?;
+    let (stages, runner) = stages_and_runner(out, threads)?;
     let default = &READINGS[0];
     let mut sizes = Vec::new();
     for &side in &profile.sizes {
         let q = stage(&stages, &format!("{}-size-{side}", profile.name), || {
             quenched(
                 &runner,
+                Geometry::Square,
                 side,
                 default,
                 profile.size_patterns,
@@ -777,6 +827,7 @@ pub fn run(
         let q = stage(&stages, &format!("{key}-quenched"), || {
             quenched(
                 &runner,
+                Geometry::Square,
                 profile.reading_side,
                 reading,
                 profile.reading_patterns,

@@ -7,9 +7,10 @@
 //!   (per-break cost, its ratio to the triangular-solve floor and to refactoring, whole
 //!   `F_c` runs, peak memory, the recommended backend per size), as Markdown and JSON
 //!   (default `target/bench-report/`).
-//! - `study [--small] [--out DIR] [--threads N] [--docs]`: the fidelity study (g(Φ)
-//!   against size, under each reading of the paper, Fig. 5's CV, homogenisation),
-//!   resumable from the stages it keeps (default `target/study/<profile>/`).
+//! - `study [--small] [--only square|cubic] [--out DIR] [--threads N] [--docs]`: the
+//!   fidelity study (g(Φ) against size, under each reading of the paper, Fig. 5's CV,
+//!   homogenisation) and the 3D law against size, resumable from the stages it keeps
+//!   (default `target/study/<profile>/`).
 //! - `ci`: the checks CI runs — `cargo fmt --check`, `cargo clippy -D warnings` on
 //!   every target, the test suite (`cargo test --workspace --release`) and
 //!   `validate --quick`.
@@ -69,11 +70,15 @@ enum Task {
         #[arg(long, default_value = "square")]
         geometry: String,
     },
-    /// The fidelity study: g(Φ) against size and under each reading of the paper.
+    /// The fidelity study: g(Φ) against size and under each reading of the paper, and
+    /// the 3D law against size.
     Study {
         /// The small profile (seconds; what the tests recompute).
         #[arg(long)]
         small: bool,
+        /// Only one part: `square` (the 2D study) or `cubic` (the 3D size study).
+        #[arg(long, value_parser = ["square", "cubic"])]
+        only: Option<String>,
         /// Output directory [default: target/study/<profile>].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -116,10 +121,11 @@ fn main() -> ExitCode {
         },
         Task::Study {
             small,
+            only,
             out,
             threads,
             docs,
-        } => study::study(small, out, threads, docs),
+        } => study::study(small, only.as_deref(), out, threads, docs),
         Task::ExampleData => example_data::example_data(),
         Task::Ci => ci::ci(),
     };

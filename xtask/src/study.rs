@@ -1,17 +1,78 @@
-//! `study`: the fidelity study, its report and figures; with `--docs`, the committed
-//! copies (`docs/fidelity.md` and its figures from the full profile,
-//! `docs/fidelity-small.json` from the small one, which a test recomputes).
+//! `study`: the fidelity study and the 3D size study, their reports and figures; with
+//! `--docs`, the committed copies (`docs/fidelity.md`, `docs/fidelity-cubic.md` and
+//! their figures from the full profile; `docs/fidelity-small.json` and
+//! `docs/fidelity-cubic-small.json` from the small one, which tests recompute).
 
 use std::path::{Path, PathBuf};
-use thermofrac_validation::study::{self, StudyProfile};
+use thermofrac_analysis::figure::Figure;
+use thermofrac_validation::study::{self, StudyProfile, cubic};
 
 fn write(path: &Path, text: &str) -> Result<(), String> {
     thermofrac_analysis::files::write_whole(path, text)
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Runs the study; true when it finished and was written.
-pub fn study(small: bool, out: Option<PathBuf>, threads: Option<usize>, docs: bool) -> bool {
+/// One finished part: its Markdown, JSON and figures, written as `stem.md`,
+/// `stem.json` and `fidelity/*` in `out` (and in `docs/` with `docs`).
+struct Part {
+    stem: &'static str,
+    markdown: String,
+    json: String,
+    figures: Vec<Figure>,
+}
+
+impl Part {
+    fn new(
+        stem: &'static str,
+        json: Result<String, serde_json::Error>,
+        markdown: String,
+        figures: Vec<Figure>,
+    ) -> Result<Self, String> {
+        Ok(Self {
+            stem,
+            markdown,
+            json: json.map_err(|e| e.to_string())? + "\n",
+            figures,
+        })
+    }
+
+    fn write(&self, out: &Path, docs: Option<(&Path, bool)>) -> Result<(), String> {
+        let figures = out.join("fidelity");
+        std::fs::create_dir_all(&figures).map_err(|e| format!("{}: {e}", figures.display()))?;
+        for f in &self.figures {
+            f.save(&figures)?;
+        }
+        write(&out.join(format!("{}.md", self.stem)), &self.markdown)?;
+        write(&out.join(format!("{}.json", self.stem)), &self.json)?;
+        if let Some((dir, small)) = docs {
+            std::fs::create_dir_all(dir.join("fidelity")).map_err(|e| e.to_string())?;
+            if small {
+                write(&dir.join(format!("{}-small.json", self.stem)), &self.json)?;
+            } else {
+                write(&dir.join(format!("{}.md", self.stem)), &self.markdown)?;
+                write(&dir.join(format!("{}.json", self.stem)), &self.json)?;
+                for f in &self.figures {
+                    f.save(&dir.join("fidelity"))?;
+                }
+            }
+        }
+        print!("{}", self.markdown);
+        println!(
+            "\nreport: {}",
+            out.join(format!("{}.md", self.stem)).display()
+        );
+        Ok(())
+    }
+}
+
+/// Runs the study (both parts, or `only` one); true when it finished and was written.
+pub fn study(
+    small: bool,
+    only: Option<&str>,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    docs: bool,
+) -> bool {
     let profile = if small {
         StudyProfile::small()
     } else {
@@ -23,42 +84,33 @@ pub fn study(small: bool, out: Option<PathBuf>, threads: Option<usize>, docs: bo
         profile.name,
         out.display()
     );
-    let result = study::run(&profile, threads, &out).map_err(|e| e.to_string());
-    let written = result.and_then(|s| {
-        let figures = out.join("fidelity");
-        std::fs::create_dir_all(&figures).map_err(|e| format!("{}: {e}", figures.display()))?;
-        for f in s.figures() {
-            f.save(&figures)?;
-        }
-        let markdown = s.markdown(&profile);
-        let json = serde_json::to_string_pretty(&s).map_err(|e| e.to_string())? + "\n";
-        write(&out.join("fidelity.md"), &markdown)?;
-        write(&out.join("fidelity.json"), &json)?;
-        if docs {
-            let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs");
-            std::fs::create_dir_all(dir.join("fidelity")).map_err(|e| e.to_string())?;
-            if small {
-                write(&dir.join("fidelity-small.json"), &json)?;
-            } else {
-                write(&dir.join("fidelity.md"), &markdown)?;
-                write(&dir.join("fidelity.json"), &json)?;
-                for f in s.figures() {
-                    f.save(&dir.join("fidelity"))?;
-                }
-            }
-            eprintln!("study: docs/ updated");
-        }
-        print!("{markdown}");
-        Ok(())
-    });
-    match written {
-        Ok(()) => {
-            println!("\nreport: {}", out.join("fidelity.md").display());
-            true
-        }
-        Err(e) => {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs");
+    let docs = docs.then_some((dir.as_path(), small));
+    let square = || -> Result<Part, String> {
+        let s = study::run(&profile, threads, &out).map_err(|e| e.to_string())?;
+        let json = serde_json::to_string_pretty(&s);
+        Part::new("fidelity", json, s.markdown(&profile), s.figures())
+    };
+    let cubic = || -> Result<Part, String> {
+        let s = cubic::run(&profile, threads, &out).map_err(|e| e.to_string())?;
+        let json = serde_json::to_string_pretty(&s);
+        Part::new("fidelity-cubic", json, s.markdown(&profile), s.figures())
+    };
+    let mut parts: Vec<&dyn Fn() -> Result<Part, String>> = Vec::new();
+    if only != Some("cubic") {
+        parts.push(&square);
+    }
+    if only != Some("square") {
+        parts.push(&cubic);
+    }
+    for part in parts {
+        if let Err(e) = part().and_then(|p| p.write(&out, docs)) {
             eprintln!("error: the study could not finish: {e}");
-            false
+            return false;
         }
     }
+    if docs.is_some() {
+        eprintln!("study: docs/ updated");
+    }
+    true
 }
