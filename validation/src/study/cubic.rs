@@ -128,13 +128,13 @@ impl CubicStudy {
             panels: vec![
                 Panel {
                     title: "⟨g₃⟩ against L".into(),
-                    x: Axis::log("lattice side L"),
+                    x: Axis::linear("lattice side L"),
                     y: Axis::linear("⟨g₃⟩"),
                     series: by_porosity,
                 },
                 Panel {
                     title: "γ₃ and χ₃ against L".into(),
-                    x: Axis::log("lattice side L"),
+                    x: Axis::linear("lattice side L"),
                     y: Axis::linear("γ₃, χ₃"),
                     series: vec![
                         parameter("χ₃", |l| l.chi, 0),
