@@ -6,6 +6,7 @@ import io
 import json
 import math
 import os
+import signal
 import subprocess
 import threading
 import time
@@ -202,30 +203,40 @@ def test_bad_plans_and_stores_are_refused(tmp_path):
         thermofrac.load(garbage)
 
 
-def interrupt_after(seconds):
-    timer = threading.Timer(seconds, _thread.interrupt_main)
-    timer.start()
-    return timer
+@pytest.fixture
+def ctrl_c():
+    """Ctrl-C after a delay: Python's own SIGINT handler (a run started in the
+    background inherits SIGINT ignored, and then `interrupt_main` does nothing)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timers = []
+
+    def after(seconds):
+        timer = threading.Timer(seconds, _thread.interrupt_main)
+        timer.start()
+        timers.append(timer)
+
+    yield after
+    for timer in timers:
+        timer.join()
+    signal.signal(signal.SIGINT, previous)
 
 
-def test_ctrl_c_stops_a_long_batch_soon():
+def test_ctrl_c_stops_a_long_batch_soon(ctrl_c):
     # 400 samples at L = 40 take about a minute on two cores; Ctrl-C after 0.5 s must
     # end the call within the samples in flight.
     started = time.monotonic()
-    timer = interrupt_after(0.5)
+    ctrl_c(0.5)
     with pytest.raises(KeyboardInterrupt):
         thermofrac.lifetime(size=40, porosity=0.1, samples=400, force=0.2, kt=0.01, threads=2)
-    timer.join()
     assert time.monotonic() - started < 15
 
 
-def test_an_interrupted_sweep_keeps_what_it_stored_and_resumes(tmp_path):
+def test_an_interrupted_sweep_keeps_what_it_stored_and_resumes(tmp_path, ctrl_c):
     plan = thermofrac.Plan({"observable": "strength", "samples": 4000, "seed": 5, "grid": {"size": [32], "porosity": [0.1]}}, name="long")
     db = tmp_path / "long.sqlite"
-    timer = interrupt_after(1.0)
+    ctrl_c(1.0)
     with pytest.raises(KeyboardInterrupt):
         thermofrac.run(plan, db, threads=2, progress=False)
-    timer.join()
     kept = len(thermofrac.load(db))
     assert 0 < kept < 4000
     small = thermofrac.Plan({"observable": "strength", "samples": 4000, "seed": 5, "grid": {"size": [32], "porosity": [0.1]}}, name="long")

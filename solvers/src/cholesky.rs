@@ -5,7 +5,9 @@
 
 use crate::BackendKind;
 use crate::search::Search;
-use crate::updown::{ROOT, SimplicialFactor, children, elimination_tree, rank_one};
+use crate::updown::{
+    RANK_BLOCK, ROOT, SimplicialFactor, children, elimination_tree, rank_many, rank_one,
+};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::perm::Perm;
@@ -132,6 +134,10 @@ struct UpdateState {
     reach: Vec<usize>,
     marked: Vec<bool>,
     dense: Vec<f64>,
+    /// Scratch of [`rank_many`]: a work vector per change of a block (made on the first
+    /// batch of changes) and the columns' marks (zero between calls).
+    works: Vec<Vec<f64>>,
+    marks: Vec<u8>,
 }
 
 fn faer_error(reason: impl std::fmt::Debug) -> SolverError {
@@ -665,6 +671,8 @@ impl UpdateState {
             reach: Vec::new(),
             marked: vec![false; n],
             dense: vec![0.0; n],
+            works: Vec::new(),
+            marks: vec![0; n],
         })
     }
 
@@ -744,13 +752,13 @@ impl UpdateState {
         }
     }
 
-    /// Records one change for the next correction and applies it to the factor;
-    /// false (and no solution to correct) when a downdate turns indefinite.
-    fn apply_change(&mut self, c: &Change, values: &mut [f64], alone: bool) -> bool {
+    /// Records one change, alone in its removal, for the next correction and applies it
+    /// to the factor; false (and no solution to correct) when a downdate turns indefinite.
+    fn apply_change(&mut self, c: &Change, values: &mut [f64]) -> bool {
         let w = &c.w[..c.len];
         // A change alone in its correction (r = −σ (wᵀx) w) gets its forward solve
         // from the update: L⁻¹ r = −σ (wᵀx) L_new⁻¹ w.
-        let fused = alone && self.correction.is_empty();
+        let fused = self.correction.is_empty();
         let scale = self.record(c.sigma, w);
         self.forward.clear();
         self.forward_ready = false;
@@ -793,7 +801,9 @@ impl UpdateState {
 
     /// Grounds the detached nodes (+e_d e_dᵀ) first, then removes every deactivated
     /// spring (−k_s w wᵀ, w = e_a − e_b): every intermediate matrix stays positive
-    /// definite, because each cluster keeps a grounded node.
+    /// definite, because each cluster keeps a grounded node. One change goes through
+    /// [`rank_one`] (which also gives its forward solve); several, in blocks of
+    /// [`RANK_BLOCK`] through [`rank_many`] — the same factor, one sweep per block.
     fn apply(
         &mut self,
         pattern: &SparsityPattern,
@@ -801,18 +811,12 @@ impl UpdateState {
         values: &mut [f64],
         removal: &Removal,
     ) -> bool {
-        let alone = removal.detached_nodes.len() + removal.deactivated_springs.len() == 1;
-        for &d in &removal.detached_nodes {
-            let ground = Change {
-                sigma: 1.0,
-                w: [(self.position[d], 1.0), (0, 0.0)],
-                len: 1,
-            };
-            if !self.apply_change(&ground, values, alone) {
-                return false;
-            }
-        }
-        for &s in &removal.deactivated_springs {
+        let grounds = removal.detached_nodes.iter().map(|&d| Change {
+            sigma: 1.0,
+            w: [(self.position[d], 1.0), (0, 0.0)],
+            len: 1,
+        });
+        let cuts = removal.deactivated_springs.iter().map(|&s| {
             let (a, b) = pattern.spring_dofs(s);
             let mut cut = Change {
                 sigma: -network.stiffness(s),
@@ -825,11 +829,44 @@ impl UpdateState {
                     cut.len += 1;
                 }
             }
-            if !self.apply_change(&cut, values, alone) {
+            cut
+        });
+        let changes: Vec<Change> = grounds.chain(cuts).collect();
+        let applied = match changes.as_slice() {
+            [one] => self.apply_change(one, values),
+            several => self.apply_block(several, values),
+        };
+        if applied {
+            self.since_refactor += changes.len();
+        }
+        applied
+    }
+
+    /// Records several changes for the next correction and applies them to the
+    /// factor, [`RANK_BLOCK`] per sweep; false (and no solution to correct) when a
+    /// downdate turns indefinite.
+    fn apply_block(&mut self, changes: &[Change], values: &mut [f64]) -> bool {
+        self.forward.clear();
+        self.forward_ready = false;
+        for c in changes {
+            self.record(c.sigma, &c.w[..c.len]);
+        }
+        if self.works.is_empty() {
+            self.works = vec![vec![0.0; self.marks.len()]; RANK_BLOCK];
+        }
+        let factor = SimplicialFactor {
+            col_ptr: &self.col_ptr,
+            row_idx: self.factor_pattern.row_idx(),
+            parent: &self.parent,
+        };
+        for block in changes.chunks(RANK_BLOCK) {
+            let block: Vec<(f64, &[(usize, f64)])> =
+                block.iter().map(|c| (c.sigma, &c.w[..c.len])).collect();
+            if !rank_many(&factor, values, &block, &mut self.works, &mut self.marks) {
+                self.last = None;
                 return false;
             }
         }
-        self.since_refactor += removal.detached_nodes.len() + removal.deactivated_springs.len();
         true
     }
 }

@@ -94,62 +94,141 @@ pub fn rank_one(
     let mut running = 0.0f64;
     let mut j = first;
     while j != ROOT {
-        let start = factor.col_ptr[j];
-        let end = factor.col_ptr[j + 1];
-        let alpha = work[j] / values[start];
-        let beta2_sq = beta * beta + sigma * alpha * alpha;
-        if beta2_sq <= 0.0 || !beta2_sq.is_finite() {
+        let Some((alpha, before)) = column_step(factor, values, j, sigma, &mut beta, work) else {
             return false;
-        }
-        let beta2 = beta2_sq.sqrt();
+        };
         if let Some(solved) = solved.as_deref_mut() {
-            solved.push((j, alpha / (beta * beta2)));
+            solved.push((j, alpha / (before * beta)));
         }
         if let Some(y) = forward.as_deref_mut() {
-            let yj = (y[j] - sigma * alpha * running) * (beta / beta2);
+            let yj = (y[j] - sigma * alpha * running) * (before / beta);
             y[j] = yj;
-            running += alpha / (beta * beta2) * yj;
-        }
-        let (delta, gamma) = if sigma > 0.0 {
-            (beta / beta2, sigma * alpha / (beta2 * beta))
-        } else {
-            (beta2 / beta, sigma * alpha / (beta2 * beta))
-        };
-        values[start] = delta * values[start] + if sigma > 0.0 { gamma * work[j] } else { 0.0 };
-        beta = beta2;
-        let rows = &factor.row_idx[start + 1..end];
-        let column = &mut values[start + 1..end];
-        match (rows.first(), rows.last()) {
-            // A column whose rows are one run (the dense top of a 3D factor): slices
-            // the compiler vectorises, without the row indices.
-            (Some(&first), Some(&last)) if (last - first) as usize + 1 == rows.len() => {
-                let w = &mut work[first as usize..=last as usize];
-                if sigma > 0.0 {
-                    for (w, l) in w.iter_mut().zip(column) {
-                        let w1 = *w;
-                        *w = w1 - alpha * *l;
-                        *l = delta * *l + gamma * w1;
-                    }
-                } else {
-                    for (w, l) in w.iter_mut().zip(column) {
-                        let w2 = *w - alpha * *l;
-                        *w = w2;
-                        *l = delta * *l + gamma * w2;
-                    }
-                }
-            }
-            _ => {
-                for (&row, l) in rows.iter().zip(column) {
-                    let w1 = work[row as usize];
-                    let w2 = w1 - alpha * *l;
-                    work[row as usize] = w2;
-                    *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
-                }
-            }
+            running += alpha / (before * beta) * yj;
         }
         j = factor.parent[j];
     }
     true
+}
+
+/// Most changes [`rank_many`] applies in one sweep.
+pub const RANK_BLOCK: usize = 8;
+
+/// Applies the changes `σ_i w_i w_iᵀ` in order, as [`rank_one`] one after the other
+/// would (without its `solved` and `forward` outputs), but in one sweep over the union
+/// of their elimination-tree paths: each column, loaded once, takes every change whose
+/// path holds it, in order. A change's step at column `j` reads only column `j` (as
+/// the earlier changes left it) and its own work vector (as its own steps at earlier
+/// columns left it), so the arithmetic and its order are those of the sequence — the
+/// factor is bit for bit the same — while a batch of removals (an overload cascade)
+/// streams the dense top of the factor once instead of once per change. At most
+/// [`RANK_BLOCK`] changes, one `works` vector each; `marks` is a zero scratch vector of
+/// the factor's dimension (left zero). False, leaving `values` unusable, when a
+/// downdate would make the matrix indefinite.
+pub fn rank_many(
+    factor: &SimplicialFactor<'_>,
+    values: &mut [f64],
+    changes: &[(f64, &[(usize, f64)])],
+    works: &mut [Vec<f64>],
+    marks: &mut [u8],
+) -> bool {
+    assert!(changes.len() <= RANK_BLOCK.min(works.len()));
+    let mut columns = Vec::new();
+    for (i, ((_, w), work)) in changes.iter().zip(works.iter_mut()).enumerate() {
+        let Some(first) = w.iter().map(|&(r, _)| r).min() else {
+            continue;
+        };
+        let mut j = first;
+        while j != ROOT {
+            work[j] = 0.0;
+            if marks[j] == 0 {
+                columns.push(j);
+            }
+            marks[j] |= 1 << i;
+            j = factor.parent[j];
+        }
+        for &(r, v) in *w {
+            work[r] += v;
+        }
+    }
+    // A parent's index exceeds its children's: ascending is a topological order.
+    columns.sort_unstable();
+    let mut betas = [1.0f64; RANK_BLOCK];
+    let mut ok = true;
+    for &j in &columns {
+        let mask = std::mem::take(&mut marks[j]);
+        if !ok {
+            continue;
+        }
+        for (i, (&(sigma, _), work)) in changes.iter().zip(works.iter_mut()).enumerate() {
+            if mask & (1 << i) != 0
+                && column_step(factor, values, j, sigma, &mut betas[i], work).is_none()
+            {
+                ok = false;
+                break;
+            }
+        }
+    }
+    ok
+}
+
+/// One change's step at column `j` of the sweep: updates column `j` of `values` and
+/// the change's `work` below it, and `beta` (`β_{j−1}` → `β_j`). Returns `(α, β_{j−1})`,
+/// or `None` when the downdate turns indefinite there.
+fn column_step(
+    factor: &SimplicialFactor<'_>,
+    values: &mut [f64],
+    j: usize,
+    sigma: f64,
+    beta: &mut f64,
+    work: &mut [f64],
+) -> Option<(f64, f64)> {
+    let start = factor.col_ptr[j];
+    let end = factor.col_ptr[j + 1];
+    let alpha = work[j] / values[start];
+    let before = *beta;
+    let beta2_sq = before * before + sigma * alpha * alpha;
+    if beta2_sq <= 0.0 || !beta2_sq.is_finite() {
+        return None;
+    }
+    let beta2 = beta2_sq.sqrt();
+    let (delta, gamma) = if sigma > 0.0 {
+        (before / beta2, sigma * alpha / (beta2 * before))
+    } else {
+        (beta2 / before, sigma * alpha / (beta2 * before))
+    };
+    values[start] = delta * values[start] + if sigma > 0.0 { gamma * work[j] } else { 0.0 };
+    *beta = beta2;
+    let rows = &factor.row_idx[start + 1..end];
+    let column = &mut values[start + 1..end];
+    match (rows.first(), rows.last()) {
+        // A column whose rows are one run (the dense top of a 3D factor): slices the
+        // compiler vectorises, without the row indices.
+        (Some(&first), Some(&last)) if (last - first) as usize + 1 == rows.len() => {
+            let w = &mut work[first as usize..=last as usize];
+            if sigma > 0.0 {
+                for (w, l) in w.iter_mut().zip(column) {
+                    let w1 = *w;
+                    *w = w1 - alpha * *l;
+                    *l = delta * *l + gamma * w1;
+                }
+            } else {
+                for (w, l) in w.iter_mut().zip(column) {
+                    let w2 = *w - alpha * *l;
+                    *w = w2;
+                    *l = delta * *l + gamma * w2;
+                }
+            }
+        }
+        _ => {
+            for (&row, l) in rows.iter().zip(column) {
+                let w1 = work[row as usize];
+                let w2 = w1 - alpha * *l;
+                work[row as usize] = w2;
+                *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
+            }
+        }
+    }
+    Some((alpha, before))
 }
 
 #[cfg(test)]
@@ -168,6 +247,79 @@ mod tests {
             }
         }
         l
+    }
+
+    #[test]
+    fn one_sweep_of_several_changes_is_the_sequence_bit_for_bit() {
+        // Nodes 0–3 hang on 4, and 4 on 5: the elimination tree branches, so the
+        // changes' paths share only their top (4 → 5).
+        let n = 6;
+        let mut a = vec![vec![0.0; n]; n];
+        for (i, j) in [(0, 4), (1, 4), (2, 4), (3, 4), (4, 5)] {
+            a[i][j] = -1.0;
+            a[j][i] = -1.0;
+        }
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] = 4.0 + i as f64 * 0.25;
+        }
+        let col_ptr = [0, 2, 4, 6, 8, 10, 11];
+        let row_idx: [u32; 11] = [0, 4, 1, 4, 2, 4, 3, 4, 4, 5, 5];
+        let parent = [4, 4, 4, 4, 5, ROOT];
+        let factor = SimplicialFactor {
+            col_ptr: &col_ptr,
+            row_idx: &row_idx,
+            parent: &parent,
+        };
+        let l = dense_cholesky(&a);
+        let start: Vec<f64> = (0..n)
+            .flat_map(|j| (col_ptr[j]..col_ptr[j + 1]).map(move |p| (row_idx[p] as usize, j)))
+            .map(|(i, j)| l[i][j])
+            .collect();
+        // Springs out (σ < 0), groundings in (σ > 0), in an order whose paths overlap.
+        let w: [&[(usize, f64)]; 7] = [
+            &[(0, 1.0), (4, -1.0)],
+            &[(3, 1.0)],
+            &[(2, 1.0), (4, -1.0)],
+            &[(4, 1.0), (5, -1.0)],
+            &[(1, 1.0)],
+            &[(1, 1.0), (4, -1.0)],
+            &[(5, 1.0)],
+        ];
+        let sigma = [-0.5, 1.0, -0.25, -0.5, 2.0, -0.75, 0.5];
+        let mut sequential = start.clone();
+        let mut work = vec![0.0; n];
+        for (s, w) in sigma.iter().zip(w) {
+            assert!(rank_one(
+                &factor,
+                &mut sequential,
+                *s,
+                w,
+                &mut work,
+                None,
+                None
+            ));
+        }
+        let changes: Vec<(f64, &[(usize, f64)])> = sigma.iter().copied().zip(w).collect();
+        let mut swept = start.clone();
+        let mut works = vec![vec![0.0; n]; RANK_BLOCK];
+        let mut marks = vec![0u8; n];
+        assert!(rank_many(
+            &factor, &mut swept, &changes, &mut works, &mut marks
+        ));
+        assert_eq!(swept, sequential);
+        assert!(marks.iter().all(|&m| m == 0), "the marks are left zero");
+        assert_ne!(swept, start);
+        // A downdate past positive definiteness is refused, as one at a time.
+        let mut broken = start.clone();
+        let too_much: [(f64, &[(usize, f64)]); 2] = [(-0.5, w[0]), (-100.0, w[3])];
+        assert!(!rank_many(
+            &factor,
+            &mut broken,
+            &too_much,
+            &mut works,
+            &mut marks
+        ));
+        assert!(marks.iter().all(|&m| m == 0));
     }
 
     #[test]
