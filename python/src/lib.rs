@@ -150,6 +150,11 @@ impl<'py> Options<'py> {
                 };
                 (w, h, depth)
             }
+            (None, None) if self.side("depth")?.is_some() => {
+                return Err(PyValueError::new_err(
+                    "depth goes with width and height (as --depth with --width and --height)",
+                ));
+            }
             (None, None) => (size, size, geometry.depth_of(size)),
             _ => {
                 return Err(PyValueError::new_err(

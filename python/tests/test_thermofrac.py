@@ -126,6 +126,8 @@ def test_a_bad_value_raises_value_error_with_the_command_lines_message():
         thermofrac.strength(samples=0)
     with pytest.raises(ValueError, match="porosity"):
         thermofrac.strength(porosity="lots")
+    with pytest.raises(ValueError, match="depth goes with width and height"):
+        thermofrac.strength(geometry="cubic", size=6, depth=4)
 
 
 def test_a_network_is_the_command_lines_sample():
