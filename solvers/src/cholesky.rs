@@ -42,6 +42,20 @@ pub const FULL_SOLVE_EVERY: usize = 64;
 /// factorisation at L = 64 (4097 unknowns), 2.2× faster at 128, 4× at 256, 5.5× at 512.
 pub const SUPERNODAL_FACTOR_FROM: usize = 8192;
 
+/// What a numeric factorisation costs, in rank-1 work (one factor entry that one change
+/// streams, about 2 ns on one core at 32³): per unit of `Σ_j c_j²` (`c_j` the entries
+/// of column `j`, the operation count of the factorisation) through faer's supernodal
+/// blocks, per unit through its simplicial factorisation, and per factor entry for
+/// copying the blocks into the simplicial layout. Measured on one core: a supernodal
+/// factorisation at 32³ (`Σ c_j²` = 1.7·10¹⁰) takes 1.4 s, 0.08 ns per unit, and
+/// 2D at 256² 0.2 ns; simplicial ones 0.6–1.5 ns per unit (3D, L = 16–20) — each set
+/// here at twice its measured share, so that a removal refactors only when its rank-1
+/// changes clearly cost more (an overload cascade: at 32³ the steps of 1224 and 289
+/// breaks, 20 s of 37 s, become two factorisations of 1.4 s).
+const SUPERNODAL_COST_PER_SQUARE: f64 = 0.1;
+const SIMPLICIAL_COST_PER_SQUARE: f64 = 1.0;
+const COPY_COST_PER_ENTRY: f64 = 3.0;
+
 /// From this many unknowns the updating backend finds quasi-static breaks with its own
 /// search (the `search` module) instead of a full solve and a scan. Measured on one
 /// core (whole `F_c` runs, Φ = 0.1): 1.4× slower at L = 16 (257 unknowns), equal at
@@ -105,6 +119,9 @@ impl LoadedFactor {
 
 /// What rank-1 updating needs besides the factor.
 struct UpdateState {
+    /// A numeric factorisation's cost in the unit of [`Self::refactoring_is_cheaper`]:
+    /// one factor entry one rank-1 change streams.
+    refactor_cost: f64,
     parent: Vec<usize>,
     col_ptr: Vec<usize>,
     /// The factor's pattern with 32-bit indices (the passes over the factor are memory
@@ -211,7 +228,7 @@ impl SparseCholesky {
             BackendKind::CholeskyRefactor.name()
         };
         let updates = if updating {
-            Some(UpdateState::new(&symbolic, n)?)
+            Some(UpdateState::new(&symbolic, n, n >= SUPERNODAL_FACTOR_FROM)?)
         } else {
             None
         };
@@ -480,7 +497,10 @@ impl LinearBackend for SparseCholesky {
             return self.factorise(network);
         };
         let modifications = removal.detached_nodes.len() + removal.deactivated_springs.len();
-        if !self.factor_ready || state.since_refactor + modifications > REFRESH_AFTER_UPDATES {
+        if !self.factor_ready
+            || state.since_refactor + modifications > REFRESH_AFTER_UPDATES
+            || (modifications > 1 && state.refactoring_is_cheaper(&self.pattern, removal))
+        {
             return self.factorise(network);
         }
         let searching = self.search.as_ref().is_some_and(Search::is_active);
@@ -635,7 +655,11 @@ impl UpdateState {
         }
     }
 
-    fn new(symbolic: &SymbolicCholesky<usize>, n: usize) -> Result<Self, SolverError> {
+    fn new(
+        symbolic: &SymbolicCholesky<usize>,
+        n: usize,
+        supernodal: bool,
+    ) -> Result<Self, SolverError> {
         let SymbolicCholeskyRaw::Simplicial(simplicial) = symbolic.raw() else {
             return Err(faer_error("expected a simplicial factor"));
         };
@@ -655,7 +679,16 @@ impl UpdateState {
         };
         let factor_pattern =
             SymbolicSparseColMat::new_checked(n, n, narrow(&col_ptr)?, None, narrow(row_idx)?);
+        let squares: f64 = (0..n)
+            .map(|j| ((col_ptr[j + 1] - col_ptr[j]) as f64).powi(2))
+            .sum();
+        let refactor_cost = if supernodal {
+            SUPERNODAL_COST_PER_SQUARE * squares + COPY_COST_PER_ENTRY * col_ptr[n] as f64
+        } else {
+            SIMPLICIAL_COST_PER_SQUARE * squares
+        };
         Ok(Self {
+            refactor_cost,
             parent,
             col_ptr,
             factor_pattern,
@@ -674,6 +707,33 @@ impl UpdateState {
             works: Vec::new(),
             marks: vec![0; n],
         })
+    }
+
+    /// Whether factoring the matrix afresh costs less than the removal's rank-1
+    /// changes, by the operation counts of both (deterministic: the choice, and with it
+    /// the rounding of the result, depends only on the network).
+    fn refactoring_is_cheaper(&self, pattern: &SparsityPattern, removal: &Removal) -> bool {
+        let grounds = removal
+            .detached_nodes
+            .iter()
+            .map(|&d| Some(self.position[d]));
+        let cuts = removal.deactivated_springs.iter().map(|&s| {
+            let (a, b) = pattern.spring_dofs(s);
+            [a, b].into_iter().flatten().map(|d| self.position[d]).min()
+        });
+        let budget = self.refactor_cost;
+        let mut entries = 0.0;
+        for first in grounds.chain(cuts).flatten() {
+            let mut j = first;
+            while j != ROOT {
+                entries += (self.col_ptr[j + 1] - self.col_ptr[j]) as f64;
+                j = self.parent[j];
+            }
+            if entries > budget {
+                return true;
+            }
+        }
+        false
     }
 
     /// Drops the pending correction (a fresh solution or factor makes it moot).
@@ -1189,5 +1249,79 @@ mod tests {
         let mut fresh = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
         fresh.load(&second).unwrap();
         assert_eq!(fresh.factor, b);
+    }
+
+    #[test]
+    fn a_large_removal_refactors_and_a_small_one_updates() {
+        // 10³ cubic (simplicial route): one removal of every active spring of a middle
+        // layer but a few (an overload cascade's worth: more rank-1 work than a
+        // factorisation), and one removal of a single spring.
+        let lattice = Arc::new(Lattice::cubic(10, 10, 10, LateralBoundary::Periodic).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.1, 3, PorosityEnsemble::Redrawn).unwrap();
+        let network = (0..)
+            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+            .find(|n| n.is_spanning())
+            .unwrap();
+        let system = Arc::clone(ensemble.system());
+        let mut backend = SparseCholesky::new(Arc::clone(&system)).unwrap();
+        backend.load(&network).unwrap();
+        let mut x = vec![0.0; system.dofs()];
+        backend.solve_unit_load(&network, &mut x).unwrap();
+        let mut broken = network.clone();
+        let single = (0..broken.lattice().spring_count())
+            .find(|&s| broken.is_active_spring(s))
+            .unwrap();
+        let removal = broken.break_springs(&[single]);
+        backend.remove(&broken, &removal).unwrap();
+        assert_eq!(
+            backend.report().factorisations,
+            1,
+            "one spring: a rank-1 update"
+        );
+        assert_eq!(backend.report().updates, removal.deactivated_springs.len());
+        // Vertical springs between layers 2 and 3, 4 and 5, 6 and 7: all but the first
+        // three active ones of each.
+        let pattern = system.as_ref();
+        let cascade: Vec<SpringId> = [2, 4, 6]
+            .into_iter()
+            .flat_map(|k| {
+                (0..broken.lattice().spring_count())
+                    .filter(|&s| broken.is_active_spring(s))
+                    .filter(move |&s| {
+                        let (a, b) = pattern.spring_dofs(s);
+                        let layers = [a, b].map(|d| d.map(|d| d / 100));
+                        layers == [Some(k), Some(k + 1)] || layers == [Some(k + 1), Some(k)]
+                    })
+                    .skip(3)
+            })
+            .collect();
+        assert!(cascade.len() > 200, "{} springs", cascade.len());
+        let removal = broken.break_springs(&cascade);
+        let state = backend.updates.as_ref().unwrap();
+        assert!(state.refactoring_is_cheaper(&system, &removal));
+        backend.remove(&broken, &removal).unwrap();
+        assert_eq!(
+            backend.report().factorisations,
+            2,
+            "the cascade: refactored"
+        );
+        backend.solve_unit_load(&broken, &mut x).unwrap();
+        // The same field as a backend that updates every change (to rounding).
+        let mut updating = SparseCholesky::new(Arc::clone(&system)).unwrap();
+        updating.load(&network).unwrap();
+        let mut y = vec![0.0; system.dofs()];
+        updating.solve_unit_load(&network, &mut y).unwrap();
+        let mut by_updates = network.clone();
+        let removal = by_updates.break_springs(&[single]);
+        updating.remove(&by_updates, &removal).unwrap();
+        let removal = by_updates.break_springs(&cascade);
+        let state = updating.updates.as_mut().unwrap();
+        assert!(state.apply(&system, &by_updates, &mut updating.factor, &removal));
+        updating.solve_unit_load(&by_updates, &mut y).unwrap();
+        assert_eq!(updating.report().factorisations, 1);
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (a, b) in x.iter().zip(&y) {
+            assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+        }
     }
 }

@@ -94,9 +94,18 @@ pub fn rank_one(
     let mut running = 0.0f64;
     let mut j = first;
     while j != ROOT {
-        let Some((alpha, before)) = column_step(factor, values, j, sigma, &mut beta, work) else {
+        let (start, end) = (factor.col_ptr[j], factor.col_ptr[j + 1]);
+        let before = beta;
+        let Some(step) = ColumnStep::at_diagonal(&mut values[start], work[j], sigma, &mut beta)
+        else {
             return false;
         };
+        step.below_diagonal(
+            &factor.row_idx[start + 1..end],
+            &mut values[start + 1..end],
+            work,
+        );
+        let alpha = step.alpha;
         if let Some(solved) = solved.as_deref_mut() {
             solved.push((j, alpha / (before * beta)));
         }
@@ -113,6 +122,10 @@ pub fn rank_one(
 /// Most changes [`rank_many`] applies in one sweep.
 pub const RANK_BLOCK: usize = 8;
 
+/// Rows of a column that [`rank_many`] takes through every change of a block before
+/// moving on (the tile and the changes' work rows for it stay in the first-level cache).
+const TILE: usize = 256;
+
 /// Applies the changes `σ_i w_i w_iᵀ` in order, as [`rank_one`] one after the other
 /// would (without its `solved` and `forward` outputs), but in one sweep over the union
 /// of their elimination-tree paths: each column, loaded once, takes every change whose
@@ -120,10 +133,13 @@ pub const RANK_BLOCK: usize = 8;
 /// the earlier changes left it) and its own work vector (as its own steps at earlier
 /// columns left it), so the arithmetic and its order are those of the sequence — the
 /// factor is bit for bit the same — while a batch of removals (an overload cascade)
-/// streams the dense top of the factor once instead of once per change. At most
-/// [`RANK_BLOCK`] changes, one `works` vector each; `marks` is a zero scratch vector of
-/// the factor's dimension (left zero). False, leaving `values` unusable, when a
-/// downdate would make the matrix indefinite.
+/// streams the dense top of the factor once instead of once per change. Within a
+/// column the diagonal takes the changes first (each needs only the diagonal the one
+/// before left), then the entries below it take them tile by tile ([`TILE`] rows, every
+/// entry still seeing the changes in order). At most [`RANK_BLOCK`] changes, one
+/// `works` vector each; `marks` is a zero scratch vector of the factor's dimension
+/// (left zero). False, leaving `values` unusable, when a downdate would make the
+/// matrix indefinite.
 pub fn rank_many(
     factor: &SimplicialFactor<'_>,
     values: &mut [f64],
@@ -154,81 +170,119 @@ pub fn rank_many(
     columns.sort_unstable();
     let mut betas = [1.0f64; RANK_BLOCK];
     let mut ok = true;
+    let mut steps = [(0usize, ColumnStep::default()); RANK_BLOCK];
     for &j in &columns {
         let mask = std::mem::take(&mut marks[j]);
         if !ok {
             continue;
         }
-        for (i, (&(sigma, _), work)) in changes.iter().zip(works.iter_mut()).enumerate() {
-            if mask & (1 << i) != 0
-                && column_step(factor, values, j, sigma, &mut betas[i], work).is_none()
-            {
-                ok = false;
-                break;
+        let start = factor.col_ptr[j];
+        let mut taken = 0;
+        for (i, (&(sigma, _), work)) in changes.iter().zip(works.iter()).enumerate() {
+            if mask & (1 << i) == 0 {
+                continue;
+            }
+            match ColumnStep::at_diagonal(&mut values[start], work[j], sigma, &mut betas[i]) {
+                Some(step) => steps[taken] = (i, step),
+                None => {
+                    ok = false;
+                    break;
+                }
+            }
+            taken += 1;
+        }
+        if !ok {
+            continue;
+        }
+        let end = factor.col_ptr[j + 1];
+        let rows = factor.row_idx[start + 1..end].chunks(TILE);
+        for (rows, column) in rows.zip(values[start + 1..end].chunks_mut(TILE)) {
+            for &(i, step) in &steps[..taken] {
+                step.below_diagonal(rows, column, &mut works[i]);
             }
         }
     }
     ok
 }
 
-/// One change's step at column `j` of the sweep: updates column `j` of `values` and
-/// the change's `work` below it, and `beta` (`β_{j−1}` → `β_j`). Returns `(α, β_{j−1})`,
-/// or `None` when the downdate turns indefinite there.
-fn column_step(
-    factor: &SimplicialFactor<'_>,
-    values: &mut [f64],
-    j: usize,
-    sigma: f64,
-    beta: &mut f64,
-    work: &mut [f64],
-) -> Option<(f64, f64)> {
-    let start = factor.col_ptr[j];
-    let end = factor.col_ptr[j + 1];
-    let alpha = work[j] / values[start];
-    let before = *beta;
-    let beta2_sq = before * before + sigma * alpha * alpha;
-    if beta2_sq <= 0.0 || !beta2_sq.is_finite() {
-        return None;
+/// One change's step at one column of the sweep, from its diagonal: `L_jj` and `β`
+/// are updated, and the coefficients that update the entries below follow.
+#[derive(Clone, Copy, Default)]
+struct ColumnStep {
+    /// `α = w_j / L_jj` (before the step).
+    alpha: f64,
+    delta: f64,
+    gamma: f64,
+    /// An update (`σ > 0`) rather than a downdate.
+    update: bool,
+}
+
+impl ColumnStep {
+    /// The step at a column whose diagonal is `diagonal`, for a change whose work
+    /// holds `w_j` there and whose running `β` is `beta` (`β_{j−1}` → `β_j`); `None`
+    /// when the downdate turns indefinite there.
+    fn at_diagonal(diagonal: &mut f64, w_j: f64, sigma: f64, beta: &mut f64) -> Option<Self> {
+        let alpha = w_j / *diagonal;
+        let before = *beta;
+        let beta2_sq = before * before + sigma * alpha * alpha;
+        if beta2_sq <= 0.0 || !beta2_sq.is_finite() {
+            return None;
+        }
+        let beta2 = beta2_sq.sqrt();
+        let update = sigma > 0.0;
+        let (delta, gamma) = if update {
+            (before / beta2, sigma * alpha / (beta2 * before))
+        } else {
+            (beta2 / before, sigma * alpha / (beta2 * before))
+        };
+        *diagonal = delta * *diagonal + if update { gamma * w_j } else { 0.0 };
+        *beta = beta2;
+        Some(Self {
+            alpha,
+            delta,
+            gamma,
+            update,
+        })
     }
-    let beta2 = beta2_sq.sqrt();
-    let (delta, gamma) = if sigma > 0.0 {
-        (before / beta2, sigma * alpha / (beta2 * before))
-    } else {
-        (beta2 / before, sigma * alpha / (beta2 * before))
-    };
-    values[start] = delta * values[start] + if sigma > 0.0 { gamma * work[j] } else { 0.0 };
-    *beta = beta2;
-    let rows = &factor.row_idx[start + 1..end];
-    let column = &mut values[start + 1..end];
-    match (rows.first(), rows.last()) {
-        // A column whose rows are one run (the dense top of a 3D factor): slices the
-        // compiler vectorises, without the row indices.
-        (Some(&first), Some(&last)) if (last - first) as usize + 1 == rows.len() => {
-            let w = &mut work[first as usize..=last as usize];
-            if sigma > 0.0 {
-                for (w, l) in w.iter_mut().zip(column) {
-                    let w1 = *w;
-                    *w = w1 - alpha * *l;
-                    *l = delta * *l + gamma * w1;
+
+    /// Updates entries of the column below its diagonal (`rows`, `column`) and the
+    /// change's `work` at those rows.
+    fn below_diagonal(&self, rows: &[u32], column: &mut [f64], work: &mut [f64]) {
+        let Self {
+            alpha,
+            delta,
+            gamma,
+            ..
+        } = *self;
+        match (rows.first(), rows.last()) {
+            // Rows that are one run (most of the dense top of a 3D factor): slices the
+            // compiler vectorises, without the row indices.
+            (Some(&first), Some(&last)) if (last - first) as usize + 1 == rows.len() => {
+                let w = &mut work[first as usize..=last as usize];
+                if self.update {
+                    for (w, l) in w.iter_mut().zip(column) {
+                        let w1 = *w;
+                        *w = w1 - alpha * *l;
+                        *l = delta * *l + gamma * w1;
+                    }
+                } else {
+                    for (w, l) in w.iter_mut().zip(column) {
+                        let w2 = *w - alpha * *l;
+                        *w = w2;
+                        *l = delta * *l + gamma * w2;
+                    }
                 }
-            } else {
-                for (w, l) in w.iter_mut().zip(column) {
-                    let w2 = *w - alpha * *l;
-                    *w = w2;
-                    *l = delta * *l + gamma * w2;
+            }
+            _ => {
+                for (&row, l) in rows.iter().zip(column) {
+                    let w1 = work[row as usize];
+                    let w2 = w1 - alpha * *l;
+                    work[row as usize] = w2;
+                    *l = delta * *l + gamma * if self.update { w1 } else { w2 };
                 }
             }
         }
-        _ => {
-            for (&row, l) in rows.iter().zip(column) {
-                let w1 = work[row as usize];
-                let w2 = w1 - alpha * *l;
-                work[row as usize] = w2;
-                *l = delta * *l + gamma * if sigma > 0.0 { w1 } else { w2 };
-            }
-        }
     }
-    Some((alpha, before))
 }
 
 #[cfg(test)]
@@ -320,6 +374,75 @@ mod tests {
             &mut marks
         ));
         assert!(marks.iter().all(|&m| m == 0));
+    }
+
+    #[test]
+    fn columns_longer_than_a_tile_sweep_as_the_sequence() {
+        // A dense 300 × 300 SPD matrix (full lower pattern, the chain as its tree):
+        // its first columns span two tiles of rows.
+        let n = 300;
+        assert!(n > TILE + 1);
+        let a: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        if i == j {
+                            n as f64
+                        } else {
+                            1.0 / (1 + i + j) as f64
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let l = dense_cholesky(&a);
+        let mut col_ptr = vec![0];
+        let mut row_idx = Vec::new();
+        let mut start = Vec::new();
+        for j in 0..n {
+            for (i, row) in l.iter().enumerate().skip(j) {
+                row_idx.push(i as u32);
+                start.push(row[j]);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let parent: Vec<usize> = (0..n)
+            .map(|j| if j + 1 < n { j + 1 } else { ROOT })
+            .collect();
+        let factor = SimplicialFactor {
+            col_ptr: &col_ptr,
+            row_idx: &row_idx,
+            parent: &parent,
+        };
+        let pairs: Vec<[(usize, f64); 2]> = (0..RANK_BLOCK)
+            .map(|i| [(i * 7, 1.0), (i * 7 + 150, -1.0)])
+            .collect();
+        let changes: Vec<(f64, &[(usize, f64)])> = pairs
+            .iter()
+            .enumerate()
+            .map(|(i, w)| (if i % 3 == 0 { 0.5 } else { -0.25 }, &w[..]))
+            .collect();
+        let mut sequential = start.clone();
+        let mut work = vec![0.0; n];
+        for &(sigma, w) in &changes {
+            assert!(rank_one(
+                &factor,
+                &mut sequential,
+                sigma,
+                w,
+                &mut work,
+                None,
+                None
+            ));
+        }
+        let mut swept = start.clone();
+        let mut works = vec![vec![0.0; n]; RANK_BLOCK];
+        let mut marks = vec![0u8; n];
+        assert!(rank_many(
+            &factor, &mut swept, &changes, &mut works, &mut marks
+        ));
+        assert_eq!(swept, sequential);
+        assert_ne!(swept, start);
     }
 
     #[test]
