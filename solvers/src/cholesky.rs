@@ -6,7 +6,8 @@
 use crate::BackendKind;
 use crate::search::Search;
 use crate::updown::{
-    RANK_BLOCK, ROOT, SimplicialFactor, children, elimination_tree, rank_many, rank_one,
+    RANK_BLOCK, ROOT, SimplicialFactor, Workspace, children, elimination_tree, rank_many, rank_one,
+    supernode_ends,
 };
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -123,13 +124,15 @@ struct UpdateState {
     /// one factor entry one rank-1 change streams.
     refactor_cost: f64,
     parent: Vec<usize>,
+    /// The last column of each column's fundamental supernode.
+    supernode_end: Vec<u32>,
     col_ptr: Vec<usize>,
     /// The factor's pattern with 32-bit indices (the passes over the factor are memory
     /// bound: narrower indices move less); its row indices serve every kernel here.
     factor_pattern: SymbolicSparseColMat<u32>,
     /// Permuted position of each original dof.
     position: Vec<usize>,
-    work: Vec<f64>,
+    work: Workspace,
     since_refactor: usize,
     /// The last unit-load solution in the factor's (permuted) order, when it belongs
     /// to the matrix the factor had before the pending changes.
@@ -153,7 +156,7 @@ struct UpdateState {
     dense: Vec<f64>,
     /// Scratch of [`rank_many`]: a work vector per change of a block (made on the first
     /// batch of changes) and the columns' marks (zero between calls).
-    works: Vec<Vec<f64>>,
+    works: Vec<Workspace>,
     marks: Vec<u8>,
 }
 
@@ -652,6 +655,7 @@ impl UpdateState {
             col_ptr: &self.col_ptr,
             row_idx: self.factor_pattern.row_idx(),
             parent: &self.parent,
+            supernode_end: &self.supernode_end,
         }
     }
 
@@ -689,11 +693,12 @@ impl UpdateState {
         };
         Ok(Self {
             refactor_cost,
+            supernode_end: supernode_ends(&col_ptr, &parent),
             parent,
             col_ptr,
             factor_pattern,
             position,
-            work: vec![0.0; n],
+            work: Workspace::new(n),
             since_refactor: 0,
             last: None,
             correction: Vec::new(),
@@ -826,6 +831,7 @@ impl UpdateState {
             col_ptr: &self.col_ptr,
             row_idx: self.factor_pattern.row_idx(),
             parent: &self.parent,
+            supernode_end: &self.supernode_end,
         };
         let solved = match scale {
             Some(_) if fused => Some(&mut self.forward),
@@ -912,12 +918,15 @@ impl UpdateState {
             self.record(c.sigma, &c.w[..c.len]);
         }
         if self.works.is_empty() {
-            self.works = vec![vec![0.0; self.marks.len()]; RANK_BLOCK];
+            self.works = (0..RANK_BLOCK)
+                .map(|_| Workspace::new(self.marks.len()))
+                .collect();
         }
         let factor = SimplicialFactor {
             col_ptr: &self.col_ptr,
             row_idx: self.factor_pattern.row_idx(),
             parent: &self.parent,
+            supernode_end: &self.supernode_end,
         };
         for block in changes.chunks(RANK_BLOCK) {
             let block: Vec<(f64, &[(usize, f64)])> =

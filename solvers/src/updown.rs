@@ -11,6 +11,75 @@ pub struct SimplicialFactor<'a> {
     pub row_idx: &'a [u32],
     /// Elimination-tree parents (`usize::MAX` at a root).
     pub parent: &'a [usize],
+    /// The last column of each column's fundamental supernode (see [`supernode_ends`]).
+    pub supernode_end: &'a [u32],
+}
+
+impl SimplicialFactor<'_> {
+    /// Rows of column `j` below its diagonal.
+    fn rows_below(&self, j: usize) -> &[u32] {
+        &self.row_idx[self.col_ptr[j] + 1..self.col_ptr[j + 1]]
+    }
+}
+
+/// For each column, the last column of its fundamental supernode: columns `j, j + 1`
+/// share one when `j + 1` is `j`'s parent and column `j` has one entry more. Column `c`
+/// of a supernode ending at `e` then holds the rows `c + 1 ..= e` (one run) and below
+/// them the rows of column `e` (the supernode's pattern, shared by its columns) — the
+/// split the update kernels use to work on contiguous slices only.
+pub fn supernode_ends(col_ptr: &[usize], parent: &[usize]) -> Vec<u32> {
+    let n = parent.len();
+    let mut end = vec![0u32; n];
+    for j in (0..n).rev() {
+        let joins = j + 1 < n
+            && parent[j] == j + 1
+            && col_ptr[j + 1] - col_ptr[j] == col_ptr[j + 2] - col_ptr[j + 1] + 1;
+        end[j] = if joins { end[j + 1] } else { j as u32 };
+    }
+    end
+}
+
+/// Scratch of one rank-1 change: a dense work vector of the factor's dimension, and its
+/// rows of the current supernode's pattern gathered into one run.
+pub struct Workspace {
+    dense: Vec<f64>,
+    gathered: Vec<f64>,
+}
+
+impl Workspace {
+    /// Scratch for a factor of dimension `n`.
+    pub fn new(n: usize) -> Self {
+        Self {
+            dense: vec![0.0; n],
+            gathered: Vec::new(),
+        }
+    }
+
+    /// Starts a change `w` whose path starts at `first`: zero on the path, then `w`.
+    fn start(&mut self, factor: &SimplicialFactor<'_>, w: &[(usize, f64)], first: usize) {
+        let mut j = first;
+        while j != ROOT {
+            self.dense[j] = 0.0;
+            j = factor.parent[j];
+        }
+        for &(r, v) in w {
+            self.dense[r] += v;
+        }
+    }
+
+    /// Gathers the work at a supernode's pattern.
+    fn gather(&mut self, pattern: &[u32]) {
+        self.gathered.clear();
+        self.gathered
+            .extend(pattern.iter().map(|&r| self.dense[r as usize]));
+    }
+
+    /// Writes the gathered work back.
+    fn scatter(&mut self, pattern: &[u32]) {
+        for (&r, &g) in pattern.iter().zip(&self.gathered) {
+            self.dense[r as usize] = g;
+        }
+    }
 }
 
 /// No parent: a root of the elimination tree.
@@ -74,47 +143,45 @@ pub fn rank_one(
     values: &mut [f64],
     sigma: f64,
     w: &[(usize, f64)],
-    work: &mut [f64],
+    work: &mut Workspace,
     mut solved: Option<&mut Vec<(usize, f64)>>,
     mut forward: Option<&mut [f64]>,
 ) -> bool {
     let Some(first) = w.iter().map(|&(r, _)| r).min() else {
         return true;
     };
-    let mut j = first;
-    while j != ROOT {
-        work[j] = 0.0;
-        j = factor.parent[j];
-    }
-    for &(r, v) in w {
-        work[r] += v;
-    }
+    work.start(factor, w, first);
     let mut beta = 1.0f64;
     // Σ_k p_k ỹ_k / (β_{k−1} β_k) over the path so far (for `forward`).
     let mut running = 0.0f64;
     let mut j = first;
     while j != ROOT {
-        let (start, end) = (factor.col_ptr[j], factor.col_ptr[j + 1]);
-        let before = beta;
-        let Some(step) = ColumnStep::at_diagonal(&mut values[start], work[j], sigma, &mut beta)
-        else {
-            return false;
-        };
-        step.below_diagonal(
-            &factor.row_idx[start + 1..end],
-            &mut values[start + 1..end],
-            work,
-        );
-        let alpha = step.alpha;
-        if let Some(solved) = solved.as_deref_mut() {
-            solved.push((j, alpha / (before * beta)));
+        let last = factor.supernode_end[j] as usize;
+        let pattern = factor.rows_below(last);
+        work.gather(pattern);
+        for c in j..=last {
+            let (start, end) = (factor.col_ptr[c], factor.col_ptr[c + 1]);
+            let before = beta;
+            let Some(step) =
+                ColumnStep::at_diagonal(&mut values[start], work.dense[c], sigma, &mut beta)
+            else {
+                return false;
+            };
+            let (own, shared) = values[start + 1..end].split_at_mut(last - c);
+            step.apply(&mut work.dense[c + 1..=last], own);
+            step.apply(&mut work.gathered, shared);
+            let alpha = step.alpha;
+            if let Some(solved) = solved.as_deref_mut() {
+                solved.push((c, alpha / (before * beta)));
+            }
+            if let Some(y) = forward.as_deref_mut() {
+                let yc = (y[c] - sigma * alpha * running) * (before / beta);
+                y[c] = yc;
+                running += alpha / (before * beta) * yc;
+            }
         }
-        if let Some(y) = forward.as_deref_mut() {
-            let yj = (y[j] - sigma * alpha * running) * (before / beta);
-            y[j] = yj;
-            running += alpha / (before * beta) * yj;
-        }
-        j = factor.parent[j];
+        work.scatter(pattern);
+        j = factor.parent[last];
     }
     true
 }
@@ -144,7 +211,7 @@ pub fn rank_many(
     factor: &SimplicialFactor<'_>,
     values: &mut [f64],
     changes: &[(f64, &[(usize, f64)])],
-    works: &mut [Vec<f64>],
+    works: &mut [Workspace],
     marks: &mut [u8],
 ) -> bool {
     assert!(changes.len() <= RANK_BLOCK.min(works.len()));
@@ -153,56 +220,78 @@ pub fn rank_many(
         let Some(first) = w.iter().map(|&(r, _)| r).min() else {
             continue;
         };
+        work.start(factor, w, first);
         let mut j = first;
         while j != ROOT {
-            work[j] = 0.0;
             if marks[j] == 0 {
                 columns.push(j);
             }
             marks[j] |= 1 << i;
             j = factor.parent[j];
         }
-        for &(r, v) in *w {
-            work[r] += v;
-        }
     }
-    // A parent's index exceeds its children's: ascending is a topological order.
+    // A parent's index exceeds its children's: ascending is a topological order, and
+    // a supernode's columns on the paths are a run ending at its last column.
     columns.sort_unstable();
     let mut betas = [1.0f64; RANK_BLOCK];
-    let mut ok = true;
     let mut steps = [(0usize, ColumnStep::default()); RANK_BLOCK];
-    for &j in &columns {
-        let mask = std::mem::take(&mut marks[j]);
-        if !ok {
-            continue;
-        }
-        let start = factor.col_ptr[j];
-        let mut taken = 0;
-        for (i, (&(sigma, _), work)) in changes.iter().zip(works.iter()).enumerate() {
-            if mask & (1 << i) == 0 {
-                continue;
+    let mut next = 0;
+    while next < columns.len() {
+        let first = columns[next];
+        let last = factor.supernode_end[first] as usize;
+        next += last - first + 1;
+        // Every change that enters the supernode passes its last column.
+        let entering = marks[last];
+        let pattern = factor.rows_below(last);
+        for (i, work) in works.iter_mut().enumerate().take(changes.len()) {
+            if entering & (1 << i) != 0 {
+                work.gather(pattern);
             }
-            match ColumnStep::at_diagonal(&mut values[start], work[j], sigma, &mut betas[i]) {
-                Some(step) => steps[taken] = (i, step),
-                None => {
-                    ok = false;
-                    break;
+        }
+        for c in first..=last {
+            let mask = std::mem::take(&mut marks[c]);
+            let start = factor.col_ptr[c];
+            let mut taken = 0;
+            for (i, (&(sigma, _), work)) in changes.iter().zip(works.iter()).enumerate() {
+                if mask & (1 << i) == 0 {
+                    continue;
+                }
+                let diagonal = &mut values[start];
+                let Some(step) =
+                    ColumnStep::at_diagonal(diagonal, work.dense[c], sigma, &mut betas[i])
+                else {
+                    // Leave the marks zero, the factor unusable.
+                    for &j in &columns[next..] {
+                        marks[j] = 0;
+                    }
+                    for c in c + 1..=last {
+                        marks[c] = 0;
+                    }
+                    return false;
+                };
+                steps[taken] = (i, step);
+                taken += 1;
+            }
+            let (own, shared) = values[start + 1..factor.col_ptr[c + 1]].split_at_mut(last - c);
+            for (k, own) in own.chunks_mut(TILE).enumerate() {
+                let rows = c + 1 + k * TILE..;
+                for &(i, step) in &steps[..taken] {
+                    step.apply(&mut works[i].dense[rows.clone()][..own.len()], own);
                 }
             }
-            taken += 1;
+            for (k, shared) in shared.chunks_mut(TILE).enumerate() {
+                for &(i, step) in &steps[..taken] {
+                    step.apply(&mut works[i].gathered[k * TILE..][..shared.len()], shared);
+                }
+            }
         }
-        if !ok {
-            continue;
-        }
-        let end = factor.col_ptr[j + 1];
-        let rows = factor.row_idx[start + 1..end].chunks(TILE);
-        for (rows, column) in rows.zip(values[start + 1..end].chunks_mut(TILE)) {
-            for &(i, step) in &steps[..taken] {
-                step.below_diagonal(rows, column, &mut works[i]);
+        for (i, work) in works.iter_mut().enumerate().take(changes.len()) {
+            if entering & (1 << i) != 0 {
+                work.scatter(pattern);
             }
         }
     }
-    ok
+    true
 }
 
 /// One change's step at one column of the sweep, from its diagonal: `L_jj` and `β`
@@ -245,41 +334,26 @@ impl ColumnStep {
         })
     }
 
-    /// Updates entries of the column below its diagonal (`rows`, `column`) and the
-    /// change's `work` at those rows.
-    fn below_diagonal(&self, rows: &[u32], column: &mut [f64], work: &mut [f64]) {
+    /// Updates a run of entries of the column below its diagonal, `column`, and the
+    /// change's work at their rows, `work` (as long).
+    fn apply(&self, work: &mut [f64], column: &mut [f64]) {
         let Self {
             alpha,
             delta,
             gamma,
             ..
         } = *self;
-        match (rows.first(), rows.last()) {
-            // Rows that are one run (most of the dense top of a 3D factor): slices the
-            // compiler vectorises, without the row indices.
-            (Some(&first), Some(&last)) if (last - first) as usize + 1 == rows.len() => {
-                let w = &mut work[first as usize..=last as usize];
-                if self.update {
-                    for (w, l) in w.iter_mut().zip(column) {
-                        let w1 = *w;
-                        *w = w1 - alpha * *l;
-                        *l = delta * *l + gamma * w1;
-                    }
-                } else {
-                    for (w, l) in w.iter_mut().zip(column) {
-                        let w2 = *w - alpha * *l;
-                        *w = w2;
-                        *l = delta * *l + gamma * w2;
-                    }
-                }
+        if self.update {
+            for (w, l) in work.iter_mut().zip(column) {
+                let w1 = *w;
+                *w = w1 - alpha * *l;
+                *l = delta * *l + gamma * w1;
             }
-            _ => {
-                for (&row, l) in rows.iter().zip(column) {
-                    let w1 = work[row as usize];
-                    let w2 = w1 - alpha * *l;
-                    work[row as usize] = w2;
-                    *l = delta * *l + gamma * if self.update { w1 } else { w2 };
-                }
+        } else {
+            for (w, l) in work.iter_mut().zip(column) {
+                let w2 = *w - alpha * *l;
+                *w = w2;
+                *l = delta * *l + gamma * w2;
             }
         }
     }
@@ -323,6 +397,7 @@ mod tests {
             col_ptr: &col_ptr,
             row_idx: &row_idx,
             parent: &parent,
+            supernode_end: &supernode_ends(&col_ptr, &parent),
         };
         let l = dense_cholesky(&a);
         let start: Vec<f64> = (0..n)
@@ -341,7 +416,7 @@ mod tests {
         ];
         let sigma = [-0.5, 1.0, -0.25, -0.5, 2.0, -0.75, 0.5];
         let mut sequential = start.clone();
-        let mut work = vec![0.0; n];
+        let mut work = Workspace::new(n);
         for (s, w) in sigma.iter().zip(w) {
             assert!(rank_one(
                 &factor,
@@ -355,7 +430,7 @@ mod tests {
         }
         let changes: Vec<(f64, &[(usize, f64)])> = sigma.iter().copied().zip(w).collect();
         let mut swept = start.clone();
-        let mut works = vec![vec![0.0; n]; RANK_BLOCK];
+        let mut works: Vec<Workspace> = (0..RANK_BLOCK).map(|_| Workspace::new(n)).collect();
         let mut marks = vec![0u8; n];
         assert!(rank_many(
             &factor, &mut swept, &changes, &mut works, &mut marks
@@ -413,6 +488,7 @@ mod tests {
             col_ptr: &col_ptr,
             row_idx: &row_idx,
             parent: &parent,
+            supernode_end: &supernode_ends(&col_ptr, &parent),
         };
         let pairs: Vec<[(usize, f64); 2]> = (0..RANK_BLOCK)
             .map(|i| [(i * 7, 1.0), (i * 7 + 150, -1.0)])
@@ -423,7 +499,7 @@ mod tests {
             .map(|(i, w)| (if i % 3 == 0 { 0.5 } else { -0.25 }, &w[..]))
             .collect();
         let mut sequential = start.clone();
-        let mut work = vec![0.0; n];
+        let mut work = Workspace::new(n);
         for &(sigma, w) in &changes {
             assert!(rank_one(
                 &factor,
@@ -436,7 +512,7 @@ mod tests {
             ));
         }
         let mut swept = start.clone();
-        let mut works = vec![vec![0.0; n]; RANK_BLOCK];
+        let mut works: Vec<Workspace> = (0..RANK_BLOCK).map(|_| Workspace::new(n)).collect();
         let mut marks = vec![0u8; n];
         assert!(rank_many(
             &factor, &mut swept, &changes, &mut works, &mut marks
@@ -465,6 +541,7 @@ mod tests {
             col_ptr: &col_ptr,
             row_idx: &row_idx,
             parent: &parent,
+            supernode_end: &supernode_ends(&col_ptr, &parent),
         };
         let pack = |l: &Vec<Vec<f64>>| -> Vec<f64> {
             (0..n)
@@ -473,7 +550,7 @@ mod tests {
                 .collect()
         };
         let mut values = pack(&dense_cholesky(&a));
-        let mut work = vec![0.0; n];
+        let mut work = Workspace::new(n);
         // L⁻¹ w by forward substitution with the dense factor (the test's oracle).
         let forward = |l: &Vec<Vec<f64>>, w: &[f64]| {
             let mut y = vec![0.0; n];
