@@ -7,7 +7,7 @@ use crate::BackendKind;
 use crate::search::Search;
 use crate::updown::{
     RANK_BLOCK, ROOT, SimplicialFactor, Workspace, children, elimination_tree, rank_many, rank_one,
-    supernode_ends,
+    solve_transposed, supernode_ends,
 };
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -17,7 +17,6 @@ use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
-use faer::sparse::linalg::triangular_solve::solve_lower_triangular_transpose_in_place;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
@@ -44,17 +43,21 @@ pub const FULL_SOLVE_EVERY: usize = 64;
 pub const SUPERNODAL_FACTOR_FROM: usize = 8192;
 
 /// What a numeric factorisation costs, in rank-1 work (one factor entry that one change
-/// streams, about 2 ns on one core at 32³): per unit of `Σ_j c_j²` (`c_j` the entries
-/// of column `j`, the operation count of the factorisation) through faer's supernodal
-/// blocks, per unit through its simplicial factorisation, and per factor entry for
-/// copying the blocks into the simplicial layout. Measured on one core: a supernodal
-/// factorisation at 32³ (`Σ c_j²` = 1.7·10¹⁰) takes 1.4 s, 0.08 ns per unit, and
-/// 2D at 256² 0.2 ns; simplicial ones 0.6–1.5 ns per unit (3D, L = 16–20) — each set
-/// here at twice its measured share, so that a removal refactors only when its rank-1
-/// changes clearly cost more (an overload cascade: at 32³ the steps of 1224 and 289
-/// breaks, 20 s of 37 s, become two factorisations of 1.4 s).
+/// streams: at 32³ on one core, 1.5 ns alone, 0.8 ns in a block of [`RANK_BLOCK`]), per
+/// unit of `Σ_j c_j²` (`c_j` the entries of column `j`, the factorisation's operation
+/// count) through faer's supernodal blocks and through its simplicial factorisation,
+/// and per factor entry for copying the blocks into the simplicial layout. Measured on
+/// one core: a supernodal factorisation takes 0.08 ns per unit at 32³ (`Σ c_j²` =
+/// 1.7·10¹⁰: 1.4 s) and 0.2 ns at 256² (2D); a simplicial one 0.6–1.5 ns (3D, L = 16–20).
+/// Each is set here above its measured share (by about 1.3 against changes alone, 2.5
+/// against changes in blocks), so that a removal refactors only when its rank-1 changes
+/// cost more: at 32³ an overload cascade's steps of 1224 and 289 breaks (6 s and 1.5 s
+/// of updates) become two factorisations (with twice this threshold only the first
+/// does: the same time, measured alike).
 const SUPERNODAL_COST_PER_SQUARE: f64 = 0.1;
+/// See [`SUPERNODAL_COST_PER_SQUARE`].
 const SIMPLICIAL_COST_PER_SQUARE: f64 = 1.0;
+/// See [`SUPERNODAL_COST_PER_SQUARE`].
 const COPY_COST_PER_ENTRY: f64 = 3.0;
 
 /// From this many unknowns the updating backend finds quasi-static breaks with its own
@@ -154,6 +157,8 @@ struct UpdateState {
     reach: Vec<usize>,
     marked: Vec<bool>,
     dense: Vec<f64>,
+    /// Scratch of [`solve_transposed`].
+    gathered: Vec<f64>,
     /// Scratch of [`rank_many`]: a work vector per change of a block (made on the first
     /// batch of changes) and the columns' marks (zero between calls).
     works: Vec<Workspace>,
@@ -709,6 +714,7 @@ impl UpdateState {
             reach: Vec::new(),
             marked: vec![false; n],
             dense: vec![0.0; n],
+            gathered: Vec::new(),
             works: Vec::new(),
             marks: vec![0; n],
         })
@@ -802,16 +808,14 @@ impl UpdateState {
     /// Backward-solves the scratch vector (`L⁻¹ r`, zero off its path) and adds the
     /// result to `last`, leaving the scratch zero.
     fn backward_into(&mut self, values: &[f64], last: &mut [f64]) {
-        let y = &mut self.dense;
-        let l = SparseColMatRef::new(self.factor_pattern.as_ref(), values);
-        let n = y.len();
-        solve_lower_triangular_transpose_in_place(
-            l,
-            Conj::No,
-            MatMut::from_column_major_slice_mut(y, n, 1),
-            Par::Seq,
-        );
-        for (x, y) in last.iter_mut().zip(y.iter_mut()) {
+        let factor = SimplicialFactor {
+            col_ptr: &self.col_ptr,
+            row_idx: self.factor_pattern.row_idx(),
+            parent: &self.parent,
+            supernode_end: &self.supernode_end,
+        };
+        solve_transposed(&factor, values, &mut self.dense, &mut self.gathered);
+        for (x, y) in last.iter_mut().zip(self.dense.iter_mut()) {
             *x += *y;
             *y = 0.0;
         }
@@ -1331,6 +1335,42 @@ mod tests {
         let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for (a, b) in x.iter().zip(&y) {
             assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn the_transposed_solve_is_faers_bit_for_bit() {
+        // Porous 12³ and 40² factors (supernodes of every size, the 3D one's dense top).
+        use faer::sparse::linalg::triangular_solve::solve_lower_triangular_transpose_in_place;
+        let lattices = [
+            Lattice::cubic(12, 12, 12, LateralBoundary::Periodic).unwrap(),
+            Lattice::square(40, 40, LateralBoundary::Free).unwrap(),
+        ];
+        for lattice in lattices {
+            let ensemble =
+                Ensemble::homogeneous(Arc::new(lattice), 0.2, 4, PorosityEnsemble::Redrawn)
+                    .unwrap();
+            let network = (0..)
+                .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+                .find(|n| n.is_spanning())
+                .unwrap();
+            let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+            backend.load(&network).unwrap();
+            let state = backend.updates.as_ref().unwrap();
+            let n = ensemble.system().dofs();
+            assert!(state.supernode_end.iter().enumerate().any(|(j, &e)| e as usize > j + 8));
+            let rhs: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1009) as f64 / 1009.0 - 0.5).collect();
+            let mut ours = rhs.clone();
+            solve_transposed(&state.factor(), &backend.factor, &mut ours, &mut Vec::new());
+            let mut faers = rhs.clone();
+            solve_lower_triangular_transpose_in_place(
+                SparseColMatRef::new(state.factor_pattern.as_ref(), &backend.factor),
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut faers, n, 1),
+                Par::Seq,
+            );
+            assert_eq!(ours, faers);
+            assert_ne!(ours, rhs);
         }
     }
 }

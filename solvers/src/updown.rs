@@ -1,5 +1,6 @@
 //! Rank-1 update and downdate of a simplicial Cholesky factor on its fixed pattern
-//! (Davis & Hager's method, in the column-oriented form of CSparse's `cs_updown`).
+//! (Davis & Hager's method, in the column-oriented form of CSparse's `cs_updown`), and
+//! the factor's transposed triangular solve, both by fundamental supernode.
 
 /// A simplicial lower factor `L` in compressed columns, diagonal first in each column
 /// (faer's layout); `parent[j]` is column `j`'s parent in the elimination tree.
@@ -356,6 +357,75 @@ impl ColumnStep {
                 *l = delta * *l + gamma * w2;
             }
         }
+    }
+}
+
+/// Columns whose sums [`solve_transposed`] runs side by side.
+const SOLVE_GROUP: usize = 4;
+
+/// Overwrites `x` with `L⁻ᵀ x`, with the arithmetic of faer's simplicial transposed
+/// solve — `x_j ← (x_j − Σ L_ij x_i) · (1/L_jj)`, the sum taken from the last row up —
+/// so the result is bit for bit faer's. Faster: a supernode's pattern is gathered once,
+/// and the sums of [`SOLVE_GROUP`] neighbouring columns advance together over the rows
+/// already solved (each sum is one dependent chain of additions), each finishing alone
+/// over the rows the group solves. `gathered` is scratch.
+pub fn solve_transposed(
+    factor: &SimplicialFactor<'_>,
+    values: &[f64],
+    x: &mut [f64],
+    gathered: &mut Vec<f64>,
+) {
+    let mut end = factor.parent.len();
+    while end > 0 {
+        let last = end - 1;
+        let mut first = last;
+        while first > 0 && factor.supernode_end[first - 1] as usize == last {
+            first -= 1;
+        }
+        let pattern = factor.rows_below(last);
+        gathered.clear();
+        gathered.extend(pattern.iter().map(|&r| x[r as usize]));
+        // Column c's entries: the diagonal, rows c + 1 ..= last, then the pattern.
+        let own = |c: usize, r: usize| values[factor.col_ptr[c] + r - c];
+        let shared = |c: usize| &values[factor.col_ptr[c] + 1 + last - c..factor.col_ptr[c + 1]];
+        let mut top = last + 1;
+        while top > first {
+            let group = SOLVE_GROUP.min(top - first);
+            let low = top - group;
+            let mut sums = [0.0f64; SOLVE_GROUP];
+            if group == SOLVE_GROUP {
+                let columns: [&[f64]; SOLVE_GROUP] = std::array::from_fn(|t| shared(top - 1 - t));
+                for k in (0..gathered.len()).rev() {
+                    for t in 0..SOLVE_GROUP {
+                        sums[t] += columns[t][k] * gathered[k];
+                    }
+                }
+                for r in (top..=last).rev() {
+                    for (t, sum) in sums.iter_mut().enumerate() {
+                        *sum += own(top - 1 - t, r) * x[r];
+                    }
+                }
+            } else {
+                for (t, sum) in sums.iter_mut().enumerate().take(group) {
+                    let c = top - 1 - t;
+                    for (&l, &g) in shared(c).iter().zip(gathered.iter()).rev() {
+                        *sum += l * g;
+                    }
+                    for r in (top..=last).rev() {
+                        *sum += own(c, r) * x[r];
+                    }
+                }
+            }
+            for (t, mut sum) in sums.into_iter().enumerate().take(group) {
+                let c = top - 1 - t;
+                for r in (c + 1..top).rev() {
+                    sum += own(c, r) * x[r];
+                }
+                x[c] = (x[c] - sum) * values[factor.col_ptr[c]].recip();
+            }
+            top = low;
+        }
+        end = first;
     }
 }
 
