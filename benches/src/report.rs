@@ -65,6 +65,13 @@ pub struct Row {
     /// hazard or the bound of it on the event line, F0 = 0.3, k_BT = 0.01; measured in
     /// the `cholesky` row).
     pub hazard_pass_seconds: Option<f64>,
+    /// A whole thermal lifetime sample, event-driven, of the same network (F0 = 0.3,
+    /// k_BT = 0.01; the median of up to five; `cholesky` row of the cubic lattice).
+    #[serde(default)]
+    pub lifetime_seconds: Option<f64>,
+    /// That sample's breaks (thermal and overload).
+    #[serde(default)]
+    pub lifetime_breaks: Option<u64>,
 }
 
 fn square() -> String {
@@ -153,6 +160,24 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
             start.elapsed().as_secs_f64()
         })
     });
+    let thermal = (kind == BackendKind::Cholesky && geometry == Geometry::Cubic).then(|| {
+        let mut breaks = 0;
+        let seconds = median_run_time(|| {
+            let mut eq = equilibrium(&ens, seed, kind);
+            let load = ThermalLoad {
+                force: 0.3,
+                kt: 0.01,
+                max_steps: None,
+                criterion: Default::default(),
+            };
+            let start = Instant::now();
+            let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut ens.noise(seed))
+                .expect("solvable");
+            breaks = out.thermal_breaks + out.overload_breaks;
+            start.elapsed().as_secs_f64()
+        });
+        (seconds, breaks)
+    });
     Row {
         backend: kind.name().into(),
         geometry: geometry.to_string(),
@@ -166,6 +191,8 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
         full_field_strength_seconds,
         peak_memory_bytes: peak_memory(),
         hazard_pass_seconds,
+        lifetime_seconds: thermal.map(|(t, _)| t),
+        lifetime_breaks: thermal.map(|(_, b)| b),
     }
 }
 
@@ -562,25 +589,32 @@ impl Report {
         let _ = writeln!(
             s,
             "\n## The 3D cubic lattice\n\nPeriodic L³ networks at Φ = 0.1, measured as above \
-             (F_c runs timed where the backend takes at most a few minutes):\n"
+             (F_c runs timed where the backend takes at most a few minutes; the thermal \
+             sample: a whole event-driven lifetime of the same network at F0 = 0.3, \
+             k_BT = 0.01, with its breaks):\n"
         );
         let _ = writeln!(
             s,
-            "| backend | L | unknowns | per break | ÷ floor | F_c run | peak memory |\n|---|---|---|---|---|---|---|"
+            "| backend | L | unknowns | per break | ÷ floor | F_c run | thermal sample | peak memory |\n|---|---|---|---|---|---|---|---|"
         );
         for r in rows {
             let floor = self
                 .at("cubic", "cholesky", r.side)
                 .and_then(|c| c.floor_seconds);
+            let thermal = match (r.lifetime_seconds, r.lifetime_breaks) {
+                (Some(t), Some(b)) => format!("{} ({b} breaks)", seconds(t)),
+                _ => "—".into(),
+            };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
                 r.backend,
                 r.side,
                 r.unknowns,
                 seconds(r.per_break_seconds),
                 floor.map_or("—".into(), |f| format!("{:.2}", r.per_break_seconds / f)),
                 r.strength_seconds.map_or("—".into(), seconds),
+                thermal,
                 r.peak_memory_bytes
                     .map_or("—".into(), |b| format!("{:.0} MB", b as f64 / 1e6)),
             );
@@ -621,6 +655,10 @@ mod tests {
                 r.full_field_strength_seconds.is_some(),
                 r.backend == "cholesky"
             );
+            assert!(
+                r.lifetime_seconds.is_none(),
+                "a square row times no thermal sample"
+            );
         }
         let dynamics = DynamicsComparison {
             force: 0.3,
@@ -648,13 +686,18 @@ mod tests {
         assert!(!md.contains("3D cubic"), "{md}");
         // A cubic row gets its own table and recommendation.
         let mut with_cubic = rows.clone();
-        with_cubic.push(measure(BackendKind::Cholesky, Geometry::Cubic, 5));
+        let cubic = measure(BackendKind::Cholesky, Geometry::Cubic, 5);
+        assert!(cubic.lifetime_seconds.is_some_and(|t| t > 0.0), "{cubic:?}");
+        assert!(cubic.lifetime_breaks.is_some_and(|b| b > 0), "{cubic:?}");
+        with_cubic.push(cubic);
         let report = Report::new(with_cubic, Vec::new(), report.dynamics.clone());
         assert_eq!(report.recommended_cubic, vec![(5, "cholesky".to_string())]);
         assert_eq!(report.recommended.len(), 1);
         let md = report.markdown();
         assert!(
-            md.contains("## The 3D cubic lattice") && md.contains("| cholesky | 5 | 126 |"),
+            md.contains("## The 3D cubic lattice")
+                && md.contains("| cholesky | 5 | 126 |")
+                && md.contains(" breaks) |"),
             "{md}"
         );
     }

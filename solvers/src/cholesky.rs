@@ -1358,8 +1358,16 @@ mod tests {
             backend.load(&network).unwrap();
             let state = backend.updates.as_ref().unwrap();
             let n = ensemble.system().dofs();
-            assert!(state.supernode_end.iter().enumerate().any(|(j, &e)| e as usize > j + 8));
-            let rhs: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1009) as f64 / 1009.0 - 0.5).collect();
+            assert!(
+                state
+                    .supernode_end
+                    .iter()
+                    .enumerate()
+                    .any(|(j, &e)| e as usize > j + 8)
+            );
+            let rhs: Vec<f64> = (0..n)
+                .map(|i| ((i * 7919) % 1009) as f64 / 1009.0 - 0.5)
+                .collect();
             let mut ours = rhs.clone();
             solve_transposed(&state.factor(), &backend.factor, &mut ours, &mut Vec::new());
             let mut faers = rhs.clone();
