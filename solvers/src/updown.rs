@@ -433,6 +433,38 @@ pub fn solve_transposed(
 mod tests {
     use super::*;
 
+    /// Applies `changes` to the factor values `start` one [`rank_one`] after another and
+    /// in one [`rank_many`] sweep: the same values bit for bit, changed, marks left zero.
+    fn sweep_equals_sequence(
+        factor: &SimplicialFactor<'_>,
+        start: &[f64],
+        changes: &[(f64, &[(usize, f64)])],
+    ) {
+        let n = factor.parent.len();
+        let mut sequential = start.to_vec();
+        let mut work = Workspace::new(n);
+        for &(sigma, w) in changes {
+            assert!(rank_one(
+                factor,
+                &mut sequential,
+                sigma,
+                w,
+                &mut work,
+                None,
+                None
+            ));
+        }
+        let mut swept = start.to_vec();
+        let mut works: Vec<Workspace> = (0..RANK_BLOCK).map(|_| Workspace::new(n)).collect();
+        let mut marks = vec![0u8; n];
+        assert!(rank_many(
+            factor, &mut swept, changes, &mut works, &mut marks
+        ));
+        assert_eq!(swept, sequential);
+        assert!(marks.iter().all(|&m| m == 0), "the marks are left zero");
+        assert_ne!(swept, start);
+    }
+
     /// Dense lower Cholesky of a small SPD matrix (test oracle).
     fn dense_cholesky(a: &[Vec<f64>]) -> Vec<Vec<f64>> {
         let n = a.len();
@@ -485,30 +517,11 @@ mod tests {
             &[(5, 1.0)],
         ];
         let sigma = [-0.5, 1.0, -0.25, -0.5, 2.0, -0.75, 0.5];
-        let mut sequential = start.clone();
-        let mut work = Workspace::new(n);
-        for (s, w) in sigma.iter().zip(w) {
-            assert!(rank_one(
-                &factor,
-                &mut sequential,
-                *s,
-                w,
-                &mut work,
-                None,
-                None
-            ));
-        }
         let changes: Vec<(f64, &[(usize, f64)])> = sigma.iter().copied().zip(w).collect();
-        let mut swept = start.clone();
+        sweep_equals_sequence(&factor, &start, &changes);
+        // A downdate past positive definiteness is refused, as one at a time.
         let mut works: Vec<Workspace> = (0..RANK_BLOCK).map(|_| Workspace::new(n)).collect();
         let mut marks = vec![0u8; n];
-        assert!(rank_many(
-            &factor, &mut swept, &changes, &mut works, &mut marks
-        ));
-        assert_eq!(swept, sequential);
-        assert!(marks.iter().all(|&m| m == 0), "the marks are left zero");
-        assert_ne!(swept, start);
-        // A downdate past positive definiteness is refused, as one at a time.
         let mut broken = start.clone();
         let too_much: [(f64, &[(usize, f64)]); 2] = [(-0.5, w[0]), (-100.0, w[3])];
         assert!(!rank_many(
@@ -568,27 +581,7 @@ mod tests {
             .enumerate()
             .map(|(i, w)| (if i % 3 == 0 { 0.5 } else { -0.25 }, &w[..]))
             .collect();
-        let mut sequential = start.clone();
-        let mut work = Workspace::new(n);
-        for &(sigma, w) in &changes {
-            assert!(rank_one(
-                &factor,
-                &mut sequential,
-                sigma,
-                w,
-                &mut work,
-                None,
-                None
-            ));
-        }
-        let mut swept = start.clone();
-        let mut works: Vec<Workspace> = (0..RANK_BLOCK).map(|_| Workspace::new(n)).collect();
-        let mut marks = vec![0u8; n];
-        assert!(rank_many(
-            &factor, &mut swept, &changes, &mut works, &mut marks
-        ));
-        assert_eq!(swept, sequential);
-        assert_ne!(swept, start);
+        sweep_equals_sequence(&factor, &start, &changes);
     }
 
     #[test]
