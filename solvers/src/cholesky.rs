@@ -121,18 +121,35 @@ impl LoadedFactor {
     }
 }
 
-/// What rank-1 updating needs besides the factor.
-struct UpdateState {
-    /// A numeric factorisation's cost in the unit of [`Self::refactoring_is_cheaper`]:
-    /// one factor entry one rank-1 change streams.
-    refactor_cost: f64,
+/// The simplicial factor's structure, as the kernels of [`crate::updown`] take it.
+struct FactorStructure {
     parent: Vec<usize>,
     /// The last column of each column's fundamental supernode.
     supernode_end: Vec<u32>,
     col_ptr: Vec<usize>,
     /// The factor's pattern with 32-bit indices (the passes over the factor are memory
     /// bound: narrower indices move less); its row indices serve every kernel here.
-    factor_pattern: SymbolicSparseColMat<u32>,
+    pattern: SymbolicSparseColMat<u32>,
+}
+
+impl FactorStructure {
+    /// The structure, for the kernels.
+    fn factor(&self) -> SimplicialFactor<'_> {
+        SimplicialFactor {
+            col_ptr: &self.col_ptr,
+            row_idx: self.pattern.row_idx(),
+            parent: &self.parent,
+            supernode_end: &self.supernode_end,
+        }
+    }
+}
+
+/// What rank-1 updating needs besides the factor.
+struct UpdateState {
+    /// A numeric factorisation's cost in the unit of [`Self::refactoring_is_cheaper`]:
+    /// one factor entry one rank-1 change streams.
+    refactor_cost: f64,
+    structure: FactorStructure,
     /// Permuted position of each original dof.
     position: Vec<usize>,
     work: Workspace,
@@ -632,6 +649,22 @@ impl MostLoadedSearch for SparseCholesky {
     }
 }
 
+/// Where each of a removal's rank-1 changes starts its elimination-tree path: the
+/// first of its columns in the factor's order (a detached node's own, a spring's lower
+/// end of the two).
+fn change_starts<'a>(
+    pattern: &'a SparsityPattern,
+    position: &'a [usize],
+    removal: &'a Removal,
+) -> impl Iterator<Item = usize> + 'a {
+    let grounds = removal.detached_nodes.iter().map(|&d| Some(position[d]));
+    let cuts = removal.deactivated_springs.iter().map(|&s| {
+        let (a, b) = pattern.spring_dofs(s);
+        [a, b].into_iter().flatten().map(|d| position[d]).min()
+    });
+    grounds.chain(cuts).flatten()
+}
+
 /// The first column (in the factor's order) that a removal's rank-1 changes touch:
 /// where their elimination-tree path starts.
 fn removal_start(
@@ -639,29 +672,13 @@ fn removal_start(
     position: &[usize],
     removal: &Removal,
 ) -> Option<usize> {
-    let springs = removal.deactivated_springs.iter().flat_map(|&s| {
-        let (a, b) = pattern.spring_dofs(s);
-        [a, b]
-    });
-    removal
-        .detached_nodes
-        .iter()
-        .map(|&d| Some(d))
-        .chain(springs)
-        .flatten()
-        .map(|d| position[d])
-        .min()
+    change_starts(pattern, position, removal).min()
 }
 
 impl UpdateState {
     /// The factor's structure, for the kernels.
     fn factor(&self) -> SimplicialFactor<'_> {
-        SimplicialFactor {
-            col_ptr: &self.col_ptr,
-            row_idx: self.factor_pattern.row_idx(),
-            parent: &self.parent,
-            supernode_end: &self.supernode_end,
-        }
+        self.structure.factor()
     }
 
     fn new(
@@ -698,10 +715,12 @@ impl UpdateState {
         };
         Ok(Self {
             refactor_cost,
-            supernode_end: supernode_ends(&col_ptr, &parent),
-            parent,
-            col_ptr,
-            factor_pattern,
+            structure: FactorStructure {
+                supernode_end: supernode_ends(&col_ptr, &parent),
+                parent,
+                col_ptr,
+                pattern: factor_pattern,
+            },
             position,
             work: Workspace::new(n),
             since_refactor: 0,
@@ -724,23 +743,15 @@ impl UpdateState {
     /// changes, by the operation counts of both (deterministic: the choice, and with it
     /// the rounding of the result, depends only on the network).
     fn refactoring_is_cheaper(&self, pattern: &SparsityPattern, removal: &Removal) -> bool {
-        let grounds = removal
-            .detached_nodes
-            .iter()
-            .map(|&d| Some(self.position[d]));
-        let cuts = removal.deactivated_springs.iter().map(|&s| {
-            let (a, b) = pattern.spring_dofs(s);
-            [a, b].into_iter().flatten().map(|d| self.position[d]).min()
-        });
-        let budget = self.refactor_cost;
+        let (col_ptr, parent) = (&self.structure.col_ptr, &self.structure.parent);
         let mut entries = 0.0;
-        for first in grounds.chain(cuts).flatten() {
+        for first in change_starts(pattern, &self.position, removal) {
             let mut j = first;
             while j != ROOT {
-                entries += (self.col_ptr[j + 1] - self.col_ptr[j]) as f64;
-                j = self.parent[j];
+                entries += (col_ptr[j + 1] - col_ptr[j]) as f64;
+                j = parent[j];
             }
-            if entries > budget {
+            if entries > self.refactor_cost {
                 return true;
             }
         }
@@ -788,15 +799,15 @@ impl UpdateState {
             while j != ROOT && !self.marked[j] {
                 self.marked[j] = true;
                 self.reach.push(j);
-                j = self.parent[j];
+                j = self.structure.parent[j];
             }
         }
         // Parents come after children, so ascending order is a topological order.
         self.reach.sort_unstable();
-        let rows = self.factor_pattern.row_idx();
+        let rows = self.structure.pattern.row_idx();
         for &j in &self.reach {
             self.marked[j] = false;
-            let (start, end) = (self.col_ptr[j], self.col_ptr[j + 1]);
+            let (start, end) = (self.structure.col_ptr[j], self.structure.col_ptr[j + 1]);
             let yj = y[j] / values[start];
             y[j] = yj;
             for (&row, &l) in rows[start + 1..end].iter().zip(&values[start + 1..end]) {
@@ -808,12 +819,7 @@ impl UpdateState {
     /// Backward-solves the scratch vector (`L⁻¹ r`, zero off its path) and adds the
     /// result to `last`, leaving the scratch zero.
     fn backward_into(&mut self, values: &[f64], last: &mut [f64]) {
-        let factor = SimplicialFactor {
-            col_ptr: &self.col_ptr,
-            row_idx: self.factor_pattern.row_idx(),
-            parent: &self.parent,
-            supernode_end: &self.supernode_end,
-        };
+        let factor = self.structure.factor();
         solve_transposed(&factor, values, &mut self.dense, &mut self.gathered);
         for (x, y) in last.iter_mut().zip(self.dense.iter_mut()) {
             *x += *y;
@@ -831,12 +837,7 @@ impl UpdateState {
         let scale = self.record(c.sigma, w);
         self.forward.clear();
         self.forward_ready = false;
-        let factor = SimplicialFactor {
-            col_ptr: &self.col_ptr,
-            row_idx: self.factor_pattern.row_idx(),
-            parent: &self.parent,
-            supernode_end: &self.supernode_end,
-        };
+        let factor = self.structure.factor();
         let solved = match scale {
             Some(_) if fused => Some(&mut self.forward),
             _ => None,
@@ -926,12 +927,7 @@ impl UpdateState {
                 .map(|_| Workspace::new(self.marks.len()))
                 .collect();
         }
-        let factor = SimplicialFactor {
-            col_ptr: &self.col_ptr,
-            row_idx: self.factor_pattern.row_idx(),
-            parent: &self.parent,
-            supernode_end: &self.supernode_end,
-        };
+        let factor = self.structure.factor();
         for block in changes.chunks(RANK_BLOCK) {
             let block: Vec<(f64, &[(usize, f64)])> =
                 block.iter().map(|c| (c.sigma, &c.w[..c.len])).collect();
@@ -1360,6 +1356,7 @@ mod tests {
             let n = ensemble.system().dofs();
             assert!(
                 state
+                    .structure
                     .supernode_end
                     .iter()
                     .enumerate()
@@ -1372,7 +1369,7 @@ mod tests {
             solve_transposed(&state.factor(), &backend.factor, &mut ours, &mut Vec::new());
             let mut faers = rhs.clone();
             solve_lower_triangular_transpose_in_place(
-                SparseColMatRef::new(state.factor_pattern.as_ref(), &backend.factor),
+                SparseColMatRef::new(state.structure.pattern.as_ref(), &backend.factor),
                 Conj::No,
                 MatMut::from_column_major_slice_mut(&mut faers, n, 1),
                 Par::Seq,

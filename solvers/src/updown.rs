@@ -275,9 +275,9 @@ pub fn rank_many(
             }
             let (own, shared) = values[start + 1..factor.col_ptr[c + 1]].split_at_mut(last - c);
             for (k, own) in own.chunks_mut(TILE).enumerate() {
-                let rows = c + 1 + k * TILE..;
+                let first_row = c + 1 + k * TILE;
                 for &(i, step) in &steps[..taken] {
-                    step.apply(&mut works[i].dense[rows.clone()][..own.len()], own);
+                    step.apply(&mut works[i].dense[first_row..][..own.len()], own);
                 }
             }
             for (k, shared) in shared.chunks_mut(TILE).enumerate() {
