@@ -97,6 +97,7 @@ fn flag(common: &Common, input: Input) -> &'static str {
         Input::Field(Field::MaxSteps) => "--max-steps",
         Input::Field(Field::Thresholds) => "--thresholds",
         Input::Field(Field::Stiffness) => "--stiffness",
+        Input::Field(Field::PoreSites) => "--pore-sites",
         Input::Samples => "--samples",
         Input::Backend => "--backend",
     }

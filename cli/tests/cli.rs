@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::thermofrac;
+use common::{refused, thermofrac};
 use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
@@ -69,6 +69,27 @@ fn bad_inputs_exit_2_with_a_message_naming_the_flag() {
         assert_eq!(out.status.code(), Some(2), "--size {size}: {stderr}");
         assert!(
             stderr.contains("--size") && !stderr.contains("panicked"),
+            "{stderr}"
+        );
+    }
+    // A reading that means nothing for the geometry is refused, naming both.
+    let bundle = [
+        "--geometry",
+        "bundle",
+        "--size",
+        "50",
+        "--porosity",
+        "0.5",
+        "--pore-sites",
+        "interior",
+    ];
+    for command in [
+        &["strength"][..],
+        &["lifetime", "--force", "0.3", "--kt", "0.01"],
+    ] {
+        let stderr = refused(&[command, &bundle[..]].concat());
+        assert!(
+            stderr.contains("--pore-sites") && stderr.contains("bundle"),
             "{stderr}"
         );
     }

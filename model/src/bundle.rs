@@ -15,10 +15,14 @@
 //! Bundles with disordered thresholds run their thermal dynamics on the general path
 //! (each fibre its own hazard), which handles any network.
 
-use crate::dynamics::{CascadeLog, Dynamics, Fate, Lifetime, ThermalLoad, steps_to_next};
+use crate::dynamics::{
+    CascadeLog, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad, steps_to_next,
+    unreachable_before,
+};
 use crate::network::Network;
 use crate::normal::{BreakHazard, ln_add_exp};
 use crate::observables::{Burst, Strength};
+use crate::solver::SolverError;
 use rand::Rng;
 use rand_distr::{Binomial, Distribution};
 
@@ -70,7 +74,8 @@ pub fn lifetime<R: Rng + ?Sized>(
     load: ThermalLoad,
     dynamics: Dynamics,
     rng: &mut R,
-) -> Option<Lifetime> {
+    stop: StopRequest<'_>,
+) -> Option<Result<Lifetime, SolverError>> {
     if !net.lattice().is_bundle() {
         return None;
     }
@@ -84,13 +89,25 @@ pub fn lifetime<R: Rng + ?Sized>(
         let force = fibres * load.force / n as f64;
         let hazard = BreakHazard::new(force, threshold, sigma, load.criterion);
         if hazard.ln_p == f64::NEG_INFINITY {
-            return Some(log.finish(Fate::Stable));
+            return Some(Ok(log.finish(Fate::Stable)));
+        }
+        if stop() {
+            return Some(Err(SolverError::Interrupted));
         }
         let p = hazard.ln_p.exp();
         let broken = match dynamics {
             Dynamics::Stepped => loop {
+                if let Some(cap) = load.max_steps
+                    && time < cap
+                    && unreachable_before((n as f64).ln() + hazard.ln_r, cap - time)
+                {
+                    return Some(Ok(log.finish(Fate::Censored { after_steps: cap })));
+                }
                 if load.max_steps.is_some_and(|cap| time >= cap) {
-                    return Some(log.finish(Fate::Censored { after_steps: time }));
+                    return Some(Ok(log.finish(Fate::Censored { after_steps: time })));
+                }
+                if stop() {
+                    return Some(Err(SolverError::Interrupted));
                 }
                 time += 1.0;
                 let k = Binomial::new(n, p).expect("p is a probability").sample(rng);
@@ -109,7 +126,7 @@ pub fn lifetime<R: Rng + ?Sized>(
                 };
                 if load.max_steps.is_some_and(|cap| time + wait > cap) {
                     let cap = load.max_steps.unwrap_or(f64::INFINITY);
-                    return Some(log.finish(Fate::Censored { after_steps: cap }));
+                    return Some(Ok(log.finish(Fate::Censored { after_steps: cap })));
                 }
                 time += wait;
                 log_time = ln_add_exp(log_time, ln_wait);
@@ -123,10 +140,10 @@ pub fn lifetime<R: Rng + ?Sized>(
         }
         n -= broken;
         if n == 0 {
-            return Some(log.finish(Fate::Ruptured {
+            return Some(Ok(log.finish(Fate::Ruptured {
                 lifetime: time,
                 log_lifetime: log_time,
-            }));
+            })));
         }
     }
 }

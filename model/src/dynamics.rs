@@ -206,18 +206,36 @@ pub fn run_lifetime<R: Rng + ?Sized>(
     dynamics: Dynamics,
     rng: &mut R,
 ) -> Result<Lifetime, SolverError> {
+    run_lifetime_or_stop(eq, load, dynamics, rng, &|| false)
+}
+
+/// A caller's request that a long run stop: polled once per step of the stepped
+/// dynamics and once per event of the event-driven one (a call each, negligible next to
+/// the step or the break it precedes).
+pub type StopRequest<'a> = &'a (dyn Fn() -> bool + Sync);
+
+/// [`run_lifetime`], ending early with [`SolverError::Interrupted`] once `stop` says so
+/// (how a Ctrl-C in Python reaches a sample in flight). A run that is not stopped is
+/// the same run, bit for bit.
+pub fn run_lifetime_or_stop<R: Rng + ?Sized>(
+    eq: &mut Equilibrium,
+    load: ThermalLoad,
+    dynamics: Dynamics,
+    rng: &mut R,
+    stop: StopRequest<'_>,
+) -> Result<Lifetime, SolverError> {
     if !eq.network().is_spanning() {
         return Ok(BreakLog::new().finish(Fate::Ruptured {
             lifetime: 0.0,
             log_lifetime: f64::NEG_INFINITY,
         }));
     }
-    if let Some(lifetime) = crate::bundle::lifetime(eq.network(), load, dynamics, rng) {
-        return Ok(lifetime);
+    if let Some(lifetime) = crate::bundle::lifetime(eq.network(), load, dynamics, rng, stop) {
+        return lifetime;
     }
     match dynamics {
-        Dynamics::Stepped => run_stepped(eq, load, rng),
-        Dynamics::Event => run_event(eq, load, rng),
+        Dynamics::Stepped => run_stepped(eq, load, rng, stop),
+        Dynamics::Event => run_event(eq, load, rng, stop),
     }
 }
 
@@ -234,16 +252,36 @@ fn run_stepped<R: Rng + ?Sized>(
     eq: &mut Equilibrium,
     load: ThermalLoad,
     rng: &mut R,
+    stop: StopRequest<'_>,
 ) -> Result<Lifetime, SolverError> {
     let sigma = load.kt.sqrt();
     let mut log = BreakLog::new();
     let mut step: f64 = 0.0;
+    let mut events = EventCandidates::new();
+    // The forces change only when springs break: whether anything can break before
+    // the cap is asked again after each break.
+    let mut changed = true;
     loop {
         if sigma == 0.0 && nothing_overloaded(eq, load.force) {
             return Ok(log.finish(Fate::Stable));
         }
         if load.max_steps.is_some_and(|cap| step >= cap) {
             return Ok(log.finish(Fate::Censored { after_steps: step }));
+        }
+        if sigma > 0.0 && changed {
+            changed = false;
+            // The event dynamics' test: every breaking probability underflows.
+            if !events.lay_out(eq, &load) {
+                return Ok(log.finish(Fate::Stable));
+            }
+            if let Some(cap) = load.max_steps
+                && unreachable_before(events.line.ln_total(), cap - step)
+            {
+                return Ok(log.finish(Fate::Censored { after_steps: cap }));
+            }
+        }
+        if stop() {
+            return Err(SolverError::Interrupted);
         }
         let net = eq.network();
         let thresholds = net.thresholds();
@@ -268,6 +306,7 @@ fn run_stepped<R: Rng + ?Sized>(
         step += 1.0;
         if !log.batch.is_empty() {
             log.apply(eq, step)?;
+            changed = true;
             if !eq.network().is_spanning() {
                 return Ok(log.finish(Fate::Ruptured {
                     lifetime: step,
@@ -276,6 +315,16 @@ fn run_stepped<R: Rng + ?Sized>(
             }
         }
     }
+}
+
+/// Whether a break within the next `steps` steps is negligible, when a step breaks
+/// something with probability at most `R = e^{ln_total}` (the event line's total, a
+/// bound of `−ln P(no break in a step)`): the chance is at most `R · steps`, and below
+/// `e^{−50}` (the event dynamics' threshold for a negligible spring) the run is
+/// censored at its cap without stepping through it. A run that can break is stepped
+/// as before, drawing the same numbers.
+pub(crate) fn unreachable_before(ln_total: f64, steps: f64) -> bool {
+    ln_total + steps.ln() < -NEGLIGIBLE_LN_RATIO
 }
 
 /// `ln` of the largest ratio `p_s / p_max` a skipped spring may have: below
@@ -537,6 +586,7 @@ fn run_event<R: Rng + ?Sized>(
     eq: &mut Equilibrium,
     load: ThermalLoad,
     rng: &mut R,
+    stop: StopRequest<'_>,
 ) -> Result<Lifetime, SolverError> {
     let sigma = load.kt.sqrt();
     let mut log = BreakLog::new();
@@ -554,6 +604,9 @@ fn run_event<R: Rng + ?Sized>(
         // P(K > k) = e^{−R̄ k}, sampled as K = ceil(X / R̄) with X ~ Exp(1).
         let ln_total = events.line.ln_total();
         while log.batch.is_empty() {
+            if stop() {
+                return Err(SolverError::Interrupted);
+            }
             let (wait, ln_wait) = steps_to_next(rng, ln_total);
             if load.max_steps.is_some_and(|cap| time + wait > cap) {
                 let cap = load.max_steps.unwrap_or(f64::INFINITY);

@@ -28,7 +28,10 @@ pub mod stiffness;
 pub mod system;
 pub mod thresholds;
 
-pub use dynamics::{Cascade, Dynamics, EventCandidates, Fate, Lifetime, ThermalLoad, run_lifetime};
+pub use dynamics::{
+    Cascade, Dynamics, EventCandidates, Fate, Lifetime, StopRequest, ThermalLoad, run_lifetime,
+    run_lifetime_or_stop,
+};
 pub use ensemble::{Ensemble, EnsembleError, PorosityEnsemble, SampleError};
 pub use equilibrium::{Equilibrium, most_loaded_spring};
 pub use geometry::{Geometry, LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};

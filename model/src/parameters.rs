@@ -40,6 +40,8 @@ pub enum Field {
     Thresholds,
     /// The stiffness law.
     Stiffness,
+    /// Which springs porosity may remove.
+    PoreSites,
 }
 
 /// A parameter that is not allowed, with what is wrong with it.
@@ -116,6 +118,55 @@ pub fn max_steps(dynamics: Dynamics, requested: Option<u64>) -> Option<u64> {
         Dynamics::Stepped => Some(STEPPED_DEFAULT_MAX_STEPS),
         Dynamics::Event => None,
     })
+}
+
+/// Nanoseconds the stepped dynamics spends per intact spring and step (a normal draw
+/// and a comparison), rounded down so the estimate below is a lower bound: measured
+/// with `thermofrac lifetime --size 64 --force 0.2 --kt 0.005 --dynamics stepped
+/// --max-steps 20000 --threads 1` (8256 springs, no break).
+pub const STEPPED_NS_PER_SPRING_STEP: f64 = 5.0;
+
+/// A stepped sample that would take longer than this to reach its cap is warned of.
+pub const STEPPED_WARNING_SECONDS: f64 = 3600.0;
+
+/// A warning when a stepped sample on `springs` springs that lasts to its cap would
+/// take over [`STEPPED_WARNING_SECONDS`] (at [`STEPPED_NS_PER_SPRING_STEP`]), with the
+/// estimate; `None` for the event dynamics, whose cost is per break. A sample that
+/// cannot break before its cap still ends at once (the dynamics see it from the
+/// hazards); this is for the ones that might.
+pub fn stepped_cap_warning(load: &ThermalLoad, dynamics: Dynamics, springs: f64) -> Option<String> {
+    let cap = load.max_steps.filter(|_| dynamics == Dynamics::Stepped)?;
+    let seconds = cap * springs * STEPPED_NS_PER_SPRING_STEP * 1e-9;
+    (seconds > STEPPED_WARNING_SECONDS).then(|| {
+        format!(
+            "warning: a stepped sample that lasts to its cap of {cap} steps would take at \
+             least {} (every step draws a noise for each of its {springs} springs); the \
+             event dynamics gives the same lifetimes at a cost per break, or lower the \
+             step cap",
+            readable_duration(seconds)
+        )
+    })
+}
+
+/// `seconds` in the largest unit that keeps the number readable (`3.2 hours`,
+/// `1.5e5 years`).
+fn readable_duration(seconds: f64) -> String {
+    const UNITS: [(&str, f64); 4] = [
+        ("years", 365.25 * 86400.0),
+        ("days", 86400.0),
+        ("hours", 3600.0),
+        ("minutes", 60.0),
+    ];
+    let (unit, size) = UNITS
+        .into_iter()
+        .find(|&(_, size)| seconds >= size)
+        .unwrap_or(("seconds", 1.0));
+    let value = seconds / size;
+    if value < 1000.0 {
+        format!("{value:.1} {unit}")
+    } else {
+        format!("{value:.1e} {unit}")
+    }
 }
 
 /// Checks a square lattice's side against the smallest a boundary allows and
@@ -316,6 +367,15 @@ impl Scenario {
                 ),
             ));
         }
+        if spec.geometry == Geometry::Bundle && spec.pore_sites == PoreSites::Interior {
+            return Err(error(
+                Field::PoreSites,
+                "'interior' is not allowed with the bundle geometry: every fibre of a bundle \
+                 joins the two bars, so none is interior (a bundle's porosity removes fibres \
+                 from all of them: pore sites 'all')"
+                    .into(),
+            ));
+        }
         spec.check_dimensions()?;
         let lattice = match spec.geometry {
             Geometry::Square => Lattice::square(spec.width, spec.height, spec.lateral),
@@ -488,12 +548,42 @@ mod tests {
                 && e.problem.contains("stiffness disorder is for the lattice"),
             "{e}"
         );
+        // A bundle has no interior fibre: `interior` pore sites would leave porosity
+        // nothing to remove, so the combination is refused, naming the geometry.
+        let bundle = ScenarioSpec {
+            geometry: Geometry::Bundle,
+            porosity: 0.5,
+            ..spec
+        };
+        assert!(Scenario::new(bundle).is_ok());
+        let e = Scenario::new(ScenarioSpec {
+            pore_sites: PoreSites::Interior,
+            ..bundle
+        })
+        .unwrap_err();
+        assert!(
+            e.field == Field::PoreSites && e.problem.contains("bundle geometry"),
+            "{e}"
+        );
         let e = Scenario::new(ScenarioSpec {
             thresholds: ThresholdLaw::Uniform(1.5),
             ..spec
         })
         .unwrap_err();
         assert_eq!(e.field, Field::Thresholds);
+        // A cap the stepped dynamics cannot reach in an hour is warned of, with the
+        // estimate; the default cap and the event dynamics are not.
+        let thermal = |dynamics, cap| {
+            ThermalParameters::new(0.3, 0.01, dynamics, cap, BreakingCriterion::default()).unwrap()
+        };
+        let warn = |t: ThermalParameters| stepped_cap_warning(&t.load, t.dynamics, spec.springs());
+        assert_eq!(warn(thermal(Dynamics::Stepped, None)), None);
+        assert_eq!(warn(thermal(Dynamics::Event, Some(u64::MAX))), None);
+        let w = warn(thermal(Dynamics::Stepped, Some(u64::MAX))).unwrap();
+        assert!(
+            w.contains("18446744073709552000 steps") && w.contains("e5 years"),
+            "{w}"
+        );
         let e = Scenario::new(ScenarioSpec { height: 0, ..spec }).unwrap_err();
         assert_eq!(e.field, Field::Height);
         let e = Scenario::new(ScenarioSpec { width: 2, ..spec }).unwrap_err();

@@ -22,6 +22,19 @@ pub enum SolverError {
         /// The backend's limit.
         limit: usize,
     },
+    /// The stiffness contrast is beyond what this backend solves to the backends'
+    /// agreement.
+    #[error(
+        "backend {backend} refuses a stiffness contrast of {contrast:.1e} (its limit is {limit:.0e}: beyond it its solves cannot reach the other backends' accuracy); choose another --backend"
+    )]
+    IllConditioned {
+        /// Backend name.
+        backend: &'static str,
+        /// The largest ratio of two stiffnesses of the network's law.
+        contrast: f64,
+        /// The backend's limit.
+        limit: f64,
+    },
     /// An iterative method did not reach its tolerance.
     #[error(
         "backend {backend} did not converge: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})"
@@ -44,6 +57,9 @@ pub enum SolverError {
         /// What the linear algebra reported.
         reason: String,
     },
+    /// The run's caller asked it to stop (Ctrl-C) before it ended.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// What a backend did, accumulated since its network was loaded.

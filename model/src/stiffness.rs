@@ -84,6 +84,18 @@ impl StiffnessLaw {
         (!ok).then(|| format!("'{text}' is not allowed: it needs {range}"))
     }
 
+    /// The largest ratio of two stiffnesses the law draws (1 when all are equal): the
+    /// factor the stiffness matrix's condition number grows by.
+    pub fn contrast(self) -> f64 {
+        match self {
+            StiffnessLaw::TwoPhase { hard, fraction } if fraction > 0.0 && fraction < 1.0 => {
+                hard.max(1.0 / hard)
+            }
+            StiffnessLaw::LogUniform(w) => (2.0 * w).exp(),
+            _ => 1.0,
+        }
+    }
+
     /// Whether every stiffness is 1.
     pub fn is_homogeneous(self) -> bool {
         self == StiffnessLaw::Homogeneous

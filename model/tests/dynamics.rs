@@ -274,3 +274,89 @@ fn cascades_partition_the_breaks() {
     // The lattice's lives have several cascades, not one.
     assert!(shapes.iter().all(|s| s.len() > 1), "{shapes:?}");
 }
+
+/// What the event dynamics concludes from the hazards, the stepped dynamics concludes
+/// too, at once: when every breaking probability underflows (`k_BT = 5e-324`) the
+/// sample is stable, and when a break before the cap has a probability below e⁻⁵⁰
+/// (`k_BT = 1e-30`, or `1e-4` with a cap of 2⁶⁴ − 1 steps) it is censored at the cap
+/// without stepping through it. The grid of `--kt`, `--force` and caps is the one that
+/// ran for minutes or without end.
+#[test]
+fn stepped_dynamics_does_not_step_through_what_cannot_break() {
+    let lattice = Arc::new(Lattice::square(8, 8, LateralBoundary::Periodic).unwrap());
+    let ensemble = Ensemble::homogeneous(lattice, 0.0, 5, PorosityEnsemble::Redrawn).unwrap();
+    let load = |force, kt, max_steps: f64| ThermalLoad {
+        force,
+        kt,
+        max_steps: Some(max_steps),
+        criterion: Default::default(),
+    };
+    let cap = u64::MAX as f64;
+    for (l, expected) in [
+        (load(0.3, 5e-324, 1e6), Fate::Stable),
+        (load(0.3, 5e-324, cap), Fate::Stable),
+        (load(0.3, 1e-30, 1e6), Fate::Censored { after_steps: 1e6 }),
+        (load(0.3, 1e-30, cap), Fate::Censored { after_steps: cap }),
+        (load(0.3, 1e-4, cap), Fate::Censored { after_steps: cap }),
+        (load(0.6, 1e-12, cap), Fate::Censored { after_steps: cap }),
+    ] {
+        for dynamics in [Dynamics::Stepped, Dynamics::Event] {
+            let (mut eq, mut noise) = first_sample(&ensemble);
+            let out = run_lifetime(&mut eq, l, dynamics, &mut noise).unwrap();
+            // The event dynamics reaches the cap in one wait, so it censors at the cap;
+            // stepped and event agree on the fate.
+            assert_eq!(out.fate, expected, "{dynamics} at {l:?}");
+        }
+    }
+}
+
+/// A long run stops at its caller's request between steps (stepped) or events
+/// (event-driven and the bundle's own path), and a run never asked to stop is the
+/// same run as without the request.
+#[test]
+fn a_thermal_run_stops_when_asked() {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use thermofrac_model::{SolverError, run_lifetime_or_stop};
+    let square = Arc::new(Lattice::square(8, 8, LateralBoundary::Periodic).unwrap());
+    let bundle = Arc::new(Lattice::bundle(50).unwrap());
+    // Breaks ~10⁻³⁴ per spring and step: no run ends by itself before its fourth poll
+    // (a step each, stepped; an event each, event-driven).
+    let load = ThermalLoad {
+        force: 0.2,
+        kt: 0.004,
+        max_steps: None,
+        criterion: Default::default(),
+    };
+    for lattice in [square, bundle] {
+        let ensemble = Ensemble::homogeneous(lattice, 0.0, 5, PorosityEnsemble::Redrawn).unwrap();
+        for dynamics in [Dynamics::Stepped, Dynamics::Event] {
+            let polls = AtomicU64::new(0);
+            let stop = || polls.fetch_add(1, Ordering::Relaxed) >= 3;
+            let (mut eq, mut noise) = first_sample(&ensemble);
+            let out = run_lifetime_or_stop(&mut eq, load, dynamics, &mut noise, &stop);
+            assert!(
+                matches!(out, Err(SolverError::Interrupted)),
+                "{dynamics}: {out:?}"
+            );
+            assert_eq!(polls.load(Ordering::Relaxed), 4, "{dynamics}");
+        }
+    }
+    // Not asked: bit for bit the run without a request.
+    let lattice = Arc::new(Lattice::square(6, 6, LateralBoundary::Periodic).unwrap());
+    let ensemble = Ensemble::homogeneous(lattice, 0.1, 5, PorosityEnsemble::Redrawn).unwrap();
+    let quick = ThermalLoad {
+        force: 0.3,
+        kt: 0.02,
+        max_steps: Some(1e6),
+        criterion: Default::default(),
+    };
+    for dynamics in [Dynamics::Stepped, Dynamics::Event] {
+        let (mut eq, mut noise) = first_sample(&ensemble);
+        let plain = run_lifetime(&mut eq, quick, dynamics, &mut noise).unwrap();
+        let (mut eq, mut noise) = first_sample(&ensemble);
+        let asked = run_lifetime_or_stop(&mut eq, quick, dynamics, &mut noise, &|| false).unwrap();
+        assert_eq!(plain.fate, asked.fate);
+        assert_eq!(plain.thermal_breaks, asked.thermal_breaks);
+        assert_eq!(plain.overload_breaks, asked.overload_breaks);
+    }
+}

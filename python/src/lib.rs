@@ -20,8 +20,9 @@ use std::time::Duration;
 use thermofrac_model::parameters::POROSITY;
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Ensemble, Equilibrium, Field, Geometry, LateralBoundary,
-    PoreSites, PorosityEnsemble, Scenario, ScenarioSpec, StiffnessLaw, Terminal, ThermalParameters,
-    ThresholdLaw, critical_force, most_loaded_spring, run_lifetime, young_modulus,
+    PoreSites, PorosityEnsemble, Scenario, ScenarioSpec, SolverError as ModelSolverError,
+    StiffnessLaw, Terminal, ThermalParameters, ThresholdLaw, critical_force, most_loaded_spring,
+    run_lifetime_or_stop, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{Batch, BatchError, Input, Samples, refusal, thermal_parameters};
@@ -51,6 +52,7 @@ fn keyword(input: Input, width_given: bool) -> &'static str {
         Input::Field(Field::MaxSteps) => "max_steps",
         Input::Field(Field::Thresholds) => "thresholds",
         Input::Field(Field::Stiffness) => "stiffness",
+        Input::Field(Field::PoreSites) => "pore_sites",
         Input::Samples => "samples",
         Input::Backend => "backend",
     }
@@ -233,6 +235,8 @@ struct Watched {
     total: AtomicU64,
     done: AtomicU64,
     cancelled: AtomicBool,
+    /// Warnings for the person running, raised as Python `UserWarning`s.
+    warnings: Mutex<Vec<String>>,
 }
 
 impl Progress for Watched {
@@ -245,12 +249,31 @@ impl Progress for Watched {
         self.done.fetch_add(done, Ordering::Relaxed);
     }
     fn finish(&self) {}
+    fn message(&self, text: &str) {
+        if let Some(warning) = text.strip_prefix("warning: ") {
+            let mut warnings = self.warnings.lock().unwrap_or_else(|e| e.into_inner());
+            warnings.push(warning.to_string());
+        }
+    }
     fn cancelled(&self) -> bool {
         self.cancelled.load(Ordering::Relaxed)
     }
 }
 
 impl Watched {
+    /// Raises the warnings given since the last call as `UserWarning`s.
+    fn warn(&self, py: Python<'_>) -> PyResult<()> {
+        let warnings =
+            std::mem::take(&mut *self.warnings.lock().unwrap_or_else(|e| e.into_inner()));
+        for warning in warnings {
+            let text = std::ffi::CString::new(warning.replace('\0', " "))
+                .expect("NUL bytes were replaced");
+            let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+            PyErr::warn(py, category.as_any(), &text, 1)?;
+        }
+        Ok(())
+    }
+
     /// Tells `callback(label, done, total)` where the run stands.
     fn report(&self, callback: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
         let Some(callback) = callback else {
@@ -290,7 +313,11 @@ fn detached<T: Send>(
             if stop.is_some() {
                 continue;
             }
-            if let Err(e) = py.check_signals().and_then(|()| watched.report(callback)) {
+            let checked = py
+                .check_signals()
+                .and_then(|()| watched.warn(py))
+                .and_then(|()| watched.report(callback));
+            if let Err(e) = checked {
                 watched.cancelled.store(true, Ordering::Relaxed);
                 stop = Some(e);
             }
@@ -301,6 +328,7 @@ fn detached<T: Send>(
         match stop {
             Some(e) => Err(e),
             None => {
+                watched.warn(py)?;
                 watched.report(callback)?;
                 Ok(out)
             }
@@ -622,9 +650,16 @@ impl Network {
         let options = Options { dict: options };
         let thermal = options.thermal(&self.spec)?;
         let mut noise = self.ensemble.noise(self.seed);
-        let run = py
-            .detach(|| self.with(|eq| run_lifetime(eq, thermal.load, thermal.dynamics, &mut noise)))
-            .map_err(solver_error)?;
+        let run = detached(py, None, |watched| {
+            self.with(|eq| {
+                let stop = || watched.cancelled();
+                run_lifetime_or_stop(eq, thermal.load, thermal.dynamics, &mut noise, &stop)
+            })
+        })?
+        .map_err(|e| match e {
+            ModelSolverError::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
+            e => solver_error(e),
+        })?;
         let (lifetime, log_lifetime, censored_after) = run.fate.outcome();
         let cascades: Vec<Value> = run
             .cascades

@@ -249,3 +249,31 @@ def test_an_interrupted_sweep_keeps_what_it_stored_and_resumes(tmp_path, ctrl_c)
 def test_backends_are_listed():
     names = list(thermofrac.backends())
     assert names[0] == "auto" and "cholesky" in names and "dense-lu" in names
+
+
+def test_ctrl_c_stops_a_long_thermal_sample_within_a_second(ctrl_c):
+    # One stepped sample whose springs break about e⁻⁶⁶ per step, under a cap of 10¹⁴
+    # steps (days of stepping): the dynamics polls the interrupt between steps, so
+    # Ctrl-C ends it at once, in a batch and on a network by hand.
+    for run in (
+        lambda: thermofrac.lifetime(size=8, force=0.2, kt=0.005, samples=1, dynamics="stepped", max_steps=10**14),
+        lambda: thermofrac.Network(size=8, seed=1).lifetime(force=0.2, kt=0.005, dynamics="stepped", max_steps=10**14),
+    ):
+        started = time.monotonic()
+        ctrl_c(0.3)
+        with pytest.raises(KeyboardInterrupt):
+            run()
+        assert time.monotonic() - started < 1.5
+
+
+def test_a_bundle_refuses_interior_pore_sites():
+    with pytest.raises(ValueError, match="pore_sites.*bundle"):
+        thermofrac.strength(geometry="bundle", size=50, porosity=0.5, pore_sites="interior")
+
+
+def test_a_stepped_cap_out_of_reach_is_warned_of():
+    # k_BT = 1e-30: nothing can break before the cap, so the sample ends at once,
+    # censored; the cap itself would take centuries to step through, and says so.
+    with pytest.warns(UserWarning, match="years"):
+        out = thermofrac.lifetime(size=8, force=0.3, kt=1e-30, samples=1, dynamics="stepped", max_steps=2**63)
+    assert out.censored_after[0] == 2.0**63

@@ -13,9 +13,31 @@ use thermofrac_model::{
 /// 4·10¹⁰ flops, already seconds per factorisation.
 pub const DENSE_LIMIT: usize = 4000;
 
+/// The largest stiffness contrast (ratio of two stiffnesses of a law) `dense-lu`
+/// takes. Its explicit inverse, refined against the matrix, stays within 1e-8 of
+/// `cholesky`'s forces along whole breaking sequences up to `log-uniform:8` (a
+/// contrast of 9·10⁶; the agreement tests); at `log-uniform:10` (5·10⁸) the refined
+/// solves stall above the 1e-8 floor it accepts.
+pub const DENSE_CONTRAST_LIMIT: f64 = 1e7;
+
 /// Refactor the inverse from the matrix after this many rank-1 modifications (each adds
 /// rounding of order `cond · ε`; the backend-agreement tests hold 1e-9 with it).
 pub const DENSE_REFRESH: usize = 256;
+
+/// A solve is accepted once a correction `δ = A⁻¹(b − A x)` through the kept inverse
+/// changes no spring force by more than this, relative to the largest force: a tenth of
+/// the backends' agreement tolerance (1e-9), so the rounding the Sherman–Morrison
+/// updates accumulate (of order `cond · ε` each, large under stiffness contrast) never
+/// reaches a result. Well-conditioned networks pass at once, with the plain `A⁻¹ b`.
+const FORCE_TOLERANCE: f64 = 1e-10;
+
+/// Corrections applied per solve before the inverse is rebuilt from the matrix.
+const MAX_CORRECTIONS: usize = 6;
+
+/// The largest correction a freshly inverted matrix may leave when refinement stalls
+/// at its rounding floor (`cond · ε`): beyond it the system is refused as too
+/// ill-conditioned for an explicit inverse.
+const FLOOR_TOLERANCE: f64 = 1e-8;
 
 /// A Sherman–Morrison denominator `1 + c wᵀA⁻¹w` below this (relative to 1) means the
 /// modified matrix is nearly singular in floating point: refactor instead.
@@ -93,6 +115,58 @@ impl DenseLu {
     }
 }
 
+impl DenseLu {
+    /// The largest spring force of displacement `u`, through the buffer `forces`.
+    fn largest_force(&self, network: &Network, u: &DVector<f64>, forces: &mut [f64]) -> f64 {
+        self.pattern.spring_forces(network, u.as_slice(), forces);
+        forces.iter().fold(0.0f64, |m, f| m.max(f.abs()))
+    }
+
+    /// `b − A x` with the matrix assembled in `values`.
+    fn residual(&self, b: &DVector<f64>, x: &DVector<f64>) -> DVector<f64> {
+        let mut r = b.clone();
+        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        for col in 0..x.len() {
+            for k in col_ptr[col]..col_ptr[col + 1] {
+                r[row_idx[k]] -= self.values[k] * x[col];
+            }
+        }
+        r
+    }
+
+    /// `A⁻¹ b` refined until a correction is below [`FORCE_TOLERANCE`] of the forces;
+    /// `None` when the corrections stop shrinking first (or run out), unless the inverse
+    /// is `fresh` and they stalled within [`FLOOR_TOLERANCE`] (its rounding floor).
+    fn refined_solve(
+        &self,
+        network: &Network,
+        b: &DVector<f64>,
+        forces: &mut [f64],
+        fresh: bool,
+    ) -> Option<DVector<f64>> {
+        let inverse = self.inverse.as_ref()?;
+        let mut x = inverse * b;
+        let scale = self.largest_force(network, &x, forces);
+        if scale == 0.0 {
+            return Some(x);
+        }
+        let mut previous = f64::INFINITY;
+        for _ in 0..MAX_CORRECTIONS {
+            let correction = inverse * self.residual(b, &x);
+            let size = self.largest_force(network, &correction, forces) / scale;
+            if size <= FORCE_TOLERANCE {
+                return Some(x);
+            }
+            if size > 0.5 * previous {
+                return (fresh && size <= FLOOR_TOLERANCE).then_some(x);
+            }
+            x += correction;
+            previous = size;
+        }
+        None
+    }
+}
+
 impl LinearBackend for DenseLu {
     fn name(&self) -> &'static str {
         BackendKind::DenseLu.name()
@@ -140,22 +214,49 @@ impl LinearBackend for DenseLu {
         Ok(())
     }
 
+    /// `x = A⁻¹ b`, refined by `x ← x + A⁻¹(b − A x)` (the residual from the network's
+    /// current matrix) until a correction moves no force by more than
+    /// [`FORCE_TOLERANCE`]; a correction that stops shrinking rebuilds the inverse, and a
+    /// fresh inverse that cannot reach [`FLOOR_TOLERANCE`] refuses the system.
     fn solve_unit_load(
         &mut self,
         network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
         let start = Instant::now();
-        let inverse = self
-            .inverse
-            .as_ref()
-            .ok_or_else(|| SolverError::Factorisation {
+        if self.inverse.is_none() {
+            return Err(SolverError::Factorisation {
                 backend: BackendKind::DenseLu.name(),
                 reason: "no factor: the network was not loaded".into(),
-            })?;
+            });
+        }
         let b = DVector::from_vec(self.pattern.unit_load(network.lattice()));
-        let x = inverse * b;
-        displacement.copy_from_slice(x.as_slice());
+        self.pattern.assemble(network, &mut self.values);
+        let mut forces = vec![0.0; self.pattern.spring_count()];
+        let mut fresh = self.since_refresh == 0;
+        loop {
+            match self.refined_solve(network, &b, &mut forces, fresh) {
+                Some(x) => {
+                    displacement.copy_from_slice(x.as_slice());
+                    break;
+                }
+                None if !fresh => {
+                    self.factorise(network)?;
+                    self.pattern.assemble(network, &mut self.values);
+                    fresh = true;
+                }
+                None => {
+                    return Err(SolverError::Factorisation {
+                        backend: BackendKind::DenseLu.name(),
+                        reason: format!(
+                            "its explicit inverse cannot solve this network to {FLOOR_TOLERANCE:.0e} \
+                             of its forces (the stiffness contrast makes the matrix too \
+                             ill-conditioned); use --backend cholesky"
+                        ),
+                    });
+                }
+            }
+        }
         self.report.solves += 1;
         self.report.solve_time += start.elapsed();
         Ok(())

@@ -26,10 +26,10 @@ mod updown;
 
 pub use cg::ConjugateGradient;
 pub use cholesky::SparseCholesky;
-pub use dense::{DENSE_LIMIT, DenseLu};
+pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu};
 
 use std::sync::Arc;
-use thermofrac_model::{LinearBackend, SolverError, SparsityPattern};
+use thermofrac_model::{Ensemble, LinearBackend, SolverError, SparsityPattern};
 
 /// The backends a user can choose.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -110,6 +110,26 @@ impl BackendKind {
                 unknowns,
                 limit: DENSE_LIMIT,
             }),
+            _ => Ok(()),
+        }
+    }
+
+    /// Whether this kind takes the networks of `ensemble`, or why not: its size
+    /// ([`accepts`](Self::accepts)) and, for `dense-lu`, its stiffness contrast (at
+    /// most [`DENSE_CONTRAST_LIMIT`]). The one rule every front end asks before any
+    /// work.
+    pub fn accepts_ensemble(self, ensemble: &Ensemble) -> Result<(), SolverError> {
+        let unknowns = ensemble.system().dofs();
+        self.accepts(unknowns)?;
+        let contrast = ensemble.stiffness_law().contrast();
+        match self.concrete(unknowns) {
+            BackendKind::DenseLu if contrast > DENSE_CONTRAST_LIMIT => {
+                Err(SolverError::IllConditioned {
+                    backend: BackendKind::DenseLu.name(),
+                    contrast,
+                    limit: DENSE_CONTRAST_LIMIT,
+                })
+            }
             _ => Ok(()),
         }
     }

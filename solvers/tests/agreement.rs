@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use thermofrac_model::{
     Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, StiffnessLaw, Thresholds,
-    most_loaded_spring,
+    critical_force, most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -36,14 +36,7 @@ fn equilibria(ensemble: &Ensemble, seed: u64) -> Vec<(BackendKind, Equilibrium)>
 }
 
 fn assert_agree(eqs: &[(BackendKind, Equilibrium)], context: &str) {
-    let (ref_kind, reference) = &eqs[0];
-    for (kind, eq) in &eqs[1..] {
-        let d = relative_difference(reference.unit_forces(), eq.unit_forces());
-        assert!(
-            d < TOLERANCE,
-            "{context}: {kind:?} vs {ref_kind:?} differ by {d:.2e}"
-        );
-    }
+    assert_within(eqs, context, TOLERANCE);
 }
 
 /// Applies up to 50 removals chosen by `pick` to every equilibrium, checking agreement
@@ -143,23 +136,146 @@ fn backends_agree_with_disordered_stiffnesses() {
         },
         StiffnessLaw::LogUniform(2.0),
     ] {
-        let lattice = Arc::new(Lattice::square(16, 16, LateralBoundary::Free).unwrap());
+        removals += agree_along_sequences(stiffness, 16, 6);
+    }
+    assert!(removals >= 120, "too few removals checked ({removals})");
+}
+
+/// The agreement a backward-stable solve can promise under a stiffness contrast `c` on
+/// an `L × L` lattice: its force error is at most about `κ ε` with the condition number
+/// `κ ≲ c L²` (the homogeneous Laplacian's grows as `L²`), taken ten times for
+/// margin, and never tighter than [`TOLERANCE`]. At `c = 10⁶`, `L = 10` it is 2.2e-7
+/// (the direct backends measure within 2e-8 of each other there), at `c = e²⁰` 1.1e-4
+/// (measured within 1.2e-6); at the contrasts of the test above it is [`TOLERANCE`].
+fn conditioned_tolerance(contrast: f64, side: usize) -> f64 {
+    TOLERANCE.max(10.0 * f64::EPSILON * contrast * (side * side) as f64)
+}
+
+/// The ends of every documented stiffness range (`two-phase:10⁶,P`, `two-phase:10⁻⁶,P`,
+/// `log-uniform:10`), where the contrast makes the matrix ill-conditioned: along whole
+/// breaking sequences and in whole quasi-static runs (`F_c`), every backend that takes
+/// the ensemble agrees with `cholesky` to [`conditioned_tolerance`]; only `dense-lu`
+/// refuses, and only beyond its contrast limit (`log-uniform:10`). Before its solves
+/// were refined, `dense-lu` gave `F_c` up to 18% off here.
+#[test]
+fn backends_agree_at_the_ends_of_the_stiffness_ranges() {
+    let side = 10;
+    let (mut removals, mut runs) = (0, 0);
+    for (stiffness, refused) in [
+        (
+            StiffnessLaw::TwoPhase {
+                hard: 1e6,
+                fraction: 0.5,
+            },
+            vec![],
+        ),
+        (
+            StiffnessLaw::TwoPhase {
+                hard: 1e-6,
+                fraction: 0.5,
+            },
+            vec![],
+        ),
+        (
+            StiffnessLaw::TwoPhase {
+                hard: 1e6,
+                fraction: 0.05,
+            },
+            vec![],
+        ),
+        (StiffnessLaw::LogUniform(8.0), vec![]),
+        (StiffnessLaw::LogUniform(10.0), vec![BackendKind::DenseLu]),
+    ] {
+        let lattice = Arc::new(Lattice::square(side, side, LateralBoundary::Free).unwrap());
         let ensemble = Ensemble::homogeneous(lattice, 0.2, 3, PorosityEnsemble::Redrawn)
             .and_then(|e| e.with_stiffness_law(stiffness))
             .unwrap();
+        let (kinds, refusing): (Vec<BackendKind>, Vec<BackendKind>) = BackendKind::CONCRETE
+            .iter()
+            .partition(|k| k.accepts_ensemble(&ensemble).is_ok());
+        assert_eq!(refusing, refused, "{stiffness}");
+        // The reference first.
+        let kinds: Vec<BackendKind> = std::iter::once(BackendKind::Cholesky)
+            .chain(kinds.into_iter().filter(|&k| k != BackendKind::Cholesky))
+            .collect();
+        let tolerance = conditioned_tolerance(stiffness.contrast(), side);
         for index in 0..6 {
-            let mut eqs = equilibria(&ensemble, ensemble.sample_seed(index));
+            let seed = ensemble.sample_seed(index);
+            let solve = |kind: BackendKind| {
+                let backend = kind.create(ensemble.system()).unwrap();
+                ensemble.equilibrium(seed, backend).unwrap()
+            };
+            let mut eqs: Vec<(BackendKind, Equilibrium)> =
+                kinds.iter().map(|&k| (k, solve(k))).collect();
             if !eqs[0].1.network().is_spanning() {
                 continue;
             }
             let context = format!("{stiffness} sample {index}");
-            assert_agree(&eqs, &context);
-            removals += break_along(&mut eqs, &context, |eq, _| {
-                most_loaded_spring(eq).map(|(s, _)| s)
-            });
+            assert_within(&eqs, &context, tolerance);
+            for step in 0..50 {
+                if !eqs[0].1.network().is_spanning() {
+                    break;
+                }
+                let Some((spring, _)) = most_loaded_spring(&eqs[0].1) else {
+                    break;
+                };
+                for (_, eq) in eqs.iter_mut() {
+                    eq.break_springs(&[spring]).unwrap();
+                }
+                assert_within(&eqs, &format!("{context}, removal {step}"), tolerance);
+                removals += 1;
+            }
+            // Whole quasi-static runs, each backend choosing its own breaks.
+            let strengths: Vec<f64> = kinds
+                .iter()
+                .map(|&k| critical_force(&mut solve(k)).unwrap().critical_force)
+                .collect();
+            for (kind, f) in kinds.iter().zip(&strengths) {
+                let d = (f - strengths[0]).abs() / strengths[0];
+                assert!(d <= tolerance, "{context}: F_c of {kind:?} off by {d:.2e}");
+            }
+            runs += 1;
         }
     }
-    assert!(removals >= 120, "too few removals checked ({removals})");
+    assert!(
+        removals >= 150 && runs >= 20,
+        "{removals} removals, {runs} runs"
+    );
+}
+
+/// Every backend against the first, to `tolerance` of the largest force.
+fn assert_within(eqs: &[(BackendKind, Equilibrium)], context: &str, tolerance: f64) {
+    let (ref_kind, reference) = &eqs[0];
+    for (kind, eq) in &eqs[1..] {
+        let d = relative_difference(reference.unit_forces(), eq.unit_forces());
+        assert!(
+            d < tolerance,
+            "{context}: {kind:?} vs {ref_kind:?} differ by {d:.2e} (tolerance {tolerance:.1e})"
+        );
+    }
+}
+
+/// Checks every backend against the first on `samples` porous `side × side` networks
+/// with stiffnesses from `stiffness` and along their quasi-static breaking sequences;
+/// returns the removals checked.
+fn agree_along_sequences(stiffness: StiffnessLaw, side: usize, samples: u64) -> usize {
+    let mut removals = 0;
+    let lattice = Arc::new(Lattice::square(side, side, LateralBoundary::Free).unwrap());
+    let ensemble = Ensemble::homogeneous(lattice, 0.2, 3, PorosityEnsemble::Redrawn)
+        .and_then(|e| e.with_stiffness_law(stiffness))
+        .unwrap();
+    for index in 0..samples {
+        let mut eqs = equilibria(&ensemble, ensemble.sample_seed(index));
+        if !eqs[0].1.network().is_spanning() {
+            continue;
+        }
+        let context = format!("{stiffness} sample {index}");
+        assert_agree(&eqs, &context);
+        removals += break_along(&mut eqs, &context, |eq, _| {
+            most_loaded_spring(eq).map(|(s, _)| s)
+        });
+    }
+    removals
 }
 
 /// The 3D cubic lattice: every backend gives the same forces to 1e-9 on porous

@@ -8,7 +8,8 @@ use serde_json::{Value, json};
 use std::sync::Arc;
 use thermofrac_model::{
     Burst, Cascade, Ensemble, Equilibrium, Geometry, Lattice, ParameterError, Scenario,
-    ScenarioSpec, SolverError, critical_force_with_bursts, run_lifetime,
+    ScenarioSpec, SolverError, critical_force_with_bursts, parameters::stepped_cap_warning,
+    run_lifetime_or_stop,
 };
 use thermofrac_model::{Field, ThermalParameters};
 use thermofrac_solvers::BackendKind;
@@ -139,6 +140,18 @@ pub enum BatchError {
     /// The run was interrupted (its progress was cancelled).
     #[error(transparent)]
     Interrupted(#[from] Interrupted),
+}
+
+impl BatchError {
+    /// A sample's failure, or [`BatchError::Interrupted`] for a sample stopped at the
+    /// run's request.
+    fn from_run(e: RunError) -> Self {
+        if e.is_interrupted() {
+            BatchError::Interrupted(Interrupted)
+        } else {
+            BatchError::Sample(e)
+        }
+    }
 }
 
 /// What every way of running a batch needs, checked and built.
@@ -292,7 +305,10 @@ impl Batch {
         let scenario = Scenario::new(self.scenario).map_err(BatchError::Parameter)?;
         let ensemble = scenario.ensemble(self.seed);
         let backend = self.backend.concrete(ensemble.system().dofs());
-        // Refuse a backend that cannot take this size before any work starts.
+        // Refuse a backend that cannot take this size or contrast before any work starts.
+        backend
+            .accepts_ensemble(&ensemble)
+            .map_err(BatchError::Backend)?;
         backend
             .create(ensemble.system())
             .map_err(BatchError::Backend)?;
@@ -309,9 +325,20 @@ impl Batch {
         })
     }
 
+    /// Tells `progress` what the person running the batch should know before it
+    /// starts: a step cap the stepped dynamics cannot reach in reasonable time.
+    fn warn(&self, progress: &dyn Progress) {
+        if let Observable::Lifetime { load, dynamics, .. } = self.observable
+            && let Some(warning) = stepped_cap_warning(&load, dynamics, self.scenario.springs())
+        {
+            progress.message(&warning);
+        }
+    }
+
     /// Runs every sample; results in sample order, whatever the thread count.
     pub fn run(&self, progress: &dyn Progress) -> Result<BatchResults, BatchError> {
         let p = self.prepare()?;
+        self.warn(progress);
         let records = p.runner.run(
             "samples",
             &p.samples,
@@ -319,9 +346,11 @@ impl Batch {
             |&(index, seed), backends| {
                 backends
                     .with(p.backend, &p.ensemble, |b| {
-                        run_sample(&p.ensemble, self.observable, index, seed, b)
+                        run_sample(&p.ensemble, self.observable, index, seed, b, &|| {
+                            progress.cancelled()
+                        })
                     })
-                    .map_err(BatchError::Sample)
+                    .map_err(BatchError::from_run)
             },
         )?;
         Ok(BatchResults {
@@ -352,7 +381,9 @@ impl Batch {
             return Ok(Vec::new());
         };
         self.events("cascades", progress, |ensemble, seed, eq| {
-            let run = run_lifetime(eq, load, dynamics, &mut ensemble.noise(seed))?;
+            let mut noise = ensemble.noise(seed);
+            let run =
+                run_lifetime_or_stop(eq, load, dynamics, &mut noise, &|| progress.cancelled())?;
             let ruptured = run.precursors().1.is_some();
             Ok((run.cascades, ruptured))
         })
@@ -368,6 +399,7 @@ impl Batch {
         run: impl Fn(&Ensemble, u64, &mut Equilibrium) -> Result<(Vec<E>, bool), RunError> + Sync,
     ) -> Result<Vec<SampleEvents<E>>, BatchError> {
         let p = self.prepare()?;
+        self.warn(progress);
         p.runner
             .run(what, &p.samples, progress, |&(index, seed), backends| {
                 backends
@@ -384,7 +416,7 @@ impl Batch {
                             eq.into_backend(),
                         ))
                     })
-                    .map_err(BatchError::Sample)
+                    .map_err(BatchError::from_run)
             })
     }
 }

@@ -83,6 +83,7 @@ impl Ensembles {
                             match e.field {
                                 Field::Stiffness => "grid.stiffness",
                                 Field::Thresholds => "grid.thresholds",
+                                Field::PoreSites => "grid.pore_sites",
                                 _ => "grid",
                             },
                             format!(
@@ -97,7 +98,7 @@ impl Ensembles {
                 }
             };
             p.backend
-                .accepts(ensemble.system().dofs())
+                .accepts_ensemble(ensemble)
                 .map_err(|e| error("grid.backend", format!("at size {}: {e}", p.size)))?;
         }
         Ok(Self(map))
@@ -193,7 +194,14 @@ fn calibrate(
         };
         backends
             .with(p.backend, ensemble, |backend| {
-                run_sample(ensemble, strength, i, ensemble.sample_seed(i), backend)
+                run_sample(
+                    ensemble,
+                    strength,
+                    i,
+                    ensemble.sample_seed(i),
+                    backend,
+                    &|| false,
+                )
             })
             .map_err(fail)
     })?;
@@ -397,10 +405,15 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
         |task, backends| {
             let p = task.point;
             let ensemble = ensembles.of(p);
-            let fail = |source: RunError| SweepError::Sample {
-                point: p.key.clone(),
-                replica: task.replica,
-                source,
+            let fail = |source: RunError| {
+                if source.is_interrupted() {
+                    return SweepError::Interrupted(Interrupted);
+                }
+                SweepError::Sample {
+                    point: p.key.clone(),
+                    replica: task.replica,
+                    source,
+                }
             };
             let record = backends
                 .with(p.backend, ensemble, |backend| {
@@ -411,6 +424,7 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
                         task.replica,
                         seed,
                         backend,
+                        &|| options.progress.cancelled(),
                     )
                 })
                 .map_err(fail)?;

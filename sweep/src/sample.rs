@@ -5,8 +5,8 @@ use crate::schema::{PLAIN, SUMMARY, TIMING};
 use std::time::Instant;
 use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
-    Dynamics, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError, ThermalLoad,
-    critical_force, run_lifetime, young_modulus,
+    Dynamics, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError, StopRequest,
+    ThermalLoad, critical_force, run_lifetime_or_stop, young_modulus,
 };
 use thiserror::Error;
 
@@ -111,6 +111,16 @@ pub enum RunError {
     Plastic(#[from] PlasticError),
 }
 
+impl RunError {
+    /// Whether the sample was stopped at its caller's request rather than failed.
+    pub fn is_interrupted(&self) -> bool {
+        matches!(
+            self,
+            RunError::Sample(SampleError::Solver(SolverError::Interrupted))
+        )
+    }
+}
+
 impl From<SolverError> for RunError {
     fn from(e: SolverError) -> Self {
         RunError::Sample(e.into())
@@ -129,13 +139,15 @@ fn measure_strength(eq: &mut Equilibrium, record: &mut SampleRecord) -> Result<(
     Ok(())
 }
 
-/// Runs one sample on `backend`, which is handed back for the next one.
+/// Runs one sample on `backend`, which is handed back for the next one; a thermal run
+/// polls `stop` between its steps and events (and ends interrupted once it says so).
 pub fn run_sample(
     ensemble: &Ensemble,
     observable: Observable,
     index: u64,
     seed: u64,
     backend: Box<dyn LinearBackend>,
+    stop: StopRequest<'_>,
 ) -> Result<(SampleRecord, Box<dyn LinearBackend>), RunError> {
     let start = Instant::now();
     let mut eq = ensemble.equilibrium(seed, backend)?;
@@ -188,7 +200,8 @@ pub fn run_sample(
                 reports.push(eq.backend_report());
                 eq = ensemble.equilibrium(seed, eq.into_backend())?;
             }
-            let out = run_lifetime(&mut eq, load, dynamics, &mut ensemble.noise(seed))?;
+            let out =
+                run_lifetime_or_stop(&mut eq, load, dynamics, &mut ensemble.noise(seed), stop)?;
             let (lifetime, log_lifetime, censored_after) = out.fate.outcome();
             record.lifetime = Some(lifetime.and_then(finite));
             record.log_lifetime = Some(log_lifetime.and_then(finite));
