@@ -121,13 +121,13 @@ fn calibration_key(plan: &Plan, p: &Point) -> String {
     )
 }
 
-/// Measures (or reads back) `⟨F_c⟩` and `⟨E⟩` of every ensemble that a relative or
-/// target load refers to.
+/// Measures (or reads back from the store, and stores) `⟨F_c⟩` and `⟨E⟩` of every
+/// ensemble that a relative or target load refers to.
 fn calibrate(
     plan: &Plan,
     points: &[Point],
     ensembles: &Ensembles,
-    store: &Store,
+    store: Option<&Store>,
     runner: &Runner,
     progress: &dyn Progress,
 ) -> Result<HashMap<String, Calibration>, SweepError> {
@@ -151,7 +151,7 @@ fn calibrate(
         if !seen.insert(key.clone()) {
             continue;
         }
-        match store.calibration(&key)? {
+        match store.map(|s| s.calibration(&key)).transpose()?.flatten() {
             Some(c) => {
                 found.insert(key, c);
             }
@@ -215,7 +215,9 @@ fn calibrate(
             mean_modulus: Summary::of(&moduli).mean,
             broken_at_start: records.iter().filter(|r| r.broken_at_start).count() as u64,
         };
-        store.put_calibration(&key, &c)?;
+        if let Some(store) = store {
+            store.put_calibration(&key, &c)?;
+        }
         found.insert(key, c);
     }
     Ok(found)
@@ -349,13 +351,41 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
     let points = plan.points();
     // Every point is checked before the store is created or touched.
     let ensembles = Ensembles::build(plan, &points)?;
+    let loads_of = |calibrations: &HashMap<String, Calibration>| {
+        points
+            .iter()
+            .map(|p| applied_force(plan, p, calibrations))
+            .collect::<Result<Vec<_>, _>>()
+    };
+    // A new store is created only once its loads are known to be valid: the
+    // calibration runs first, and is stored with it.
+    let measured = match db.exists() {
+        true => None,
+        false => {
+            let found = calibrate(plan, &points, &ensembles, None, &runner, options.progress)?;
+            loads_of(&found)?;
+            Some(found)
+        }
+    };
     let mut store = Store::for_plan(db, plan, options.replan)?;
     store.prepare_for_writing()?;
-    let calibrations = calibrate(plan, &points, &ensembles, &store, &runner, options.progress)?;
-    let loads = points
-        .iter()
-        .map(|p| applied_force(plan, p, &calibrations))
-        .collect::<Result<Vec<_>, _>>()?;
+    let calibrations = match measured {
+        Some(found) => {
+            for (key, c) in &found {
+                store.put_calibration(key, c)?;
+            }
+            found
+        }
+        None => calibrate(
+            plan,
+            &points,
+            &ensembles,
+            Some(&store),
+            &runner,
+            options.progress,
+        )?,
+    };
+    let loads = loads_of(&calibrations)?;
     let done = store.completed()?;
     let replicas = plan.spec.samples;
     let mut planned = 0;

@@ -100,8 +100,9 @@ thermofrac_model::named_enum!(ExportFormat {
 });
 
 /// The store's contents in `format`; CSV gives the samples, or the per-point summary
-/// when `summary`.
+/// when `summary`. A damaged store is refused (see [`crate::store::Audit`]).
 pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<String, StoreError> {
+    store.check_intact()?;
     let table = store.samples()?;
     let samples = objects(&table);
     let points = point_summaries(&samples);
@@ -132,7 +133,8 @@ pub fn export(store: &Store, format: ExportFormat, summary: bool) -> Result<Stri
 }
 
 /// A readable status: the plan, samples stored against planned, points still
-/// incomplete, and the run log.
+/// incomplete, and the run log; and what is damaged, if anything (a damaged sample
+/// does not count as stored).
 pub fn status(store: &Store) -> Result<String, StoreError> {
     let plan = store.plan()?;
     let points = plan.points();
@@ -142,9 +144,10 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
     let shard = shard_of(&runs).unwrap_or(Shard::ALL);
     let mut have: HashMap<&str, u64> = points.iter().map(|p| (p.key.as_str(), 0)).collect();
     let mut outside = 0u64;
-    for (key, replica) in store.completed()? {
+    let audit = store.audit()?;
+    for (key, replica) in &audit.sound {
         match have.get_mut(key.as_str()) {
-            Some(n) if replica < replicas => *n += 1,
+            Some(n) if *replica < replicas => *n += 1,
             _ => outside += 1,
         }
     }
@@ -173,7 +176,7 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
         out,
         "stored: {stored_in_plan}/{planned} ({:.1}%){}",
         100.0 * stored_in_plan as f64 / planned.max(1) as f64,
-        if stored_in_plan >= planned {
+        if stored_in_plan >= planned && audit.problem().is_none() {
             " — complete"
         } else {
             ""
@@ -185,6 +188,9 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
             "also stored: {} of points no longer in the plan",
             count(outside, "sample")
         );
+    }
+    if let Some(problem) = audit.problem() {
+        let _ = writeln!(out, "damaged: {problem}");
     }
     let incomplete: Vec<(usize, u64, u64)> = points
         .iter()

@@ -8,6 +8,7 @@ use crate::shard::Shard;
 use crate::store::{MergeCount, Store, StoreError, shard_of};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
+use thermofrac_analysis::files::{Partial, same_file};
 
 /// One input of a merge.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,13 +38,6 @@ impl MergeReport {
     /// Inputs holding only part of their shard.
     pub fn partial(&self) -> impl Iterator<Item = &MergedInput> {
         self.inputs.iter().filter(|i| i.stored.0 < i.stored.1)
-    }
-}
-
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
     }
 }
 
@@ -89,19 +83,13 @@ impl Coverage {
     }
 }
 
-/// Removes a file and SQLite's companions of it (what a failed merge into a new
-/// output leaves).
-fn remove_store_files(path: &Path) {
-    for suffix in ["", "-wal", "-shm", "-journal"] {
-        let mut name = path.as_os_str().to_owned();
-        name.push(suffix);
-        let _ = std::fs::remove_file(PathBuf::from(name));
-    }
-}
+/// SQLite's companions of a store file, removed with a failed merge's new output.
+const COMPANIONS: &[&str] = &["-wal", "-shm", "-journal"];
 
 /// Merges `inputs` (stores of one plan) into `out`, created when missing. Refuses,
-/// writing nothing, when an input is missing, not a store, `out` itself, given twice,
-/// of another plan, or disagrees with another on a sample's results.
+/// writing nothing, when an input is missing, not a store, damaged, `out` itself
+/// (under any path or link), given twice, of another plan, or disagrees with another
+/// on a sample's results.
 pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> {
     let mismatch = |path: &Path, problem: String| StoreError::Mismatch {
         path: path.to_path_buf(),
@@ -121,7 +109,9 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
                 format!("given twice (as input {} and {})", j + 1, i + 1),
             ));
         }
-        sources.push(Store::open(path)?);
+        let source = Store::open(path)?;
+        source.check_intact()?;
+        sources.push(source);
     }
     let canonical = sources[0].canonical()?;
     let other_plan = |path: &Path| {
@@ -174,6 +164,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
         if store.canonical()? != canonical {
             return Err(other_plan(out));
         }
+        store.check_intact()?;
         store.prepare_for_writing()?;
         let counts = store.absorb(&sources)?;
         report.stored = coverage.of(&store, Shard::ALL)?;
@@ -181,36 +172,14 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
     } else {
         // A new output is written under a temporary name and renamed into place, so
         // a failure (or a kill) leaves no half-merged file under its name.
-        let name = out
-            .file_name()
-            .ok_or_else(|| mismatch(out, "not a file name".into()))?;
-        let partial = out.with_file_name(format!(".{}.merging", name.to_string_lossy()));
-        remove_store_files(&partial);
-        let merged = (|| {
-            let mut store = Store::for_plan(&partial, &plan, false)?;
-            let counts = store.absorb(&sources)?;
-            let stored = coverage.of(&store, Shard::ALL)?;
-            store.close()?;
-            Ok::<_, StoreError>((counts, stored))
-        })();
-        match merged.and_then(|done| {
-            std::fs::rename(&partial, out).map_err(|e| {
-                mismatch(
-                    out,
-                    format!("cannot rename the merged file into place: {e}"),
-                )
-            })?;
-            Ok(done)
-        }) {
-            Ok((counts, stored)) => {
-                report.stored = stored;
-                counts
-            }
-            Err(e) => {
-                remove_store_files(&partial);
-                return Err(e);
-            }
-        }
+        let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        let partial = Partial::new(out, &inputs, COMPANIONS)?;
+        let mut store = Store::for_plan(partial.path(), &plan, false)?;
+        let counts = store.absorb(&sources)?;
+        report.stored = coverage.of(&store, Shard::ALL)?;
+        store.close()?;
+        partial.commit()?;
+        counts
     };
     for (input, count) in report.inputs.iter_mut().zip(counts) {
         input.count = count;

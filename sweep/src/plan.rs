@@ -217,6 +217,51 @@ pub struct ThermalPoint {
     pub load_value: f64,
 }
 
+/// The plan settings a point key holds besides the point's own parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KeySettings {
+    /// The plan's master seed.
+    pub seed: u64,
+    /// Whether strength samples also compute the plastic bound.
+    pub plastic_bound: bool,
+    /// A lifetime point's step cap.
+    pub max_steps: Option<u64>,
+    /// Whether lifetime samples also measure their own `F_c` and `E`.
+    pub measure_strength: bool,
+    /// Strength runs calibrating a relative or target load.
+    pub calibration_samples: u64,
+}
+
+impl KeySettings {
+    /// The settings a stored point key names, or `None` when it names them in no form
+    /// a plan writes (a damaged key).
+    pub fn of_key(key: &str) -> Option<Self> {
+        let mut parts = key.split(';').map(|part| part.split_once('='));
+        let seed = match parts.next()? {
+            Some(("seed", seed)) => seed.parse().ok()?,
+            _ => return None,
+        };
+        let mut settings = Self {
+            seed,
+            plastic_bound: false,
+            max_steps: None,
+            measure_strength: false,
+            calibration_samples: 0,
+        };
+        for part in parts {
+            match part? {
+                ("plastic_bound", v) => settings.plastic_bound = v == "true",
+                ("max_steps", "none") => settings.max_steps = None,
+                ("max_steps", v) => settings.max_steps = Some(v.parse().ok()?),
+                ("measure_strength", v) => settings.measure_strength = v.parse().ok()?,
+                ("calibration_samples", v) => settings.calibration_samples = v.parse().ok()?,
+                _ => {}
+            }
+        }
+        Some(settings)
+    }
+}
+
 /// One point of the grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point {
@@ -307,6 +352,39 @@ impl Point {
     /// The calibration's identity: the ensemble and the backend that measures it.
     pub fn calibration_key(&self) -> String {
         format!("{};backend={}", self.ensemble_key(), self.backend.name())
+    }
+
+    /// The point's store identity under a plan's `settings` (what [`Plan::points`] sets
+    /// as [`Point::key`]): the seed, its parameters and, for lifetime points, the plan
+    /// settings its samples depend on.
+    pub fn key_with(&self, settings: &KeySettings) -> String {
+        let mut key = format!("seed={};{}", settings.seed, self.calibration_key());
+        if settings.plastic_bound {
+            key.push_str(";plastic_bound=true");
+        }
+        if let Some(t) = &self.thermal {
+            key.push_str(&format!(
+                ";dynamics={};kt={};{}={};max_steps={};measure_strength={}",
+                t.dynamics.name(),
+                t.kt,
+                t.load_kind.name(),
+                t.load_value,
+                settings
+                    .max_steps
+                    .map_or_else(|| "none".into(), |m| m.to_string()),
+                settings.measure_strength
+            ));
+            if t.criterion != BreakingCriterion::default() {
+                key.push_str(&format!(";criterion={}", t.criterion));
+            }
+            if t.load_kind != LoadKind::Force {
+                key.push_str(&format!(
+                    ";calibration_samples={}",
+                    settings.calibration_samples
+                ));
+            }
+        }
+        key
     }
 
     /// The ensemble's master seed, from the plan's seed and the ensemble's identity
@@ -681,30 +759,13 @@ impl Plan {
     /// the plan settings its samples depend on.
     fn point_key(&self, p: &Point) -> String {
         let s = &self.spec;
-        let mut key = format!("seed={};{}", s.seed, p.calibration_key());
-        if s.plastic_bound {
-            key.push_str(";plastic_bound=true");
-        }
-        if let Some(t) = &p.thermal {
-            key.push_str(&format!(
-                ";dynamics={};kt={};{}={};max_steps={};measure_strength={}",
-                t.dynamics.name(),
-                t.kt,
-                t.load_kind.name(),
-                t.load_value,
-                self.max_steps(t.dynamics)
-                    .map_or_else(|| "none".into(), |m| m.to_string()),
-                s.measure_strength
-            ));
-            if t.criterion != BreakingCriterion::default() {
-                key.push_str(&format!(";criterion={}", t.criterion));
-            }
-            if t.load_kind != LoadKind::Force {
-                let n = s.load.as_ref().map_or(0, LoadSpec::calibration_runs);
-                key.push_str(&format!(";calibration_samples={n}"));
-            }
-        }
-        key
+        p.key_with(&KeySettings {
+            seed: s.seed,
+            plastic_bound: s.plastic_bound,
+            max_steps: p.thermal.and_then(|t| self.max_steps(t.dynamics)),
+            measure_strength: s.measure_strength,
+            calibration_samples: s.load.as_ref().map_or(0, LoadSpec::calibration_runs),
+        })
     }
 
     /// Samples in the plan.

@@ -6,14 +6,16 @@
 //! written to it. Samples are keyed by `(point_key, replica)`, so a sample is stored at
 //! most once whatever the runs, shards and merges.
 
-use crate::plan::{Plan, Point};
+use crate::plan::{KeySettings, Plan, Point, ThermalPoint};
 use crate::sample::SampleRecord;
 use crate::schema::{FieldSpec, PLAIN, POINT, to_sql};
 use crate::shard::Shard;
 use rusqlite::types::Value;
 use rusqlite::{Connection, OpenFlags, OptionalExtension, params};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
+use thermofrac_analysis::files::{OutputError, same_file};
+use thermofrac_analysis::numbers::count;
 use thiserror::Error;
 
 /// How long a store waits for another process's write (a concurrent run, a merge)
@@ -73,6 +75,32 @@ pub enum StoreError {
     /// The file does not exist.
     #[error("{0}: no such sweep database")]
     Missing(PathBuf),
+    /// The file is a store, but its plan row is gone.
+    #[error(
+        "{0}: a damaged sweep database: it holds no plan (its `plan` row is missing), so its \
+         samples cannot be read against one"
+    )]
+    NoPlan(PathBuf),
+    /// Stored samples belong to no point of any plan (see [`Audit`]).
+    #[error("{path}: a damaged sweep database: {problem}")]
+    Damaged {
+        /// The store.
+        path: PathBuf,
+        /// What is damaged.
+        problem: String,
+    },
+    /// The file or its directory cannot be used as asked: permissions, a read-only file
+    /// system, a full disk.
+    #[error("{path}: {problem}")]
+    Unavailable {
+        /// The store.
+        path: PathBuf,
+        /// What failed, in words, and SQLite's own message.
+        problem: String,
+    },
+    /// The store would be written over a file the command reads.
+    #[error(transparent)]
+    Output(#[from] OutputError),
     /// The directory to hold it does not exist.
     #[error("{0}: no such directory to hold the database (create it first)")]
     NoDirectory(PathBuf),
@@ -364,17 +392,143 @@ fn now() -> f64 {
         .map_or(0.0, |d| d.as_secs_f64())
 }
 
-/// Wraps an SQLite error with the store's path.
-fn sqlite_error(path: &Path) -> impl Fn(rusqlite::Error) -> StoreError + Copy + '_ {
-    move |source| match source.sqlite_error_code() {
-        Some(rusqlite::ErrorCode::DatabaseBusy | rusqlite::ErrorCode::DatabaseLocked) => {
-            StoreError::Busy(path.to_path_buf())
-        }
-        _ => StoreError::Sqlite {
+/// Wraps an SQLite error with the store's path, saying what failed: a lock held too
+/// long, a file that is not a database, or a file or directory that cannot be opened or
+/// written (permissions, a read-only file system, a full disk or a file size limit).
+pub fn sqlite_error(path: &Path) -> impl Fn(rusqlite::Error) -> StoreError + Copy + '_ {
+    use rusqlite::ErrorCode as Code;
+    move |source| {
+        let code = source.sqlite_error_code();
+        let problem = match code {
+            Some(Code::DatabaseBusy | Code::DatabaseLocked) => {
+                return StoreError::Busy(path.to_path_buf());
+            }
+            Some(Code::NotADatabase) => {
+                return StoreError::Foreign {
+                    path: path.to_path_buf(),
+                    reason: source.to_string(),
+                };
+            }
+            Some(Code::ReadOnly) => {
+                "cannot write the database: the file, its directory or \
+                                     its file system is read-only"
+            }
+            Some(Code::CannotOpen) => {
+                "cannot open the database: permission denied, or its \
+                                       directory does not let SQLite create its journal files"
+            }
+            Some(Code::PermissionDenied) => "permission denied",
+            Some(Code::DiskFull) => "cannot write the database: the disk is full",
+            Some(Code::SystemIoFailure) => {
+                "an input/output error (a full disk, a file size \
+                                            limit, or a failing device)"
+            }
+            _ => {
+                return StoreError::Sqlite {
+                    path: path.to_path_buf(),
+                    source,
+                };
+            }
+        };
+        StoreError::Unavailable {
             path: path.to_path_buf(),
-            source,
-        },
+            problem: format!("{problem} ({source})"),
+        }
     }
+}
+
+/// What a store's samples table holds, row by row: the samples that are sound (each
+/// stored key is the one its own row's parameters and seed produce) and those that
+/// are not, and whether the table and its key index agree.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Audit {
+    /// The `(point_key, replica)` of every sound sample.
+    pub sound: HashSet<(String, u64)>,
+    /// The keys of damaged samples, as stored.
+    pub damaged: Vec<(String, u64)>,
+    /// Whether the key index disagrees with the table (lookups and exports would see
+    /// other samples).
+    pub index_differs: bool,
+}
+
+impl Audit {
+    /// The damage in words, or `None` when there is none.
+    pub fn problem(&self) -> Option<String> {
+        let mut parts = Vec::new();
+        if let Some((key, replica)) = self.damaged.first() {
+            parts.push(format!(
+                "{} whose key is not the one its own parameters and seed give (such as \
+                 replica {replica} of point `{key}`)",
+                count(self.damaged.len() as u64, "stored sample")
+            ));
+        }
+        if self.index_differs {
+            parts.push("its samples table and their key index disagree".into());
+        }
+        (!parts.is_empty()).then(|| {
+            format!(
+                "{}; restore it from a copy, or run the plan into another --db",
+                parts.join(", and ")
+            )
+        })
+    }
+}
+
+/// The columns a sample's key is rebuilt from (see [`point_of`]).
+const KEY_COLUMNS: &str = "point_key, replica, seed, size, lateral, porosity, ensemble, \
+    backend_requested, dynamics, kt, load_kind, load_value, pore_sites, criterion, geometry, \
+    thresholds, stiffness";
+
+/// The point a stored row describes (its key left empty), from the columns after the
+/// key, replica and seed of [`KEY_COLUMNS`]; `None` when a value is not one a plan
+/// gives.
+fn point_of(v: &[Value]) -> Option<Point> {
+    let real = |i: usize| match v[i] {
+        Value::Real(x) => Some(x),
+        Value::Integer(n) => Some(n as f64),
+        _ => None,
+    };
+    fn named<T: std::str::FromStr>(v: &Value) -> Option<T> {
+        match v {
+            Value::Text(t) => t.parse().ok(),
+            _ => None,
+        }
+    }
+    let thermal = match &v[8] {
+        Value::Null => None,
+        _ => Some(ThermalPoint {
+            dynamics: named(&v[8])?,
+            criterion: named(&v[13])?,
+            kt: real(9)?,
+            load_kind: named(&v[10])?,
+            load_value: real(11)?,
+        }),
+    };
+    Some(Point {
+        index: 0,
+        key: String::new(),
+        geometry: named(&v[14])?,
+        size: match v[3] {
+            Value::Integer(n) => usize::try_from(n).ok()?,
+            _ => return None,
+        },
+        lateral: named(&v[4])?,
+        porosity: real(5)?,
+        ensemble: named(&v[6])?,
+        pore_sites: named(&v[12])?,
+        thresholds: named(&v[15])?,
+        stiffness: named(&v[16])?,
+        backend: named(&v[7])?,
+        thermal,
+    })
+}
+
+/// The sample seed that replica `replica` of the point with this key and row gets, if
+/// the key is the one the row's parameters give.
+fn seed_of(key: &str, columns: &[Value]) -> Option<u64> {
+    let settings = KeySettings::of_key(key)?;
+    let point = point_of(columns)?;
+    (point.key_with(&settings) == key).then(|| point.ensemble_seed(settings.seed))
 }
 
 impl Store {
@@ -382,14 +536,40 @@ impl Store {
         sqlite_error(&self.path)
     }
 
-    /// Opens an existing store (read and write), refusing a file that is not one.
+    /// Opens an existing store (read and write), refusing a file that is not one, or a
+    /// store without its plan.
     pub fn open(path: &Path) -> Result<Self, StoreError> {
+        let store = Self::open_any(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
+        store.plan_row()?;
+        Ok(store)
+    }
+
+    /// Opens an existing store to read it only (what `status` and `export` need): a
+    /// store in a read-only directory or file system, or one this user may not write,
+    /// is read all the same. (A store of an older schema is first brought up to date,
+    /// which needs write access.)
+    pub fn open_read_only(path: &Path) -> Result<Self, StoreError> {
+        let store = Self::open_any(path, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
+        store.plan_row()?;
+        Ok(store)
+    }
+
+    /// Opens a store with `flags`, checking its identity and bringing an older schema
+    /// up to date; its plan is not looked at.
+    fn open_any(path: &Path, flags: OpenFlags) -> Result<Self, StoreError> {
         if !path.is_file() {
             return Err(StoreError::Missing(path.to_path_buf()));
         }
-        let store = Self::connect(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
+        let store = Self::connect(path, flags)?;
         match store.identity()? {
             (APPLICATION_ID, SCHEMA_VERSION) => Ok(store),
+            (APPLICATION_ID, 1..SCHEMA_VERSION)
+                if flags.contains(OpenFlags::SQLITE_OPEN_READ_ONLY) =>
+            {
+                drop(store);
+                Self::open_any(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
+                Self::open_any(path, flags)
+            }
             (APPLICATION_ID, 1..SCHEMA_VERSION) => {
                 store.migrate()?;
                 Ok(store)
@@ -411,11 +591,38 @@ impl Store {
         }
     }
 
+    /// The stored plan's `(canonical, file, source)`.
+    fn plan_row(&self) -> Result<(String, String, String), StoreError> {
+        self.conn
+            .query_row("SELECT canonical, file, source FROM plan", [], |r| {
+                Ok((r.get(0)?, r.get(1)?, r.get(2)?))
+            })
+            .optional()
+            .map_err(self.sqlite())?
+            .ok_or_else(|| StoreError::NoPlan(self.path.clone()))
+    }
+
+    /// Whether the store holds any sample.
+    fn has_samples(&self) -> Result<bool, StoreError> {
+        self.conn
+            .query_row("SELECT EXISTS (SELECT 1 FROM samples)", [], |r| r.get(0))
+            .map_err(self.sqlite())
+    }
+
     /// Opens the store of `plan` at `path`, creating it when the file does not exist,
     /// is empty, or is an SQLite database with nothing in it (what a run killed while
     /// creating the store leaves). An existing store must hold the same plan, unless
-    /// `replan`, which stores the new one.
+    /// `replan`, which stores the new one, or unless it holds no sample yet (a plan
+    /// refused after its calibration, then corrected). A damaged store is refused, and
+    /// so is a `path` that is the plan's own file.
     pub fn for_plan(path: &Path, plan: &Plan, replan: bool) -> Result<Self, StoreError> {
+        if same_file(path, &plan.file) {
+            return Err(OutputError::Input {
+                output: path.to_path_buf(),
+                input: plan.file.clone(),
+            }
+            .into());
+        }
         let flags = OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_CREATE;
         let blank = Self::connect(path, flags)?;
         // A file that is not a database fails here, before anything is written.
@@ -437,22 +644,23 @@ impl Store {
                 .map_err(blank.sqlite())?;
         }
         drop(blank);
-        let store = Self::open(path)?;
-        let stored: (String, String) = store
-            .conn
-            .query_row("SELECT canonical, file FROM plan", [], |r| {
-                Ok((r.get(0)?, r.get(1)?))
-            })
-            .map_err(store.sqlite())?;
-        if stored.0 != plan.canonical() {
-            if !replan {
+        let store = Self::open_any(path, OpenFlags::SQLITE_OPEN_READ_WRITE)?;
+        let stored = match store.plan_row() {
+            Ok((canonical, file, _)) => Some((canonical, file)),
+            Err(StoreError::NoPlan(_)) if !store.has_samples()? => None,
+            Err(e) => return Err(e),
+        };
+        match stored {
+            Some((canonical, _)) if canonical == plan.canonical() => {}
+            Some((_, file)) if !replan && store.has_samples()? => {
                 return Err(StoreError::PlanChanged {
                     path: path.to_path_buf(),
-                    stored: stored.1,
+                    stored: file,
                 });
             }
-            store.write_plan(plan)?;
+            _ => store.write_plan(plan)?,
         }
+        store.check_intact()?;
         Ok(store)
     }
 
@@ -502,12 +710,11 @@ impl Store {
             self.conn
                 .query_row(&format!("PRAGMA {pragma}"), [], |r| r.get::<_, i64>(0))
         };
+        // A file that is not a database is foreign; another failure (permissions, the
+        // disk) is named as such.
         match (read("application_id"), read("user_version")) {
             (Ok(id), Ok(version)) => Ok((id, version)),
-            (Err(e), _) | (_, Err(e)) => Err(StoreError::Foreign {
-                path: self.path.clone(),
-                reason: e.to_string(),
-            }),
+            (Err(e), _) | (_, Err(e)) => Err(self.sqlite()(e)),
         }
     }
 
@@ -575,12 +782,7 @@ impl Store {
 
     /// The stored plan (re-checked from its stored text).
     pub fn plan(&self) -> Result<Plan, StoreError> {
-        let (file, source): (String, String) = self
-            .conn
-            .query_row("SELECT file, source FROM plan", [], |r| {
-                Ok((r.get(0)?, r.get(1)?))
-            })
-            .map_err(self.sqlite())?;
+        let (_, file, source) = self.plan_row()?;
         Plan::parse_stored(Path::new(&file), &source).map_err(|e| StoreError::Mismatch {
             path: self.path.clone(),
             problem: format!("its stored plan no longer reads: {e}"),
@@ -744,9 +946,77 @@ impl Store {
 
     /// The stored plan's canonical form.
     pub(crate) fn canonical(&self) -> Result<String, StoreError> {
-        self.conn
-            .query_row("SELECT canonical FROM plan", [], |r| r.get(0))
-            .map_err(self.sqlite())
+        self.plan_row().map(|(canonical, _, _)| canonical)
+    }
+
+    /// Reads every stored sample's key, parameters and seed from the samples table
+    /// itself, and every key from its index: see [`Audit`].
+    pub fn audit(&self) -> Result<Audit, StoreError> {
+        let err = sqlite_error(&self.path);
+        let mut audit = Audit::default();
+        let mut table = HashSet::new();
+        let mut rows = 0usize;
+        // The first row of each key, and the ensemble seed it gives (if sound).
+        let mut seen: HashMap<String, (Vec<Value>, Option<u64>)> = HashMap::new();
+        let mut stmt = self
+            .conn
+            .prepare(&format!("SELECT {KEY_COLUMNS} FROM samples NOT INDEXED"))
+            .map_err(err)?;
+        let n = stmt.column_count();
+        let mut query = stmt.query([]).map_err(err)?;
+        while let Some(r) = query.next().map_err(err)? {
+            let v: Vec<Value> = (0..n)
+                .map(|i| r.get(i))
+                .collect::<Result<_, _>>()
+                .map_err(err)?;
+            rows += 1;
+            let (Value::Text(key), Value::Integer(replica)) = (&v[0], &v[1]) else {
+                audit.damaged.push((text_of(&v[0]), 0));
+                continue;
+            };
+            let replica = *replica as u64;
+            let (first, ensemble_seed) = seen
+                .entry(key.clone())
+                .or_insert_with(|| (v[3..].to_vec(), seed_of(key, &v)));
+            let seed = thermofrac_model::rng::sample_seed;
+            let sound = first[..] == v[3..]
+                && ensemble_seed.is_some_and(|s| v[2] == Value::Text(seed(s, replica).to_string()));
+            if sound {
+                audit.sound.insert((key.clone(), replica));
+            } else {
+                audit.damaged.push((key.clone(), replica));
+            }
+            table.insert((key.clone(), replica));
+        }
+        drop(query);
+        let mut index = self
+            .conn
+            .prepare("SELECT point_key, replica FROM samples INDEXED BY sqlite_autoindex_samples_1")
+            .map_err(err)?;
+        let mut keys = index.query([]).map_err(err)?;
+        let mut indexed = 0usize;
+        while let Some(r) = keys.next().map_err(err)? {
+            indexed += 1;
+            let key = (r.get::<_, String>(0), r.get::<_, i64>(1));
+            let present = match key {
+                (Ok(k), Ok(i)) => table.contains(&(k, i as u64)),
+                _ => false,
+            };
+            audit.index_differs |= !present;
+        }
+        audit.index_differs |= indexed != rows || table.len() != rows;
+        Ok(audit)
+    }
+
+    /// Refuses a damaged store (see [`Audit`]).
+    pub fn check_intact(&self) -> Result<(), StoreError> {
+        match self.audit()?.problem() {
+            Some(problem) => Err(StoreError::Damaged {
+                path: self.path.clone(),
+                problem,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Copies the samples, calibrations and run log of other stores of the same plan,
@@ -926,6 +1196,41 @@ fn text_of(v: &Value) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sqlite_failures_are_named_by_what_failed() {
+        use rusqlite::ffi;
+        let path = Path::new("s.sqlite");
+        let failure = |code| {
+            let e = rusqlite::Error::SqliteFailure(ffi::Error::new(code), None);
+            sqlite_error(path)(e)
+        };
+        for (code, words) in [
+            (ffi::SQLITE_READONLY, "read-only"),
+            (ffi::SQLITE_CANTOPEN, "permission denied"),
+            (ffi::SQLITE_PERM, "permission denied"),
+            (ffi::SQLITE_FULL, "the disk is full"),
+            (ffi::SQLITE_IOERR_WRITE, "input/output error"),
+        ] {
+            let e = failure(code);
+            assert!(matches!(e, StoreError::Unavailable { .. }), "{code}: {e}");
+            let text = e.to_string();
+            assert!(
+                text.starts_with("s.sqlite: ") && text.contains(words),
+                "{text}"
+            );
+            assert!(!text.contains("not a thermofrac"), "{text}");
+        }
+        assert!(matches!(
+            failure(ffi::SQLITE_NOTADB),
+            StoreError::Foreign { .. }
+        ));
+        assert!(matches!(failure(ffi::SQLITE_BUSY), StoreError::Busy(_)));
+        assert!(matches!(
+            failure(ffi::SQLITE_CONSTRAINT),
+            StoreError::Sqlite { .. }
+        ));
+    }
 
     #[test]
     fn the_run_log_dates_runs_in_utc() {

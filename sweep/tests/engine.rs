@@ -158,6 +158,11 @@ fn foreign_files_and_changed_plans_are_refused_untouched() {
         status.contains("also stored: 56 samples of points no longer in the plan"),
         "{status}"
     );
+    // Samples of points no longer in the plan are sound, not damaged: they export.
+    assert!(!status.contains("damaged"), "{status}");
+    let store = Store::open_read_only(&blank).unwrap();
+    let samples = export(&store, ExportFormat::Csv, false).unwrap();
+    assert_eq!(samples.lines().count(), 1 + 112);
 }
 
 #[test]
