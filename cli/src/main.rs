@@ -3,6 +3,7 @@
 mod args;
 mod failure;
 mod fit;
+mod out;
 mod sweep;
 
 use args::{Cli, Command, Common, Format};
@@ -11,7 +12,6 @@ use failure::{Failure, bad_input};
 use serde_json::json;
 use std::path::Path;
 use std::process::ExitCode;
-use thermofrac_analysis::files::write_whole;
 use thermofrac_model::{Field, ParameterError, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
@@ -23,6 +23,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match execute(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
+        // Standard output closed by its reader: nothing more to say.
+        Err(f) if f.code == 0 => ExitCode::SUCCESS,
         Err(f) => {
             eprintln!("error: {}", f.message);
             ExitCode::from(f.code)
@@ -35,10 +37,12 @@ fn execute(command: Command) -> Result<(), Failure> {
         Command::Sweep { command } => sweep::execute(command),
         Command::Fit(args) => fit::execute(args),
         Command::Backends => {
-            for kind in [BackendKind::Auto].into_iter().chain(BackendKind::CONCRETE) {
-                println!("{:<10} {}", kind.name(), kind.description());
-            }
-            Ok(())
+            let lines: String = [BackendKind::Auto]
+                .into_iter()
+                .chain(BackendKind::CONCRETE)
+                .map(|kind| format!("{:<10} {}\n", kind.name(), kind.description()))
+                .collect();
+            out::print(&lines)
         }
         Command::Modulus(common) => simulate("modulus", &common, Observable::Modulus, json!({})),
         Command::Strength(args) => {
@@ -46,10 +50,10 @@ fn execute(command: Command) -> Result<(), Failure> {
                 plastic_bound: args.plastic_bound,
             };
             let extra = json!({"plastic_bound": args.plastic_bound});
-            simulate("strength", &args.common, observable, extra)?;
+            let printed = simulate("strength", &args.common, observable, extra);
             match &args.bursts {
-                Some(path) => write_events(&args.common, observable, path),
-                None => Ok(()),
+                Some(path) => after(printed, || write_events(&args.common, observable, path)),
+                None => printed,
             }
         }
         Command::Lifetime(args) => {
@@ -67,12 +71,25 @@ fn execute(command: Command) -> Result<(), Failure> {
                 dynamics: thermal.dynamics,
                 with_strength: args.with_strength,
             };
-            simulate("lifetime", &args.common, observable, extra)?;
+            let printed = simulate("lifetime", &args.common, observable, extra);
             match &args.cascades {
-                Some(path) => write_events(&args.common, observable, path),
-                None => Ok(()),
+                Some(path) => after(printed, || write_events(&args.common, observable, path)),
+                None => printed,
             }
         }
+    }
+}
+
+/// Writes an events file after the results were printed: also when standard output
+/// was closed by its reader (the file was asked for all the same), not after any other
+/// failure.
+fn after(
+    printed: Result<(), Failure>,
+    write: impl FnOnce() -> Result<(), Failure>,
+) -> Result<(), Failure> {
+    match printed {
+        Err(f) if f.code != 0 => Err(f),
+        printed => write().and(printed),
     }
 }
 
@@ -164,10 +181,7 @@ fn write_events(common: &Common, observable: Observable, path: &Path) -> Result<
             ("sample,seed,burst,load,size,ruptures", rows)
         }
     };
-    write_whole(path, format!("{header}\n{rows}")).map_err(|e| Failure {
-        code: 1,
-        message: format!("cannot write {}: {e}", path.display()),
-    })
+    out::file(path, &format!("{header}\n{rows}"), &[])
 }
 
 /// The CSV rows of every sample's events, each given as `(when, size)`.
@@ -199,10 +213,9 @@ fn simulate(
     let parameters = batch.parameters(&results, extra);
     let records = &results.records;
     let document = output::json_document(command, parameters, records);
-    match common.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&document).expect("json")),
-        Format::Csv => print!("{}", output::csv(&document)),
-        Format::Table => print!("{}", output::table(&document)),
-    }
-    Ok(())
+    out::print(&match common.format {
+        Format::Json => serde_json::to_string_pretty(&document).expect("json") + "\n",
+        Format::Csv => output::csv(&document),
+        Format::Table => output::table(&document),
+    })
 }

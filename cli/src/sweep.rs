@@ -3,9 +3,9 @@
 
 use crate::args::SweepCommand;
 use crate::failure::{Failure, bad_input};
-use std::io::Write as _;
+use crate::out;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use thermofrac_analysis::files::write_whole;
 use thermofrac_analysis::numbers::count;
 use thermofrac_sweep::{Plan, ProgressLine, RunOptions, Shard, Store};
 use thermofrac_sweep::{export, merge, slurm};
@@ -13,29 +13,6 @@ use thermofrac_sweep::{export, merge, slurm};
 /// The default store of a plan: beside it, with the extension `.sqlite`.
 pub fn default_db(plan_file: &Path) -> PathBuf {
     plan_file.with_extension("sqlite")
-}
-
-/// Writes `text` to `out` (through a temporary file renamed into place, so a failure
-/// leaves any earlier file whole), or to stdout.
-fn write_out(out: Option<&Path>, text: &str) -> Result<(), Failure> {
-    let Some(path) = out else {
-        let mut stdout = std::io::stdout().lock();
-        return stdout
-            .write_all(text.as_bytes())
-            .and_then(|()| stdout.flush())
-            .map_err(|e| Failure {
-                code: 1,
-                message: format!("cannot write to stdout: {e}"),
-            });
-    };
-    let fail = |e: std::io::Error| Failure {
-        code: 1,
-        message: format!("cannot write {}: {e}", path.display()),
-    };
-    if path.file_name().is_none() {
-        return Err(bad_input(format!("{}: not a file name", path.display())));
-    }
-    write_whole(path, text).map_err(fail)
 }
 
 /// Runs one `sweep` subcommand.
@@ -52,19 +29,17 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
                 progress: &progress,
             };
             let outcome = thermofrac_sweep::run(&plan, &db, &options)?;
-            println!(
-                "{}: {} of {} samples stored ({} by this run)",
+            out::print(&format!(
+                "{}: {} of {} samples stored ({} by this run)\n",
                 db.display(),
                 outcome.stored,
                 outcome.planned,
                 outcome.written
-            );
-            Ok(())
+            ))
         }
         SweepCommand::Status { db } => {
-            let store = Store::open(&db)?;
-            print!("{}", export::status(&store)?);
-            Ok(())
+            let store = Store::open_read_only(&db)?;
+            out::print(&export::status(&store)?)
         }
         SweepCommand::Export {
             db,
@@ -72,9 +47,9 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
             out,
             summary,
         } => {
-            let store = Store::open(&db)?;
+            let store = Store::open_read_only(&db)?;
             let text = export::export(&store, format, summary)?;
-            write_out(out.as_deref(), &text)
+            out::write(out.as_deref(), &text, &[&db])
         }
         SweepCommand::Slurm(args) => {
             let plan = Plan::read(&args.plan).map_err(|e| bad_input(e.to_string()))?;
@@ -96,21 +71,31 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
             if let Some(warning) = slurm::warning(&plan, &job) {
                 eprintln!("{warning}");
             }
-            write_out(args.out.as_deref(), &script)
+            // The script must not replace the plan or a store it names.
+            let stores: Vec<PathBuf> = std::iter::once(default_db(&plan_file))
+                .chain((1..=job.tasks).map(|i| slurm::shard_db(&plan_file, i, job.tasks)))
+                .collect();
+            let inputs: Vec<&Path> = std::iter::once(args.plan.as_path())
+                .chain(stores.iter().map(PathBuf::as_path))
+                .collect();
+            out::write(args.out.as_deref(), &script, &inputs)
         }
         SweepCommand::Merge { out, shards } => {
             let report = merge::merge(&out, &shards)?;
+            let mut added = String::new();
             for input in &report.inputs {
                 let shard = input
                     .shard
                     .map_or_else(String::new, |s| format!(" (shard {s})"));
-                println!(
+                let _ = writeln!(
+                    added,
                     "{}{shard}: {} added, {} dropped",
                     input.path.display(),
                     count(input.count.added as u64, "sample"),
                     count(input.count.duplicates as u64, "duplicate")
                 );
             }
+            out::print(&added)?;
             for input in report.partial() {
                 eprintln!(
                     "warning: {} holds {} of the {} of {}: rerun that task (its samples \
@@ -132,13 +117,12 @@ pub fn execute(command: SweepCommand) -> Result<(), Failure> {
                 );
             }
             let (have, want) = report.stored;
-            println!(
-                "{}: {have} of {} of the plan{}",
+            out::print(&format!(
+                "{}: {have} of {} of the plan{}\n",
                 out.display(),
                 count(want, "sample"),
                 if have >= want { " — complete" } else { "" }
-            );
-            Ok(())
+            ))
         }
     }
 }

@@ -358,3 +358,266 @@ fn extreme_plans_end_and_their_status_answers() {
     );
     assert!(status.contains("stored: 56/"), "{status}");
 }
+
+/// A strength plan of seconds, and its store.
+fn small_store(dir: &std::path::Path) -> (PathBuf, PathBuf) {
+    let plan = dir.join("p.toml");
+    std::fs::write(
+        &plan,
+        "observable = \"strength\"\nsamples = 3\nseed = 1\n[grid]\nsize = [8]\nporosity = [0.0, 0.1]\n",
+    )
+    .unwrap();
+    let db = dir.join("p.sqlite");
+    ok(&["sweep", "run", s(&plan), "--db", s(&db), "--threads", "1"]);
+    (plan, db)
+}
+
+/// Every command that writes a file refuses to write it over one of its inputs, under
+/// any path or link, and leaves the input as it was.
+#[test]
+fn outputs_never_replace_their_inputs() {
+    let dir = workdir("sweep-overwrite");
+    let (plan, db) = small_store(&dir);
+    let plan_text = std::fs::read(&plan).unwrap();
+    let db_bytes = std::fs::read(&db).unwrap();
+    let hard = dir.join("hard.sqlite");
+    std::fs::hard_link(&db, &hard).unwrap();
+    let link = dir.join("link.toml");
+    std::os::unix::fs::symlink(&plan, &link).unwrap();
+    let other_spelling = dir.join(".").join("p.toml");
+    let slurm = |out: &std::path::Path| {
+        refused(&["sweep", "slurm", s(&plan), "--array", "2", "--out", s(out)])
+    };
+    for out in [
+        &plan,
+        &link,
+        &other_spelling,
+        &db,
+        &dir.join("p.shard-2-of-2.sqlite"),
+    ] {
+        let err = slurm(out);
+        assert!(err.contains("refusing to write over"), "{err}");
+    }
+    for out in [&db, &hard] {
+        let err = refused(&["sweep", "export", s(&db), "--out", s(out)]);
+        assert!(err.contains("refusing to write over"), "{err}");
+    }
+    let err = refused(&["sweep", "run", s(&plan), "--db", s(&link)]);
+    assert!(err.contains("refusing to write over"), "{err}");
+    let err = refused(&["sweep", "merge", s(&hard), s(&db)]);
+    assert!(err.contains("into itself"), "{err}");
+    assert_eq!(std::fs::read(&plan).unwrap(), plan_text);
+    assert_eq!(std::fs::read(&db).unwrap(), db_bytes);
+    assert!(!dir.join("p.shard-2-of-2.sqlite").exists());
+    // Other outputs are written, with nothing left beside them.
+    ok(&["sweep", "export", s(&db), "--out", s(&dir.join("out.csv"))]);
+    ok(&[
+        "sweep",
+        "slurm",
+        s(&plan),
+        "--array",
+        "2",
+        "--out",
+        s(&dir.join("job.sh")),
+    ]);
+    ok(&["sweep", "merge", s(&dir.join("merged.sqlite")), s(&db)]);
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "hard.sqlite",
+            "job.sh",
+            "link.toml",
+            "merged.sqlite",
+            "out.csv",
+            "p.sqlite",
+            "p.toml"
+        ]
+    );
+}
+
+/// Results written into a closed pipe end the command quietly; a full disk is named.
+#[test]
+fn a_closed_pipe_ends_quietly_and_a_full_disk_is_named() {
+    let dir = workdir("sweep-pipe");
+    let (_, db) = small_store(&dir);
+    let commands: [&[&str]; 3] = [
+        &["sweep", "export", s(&db)],
+        &["sweep", "status", s(&db)],
+        // More than a pipe holds, so that writing fails whenever the reader leaves.
+        &[
+            "modulus",
+            "--size",
+            "4",
+            "--samples",
+            "2000",
+            "--format",
+            "csv",
+            "--threads",
+            "1",
+        ],
+    ];
+    for args in commands {
+        let mut child = Command::new(BIN)
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {said}");
+        assert!(
+            !said.contains("panicked") && !said.contains("error"),
+            "{args:?}: {said}"
+        );
+
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = Command::new(BIN).args(args).stdout(full).output().unwrap();
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {said}");
+        assert!(
+            said.starts_with("error: cannot write to standard output: No space left on device")
+                && said.lines().count() == 1,
+            "{args:?}: {said}"
+        );
+    }
+}
+
+/// A flipped byte in a stored key: status does not call the store complete and names
+/// the damage, export and run refuse it.
+#[test]
+fn a_damaged_key_is_named_by_status_and_refused_by_export() {
+    let dir = workdir("sweep-damaged");
+    let (plan, db) = small_store(&dir);
+    let clean = ok(&["sweep", "export", s(&db)]);
+    // A byte of a key in the samples table (not its index) flipped on disk.
+    let mut bytes = std::fs::read(&db).unwrap();
+    let page = u32::from_be_bytes([0, 0, bytes[16], bytes[17]]) as usize;
+    let key = b"seed=1;size=8;lateral=periodic;porosity=0.1";
+    let at = (0..bytes.len() - key.len())
+        .find(|&i| {
+            let header = if i / page == 0 {
+                100
+            } else {
+                (i / page) * page
+            };
+            &bytes[i..i + key.len()] == key && bytes[header] == 0x0D
+        })
+        .expect("a key in a table page");
+    bytes[at + key.len() - 1] ^= 0x02;
+    let damaged = dir.join("damaged.sqlite");
+    std::fs::write(&damaged, &bytes).unwrap();
+    let status = ok(&["sweep", "status", s(&damaged)]);
+    assert!(!status.contains("— complete"), "{status}");
+    assert!(status.contains("stored: 5/6"), "{status}");
+    assert!(
+        status.contains("damaged: 1 stored sample whose key"),
+        "{status}"
+    );
+    let err = refused(&["sweep", "export", s(&damaged)]);
+    assert!(err.contains("a damaged sweep database"), "{err}");
+    let err = refused(&["sweep", "run", s(&plan), "--db", s(&damaged)]);
+    assert!(err.contains("a damaged sweep database"), "{err}");
+
+    // The same key changed through SQL (table and index agree): still damaged.
+    let conn = Connection::open(&db).unwrap();
+    conn.execute(
+        "UPDATE samples SET point_key = replace(point_key, 'porosity=0.1', 'porosity=0.3')
+         WHERE replica = 2 AND porosity = 0.1",
+        [],
+    )
+    .unwrap();
+    drop(conn);
+    let status = ok(&["sweep", "status", s(&db)]);
+    assert!(status.contains("stored: 5/6"), "{status}");
+    assert!(
+        status.contains("replica 2 of point `seed=1;size=8;lateral=periodic;porosity=0.3"),
+        "{status}"
+    );
+    refused(&["sweep", "export", s(&db)]);
+    assert!(clean.lines().count() == 7, "{clean}");
+}
+
+/// A store whose plan row is gone says so, whatever the command.
+#[test]
+fn a_store_without_its_plan_says_so() {
+    let dir = workdir("sweep-noplan");
+    let (plan, db) = small_store(&dir);
+    Connection::open(&db)
+        .unwrap()
+        .execute("DELETE FROM plan", [])
+        .unwrap();
+    for args in [
+        vec!["sweep", "status", s(&db)],
+        vec!["sweep", "export", s(&db)],
+        vec!["sweep", "run", s(&plan), "--db", s(&db)],
+    ] {
+        let err = refused(&args);
+        assert!(err.contains("holds no plan"), "{args:?}: {err}");
+        assert!(!err.contains("no rows"), "{args:?}: {err}");
+    }
+}
+
+/// A plan refused after its calibration (a target no load reaches) leaves a store with
+/// no samples, which the corrected plan then takes.
+#[test]
+fn a_plan_refused_after_calibration_can_be_corrected() {
+    let dir = workdir("sweep-correct");
+    let plan = dir.join("plan.toml");
+    std::fs::write(
+        &plan,
+        LIFETIME_PLAN.replace("target = [0.5, 1.5]", "target = [1e6]"),
+    )
+    .unwrap();
+    let err = refused(&["sweep", "run", s(&plan)]);
+    assert!(err.contains("load.target") && err.contains("≤ 0"), "{err}");
+    let db = dir.join("plan.sqlite");
+    assert!(!db.exists(), "refused before its store was created");
+    // Into an existing (empty) file, the refusal comes after the store holds the plan.
+    std::fs::write(&db, b"").unwrap();
+    let err = refused(&["sweep", "run", s(&plan)]);
+    assert!(err.contains("load.target") && err.contains("≤ 0"), "{err}");
+    std::fs::write(&plan, LIFETIME_PLAN).unwrap();
+    let out = ok(&["sweep", "run", s(&plan)]);
+    assert!(out.contains("112 of 112 samples stored"), "{out}");
+    // A store with samples still refuses another plan.
+    std::fs::write(
+        &plan,
+        LIFETIME_PLAN.replace("target = [0.5, 1.5]", "target = [0.5]"),
+    )
+    .unwrap();
+    let err = refused(&["sweep", "run", s(&plan)]);
+    assert!(err.contains("another plan"), "{err}");
+}
+
+/// Read-only commands open the store read-only: a store in a directory nobody may
+/// write is read, and a store that cannot be written is called that.
+#[test]
+fn read_only_stores_are_read() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = workdir("sweep-readonly");
+    let (_, db) = small_store(&dir);
+    let set = |p: &std::path::Path, mode| {
+        std::fs::set_permissions(p, std::fs::Permissions::from_mode(mode)).unwrap()
+    };
+    set(&db, 0o444);
+    set(&dir, 0o555);
+    let status = ok(&["sweep", "status", s(&db)]);
+    let export = ok(&["sweep", "export", s(&db)]);
+    set(&dir, 0o755);
+    set(&db, 0o644);
+    assert!(
+        status.contains("stored: 6/6 (100.0%) — complete"),
+        "{status}"
+    );
+    assert_eq!(export.lines().count(), 7);
+}
