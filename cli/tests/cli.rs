@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::thermofrac;
+use common::{limited, thermofrac};
 use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
@@ -251,6 +251,60 @@ fn runs_that_would_not_fit_in_memory_are_refused_up_front() {
             "{args:?}: the message names {flag} and the estimate: {stderr}"
         );
     }
+}
+
+#[test]
+fn the_memory_estimate_counts_what_results_cost_and_the_process_limits() {
+    // Results hold several KB a sample (the estimate used to assume 2 KiB): 10⁷
+    // lifetimes need tens of GB and used to abort after minutes.
+    let out = thermofrac(&[
+        "lifetime",
+        "--size",
+        "3",
+        "--samples",
+        "10000000",
+        "--force",
+        "0.1",
+        "--kt",
+        "0.01",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("invalid value for --samples") && err.contains("GiB"),
+        "{err}"
+    );
+    // An address-space limit (ulimit -v) bounds what the process may use, whatever the
+    // machine has: refused up front instead of failing an allocation.
+    for args in [
+        &[
+            "lifetime",
+            "--size",
+            "3",
+            "--samples",
+            "400000",
+            "--force",
+            "0.1",
+            "--kt",
+            "0.01",
+        ][..],
+        &["strength", "--size", "1024", "--threads", "1"][..],
+    ] {
+        let out = limited(1_500_000, args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("ulimit -v") && err.contains("GiB"),
+            "{args:?}: {err}"
+        );
+    }
+    // What fits is run as before.
+    let out = limited(1_500_000, &["modulus", "--size", "8", "--samples", "20"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]

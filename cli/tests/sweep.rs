@@ -8,7 +8,9 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{BIN, LIFETIME_PLAN, count, ok, refused, results, run_plan, s, thermofrac, workdir};
+use common::{
+    BIN, LIFETIME_PLAN, count, limited, ok, refused, results, run_plan, s, thermofrac, workdir,
+};
 
 /// Strength samples: each takes milliseconds, so a run of this plan lasts seconds.
 const STRENGTH_PLAN: &str = r#"
@@ -357,4 +359,58 @@ fn extreme_plans_end_and_their_status_answers() {
         start.elapsed()
     );
     assert!(status.contains("stored: 56/"), "{status}");
+}
+
+#[test]
+fn plans_too_large_for_memory_are_refused_before_any_lattice_is_built() {
+    // These built every lattice (gigabytes, 20–100 s) before any memory check, and
+    // aborted on a failed allocation; `sweep slurm` built them only to write a script.
+    let dir = workdir("sweep-memory");
+    let strength =
+        "observable = \"strength\"\nsamples = 2\nseed = 1\n[grid]\nsize = [8]\nporosity = [0.1]\n";
+    for (name, text) in [
+        ("wide", strength.replace("size = [8]", "size = [8192]")),
+        ("tall", strength.replace("size = [8]", "size = [4096]")),
+        (
+            "cubic",
+            strength.replace("size = [8]", "size = [400]\ngeometry = [\"cubic\"]"),
+        ),
+    ] {
+        let plan = dir.join(format!("{name}.toml"));
+        std::fs::write(&plan, &text).unwrap();
+        let db = dir.join(format!("{name}.sqlite"));
+        // Under 1.5 GB of address space: a lattice built before the check would abort.
+        let out = limited(1_500_000, &["sweep", "run", s(&plan), "--db", s(&db)]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains("grid.size: the size would need about") && err.contains("GiB"),
+            "{name}: {err}"
+        );
+        assert!(!db.exists(), "{name}: no store is made for a refused plan");
+        // The job script is written without building anything.
+        let script = dir.join(format!("{name}.sbatch"));
+        let out = limited(
+            300_000,
+            &[
+                "sweep",
+                "slurm",
+                s(&plan),
+                "--array",
+                "2",
+                "--out",
+                s(&script),
+            ],
+        );
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            std::fs::read_to_string(&script)
+                .unwrap()
+                .contains("#SBATCH")
+        );
+    }
 }

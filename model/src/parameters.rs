@@ -262,6 +262,32 @@ impl ScenarioSpec {
         Ok(())
     }
 
+    /// Checks every field, as [`Scenario::new`] does, without building the lattice (what
+    /// a plan that is only checked, or written as a job script, needs).
+    pub fn check(&self) -> Result<(), ParameterError> {
+        let error = |field, problem| ParameterError { field, problem };
+        POROSITY
+            .check(self.porosity)
+            .map_err(|p| error(Field::Porosity, p))?;
+        self.thresholds
+            .check()
+            .map_err(|p| error(Field::Thresholds, p))?;
+        self.stiffness
+            .check()
+            .map_err(|p| error(Field::Stiffness, p))?;
+        if self.geometry == Geometry::Bundle && !self.stiffness.is_homogeneous() {
+            return Err(error(
+                Field::Stiffness,
+                format!(
+                    "'{}' is not allowed: the equal-load-sharing bundle's fibres share the load \
+                     equally whatever their stiffness (stiffness disorder is for the lattice)",
+                    self.stiffness
+                ),
+            ));
+        }
+        self.check_dimensions()
+    }
+
     /// Unknowns of the linear system (free nodes and the top bar).
     pub fn unknowns(&self) -> f64 {
         match self.geometry {
@@ -297,26 +323,7 @@ impl Scenario {
     /// Checks every field of `spec` and builds the lattice.
     pub fn new(spec: ScenarioSpec) -> Result<Self, ParameterError> {
         let error = |field, problem| ParameterError { field, problem };
-        POROSITY
-            .check(spec.porosity)
-            .map_err(|p| error(Field::Porosity, p))?;
-        spec.thresholds
-            .check()
-            .map_err(|p| error(Field::Thresholds, p))?;
-        spec.stiffness
-            .check()
-            .map_err(|p| error(Field::Stiffness, p))?;
-        if spec.geometry == Geometry::Bundle && !spec.stiffness.is_homogeneous() {
-            return Err(error(
-                Field::Stiffness,
-                format!(
-                    "'{}' is not allowed: the equal-load-sharing bundle's fibres share the load \
-                     equally whatever their stiffness (stiffness disorder is for the lattice)",
-                    spec.stiffness
-                ),
-            ));
-        }
-        spec.check_dimensions()?;
+        spec.check()?;
         let lattice = match spec.geometry {
             Geometry::Square => Lattice::square(spec.width, spec.height, spec.lateral),
             Geometry::Bundle => Lattice::bundle(spec.width),

@@ -2,6 +2,7 @@
 //! what `thermofrac modulus|strength|lifetime` runs, and the events of its samples'
 //! runs (bursts, cascades) when they are asked for.
 
+use crate::memory::{self, Need, TooLarge};
 use crate::runner::{Interrupted, Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, SampleRecord, run_sample};
 use serde_json::{Value, json};
@@ -53,58 +54,30 @@ pub struct BatchResults {
     pub lattice: Arc<Lattice>,
 }
 
-/// Bytes a batch keeps per sample until it returns (its record, its job and its share
-/// of the JSON or CSV written from it), measured generously.
-const BYTES_PER_SAMPLE: f64 = 2048.0;
-/// Bytes of the `cholesky` factor and its workspace per unknown at L = 1024 (2.6 GB peak
-/// for 1.05e6 unknowns, README), growing with `ln n` (nested-dissection fill).
-const FACTOR_BYTES_PER_UNKNOWN: f64 = 2480.0;
-/// The cubic lattice's factor and workspace in bytes per `n^{4/3}` (3D nested-dissection
-/// fill grows as `n^{4/3}`): 650 MB peak at 32³ (the bench report).
-const CUBIC_FACTOR_BYTES: f64 = 620.0;
-
-/// Bytes a sample's network keeps per spring (its masks, thresholds, stiffnesses, forces and the
-/// system's entries), measured generously.
-const BYTES_PER_SPRING: f64 = 200.0;
-
-/// The memory this machine has available (Linux's `MemAvailable`), if it can tell.
-fn available_memory() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024.0)
-}
-
-/// Refuses a batch whose results or factors (one per worker) would not fit in memory,
-/// before anything is allocated.
-fn check_memory(samples: u64, scenario: &ScenarioSpec, threads: usize) -> Result<(), BatchError> {
-    let Some(available) = available_memory() else {
-        return Ok(());
-    };
-    let n = scenario.unknowns();
-    let factor = match scenario.geometry {
-        Geometry::Cubic => CUBIC_FACTOR_BYTES * n.powf(4.0 / 3.0),
-        Geometry::Square | Geometry::Bundle => {
-            FACTOR_BYTES_PER_UNKNOWN * n * (n.max(2.0).ln() / (1.05e6f64).ln())
-        }
-    };
-    let network = BYTES_PER_SPRING * scenario.springs();
-    let needs = [
-        ("samples", samples as f64 * BYTES_PER_SAMPLE),
-        (
-            "size",
-            (factor + network) * threads.min(samples.max(1) as usize) as f64,
-        ),
-    ];
-    for (what, bytes) in needs {
-        if bytes > available {
-            return Err(BatchError::TooLarge {
-                what,
-                needed_gib: bytes / f64::from(1u32 << 30),
-                available_gib: available / f64::from(1u32 << 30),
-            });
-        }
+/// Checks what a scenario needs before its lattice is built — its dimensions (and what
+/// a thermal run adds), then the memory of `workers` factors and networks and of the
+/// results of `samples` samples of `observable` — so that no front end allocates what
+/// would not fit. [`Batch::run`] asks it; so does Python's network by hand (one worker,
+/// no results).
+pub fn check_scenario(
+    scenario: &ScenarioSpec,
+    observable: Option<Observable>,
+    samples: u64,
+    workers: usize,
+) -> Result<(), BatchError> {
+    // Before the lattice is built: at the largest sizes it alone takes gigabytes.
+    scenario.check_dimensions().map_err(BatchError::Parameter)?;
+    if matches!(observable, Some(Observable::Lifetime { .. })) {
+        scenario.check_thermal().map_err(BatchError::Parameter)?;
     }
+    let fields = observable.map_or(0, Observable::reported_fields);
+    memory::check(&[
+        (Need::Samples, memory::results_bytes(samples, fields)),
+        (
+            Need::Size,
+            memory::worker_bytes(scenario) * workers.min(samples.max(1) as usize) as f64,
+        ),
+    ])?;
     Ok(())
 }
 
@@ -114,19 +87,9 @@ pub enum BatchError {
     /// A parameter is not allowed: bad input.
     #[error(transparent)]
     Parameter(ParameterError),
-    /// It would need more memory than the machine has: bad input.
-    #[error(
-        "the {what} would need about {needed_gib:.1} GiB of memory; this machine has \
-         {available_gib:.1} GiB available"
-    )]
-    TooLarge {
-        /// `samples` (their results) or `size` (the factor per worker).
-        what: &'static str,
-        /// The estimate.
-        needed_gib: f64,
-        /// What the machine has.
-        available_gib: f64,
-    },
+    /// It would need more memory than this process may use: bad input.
+    #[error(transparent)]
+    TooLarge(#[from] TooLarge),
     /// The backend refuses the problem (its size): bad input.
     #[error(transparent)]
     Backend(SolverError),
@@ -189,11 +152,10 @@ impl BatchError {
     ) -> Option<String> {
         Some(match self {
             BatchError::Parameter(e) => refusal(e, scenario, &name(Input::Field(e.field))),
-            BatchError::TooLarge { what, .. } => {
-                let input = if *what == "size" {
-                    Input::Field(Field::Width)
-                } else {
-                    Input::Samples
+            BatchError::TooLarge(e) => {
+                let input = match e.what {
+                    Need::Size => Input::Field(Field::Width),
+                    Need::Samples => Input::Samples,
                 };
                 format!("invalid value for {}: {self}", name(input))
             }
@@ -279,16 +241,7 @@ impl Batch {
         let threads = self
             .threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-        // Before the lattice is built: at the largest sizes it alone takes gigabytes.
-        self.scenario
-            .check_dimensions()
-            .map_err(BatchError::Parameter)?;
-        if matches!(self.observable, Observable::Lifetime { .. }) {
-            self.scenario
-                .check_thermal()
-                .map_err(BatchError::Parameter)?;
-        }
-        check_memory(count, &self.scenario, threads)?;
+        check_scenario(&self.scenario, Some(self.observable), count, threads)?;
         let scenario = Scenario::new(self.scenario).map_err(BatchError::Parameter)?;
         let ensemble = scenario.ensemble(self.seed);
         let backend = self.backend.concrete(ensemble.system().dofs());

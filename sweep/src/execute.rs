@@ -2,6 +2,7 @@
 //! samples, runs the rest (or one shard of them) in parallel, and commits each batch of
 //! completed samples as they arrive.
 
+use crate::memory::{self, Need};
 use crate::plan::{LoadKind, LoadSpec, ObservableName, Plan, PlanError, Point};
 use crate::runner::{Interrupted, Progress, Runner, RunnerError};
 use crate::sample::{Observable, RunError, run_sample};
@@ -14,7 +15,7 @@ use std::time::Instant;
 use thermofrac_analysis::numbers::count;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
-use thermofrac_model::{Ensemble, Field, PorosityEnsemble, Scenario, ThermalLoad};
+use thermofrac_model::{Ensemble, Field, ParameterError, PorosityEnsemble, Scenario, ThermalLoad};
 use thiserror::Error;
 
 /// A sweep that could not run.
@@ -65,40 +66,30 @@ const CALIBRATION_SALT: u64 = 0xC411_B4A7_E000_0001;
 struct Ensembles(HashMap<String, Arc<Ensemble>>);
 
 impl Ensembles {
-    /// Builds every point's ensemble and checks that its backend takes that size.
+    /// Checks every point's scenario and that its backend takes its size, without
+    /// building a lattice.
+    fn check(plan: &Plan, points: &[Point]) -> Result<(), PlanError> {
+        for p in points {
+            let spec = p.scenario();
+            spec.check().map_err(|e| scenario_error(plan, p, e))?;
+            p.backend.accepts(spec.unknowns() as usize).map_err(|e| {
+                plan_error(plan, "grid.backend", format!("at size {}: {e}", p.size))
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Builds every point's ensemble (once [`Ensembles::check`] and [`check_memory`]
+    /// have accepted them).
     fn build(plan: &Plan, points: &[Point]) -> Result<Self, PlanError> {
         use std::collections::hash_map::Entry;
-        let error = |key: &str, problem: String| PlanError {
-            file: plan.file.clone(),
-            key: key.into(),
-            problem,
-        };
         let mut map: HashMap<String, Arc<Ensemble>> = HashMap::new();
         for p in points {
-            let ensemble = match map.entry(p.ensemble_key()) {
-                Entry::Occupied(e) => e.into_mut(),
-                Entry::Vacant(e) => {
-                    let scenario = Scenario::new(p.scenario()).map_err(|e| {
-                        error(
-                            match e.field {
-                                Field::Stiffness => "grid.stiffness",
-                                Field::Thresholds => "grid.thresholds",
-                                _ => "grid",
-                            },
-                            format!(
-                                "size {} with a {} boundary: {}",
-                                p.size,
-                                p.lateral.name(),
-                                e.problem
-                            ),
-                        )
-                    })?;
-                    e.insert(Arc::new(scenario.ensemble(p.ensemble_seed(plan.spec.seed))))
-                }
-            };
-            p.backend
-                .accepts(ensemble.system().dofs())
-                .map_err(|e| error("grid.backend", format!("at size {}: {e}", p.size)))?;
+            if let Entry::Vacant(e) = map.entry(p.ensemble_key()) {
+                let scenario =
+                    Scenario::new(p.scenario()).map_err(|e| scenario_error(plan, p, e))?;
+                e.insert(Arc::new(scenario.ensemble(p.ensemble_seed(plan.spec.seed))));
+            }
         }
         Ok(Self(map))
     }
@@ -106,6 +97,47 @@ impl Ensembles {
     fn of(&self, p: &Point) -> &Arc<Ensemble> {
         &self.0[&p.ensemble_key()]
     }
+}
+
+fn plan_error(plan: &Plan, key: &str, problem: String) -> PlanError {
+    PlanError {
+        file: plan.file.clone(),
+        key: key.into(),
+        problem,
+    }
+}
+
+/// A point's refused scenario, under the grid key of its field.
+fn scenario_error(plan: &Plan, p: &Point, e: ParameterError) -> PlanError {
+    let key = match e.field {
+        Field::Stiffness => "grid.stiffness",
+        Field::Thresholds => "grid.thresholds",
+        _ => "grid",
+    };
+    let problem = format!(
+        "size {} with a {} boundary: {}",
+        p.size,
+        p.lateral.name(),
+        e.problem
+    );
+    plan_error(plan, key, problem)
+}
+
+/// Refuses a plan whose factors and networks would not fit in memory, before any
+/// lattice is built: each worker keeps a backend per ensemble and backend it has run.
+fn check_memory(plan: &Plan, points: &[Point], threads: usize) -> Result<(), PlanError> {
+    let mut seen = std::collections::HashSet::new();
+    let per_worker: f64 = points
+        .iter()
+        .filter(|p| {
+            let unknowns = p.scenario().unknowns() as usize;
+            seen.insert((p.ensemble_key(), p.backend.concrete(unknowns)))
+        })
+        .map(|p| memory::worker_bytes(&p.scenario()))
+        .sum();
+    let workers = threads.min(plan.sample_count().max(1) as usize) as f64;
+    memory::check(&[(Need::Size, per_worker * workers)])
+        .map_err(|e| plan_error(plan, "grid.size", e.to_string()))
 }
 
 fn calibration_key(plan: &Plan, p: &Point) -> String {
@@ -336,9 +368,10 @@ impl Default for RunOptions<'_> {
 }
 
 /// Checks what [`Plan::parse`] cannot: that every point's lattice can be built and its
-/// backend takes its size. [`run`] does this before it creates the store.
+/// backend takes its size, without building any (what `sweep slurm` asks). [`run`] does
+/// this, and checks the memory, before it creates the store.
 pub fn check(plan: &Plan) -> Result<(), PlanError> {
-    Ensembles::build(plan, &plan.points()).map(drop)
+    Ensembles::check(plan, &plan.points())
 }
 
 /// Runs `plan` (the samples of the shard not yet stored) into the store at `db`.
@@ -348,6 +381,8 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
     let threads = runner.threads();
     let points = plan.points();
     // Every point is checked before the store is created or touched.
+    Ensembles::check(plan, &points)?;
+    check_memory(plan, &points, threads)?;
     let ensembles = Ensembles::build(plan, &points)?;
     let mut store = Store::for_plan(db, plan, options.replan)?;
     store.prepare_for_writing()?;

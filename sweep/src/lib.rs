@@ -1,6 +1,7 @@
 //! Campaigns of thermofrac samples, as a library: the one-sample runner
 //! ([`sample`]), the parallel runner ([`runner`]), batches of one scenario's samples
-//! ([`batch`], what the command line's simulation commands run), the output schema ([`schema`]) and
+//! ([`batch`], what the command line's simulation commands run), the memory estimate
+//! every entry point asks before it allocates ([`memory`]), the output schema ([`schema`]) and
 //! writers ([`output`]), and sweeps — TOML [`plan`]s run ([`execute`]) into an SQLite
 //! [`store`] that survives interruption, exported ([`export`]), merged ([`merge`]), split into [`shard`]s and
 //! Slurm job arrays ([`slurm`]). The `thermofrac` command line is a thin layer over it.
@@ -34,6 +35,7 @@
 pub mod batch;
 pub mod execute;
 pub mod export;
+pub mod memory;
 pub mod merge;
 pub mod output;
 pub mod plan;

@@ -31,6 +31,31 @@ pub enum Observable {
     },
 }
 
+/// Fields every record reports: its index, seed and `broken_at_start`, the backend's
+/// statistics and the timings.
+const ALWAYS_REPORTED: usize = 12;
+/// Fields a strength measurement adds (`modulus` … `rupture_burst`).
+const STRENGTH_FIELDS: usize = 6;
+/// Fields a thermal run adds (`lifetime` … `rupture_cascade`).
+const LIFETIME_FIELDS: usize = 9;
+
+impl Observable {
+    /// The fields a sample's record reports for this observable (those [`run_sample`]
+    /// sets; the others are `None` and left out): what its results cost to hold.
+    pub fn reported_fields(self) -> usize {
+        ALWAYS_REPORTED
+            + match self {
+                Observable::Modulus => 1,
+                Observable::Strength { plastic_bound } => {
+                    STRENGTH_FIELDS + usize::from(plastic_bound)
+                }
+                Observable::Lifetime { with_strength, .. } => {
+                    LIFETIME_FIELDS + if with_strength { STRENGTH_FIELDS } else { 0 }
+                }
+            }
+    }
+}
+
 crate::record! {
     /// One sample's results: the row of the CSV output, an element of the JSON
     /// `samples` array and (with its point's parameters) a row of the store. Fields that
@@ -217,4 +242,66 @@ pub fn run_sample(
     }
     record.wall_seconds = start.elapsed().as_secs_f64();
     Ok((record, eq.into_backend()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use thermofrac_model::{
+        BreakingCriterion, Geometry, LateralBoundary, PoreSites, PorosityEnsemble, Scenario,
+        ScenarioSpec, StiffnessLaw, ThresholdLaw,
+    };
+    use thermofrac_solvers::BackendKind;
+
+    #[test]
+    fn reported_fields_are_the_fields_a_record_reports() {
+        let spec = ScenarioSpec {
+            geometry: Geometry::Square,
+            width: 4,
+            height: 4,
+            depth: 1,
+            lateral: LateralBoundary::Periodic,
+            porosity: 0.1,
+            ensemble: PorosityEnsemble::Redrawn,
+            pore_sites: PoreSites::All,
+            thresholds: ThresholdLaw::Homogeneous,
+            stiffness: StiffnessLaw::Homogeneous,
+        };
+        let ensemble = Scenario::new(spec).unwrap().ensemble(1);
+        let load = ThermalLoad {
+            force: 0.1,
+            kt: 0.05,
+            max_steps: Some(100.0),
+            criterion: BreakingCriterion::TwoSided,
+        };
+        for observable in [
+            Observable::Modulus,
+            Observable::Strength {
+                plastic_bound: false,
+            },
+            Observable::Strength {
+                plastic_bound: true,
+            },
+            Observable::Lifetime {
+                load,
+                dynamics: Dynamics::Event,
+                with_strength: false,
+            },
+            Observable::Lifetime {
+                load,
+                dynamics: Dynamics::Stepped,
+                with_strength: true,
+            },
+        ] {
+            let backend = BackendKind::Auto.create(ensemble.system()).unwrap();
+            let seed = ensemble.sample_seed(0);
+            let (record, _) = run_sample(&ensemble, observable, 0, seed, backend).unwrap();
+            let json = serde_json::to_value(&record).unwrap();
+            assert_eq!(
+                json.as_object().unwrap().len(),
+                observable.reported_fields(),
+                "{observable:?}"
+            );
+        }
+    }
 }

@@ -18,6 +18,17 @@ pub fn thermofrac(args: &[&str]) -> Output {
         .expect("thermofrac runs")
 }
 
+/// Runs `thermofrac` with `args` under an address-space limit of `kib` KiB (`ulimit -v`).
+pub fn limited(kib: u64, args: &[&str]) -> Output {
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {kib} && exec \"$0\" \"$@\""))
+        .arg(BIN)
+        .args(args)
+        .output()
+        .expect("sh runs")
+}
+
 /// Runs `thermofrac` with `args`, which must succeed; returns stdout.
 pub fn ok(args: &[&str]) -> String {
     let out = thermofrac(args);
