@@ -6,7 +6,7 @@
 //! and `modulus` (`E`). Without them `E = (1 − 2Φ) E_solid` and `F_c` comes from a
 //! [`StrengthLaw`]. Other columns are ignored.
 
-use crate::lifetime::{Observation, Units};
+use crate::lifetime::{Observation, Units, check_design};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
@@ -414,6 +414,36 @@ pub fn observations(
     if out.is_empty() {
         return Err(DataError::at(path, None, None, "no data rows".into()));
     }
+    // The fits' problem as they scale it, before it is solved: a row that would make it
+    // singular is named with the cell (or the flag) that sets it.
+    check_design(&out).map_err(|d| {
+        let raw = &rows[d.index];
+        let v = d.value;
+        let (column, who) = match d.input {
+            "modulus" => match solid {
+                Some(e) => (
+                    None,
+                    format!("E = (1 − 2Φ) E_solid = {v:e} (--solid-modulus {e:e})"),
+                ),
+                None => (Some("modulus"), format!("E = {v:e}")),
+            },
+            "strength" if !has("strength") => (
+                Some("porosity"),
+                format!("F_c − F0 = {v:e} (F_c from --strength-law)"),
+            ),
+            "strength" => (Some("strength"), format!("F_c − F0 = {v:e}")),
+            "kt" if units == Units::Si => (Some("temperature"), format!("k_BT = {v:e}")),
+            "kt" => (Some("kt"), format!("k_BT = {v:e}")),
+            "stress" => (Some("stress"), format!("F0 = {v:e}")),
+            other => (Some(other), format!("ln τ = {v:e}")),
+        };
+        DataError::at(
+            path,
+            Some((raw.row, raw.line)),
+            column,
+            format!("{who} {}", d.problem),
+        )
+    })?;
     Ok(Dataset {
         units,
         observations: out,

@@ -163,6 +163,176 @@ pub struct LifetimeFits {
     pub pomeau_energy: PomeauEnergy,
 }
 
+/// A regressor of the fits that an observation makes unusable: the observation, the
+/// input that makes it so, and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignProblem {
+    /// The observation's index.
+    pub index: usize,
+    /// The input at fault: `kt`, `modulus`, `strength` (`F_c − F0`), `stress` or
+    /// `lifetime` (`ln τ`).
+    pub input: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// What is wrong with it, in words that follow the input and its value (`makes x =
+    /// …`).
+    pub problem: String,
+}
+
+/// Most a regressor may vary over the observations (largest over smallest magnitude):
+/// the fits scale each column to unit largest magnitude, and beyond this the other rows'
+/// values vanish against the solver's tolerances (clarabel reports a numerical error, or
+/// the columns of eq. (3) become collinear).
+const MOST_RANGE: f64 = 1e12;
+
+/// An input of a regressor: its name, its value and its exponent in the regressor.
+type Input = (&'static str, fn(&Observation) -> f64, f64);
+
+/// One regressor: its formula and the inputs it is made of.
+struct Regressor {
+    formula: &'static str,
+    value: fn(&Observation) -> f64,
+    inputs: [Input; 3],
+}
+
+const REGRESSORS: [Regressor; 2] = [
+    Regressor {
+        formula: "x = (F_c − F0)²/(2E k_BT)",
+        value: Observation::x,
+        inputs: [
+            ("kt", |o| o.kt, -1.0),
+            ("modulus", |o| o.modulus, -1.0),
+            ("strength", |o| o.strength - o.stress, 2.0),
+        ],
+    },
+    Regressor {
+        formula: "z = E²/(k_BT F0⁴)",
+        value: Observation::z,
+        inputs: [
+            ("modulus", |o| o.modulus, 2.0),
+            ("kt", |o| o.kt, -1.0),
+            ("stress", |o| o.stress, -4.0),
+        ],
+    },
+];
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    match values.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => values[n / 2],
+        n => 0.5 * (values[n / 2 - 1] + values[n / 2]),
+    }
+}
+
+/// Checks the fits' problem before it is solved, as the fits scale it: every `ln τ` and
+/// every regressor (`x` of eq. (1)/(3), `z` of eq. (2)) finite and non-zero, and each
+/// regressor within [`MOST_RANGE`] over the observations. A problem names the
+/// observation and the input (of its regressor) that strays furthest.
+pub fn check_design(obs: &[Observation]) -> Result<(), DesignProblem> {
+    if let Some(index) = obs.iter().position(|o| !o.log_lifetime.is_finite()) {
+        return Err(DesignProblem {
+            index,
+            input: "lifetime",
+            value: obs[index].log_lifetime,
+            problem: "is not a finite number: a fit cannot use it".into(),
+        });
+    }
+    let log = |v: f64| v.abs().ln();
+    for r in &REGRESSORS {
+        let values: Vec<f64> = obs.iter().map(r.value).collect();
+        let usable = |v: f64| v.is_finite() && v != 0.0;
+        // The row at fault: a non-finite or vanishing regressor, else (when the column's
+        // range is too wide) the row furthest from the column's median in log scale.
+        let (index, relative) = match values.iter().position(|&v| !usable(v)) {
+            Some(i) => (i, false),
+            None => {
+                let mid = median(values.iter().map(|&v| log(v)).collect());
+                let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+                    (lo.min(v.abs()), hi.max(v.abs()))
+                });
+                if hi <= MOST_RANGE * lo {
+                    continue;
+                }
+                let far = (0..values.len())
+                    .max_by(|&a, &b| {
+                        let d = |i: usize| (log(values[i]) - mid).abs();
+                        d(a).total_cmp(&d(b))
+                            .then(values[a].abs().total_cmp(&values[b].abs()))
+                    })
+                    .unwrap_or(0);
+                (far, true)
+            }
+        };
+        // The input of that row that strays furthest: from the other rows' median
+        // (a range too wide), or from 1 (a value out of range).
+        let o = &obs[index];
+        let (input, v) = r
+            .inputs
+            .iter()
+            .map(|&(name, of, power)| {
+                let at = if relative {
+                    median(obs.iter().map(|p| log(of(p))).collect())
+                } else {
+                    0.0
+                };
+                let stray = (power * (log(of(o)) - at)).abs();
+                (
+                    name,
+                    of(o),
+                    if stray.is_nan() { f64::INFINITY } else { stray },
+                )
+            })
+            .max_by(|a, b| a.2.total_cmp(&b.2))
+            .map(|(name, v, _)| (name, v))
+            .unwrap_or(("kt", o.kt));
+        let value = values[index];
+        let shown = if value.is_finite() && value != 0.0 {
+            format!("{value:.4e}")
+        } else {
+            value.to_string()
+        };
+        let problem = if relative {
+            let (lo, hi) = values
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| i != index)
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), (_, v)| {
+                    (lo.min(v.abs()), hi.max(v.abs()))
+                });
+            let ratio = if value.abs() > hi {
+                value.abs() / lo
+            } else {
+                hi / value.abs()
+            };
+            format!(
+                "makes {} = {shown}, {ratio:.1e} times {} of the other rows: \
+                 the fit, which scales each regressor to its largest value, cannot resolve \
+                 them (at most a factor {MOST_RANGE:e})",
+                r.formula,
+                if value.abs() > hi {
+                    "the smallest"
+                } else {
+                    "smaller than the largest"
+                },
+            )
+        } else {
+            format!(
+                "makes {} = {shown}, which a fit cannot use (it must be a \
+                 finite number above 0)",
+                r.formula
+            )
+        };
+        return Err(DesignProblem {
+            index,
+            input,
+            value: v,
+            problem,
+        });
+    }
+    Ok(())
+}
+
 /// Distinct porosities, ascending.
 pub fn porosities(obs: &[Observation]) -> Vec<f64> {
     let mut p: Vec<f64> = obs.iter().map(|o| o.porosity).collect();

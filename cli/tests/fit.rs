@@ -214,3 +214,93 @@ fn the_plastic_bound_is_one_intact_and_above_f_c_porous() {
         assert!(fc <= bound * (1.0 + 1e-9), "{fc} > {bound}");
     }
 }
+
+/// A model-units file of six lifetimes at two porosities, `kt` and `modulus` given.
+const MODEL_ROWS: &str = "porosity,stress,kt,lifetime,strength,modulus\n\
+0.1,0.30,0.01,120,0.60,0.80\n\
+0.1,0.35,0.01,40,0.60,0.80\n\
+0.1,0.40,0.01,12,0.60,0.80\n\
+0.2,0.25,0.01,300,0.50,0.60\n\
+0.2,0.30,0.01,60,0.50,0.60\n\
+0.2,0.35,0.01,15,0.50,0.60\n";
+
+#[test]
+fn extreme_cells_are_named_before_the_fit_is_solved() {
+    // Each of these used to reach the solver and come back as `clarabel:
+    // NumericalError` or `regressors are collinear`, naming no row or flag.
+    let dir = workdir("fit-extreme");
+    let fit = |name: &str, text: &str, flags: &[&str]| {
+        let path = dir.join(format!("{name}.csv"));
+        std::fs::write(&path, text).unwrap();
+        let mut args = vec!["fit", path.to_str().unwrap()];
+        args.extend(flags);
+        refused(&args)
+    };
+    assert!(
+        thermofrac(&[
+            "fit",
+            &{
+                let p = dir.join("good.csv");
+                std::fs::write(&p, MODEL_ROWS).unwrap();
+                p.to_str().unwrap().to_string()
+            },
+            "--out",
+            dir.join("good").to_str().unwrap()
+        ])
+        .status
+        .success(),
+        "the unaltered rows fit"
+    );
+    for (name, text, flags, says) in [
+        (
+            "cold",
+            MODEL_ROWS.replacen("0.35,0.01,", "0.35,1e-300,", 1),
+            &[][..],
+            "row 2 (line 3), column `kt`: k_BT = 1e-300",
+        ),
+        (
+            "soft",
+            MODEL_ROWS.replacen(",0.60,0.80\n0.1,0.40", ",0.60,1e-300\n0.1,0.40", 1),
+            &[][..],
+            "row 2 (line 3), column `modulus`: E = 1e-300",
+        ),
+        (
+            "stiff",
+            MODEL_ROWS.replacen("0.60,0.80\n", "0.60,1e300\n", 1),
+            &[][..],
+            "row 1 (line 2), column `modulus`",
+        ),
+    ] {
+        let err = fit(name, &text, flags);
+        assert!(err.contains(says), "{name}: {err}");
+    }
+    // Cells filled in by a flag name the flag.
+    let without: String = MODEL_ROWS
+        .lines()
+        .map(|l| l.rsplitn(3, ',').nth(2).unwrap().to_string() + "\n")
+        .collect();
+    for (modulus, says) in [
+        ("1e-320", "--solid-modulus 1e-320"),
+        ("1e308", "--solid-modulus 1e308"),
+    ] {
+        let err = fit(
+            "solid",
+            &without,
+            &["--solid-modulus", modulus, "--strength-law", "exp:1,1"],
+        );
+        assert!(
+            err.contains(says) && err.contains("row 1"),
+            "{modulus}: {err}"
+        );
+    }
+    // Porosity 0 under a logarithmic strength law: F_c = ∞.
+    let err = fit(
+        "dense",
+        &without.replacen("0.1,", "0,", 1),
+        &["--strength-law", "log:0.1,-0.2"],
+    );
+    assert!(
+        err.contains("row 1 (line 2), column `porosity`") && err.contains("--strength-law"),
+        "{err}"
+    );
+}
