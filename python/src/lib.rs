@@ -24,7 +24,9 @@ use thermofrac_model::{
     ThresholdLaw, critical_force, most_loaded_spring, run_lifetime, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
-use thermofrac_sweep::batch::{Batch, BatchError, Input, Samples, refusal, thermal_parameters};
+use thermofrac_sweep::batch::{
+    Batch, BatchError, Input, Samples, check_scenario, refusal, thermal_parameters,
+};
 use thermofrac_sweep::export::{self, ExportFormat};
 use thermofrac_sweep::{
     Observable, Plan, Progress, RunOptions, Shard, Store, StoreError, SweepError, output,
@@ -59,6 +61,43 @@ fn keyword(input: Input, width_given: bool) -> &'static str {
 /// A refused value, as `ValueError("invalid value for KEY: PROBLEM")`.
 fn invalid(key: &str, problem: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(format!("invalid value for {key}: {problem}"))
+}
+
+/// A whole number `≥ 0` given as `key`: a Python `int` or anything with `__index__`
+/// (NumPy's integers), never a `bool` or a float; a negative or too large one is named as
+/// such. Every whole-number argument is read through it.
+fn whole_number(key: &str, value: &Bound<'_, PyAny>) -> PyResult<u64> {
+    let repr = value.repr()?;
+    let index = if value.is_instance_of::<pyo3::types::PyBool>() {
+        None
+    } else {
+        value.call_method0("__index__").ok()
+    };
+    let Some(index) = index else {
+        return Err(invalid(
+            key,
+            format!("{repr} is not a non-negative whole number"),
+        ));
+    };
+    index.extract::<u64>().map_err(|_| {
+        if index.lt(0).unwrap_or(false) {
+            invalid(key, format!("{repr} is not allowed: it must be ≥ 0"))
+        } else {
+            invalid(key, format!("{repr} is too large: at most {}", u64::MAX))
+        }
+    })
+}
+
+/// Worker threads given as `key`: `None` for one per core, else 1 to 1024.
+fn threads_rule(key: &str, threads: Option<u64>) -> PyResult<Option<usize>> {
+    match threads {
+        Some(t @ 1..=1024) => Ok(Some(t as usize)),
+        Some(t) => Err(invalid(
+            key,
+            format!("{t} is not allowed: it must be in 1..=1024"),
+        )),
+        None => Ok(None),
+    }
 }
 
 /// The keyword options of one call, read with the command line's rules.
@@ -97,11 +136,7 @@ impl<'py> Options<'py> {
     }
 
     fn whole(&self, key: &str) -> PyResult<Option<u64>> {
-        self.typed(key, "a non-negative whole number", |v| {
-            (!v.is_instance_of::<pyo3::types::PyBool>())
-                .then(|| v.extract::<u64>().ok())
-                .flatten()
-        })
+        self.raw(key)?.map(|v| whole_number(key, &v)).transpose()
     }
 
     fn flag(&self, key: &str) -> PyResult<bool> {
@@ -206,14 +241,7 @@ impl<'py> Options<'py> {
 
     /// Worker threads: `None` for one per core, else 1 to 1024.
     fn threads(&self) -> PyResult<Option<usize>> {
-        match self.whole("threads")? {
-            Some(t @ 1..=1024) => Ok(Some(t as usize)),
-            Some(t) => Err(invalid(
-                "threads",
-                format!("{t} is not allowed: it must be in 1..=1024"),
-            )),
-            None => Ok(None),
-        }
+        threads_rule("threads", self.whole("threads")?)
     }
 
     /// Which samples: `samples` (at least 1) or the one `sample_seed`.
@@ -419,7 +447,8 @@ impl Network {
         let refused = |e: thermofrac_model::ParameterError| {
             PyValueError::new_err(refusal(&e, &spec, options.keyword(Input::Field(e.field))))
         };
-        spec.check_dimensions().map_err(refused)?;
+        // Its dimensions and one worker's factor and network, before the lattice is built.
+        check_scenario(&spec, None, 0, 1).map_err(|e| batch_error(e, &spec, &options))?;
         let scenario = Scenario::new(spec).map_err(refused)?;
         let ensemble = scenario.ensemble(options.whole("seed")?.unwrap_or(0));
         let seed = match options.samples()? {
@@ -560,8 +589,23 @@ impl Network {
         self.with(|eq| young_modulus(eq))
     }
 
-    /// Breaks the given springs (each intact, none twice) and re-solves.
-    fn break_springs(&self, springs: Vec<usize>) -> PyResult<()> {
+    /// Breaks the given springs (an iterable of spring ids, each intact, none twice) and
+    /// re-solves.
+    fn break_springs(&self, springs: &Bound<'_, PyAny>) -> PyResult<()> {
+        let items = springs.try_iter().map_err(|_| {
+            let repr = springs
+                .repr()
+                .map_or_else(|_| "?".into(), |r| r.to_string());
+            invalid("springs", format!("{repr} is not a sequence of spring ids"))
+        })?;
+        let springs = items
+            .enumerate()
+            .map(|(i, item)| {
+                let key = format!("springs[{i}]");
+                let id = whole_number(&key, &item?)?;
+                usize::try_from(id).map_err(|_| invalid(&key, format!("{id} is too large")))
+            })
+            .collect::<PyResult<Vec<usize>>>()?;
         self.with(|eq| {
             let n = eq.network().lattice().spring_count();
             let mut seen = std::collections::HashSet::new();
@@ -685,21 +729,18 @@ fn run_plan(
     file: &str,
     text: &str,
     db: &str,
-    threads: Option<usize>,
+    threads: Option<Bound<'_, PyAny>>,
     shard: Option<&str>,
     replan: bool,
     progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<String> {
     let plan =
         Plan::parse(Path::new(file), text).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    if let Some(t) = threads
-        && !(1..=1024).contains(&t)
-    {
-        return Err(invalid(
-            "threads",
-            format!("{t} is not allowed: it must be in 1..=1024"),
-        ));
-    }
+    let threads = threads
+        .filter(|t| !t.is_none())
+        .map(|t| whole_number("threads", &t))
+        .transpose()?;
+    let threads = threads_rule("threads", threads)?;
     let shard: Shard = match shard {
         Some(s) => s.parse().map_err(|e| invalid("shard", e))?,
         None => Shard::ALL,

@@ -6,6 +6,7 @@ import io
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import threading
@@ -249,3 +250,60 @@ def test_an_interrupted_sweep_keeps_what_it_stored_and_resumes(tmp_path, ctrl_c)
 def test_backends_are_listed():
     names = list(thermofrac.backends())
     assert names[0] == "auto" and "cholesky" in names and "dense-lu" in names
+
+
+def test_what_would_not_fit_in_memory_raises_before_anything_is_built(tmp_path):
+    # These used to build the lattice (or hold every result) and kill the interpreter.
+    for kwargs in ({"size": 8192}, {"geometry": "cubic", "size": 400}):
+        with pytest.raises(ValueError, match=r"invalid value for size: the size would need about .* GiB"):
+            thermofrac.Network(**kwargs)
+    with pytest.raises(ValueError, match=r"invalid value for samples: the samples would need about .* GiB"):
+        thermofrac.modulus(size=3, samples=10**7)
+    plan = thermofrac.Plan({"observable": "strength", "samples": 2, "seed": 1, "grid": {"size": [8192], "porosity": [0.0]}})
+    with pytest.raises(ValueError, match=r"grid.size: the size would need about .* GiB"):
+        thermofrac.run(plan, tmp_path / "never-made.sqlite", progress=False)
+    assert not (tmp_path / "never-made.sqlite").exists()
+
+
+def test_every_argument_error_names_its_argument(tmp_path):
+    net = thermofrac.Network(size=8)
+    for springs, says in (
+        ([-1], "springs[0]: -1 is not allowed: it must be ≥ 0"),
+        ([2**64], "springs[0]: 18446744073709551616 is too large"),
+        ([1.7], "springs[0]: 1.7 is not a non-negative whole number"),
+        ([True], "springs[0]: True is not a non-negative whole number"),
+        ([3, np.float64(2.0)], "springs[1]"),
+        (5, "springs: 5 is not a sequence"),
+    ):
+        with pytest.raises(ValueError) as e:
+            net.break_springs(springs)
+        assert "invalid value for " + says in str(e.value), str(e.value)
+    assert net.intact.all(), "a refused call breaks nothing"
+    net.break_springs(np.array([1, 2], dtype=np.int64))
+    assert not net.intact[1] and not net.intact[2]
+    for kwargs, says in (
+        ({"seed": -1}, "seed: -1 is not allowed"),
+        ({"seed": 2**64}, "seed: 18446744073709551616 is too large"),
+        ({"samples": 2.5}, "samples: 2.5 is not"),
+        ({"threads": -2}, "threads: -2 is not allowed"),
+    ):
+        with pytest.raises(ValueError, match=re.escape(says)):
+            thermofrac.modulus(size=4, **kwargs)
+    plan = thermofrac.Plan({"observable": "strength", "samples": 1, "seed": 1, "grid": {"size": [4], "porosity": [0.0]}})
+    for threads, says in ((-1, "threads: -1 is not allowed"), (2**64, "threads: 18446744073709551616 is too large"), (1.5, "threads: 1.5 is not")):
+        with pytest.raises(ValueError, match=re.escape(says)):
+            thermofrac.run(plan, tmp_path / "t.sqlite", threads=threads, progress=False)
+    for spec, error, says in (
+        ({b"observable": "strength"}, TypeError, "spec: b'observable' is not a string"),
+        ({"grid": {1: [8]}}, TypeError, "spec['grid']: 1 is not a string"),
+        ({"grid": {"size": [object]}}, TypeError, "spec['grid']['size'][0]"),
+        ([("observable", "strength")], TypeError, "invalid value for spec"),
+    ):
+        with pytest.raises(error, match=re.escape(says)):
+            thermofrac.Plan(spec)
+    with pytest.raises(TypeError, match="invalid value for plan"):
+        thermofrac.run({"observable": "strength"}, tmp_path / "t.sqlite")
+    with pytest.raises(TypeError, match="invalid value for db"):
+        thermofrac.load(3)
+    with pytest.raises(ValueError, match="which is one of"):
+        net.segments(["intact"])

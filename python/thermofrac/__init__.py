@@ -377,7 +377,7 @@ class Network:
 
     def break_springs(self, springs: Sequence[int]) -> None:
         """Breaks these springs (each intact, none twice) and re-solves."""
-        self._net.break_springs([int(s) for s in springs])
+        self._net.break_springs(springs)
 
     def next_break(self) -> Optional[Tuple[int, float]]:
         """``(spring, load)``: the spring that breaks first as the per-column force
@@ -428,7 +428,7 @@ class Network:
             "absent": ~self.present,
             "all": np.ones(self.spring_count, bool),
         }
-        if which not in masks:
+        if not isinstance(which, str) or which not in masks:
             raise ValueError(f"which is one of {list(masks)}, not {which!r}")
         keep = masks[which]
         out = []
@@ -451,12 +451,14 @@ class Network:
         return f"<thermofrac.Network {self._net.description}, seed {self.seed}, {int(self.intact.sum())} intact springs>"
 
 
-def _toml_key(key: str) -> str:
+def _toml_key(key: Any, where: str) -> str:
+    if not isinstance(key, str):
+        raise TypeError(f"invalid key in {where}: {key!r} is not a string (a plan's keys are strings)")
     bare = key and all(c.isalnum() or c in "_-" for c in key)
     return key if bare else json.dumps(key)
 
 
-def _toml_value(value: Any) -> str:
+def _toml_value(value: Any, where: str) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, int):
@@ -470,20 +472,36 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, str):
         return json.dumps(value)
     if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+        return "[" + ", ".join(_toml_value(v, f"{where}[{i}]") for i, v in enumerate(value)) + "]"
     if isinstance(value, dict):
-        return "{" + ", ".join(f"{_toml_key(k)} = {_toml_value(v)}" for k, v in value.items()) + "}"
-    raise ValueError(f"a plan holds numbers, strings, booleans, lists and tables, not {value!r}")
+        return "{" + ", ".join(_toml_entry(k, v, where) for k, v in value.items()) + "}"
+    raise TypeError(f"invalid value for {where}: a plan holds numbers, strings, booleans, lists and tables, not {value!r}")
+
+
+def _toml_entry(key: Any, value: Any, where: str) -> str:
+    """``key = value`` of the table at ``where`` (``spec``, ``spec['grid']``)."""
+    return f"{_toml_key(key, where)} = {_toml_value(value, f'{where}[{key!r}]')}"
 
 
 def _toml(spec: Dict[str, Any]) -> str:
     """A plan's dict as TOML: scalars first, then one ``[table]`` per dict value."""
-    lines = [f"{_toml_key(k)} = {_toml_value(v)}" for k, v in spec.items() if not isinstance(v, dict)]
+    if not isinstance(spec, dict):
+        raise TypeError(f"invalid value for spec: {spec!r} is not a dict (the plan's TOML as a dict)")
+    lines = [_toml_entry(k, v, "spec") for k, v in spec.items() if not isinstance(v, dict)]
     for k, v in spec.items():
         if isinstance(v, dict):
-            lines.append(f"\n[{_toml_key(k)}]")
-            lines.extend(f"{_toml_key(kk)} = {_toml_value(vv)}" for kk, vv in v.items())
+            lines.append(f"\n[{_toml_key(k, 'spec')}]")
+            lines.extend(_toml_entry(kk, vv, f"spec[{k!r}]") for kk, vv in v.items())
     return "\n".join(lines) + "\n"
+
+
+def _path(name: str, value: Any) -> str:
+    """A path argument as text, or ``TypeError`` naming the argument."""
+    try:
+        path = os.fspath(value)
+    except TypeError:
+        raise TypeError(f"invalid value for {name}: {value!r} is not a path") from None
+    return os.fsdecode(path)
 
 
 class Plan:
@@ -493,6 +511,8 @@ class Plan:
     defaults filled in."""
 
     def __init__(self, spec: Dict[str, Any], *, name: str = "plan") -> None:
+        if not isinstance(name, str):
+            raise TypeError(f"invalid value for name: {name!r} is not a string")
         self.file: str = f"{name}.toml"
         self.text: str = _toml(spec)
         self.spec: Dict[str, Any] = json.loads(_native.check_plan(self.file, self.text))
@@ -501,7 +521,7 @@ class Plan:
     def from_toml(cls, path: PathLike) -> "Plan":
         """Reads and checks a plan file."""
         plan = cls.__new__(cls)
-        plan.file = os.fspath(path)
+        plan.file = _path("path", path)
         with open(plan.file, encoding="utf-8") as f:
             plan.text = f.read()
         plan.spec = json.loads(_native.check_plan(plan.file, plan.text))
@@ -524,9 +544,12 @@ def run(
     run``): resumable, identical whatever the threads or shards (``shard="2/4"``).
     Returns ``{planned, already, written, stored}``. Ctrl-C stops it; what it stored is
     kept and a rerun resumes."""
+    if not isinstance(plan, Plan):
+        raise TypeError(f"invalid value for plan: {plan!r} is not a Plan (make one with Plan(...) or Plan.from_toml)")
+    db = _path("db", db)
     callback, bar = _progress(progress)
     try:
-        text = _native.run_plan(plan.file, plan.text, os.fspath(db), threads, shard, replan, callback)
+        text = _native.run_plan(plan.file, plan.text, db, threads, shard, replan, callback)
     finally:
         if bar is not None:
             bar.close()
@@ -536,7 +559,7 @@ def run(
 def load(db: PathLike, *, points: bool = False) -> pd.DataFrame:
     """A sweep store as a pandas table: one row per sample (the export's columns), or
     with ``points=True`` one row per point (mean, std, stderr, n per quantity)."""
-    document = json.loads(_native.load_store(os.fspath(db)))
+    document = json.loads(_native.load_store(_path("db", db)))
     rows = document["points" if points else "samples"]
     columns = list(rows[0].keys()) if rows else []
     return pd.DataFrame({c: _column(c, [r.get(c) for r in rows]) for c in columns})
