@@ -596,3 +596,27 @@ porosity = [0.0]
     .unwrap_err();
     assert!(e.to_string().contains("grid.size[0]"), "{e}");
 }
+
+#[test]
+fn a_plan_is_checked_for_memory_before_any_lattice_is_built() {
+    // An 8192² lattice alone takes gigabytes and tens of seconds to build: the plan's
+    // check (what `sweep slurm` asks) builds none, and a run refuses it before it
+    // builds one or creates the store.
+    let huge = plan(
+        "observable = \"strength\"\nsamples = 2\nseed = 1\n[grid]\nsize = [8, 8192]\nporosity = [0.0, 0.1]\n",
+    );
+    let started = std::time::Instant::now();
+    thermofrac_sweep::execute::check(&huge).unwrap();
+    let db = workdir("engine-memory").join("huge.sqlite");
+    let Err(SweepError::Plan(e)) = run(&huge, &db, &options(2, Shard::ALL)) else {
+        panic!("the plan is refused");
+    };
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "{:?}",
+        started.elapsed()
+    );
+    assert_eq!(e.key, "grid.size");
+    assert!(e.problem.contains("GiB of memory"), "{e}");
+    assert!(!db.exists());
+}
