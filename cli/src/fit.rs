@@ -9,7 +9,6 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::data::{Dataset, Defaults, read_csv};
-use thermofrac_analysis::files::write_whole;
 use thermofrac_analysis::lifetime::{LifetimeFits, ModelFit, Units, fit_lifetimes, porosities};
 use thermofrac_analysis::numbers::NumberStyle;
 use thermofrac_analysis::numbers::count;
@@ -177,21 +176,17 @@ pub fn execute(args: FitArgs) -> Result<(), Failure> {
     });
     let text = serde_json::to_string_pretty(&document).expect("json") + "\n";
     let json_path: PathBuf = out_dir.join("fit.json");
-    write_whole(&json_path, &text)
-        .map_err(|e| fail(format!("cannot write {}: {e}", json_path.display())))?;
+    crate::out::file(&json_path, &text, &[source.as_path()])?;
     let figure = lifetime_figure("lifetime-fit", &data.observations, &fits)
         .save(&out_dir)
         .map_err(fail)?;
     match args.format {
-        FitFormat::Json => print!("{text}"),
-        FitFormat::Table => {
-            print!("{}", table(&source, &data, &fits));
-            println!(
-                "\nwrote {} and {} (and .png)",
-                json_path.display(),
-                figure.display()
-            );
-        }
+        FitFormat::Json => crate::out::print(&text),
+        FitFormat::Table => crate::out::print(&format!(
+            "{}\nwrote {} and {} (and .png)\n",
+            table(&source, &data, &fits),
+            json_path.display(),
+            figure.display()
+        )),
     }
-    Ok(())
 }

@@ -10,6 +10,7 @@ use args::{Cli, Command, Common, Format};
 use clap::Parser;
 use failure::{Failure, bad_input};
 use serde_json::json;
+use std::io::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 use thermofrac_model::{Field, ParameterError, ScenarioSpec, ThermalParameters};
@@ -20,13 +21,21 @@ use thermofrac_sweep::batch::{
 use thermofrac_sweep::{Observable, ProgressLine, output};
 
 fn main() -> ExitCode {
+    // A file-size limit (`ulimit -f`) then fails the write that passes it, which is
+    // named like any other failed write, instead of killing the process (SIGXFSZ's
+    // default) with a half-written temporary file and no message.
+    let _ = signal_hook::flag::register(
+        signal_hook::consts::SIGXFSZ,
+        std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
+    );
     let cli = Cli::parse();
     match execute(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         // Standard output closed by its reader: nothing more to say.
         Err(f) if f.code == 0 => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {}", f.message);
+            // Not `eprintln!`, which panics when standard error cannot be written.
+            let _ = writeln!(std::io::stderr(), "error: {}", f.message);
             ExitCode::from(f.code)
         }
     }

@@ -29,7 +29,7 @@ pub use cholesky::SparseCholesky;
 pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu};
 
 use std::sync::Arc;
-use thermofrac_model::{Ensemble, LinearBackend, SolverError, SparsityPattern};
+use thermofrac_model::{LinearBackend, SolverError, SparsityPattern, StiffnessLaw};
 
 /// The backends a user can choose.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -114,14 +114,17 @@ impl BackendKind {
         }
     }
 
-    /// Whether this kind takes the networks of `ensemble`, or why not: its size
-    /// ([`accepts`](Self::accepts)) and, for `dense-lu`, its stiffness contrast (at
-    /// most [`DENSE_CONTRAST_LIMIT`]). The one rule every front end asks before any
-    /// work.
-    pub fn accepts_ensemble(self, ensemble: &Ensemble) -> Result<(), SolverError> {
-        let unknowns = ensemble.system().dofs();
+    /// Whether this kind takes networks of `unknowns` unknowns with stiffnesses drawn
+    /// from `stiffness`, or why not: the size ([`accepts`](Self::accepts)) and, for
+    /// `dense-lu`, the law's contrast (at most [`DENSE_CONTRAST_LIMIT`]). The one rule
+    /// every front end asks before anything is built.
+    pub fn accepts_scenario(
+        self,
+        unknowns: usize,
+        stiffness: StiffnessLaw,
+    ) -> Result<(), SolverError> {
         self.accepts(unknowns)?;
-        let contrast = ensemble.stiffness_law().contrast();
+        let contrast = stiffness.contrast();
         match self.concrete(unknowns) {
             BackendKind::DenseLu if contrast > DENSE_CONTRAST_LIMIT => {
                 Err(SolverError::IllConditioned {

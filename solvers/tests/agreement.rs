@@ -190,9 +190,11 @@ fn backends_agree_at_the_ends_of_the_stiffness_ranges() {
         let ensemble = Ensemble::homogeneous(lattice, 0.2, 3, PorosityEnsemble::Redrawn)
             .and_then(|e| e.with_stiffness_law(stiffness))
             .unwrap();
-        let (kinds, refusing): (Vec<BackendKind>, Vec<BackendKind>) = BackendKind::CONCRETE
-            .iter()
-            .partition(|k| k.accepts_ensemble(&ensemble).is_ok());
+        let (kinds, refusing): (Vec<BackendKind>, Vec<BackendKind>) =
+            BackendKind::CONCRETE.iter().partition(|k| {
+                k.accepts_scenario(ensemble.system().dofs(), stiffness)
+                    .is_ok()
+            });
         assert_eq!(refusing, refused, "{stiffness}");
         // The reference first.
         let kinds: Vec<BackendKind> = std::iter::once(BackendKind::Cholesky)
