@@ -437,6 +437,33 @@ pub fn sqlite_error(path: &Path) -> impl Fn(rusqlite::Error) -> StoreError + Cop
     }
 }
 
+/// How a store that cannot be written is opened to be read. A store in WAL mode needs
+/// its `-shm` side file, which a read-only directory cannot hold; with no `-wal` file
+/// beside it, every commit is in the main file and no writer is at work (a writer
+/// keeps its `-wal` while it runs), so it is read as an immutable file (the
+/// `immutable=1` URI, [`immutable_uri`]). With a `-wal`, SQLite reads it as usual.
+fn read_only_flags(path: &Path) -> OpenFlags {
+    let mut wal = path.as_os_str().to_owned();
+    wal.push("-wal");
+    if Path::new(&wal).exists() {
+        OpenFlags::SQLITE_OPEN_READ_ONLY
+    } else {
+        OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_URI
+    }
+}
+
+/// `file:PATH?immutable=1`, the characters a URI path reserves escaped.
+fn immutable_uri(path: &Path) -> String {
+    let mut uri = String::from("file:");
+    for c in path.to_string_lossy().chars() {
+        match c {
+            '%' | '?' | '#' => uri.push_str(&format!("%{:02X}", c as u32)),
+            c => uri.push(c),
+        }
+    }
+    uri + "?immutable=1"
+}
+
 /// What a store's samples table holds, row by row: the samples that are sound (each
 /// stored key is the one its own row's parameters and seed produce) and those that
 /// are not, and whether the table and its key index agree.
@@ -548,8 +575,22 @@ impl Store {
     /// store in a read-only directory or file system, or one this user may not write,
     /// is read all the same. (A store of an older schema is first brought up to date,
     /// which needs write access.)
+    ///
+    /// A store this user may write is opened for writing all the same (nothing is
+    /// written): SQLite then removes the write-ahead log's side files when the store is
+    /// closed, which a read-only connection cannot, so reading leaves no file behind.
     pub fn open_read_only(path: &Path) -> Result<Self, StoreError> {
-        let store = Self::open_any(path, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
+        let writable = Self::open_any(path, OpenFlags::SQLITE_OPEN_READ_WRITE).map(|store| {
+            let read_only = store.conn.is_readonly(rusqlite::MAIN_DB).unwrap_or(true);
+            (!read_only).then_some(store)
+        });
+        let store = match writable {
+            Ok(Some(store)) => store,
+            Ok(None) | Err(StoreError::Unavailable { .. }) => {
+                Self::open_any(path, read_only_flags(path))?
+            }
+            Err(e) => return Err(e),
+        };
         store.plan_row()?;
         Ok(store)
     }
@@ -669,7 +710,12 @@ impl Store {
         if let Some(dir) = parent.filter(|d| !d.is_dir()) {
             return Err(StoreError::NoDirectory(dir.to_path_buf()));
         }
-        let conn = Connection::open_with_flags(path, flags).map_err(sqlite_error(path))?;
+        let conn = if flags.contains(OpenFlags::SQLITE_OPEN_URI) {
+            Connection::open_with_flags(immutable_uri(path), flags)
+        } else {
+            Connection::open_with_flags(path, flags)
+        }
+        .map_err(sqlite_error(path))?;
         conn.busy_timeout(LOCK_WAIT).map_err(sqlite_error(path))?;
         Ok(Self {
             conn,
@@ -1196,6 +1242,36 @@ fn text_of(v: &Value) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A store that cannot be written is read as an immutable file when no `-wal` is
+    /// beside it (a read-only directory cannot hold the `-shm` that WAL mode needs
+    /// otherwise): the URI escapes what a URI path reserves, and a store opened that
+    /// way reads as usual.
+    #[test]
+    fn a_store_that_cannot_be_written_is_read_as_an_immutable_file() {
+        assert_eq!(
+            immutable_uri(Path::new("/a b/x%?#.sqlite")),
+            "file:/a b/x%25%3F%23.sqlite?immutable=1"
+        );
+        let dir = std::env::temp_dir().join(format!("thermofrac-immutable-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s%1.sqlite");
+        let plan = Plan::parse(
+            Path::new("p.toml"),
+            "name = \"p\"\nobservable = \"modulus\"\nsamples = 2\nseed = 1\n[grid]\nsize = [8]\nporosity = [0.1]\n",
+        )
+        .unwrap();
+        Store::for_plan(&path, &plan, false).unwrap();
+        assert_eq!(
+            read_only_flags(&path),
+            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_URI
+        );
+        let store = Store::open_any(&path, read_only_flags(&path)).unwrap();
+        assert!(store.conn.is_readonly(rusqlite::MAIN_DB).unwrap());
+        assert_eq!(store.plan().unwrap().spec.name, "p");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn sqlite_failures_are_named_by_what_failed() {
