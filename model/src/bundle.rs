@@ -1,4 +1,4 @@
-//! The equal-load-sharing fibre bundle's own load-sharing path (MODEL.md, "Equal-load-
+//! The equal-load-sharing fibre bundle's own load-sharing path (docs/src/model.md, "Equal-load-
 //! sharing fibre bundle"). Every intact fibre of a bundle carries the same force
 //! `N F0 / n` (`n` intact of `N`), so no linear system is needed:
 //!
@@ -9,7 +9,7 @@
 //!   broken count is binomial. The stepped dynamics draws it step by step; the
 //!   event-driven one draws the steps to the next break step (geometric) and the
 //!   count given at least one (the first broken fibre's index is a truncated geometric,
-//!   the rest binomial). Both are the dynamics of MODEL.md, exactly, at a cost per step
+//!   the rest binomial). Both are the dynamics of docs/src/model.md, exactly, at a cost per step
 //!   (stepped) or per break step (event), not per fibre.
 //!
 //! Bundles with disordered thresholds run their thermal dynamics on the general path

@@ -39,7 +39,7 @@ pub enum SampleError {
     Solver(#[from] SolverError),
 }
 
-/// Which porosity patterns an ensemble uses (MODEL.md, "Two ensembles"): the
+/// Which porosity patterns an ensemble uses (docs/src/model.md, "Two ensembles"): the
 /// porosity ensemble, not to be confused with the linear system's [`SparsityPattern`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PorosityEnsemble {
@@ -102,7 +102,7 @@ impl Ensemble {
         Ok(ensemble)
     }
 
-    /// The homogeneous ensemble (`f_c = 1`) of MODEL.md.
+    /// The homogeneous ensemble (`f_c = 1`) of docs/src/model.md.
     pub fn homogeneous(
         lattice: Arc<Lattice>,
         porosity: f64,

@@ -64,7 +64,7 @@ pub fn single_missing_spring(
 }
 
 /// `(⟨τ⟩, Var τ)` of an equal-load-sharing bundle of `fibres` intact fibres of threshold
-/// 1 under the stepped dynamics (MODEL.md, the bundle's anchor (a)): the intact count
+/// 1 under the stepped dynamics (docs/src/model.md, the bundle's anchor (a)): the intact count
 /// is a Markov chain — from `n`, `k ~ Binomial(n, p_n)` fibres break in a step,
 /// `p_n = p(N F0 / n)` — so with the binomial weights `B_k`, `T(0) = S(0) = 0`,
 /// `T(n) = (1 + Σ_{k≥1} B_k T(n−k)) / (1 − B_0)` and
@@ -104,7 +104,7 @@ pub fn bundle_lifetime_moments(
 }
 
 /// Daniels' strength per fibre of a large bundle with thresholds uniform on
-/// `[1 − D, 1 + D]` (MODEL.md, anchor (b)): `(1 + D)²/(8D)` for `D ≥ 1/3`, else
+/// `[1 − D, 1 + D]` (docs/src/model.md, anchor (b)): `(1 + D)²/(8D)` for `D ≥ 1/3`, else
 /// `1 − D` (the first break ruptures the bundle).
 pub fn daniels_strength(d: f64) -> f64 {
     if d >= 1.0 / 3.0 {
@@ -116,7 +116,7 @@ pub fn daniels_strength(d: f64) -> f64 {
 
 /// The exact burst-size distribution of a large equal-load-sharing bundle under
 /// quasi-static loading up to `F_c`, for thresholds uniform on `[1 − D, 1 + D]`
-/// (Hemmer & Hansen; MODEL.md anchor (c)): per fibre,
+/// (Hemmer & Hansen; docs/src/model.md anchor (c)): per fibre,
 /// `D(Δ) = Δ^{Δ−1}/Δ! ∫ p(x) r(x)^{Δ−1} (1 − r(x)) e^{−Δ r(x)} dx` over the thresholds
 /// `x` from `1 − D` to the critical `x_c`, with `r = x p(x)/(1 − P(x))` — here
 /// `r = x/(1 + D − x)` and `x_c = (1 + D)/2`. Returns the probabilities that a burst

@@ -4,7 +4,7 @@
 //! Everything downstream (connectivity, assembly, observables, dynamics) works on the
 //! generic [`Lattice`] graph, so a new geometry (a 3D cubic lattice, a mean-field
 //! bundle) only has to build one. [`Lattice::square`] builds the paper's 2D square
-//! lattice of MODEL.md.
+//! lattice of docs/src/model.md.
 
 use serde::Serialize;
 use thiserror::Error;
@@ -91,7 +91,7 @@ pub const MAX_SIDE: usize = 8192;
 /// Most fibres of a bundle (about 100 bytes each while a sample runs).
 pub const MAX_FIBRES: usize = 100_000_000;
 
-/// The spring network's geometry (MODEL.md: the paper's lattice, and the extensions).
+/// The spring network's geometry (docs/src/model.md: the paper's lattice, and the extensions).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Geometry {
     /// The 2D square lattice of the paper (the default).
@@ -100,7 +100,7 @@ pub enum Geometry {
     /// The equal-load-sharing fibre bundle: `N` fibres in parallel between the bars,
     /// no free nodes (the lattice with no rows).
     Bundle,
-    /// The 3D simple cubic lattice (MODEL.md, "3D cubic lattice"): load along the
+    /// The 3D simple cubic lattice (docs/src/model.md, "3D cubic lattice"): load along the
     /// height, the lateral boundary in both lateral directions.
     Cubic,
 }
@@ -146,7 +146,7 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    /// The 2D square lattice of MODEL.md: `width × height` free nodes, `height + 1`
+    /// The 2D square lattice of docs/src/model.md: `width × height` free nodes, `height + 1`
     /// vertical springs per column (bar springs included) and horizontal springs in
     /// each row, periodic or free across the lateral edges.
     ///
@@ -236,7 +236,7 @@ impl Lattice {
         ))
     }
 
-    /// The equal-load-sharing bundle of MODEL.md: `fibres` springs in parallel from the
+    /// The equal-load-sharing bundle of docs/src/model.md: `fibres` springs in parallel from the
     /// bottom bar to the top bar, no free nodes; the load is `F0 · fibres`, so `F0` is
     /// the force per fibre of the intact bundle. Spring id = fibre index.
     pub fn bundle(fibres: usize) -> Result<Self, GeometryError> {
@@ -269,7 +269,7 @@ impl Lattice {
         ))
     }
 
-    /// The 3D simple cubic lattice of MODEL.md: `width × depth × height` free nodes
+    /// The 3D simple cubic lattice of docs/src/model.md: `width × depth × height` free nodes
     /// (`Lx × Ly × Lz`, load along the height), `height + 1` vertical springs per
     /// column `(i, j)` (bar springs included), and in every layer the springs along `x`
     /// and along `y`, periodic or free across the lateral edges in both directions.

@@ -135,12 +135,12 @@ const TINY_LN_P: f64 = -18.420_680_743_952_367;
 const SERIES_LN_P: f64 = -9.210_340_371_976_184;
 
 /// When the noise breaks a spring — a reading of the paper, which writes
-/// `f + δ > f_c` once and means the magnitude elsewhere (MODEL.md, "Readings of the
+/// `f + δ > f_c` once and means the magnitude elsewhere (docs/src/model.md, "Readings of the
 /// paper").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum BreakingCriterion {
     /// `|f + δ| > f_c`: the noise can break a spring in either direction,
-    /// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)` (the default, MODEL.md).
+    /// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)` (the default, docs/src/model.md).
     #[default]
     TwoSided,
     /// `|f| + δ > f_c`: the noise breaks a spring only by adding to its force,

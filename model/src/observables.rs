@@ -88,7 +88,7 @@ impl Strength {
     }
 }
 
-/// The quasi-static algorithm of MODEL.md: at unit load the spring with the largest
+/// The quasi-static algorithm of docs/src/model.md: at unit load the spring with the largest
 /// `|f_s| / f_c,s` (lowest id on ties) breaks next at load `λ_k = f_c,s / |f_s|`;
 /// remove it, re-solve, repeat until rupture; `F_c = max_k λ_k`. Consumes the
 /// network's intact springs (the equilibrium ends ruptured; a fibre bundle's is left

@@ -5,10 +5,10 @@ use rand::Rng;
 use thiserror::Error;
 
 /// Which springs porosity may remove — a reading of the paper, which does not say
-/// (MODEL.md, "Readings of the paper").
+/// (docs/src/model.md, "Readings of the paper").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum PoreSites {
-    /// Any spring, bar springs included: `round(Φ N)` of all `N` (the default, MODEL.md).
+    /// Any spring, bar springs included: `round(Φ N)` of all `N` (the default, docs/src/model.md).
     #[default]
     All,
     /// Only springs between two free nodes: `round(Φ N_int)` of the `N_int` interior
@@ -53,7 +53,7 @@ pub fn check_porosity(porosity: f64) -> Result<f64, PorosityError> {
     }
 }
 
-/// `n_a = round(Φ N)`, ties rounded half away from zero (MODEL.md).
+/// `n_a = round(Φ N)`, ties rounded half away from zero (docs/src/model.md).
 pub fn absent_count(spring_count: usize, porosity: f64) -> Result<usize, PorosityError> {
     check_porosity(porosity)?;
     Ok((porosity * spring_count as f64).round() as usize)

@@ -1,4 +1,4 @@
-//! Spring stiffnesses `k_s`, one per spring (MODEL.md, "Quenched disorder").
+//! Spring stiffnesses `k_s`, one per spring (docs/src/model.md, "Quenched disorder").
 //!
 //! The paper's springs all have `k = 1`; a [`StiffnessLaw`] draws them per spring, once
 //! per sample, from the sample's own stream. A spring's force is `k_s (u_a − u_b)`:

@@ -3,7 +3,7 @@
 //! The paper's medium is homogeneous (`f_c = 1` everywhere); any per-spring law
 //! (disordered thresholds, the homogenised network with `f_c = F_c(Φ)`) is a
 //! [`Thresholds`] built from its values. [`ThresholdLaw`] is the quenched disorder of
-//! MODEL.md ("Extensions"): thresholds drawn per spring, once per sample, from the
+//! docs/src/model.md ("Extensions"): thresholds drawn per spring, once per sample, from the
 //! sample's own stream.
 
 use rand::Rng;
@@ -59,7 +59,7 @@ impl Thresholds {
     }
 }
 
-/// How a sample's thresholds are drawn (MODEL.md, "Quenched disorder").
+/// How a sample's thresholds are drawn (docs/src/model.md, "Quenched disorder").
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum ThresholdLaw {
     /// `f_c = 1` everywhere (the paper's medium; the default).

@@ -1,4 +1,4 @@
-//! The equal-load-sharing fibre bundle against its exact results (MODEL.md, anchors
+//! The equal-load-sharing fibre bundle against its exact results (docs/src/model.md, anchors
 //! (a) and (b)): the Markov chain's mean and variance of the lifetime, for both
 //! dynamics and the bundle's own path as well as the general one; the sorted `F_c`
 //! against the general quasi-static search; and Daniels' `F_c` for uniform thresholds.

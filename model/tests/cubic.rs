@@ -1,4 +1,4 @@
-//! The 3D cubic lattice's exact anchors (MODEL.md, "3D cubic lattice"): the intact
+//! The 3D cubic lattice's exact anchors (docs/src/model.md, "3D cubic lattice"): the intact
 //! network on every backend, one missing spring against the infinite lattice's 3/2,
 //! the effective-medium slope −3/2 and the bond-percolation threshold.
 

@@ -31,7 +31,7 @@ fn porosity_removes_exactly_round_phi_n_springs_reproducibly() {
             }
         }
     }
-    // MODEL.md's worked value: L = 50, Φ = 0.05 → 253 absent springs.
+    // docs/src/model.md's worked value: L = 50, Φ = 0.05 → 253 absent springs.
     let lattice = Arc::new(Lattice::square(50, 50, LateralBoundary::Periodic).unwrap());
     let ensemble = Ensemble::homogeneous(lattice, 0.05, 0, PorosityEnsemble::Redrawn).unwrap();
     assert_eq!(ensemble.network(1).unwrap().absent_at_start(), 253);

@@ -1,5 +1,5 @@
 //! Stiffness disorder's exact anchors: a uniform rescaling of every spring, springs in
-//! series, and Keller–Dykhne's self-dual limit `E → √H` (MODEL.md, "Quenched
+//! series, and Keller–Dykhne's self-dual limit `E → √H` (docs/src/model.md, "Quenched
 //! disorder"), on every backend.
 
 mod common;

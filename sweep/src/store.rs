@@ -184,7 +184,7 @@ crate::record! {
 }
 
 crate::record! {
-    /// The readings of the paper a stored sample was run with (MODEL.md, "Readings of
+    /// The readings of the paper a stored sample was run with (docs/src/model.md, "Readings of
     /// the paper"): the last columns of a stored row, added in schema version 2.
     #[derive(Debug, Clone, PartialEq)]
     pub struct StoredReadings {
@@ -196,7 +196,7 @@ crate::record! {
 }
 
 crate::record! {
-    /// The medium a stored sample was drawn from (MODEL.md, "Extensions"): columns
+    /// The medium a stored sample was drawn from (docs/src/model.md, "Extensions"): columns
     /// added in schema versions 3 and 4 (stiffness), after [`StoredReadings`].
     #[derive(Debug, Clone, PartialEq)]
     pub struct StoredMedium {

@@ -59,14 +59,14 @@ impl Runner {
     }
 }
 
-/// The periodic `side × side` lattice of MODEL.md.
+/// The periodic `side × side` lattice of docs/src/model.md.
 pub fn square(side: usize) -> Result<Arc<Lattice>, ValidationError> {
     Lattice::square(side, side, LateralBoundary::Periodic)
         .map(Arc::new)
         .map_err(|e| ValidationError::Setup(e.to_string()))
 }
 
-/// The periodic `side³` cubic lattice of MODEL.md.
+/// The periodic `side³` cubic lattice of docs/src/model.md.
 pub fn cube(side: usize) -> Result<Arc<Lattice>, ValidationError> {
     Lattice::cubic(side, side, side, LateralBoundary::Periodic)
         .map(Arc::new)

@@ -1,7 +1,7 @@
 //! The fidelity study (`cargo xtask study`): why the paper's headline numbers are or
 //! are not reproduced. It measures the lifetime law `g(Φ) = γ(χΦ + 1)` as an ensemble
 //! property (many fixed patterns per porosity) against the lattice size, under each
-//! reading of the paper (MODEL.md, "Readings of the paper": the breaking criterion,
+//! reading of the paper (docs/src/model.md, "Readings of the paper": the breaking criterion,
 //! the springs porosity removes, the lateral boundary, own or ensemble `F_c` and `E`,
 //! and `⟨τ⟩`, `⟨ln τ⟩` or the median), the CV of Fig. 5 under each reading, and the
 //! homogenised network's own law. Each stage is kept in `stages/` of the output
@@ -75,7 +75,7 @@ pub struct StudyProfile {
 }
 
 impl StudyProfile {
-    /// The study of `docs/fidelity.md` (well under an hour on two cores).
+    /// The study of `docs/src/fidelity.md` (well under an hour on two cores).
     pub fn full() -> Self {
         Self {
             name: "full",
@@ -94,7 +94,7 @@ impl StudyProfile {
     }
 
     /// A small study (seconds): what the tests recompute against the committed
-    /// `docs/fidelity-small.json`.
+    /// `docs/src/fidelity-small.json`.
     pub fn small() -> Self {
         Self {
             name: "small",
@@ -126,7 +126,7 @@ pub struct Reading {
     pub lateral: LateralBoundary,
 }
 
-/// The readings studied: the default (MODEL.md), each alternative alone, and all
+/// The readings studied: the default (docs/src/model.md), each alternative alone, and all
 /// alternatives together.
 pub const READINGS: [Reading; 5] = [
     Reading {

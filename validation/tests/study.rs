@@ -1,7 +1,7 @@
 //! The committed fidelity numbers are what the current code gives: the small study
-//! profile, recomputed here, equals `docs/fidelity-small.json` (written by
-//! `cargo xtask study --small --docs` from the same code as `docs/fidelity.md`), and
-//! likewise the 3D size study and `docs/fidelity-cubic-small.json`.
+//! profile, recomputed here, equals `docs/src/fidelity-small.json` (written by
+//! `cargo xtask study --small --docs` from the same code as `docs/src/fidelity.md`), and
+//! likewise the 3D size study and `docs/src/fidelity-cubic-small.json`.
 
 use thermofrac_validation::study::{StudyProfile, run};
 
@@ -11,13 +11,13 @@ fn the_committed_small_study_is_what_the_code_gives() {
     let _ = std::fs::remove_dir_all(&out);
     let study = run(&StudyProfile::small(), Some(2), &out).unwrap();
     let fresh = serde_json::to_value(&study).unwrap();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/fidelity-small.json");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/src/fidelity-small.json");
     let committed: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     assert_eq!(
         fresh, committed,
-        "docs/fidelity-small.json is stale: run `cargo xtask study --small --docs` (and the \
-         full study for docs/fidelity.md)"
+        "docs/src/fidelity-small.json is stale: run `cargo xtask study --small --docs` (and the \
+         full study for docs/src/fidelity.md)"
     );
     // A second run resumes from the stages the first kept, with the same result.
     let again = run(&StudyProfile::small(), Some(1), &out).unwrap();
@@ -34,14 +34,14 @@ fn the_committed_small_cubic_study_is_what_the_code_gives() {
     let fresh = serde_json::to_value(&study).unwrap();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../docs/fidelity-cubic-small.json"
+        "/../docs/src/fidelity-cubic-small.json"
     );
     let committed: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     assert_eq!(
         fresh, committed,
-        "docs/fidelity-cubic-small.json is stale: run `cargo xtask study --small --only cubic \
-         --docs` (and the full study for docs/fidelity-cubic.md)"
+        "docs/src/fidelity-cubic-small.json is stale: run `cargo xtask study --small --only cubic \
+         --docs` (and the full study for docs/src/fidelity-cubic.md)"
     );
     let sides: Vec<usize> = study.sides.iter().map(|s| s.side).collect();
     assert_eq!(sides, StudyProfile::small().cubic_sizes);

@@ -85,7 +85,7 @@ enum Task {
         /// Worker threads [default: all cores]; results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
-        /// Also write the committed copies in docs/.
+        /// Also write the committed copies in docs/src/.
         #[arg(long)]
         docs: bool,
     },

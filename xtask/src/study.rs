@@ -1,7 +1,7 @@
 //! `study`: the fidelity study and the 3D size study, their reports and figures; with
-//! `--docs`, the committed copies (`docs/fidelity.md`, `docs/fidelity-cubic.md` and
-//! their figures from the full profile; `docs/fidelity-small.json` and
-//! `docs/fidelity-cubic-small.json` from the small one, which tests recompute).
+//! `--docs`, the committed copies (`docs/src/fidelity.md`, `docs/src/fidelity-cubic.md` and
+//! their figures from the full profile; `docs/src/fidelity-small.json` and
+//! `docs/src/fidelity-cubic-small.json` from the small one, which tests recompute).
 
 use std::path::{Path, PathBuf};
 use thermofrac_analysis::figure::Figure;
@@ -13,7 +13,7 @@ fn write(path: &Path, text: &str) -> Result<(), String> {
 }
 
 /// One finished part: its Markdown, JSON and figures, written as `stem.md`,
-/// `stem.json` and `fidelity/*` in `out` (and in `docs/` with `docs`).
+/// `stem.json` and `fidelity/*` in `out` (and in `docs/src/` with `docs`).
 struct Part {
     stem: &'static str,
     markdown: String,
@@ -84,7 +84,7 @@ pub fn study(
         profile.name,
         out.display()
     );
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/src");
     let docs = docs.then_some((dir.as_path(), small));
     let square = || -> Result<Part, String> {
         let s = study::run(&profile, threads, &out).map_err(|e| e.to_string())?;
@@ -110,7 +110,7 @@ pub fn study(
         }
     }
     if docs.is_some() {
-        eprintln!("study: docs/ updated");
+        eprintln!("study: docs/src/ updated");
     }
     true
 }

@@ -243,7 +243,7 @@ fn dynamics(
         result(
             "anchor-dynamics",
             "The event-driven dynamics gives the same lifetime distribution as stepping one \
-             noise configuration at a time (MODEL.md).",
+             noise configuration at a time (docs/src/model.md).",
             &format!(
                 "One fixed 16×16 pattern at Φ = 10%, noise redrawn; k_BT = 0.02, F0 from \
                  (F_c − F0)²/(2E k_BT) = 1; {n} runs per dynamics."

@@ -1,4 +1,4 @@
-//! The equal-load-sharing fibre bundle's exact anchors (MODEL.md, "Equal-load-sharing
+//! The equal-load-sharing fibre bundle's exact anchors (docs/src/model.md, "Equal-load-sharing
 //! fibre bundle"): lifetimes against the Markov chain of the intact count, Daniels'
 //! strength of uniform thresholds with its finite-size approach, and the mean-field
 //! burst sizes `Δ^{−5/2}` (Hemmer–Hansen), beside the lattice's.
@@ -232,7 +232,7 @@ fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
     let check = result(
         "bursts-mean-field",
         "The bundle's quasi-static burst sizes follow Hemmer–Hansen's distribution, \
-         D(Δ) ∝ Δ^(−5/2) for large bursts (MODEL.md anchor (c)).",
+         D(Δ) ∝ Δ^(−5/2) for large bursts (docs/src/model.md anchor (c)).",
         &format!(
             "{BURST_SAMPLES} intact bundles of N = {fibres} with uniform:{BURST_SPREAD} \
              thresholds (every burst but the rupturing one); beside them {BURST_SAMPLES} \
@@ -315,7 +315,7 @@ fn chain(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
     Ok(result(
         "bundle-exact",
         "An equal-load-sharing bundle of homogeneous fibres has the lifetime of the Markov \
-         chain of its intact count (MODEL.md, anchor (a)), under both dynamics.",
+         chain of its intact count (docs/src/model.md, anchor (a)), under both dynamics.",
         &format!(
             "Intact bundles, N ∈ {{5, 20, 100}}, {m} lifetimes per case and dynamics (the \
              bundle's own path: binomial steps, or geometric waits and conditioned \
@@ -377,7 +377,8 @@ fn daniels(profile: &Profile) -> Result<(crate::CheckResult, Figure), Validation
     let check = result(
         "bundle-daniels",
         "With thresholds uniform on [1 − D, 1 + D] the bundle's strength per fibre tends to \
-         (1 + D)²/(8D) for D ≥ 1/3 and is 1 − D below (Daniels; MODEL.md anchor (b)).",
+         (1 + D)²/(8D) for D ≥ 1/3 and is 1 − D below (Daniels; \
+         docs/src/model.md anchor (b)).",
         &format!(
             "{DANIELS_SAMPLES} intact bundles per size and spread, N up to {largest}; F_c by \
              the bundle's sorted search."

@@ -1,4 +1,4 @@
-//! The 3D cubic lattice's exact anchors (MODEL.md, "3D cubic lattice"), as one check
+//! The 3D cubic lattice's exact anchors (docs/src/model.md, "3D cubic lattice"), as one check
 //! `cubic-anchors`: the intact network on every backend, one missing spring against the
 //! infinite lattice's 3/2, the backends agreeing on porous 3D networks, the
 //! effective-medium slope `dE/dΦ → −3/2` with `E(Φ)` up to Φ = 0.5, and the approach to

@@ -1,4 +1,4 @@
-//! Quenched disorder (MODEL.md, "Quenched disorder"): Keller–Dykhne's exact limit of
+//! Quenched disorder (docs/src/model.md, "Quenched disorder"): Keller–Dykhne's exact limit of
 //! the effective modulus for self-dual stiffness disorder (`keller-dykhne`), and the
 //! paper's question — does porosity act on thermally activated rupture as threshold
 //! disorder does? — measured as the lifetime law of disordered networks beside the

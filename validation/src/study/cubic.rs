@@ -1,4 +1,4 @@
-//! The 3D lifetime law against size (`cargo xtask study`, `docs/fidelity-cubic.md`):
+//! The 3D lifetime law against size (`cargo xtask study`, `docs/src/fidelity-cubic.md`):
 //! at each side `L` of the cubic lattice, fixed patterns per porosity with their own
 //! `F_c` and `E` (the default reading, `ln⟨τ⟩`, as the 2D size study), `⟨g₃⟩(Φ)` and
 //! the law `g₃ = γ₃(χ₃Φ + 1)` fitted through it, beside the experiment's `χ_e = 3`.
