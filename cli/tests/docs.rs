@@ -79,7 +79,7 @@ fn split(line: &str) -> Result<(Vec<String>, Option<String>), String> {
                 }
             }
             '#' if !in_word => {
-                let comment: String = chars.collect();
+                let comment: String = chars.by_ref().collect();
                 return Ok((words, Some(comment.trim().to_string())));
             }
             '\'' => {
@@ -192,8 +192,14 @@ fn every_console_example_runs() {
             if expect_2 {
                 assert_eq!(out.status.code(), Some(2), "{place}: `{command}`: {stderr}");
             } else {
-                assert!(out.status.success(), "{place}: `{command}` failed: {stderr}");
-                assert!(!out.stdout.is_empty(), "{place}: `{command}` printed nothing");
+                assert!(
+                    out.status.success(),
+                    "{place}: `{command}` failed: {stderr}"
+                );
+                assert!(
+                    !out.stdout.is_empty(),
+                    "{place}: `{command}` printed nothing"
+                );
             }
             ran += 1;
         }
@@ -229,7 +235,10 @@ fn every_table_row_has_its_headers_cells() {
     let mut tables = 0;
     for doc in documents() {
         let text = std::fs::read_to_string(&doc).expect("a readable document");
-        let all: Vec<Line> = lines(&text).into_iter().filter(|l| l.block.is_none()).collect();
+        let all: Vec<Line> = lines(&text)
+            .into_iter()
+            .filter(|l| l.block.is_none())
+            .collect();
         let mut i = 0;
         while i + 1 < all.len() {
             let header = all[i].text.trim();

@@ -11,7 +11,10 @@ fn the_committed_small_study_is_what_the_code_gives() {
     let _ = std::fs::remove_dir_all(&out);
     let study = run(&StudyProfile::small(), Some(2), &out).unwrap();
     let fresh = serde_json::to_value(&study).unwrap();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/src/fidelity-small.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../docs/src/fidelity-small.json"
+    );
     let committed: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     assert_eq!(
