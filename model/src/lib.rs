@@ -3,7 +3,7 @@
 //! seam, static observables, the thermal dynamics, and the validated parameter layer
 //! ([`parameters`]) and choice names ([`names`]) every front end shares.
 //!
-//! The physics is pinned down in docs/src/model.md; the README says where the project's choices
+//! The physics is pinned down in docs/src/model.md, which also says where the project's choices
 //! differ. A typical run: check a [`ScenarioSpec`] into a [`Scenario`], take its
 //! [`Ensemble`] and a sample's [`Network`], wrap it in an [`Equilibrium`] with a
 //! [`LinearBackend`], and measure [`young_modulus`], [`critical_force`] or

@@ -8,7 +8,7 @@ use thermofrac_model::{Geometry, ScenarioSpec};
 use thiserror::Error;
 
 /// Bytes of the `cholesky` factor and its workspace per unknown at L = 1024 (2.6 GB peak
-/// for 1.05e6 unknowns, README), growing with `ln n` (nested-dissection fill).
+/// for 1.05e6 unknowns, docs/src/cli.md), growing with `ln n` (nested-dissection fill).
 const FACTOR_BYTES_PER_UNKNOWN: f64 = 2480.0;
 /// The cubic lattice's factor and workspace in bytes per `n^{4/3}` (3D nested-dissection
 /// fill grows as `n^{4/3}`): 650 MB peak at 32³ (the bench report).
