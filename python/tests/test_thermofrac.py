@@ -252,6 +252,7 @@ def test_backends_are_listed():
     assert names[0] == "auto" and "cholesky" in names and "dense-lu" in names
 
 
+@pytest.mark.filterwarnings("ignore:a stepped sample that lasts to its cap")
 def test_ctrl_c_stops_a_long_thermal_sample_within_a_second(ctrl_c):
     # One stepped sample whose springs break about e⁻⁶⁶ per step, under a cap of 10¹⁴
     # steps (days of stepping): the dynamics polls the interrupt between steps, so
