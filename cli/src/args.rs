@@ -24,7 +24,7 @@ fn named<T: Named + std::str::FromStr + Send + Sync + Clone>() -> impl TypedValu
 
 /// Thermally activated fracture of porous spring networks (Guarino & Ciliberto).
 #[derive(Debug, Parser)]
-#[command(name = "thermofrac", version, about, long_about = None)]
+#[command(name = "thermofrac", version = env!("THERMOFRAC_VERSION"), about, long_about = None)]
 pub struct Cli {
     /// What to compute.
     #[command(subcommand)]
@@ -52,6 +52,12 @@ pub enum Command {
         /// What to do.
         #[command(subcommand)]
         command: SweepCommand,
+    },
+    /// Print a shell completion script (e.g. `thermofrac completions bash > thermofrac.bash`).
+    Completions {
+        /// The shell to complete for.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
     },
 }
 

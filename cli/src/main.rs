@@ -45,6 +45,12 @@ fn execute(command: Command) -> Result<(), Failure> {
     match command {
         Command::Sweep { command } => sweep::execute(command),
         Command::Fit(args) => fit::execute(args),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            let mut cli = <Cli as clap::CommandFactory>::command();
+            clap_complete::generate(shell, &mut cli, "thermofrac", &mut script);
+            out::print(&String::from_utf8_lossy(&script))
+        }
         Command::Backends => {
             let lines: String = [BackendKind::Auto]
                 .into_iter()

@@ -939,3 +939,42 @@ fn a_file_size_limit_is_named_and_leaves_no_partial_file() {
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+#[test]
+fn version_names_the_package_version_and_the_commit() {
+    let out = thermofrac(&["--version"]);
+    assert!(out.status.success());
+    let line = String::from_utf8(out.stdout).expect("UTF-8");
+    let prefix = format!("thermofrac {} (", env!("CARGO_PKG_VERSION"));
+    let commit = line
+        .trim_end()
+        .strip_prefix(&prefix)
+        .and_then(|rest| rest.strip_suffix(')'))
+        .unwrap_or_else(|| panic!("unexpected --version output {line:?}"));
+    let head = std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned());
+    match head {
+        Some(head) => assert_eq!(commit, head),
+        None => assert_eq!(commit, "unknown"),
+    }
+}
+
+#[test]
+fn completions_are_printed_for_each_shell() {
+    for shell in ["bash", "zsh", "fish"] {
+        let out = thermofrac(&["completions", shell]);
+        assert!(out.status.success(), "{shell}: {:?}", out.stderr);
+        let script = String::from_utf8(out.stdout).expect("UTF-8");
+        assert!(script.contains("thermofrac"), "{shell}: {script}");
+        assert!(
+            script.contains("sweep"),
+            "{shell} completes the subcommands"
+        );
+    }
+    assert_eq!(thermofrac(&["completions", "tcsh"]).status.code(), Some(2));
+}
