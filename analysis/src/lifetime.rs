@@ -227,7 +227,7 @@ fn median(mut values: Vec<f64>) -> f64 {
 
 /// Checks the fits' problem before it is solved, as the fits scale it: every `ln τ` and
 /// every regressor (`x` of eq. (1)/(3), `z` of eq. (2)) finite and non-zero, and each
-/// regressor within [`MOST_RANGE`] over the observations. A problem names the
+/// regressor within a factor 10¹² over the observations. A problem names the
 /// observation and the input (of its regressor) that strays furthest.
 pub fn check_design(obs: &[Observation]) -> Result<(), DesignProblem> {
     if let Some(index) = obs.iter().position(|o| !o.log_lifetime.is_finite()) {

@@ -239,7 +239,7 @@ pub struct FitArgs {
     /// F_c(Φ) when there is no strength column: log:A,B (A + B ln Φ) or exp:F0,NU (F0 e^(−NU Φ)).
     #[arg(long, value_name = "LAW")]
     pub strength_law: Option<thermofrac_analysis::data::StrengthLaw>,
-    /// Directory for fit.json and the figure (default: beside the data, <stem>-fit).
+    /// Directory for fit.json and the figure (default: beside the data, STEM-fit for data STEM.csv).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Output format on stdout.

@@ -216,8 +216,8 @@ impl LinearBackend for DenseLu {
 
     /// `x = A⁻¹ b`, refined by `x ← x + A⁻¹(b − A x)` (the residual from the network's
     /// current matrix) until a correction moves no force by more than
-    /// [`FORCE_TOLERANCE`]; a correction that stops shrinking rebuilds the inverse, and a
-    /// fresh inverse that cannot reach [`FLOOR_TOLERANCE`] refuses the system.
+    /// `FORCE_TOLERANCE`; a correction that stops shrinking rebuilds the inverse, and a
+    /// fresh inverse that cannot reach `FLOOR_TOLERANCE` refuses the system.
     fn solve_unit_load(
         &mut self,
         network: &Network,

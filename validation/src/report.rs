@@ -50,6 +50,12 @@ fn number(v: f64) -> String {
     NUMBERS.format(v)
 }
 
+/// One Markdown table row, each cell's `|` escaped so that it stays one cell.
+fn row(cells: &[&str]) -> String {
+    let cells: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
+    format!("| {} |", cells.join(" | "))
+}
+
 fn value(v: f64, err: Option<f64>) -> String {
     match err {
         Some(e) if e.is_finite() => format!("{} ± {}", number(v), number(e)),
@@ -136,14 +142,8 @@ impl Report {
         );
         let _ = writeln!(s, "| check | verdict | claim |\n|---|---|---|");
         for c in &self.checks {
-            let _ = writeln!(
-                s,
-                "| [{}](#{}) | {} | {} |",
-                c.id,
-                c.id,
-                c.verdict.word(),
-                c.claim
-            );
+            let link = format!("[{}](#{})", c.id, c.id);
+            let _ = writeln!(s, "{}", row(&[&link, c.verdict.word(), &c.claim]));
         }
         for c in &self.checks {
             let _ = writeln!(s, "\n## {}\n", c.id);
@@ -154,13 +154,9 @@ impl Report {
             if !c.measurements.is_empty() {
                 let _ = writeln!(s, "| quantity | paper | measured |\n|---|---|---|");
                 for m in &c.measurements {
-                    let _ = writeln!(
-                        s,
-                        "| {} | {} | {} |",
-                        m.quantity,
-                        m.paper.as_deref().unwrap_or("—"),
-                        value(m.value, m.uncertainty)
-                    );
+                    let measured = value(m.value, m.uncertainty);
+                    let paper = m.paper.as_deref().unwrap_or("—");
+                    let _ = writeln!(s, "{}", row(&[&m.quantity, paper, &measured]));
                 }
             }
             for name in &c.figures {
@@ -203,5 +199,62 @@ impl Report {
             .map_err(|e| ValidationError::Output(e.to_string()))?;
         write_whole(&json, text).map_err(|e| io(&json, e))?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::Measurement;
+
+    /// How many cells a Markdown table row has: its `|`s not escaped, less one.
+    fn cells(line: &str) -> usize {
+        let mut bars = 0;
+        let mut chars = line.trim().chars();
+        while let Some(c) = chars.next() {
+            match c {
+                '\\' => drop(chars.next()),
+                '|' => bars += 1,
+                _ => {}
+            }
+        }
+        bars - 1
+    }
+
+    #[test]
+    fn every_table_row_has_as_many_cells_as_its_header() {
+        let check = CheckResult {
+            id: "fig2a".into(),
+            claim: "E | stays | near 1".into(),
+            ensemble: "tiny".into(),
+            criterion: "max |E − 1| < 0.1".into(),
+            measurements: vec![
+                Measurement::new("max |E − 1|", Some("|x| < 1"), 0.05, 0.01),
+                Measurement::exact("count", None, 3.0),
+            ],
+            verdict: Verdict::Pass,
+            finding: "fine".into(),
+            figures: vec![],
+            data: None,
+        };
+        let report = Report::new(&Profile::quick(), 1, Duration::ZERO, vec![check], &[]);
+        let markdown = report.markdown();
+        let mut header = None;
+        let mut rows = 0;
+        for line in markdown.lines() {
+            if !line.starts_with('|') {
+                header = None;
+                continue;
+            }
+            match header {
+                None => header = Some(cells(line)),
+                Some(n) => {
+                    assert_eq!(cells(line), n, "{line}");
+                    rows += 1;
+                }
+            }
+        }
+        assert_eq!(rows, 2 + 1 + 2, "separators and rows of both tables");
+        assert!(markdown.contains("max \\|E − 1\\|"));
     }
 }

@@ -2,7 +2,7 @@
 //!
 //! - `validate [--quick] [--out DIR] [--threads N]`: the physics validation — every
 //!   claim of the paper checked, every figure drawn, `report.md` and `report.json`
-//!   written (default `target/validation/<profile>/`). Exits non-zero iff a check fails.
+//!   written (default `target/validation/PROFILE/`). Exits non-zero iff a check fails.
 //! - `bench-report [--sizes L,L,…] [--cubic-sizes L,L,…] [--out DIR]`: the self-timed backend comparison
 //!   (per-break cost, its ratio to the triangular-solve floor and to refactoring, whole
 //!   `F_c` runs, peak memory, the recommended backend per size), as Markdown and JSON
@@ -10,7 +10,7 @@
 //! - `study [--small] [--only square|cubic] [--out DIR] [--threads N] [--docs]`: the
 //!   fidelity study (g(Φ) against size, under each reading of the paper, Fig. 5's CV,
 //!   homogenisation) and the 3D law against size, resumable from the stages it keeps
-//!   (default `target/study/<profile>/`).
+//!   (default `target/study/PROFILE/`).
 //! - `ci`: the checks CI runs — `cargo fmt --check`, `cargo clippy -D warnings` on
 //!   every target, the test suite (`cargo test --workspace --release`) and
 //!   `validate --quick`.
@@ -39,7 +39,7 @@ enum Task {
         /// Small lattices and ensembles (minutes; what CI runs).
         #[arg(long)]
         quick: bool,
-        /// Output directory [default: target/validation/<profile>].
+        /// Output directory [default: target/validation/PROFILE].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads [default: all cores]; results do not depend on it.
@@ -79,7 +79,7 @@ enum Task {
         /// Only one part: `square` (the 2D study) or `cubic` (the 3D size study).
         #[arg(long, value_parser = ["square", "cubic"])]
         only: Option<String>,
-        /// Output directory [default: target/study/<profile>].
+        /// Output directory [default: target/study/PROFILE].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads [default: all cores]; results do not depend on it.
