@@ -8,6 +8,26 @@
 //! [`Ensemble`] and a sample's [`Network`], wrap it in an [`Equilibrium`] with a
 //! [`LinearBackend`], and measure [`young_modulus`], [`critical_force`] or
 //! [`run_lifetime`].
+//!
+//! The modulus and strength of one sample of a small porous lattice:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use thermofrac_model::{
+//!     Ensemble, LateralBoundary, Lattice, PorosityEnsemble, critical_force, young_modulus,
+//! };
+//! use thermofrac_solvers::BackendKind;
+//!
+//! let lattice = Arc::new(Lattice::square(8, 8, LateralBoundary::Periodic)?);
+//! let ensemble = Ensemble::homogeneous(lattice, 0.1, 7, PorosityEnsemble::Redrawn)?;
+//! let backend = BackendKind::Cholesky.create(ensemble.system())?;
+//! let mut eq = ensemble.equilibrium(ensemble.sample_seed(0), backend)?;
+//! let modulus = young_modulus(&eq);
+//! assert!(modulus > 0.0 && modulus < 1.0, "pores soften the intact E0 = 1");
+//! let strength = critical_force(&mut eq)?;
+//! assert!(strength.critical_force > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod bundle;
 pub mod dynamics;

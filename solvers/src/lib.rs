@@ -17,6 +17,25 @@
 //!   numeric refactorisation on the fixed pattern after every change — the baseline.
 //!
 //! [`BackendKind::Auto`] picks one from the problem size (see [`BackendKind::concrete`]).
+//!
+//! Every backend solves the same system: the modulus of one sample by two of them.
+//!
+//! ```
+//! use std::sync::Arc;
+//! use thermofrac_model::{Ensemble, LateralBoundary, Lattice, PorosityEnsemble, young_modulus};
+//! use thermofrac_solvers::BackendKind;
+//!
+//! let lattice = Arc::new(Lattice::square(6, 6, LateralBoundary::Periodic)?);
+//! let ensemble = Ensemble::homogeneous(lattice, 0.2, 3, PorosityEnsemble::Redrawn)?;
+//! let seed = ensemble.sample_seed(0);
+//! let modulus = |kind: BackendKind| -> Result<f64, Box<dyn std::error::Error>> {
+//!     let backend = kind.create(ensemble.system())?;
+//!     Ok(young_modulus(&ensemble.equilibrium(seed, backend)?))
+//! };
+//! let (dense, sparse) = (modulus(BackendKind::DenseLu)?, modulus(BackendKind::Cholesky)?);
+//! assert!((dense - sparse).abs() < 1e-10 * dense.abs().max(1e-300));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod cg;
 mod cholesky;

@@ -4,6 +4,28 @@
 //!
 //! [`run`] runs all checks of a [`Profile`] and [`report`] writes `report.md`,
 //! `report.json` and the figures.
+//!
+//! A report of one (made-up) check, as `report.md` writes it:
+//!
+//! ```
+//! use std::time::Duration;
+//! use thermofrac_validation::{CheckResult, Measurement, Profile, Report, Verdict};
+//!
+//! let check = CheckResult {
+//!     id: "modulus".into(),
+//!     claim: "E = 1 for the intact network".into(),
+//!     ensemble: "one 8×8 lattice".into(),
+//!     criterion: "|E − 1| < 1e-9".into(),
+//!     measurements: vec![Measurement::exact("E", Some("1"), 1.0)],
+//!     verdict: Verdict::Pass,
+//!     finding: "exact".into(),
+//!     figures: vec![],
+//!     data: None,
+//! };
+//! let report = Report::new(&Profile::quick(), 1, Duration::ZERO, vec![check], &[]);
+//! assert!(!report.failed());
+//! assert!(report.markdown().contains("| [modulus](#modulus) | pass |"));
+//! ```
 
 pub mod check;
 pub mod checks;
