@@ -124,7 +124,7 @@ pub fn chi_square_p_value(chi2: f64, dof: usize) -> f64 {
     if chi2 <= 0.0 {
         return 1.0;
     }
-    if dof % 2 == 0 {
+    if dof.is_multiple_of(2) {
         let half = 0.5 * chi2;
         let (mut term, mut sum) = (1.0, 1.0);
         for i in 1..dof / 2 {
