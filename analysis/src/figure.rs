@@ -278,16 +278,35 @@ fn legend_corner(panel: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> S
         .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
 }
 
-/// Tick label of a mapped coordinate.
-fn tick(log: bool, v: f64) -> String {
-    let value = if log { 10f64.powf(v) } else { v };
-    let a = value.abs();
-    if a == 0.0 || (1e-3..1e4).contains(&a) {
-        let s = format!("{value:.3}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        format!("{value:.1e}")
+/// Tick label of a mapped coordinate, in one format per axis: linear values as
+/// decimals (or `1.0e8` beyond them); a logarithmic axis spanning a decade or more
+/// (`span`, in decades) as powers of ten `10³` with the ticks between them unlabelled,
+/// a narrower one as `3.16e3`.
+fn tick(log: bool, span: f64, v: f64) -> String {
+    if !log {
+        let a = v.abs();
+        return if a == 0.0 || (1e-3..1e4).contains(&a) {
+            let s = format!("{v:.3}");
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            format!("{v:.1e}")
+        };
     }
+    if span < 1.0 {
+        return format!("{:.2e}", 10f64.powf(v));
+    }
+    let power = v.round();
+    if (v - power).abs() > 1e-9 {
+        return String::new();
+    }
+    let exponent: String = format!("{power:.0}")
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'][d as usize - '0' as usize],
+        })
+        .collect();
+    format!("10{exponent}")
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -298,12 +317,12 @@ fn draw_panel<DB: DrawingBackend>(
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 18))
         .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(62)
+        .x_label_area_size(46)
+        .y_label_area_size(68)
         .build_cartesian_2d(x0..x1, y0..y1)?;
     let (xlog, ylog) = (panel.x.log, panel.y.log);
-    let xf = move |v: &f64| tick(xlog, *v);
-    let yf = move |v: &f64| tick(ylog, *v);
+    let xf = move |v: &f64| tick(xlog, x1 - x0, *v);
+    let yf = move |v: &f64| tick(ylog, y1 - y0, *v);
     chart
         .configure_mesh()
         .x_desc(panel.x.label.as_str())
@@ -398,10 +417,17 @@ mod tests {
 
     #[test]
     fn ticks_show_values_not_logarithms() {
-        assert_eq!(tick(false, 0.25), "0.25");
-        assert_eq!(tick(true, 2.0), "100");
-        assert_eq!(tick(true, 8.0), "1.0e8");
-        assert_eq!(tick(false, 0.0), "0");
+        assert_eq!(tick(false, 1.0, 0.25), "0.25");
+        assert_eq!(tick(false, 1.0, 0.0), "0");
+        assert_eq!(tick(false, 1.0, 3.2e6), "3.2e6");
+        // A log axis over decades: powers of ten only, whatever the tick positions.
+        assert_eq!(tick(true, 4.0, 2.0), "10²");
+        assert_eq!(tick(true, 4.0, 8.0), "10⁸");
+        assert_eq!(tick(true, 4.0, -3.0), "10⁻³");
+        assert_eq!(tick(true, 4.0, 3.5), "");
+        // Within a decade: one scientific format for every tick.
+        assert_eq!(tick(true, 0.5, 3.5), "3.16e3");
+        assert_eq!(tick(true, 0.5, 3.0), "1.00e3");
     }
 
     #[test]
