@@ -335,3 +335,21 @@ def test_every_argument_error_names_its_argument(tmp_path):
         thermofrac.load(3)
     with pytest.raises(ValueError, match="which is one of"):
         net.segments(["intact"])
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    failed, attempted = doctest.testmod(thermofrac, optionflags=doctest.ELLIPSIS)
+    assert attempted > 0
+    assert failed == 0
+
+
+def test_progress_line_prints_each_count_once(capsys):
+    bar = thermofrac._Bar()
+    bar._tqdm = None
+    for done in (0, 1, 2, 2):
+        bar("points", done, 2)
+    bar.close()
+    err = capsys.readouterr().err
+    assert err == "\rpoints: 0/2\rpoints: 1/2\rpoints: 2/2\n"

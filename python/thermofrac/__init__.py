@@ -63,6 +63,7 @@ class _Bar:
         self._label: Optional[str] = None
         self._bar: Any = None
         self._done = 0
+        self._shown: Optional[int] = None
         try:
             from tqdm.auto import tqdm
         except ImportError:
@@ -72,15 +73,17 @@ class _Bar:
     def __call__(self, label: str, done: int, total: int) -> None:
         if label != self._label:
             self.close()
-            self._label, self._done = label, 0
+            self._label, self._done, self._shown = label, 0, None
             if self._tqdm is not None:
                 self._bar = self._tqdm(total=total, desc=label, unit="sample")
         if self._bar is not None:
             self._bar.update(done - self._done)
-        elif total:
+        elif total and done != self._shown:
+            # Each count once: a repeated final report would print the last line again.
             sys.stderr.write(f"\r{label}: {done}/{total}")
             if done >= total:
                 sys.stderr.write("\n")
+            self._shown = done
         self._done = done
 
     def close(self) -> None:
@@ -506,9 +509,14 @@ def _path(name: str, value: Any) -> str:
 
 class Plan:
     """A sweep plan, checked by the command line's rules (``docs`` of ``thermofrac
-    sweep``): ``Plan({"observable": "strength", "samples": 8, "grid": {"size": [16],
-    "porosity": [0.0, 0.1]}})`` or :meth:`from_toml`. ``spec`` is the plan with its
-    defaults filled in."""
+    sweep``), from a dict or with :meth:`from_toml`. ``spec`` is the plan with its
+    defaults filled in.
+
+    >>> plan = Plan({"observable": "strength", "samples": 8, "seed": 1,
+    ...              "grid": {"size": [16], "porosity": [0.0, 0.1]}})
+    >>> plan.spec["observable"], plan.spec["samples"]
+    ('strength', 8)
+    """
 
     def __init__(self, spec: Dict[str, Any], *, name: str = "plan") -> None:
         if not isinstance(name, str):
