@@ -450,8 +450,16 @@ impl Report {
 
     /// The Markdown report.
     pub fn markdown(&self) -> String {
+        self.markdown_with("")
+    }
+
+    /// The Markdown report with `preamble` after the title (the guide's page).
+    pub fn markdown_with(&self, preamble: &str) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "# thermofrac backend report\n");
+        if !preamble.is_empty() {
+            let _ = writeln!(s, "{preamble}");
+        }
         let _ = writeln!(
             s,
             "Periodic L × L networks at Φ = 0.1 (master seed 2026, first spanning sample), one \

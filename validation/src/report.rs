@@ -108,14 +108,24 @@ impl Report {
         s
     }
 
-    /// The Markdown report.
+    /// The Markdown report (`report.md`, the figures beside it).
     pub fn markdown(&self) -> String {
+        self.markdown_with("", "")
+    }
+
+    /// The Markdown report with `preamble` after the title and every figure linked as
+    /// `{figures}{name}.png` (`figures` empty, or a relative folder ending in `/`): the
+    /// one writer of the verdict table, for `report.md` and the guide's page alike.
+    pub fn markdown_with(&self, preamble: &str, figures: &str) -> String {
         let mut s = String::new();
         let _ = writeln!(
             s,
             "# thermofrac validation report ({} profile)\n",
             self.profile.name
         );
+        if !preamble.is_empty() {
+            let _ = writeln!(s, "{preamble}");
+        }
         let _ = writeln!(
             s,
             "Reproduction of Guarino & Ciliberto, \"Thermally Activated Fracture of Porous \
@@ -164,7 +174,7 @@ impl Report {
                 }
             }
             for name in &c.figures {
-                self.embed(&mut s, name);
+                self.embed(&mut s, name, figures);
             }
         }
         let cracks: Vec<&FigureEntry> = self
@@ -175,17 +185,17 @@ impl Report {
         if !cracks.is_empty() {
             let _ = writeln!(s, "\n## Broken networks\n");
             for f in cracks {
-                self.embed(&mut s, &f.name);
+                self.embed(&mut s, &f.name, figures);
             }
         }
         s
     }
 
-    fn embed(&self, s: &mut String, name: &str) {
+    fn embed(&self, s: &mut String, name: &str, dir: &str) {
         if let Some(f) = self.figures.iter().find(|f| f.name == name) {
             let _ = writeln!(
                 s,
-                "\n![{name}]({name}.png)\n\n*{}* ([SVG]({name}.svg))\n",
+                "\n![{name}]({dir}{name}.png)\n\n*{}* ([SVG]({dir}{name}.svg))\n",
                 f.caption
             );
         }

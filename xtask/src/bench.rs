@@ -1,6 +1,7 @@
 //! `bench-report`: the self-timed backend comparison, each measurement in its own
 //! process (`bench-one`), written as Markdown and JSON.
 
+use crate::machine::{Machine, workspace_root};
 use std::path::PathBuf;
 use std::process::Command;
 use thermofrac_analysis::files::write_whole;
@@ -34,7 +35,9 @@ pub fn bench_report(
     sizes: Option<Vec<usize>>,
     cubic_sizes: Option<Vec<usize>>,
     out: Option<PathBuf>,
+    docs: bool,
 ) -> bool {
+    let machine = Machine::start();
     let sizes = sizes.unwrap_or_else(|| report::DEFAULT_SIZES.to_vec());
     let cubic_sizes = cubic_sizes.unwrap_or_else(|| report::DEFAULT_CUBIC_SIZES.to_vec());
     if let Some(bad) = sizes.iter().find(|&&s| !(4..=4096).contains(&s)) {
@@ -111,6 +114,15 @@ pub fn bench_report(
     if let Err(e) = written {
         eprintln!("error: writing {}: {e}", out.display());
         return false;
+    }
+    if docs {
+        let page = workspace_root().join("docs/src/benchmarks.md");
+        let header = machine.header(&[]);
+        if let Err(e) = write_whole(&page, report.markdown_with(&header)) {
+            eprintln!("error: writing {}: {e}", page.display());
+            return false;
+        }
+        println!("guide page: {}", page.display());
     }
     print!("{markdown}");
     println!("\nreport: {}", out.join("report.md").display());

@@ -1,23 +1,27 @@
 //! Project automation, run as `cargo xtask <task>`.
 //!
-//! - `validate [--quick] [--out DIR] [--threads N]`: the physics validation — every
-//!   claim of the paper checked, every figure drawn, `report.md` and `report.json`
-//!   written (default `target/validation/<profile>/`). Exits non-zero iff a check fails.
-//! - `bench-report [--sizes L,L,…] [--cubic-sizes L,L,…] [--out DIR]`: the self-timed backend comparison
-//!   (per-break cost, its ratio to the triangular-solve floor and to refactoring, whole
-//!   `F_c` runs, peak memory, the recommended backend per size), as Markdown and JSON
-//!   (default `target/bench-report/`).
+//! - `validate [--quick] [--out DIR] [--threads N] [--docs]`: the physics validation —
+//!   every claim of the paper checked, every figure drawn, `report.md` and `report.json`
+//!   written (default `target/validation/<profile>/`); with `--docs` also the guide's
+//!   page `docs/src/validation.md` and its figures. Exits non-zero iff a check fails.
+//! - `bench-report [--sizes L,L,…] [--cubic-sizes L,L,…] [--out DIR] [--docs]`: the
+//!   self-timed backend comparison (per-break cost, its ratio to the triangular-solve
+//!   floor and to refactoring, whole `F_c` runs, peak memory, the recommended backend
+//!   per size), as Markdown and JSON (default `target/bench-report/`); with `--docs`
+//!   also the guide's page `docs/src/benchmarks.md`.
 //! - `study [--small] [--only square|cubic] [--out DIR] [--threads N] [--docs]`: the
 //!   fidelity study (g(Φ) against size, under each reading of the paper, Fig. 5's CV,
 //!   homogenisation) and the 3D law against size, resumable from the stages it keeps
 //!   (default `target/study/<profile>/`).
-//! - `ci`: the checks CI runs — `cargo fmt --check`, `cargo clippy -D warnings` on
-//!   every target, the test suite (`cargo test --workspace --release`) and
-//!   `validate --quick`.
+//! - `docs-check`: every relative link and image of `README.md` and `docs/src/*.md`
+//!   points at a file that exists (and, with `#anchor`, at a heading of it).
+//! - `ci`: runs `.ci/run`, the one definition of what CI checks.
 
 mod bench;
 mod ci;
+mod docs_check;
 mod example_data;
+mod machine;
 mod study;
 mod validate;
 
@@ -45,6 +49,9 @@ enum Task {
         /// Worker threads [default: all cores]; results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        /// Also write the guide's page docs/src/validation.md and its figures.
+        #[arg(long)]
+        docs: bool,
     },
     /// Time every backend per size and write the backend report.
     BenchReport {
@@ -57,6 +64,9 @@ enum Task {
         /// Output directory [default: target/bench-report].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Also write the guide's page docs/src/benchmarks.md.
+        #[arg(long)]
+        docs: bool,
     },
     /// Measure one backend at one size and print the row as JSON (used by bench-report,
     /// which runs each measurement in its own process).
@@ -91,7 +101,9 @@ enum Task {
     },
     /// Regenerate the synthetic creep dataset `examples/creep-synthetic.csv`.
     ExampleData,
-    /// fmt check, clippy -D warnings, the test suite and `validate --quick`.
+    /// Check the relative links and images of README.md and docs/src/*.md.
+    DocsCheck,
+    /// Run `.ci/run`, the one definition of CI.
     Ci,
 }
 
@@ -102,12 +114,14 @@ fn main() -> ExitCode {
             quick,
             out,
             threads,
-        } => validate::validate(quick, out, threads),
+            docs,
+        } => validate::validate(quick, out, threads, docs),
         Task::BenchReport {
             sizes,
             cubic_sizes,
             out,
-        } => bench::bench_report(sizes, cubic_sizes, out),
+            docs,
+        } => bench::bench_report(sizes, cubic_sizes, out, docs),
         Task::BenchOne {
             backend,
             side,
@@ -127,6 +141,7 @@ fn main() -> ExitCode {
             docs,
         } => study::study(small, only.as_deref(), out, threads, docs),
         Task::ExampleData => example_data::example_data(),
+        Task::DocsCheck => docs_check::docs_check(),
         Task::Ci => ci::ci(),
     };
     if ok {
