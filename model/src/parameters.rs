@@ -121,10 +121,11 @@ pub fn max_steps(dynamics: Dynamics, requested: Option<u64>) -> Option<u64> {
 }
 
 /// Nanoseconds the stepped dynamics spends per intact spring and step (a normal draw
-/// and a comparison), rounded down so the estimate below is a lower bound: measured
-/// with `thermofrac lifetime --size 64 --force 0.2 --kt 0.005 --dynamics stepped
-/// --max-steps 20000 --threads 1` (8256 springs, no break).
-pub const STEPPED_NS_PER_SPRING_STEP: f64 = 5.0;
+/// and a comparison), taken low so the estimate below is a lower bound: `thermofrac
+/// lifetime --size 64 --force 0.2 --kt 0.005 --dynamics stepped --max-steps 20000
+/// --threads 1` (8256 springs, no break) measures about 27 ns on the project's 2-core
+/// machine with the other core busy.
+pub const STEPPED_NS_PER_SPRING_STEP: f64 = 10.0;
 
 /// A stepped sample that would take longer than this to reach its cap is warned of.
 pub const STEPPED_WARNING_SECONDS: f64 = 3600.0;
