@@ -131,10 +131,11 @@ pub fn copy_figures(from: &Path, to: &Path, extensions: &[&str]) -> std::io::Res
     }
     for entry in std::fs::read_dir(from)? {
         let path = entry?.path();
-        if path.is_file() && wanted(&path) {
-            if let Some(name) = path.file_name() {
-                std::fs::copy(&path, to.join(name))?;
-            }
+        if path.is_file()
+            && wanted(&path)
+            && let Some(name) = path.file_name()
+        {
+            std::fs::copy(&path, to.join(name))?;
         }
     }
     Ok(())

@@ -35,11 +35,9 @@ pub fn validate(quick: bool, out: Option<PathBuf>, threads: Option<usize>, docs:
         eprintln!("error: {e}");
         return false;
     }
-    if docs {
-        if let Err(e) = write_docs(&report, &machine, &out) {
-            eprintln!("error: writing the guide's validation page: {e}");
-            return false;
-        }
+    if docs && let Err(e) = write_docs(&report, &machine, &out) {
+        eprintln!("error: writing the guide's validation page: {e}");
+        return false;
     }
     print!("{}", report.table());
     println!("report: {}", out.join("report.md").display());
