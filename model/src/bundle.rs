@@ -96,26 +96,30 @@ pub fn lifetime<R: Rng + ?Sized>(
         }
         let p = hazard.ln_p.exp();
         let broken = match dynamics {
-            Dynamics::Stepped => loop {
+            Dynamics::Stepped => {
+                // Asked once per intact count (the hazard is constant in between), not
+                // per step.
                 if let Some(cap) = load.max_steps
                     && time < cap
                     && unreachable_before((n as f64).ln() + hazard.ln_r, cap - time)
                 {
                     return Some(Ok(log.finish(Fate::Censored { after_steps: cap })));
                 }
-                if load.max_steps.is_some_and(|cap| time >= cap) {
-                    return Some(Ok(log.finish(Fate::Censored { after_steps: time })));
+                loop {
+                    if load.max_steps.is_some_and(|cap| time >= cap) {
+                        return Some(Ok(log.finish(Fate::Censored { after_steps: time })));
+                    }
+                    if stop() {
+                        return Some(Err(SolverError::Interrupted));
+                    }
+                    time += 1.0;
+                    let k = Binomial::new(n, p).expect("p is a probability").sample(rng);
+                    if k > 0 {
+                        log_time = time.ln();
+                        break k;
+                    }
                 }
-                if stop() {
-                    return Some(Err(SolverError::Interrupted));
-                }
-                time += 1.0;
-                let k = Binomial::new(n, p).expect("p is a probability").sample(rng);
-                if k > 0 {
-                    log_time = time.ln();
-                    break k;
-                }
-            },
+            }
             Dynamics::Event => {
                 // n fibres, each with log-survival r per step: R = n r.
                 let ln_total = (n as f64).ln() + hazard.ln_r;
