@@ -1,6 +1,8 @@
 //! The documentation's promises: every `$ thermofrac …` line of a ```` ```console ````
 //! block in README.md and the guide (docs/src/*.md) runs with this binary and does what
-//! it shows, and every Markdown table row has as many cells as its header.
+//! it shows, every ```` ```sh ```` block that begins with `out=$(mktemp -d)` (the
+//! convention for an example that writes files) runs as a script from the repository's
+//! root, and every Markdown table row has as many cells as its header.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -205,6 +207,67 @@ fn every_console_example_runs() {
         }
     }
     assert!(ran >= 10, "only {ran} console examples found");
+}
+
+/// The first line of a shell example that writes its files into a scratch directory.
+const SCRATCH_LINE: &str = "out=$(mktemp -d)";
+
+#[test]
+fn every_scratch_directory_script_runs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let bin = Path::new(env!("CARGO_BIN_EXE_thermofrac"))
+        .parent()
+        .expect("the binary's directory")
+        .to_path_buf();
+    let path = std::env::join_paths(std::iter::once(bin).chain(std::env::split_paths(
+        &std::env::var_os("PATH").unwrap_or_default(),
+    )))
+    .expect("a PATH");
+    let mut ran = 0;
+    for doc in documents() {
+        let text = std::fs::read_to_string(&doc).expect("a readable document");
+        let all = lines(&text);
+        let mut i = 0;
+        while i < all.len() {
+            let first = &all[i];
+            i += 1;
+            if first.block != Some("sh") || first.text.trim() != SCRATCH_LINE {
+                continue;
+            }
+            // The block runs to the last line of the same fenced block.
+            let mut script = String::from(first.text);
+            script.push('\n');
+            while i < all.len()
+                && all[i].block == Some("sh")
+                && all[i].number == all[i - 1].number + 1
+            {
+                script.push_str(all[i].text);
+                script.push('\n');
+                i += 1;
+            }
+            let place = format!("{}:{}", doc.display(), first.number);
+            // The scratch directory is removed afterwards, and never the repository.
+            script.push_str("case \"$out\" in /tmp/*) rm -rf \"$out\" ;; esac\n");
+            let out = Command::new("sh")
+                .args(["-eu", "-c", &script])
+                .current_dir(&root)
+                .env("PATH", &path)
+                .output()
+                .unwrap_or_else(|e| panic!("{place}: cannot run sh: {e}"));
+            assert!(
+                out.status.success(),
+                "{place}: the script failed: {}\n{script}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            assert!(
+                !out.stdout.is_empty(),
+                "{place}: the script printed nothing"
+            );
+            ran += 1;
+        }
+    }
+    // The README's campaign and the fitting guide's walk-through at least.
+    assert!(ran >= 2, "only {ran} scratch-directory scripts found");
 }
 
 /// The number of unescaped `|` in a table row.
