@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use thermofrac_model::parameters::{POROSITY, POSITIVE, TEMPERATURE};
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Geometry, LateralBoundary, Named, PoreSites, PorosityEnsemble,
-    StiffnessLaw, ThresholdLaw,
+    ScenarioSpec, StiffnessLaw, ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::Shard;
@@ -149,18 +149,21 @@ pub enum Format {
     Csv,
 }
 
+/// The scenario's defaults, declared once in the model.
+const DEFAULT: ScenarioSpec = ScenarioSpec::DEFAULT;
+
 /// Options shared by every simulation command.
 #[derive(Debug, Clone, Args)]
 pub struct Common {
     /// Network geometry: the paper's `square` lattice, the equal-load-sharing fibre
     /// `bundle` (its `--size` is the number of fibres), or the 3D `cubic` lattice
     /// (`--size L`: L × L × L free nodes, load along the height).
-    #[arg(long, value_parser = named::<Geometry>(), default_value_t = Geometry::Square)]
+    #[arg(long, value_parser = named::<Geometry>(), default_value_t = DEFAULT.geometry)]
     pub geometry: Geometry,
     /// Lattice side L (Lx = Ly = L; at least 3 with a periodic lateral boundary, at
     /// most 8192; cubic: Lx = Ly = Lz = L, at most 1024), or a bundle's fibres N (at
     /// most 10⁸).
-    #[arg(long, value_name = "L", default_value_t = 50, value_parser = side,
+    #[arg(long, value_name = "L", default_value_t = DEFAULT.width, value_parser = side,
           conflicts_with_all = ["width", "height"])]
     pub size: usize,
     /// Lattice width Lx (nodes per row); use with --height.
@@ -175,10 +178,10 @@ pub struct Common {
     #[arg(long, value_name = "LY", value_parser = side, requires = "width")]
     pub depth: Option<usize>,
     /// Porosity Φ: fraction of springs absent before loading, in [0, 1).
-    #[arg(long, value_name = "PHI", default_value_t = 0.0, allow_hyphen_values = true, value_parser = |s: &str| POROSITY.parse(s))]
+    #[arg(long, value_name = "PHI", default_value_t = DEFAULT.porosity, allow_hyphen_values = true, value_parser = |s: &str| POROSITY.parse(s))]
     pub porosity: f64,
     /// Lateral boundary condition.
-    #[arg(long, value_parser = named::<LateralBoundary>(), default_value_t = LateralBoundary::Periodic)]
+    #[arg(long, value_parser = named::<LateralBoundary>(), default_value_t = DEFAULT.lateral)]
     pub lateral: LateralBoundary,
     /// Number of samples (at least 1).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
@@ -200,22 +203,22 @@ pub struct Common {
     pub format: Format,
     /// Porosity ensemble: `redrawn` (a pattern per sample) or `fixed` (one pattern,
     /// drawn from --seed, for all samples; only the noise differs).
-    #[arg(long, value_parser = named::<PorosityEnsemble>(), default_value_t = PorosityEnsemble::Redrawn)]
+    #[arg(long, value_parser = named::<PorosityEnsemble>(), default_value_t = DEFAULT.ensemble)]
     pub ensemble: PorosityEnsemble,
     /// Which springs porosity may remove (a reading of the paper): `all` (bar springs
     /// included) or `interior` (springs between two free nodes only).
-    #[arg(long, value_parser = named::<PoreSites>(), default_value_t = PoreSites::All)]
+    #[arg(long, value_parser = named::<PoreSites>(), default_value_t = DEFAULT.pore_sites)]
     pub pore_sites: PoreSites,
     /// Breaking thresholds: `homogeneous` (f_c = 1), or drawn per spring and sample
     /// from `uniform:D` (on [1−D, 1+D]), `gaussian:S` (mean 1, sd S, > 0) or
     /// `weibull:K` (shape K, scale 1).
-    #[arg(long, value_name = "LAW", default_value_t = ThresholdLaw::Homogeneous,
+    #[arg(long, value_name = "LAW", default_value_t = DEFAULT.thresholds,
           value_parser = |s: &str| s.parse::<ThresholdLaw>())]
     pub thresholds: ThresholdLaw,
     /// Spring stiffnesses: `homogeneous` (k = 1), or drawn per spring and sample from
     /// `two-phase:H,P` (k = H with probability P, else 1) or `log-uniform:W`
     /// (ln k uniform on [−W, W]).
-    #[arg(long, value_name = "LAW", default_value_t = StiffnessLaw::Homogeneous,
+    #[arg(long, value_name = "LAW", default_value_t = DEFAULT.stiffness,
           value_parser = |s: &str| s.parse::<StiffnessLaw>())]
     pub stiffness: StiffnessLaw,
     /// The same as `--ensemble fixed` (the older spelling).

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 use thermofrac_model::{Field, ParameterError, ScenarioSpec, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
-    Batch, BatchError, Input, SampleEvents, Samples, refusal, thermal_parameters,
+    Batch, BatchError, BatchEvents, Input, SampleEvents, Samples, refusal, thermal_parameters,
 };
 use thermofrac_sweep::{Observable, ProgressLine, output};
 
@@ -59,17 +59,21 @@ fn execute(command: Command) -> Result<(), Failure> {
                 .collect();
             out::print(&lines)
         }
-        Command::Modulus(common) => simulate("modulus", &common, Observable::Modulus, json!({})),
+        Command::Modulus(common) => {
+            simulate("modulus", &common, Observable::Modulus, json!({}), None)
+        }
         Command::Strength(args) => {
             let observable = Observable::Strength {
                 plastic_bound: args.plastic_bound,
             };
             let extra = json!({"plastic_bound": args.plastic_bound});
-            let printed = simulate("strength", &args.common, observable, extra);
-            match &args.bursts {
-                Some(path) => after(printed, || write_events(&args.common, observable, path)),
-                None => printed,
-            }
+            simulate(
+                "strength",
+                &args.common,
+                observable,
+                extra,
+                args.bursts.as_deref(),
+            )
         }
         Command::Lifetime(args) => {
             let thermal = ThermalParameters::new(
@@ -86,11 +90,13 @@ fn execute(command: Command) -> Result<(), Failure> {
                 dynamics: thermal.dynamics,
                 with_strength: args.with_strength,
             };
-            let printed = simulate("lifetime", &args.common, observable, extra);
-            match &args.cascades {
-                Some(path) => after(printed, || write_events(&args.common, observable, path)),
-                None => printed,
-            }
+            simulate(
+                "lifetime",
+                &args.common,
+                observable,
+                extra,
+                args.cascades.as_deref(),
+            )
         }
     }
 }
@@ -181,21 +187,16 @@ fn batch_failure(common: &Common, e: BatchError) -> Failure {
 /// Writes every burst (strength) or cascade (lifetime) of the batch's samples as CSV,
 /// written whole: a row per event with its sample, `when` (the load of a burst, the step
 /// of a cascade), size and whether it ruptured the sample.
-fn write_events(common: &Common, observable: Observable, path: &Path) -> Result<(), Failure> {
-    let batch = batch(common, observable);
-    let progress = ProgressLine::default();
-    let failed = |e| batch_failure(common, e);
+fn write_events(events: &BatchEvents, observable: Observable, path: &Path) -> Result<(), Failure> {
     let (header, rows) = match observable {
-        Observable::Lifetime { .. } => {
-            let samples = batch.cascades(&progress).map_err(failed)?;
-            let rows = event_rows(&samples, |c| (c.time, c.size));
-            ("sample,seed,cascade,time,size,ruptures", rows)
-        }
-        _ => {
-            let samples = batch.bursts(&progress).map_err(failed)?;
-            let rows = event_rows(&samples, |b| (b.load, b.size as u64));
-            ("sample,seed,burst,load,size,ruptures", rows)
-        }
+        Observable::Lifetime { .. } => (
+            "sample,seed,cascade,time,size,ruptures",
+            event_rows(&events.cascades, |c| (c.time, c.size)),
+        ),
+        _ => (
+            "sample,seed,burst,load,size,ruptures",
+            event_rows(&events.bursts, |b| (b.load, b.size as u64)),
+        ),
     };
     out::file(path, &format!("{header}\n{rows}"), &[])
 }
@@ -216,22 +217,35 @@ fn event_rows<E>(samples: &[SampleEvents<E>], row: impl Fn(&E) -> (f64, u64)) ->
     text
 }
 
+/// Runs a simulation command's batch and prints its results; with `events`, the same
+/// run's bursts or cascades are then written there.
 fn simulate(
     command: &str,
     common: &Common,
     observable: Observable,
     extra: serde_json::Value,
+    events: Option<&Path>,
 ) -> Result<(), Failure> {
     let batch = batch(common, observable);
-    let results = batch
-        .run(&ProgressLine::default())
-        .map_err(|e| batch_failure(common, e))?;
+    let progress = ProgressLine::default();
+    let failed = |e| batch_failure(common, e);
+    let (results, heard) = match events {
+        Some(_) => {
+            let (results, heard) = batch.run_with_events(&progress).map_err(failed)?;
+            (results, Some(heard))
+        }
+        None => (batch.run(&progress).map_err(failed)?, None),
+    };
     let parameters = batch.parameters(&results, extra);
     let records = &results.records;
     let document = output::json_document(command, parameters, records);
-    out::print(&match common.format {
+    let printed = out::print(&match common.format {
         Format::Json => serde_json::to_string_pretty(&document).expect("json") + "\n",
         Format::Csv => output::csv(&document),
         Format::Table => output::table(&document),
-    })
+    });
+    match (events, heard) {
+        (Some(path), Some(heard)) => after(printed, || write_events(&heard, observable, path)),
+        _ => printed,
+    }
 }

@@ -15,14 +15,14 @@
 //! Bundles with disordered thresholds run their thermal dynamics on the general path
 //! (each fibre its own hazard), which handles any network.
 
-use crate::dynamics::{
-    CascadeLog, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad, steps_to_next,
-    unreachable_before,
-};
 use crate::network::Network;
 use crate::normal::{BreakHazard, ln_add_exp};
 use crate::observables::{Burst, Strength};
 use crate::solver::SolverError;
+use crate::thermal::{
+    CascadeLog, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad, steps_to_next,
+    unreachable_before,
+};
 use rand::Rng;
 use rand_distr::{Binomial, Distribution};
 

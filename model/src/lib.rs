@@ -43,31 +43,29 @@ pub mod observables;
 pub mod parameters;
 pub mod porosity;
 pub mod rng;
+pub mod runs;
 pub mod solver;
 pub mod stiffness;
 pub mod system;
+pub mod thermal;
 pub mod thresholds;
 
-pub use dynamics::{
-    Cascade, Dynamics, EventCandidates, Fate, Lifetime, StopRequest, ThermalLoad, run_lifetime,
-    run_lifetime_or_stop,
-};
+pub use dynamics::EventCandidates;
 pub use ensemble::{Ensemble, EnsembleError, PorosityEnsemble, SampleError};
 pub use equilibrium::{Equilibrium, most_loaded_spring};
 pub use geometry::{Geometry, LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
 pub use names::{Named, UnknownName};
 pub use network::{Network, Removal};
 pub use normal::{BreakHazard, BreakingCriterion};
-pub use observables::{
-    Burst, Strength, bursts, critical_force, critical_force_with_bursts, quasi_static_search,
-    young_modulus,
-};
+pub use observables::{Burst, Strength, bursts, quasi_static_search, young_modulus};
 pub use parameters::{
     Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters, force_at_reduced_load,
     reduced_load,
 };
 pub use porosity::PoreSites;
+pub use runs::{critical_force, critical_force_with_bursts, run_lifetime, run_lifetime_or_stop};
 pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError};
 pub use stiffness::{StiffnessLaw, Stiffnesses};
 pub use system::SparsityPattern;
+pub use thermal::{Cascade, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad};
 pub use thresholds::{ThresholdLaw, Thresholds};

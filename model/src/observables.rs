@@ -1,4 +1,5 @@
-//! Static observables: Young modulus and the quasi-static critical force.
+//! Static observables: Young modulus, and the quasi-static search for the critical
+//! force on a network (its results, [`Strength`] and its [`Burst`]s).
 
 use crate::equilibrium::Equilibrium;
 use crate::solver::SolverError;
@@ -88,30 +89,8 @@ impl Strength {
     }
 }
 
-/// The quasi-static algorithm of docs/src/model.md: at unit load the spring with the largest
-/// `|f_s| / f_c,s` (lowest id on ties) breaks next at load `λ_k = f_c,s / |f_s|`;
-/// remove it, re-solve, repeat until rupture; `F_c = max_k λ_k`. Consumes the
-/// network's intact springs (the equilibrium ends ruptured; a fibre bundle's is left
-/// as it was, its `F_c` found by [`crate::bundle::strength`]). A backend with its own
-/// search for the next break ([`crate::MostLoadedSearch`]) gives it without the
-/// whole field; the fields are up to date again when this returns.
-pub fn critical_force(eq: &mut Equilibrium) -> Result<Strength, SolverError> {
-    Ok(critical_force_with_bursts(eq)?.0)
-}
-
-/// [`critical_force`] with the run's bursts, in order.
-pub fn critical_force_with_bursts(
-    eq: &mut Equilibrium,
-) -> Result<(Strength, Vec<Burst>), SolverError> {
-    // A bundle shares its load equally: sorting its thresholds is the same search.
-    match crate::bundle::strength(eq.network()) {
-        Some(run) => Ok(run),
-        None => quasi_static_search(eq),
-    }
-}
-
-/// The quasi-static search of [`critical_force`] on any network, one break and one
-/// solve at a time (what [`critical_force`] runs on every network but a bundle).
+/// The quasi-static search of [`crate::critical_force`] on any network, one break and
+/// one solve at a time (what it runs on every network but a bundle).
 pub fn quasi_static_search(eq: &mut Equilibrium) -> Result<(Strength, Vec<Burst>), SolverError> {
     let modulus = young_modulus(eq);
     let mut loads = Vec::new();

@@ -6,7 +6,6 @@
 //! It also holds the reduced load `x = (F_c − F0)²/(2 E k_BT)` of eq. (1) and its
 //! inverse, written once for the whole project.
 
-use crate::dynamics::{Dynamics, ThermalLoad};
 use crate::ensemble::{Ensemble, PorosityEnsemble};
 use crate::geometry::{
     Geometry, GeometryError, LateralBoundary, Lattice, MAX_CUBIC_SIDE, MAX_FIBRES, MAX_SIDE,
@@ -14,6 +13,7 @@ use crate::geometry::{
 use crate::normal::BreakingCriterion;
 use crate::porosity::PoreSites;
 use crate::stiffness::StiffnessLaw;
+use crate::thermal::{Dynamics, ThermalLoad};
 use crate::thresholds::ThresholdLaw;
 use std::fmt;
 use std::sync::Arc;
@@ -237,11 +237,33 @@ pub struct ScenarioSpec {
     pub stiffness: StiffnessLaw,
 }
 
+impl Default for ScenarioSpec {
+    fn default() -> Self {
+        ScenarioSpec::DEFAULT
+    }
+}
+
 /// Most fibres of a thermal run of a bundle with disordered thresholds (see
 /// [`ScenarioSpec::check_thermal`]).
 pub const MAX_DISORDERED_THERMAL_FIBRES: usize = 100_000;
 
 impl ScenarioSpec {
+    /// The defaults every front end starts from (the command line's flags, Python's
+    /// keyword arguments): the paper's 50 × 50 square lattice, periodic laterally, no
+    /// pores, no disorder.
+    pub const DEFAULT: ScenarioSpec = ScenarioSpec {
+        geometry: Geometry::Square,
+        width: 50,
+        height: 50,
+        depth: 1,
+        lateral: LateralBoundary::Periodic,
+        porosity: 0.0,
+        ensemble: PorosityEnsemble::Redrawn,
+        pore_sites: PoreSites::All,
+        thresholds: ThresholdLaw::Homogeneous,
+        stiffness: StiffnessLaw::Homogeneous,
+    };
+
     /// Checks the dimensions against the geometry, without building anything (so a
     /// front end can refuse a size before estimating its memory).
     pub fn check_dimensions(&self) -> Result<(), ParameterError> {
@@ -436,10 +458,9 @@ pub struct ThermalParameters {
     pub load: ThermalLoad,
     /// Dynamics.
     pub dynamics: Dynamics,
-    /// The step cap as a whole number (`None`: no cap).
+    /// The step cap as a whole number (`None`: no cap), as given (`load` holds it as
+    /// the `f64` the dynamics count in).
     pub max_steps: Option<u64>,
-    /// When the noise breaks a spring.
-    pub criterion: BreakingCriterion,
 }
 
 impl ThermalParameters {
@@ -473,7 +494,6 @@ impl ThermalParameters {
             },
             dynamics,
             max_steps,
-            criterion,
         })
     }
 }
@@ -503,16 +523,10 @@ mod tests {
     #[test]
     fn a_scenario_names_the_field_at_fault() {
         let spec = ScenarioSpec {
-            geometry: Geometry::Square,
             width: 8,
             height: 8,
-            depth: 1,
-            lateral: LateralBoundary::Periodic,
             porosity: 0.1,
-            ensemble: PorosityEnsemble::Redrawn,
-            pore_sites: PoreSites::All,
-            thresholds: ThresholdLaw::Homogeneous,
-            stiffness: StiffnessLaw::Homogeneous,
+            ..ScenarioSpec::DEFAULT
         };
         assert!(Scenario::new(spec).is_ok());
         let e = Scenario::new(ScenarioSpec { depth: 4, ..spec }).unwrap_err();

@@ -19,10 +19,9 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Duration;
 use thermofrac_model::parameters::POROSITY;
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Field, Geometry, LateralBoundary,
-    PoreSites, PorosityEnsemble, Scenario, ScenarioSpec, SolverError as ModelSolverError,
-    StiffnessLaw, Terminal, ThermalParameters, ThresholdLaw, critical_force, most_loaded_spring,
-    run_lifetime_or_stop, young_modulus,
+    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Field, Geometry, Scenario, ScenarioSpec,
+    SolverError as ModelSolverError, Terminal, ThermalParameters, critical_force,
+    most_loaded_spring, run_lifetime_or_stop, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
@@ -176,8 +175,9 @@ impl<'py> Options<'py> {
 
     /// The scenario: geometry, sizes, porosity and the disorder laws.
     fn scenario(&self) -> PyResult<ScenarioSpec> {
-        let geometry: Geometry = self.named("geometry", Geometry::Square)?;
-        let size = self.side("size")?.unwrap_or(50);
+        const DEFAULT: ScenarioSpec = ScenarioSpec::DEFAULT;
+        let geometry: Geometry = self.named("geometry", DEFAULT.geometry)?;
+        let size = self.side("size")?.unwrap_or(DEFAULT.width);
         let (width, height, depth) = match (self.side("width")?, self.side("height")?) {
             (Some(w), Some(h)) => {
                 let depth = self.side("depth")?;
@@ -199,7 +199,7 @@ impl<'py> Options<'py> {
                 ));
             }
         };
-        let porosity = self.number("porosity")?.unwrap_or(0.0);
+        let porosity = self.number("porosity")?.unwrap_or(DEFAULT.porosity);
         POROSITY
             .check(porosity)
             .map_err(|p| invalid("porosity", p))?;
@@ -208,12 +208,12 @@ impl<'py> Options<'py> {
             width,
             height,
             depth,
-            lateral: self.named("lateral", LateralBoundary::Periodic)?,
+            lateral: self.named("lateral", DEFAULT.lateral)?,
             porosity,
-            ensemble: self.named("ensemble", PorosityEnsemble::Redrawn)?,
-            pore_sites: self.named("pore_sites", PoreSites::All)?,
-            thresholds: self.named("thresholds", ThresholdLaw::Homogeneous)?,
-            stiffness: self.named("stiffness", StiffnessLaw::Homogeneous)?,
+            ensemble: self.named("ensemble", DEFAULT.ensemble)?,
+            pore_sites: self.named("pore_sites", DEFAULT.pore_sites)?,
+            thresholds: self.named("thresholds", DEFAULT.thresholds)?,
+            stiffness: self.named("stiffness", DEFAULT.stiffness)?,
         })
     }
 

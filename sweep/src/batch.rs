@@ -4,13 +4,12 @@
 
 use crate::memory::{self, Need, TooLarge};
 use crate::runner::{Interrupted, Progress, Runner, RunnerError};
-use crate::sample::{Observable, RunError, SampleRecord, run_sample};
+use crate::sample::{Observable, RunError, RunListener, SampleRecord, run_sample};
 use serde_json::{Value, json};
 use std::sync::Arc;
 use thermofrac_model::{
-    Burst, Cascade, Ensemble, Equilibrium, Geometry, Lattice, ParameterError, Scenario,
-    ScenarioSpec, SolverError, critical_force_with_bursts, parameters::stepped_cap_warning,
-    run_lifetime_or_stop,
+    Burst, Cascade, Geometry, Lattice, ParameterError, Scenario, ScenarioSpec, SolverError,
+    parameters::stepped_cap_warning,
 };
 use thermofrac_model::{Field, ThermalParameters};
 use thermofrac_solvers::BackendKind;
@@ -186,7 +185,7 @@ pub fn thermal_parameters(thermal: &ThermalParameters, with_strength: bool) -> V
         "kt": thermal.load.kt,
         "dynamics": thermal.dynamics,
         "max_steps": thermal.max_steps,
-        "criterion": thermal.criterion,
+        "criterion": thermal.load.criterion,
         "with_strength": with_strength,
     })
 }
@@ -264,9 +263,6 @@ impl Batch {
         let scenario = Scenario::new(self.scenario).map_err(BatchError::Parameter)?;
         let ensemble = scenario.ensemble(self.seed);
         let backend = self.backend.concrete(ensemble.system().dofs());
-        backend
-            .create(ensemble.system())
-            .map_err(BatchError::Backend)?;
         let samples: Vec<(u64, u64)> = match self.samples {
             Samples::Replay(seed) => vec![(0, seed)],
             Samples::First(n) => (0..n).map(|i| (i, ensemble.sample_seed(i))).collect(),
@@ -292,86 +288,110 @@ impl Batch {
 
     /// Runs every sample; results in sample order, whatever the thread count.
     pub fn run(&self, progress: &dyn Progress) -> Result<BatchResults, BatchError> {
+        Ok(self.run_listened::<()>(progress)?.0)
+    }
+
+    /// [`run`](Self::run), keeping every sample's events as its run measured them: the
+    /// bursts of a quasi-static run (what `strength --bursts FILE` writes) or the cascades
+    /// of a thermal one (`lifetime --cascades FILE`), in sample order — one run of each
+    /// sample, not two.
+    pub fn run_with_events(
+        &self,
+        progress: &dyn Progress,
+    ) -> Result<(BatchResults, BatchEvents), BatchError> {
+        let (results, heard) = self.run_listened::<Heard>(progress)?;
+        let mut events = BatchEvents::default();
+        for (record, heard) in results.records.iter().zip(heard) {
+            let (index, seed) = (record.index, record.seed);
+            if matches!(self.observable, Observable::Strength { .. }) {
+                let ruptured = !heard.bursts.is_empty();
+                events.bursts.push(SampleEvents {
+                    index,
+                    seed,
+                    events: heard.bursts,
+                    ruptured,
+                });
+            } else if matches!(self.observable, Observable::Lifetime { .. }) {
+                events.cascades.push(SampleEvents {
+                    index,
+                    seed,
+                    events: heard.cascades,
+                    ruptured: heard.ruptured,
+                });
+            }
+        }
+        Ok((results, events))
+    }
+
+    /// Runs every sample with a fresh listener `L` each; the results and the listeners,
+    /// in sample order.
+    fn run_listened<L: RunListener + Default + Send>(
+        &self,
+        progress: &dyn Progress,
+    ) -> Result<(BatchResults, Vec<L>), BatchError> {
         let p = self.prepare()?;
         self.warn(progress);
-        let records = p.runner.run(
+        let samples = p.runner.run(
             "samples",
             &p.samples,
             progress,
             |&(index, seed), backends| {
                 backends
                     .with(p.backend, &p.ensemble, |b| {
-                        run_sample(&p.ensemble, self.observable, index, seed, b, &|| {
-                            progress.cancelled()
-                        })
+                        let mut listener = L::default();
+                        let stop = || progress.cancelled();
+                        let (record, b) = run_sample(
+                            &p.ensemble,
+                            self.observable,
+                            index,
+                            seed,
+                            b,
+                            &stop,
+                            &mut listener,
+                        )?;
+                        Ok::<_, RunError>(((record, listener), b))
                     })
                     .map_err(BatchError::from_run)
             },
         )?;
-        Ok(BatchResults {
-            records,
-            backend: p.backend,
-            threads: p.runner.threads(),
-            lattice: Arc::clone(p.scenario.lattice()),
-        })
+        let (records, listeners) = samples.into_iter().unzip();
+        Ok((
+            BatchResults {
+                records,
+                backend: p.backend,
+                threads: p.runner.threads(),
+                lattice: Arc::clone(p.scenario.lattice()),
+            },
+            listeners,
+        ))
+    }
+}
+
+/// Every sample's events of a batch run with [`Batch::run_with_events`]: bursts for a
+/// strength batch, cascades for a lifetime batch (the other list empty).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BatchEvents {
+    /// The bursts of each sample's quasi-static run.
+    pub bursts: Vec<SampleEvents<Burst>>,
+    /// The cascades of each sample's thermal run.
+    pub cascades: Vec<SampleEvents<Cascade>>,
+}
+
+/// What one sample's run told its listener.
+#[derive(Default)]
+struct Heard {
+    bursts: Vec<Burst>,
+    cascades: Vec<Cascade>,
+    ruptured: bool,
+}
+
+impl RunListener for Heard {
+    fn bursts(&mut self, bursts: &[Burst]) {
+        self.bursts = bursts.to_vec();
     }
 
-    /// Every sample's quasi-static run again, keeping all its bursts (what `strength
-    /// --bursts FILE` writes), in sample order.
-    pub fn bursts(&self, progress: &dyn Progress) -> Result<Vec<SampleEvents<Burst>>, BatchError> {
-        self.events("bursts", progress, |_, _, eq| {
-            let bursts = critical_force_with_bursts(eq)?.1;
-            let ruptured = !bursts.is_empty();
-            Ok((bursts, ruptured))
-        })
-    }
-
-    /// Every sample's thermal run again, keeping all its cascades (what `lifetime
-    /// --cascades FILE` writes), in sample order; no cascades for another observable.
-    pub fn cascades(
-        &self,
-        progress: &dyn Progress,
-    ) -> Result<Vec<SampleEvents<Cascade>>, BatchError> {
-        let Observable::Lifetime { load, dynamics, .. } = self.observable else {
-            return Ok(Vec::new());
-        };
-        self.events("cascades", progress, |ensemble, seed, eq| {
-            let mut noise = ensemble.noise(seed);
-            let run =
-                run_lifetime_or_stop(eq, load, dynamics, &mut noise, &|| progress.cancelled())?;
-            let ruptured = run.precursors().1.is_some();
-            Ok((run.cascades, ruptured))
-        })
-    }
-
-    /// `run` on every sample's network in equilibrium, in parallel, in sample order:
-    /// its events and whether the last ruptured the sample.
-    #[allow(clippy::type_complexity)]
-    fn events<E: Send>(
-        &self,
-        what: &str,
-        progress: &dyn Progress,
-        run: impl Fn(&Ensemble, u64, &mut Equilibrium) -> Result<(Vec<E>, bool), RunError> + Sync,
-    ) -> Result<Vec<SampleEvents<E>>, BatchError> {
-        let p = self.prepare()?;
-        self.warn(progress);
-        p.runner
-            .run(what, &p.samples, progress, |&(index, seed), backends| {
-                backends
-                    .with(p.backend, &p.ensemble, |b| {
-                        let mut eq = p.ensemble.equilibrium(seed, b)?;
-                        let (events, ruptured) = run(&p.ensemble, seed, &mut eq)?;
-                        Ok::<_, RunError>((
-                            SampleEvents {
-                                index,
-                                seed,
-                                events,
-                                ruptured,
-                            },
-                            eq.into_backend(),
-                        ))
-                    })
-                    .map_err(BatchError::from_run)
-            })
+    fn cascades(&mut self, cascades: &[Cascade], ruptured: bool) {
+        self.cascades = cascades.to_vec();
+        self.ruptured = ruptured;
     }
 }

@@ -236,6 +236,7 @@ fn calibrate(
                     ensemble.sample_seed(i),
                     backend,
                     &|| false,
+                    &mut (),
                 )
             })
             .map_err(fail)
@@ -493,6 +494,7 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
                         seed,
                         backend,
                         &|| options.progress.cancelled(),
+                        &mut (),
                     )
                 })
                 .map_err(fail)?;

@@ -49,6 +49,6 @@ pub mod store;
 pub use execute::{RunOptions, RunOutcome, SweepError, run};
 pub use plan::{Plan, PlanError, Point};
 pub use runner::{Backends, Interrupted, Progress, ProgressLine, Runner, RunnerError, Silent};
-pub use sample::{Observable, RunError, SampleRecord, run_sample};
+pub use sample::{Observable, RunError, RunListener, SampleRecord, run_sample};
 pub use shard::Shard;
 pub use store::{Store, StoreError};

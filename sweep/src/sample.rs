@@ -5,8 +5,8 @@ use crate::schema::{PLAIN, SUMMARY, TIMING};
 use std::time::Instant;
 use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
-    Dynamics, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError, StopRequest,
-    ThermalLoad, critical_force, run_lifetime_or_stop, young_modulus,
+    Burst, Cascade, Dynamics, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError,
+    StopRequest, ThermalLoad, critical_force_with_bursts, run_lifetime_or_stop, young_modulus,
 };
 use thiserror::Error;
 
@@ -152,9 +152,28 @@ impl From<SolverError> for RunError {
     }
 }
 
-/// Measures `F_c` and `E` into the record (breaks the network to rupture).
-fn measure_strength(eq: &mut Equilibrium, record: &mut SampleRecord) -> Result<(), RunError> {
-    let s = critical_force(eq)?;
+/// Listens to a sample's run: told the events the run measured, once, as it measured
+/// them (what `strength --bursts` and `lifetime --cascades` write, without a second
+/// run). `()` listens to nothing.
+pub trait RunListener {
+    /// The bursts of the sample's quasi-static run, in order; the last ruptured it.
+    fn bursts(&mut self, _bursts: &[Burst]) {}
+    /// The cascades of its thermal run, in order, and whether the last ruptured it (not
+    /// when the run was censored or stable).
+    fn cascades(&mut self, _cascades: &[Cascade], _ruptured: bool) {}
+}
+
+impl RunListener for () {}
+
+/// Measures `F_c` and `E` into the record (breaks the network to rupture), telling
+/// `listener` the bursts.
+fn measure_strength(
+    eq: &mut Equilibrium,
+    record: &mut SampleRecord,
+    listener: &mut dyn RunListener,
+) -> Result<(), RunError> {
+    let (s, bursts) = critical_force_with_bursts(eq)?;
+    listener.bursts(&bursts);
     record.modulus = Some(s.modulus);
     record.critical_force = Some(s.critical_force);
     record.breaks_to_rupture = Some(s.breaks_to_rupture);
@@ -166,6 +185,7 @@ fn measure_strength(eq: &mut Equilibrium, record: &mut SampleRecord) -> Result<(
 
 /// Runs one sample on `backend`, which is handed back for the next one; a thermal run
 /// polls `stop` between its steps and events (and ends interrupted once it says so).
+/// `listener` is told the run's events.
 pub fn run_sample(
     ensemble: &Ensemble,
     observable: Observable,
@@ -173,6 +193,7 @@ pub fn run_sample(
     seed: u64,
     backend: Box<dyn LinearBackend>,
     stop: StopRequest<'_>,
+    listener: &mut dyn RunListener,
 ) -> Result<(SampleRecord, Box<dyn LinearBackend>), RunError> {
     let start = Instant::now();
     let mut eq = ensemble.equilibrium(seed, backend)?;
@@ -213,7 +234,7 @@ pub fn run_sample(
             if plastic_bound {
                 record.plastic_bound = Some(plastic::plastic_bound(eq.network())?);
             }
-            measure_strength(&mut eq, &mut record)?
+            measure_strength(&mut eq, &mut record, listener)?
         }
         Observable::Lifetime {
             load,
@@ -221,7 +242,7 @@ pub fn run_sample(
             with_strength,
         } => {
             if with_strength {
-                measure_strength(&mut eq, &mut record)?;
+                measure_strength(&mut eq, &mut record, &mut ())?;
                 reports.push(eq.backend_report());
                 eq = ensemble.equilibrium(seed, eq.into_backend())?;
             }
@@ -237,6 +258,7 @@ pub fn run_sample(
             record.thermal_breaks = Some(out.thermal_breaks);
             record.overload_breaks = Some(out.overload_breaks);
             let (before, rupture) = out.precursors();
+            listener.cascades(&out.cascades, rupture.is_some());
             record.cascades = Some(before.len());
             record.largest_cascade = Some(before.iter().map(|c| c.size).max().unwrap_or(0));
             record.rupture_cascade = Some(rupture.map(|c| c.size));
@@ -260,25 +282,16 @@ pub fn run_sample(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use thermofrac_model::{
-        BreakingCriterion, Geometry, LateralBoundary, PoreSites, PorosityEnsemble, Scenario,
-        ScenarioSpec, StiffnessLaw, ThresholdLaw,
-    };
+    use thermofrac_model::{BreakingCriterion, Scenario, ScenarioSpec};
     use thermofrac_solvers::BackendKind;
 
     #[test]
     fn reported_fields_are_the_fields_a_record_reports() {
         let spec = ScenarioSpec {
-            geometry: Geometry::Square,
             width: 4,
             height: 4,
-            depth: 1,
-            lateral: LateralBoundary::Periodic,
             porosity: 0.1,
-            ensemble: PorosityEnsemble::Redrawn,
-            pore_sites: PoreSites::All,
-            thresholds: ThresholdLaw::Homogeneous,
-            stiffness: StiffnessLaw::Homogeneous,
+            ..ScenarioSpec::DEFAULT
         };
         let ensemble = Scenario::new(spec).unwrap().ensemble(1);
         let load = ThermalLoad {
@@ -309,7 +322,7 @@ mod tests {
             let backend = BackendKind::Auto.create(ensemble.system()).unwrap();
             let seed = ensemble.sample_seed(0);
             let (record, _) =
-                run_sample(&ensemble, observable, 0, seed, backend, &|| false).unwrap();
+                run_sample(&ensemble, observable, 0, seed, backend, &|| false, &mut ()).unwrap();
             let json = serde_json::to_value(&record).unwrap();
             assert_eq!(
                 json.as_object().unwrap().len(),

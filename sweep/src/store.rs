@@ -999,6 +999,12 @@ impl Store {
     /// itself, and every key from its index: see [`Audit`].
     pub fn audit(&self) -> Result<Audit, StoreError> {
         let err = sqlite_error(&self.path);
+        // Both reads see one snapshot: another process may store samples in between.
+        let snapshot = if self.conn.is_autocommit() {
+            Some(self.conn.unchecked_transaction().map_err(err)?)
+        } else {
+            None
+        };
         let mut audit = Audit::default();
         let mut table = HashSet::new();
         let mut rows = 0usize;
@@ -1051,6 +1057,10 @@ impl Store {
             audit.index_differs |= !present;
         }
         audit.index_differs |= indexed != rows || table.len() != rows;
+        drop(keys);
+        drop(index);
+        // A read-only transaction: ending it changes nothing.
+        drop(snapshot);
         Ok(audit)
     }
 

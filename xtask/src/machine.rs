@@ -15,6 +15,9 @@ pub fn workspace_root() -> PathBuf {
 pub struct Machine {
     load_start: String,
     date: String,
+    /// Read at the start: the run's own pages and figures, written before the header,
+    /// must not make the commit read `-dirty`.
+    commit: String,
 }
 
 fn read(path: &str) -> String {
@@ -68,11 +71,12 @@ fn command() -> String {
 }
 
 impl Machine {
-    /// Records the load average and date at the start of a run.
+    /// Records the load average, date and commit at the start of a run.
     pub fn start() -> Self {
         Self {
             load_start: load_average(),
             date: output("date", &["-u", "+%Y-%m-%d %H:%M UTC"]).unwrap_or_default(),
+            commit: commit(),
         }
     }
 
@@ -96,7 +100,7 @@ impl Machine {
         );
         let _ = writeln!(s, "| | |\n|---|---|");
         let _ = writeln!(s, "| command | `{}` |", command());
-        let _ = writeln!(s, "| commit | `{}` |", commit());
+        let _ = writeln!(s, "| commit | `{}` |", self.commit);
         let _ = writeln!(s, "| date | {} |", self.date);
         let _ = writeln!(s, "| CPU | {cpu} |");
         let _ = writeln!(s, "| cores | {cores} |");

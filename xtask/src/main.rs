@@ -15,6 +15,7 @@
 //!   (default `target/study/PROFILE/`).
 //! - `docs-check`: every relative link and image of `README.md` and `docs/src/*.md`
 //!   points at a file that exists (and, with `#anchor`, at a heading of it).
+//! - `module-cycles [--root DIR]`: the import graph of each crate's modules has no circle.
 //! - `ci`: runs `.ci/run`, the one definition of what CI checks.
 
 mod bench;
@@ -22,6 +23,7 @@ mod ci;
 mod docs_check;
 mod example_data;
 mod machine;
+mod modules;
 mod study;
 mod validate;
 
@@ -103,6 +105,12 @@ enum Task {
     ExampleData,
     /// Check the relative links and images of README.md and docs/src/*.md.
     DocsCheck,
+    /// Check that no crate's modules import each other in a circle.
+    ModuleCycles {
+        /// The checkout to read [default: this workspace].
+        #[arg(long, value_name = "DIR")]
+        root: Option<PathBuf>,
+    },
     /// Run `.ci/run`, the one definition of CI.
     Ci,
 }
@@ -142,6 +150,15 @@ fn main() -> ExitCode {
         } => study::study(small, only.as_deref(), out, threads, docs),
         Task::ExampleData => example_data::example_data(),
         Task::DocsCheck => docs_check::docs_check(),
+        Task::ModuleCycles { root } => {
+            match modules::check(&root.unwrap_or_else(machine::workspace_root)) {
+                Ok(()) => true,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    false
+                }
+            }
+        }
         Task::Ci => ci::ci(),
     };
     if ok {
