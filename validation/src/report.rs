@@ -1,8 +1,8 @@
 //! The validation report: a table on the terminal, `report.md` (paper and measurement
 //! side by side, figures embedded) and `report.json`.
 
-use crate::ValidationError;
 use crate::check::{CheckResult, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use serde::Serialize;
 use std::fmt::Write as _;

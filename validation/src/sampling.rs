@@ -3,7 +3,7 @@
 //! pool, a backend kept per worker and ensemble, a progress bar). Results are
 //! collected in job order, so they do not depend on the thread count.
 
-use crate::ValidationError;
+use crate::error::ValidationError;
 use std::sync::Arc;
 use std::time::Instant;
 use thermofrac_model::rng::sample_seed;

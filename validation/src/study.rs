@@ -9,9 +9,9 @@
 
 pub mod cubic;
 
-use crate::ValidationError;
 use crate::checks::arrhenius::within_reach;
 use crate::checks::quenched::{FittedLaw, law_of};
+use crate::error::ValidationError;
 use crate::sampling::{self, LifetimeSample, Load, Runner};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};

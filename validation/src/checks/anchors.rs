@@ -3,8 +3,8 @@
 //! paper's time-stepped definition.
 
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;
@@ -79,7 +79,7 @@ pub(crate) fn intact_deviations(
     Ok((worst_e, worst_f, tried))
 }
 
-fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
+fn intact(profile: &Profile) -> Result<crate::check::CheckResult, ValidationError> {
     let lattices = [
         sampling::square(16)?,
         sampling::square(profile.elastic_side)?,
@@ -102,7 +102,7 @@ fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
     ))
 }
 
-fn defect(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationError> {
+fn defect(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let mut gap_err = Vec::new();
     let mut nb_err = Vec::new();
     for &side in &profile.defect_sides {
@@ -184,7 +184,7 @@ fn defect(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
 fn dynamics(
     profile: &Profile,
     runner: &Runner,
-) -> Result<(crate::CheckResult, Figure), ValidationError> {
+) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let (side, porosity, kt, target) = (16, 0.1, 0.02, 1.0);
     let lattice = sampling::square(side)?;
     let ensemble = sampling::ensemble(&lattice, porosity, DYNAMICS_SEED, PorosityEnsemble::Fixed)?;

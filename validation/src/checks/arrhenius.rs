@@ -15,8 +15,8 @@
 use super::baseline::Baseline;
 use super::{Checked, result};
 use super::{cubic_law, disorder, quenched};
-use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::creep_figure::lifetime_figure;

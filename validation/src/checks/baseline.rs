@@ -1,7 +1,7 @@
 //! Ensemble strength and modulus at the lifetime figures' size, measured once: the
 //! lifetime checks derive their loads (and the homogenised thresholds) from it.
 
-use crate::ValidationError;
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_analysis::stats::Summary;

@@ -4,8 +4,8 @@
 //! burst sizes `Δ^{−5/2}` (Hemmer–Hansen), beside the lattice's.
 
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
@@ -114,7 +114,7 @@ fn burst_exponent(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
     (fit.dof > 0).then(|| (-fit.params[1], fit.error(1)))
 }
 
-fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationError> {
+fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let fibres = *profile.daniels_fibres.last().expect("sizes are given");
     let bundle = bundle_ensemble(fibres, ThresholdLaw::Uniform(BURST_SPREAD))?;
     let bundle_sizes = burst_sizes(&bundle, BURST_SAMPLES)?;
@@ -266,7 +266,7 @@ fn equilibrium(
     Ok(ensemble.equilibrium(seed, backend)?)
 }
 
-fn chain(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
+fn chain(profile: &Profile) -> Result<crate::check::CheckResult, ValidationError> {
     let m = profile.bundle_runs;
     let mut measurements = Vec::new();
     let mut holds = true;
@@ -333,7 +333,7 @@ fn chain(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
     ))
 }
 
-fn daniels(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationError> {
+fn daniels(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let mut measurements = Vec::new();
     let mut series = Vec::new();
     let mut holds = true;

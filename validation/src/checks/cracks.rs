@@ -2,7 +2,7 @@
 //! and the final crack (the missing springs that join the bottom side to the top side).
 
 use super::Checked;
-use crate::ValidationError;
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};

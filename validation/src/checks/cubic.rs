@@ -6,8 +6,8 @@
 
 use super::anchors::{exact_backend, intact_deviations};
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use std::sync::Arc;

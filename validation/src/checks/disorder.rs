@@ -7,8 +7,8 @@
 use super::arrhenius::SAME_G;
 use super::quenched::{PatternSet, pattern_sets};
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use std::sync::Arc;

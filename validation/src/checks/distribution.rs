@@ -5,8 +5,8 @@
 
 use super::baseline::Baseline;
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{CheckResult, Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series, Style};

@@ -2,8 +2,8 @@
 //! force `F_c(Φ)` with its exponential fit. Both come from one set of quasi-static runs.
 
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
@@ -46,7 +46,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     Ok((vec![fig1a, fig1b], vec![figure_a, figure_b]))
 }
 
-fn modulus_check(modulus: &[Summary], ensemble: &str) -> (crate::CheckResult, Figure) {
+fn modulus_check(modulus: &[Summary], ensemble: &str) -> (crate::check::CheckResult, Figure) {
     let mut measurements = Vec::new();
     let mut worst_in_range = 0.0f64;
     let mut beyond = Vec::new();
@@ -110,7 +110,7 @@ fn modulus_check(modulus: &[Summary], ensemble: &str) -> (crate::CheckResult, Fi
     )
 }
 
-fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::CheckResult, Figure) {
+fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::check::CheckResult, Figure) {
     let f0 = strength[0].mean;
     // Fit ln F_c = ln A − νΦ on Φ ∈ [0.05, 0.35], weights from σ(ln F_c) = stderr/mean.
     let fitted: Vec<(f64, Summary)> = POROSITIES

@@ -3,8 +3,8 @@
 //! threshold), and the brittleness ratio `F_c/F_plastic` against porosity.
 
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};

@@ -4,8 +4,8 @@
 
 use super::baseline::Baseline;
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};

@@ -10,8 +10,8 @@ use super::arrhenius::{
 };
 use super::baseline::Baseline;
 use super::{Checked, result};
-use crate::ValidationError;
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use serde_json::json;

@@ -7,7 +7,7 @@ use super::{
     Average, KT, LawRow, POROSITIES, READINGS, StudyProfile, law_row, quenched, stage,
     stages_and_runner,
 };
-use crate::ValidationError;
+use crate::error::ValidationError;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
