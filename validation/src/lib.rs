@@ -40,6 +40,8 @@ pub use error::ValidationError;
 pub use profile::Profile;
 pub use report::Report;
 
+use checks::context::Context;
+use checks::registry::CHECKS;
 use std::path::Path;
 use std::time::Instant;
 
@@ -56,29 +58,15 @@ pub fn run(
     let runner = sampling::Runner::new(threads)?;
     let mut figures = Vec::new();
     let mut checks = Vec::new();
-    let mut add = |(results, figs): (
-        Vec<CheckResult>,
-        Vec<thermofrac_analysis::figure::Figure>,
-    )|
-     -> Result<(), ValidationError> {
+    let context = Context::new(profile, &runner);
+    for check in CHECKS {
+        let (results, figs) = check.run(&context)?;
         for f in &figs {
             f.save(out).map_err(ValidationError::Output)?;
         }
         checks.extend(results);
         figures.extend(figs);
-        Ok(())
-    };
-    add(checks::anchors::run(profile, &runner)?)?;
-    add(checks::elastic::run(profile, &runner)?)?;
-    add(checks::plastic::run(profile, &runner)?)?;
-    let baseline = checks::baseline::Baseline::measure(profile, &runner)?;
-    add(checks::arrhenius::run(profile, &runner, &baseline)?)?;
-    add(checks::distribution::run(profile, &runner, &baseline)?)?;
-    add(checks::precursors::run(profile, &runner, &baseline)?)?;
-    add(checks::cracks::run(profile, &runner)?)?;
-    add(checks::bundle::run(profile)?)?;
-    add(checks::disorder::run(profile, &runner)?)?;
-    add(checks::cubic::run(profile, &runner)?)?;
+    }
     Ok(Report::new(
         profile,
         runner.threads(),

@@ -9,8 +9,8 @@
 
 pub mod cubic;
 
-use crate::checks::arrhenius::within_reach;
-use crate::checks::quenched::{FittedLaw, law_of};
+use crate::checks::laws::{FittedLaw, law_of};
+use crate::checks::lifetimes::within_reach;
 use crate::error::ValidationError;
 use crate::sampling::{self, LifetimeSample, Load, Runner};
 use serde::de::DeserializeOwned;

@@ -2,6 +2,7 @@
 //! results do not depend on the thread count.
 
 use std::path::PathBuf;
+use thermofrac_validation::checks::registry::CHECKS;
 use thermofrac_validation::{Profile, Verdict, run};
 
 fn tiny() -> Profile {
@@ -62,6 +63,13 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
     assert_eq!(a.checks.len(), 23);
+    // The registry names every result, in report order.
+    let ids: Vec<&str> = CHECKS
+        .iter()
+        .flat_map(|c| c.ids().iter().copied())
+        .collect();
+    let reported: Vec<&str> = a.checks.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, reported);
     for (x, y) in a.checks.iter().zip(&b.checks) {
         assert_eq!(x.id, y.id);
         assert_eq!(x.verdict, y.verdict, "{}", x.id);

@@ -2,7 +2,7 @@
 //! spring against the infinite lattice, and the event-driven dynamics against the
 //! paper's time-stepped definition.
 
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -25,8 +25,21 @@ const EXACT_CG_TOLERANCE: f64 = 1e-14;
 /// Master seed of the dynamics comparison.
 const DYNAMICS_SEED: u64 = 9_001;
 
+/// The exact anchors: the intact network, one missing spring, the dynamics.
+pub struct Anchors;
+
+impl Check for Anchors {
+    fn ids(&self) -> &'static [&'static str] {
+        &["anchor-intact", "anchor-defect", "anchor-dynamics"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        anchors(context.profile, context.runner)
+    }
+}
+
 /// Runs the three anchors.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn anchors(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let mut results = vec![intact(profile)?];
     let (defect, defect_figure) = defect(profile)?;
     results.push(defect);

@@ -1,352 +1,80 @@
-//! Checks 3–5 and 8 (Figs. 2, 3, 4 and Section 5's homogenisation): the lifetime law
-//! `τ = τ0 exp(g(Φ)(F_c − F0)²/(2E k_BT))`, from one set of lifetime runs.
-//!
-//! Ensemble: one fixed porosity pattern per porosity (the same at every temperature),
-//! only the noise redrawn. With redrawn patterns `⟨τ⟩` is dominated by rare long-lived
-//! samples (a relative standard error near 100% at 160 runs was measured), so the
-//! thermal law is measured where `⟨τ⟩` converges; Fig. 5 shows both ensembles.
-//!
-//! Loads: each run's `F0` is set from its network's `F_c` and `E` so that its
-//! `x = (F_c − F0)²/(2E k_BT)` hits a target (`Load::Target`). The targets per
-//! temperature are the profile's `x` values up to half of `⟨F_c⟩²/(2⟨E⟩k_BT)` (so
-//! `F0 ≳ 0.3 F_c`; see `usable_targets`); the points then span ≥ 2 decades of `⟨τ⟩`
-//! when `g ≳ 2`.
+//! Checks 3–5 (Figs. 2, 3 and 4) and Section 5's comparison of the laws on the
+//! simulations: the lifetime law `τ = τ0 exp(g(Φ)(F_c − F0)²/(2E k_BT))`, all read off
+//! one set of lifetime runs ([`Lifetimes`], measured once through the context; its
+//! module says how the ensemble and loads are chosen).
 
-use super::baseline::Baseline;
-use super::{Checked, result};
-use super::{cubic_law, disorder, quenched};
+use super::context::{Check, Checked, Context, result};
+use super::laws::{Law, consistent};
+use super::lifetimes::{Lifetimes, Line, g_of_porosity, line_at};
+use super::paper::{FIG2_KT, FIG3_KT, FIG3_POROSITY, PAPER_CHI, PAPER_GAMMA};
 use crate::check::{CheckResult, Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
-use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::creep_figure::lifetime_figure;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lifetime::{Observation, Units, fit_lifetimes};
-use thermofrac_analysis::lsq::{LinearFit, weighted_least_squares};
-use thermofrac_analysis::stats::Summary;
-use thermofrac_model::parameters::reduced_load;
-use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{Dynamics, PorosityEnsemble};
-use thermofrac_sweep::Backends;
+use thermofrac_analysis::lsq::weighted_least_squares;
 
-/// Master seed of the lifetime runs (porosity Φ uses `sample_seed(SEED, round(1000 Φ))`,
-/// so every temperature sees the same pattern).
-const SEED: u64 = 3_001;
-/// Master seed of the homogenised networks.
-const HOMOGENEOUS_SEED: u64 = 8_001;
-/// Targets of the homogenised network's own law, as fractions of the `x` of `F0 = 0`:
-/// its lifetimes exceed a step only from x ≈ ln L² (about 7 at L = 50, where the `x` of
-/// `F0 = 0` is about 15).
-const HOMOGENISED_OWN_TARGETS: [f64; 5] = [0.5, 0.6, 0.7, 0.8, 0.9];
-/// Fig. 2: Φ = 10% at these temperatures.
-const FIG2_KT: [f64; 5] = [0.001, 0.002, 0.005, 0.01, 0.02];
-/// Fig. 3: these porosities…
-pub(crate) const FIG3_POROSITY: [f64; 4] = [0.05, 0.10, 0.20, 0.28];
-/// … at these temperatures (Fig. 3b).
-const FIG3_KT: [f64; 4] = [0.001, 0.005, 0.01, 0.02];
-/// The paper's law `g = γ(χΦ + 1)`.
-pub(crate) const PAPER_GAMMA: f64 = 0.75;
-pub(crate) const PAPER_CHI: f64 = 27.6;
-/// Homogenisation is checked at these porosities, at `k_BT = 0.01`.
-const HOMOGENISED_POROSITY: [f64; 2] = [0.10, 0.20];
-/// Relative tolerance for "the same g": L = 50 networks and the finite set of targets
-/// leave prefactor effects of this order in a slope (stated before measuring).
-pub(crate) const SAME_G: f64 = 0.10;
+/// Fig. 2 (`fig2`): at Φ = 10%, `ln τ` is linear in `(F_c − F0)²/E` at every
+/// temperature, with slope `α = g/(2k_BT)`.
+pub struct Fig2;
 
-/// One lifetime point: a target `x` and its runs.
-#[derive(Debug, Clone)]
-pub(crate) struct Point {
-    pub(crate) target: f64,
-    pub(crate) tau: Summary,
-    clamped: usize,
-    /// `F_c` of the line's fixed pattern.
-    pub(crate) critical_force: f64,
-    /// `E` of the line's fixed pattern.
-    pub(crate) modulus: f64,
-}
-
-impl Point {
-    fn ln_tau(&self) -> f64 {
-        self.tau.mean.ln()
+impl Check for Fig2 {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig2"]
     }
 
-    /// `σ(ln⟨τ⟩) ≈ stderr/⟨τ⟩`.
-    fn ln_err(&self) -> f64 {
-        self.tau.stderr / self.tau.mean
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        let lifetimes = context.lifetimes()?;
+        let (check, figures) = fig2(&lifetimes.lines, &lifetimes.ensemble);
+        Ok((vec![check], figures))
     }
 }
 
-/// The points of one `(Φ, k_BT)` and the fit `ln⟨τ⟩ = ln τ0 + g x`.
-#[derive(Debug, Clone)]
-struct Line {
-    porosity: f64,
-    kt: f64,
-    points: Vec<Point>,
-    fit: LinearFit,
-}
+/// Fig. 3 (`fig3`): `g(Φ)` at Fig. 3's porosities, independent of the temperature.
+pub struct Fig3;
 
-impl Line {
-    fn g(&self) -> (f64, f64) {
-        (self.fit.params[1], self.fit.error(1))
+impl Check for Fig3 {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig3"]
     }
 
-    /// Markers with error bars and the fitted line, against `x_axis(target)`.
-    fn series(&self, label: &str, colour: usize, x_axis: impl Fn(f64) -> f64) -> [Series; 2] {
-        let (x0, x1) = (
-            self.points[0].target,
-            self.points[self.points.len() - 1].target,
-        );
-        let fitted = |x: f64| (x_axis(x), self.fit.predict(&[1.0, x]).exp());
-        [
-            Series::points(
-                label,
-                self.points
-                    .iter()
-                    .map(|p| (x_axis(p.target), p.tau.mean))
-                    .collect(),
-                Some(self.points.iter().map(|p| p.tau.stderr).collect()),
-                colour,
-            ),
-            Series::line("", vec![fitted(x0), fitted(x1)], colour),
-        ]
-    }
-
-    fn decades(&self) -> f64 {
-        let ln: Vec<f64> = self.points.iter().map(Point::ln_tau).collect();
-        let (lo, hi) = ln
-            .iter()
-            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-        (hi - lo) / std::f64::consts::LN_10
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        let lifetimes = context.lifetimes()?;
+        let (check, figures) = fig3(lifetimes);
+        Ok((vec![check], figures))
     }
 }
 
-/// The weighted fit `ln⟨τ⟩ = ln τ0 + g x`; `None` when a point has no spread (every
-/// run failed in the same step) or there are too few points.
-pub(crate) fn fit_points(points: &[Point]) -> Option<LinearFit> {
-    let design: Vec<Vec<f64>> = points.iter().map(|p| vec![1.0, p.target]).collect();
-    let y: Vec<f64> = points.iter().map(Point::ln_tau).collect();
-    let s: Vec<f64> = points.iter().map(Point::ln_err).collect();
-    weighted_least_squares(&design, &y, &s)
+/// Fig. 4 (`fig4`): every line collapses on eq. (1) with the fitted `g(Φ)` law.
+pub struct Fig4;
+
+impl Check for Fig4 {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig4"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        let lifetimes = context.lifetimes()?;
+        let law = lifetimes.single.map(|s| s.law);
+        let (check, figure) = fig4(context.profile, &lifetimes.lines, law, &lifetimes.ensemble);
+        Ok((vec![check], vec![figure]))
+    }
 }
 
-/// Sample indices of target `t` start at `t · INDEX_STRIDE`, so top-up runs never
-/// reuse another target's samples.
-const INDEX_STRIDE: u64 = 1 << 32;
-/// A point is topped up to at most this many times the profile's runs…
-const MAX_TOP_UP: usize = 8;
-/// … in at most this many rounds.
-const TOP_UP_ROUNDS: usize = 3;
+/// Section 5 on the simulations (`sec5-laws`): eq. (3) against Pomeau's eq. (2).
+pub struct Sec5Laws;
 
-/// Runs lifetimes at each `(Φ, k_BT, ensemble)` and target: `profile.lifetime_runs`
-/// per point, then, when the profile asks for a relative standard error of `⟨τ⟩`, more
-/// runs for the points that miss it (the count from their measured CV, capped at
-/// `MAX_TOP_UP` times). Deterministic: each round depends only on the runs before it.
-pub(crate) fn measure(
-    runner: &Runner,
-    what: &str,
-    specs: &[(f64, f64, std::sync::Arc<thermofrac_model::Ensemble>)],
-    targets: &[Vec<f64>],
-    runs: usize,
-    stderr_goal: Option<f64>,
-) -> Result<Vec<Vec<Point>>, ValidationError> {
-    // Every spec is one fixed pattern: its strength is measured once, not per run.
-    let mut backends = Backends::default();
-    let strengths = specs
-        .iter()
-        .map(|(_, _, ensemble)| {
-            if ensemble.pattern() != PorosityEnsemble::Fixed {
-                return Err(ValidationError::Unexpected(
-                    "lifetime lines need a fixed-pattern ensemble".into(),
-                ));
-            }
-            sampling::strength(&mut backends, ensemble, 0)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let keys: Vec<(usize, usize)> = targets
-        .iter()
-        .enumerate()
-        .flat_map(|(k, ts)| (0..ts.len()).map(move |t| (k, t)))
-        .collect();
-    let run_jobs = |label: &str, jobs: &[(usize, usize, u64)]| {
-        runner.run(label, jobs, |&(k, t, i), backends| {
-            let (_, kt, ensemble) = &specs[k];
-            let load = Load::Target {
-                x: targets[k][t],
-                strength: strengths[k],
-            };
-            sampling::lifetime(backends, ensemble, i, load, *kt, Dynamics::Event)
-        })
-    };
-    let index = |t: usize, r: usize| t as u64 * INDEX_STRIDE + r as u64;
-    let jobs: Vec<(usize, usize, u64)> = keys
-        .iter()
-        .flat_map(|&(k, t)| (0..runs).map(move |r| (k, t, index(t, r))))
-        .collect();
-    let first = run_jobs(what, &jobs)?;
-    let mut per_point: Vec<Vec<sampling::LifetimeSample>> =
-        first.chunks(runs).map(<[_]>::to_vec).collect();
-    if let Some(goal) = stderr_goal {
-        // The CV estimate moves as runs are added, so top up in rounds.
-        for round in 1..=TOP_UP_ROUNDS {
-            let mut extra = Vec::new();
-            for (p, &(k, t)) in keys.iter().enumerate() {
-                let have = per_point[p].len();
-                let s = Summary::of(&per_point[p].iter().map(|s| s.lifetime).collect::<Vec<_>>());
-                let needed =
-                    ((s.std / s.mean / goal).powi(2).ceil() as usize).min(MAX_TOP_UP * runs);
-                extra.extend((have..needed).map(|r| (p, (k, t, index(t, r)))));
-            }
-            if extra.is_empty() {
-                break;
-            }
-            let jobs: Vec<(usize, usize, u64)> = extra.iter().map(|e| e.1).collect();
-            let more = run_jobs(&format!("{what} (top-up {round})"), &jobs)?;
-            for ((p, _), sample) in extra.iter().zip(more) {
-                per_point[*p].push(sample);
-            }
-        }
+impl Check for Sec5Laws {
+    fn ids(&self) -> &'static [&'static str] {
+        &["sec5-laws"]
     }
-    let mut points = per_point.iter();
-    Ok(targets
-        .iter()
-        .zip(&strengths)
-        .map(|(ts, strength)| {
-            ts.iter()
-                .zip(points.by_ref())
-                .map(|(&target, chunk)| Point {
-                    target,
-                    tau: Summary::of(&chunk.iter().map(|s| s.lifetime).collect::<Vec<_>>()),
-                    clamped: chunk.iter().filter(|s| s.force == 0.0).count(),
-                    critical_force: strength.critical_force,
-                    modulus: strength.modulus,
-                })
-                .collect()
-        })
-        .collect())
-}
 
-/// The profile's targets usable at `(Φ, k_BT)`: `x ≤ ⟨F_c⟩²/(4⟨E⟩k_BT)`.
-fn usable_targets(
-    profile: &Profile,
-    baseline: &Baseline,
-    porosity: f64,
-    kt: f64,
-) -> Result<Vec<f64>, ValidationError> {
-    let b = baseline.at(porosity)?;
-    Ok(within_reach(
-        &profile.targets,
-        b.critical_force.mean,
-        b.modulus.mean,
-        kt,
-    ))
-}
-
-/// The targets `x` up to half the `x` of `F0 = 0` (the largest a load can reach) for a
-/// network of strength `critical_force` and modulus `modulus` at `k_BT = kt`.
-pub(crate) fn within_reach(
-    targets: &[f64],
-    critical_force: f64,
-    modulus: f64,
-    kt: f64,
-) -> Vec<f64> {
-    let x_max = reduced_load(critical_force, modulus, kt, 0.0);
-    targets
-        .iter()
-        .copied()
-        .filter(|&x| x <= 0.5 * x_max)
-        .collect()
-}
-
-/// Runs Figs. 2, 3, 4 and the homogenisation check.
-pub fn run(
-    profile: &Profile,
-    runner: &Runner,
-    baseline: &Baseline,
-) -> Result<Checked, ValidationError> {
-    let lattice = sampling::square(profile.lifetime_side)?;
-    let mut pairs: Vec<(f64, f64)> = FIG2_KT.iter().map(|&kt| (0.10, kt)).collect();
-    for &phi in &FIG3_POROSITY {
-        for &kt in &FIG3_KT {
-            if !pairs.contains(&(phi, kt)) {
-                pairs.push((phi, kt));
-            }
-        }
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        let lifetimes = context.lifetimes()?;
+        let (check, figure) = simulated_laws(&lifetimes.lines, &lifetimes.ensemble)?;
+        Ok((vec![check], vec![figure]))
     }
-    let mut specs = Vec::new();
-    let mut targets = Vec::new();
-    for &(phi, kt) in &pairs {
-        let ts = usable_targets(profile, baseline, phi, kt)?;
-        specs.push((
-            phi,
-            kt,
-            sampling::ensemble(
-                &lattice,
-                phi,
-                sample_seed(SEED, (1000.0 * phi).round() as u64),
-                PorosityEnsemble::Fixed,
-            )?,
-        ));
-        targets.push(ts);
-    }
-    let points = measure(
-        runner,
-        "figs 2-4: lifetimes",
-        &specs,
-        &targets,
-        profile.lifetime_runs,
-        profile.lifetime_stderr,
-    )?;
-    let mut lines = Vec::new();
-    for ((porosity, kt, _), points) in specs.iter().zip(points) {
-        let fit = fit_points(&points).ok_or_else(|| {
-            ValidationError::Unexpected(format!("no lifetime fit at Φ = {porosity}, k_BT = {kt}"))
-        })?;
-        lines.push(Line {
-            porosity: *porosity,
-            kt: *kt,
-            points,
-            fit,
-        });
-    }
-    let ensemble = format!(
-        "One fixed {side}×{side} periodic porosity pattern per porosity (the same at every \
-         temperature), noise redrawn; event-driven dynamics; F0 from the pattern's own F_c \
-         and E so that (F_c − F0)²/(2E k_BT) equals the point's target; {runs} runs per \
-         point; ⟨τ⟩ ± standard error, fitted as ln⟨τ⟩ (σ = stderr/⟨τ⟩). (With patterns \
-         redrawn per run ⟨τ⟩ is dominated by rare long-lived samples and does not converge \
-         at this sample size; Fig. 5 shows both ensembles.)",
-        side = profile.lifetime_side,
-        runs = profile.lifetime_runs
-    );
-    let mut results = Vec::new();
-    let mut figures = Vec::new();
-    let (r, f) = fig2(&lines, &ensemble);
-    results.push(r);
-    figures.extend(f);
-    let (r, f, single) = fig3(&lines, &ensemble);
-    results.push(r);
-    figures.extend(f);
-    let ((r, f), porous) =
-        quenched::fig3_law(profile, runner, &lattice, baseline, single.as_ref())?;
-    results.extend(r);
-    figures.extend(f);
-    let (r, f) = disorder::versus_porosity(profile, runner, &lattice, &porous)?;
-    results.extend(r);
-    figures.extend(f);
-    let (r, f) = cubic_law::run(profile, runner, &porous)?;
-    results.extend(r);
-    figures.extend(f);
-    let law = single.map(|s| s.law);
-    let (r, f) = fig4(profile, &lines, law, &ensemble);
-    results.push(r);
-    figures.push(f);
-    let (r, f) = simulated_laws(&lines, &ensemble)?;
-    results.push(r);
-    figures.push(f);
-    let (r, f) = homogenisation(profile, runner, &lattice, &lines)?;
-    results.push(r);
-    figures.push(f);
-    Ok((results, figures))
 }
 
 /// Section 5's comparison on the simulations: eq. (3) against Pomeau's eq. (2), fitted
@@ -422,100 +150,18 @@ fn simulated_laws(
     ))
 }
 
-/// Weighted mean of values with errors and whether each lies within 3σ or `SAME_G` of it.
-fn consistent(values: &[(f64, f64)]) -> (f64, f64, bool) {
-    let w: f64 = values.iter().map(|(_, e)| 1.0 / (e * e)).sum();
-    let mean = values.iter().map(|(v, e)| v / (e * e)).sum::<f64>() / w;
-    let ok = values
-        .iter()
-        .all(|(v, e)| (v - mean).abs() <= (3.0 * e).max(SAME_G * mean.abs()));
-    (mean, w.sqrt().recip(), ok)
-}
-
 fn fig2(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>) {
     let fig2: Vec<&Line> = lines
         .iter()
         .filter(|l| l.porosity == 0.10 && FIG2_KT.contains(&l.kt))
         .collect();
     let mut measurements = Vec::new();
-    let mut gs = Vec::new();
-    let mut series_a = Vec::new();
-    let mut alpha_points = Vec::new();
-    for (c, line) in fig2.iter().enumerate() {
-        let (g, ge) = line.g();
-        let (alpha, alpha_err) = (g / (2.0 * line.kt), ge / (2.0 * line.kt));
-        gs.push((g, ge));
-        alpha_points.push((1.0 / (2.0 * line.kt), alpha, alpha_err));
-        measurements.push(Measurement::new(
-            format!("α at k_BT = {}", line.kt),
-            None,
-            alpha,
-            alpha_err,
-        ));
-        measurements.push(Measurement::new(
-            format!("g = 2k_BT α at k_BT = {}", line.kt),
-            Some("T-independent"),
-            g,
-            ge,
-        ));
-        measurements.push(Measurement::exact(
-            format!("decades of ⟨τ⟩ spanned at k_BT = {}", line.kt),
-            Some("≥ 2"),
-            line.decades(),
-        ));
-        series_a.extend(line.series(&format!("k_BT = {}", line.kt), c, |x| 2.0 * line.kt * x));
-    }
+    let (gs, series_a, alpha_points) = fig2a(&fig2, &mut measurements);
     let (g_mean, g_err, same) = consistent(&gs);
-    // Fig. 2b: α = g · (1/(2k_BT)), a line through the origin.
-    let design: Vec<Vec<f64>> = alpha_points.iter().map(|p| vec![p.0]).collect();
-    let ys: Vec<f64> = alpha_points.iter().map(|p| p.1).collect();
-    let es: Vec<f64> = alpha_points.iter().map(|p| p.2).collect();
-    let slope = weighted_least_squares(&design, &ys, &es);
-    let mut series_b = vec![Series::points(
-        "α per temperature",
-        alpha_points.iter().map(|p| (p.0, p.1)).collect(),
-        Some(es.clone()),
-        0,
-    )];
-    if let Some(fit) = &slope {
-        let x_max = alpha_points.iter().map(|p| p.0).fold(0.0, f64::max);
-        series_b.push(Series::line(
-            &format!("α = g/(2k_BT), g = {:.2}", fit.params[0]),
-            vec![(0.0, 0.0), (x_max, fit.params[0] * x_max)],
-            1,
-        ));
-        measurements.push(Measurement::new(
-            "g from the slope of Fig. 2b",
-            None,
-            fit.params[0],
-            fit.error(0),
-        ));
-    }
+    let series_b = fig2b(&alpha_points, &mut measurements);
     measurements.push(Measurement::new("weighted mean g", None, g_mean, g_err));
     let min_decades = fig2.iter().map(|l| l.decades()).fold(f64::MAX, f64::min);
-    let figures = vec![
-        Figure::single(
-            "fig2a_lifetime_vs_load",
-            "Fig. 2a: mean lifetime against (F_c − F0)²/E at Φ = 10% for each temperature, with \
-             the weighted fits ln⟨τ⟩ = ln τ0 + α (F_c − F0)²/E.",
-            Panel {
-                title: "Fig. 2a — Φ = 10%".into(),
-                x: Axis::linear("(F_c − F0)² / E (units of f_c²/k)"),
-                y: Axis::log("mean lifetime <τ> (steps)"),
-                series: series_a,
-            },
-        ),
-        Figure::single(
-            "fig2b_alpha",
-            "Fig. 2b: fitted slope α against 1/(2k_BT); a line through the origin has slope g.",
-            Panel {
-                title: "Fig. 2b — α = g / (2 k_BT)".into(),
-                x: Axis::linear("1 / (2 k_BT) (units of 1/f_c²)"),
-                y: Axis::linear("α (units of k/f_c²)"),
-                series: series_b,
-            },
-        ),
-    ];
+    let figures = fig2_figures(series_a, series_b);
     let finding = format!(
         "g per temperature: {}; weighted mean {g_mean:.3} ± {g_err:.3}. {}. Smallest span: \
          {min_decades:.1} decades of ⟨τ⟩.",
@@ -556,124 +202,105 @@ fn fig2(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>) {
     )
 }
 
-/// `γ = a` and `χ = b/a` of a fit `g = a + bΦ`, each with its standard error (χ's
-/// by the delta method, with the covariance of `a` and `b`).
-pub(crate) fn gamma_chi(f: &LinearFit) -> ((f64, f64), (f64, f64)) {
-    let (a, b) = (f.params[0], f.params[1]);
-    let (sa, sb, cab) = (f.error(0), f.error(1), f.covariance[0][1]);
-    let chi = b / a;
-    let chi_err = ((sb / a).powi(2) + (b * sa / (a * a)).powi(2) - 2.0 * b * cab / a.powi(3))
-        .max(0.0)
-        .sqrt();
-    ((a, sa), (chi, chi_err))
-}
-
-/// The fitted law `g = a + bΦ` (`γ = a`, `χ = b/a`).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Law {
-    pub(crate) a: f64,
-    pub(crate) b: f64,
-}
-
-impl Law {
-    pub(crate) fn g(&self, porosity: f64) -> f64 {
-        self.a + self.b * porosity
-    }
-}
-
-/// The one-pattern-per-porosity fit of `g(Φ) = a + bΦ` over every temperature (the
-/// law `fig3-law` measured before its quenched average; kept beside it).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct SinglePatternLaw {
-    /// The fitted law.
-    pub(crate) law: Law,
-    /// `γ ± σ`.
-    pub(crate) gamma: (f64, f64),
-    /// `χ ± σ`.
-    pub(crate) chi: (f64, f64),
-    /// `χ²/dof`.
-    pub(crate) reduced_chi2: f64,
-}
-
-fn fig3(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>, Option<SinglePatternLaw>) {
-    let at = |phi: f64, kt: f64| lines.iter().find(|l| l.porosity == phi && l.kt == kt);
-    // Fig. 3a: k_BT = 0.01.
+/// Fig. 2a: per temperature, `α`, `g = 2k_BT α` and the span of `⟨τ⟩` (pushed onto
+/// `measurements`); returns the `(g, σ)`, the series and the points `(1/(2k_BT), α, σ)`.
+#[allow(clippy::type_complexity)]
+fn fig2a(
+    fig2: &[&Line],
+    measurements: &mut Vec<Measurement>,
+) -> (Vec<(f64, f64)>, Vec<Series>, Vec<(f64, f64, f64)>) {
+    let mut gs = Vec::new();
     let mut series_a = Vec::new();
-    let mut measurements = Vec::new();
-    for (c, &phi) in FIG3_POROSITY.iter().enumerate() {
-        let Some(line) = at(phi, 0.01) else { continue };
+    let mut alpha_points = Vec::new();
+    for (c, line) in fig2.iter().enumerate() {
         let (g, ge) = line.g();
+        let (alpha, alpha_err) = (g / (2.0 * line.kt), ge / (2.0 * line.kt));
+        gs.push((g, ge));
+        alpha_points.push((1.0 / (2.0 * line.kt), alpha, alpha_err));
         measurements.push(Measurement::new(
-            format!("g at Φ = {phi:.2}, k_BT = 0.01"),
-            Some(&format!("{:.2}", PAPER_GAMMA * (PAPER_CHI * phi + 1.0))),
+            format!("α at k_BT = {}", line.kt),
+            None,
+            alpha,
+            alpha_err,
+        ));
+        measurements.push(Measurement::new(
+            format!("g = 2k_BT α at k_BT = {}", line.kt),
+            Some("T-independent"),
             g,
             ge,
         ));
-        series_a.extend(line.series(&format!("Φ = {:.0}%", 100.0 * phi), c, |x| x));
-    }
-    // Fig. 3b: g(Φ) at each temperature; T-independence per porosity.
-    let mut series_b = Vec::new();
-    let mut all = Vec::new();
-    let mut independent = true;
-    let mut spread = Vec::new();
-    for (c, &kt) in FIG3_KT.iter().enumerate() {
-        let pts: Vec<(f64, f64, f64)> = FIG3_POROSITY
-            .iter()
-            .filter_map(|&phi| at(phi, kt).map(|l| (phi, l.g().0, l.g().1)))
-            .collect();
-        series_b.push(Series::points(
-            &format!("k_BT = {kt}"),
-            pts.iter().map(|p| (p.0, p.1)).collect(),
-            Some(pts.iter().map(|p| p.2).collect()),
-            c,
+        measurements.push(Measurement::exact(
+            format!("decades of ⟨τ⟩ spanned at k_BT = {}", line.kt),
+            Some("≥ 2"),
+            line.decades(),
         ));
-        all.extend(pts);
+        series_a.extend(line.series(&format!("k_BT = {}", line.kt), c, |x| 2.0 * line.kt * x));
     }
-    for &phi in &FIG3_POROSITY {
-        let gs: Vec<(f64, f64)> = FIG3_KT
-            .iter()
-            .filter_map(|&kt| at(phi, kt))
-            .map(Line::g)
-            .collect();
-        let (mean, _, ok) = consistent(&gs);
-        independent &= ok;
-        let (lo, hi) = gs.iter().fold((f64::MAX, f64::MIN), |(a, b), (g, _)| {
-            (a.min(*g), b.max(*g))
-        });
-        spread.push(format!(
-            "Φ = {:.0}%: {lo:.2}…{hi:.2} (mean {mean:.2})",
-            100.0 * phi
-        ));
-    }
-    let design: Vec<Vec<f64>> = all.iter().map(|p| vec![1.0, p.0]).collect();
-    let ys: Vec<f64> = all.iter().map(|p| p.1).collect();
-    let es: Vec<f64> = all.iter().map(|p| p.2).collect();
-    let fit = weighted_least_squares(&design, &ys, &es);
-    let law = fit.as_ref().map(|f| Law {
-        a: f.params[0],
-        b: f.params[1],
-    });
-    let grid = |law: Law| {
-        (0..=30)
-            .map(|k| k as f64 / 100.0)
-            .map(|p| (p, law.g(p)))
-            .collect::<Vec<_>>()
-    };
-    if let Some(law) = law {
+    (gs, series_a, alpha_points)
+}
+
+/// Fig. 2b: `α = g · (1/(2k_BT))`, a line through the origin; its slope `g` is pushed
+/// onto `measurements` when the fit can be made.
+fn fig2b(alpha_points: &[(f64, f64, f64)], measurements: &mut Vec<Measurement>) -> Vec<Series> {
+    let design: Vec<Vec<f64>> = alpha_points.iter().map(|p| vec![p.0]).collect();
+    let ys: Vec<f64> = alpha_points.iter().map(|p| p.1).collect();
+    let es: Vec<f64> = alpha_points.iter().map(|p| p.2).collect();
+    let slope = weighted_least_squares(&design, &ys, &es);
+    let mut series_b = vec![Series::points(
+        "α per temperature",
+        alpha_points.iter().map(|p| (p.0, p.1)).collect(),
+        Some(es.clone()),
+        0,
+    )];
+    if let Some(fit) = &slope {
+        let x_max = alpha_points.iter().map(|p| p.0).fold(0.0, f64::max);
         series_b.push(Series::line(
-            &format!("fit: g = {:.2} + {:.2} Φ", law.a, law.b),
-            grid(law),
-            5,
+            &format!("α = g/(2k_BT), g = {:.2}", fit.params[0]),
+            vec![(0.0, 0.0), (x_max, fit.params[0] * x_max)],
+            1,
+        ));
+        measurements.push(Measurement::new(
+            "g from the slope of Fig. 2b",
+            None,
+            fit.params[0],
+            fit.error(0),
         ));
     }
-    series_b.push(Series::line(
-        "paper: g = 0.75 (27.6 Φ + 1)",
-        grid(Law {
-            a: PAPER_GAMMA,
-            b: PAPER_GAMMA * PAPER_CHI,
-        }),
-        6,
-    ));
+    series_b
+}
+
+fn fig2_figures(series_a: Vec<Series>, series_b: Vec<Series>) -> Vec<Figure> {
+    vec![
+        Figure::single(
+            "fig2a_lifetime_vs_load",
+            "Fig. 2a: mean lifetime against (F_c − F0)²/E at Φ = 10% for each temperature, with \
+             the weighted fits ln⟨τ⟩ = ln τ0 + α (F_c − F0)²/E.",
+            Panel {
+                title: "Fig. 2a — Φ = 10%".into(),
+                x: Axis::linear("(F_c − F0)² / E (units of f_c²/k)"),
+                y: Axis::log("mean lifetime <τ> (steps)"),
+                series: series_a,
+            },
+        ),
+        Figure::single(
+            "fig2b_alpha",
+            "Fig. 2b: fitted slope α against 1/(2k_BT); a line through the origin has slope g.",
+            Panel {
+                title: "Fig. 2b — α = g / (2 k_BT)".into(),
+                x: Axis::linear("1 / (2 k_BT) (units of 1/f_c²)"),
+                y: Axis::linear("α (units of k/f_c²)"),
+                series: series_b,
+            },
+        ),
+    ]
+}
+
+fn fig3(lifetimes: &Lifetimes) -> (CheckResult, Vec<Figure>) {
+    let lines = &lifetimes.lines;
+    let mut measurements = Vec::new();
+    let series_a = fig3a(lines, &mut measurements);
+    let (independent, spread) = temperature_independence(lines);
+    let series_b = fig3b(lines, lifetimes.single.map(|s| s.law));
     let figures = vec![
         Figure::single(
             "fig3a_lifetime_vs_porosity",
@@ -702,7 +329,7 @@ fn fig3(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>, Option<Sin
         "fig3",
         "τ ≈ exp(g(Φ)(F_c − F0)²/(2E k_BT)) at k_BT = 0.01 for Φ ∈ {5, 10, 20, 28}%, and g(Φ) \
          does not depend on k_BT (Fig. 3).",
-        ensemble,
+        &lifetimes.ensemble,
         "At every porosity, each temperature's g lies within 3σ or 10% of their weighted mean.",
         measurements,
         Verdict::from(independent, Verdict::DiffersFromPaper),
@@ -712,28 +339,102 @@ fn fig3(lines: &[Line], ensemble: &str) -> (CheckResult, Vec<Figure>, Option<Sin
         ),
         &["fig3a_lifetime_vs_porosity", "fig3b_g_of_porosity"],
     );
-    let single = fit.as_ref().zip(law).map(|(f, law)| {
-        let (gamma, chi) = gamma_chi(f);
-        SinglePatternLaw {
-            law,
-            gamma,
-            chi,
-            reduced_chi2: f.reduced_chi2(),
-        }
-    });
-    (t_check, figures, single)
+    (t_check, figures)
 }
 
-fn fig4(
-    profile: &Profile,
-    lines: &[Line],
-    law: Option<Law>,
-    ensemble: &str,
-) -> (CheckResult, Figure) {
-    let law = law.unwrap_or(Law {
-        a: PAPER_GAMMA,
-        b: PAPER_GAMMA * PAPER_CHI,
-    });
+/// Fig. 3a: `g` at each porosity at `k_BT = 0.01` beside the paper's (pushed onto
+/// `measurements`), and the lines' series.
+fn fig3a(lines: &[Line], measurements: &mut Vec<Measurement>) -> Vec<Series> {
+    let mut series_a = Vec::new();
+    for (c, &phi) in FIG3_POROSITY.iter().enumerate() {
+        let Some(line) = line_at(lines, phi, 0.01) else {
+            continue;
+        };
+        let (g, ge) = line.g();
+        measurements.push(Measurement::new(
+            format!("g at Φ = {phi:.2}, k_BT = 0.01"),
+            Some(&format!("{:.2}", PAPER_GAMMA * (PAPER_CHI * phi + 1.0))),
+            g,
+            ge,
+        ));
+        series_a.extend(line.series(&format!("Φ = {:.0}%", 100.0 * phi), c, |x| x));
+    }
+    series_a
+}
+
+/// Whether, at every porosity, each temperature's `g` is consistent with their mean,
+/// and the range of `g` per porosity in words.
+fn temperature_independence(lines: &[Line]) -> (bool, Vec<String>) {
+    let mut independent = true;
+    let mut spread = Vec::new();
+    for &phi in &FIG3_POROSITY {
+        let gs: Vec<(f64, f64)> = FIG3_KT
+            .iter()
+            .filter_map(|&kt| line_at(lines, phi, kt))
+            .map(Line::g)
+            .collect();
+        let (mean, _, ok) = consistent(&gs);
+        independent &= ok;
+        let (lo, hi) = gs.iter().fold((f64::MAX, f64::MIN), |(a, b), (g, _)| {
+            (a.min(*g), b.max(*g))
+        });
+        spread.push(format!(
+            "Φ = {:.0}%: {lo:.2}…{hi:.2} (mean {mean:.2})",
+            100.0 * phi
+        ));
+    }
+    (independent, spread)
+}
+
+/// Fig. 3b: `g(Φ)` at each temperature, the fitted law `law` and the paper's.
+fn fig3b(lines: &[Line], law: Option<Law>) -> Vec<Series> {
+    let mut series_b = Vec::new();
+    for (c, &kt) in FIG3_KT.iter().enumerate() {
+        let pts = g_of_porosity(lines, kt);
+        series_b.push(Series::points(
+            &format!("k_BT = {kt}"),
+            pts.iter().map(|p| (p.0, p.1)).collect(),
+            Some(pts.iter().map(|p| p.2).collect()),
+            c,
+        ));
+    }
+    if let Some(law) = law {
+        series_b.push(Series::line(
+            &format!("fit: g = {:.2} + {:.2} Φ", law.a, law.b),
+            law.grid(),
+            5,
+        ));
+    }
+    series_b.push(Series::line(
+        "paper: g = 0.75 (27.6 Φ + 1)",
+        Law {
+            a: PAPER_GAMMA,
+            b: PAPER_GAMMA * PAPER_CHI,
+        }
+        .grid(),
+        6,
+    ));
+    series_b
+}
+
+/// Every lifetime point as `(g(Φ) x, ⟨τ⟩/τ0)`, one `τ0` per line, and how well the
+/// points lie on `τ/τ0 = exp(x)`.
+struct Collapse {
+    /// One series per line (unlabelled), then the line `exp(x)`.
+    series: Vec<Series>,
+    /// `R²` of `ln(⟨τ⟩/τ0)` about `y = x`.
+    r2: f64,
+    /// rms deviation in `ln τ`.
+    rms: f64,
+    /// Points.
+    count: usize,
+    /// Largest `stderr/⟨τ⟩` of a point.
+    worst_stderr: f64,
+    /// Runs with `F0` clamped at 0.
+    clamped: usize,
+}
+
+fn collapse(lines: &[Line], law: Law) -> Collapse {
     let mut series = Vec::new();
     let (mut ss_res, mut ss_tot, mut count) = (0.0, 0.0, 0usize);
     let mut all_y = Vec::new();
@@ -790,6 +491,34 @@ fn fig4(
     for s in series.iter_mut().take(lines.len()) {
         s.label.clear();
     }
+    Collapse {
+        series,
+        r2,
+        rms,
+        count,
+        worst_stderr,
+        clamped,
+    }
+}
+
+fn fig4(
+    profile: &Profile,
+    lines: &[Line],
+    law: Option<Law>,
+    ensemble: &str,
+) -> (CheckResult, Figure) {
+    let law = law.unwrap_or(Law {
+        a: PAPER_GAMMA,
+        b: PAPER_GAMMA * PAPER_CHI,
+    });
+    let Collapse {
+        series,
+        r2,
+        rms,
+        count,
+        worst_stderr,
+        clamped,
+    } = collapse(lines, law);
     let holds = r2 >= 0.95;
     let figure = Figure::single(
         "fig4_collapse",
@@ -834,242 +563,4 @@ fn fig4(
         ),
         figure,
     )
-}
-
-fn homogenisation(
-    profile: &Profile,
-    runner: &Runner,
-    lattice: &std::sync::Arc<thermofrac_model::Lattice>,
-    lines: &[Line],
-) -> Result<(CheckResult, Figure), ValidationError> {
-    let kt = 0.01;
-    let mut specs = Vec::new();
-    let mut targets = Vec::new();
-    let mut porous = Vec::new();
-    for (k, &phi) in HOMOGENISED_POROSITY.iter().enumerate() {
-        let line = lines
-            .iter()
-            .find(|l| l.porosity == phi && l.kt == kt)
-            .ok_or_else(|| ValidationError::Unexpected(format!("no lifetime line at Φ = {phi}")))?;
-        let threshold = line.points[0].critical_force;
-        specs.push((
-            phi,
-            kt,
-            sampling::uniform_threshold_ensemble(
-                lattice,
-                threshold,
-                sample_seed(HOMOGENEOUS_SEED, k as u64),
-            )?,
-        ));
-        targets.push(line.points.iter().map(|p| p.target).collect::<Vec<_>>());
-        porous.push(line);
-    }
-    let homogeneous = measure(
-        runner,
-        "homogenised networks",
-        &specs,
-        &targets,
-        profile.lifetime_runs,
-        profile.lifetime_stderr,
-    )?;
-    // The homogenised network's own law ln τ = ln τ0 + a x, on the targets where its
-    // lifetimes are longer than a step: with E = 1 and f_c = F_c, x = ((F_c − F0)/σ)²/2,
-    // and the hazard of its ~L² loaded springs makes ln τ ≈ x − ln L² + O(ln x).
-    let own_targets: Vec<Vec<f64>> = specs
-        .iter()
-        .zip(&porous)
-        .map(|(_, line)| {
-            let threshold = line.points[0].critical_force;
-            let x_max = reduced_load(threshold, 1.0, kt, 0.0);
-            HOMOGENISED_OWN_TARGETS
-                .iter()
-                .map(|f| (100.0 * f * x_max).round() / 100.0)
-                .collect()
-        })
-        .collect();
-    let own = measure(
-        runner,
-        "homogenised networks (own x)",
-        &specs,
-        &own_targets,
-        profile.lifetime_runs,
-        profile.lifetime_stderr,
-    )?;
-    let mut measurements = Vec::new();
-    let mut series = Vec::new();
-    let mut holds = true;
-    let mut notes = Vec::new();
-    for (k, ((p, h), o)) in porous.iter().zip(&homogeneous).zip(&own).enumerate() {
-        let (gp, gpe) = p.g();
-        let (gh, ghe) = fit_points(h).map_or((f64::NAN, f64::NAN), |f| (f.params[1], f.error(1)));
-        let (a, ae) = fit_points(o).map_or((f64::NAN, f64::NAN), |f| (f.params[1], f.error(1)));
-        let d: Vec<f64> = p
-            .points
-            .iter()
-            .zip(h)
-            .map(|(a, b)| a.ln_tau() - b.ln_tau())
-            .collect();
-        let rms = (d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64).sqrt();
-        let mean_ratio = (d.iter().sum::<f64>() / d.len() as f64).exp();
-        // A NaN slope (homogenised lifetimes without spread) fails the comparison.
-        let ok = (gp / a - 1.0).abs() <= 0.2 && rms <= std::f64::consts::LN_2;
-        holds &= ok;
-        let phi = HOMOGENISED_POROSITY[k];
-        measurements.push(Measurement::new(
-            format!("g porous, Φ = {phi:.2}"),
-            None,
-            gp,
-            gpe,
-        ));
-        let threshold = p.points[0].critical_force;
-        measurements.push(Measurement::new(
-            format!("g homogenised, f_c = F_c = {threshold:.3}"),
-            None,
-            gh,
-            ghe,
-        ));
-        measurements.push(Measurement::exact(
-            format!("rms ln(⟨τ⟩_porous/⟨τ⟩_homogenised), Φ = {phi:.2}"),
-            Some("≈ 0"),
-            rms,
-        ));
-        let (x_lo, x_hi) = own_targets[k]
-            .iter()
-            .fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
-        measurements.push(Measurement::new(
-            format!("a of the homogenised network on its own x = {x_lo}…{x_hi}, Φ = {phi:.2}"),
-            None,
-            a,
-            ae,
-        ));
-        // σ(g/a) by the delta method (g and a measured on independent runs).
-        let ratio_err = (gp / a) * ((gpe / gp).powi(2) + (ae / a).powi(2)).sqrt();
-        measurements.push(Measurement::new(
-            format!("g(Φ)/a, Φ = {phi:.2}"),
-            Some("1 (same law)"),
-            gp / a,
-            ratio_err,
-        ));
-        let (h_lo, h_hi) = h.iter().fold((f64::MAX, f64::MIN), |(a, b), q| {
-            (a.min(q.tau.mean), b.max(q.tau.mean))
-        });
-        notes.push(format!(
-            "Φ = {:.0}%: g {gp:.2} (porous) vs {} (homogenised at the same x; its ⟨τ⟩ runs from \
-             {h_lo:.3} to {h_hi:.3} steps{}), porous lifetimes {mean_ratio:.3e}× the homogenised \
-             ones on average (rms Δln τ {rms:.2}); on its own range x = {x_lo}…{x_hi} the \
-             homogenised network has a = {a:.2} ± {ae:.2}, so g/a = {:.2} ± {ratio_err:.2}",
-            100.0 * phi,
-            if gh.is_finite() {
-                format!("{gh:.2}")
-            } else {
-                "no slope".into()
-            },
-            if h_hi <= 1.0 {
-                ": every run fails in its first step"
-            } else {
-                ""
-            },
-            gp / a
-        ));
-        for (points, (label, c)) in [
-            (&p.points, ("porous", 2 * k)),
-            (h, ("homogenised", 2 * k + 1)),
-        ] {
-            series.push(Series::points(
-                &format!("Φ = {:.0}% {label}", 100.0 * phi),
-                points.iter().map(|q| (q.target, q.tau.mean)).collect(),
-                Some(points.iter().map(|q| q.tau.stderr).collect()),
-                c,
-            ));
-        }
-    }
-    let figure = Figure::single(
-        "homogenisation",
-        "Section 5: lifetimes of porous networks and of intact networks whose thresholds all \
-         equal the porous ⟨F_c⟩, at matched (F_c − F0)²/(2E k_BT), k_BT = 0.01.",
-        Panel {
-            title: "Homogenisation — porous vs uniform thresholds".into(),
-            x: Axis::linear("(F_c − F0)² / (2 E k_BT)"),
-            y: Axis::log("mean lifetime <τ> (steps)"),
-            series,
-        },
-    );
-    Ok((
-        result(
-            "homogenisation",
-            "A porous network behaves like a homogeneous one whose thresholds all equal its F_c: \
-             same lifetime law (Section 5).",
-            &format!(
-                "Porous: the Fig. 3 runs at k_BT = 0.01. Homogenised: one intact {side}×{side} \
-                 network (E = 1) with every threshold equal to the porous pattern's F_c, noise redrawn, \
-                 {runs} runs per point at the same targets.",
-                side = profile.lifetime_side,
-                runs = profile.lifetime_runs
-            ),
-            "The same law: the porous g(Φ) within 20% of the homogenised network's slope a \
-             (each on the x where its lifetimes are measurable), and the lifetimes at matched x \
-             within a factor 2 (rms of Δln⟨τ⟩ ≤ ln 2).",
-            measurements,
-            Verdict::from(holds, Verdict::DiffersFromPaper),
-            format!(
-                "{}. {}",
-                notes.join("; "),
-                if holds {
-                    "The homogenised network reproduces the porous lifetimes."
-                } else {
-                    "The homogenised network does not reproduce the porous lifetimes within \
-                     the criterion."
-                }
-            ),
-            &["homogenisation"],
-        ),
-        figure,
-    ))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn consistency_uses_three_sigma_or_ten_percent() {
-        // Weighted mean of equal-error values is their mean.
-        let (mean, err, ok) = consistent(&[(1.0, 0.1), (1.2, 0.1)]);
-        assert!((mean - 1.1).abs() < 1e-12 && (err - 0.1 / 2f64.sqrt()).abs() < 1e-12);
-        assert!(ok);
-        // 10% apart with tiny errors: within the 10% tolerance of the mean.
-        assert!(consistent(&[(1.0, 1e-3), (1.09, 1e-3)]).2);
-        // 30% apart with tiny errors: inconsistent.
-        assert!(!consistent(&[(1.0, 1e-3), (1.3, 1e-3)]).2);
-    }
-
-    #[test]
-    fn lines_report_slope_and_span() {
-        let point = |target: f64, ln_tau: f64| Point {
-            target,
-            tau: Summary {
-                mean: ln_tau.exp(),
-                std: 0.0,
-                stderr: 0.05 * ln_tau.exp(),
-                n: 100,
-            },
-            clamped: 0,
-            critical_force: 0.4,
-            modulus: 0.8,
-        };
-        // ln⟨τ⟩ = 1 + 3x exactly.
-        let points: Vec<Point> = [0.5, 1.0, 2.0]
-            .iter()
-            .map(|&x| point(x, 1.0 + 3.0 * x))
-            .collect();
-        let fit = fit_points(&points).unwrap();
-        let line = Line {
-            porosity: 0.1,
-            kt: 0.01,
-            points,
-            fit,
-        };
-        assert!((line.g().0 - 3.0).abs() < 1e-12);
-        assert!((line.decades() - 4.5 / std::f64::consts::LN_10).abs() < 1e-12);
-    }
 }

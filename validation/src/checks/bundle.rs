@@ -3,7 +3,7 @@
 //! strength of uniform thresholds with its finite-size approach, and the mean-field
 //! burst sizes `Δ^{−5/2}` (Hemmer–Hansen), beside the lattice's.
 
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -37,8 +37,21 @@ const FIT_FROM: f64 = 8.0;
 /// Bundles and lattices of the burst check.
 const BURST_SAMPLES: u64 = 8;
 
+/// The fibre-bundle anchors.
+pub struct Bundle;
+
+impl Check for Bundle {
+    fn ids(&self) -> &'static [&'static str] {
+        &["bundle-exact", "bundle-daniels", "bursts-mean-field"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        bundle(context.profile)
+    }
+}
+
 /// Runs the three anchors.
-pub fn run(profile: &Profile) -> Result<Checked, ValidationError> {
+fn bundle(profile: &Profile) -> Result<Checked, ValidationError> {
     let exact = chain(profile)?;
     let (daniels, daniels_figure) = daniels(profile)?;
     let (bursts, bursts_figure) = bursts(profile)?;

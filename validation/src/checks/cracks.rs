@@ -1,7 +1,7 @@
 //! Pictures of broken networks, one per porosity: intact, absent and broken springs,
 //! and the final crack (the missing springs that join the bottom side to the top side).
 
-use super::Checked;
+use super::context::{Check, Checked, Context};
 use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
@@ -17,8 +17,21 @@ const POROSITIES: [f64; 4] = [0.0, 0.10, 0.20, 0.28];
 const KT: f64 = 0.01;
 const TARGET: f64 = 2.0;
 
+/// The crack pictures (figures only).
+pub struct Cracks;
+
+impl Check for Cracks {
+    fn ids(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        cracks(context.profile, context.runner)
+    }
+}
+
 /// Runs one thermal sample per porosity and draws it.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn cracks(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let lattice = sampling::square(profile.lifetime_side)?;
     let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let jobs: Vec<usize> = (0..POROSITIES.len()).collect();

@@ -5,7 +5,7 @@
 //! the bond-percolation threshold `Φ_c ≈ 0.7512`.
 
 use super::anchors::{exact_backend, intact_deviations};
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -31,8 +31,21 @@ const PERCOLATION_SAMPLES: u64 = 200;
 /// Allowance for the second-order term of `E(Φ)` in the slope at Φ = 0.05.
 const SECOND_ORDER: f64 = 0.05;
 
+/// The anchors of the cubic lattice.
+pub struct Cubic;
+
+impl Check for Cubic {
+    fn ids(&self) -> &'static [&'static str] {
+        &["cubic-anchors"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        cubic(context.profile, context.runner)
+    }
+}
+
 /// Runs the anchors.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let mut measurements = Vec::new();
     let mut findings = Vec::new();
     // The intact network, every backend.

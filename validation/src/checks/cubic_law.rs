@@ -4,10 +4,11 @@
 //! (fig3-law's, measured alike) and the experiment's `χ_e = 3`. Many fixed patterns per
 //! porosity, each with its own `F_c`, `E` and targets, as fig3-law.
 
-use super::arrhenius::SAME_G;
+use super::context::{Check, Checked, Context, result};
+use super::cracks;
 use super::distribution::{Shape, histograms, shape};
-use super::quenched::{FittedLaw, PatternSet, law_of, pattern_sets, pattern_slopes};
-use super::{Checked, cracks, result};
+use super::laws::{FittedLaw, SAME_G, law_of};
+use super::patterns::{PatternSet, pattern_sets, pattern_slopes};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -42,27 +43,31 @@ fn averaged<'a>(lines: impl Iterator<Item = &'a PatternSet>) -> Vec<(f64, f64, f
         .collect()
 }
 
+/// The 3D lifetime law (`cubic-law`), beside 2D's (the context's quenched patterns).
+pub struct CubicLaw;
+
+impl Check for CubicLaw {
+    fn ids(&self) -> &'static [&'static str] {
+        &["cubic-law"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        let porous = context.quenched()?;
+        cubic_law(context.profile, context.runner, porous)
+    }
+}
+
 /// Runs the 3D law beside the 2D one (`porous`: fig3-law's patterns).
-pub(crate) fn run(
+fn cubic_law(
     profile: &Profile,
     runner: &Runner,
     porous: &[PatternSet],
 ) -> Result<Checked, ValidationError> {
     let side = profile.cubic_law_side;
     let lattice = sampling::cube(side)?;
-    let (m, runs) = (profile.cubic_patterns, profile.cubic_law_runs);
-    let mut specs = Vec::new();
-    for (a, &phi) in POROSITIES.iter().enumerate() {
-        for &kt in &KT {
-            for k in 0..m {
-                let seed = sample_seed(SEED, 1000 * a as u64 + k as u64);
-                let ensemble = sampling::ensemble(&lattice, phi, seed, PorosityEnsemble::Fixed)?;
-                specs.push((phi, kt, ensemble));
-            }
-        }
-    }
-    let slopes = pattern_slopes(profile, runner, "cubic-law", &specs, runs)?;
-    let lines = pattern_sets(&slopes, &specs, m);
+    let m = profile.cubic_patterns;
+    let runs = profile.cubic_law_runs;
+    let lines = measure_cubic(profile, runner, &lattice)?;
     let mut measurements = Vec::new();
     for line in &lines {
         let g = line.g();
@@ -73,148 +78,19 @@ pub(crate) fn run(
             g.stderr,
         ));
     }
-    // The same patterns at both temperatures.
-    let mut same_in_t = true;
-    let mut t_words = Vec::new();
-    for pair in lines.chunks(KT.len()) {
-        let (hot, cold) = (&pair[0], &pair[1]);
-        let d = hot.paired_change(cold);
-        let g = hot.g().mean;
-        same_in_t &= d.mean.abs() <= (3.0 * d.stderr).max(SAME_G * g.abs());
-        measurements.push(Measurement::new(
-            format!(
-                "g₃(k_BT = {}) − g₃(k_BT = {}) at Φ = {}, paired",
-                cold.kt, hot.kt, hot.key
-            ),
-            Some("0 if g₃ does not depend on T"),
-            d.mean,
-            d.stderr,
-        ));
-        t_words.push(format!("{:+.2} ± {:.2}", d.mean, d.stderr));
-    }
-    // γ₃(χ₃Φ + 1) at fig3-law's temperature, and 2D's measured alike.
+    let (same_in_t, t_words) = paired(&lines, &mut measurements);
     let hot: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == KT[0]).collect();
+    // γ₃(χ₃Φ + 1) at fig3-law's temperature, and 2D's measured alike.
     let law3 = law_of(&averaged(hot.iter().copied()));
-    let law2 = law_of(
-        &porous
-            .iter()
-            .map(|q| {
-                let g = q.g();
-                (q.key, g.mean, g.stderr)
-            })
-            .collect::<Vec<_>>(),
-    );
-    let mut linear = false;
-    let mut law_words = "the law could not be fitted".to_string();
-    if let Some(f) = &law3 {
-        linear = f.p_linear >= 0.01;
-        measurements.push(Measurement::new("γ₃", None, f.gamma.0, f.gamma.1));
-        measurements.push(Measurement::new(
-            "χ₃",
-            Some("χ_e = 3 (the experiment)"),
-            f.chi.0,
-            f.chi.1,
-        ));
-        measurements.push(Measurement::exact(
-            "p of γ₃(χ₃Φ + 1) through ⟨g₃⟩ were it linear",
-            None,
-            f.p_linear,
-        ));
-        law_words = format!(
-            "g₃(Φ) = ({:.2} ± {:.2})(({:.1} ± {:.1})Φ + 1), χ²/dof = {:.1}; χ₃ is {:.1} \
-             standard errors from the experiment's χ_e = {EXPERIMENT_CHI}{}",
-            f.gamma.0,
-            f.gamma.1,
-            f.chi.0,
-            f.chi.1,
-            f.reduced_chi2,
-            (f.chi.0 - EXPERIMENT_CHI).abs() / f.chi.1,
-            law2.as_ref().map_or(String::new(), |l| format!(
-                "; 2D measured alike: γ = {:.2} ± {:.2}, χ = {:.1} ± {:.1}",
-                l.gamma.0, l.gamma.1, l.chi.0, l.chi.1
-            ))
-        );
-    }
-    if let Some(l) = &law2 {
-        measurements.push(Measurement::new(
-            "χ in 2D (fig3-law)",
-            None,
-            l.chi.0,
-            l.chi.1,
-        ));
-    }
-    // F_c(Φ) of the 3D patterns, fitted as Fig. 1b: ln F_c = ln A − νΦ.
-    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, -l.key]).collect();
-    let y: Vec<f64> = hot.iter().map(|l| l.critical_force().mean.ln()).collect();
-    let sigma: Vec<f64> = hot
-        .iter()
-        .map(|l| {
-            let f = l.critical_force();
-            f.stderr / f.mean
-        })
-        .collect();
-    let strength_fit = weighted_least_squares(&design, &y, &sigma);
-    for line in &hot {
-        let (f, e) = (line.critical_force(), line.modulus());
-        measurements.push(Measurement::new(
-            format!("⟨F_c⟩ at Φ = {}", line.key),
-            None,
-            f.mean,
-            f.stderr,
-        ));
-        measurements.push(Measurement::new(
-            format!("⟨E⟩ at Φ = {}", line.key),
-            Some(&format!("{:.3} (1 − 3Φ/2)", 1.0 - 1.5 * line.key)),
-            e.mean,
-            e.stderr,
-        ));
-    }
-    let strength_words = strength_fit.as_ref().map_or_else(
-        || "F_c(Φ) could not be fitted".to_string(),
-        |f| {
-            measurements.push(Measurement::new(
-                "ν of F_c ≈ A e^(−νΦ), 3D",
-                None,
-                f.params[1],
-                f.error(1),
-            ));
-            format!(
-                "F_c ≈ {:.2} e^(−({:.2} ± {:.2})Φ)",
-                f.params[0].exp(),
-                f.params[1],
-                f.error(1)
-            )
-        },
-    );
+    let law2 = law_of(&averaged(porous.iter()));
+    let (linear, law_words) = law_words(law3.as_ref(), law2.as_ref(), &mut measurements);
+    let strength_words = strength(&hot, &mut measurements);
     let figure = figure(&lines, porous, law3.as_ref(), law2.as_ref(), side, m);
     // Fig. 5 in 3D: one load, half the 3D patterns' ⟨F_c⟩ at Φ = 30%.
     let weakest = hot.last().map_or(0.0, |l| l.critical_force().mean);
     let force = (50.0 * weakest).floor() / 100.0;
     let (shapes, distribution) = distributions(profile, runner, &lattice, force)?;
-    let mut shape_words = Vec::new();
-    for (pattern, shapes) in &shapes {
-        for s in shapes {
-            let tag = format!("Φ = {:.0}%, {pattern}", 100.0 * s.porosity);
-            measurements.push(Measurement::new(
-                format!("3D CV, {tag}"),
-                None,
-                s.cv.0,
-                s.cv.1,
-            ));
-            measurements.push(Measurement::new(
-                format!("3D skewness, {tag}"),
-                None,
-                s.skew.0,
-                s.skew.1,
-            ));
-        }
-        let (first, last) = (&shapes[0], &shapes[shapes.len() - 1]);
-        shape_words.push(format!(
-            "{pattern}: CV {:.2} → {:.2}, skewness {:.2} → {:.2} from Φ = 0 to 30% (KS p vs \
-             normal at Φ = 0: {:.2})",
-            first.cv.0, last.cv.0, first.skew.0, last.skew.0, first.ks_normal
-        ));
-    }
+    let shape_words = shape_words(&shapes, &mut measurements);
     let holds = linear && same_in_t;
     let check = result(
         "cubic-law",
@@ -253,6 +129,181 @@ pub(crate) fn run(
     figures.extend(distribution);
     figures.push(crack_picture(&lattice)?);
     Ok((vec![check], figures))
+}
+
+/// The 3D lifetime distributions' CV and skewness per porosity and ensemble (pushed onto
+/// `measurements`), and their trend in words.
+fn shape_words(
+    shapes: &[(PorosityEnsemble, Vec<Shape>)],
+    measurements: &mut Vec<Measurement>,
+) -> Vec<String> {
+    let mut shape_words = Vec::new();
+    for (pattern, shapes) in shapes {
+        for s in shapes {
+            let tag = format!("Φ = {:.0}%, {pattern}", 100.0 * s.porosity);
+            measurements.push(Measurement::new(
+                format!("3D CV, {tag}"),
+                None,
+                s.cv.0,
+                s.cv.1,
+            ));
+            measurements.push(Measurement::new(
+                format!("3D skewness, {tag}"),
+                None,
+                s.skew.0,
+                s.skew.1,
+            ));
+        }
+        let (first, last) = (&shapes[0], &shapes[shapes.len() - 1]);
+        shape_words.push(format!(
+            "{pattern}: CV {:.2} → {:.2}, skewness {:.2} → {:.2} from Φ = 0 to 30% (KS p vs \
+             normal at Φ = 0: {:.2})",
+            first.cv.0, last.cv.0, first.skew.0, last.skew.0, first.ks_normal
+        ));
+    }
+    shape_words
+}
+
+/// The fixed 3D patterns, `profile.cubic_patterns` per porosity and temperature (the
+/// same patterns at both), with their slopes.
+fn measure_cubic(
+    profile: &Profile,
+    runner: &Runner,
+    lattice: &Arc<Lattice>,
+) -> Result<Vec<PatternSet>, ValidationError> {
+    let (m, runs) = (profile.cubic_patterns, profile.cubic_law_runs);
+    let mut specs = Vec::new();
+    for (a, &phi) in POROSITIES.iter().enumerate() {
+        for &kt in &KT {
+            for k in 0..m {
+                let seed = sample_seed(SEED, 1000 * a as u64 + k as u64);
+                let ensemble = sampling::ensemble(lattice, phi, seed, PorosityEnsemble::Fixed)?;
+                specs.push((phi, kt, ensemble));
+            }
+        }
+    }
+    let slopes = pattern_slopes(profile, runner, "cubic-law", &specs, runs)?;
+    Ok(pattern_sets(&slopes, &specs, m))
+}
+
+/// Whether `g₃` does not depend on `T` (paired over the same patterns), and the paired
+/// changes in words (each pushed onto `measurements`).
+fn paired(lines: &[PatternSet], measurements: &mut Vec<Measurement>) -> (bool, Vec<String>) {
+    let mut same_in_t = true;
+    let mut t_words = Vec::new();
+    for pair in lines.chunks(KT.len()) {
+        let (hot, cold) = (&pair[0], &pair[1]);
+        let d = hot.paired_change(cold);
+        let g = hot.g().mean;
+        same_in_t &= d.mean.abs() <= (3.0 * d.stderr).max(SAME_G * g.abs());
+        measurements.push(Measurement::new(
+            format!(
+                "g₃(k_BT = {}) − g₃(k_BT = {}) at Φ = {}, paired",
+                cold.kt, hot.kt, hot.key
+            ),
+            Some("0 if g₃ does not depend on T"),
+            d.mean,
+            d.stderr,
+        ));
+        t_words.push(format!("{:+.2} ± {:.2}", d.mean, d.stderr));
+    }
+    (same_in_t, t_words)
+}
+
+/// Whether `⟨g₃⟩(Φ)` is linear, and the 3D law beside 2D's in words (their γ and χ
+/// pushed onto `measurements`).
+fn law_words(
+    law3: Option<&FittedLaw>,
+    law2: Option<&FittedLaw>,
+    measurements: &mut Vec<Measurement>,
+) -> (bool, String) {
+    let mut linear = false;
+    let mut law_words = "the law could not be fitted".to_string();
+    if let Some(f) = law3 {
+        linear = f.p_linear >= 0.01;
+        measurements.push(Measurement::new("γ₃", None, f.gamma.0, f.gamma.1));
+        measurements.push(Measurement::new(
+            "χ₃",
+            Some("χ_e = 3 (the experiment)"),
+            f.chi.0,
+            f.chi.1,
+        ));
+        measurements.push(Measurement::exact(
+            "p of γ₃(χ₃Φ + 1) through ⟨g₃⟩ were it linear",
+            None,
+            f.p_linear,
+        ));
+        law_words = format!(
+            "g₃(Φ) = ({:.2} ± {:.2})(({:.1} ± {:.1})Φ + 1), χ²/dof = {:.1}; χ₃ is {:.1} \
+             standard errors from the experiment's χ_e = {EXPERIMENT_CHI}{}",
+            f.gamma.0,
+            f.gamma.1,
+            f.chi.0,
+            f.chi.1,
+            f.reduced_chi2,
+            (f.chi.0 - EXPERIMENT_CHI).abs() / f.chi.1,
+            law2.map_or(String::new(), |l| format!(
+                "; 2D measured alike: γ = {:.2} ± {:.2}, χ = {:.1} ± {:.1}",
+                l.gamma.0, l.gamma.1, l.chi.0, l.chi.1
+            ))
+        );
+    }
+    if let Some(l) = law2 {
+        measurements.push(Measurement::new(
+            "χ in 2D (fig3-law)",
+            None,
+            l.chi.0,
+            l.chi.1,
+        ));
+    }
+    (linear, law_words)
+}
+
+/// `F_c(Φ)` of the 3D patterns fitted as Fig. 1b, `ln F_c = ln A − νΦ`, in words; the
+/// patterns' `⟨F_c⟩`, `⟨E⟩` and `ν` are pushed onto `measurements`.
+fn strength(hot: &[&PatternSet], measurements: &mut Vec<Measurement>) -> String {
+    let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, -l.key]).collect();
+    let y: Vec<f64> = hot.iter().map(|l| l.critical_force().mean.ln()).collect();
+    let sigma: Vec<f64> = hot
+        .iter()
+        .map(|l| {
+            let f = l.critical_force();
+            f.stderr / f.mean
+        })
+        .collect();
+    let strength_fit = weighted_least_squares(&design, &y, &sigma);
+    for line in hot {
+        let (f, e) = (line.critical_force(), line.modulus());
+        measurements.push(Measurement::new(
+            format!("⟨F_c⟩ at Φ = {}", line.key),
+            None,
+            f.mean,
+            f.stderr,
+        ));
+        measurements.push(Measurement::new(
+            format!("⟨E⟩ at Φ = {}", line.key),
+            Some(&format!("{:.3} (1 − 3Φ/2)", 1.0 - 1.5 * line.key)),
+            e.mean,
+            e.stderr,
+        ));
+    }
+    strength_fit.as_ref().map_or_else(
+        || "F_c(Φ) could not be fitted".to_string(),
+        |f| {
+            measurements.push(Measurement::new(
+                "ν of F_c ≈ A e^(−νΦ), 3D",
+                None,
+                f.params[1],
+                f.error(1),
+            ));
+            format!(
+                "F_c ≈ {:.2} e^(−({:.2} ± {:.2})Φ)",
+                f.params[0].exp(),
+                f.params[1],
+                f.error(1)
+            )
+        },
+    )
 }
 
 /// Porosity and reduced load of the pictured 3D crack.

@@ -4,16 +4,16 @@
 //! disorder does? — measured as the lifetime law of disordered networks beside the
 //! porous ones' at the same strength (`disorder-vs-porosity`).
 
-use super::arrhenius::SAME_G;
-use super::quenched::{PatternSet, pattern_sets};
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
+use super::laws::SAME_G;
+use super::patterns::{PatternSet, pattern_sets, pattern_slopes};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
-use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::lsq::{LinearFit, weighted_least_squares};
 use thermofrac_analysis::stats::{Summary, chi_square_p_value};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{Ensemble, Lattice, PorosityEnsemble, StiffnessLaw, ThresholdLaw};
@@ -47,28 +47,25 @@ fn dual_laws() -> [(StiffnessLaw, f64); 3] {
     ]
 }
 
+/// The Keller–Dykhne anchor (`keller-dykhne`).
+pub struct KellerDykhne;
+
+impl Check for KellerDykhne {
+    fn ids(&self) -> &'static [&'static str] {
+        &["keller-dykhne"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        keller_dykhne(context.profile, context.runner)
+    }
+}
+
 /// Runs the Keller–Dykhne anchor.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn keller_dykhne(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let laws = dual_laws();
     let sides = &profile.dual_sides;
     let runs = profile.dual_runs;
-    let mut ensembles = Vec::new();
-    for (l, (law, _)) in laws.iter().enumerate() {
-        for (k, &side) in sides.iter().enumerate() {
-            let lattice = sampling::square(side)?;
-            let seed = sample_seed(DUAL_SEED, 100 * l as u64 + k as u64);
-            let ensemble = Ensemble::homogeneous(lattice, 0.0, seed, PorosityEnsemble::Redrawn)
-                .and_then(|e| e.with_stiffness_law(*law))
-                .map_err(|e| ValidationError::Setup(e.to_string()))?;
-            ensembles.push(Arc::new(ensemble));
-        }
-    }
-    let jobs: Vec<(usize, u64)> = (0..ensembles.len())
-        .flat_map(|e| (0..runs as u64).map(move |i| (e, i)))
-        .collect();
-    let moduli = runner.run("keller-dykhne: moduli", &jobs, |&(e, i), backends| {
-        sampling::modulus(backends, &ensembles[e], i)
-    })?;
+    let moduli = measure_moduli(profile, runner, &laws)?;
     let summary = |l: usize, k: usize| {
         let e = l * sides.len() + k;
         Summary::of(&moduli[e * runs..(e + 1) * runs])
@@ -126,6 +123,67 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
             l,
         ));
     }
+    let figure = dual_figure(means, spreads, sides, runs);
+    let check = result(
+        "keller-dykhne",
+        "On the square lattice with stiffness H or 1 at equal odds the effective modulus \
+         tends to √H (Keller–Dykhne self-duality), and with ln k symmetric about 0 to 1, \
+         with a sample-to-sample scatter that shrinks with L.",
+        &format!(
+            "Intact periodic L × L lattices, L ∈ {sides:?}, stiffnesses redrawn per sample; \
+             {runs} samples per law and side; means ± standard errors."
+        ),
+        &format!(
+            "At the largest L, |⟨E⟩/E∞ − 1| ≤ 3 standard errors + {:.0}% (the finite-size \
+             offset, which falls as about 1/L); the scatter at the largest L below half \
+             that at the smallest.",
+            100.0 * DUAL_OFFSET
+        ),
+        measurements,
+        Verdict::from(holds, Verdict::Fail),
+        format!("{}.", findings.join("; ")),
+        &["keller_dykhne"],
+    );
+    Ok((vec![check], vec![figure]))
+}
+
+/// `profile.dual_runs` moduli per law of `laws` and side of `profile.dual_sides`, by law,
+/// then side.
+fn measure_moduli(
+    profile: &Profile,
+    runner: &Runner,
+    laws: &[(StiffnessLaw, f64)],
+) -> Result<Vec<f64>, ValidationError> {
+    let sides = &profile.dual_sides;
+    let runs = profile.dual_runs;
+    let mut ensembles = Vec::new();
+    for (l, (law, _)) in laws.iter().enumerate() {
+        for (k, &side) in sides.iter().enumerate() {
+            let lattice = sampling::square(side)?;
+            let seed = sample_seed(DUAL_SEED, 100 * l as u64 + k as u64);
+            let ensemble = Ensemble::homogeneous(lattice, 0.0, seed, PorosityEnsemble::Redrawn)
+                .and_then(|e| e.with_stiffness_law(*law))
+                .map_err(|e| ValidationError::Setup(e.to_string()))?;
+            ensembles.push(Arc::new(ensemble));
+        }
+    }
+    let jobs: Vec<(usize, u64)> = (0..ensembles.len())
+        .flat_map(|e| (0..runs as u64).map(move |i| (e, i)))
+        .collect();
+    runner.run("keller-dykhne: moduli", &jobs, |&(e, i), backends| {
+        sampling::modulus(backends, &ensembles[e], i)
+    })
+}
+
+/// `⟨E⟩/E∞` and the scatter against `L` (`means`, `spreads`: one series per law), with
+/// the limit and a `1/L` guide.
+fn dual_figure(
+    mut means: Vec<Series>,
+    mut spreads: Vec<Series>,
+    sides: &[usize],
+    runs: usize,
+) -> Figure {
+    let last = sides.len() - 1;
     let (small, large) = (sides[0] as f64, sides[last] as f64);
     means.push(Series::line(
         "E∞ (Keller–Dykhne)",
@@ -138,7 +196,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
         vec![(small, first), (large, first * small / large)],
         6,
     ));
-    let figure = Figure {
+    Figure {
         name: "keller_dykhne".into(),
         caption: format!(
             "Keller–Dykhne: the effective modulus of intact periodic L × L lattices with \
@@ -161,28 +219,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
             },
         ],
         columns: 2,
-    };
-    let check = result(
-        "keller-dykhne",
-        "On the square lattice with stiffness H or 1 at equal odds the effective modulus \
-         tends to √H (Keller–Dykhne self-duality), and with ln k symmetric about 0 to 1, \
-         with a sample-to-sample scatter that shrinks with L.",
-        &format!(
-            "Intact periodic L × L lattices, L ∈ {sides:?}, stiffnesses redrawn per sample; \
-             {runs} samples per law and side; means ± standard errors."
-        ),
-        &format!(
-            "At the largest L, |⟨E⟩/E∞ − 1| ≤ 3 standard errors + {:.0}% (the finite-size \
-             offset, which falls as about 1/L); the scatter at the largest L below half \
-             that at the smallest.",
-            100.0 * DUAL_OFFSET
-        ),
-        measurements,
-        Verdict::from(holds, Verdict::Fail),
-        format!("{}.", findings.join("; ")),
-        &["keller_dykhne"],
-    );
-    Ok((vec![check], vec![figure]))
+    }
 }
 
 /// Master seed of the disordered patterns (spread `a`, pattern `k`:
@@ -214,13 +251,110 @@ fn porous_g_at(porous: &[(f64, Summary, Summary)], fc: f64) -> Option<(f64, f64)
 
 /// The lifetime law of `gaussian:S` threshold disorder at Φ = 0 (many fixed patterns
 /// per spread, as fig3-law's porosity patterns), at two temperatures, beside the porous
-/// networks' `⟨g⟩` of fig3-law (`porous`), against the sample strength.
-pub(crate) fn versus_porosity(
+/// networks' `⟨g⟩` of fig3-law (the context's quenched patterns), against the sample
+/// strength (`disorder-vs-porosity`).
+pub struct DisorderVsPorosity;
+
+impl Check for DisorderVsPorosity {
+    fn ids(&self) -> &'static [&'static str] {
+        &["disorder-vs-porosity"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        let porous = context.quenched()?;
+        let lattice = context.lifetime_lattice()?;
+        versus_porosity(context.profile, context.runner, lattice, porous)
+    }
+}
+
+/// What `disorder-vs-porosity` found, before it is put in words.
+struct Findings {
+    /// Every disordered line is linear in `x`.
+    linear: bool,
+    /// Pooled `χ²/dof` of the porous pattern lines.
+    porous_reduced: f64,
+    /// `g_d` does not depend on `T`, and the paired changes in words.
+    same_in_t: bool,
+    t_words: Vec<String>,
+    /// `⟨g_d⟩` against `S`.
+    trend: Option<LinearFit>,
+    /// Spreads compared with the porous networks at equal `F_c`, whether they agree, and
+    /// the comparisons in words.
+    compared: usize,
+    alike: bool,
+    same_fc_words: Vec<String>,
+}
+
+fn versus_porosity(
     profile: &Profile,
     runner: &Runner,
     lattice: &Arc<Lattice>,
     porous_lines: &[PatternSet],
 ) -> Result<Checked, ValidationError> {
+    let m = profile.disorder_patterns;
+    let runs = profile.disorder_runs;
+    let lines = measure_disorder(profile, runner, lattice)?;
+    let porous: Vec<(f64, Summary, Summary)> = porous_lines
+        .iter()
+        .map(|q| (q.key, q.g(), q.critical_force()))
+        .collect();
+    let side = profile.lifetime_side;
+    let mut measurements = Vec::new();
+    let linear = linearity(&lines, &mut measurements);
+    let porous_reduced = porous_reduced(porous_lines, &mut measurements);
+    let (same_in_t, t_words) = paired(&lines, &mut measurements);
+    let hot: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == DISORDER_KT[0]).collect();
+    let trend = trend(&hot, &mut measurements);
+    let (compared, alike, same_fc_words) = same_strength(&hot, &porous, &mut measurements);
+    let figure = disorder_figure(&lines, &porous, side, m);
+    let findings = Findings {
+        linear,
+        porous_reduced,
+        same_in_t,
+        t_words,
+        trend,
+        compared,
+        alike,
+        same_fc_words,
+    };
+    let porous_alike = findings.compared > 0 && findings.alike;
+    let finding = finding(&lines, &hot, &findings);
+    let check = result(
+        "disorder-vs-porosity",
+        "Porosity acts on thermally activated rupture as quenched threshold disorder does \
+         (the paper's introduction): ln τ linear in x with a slope g_d(S) for disorder too, \
+         and at the same sample strength F_c the same g.",
+        &format!(
+            "{m} fixed {side}×{side} periodic patterns of gaussian:S thresholds (Φ = 0) per S \
+             ∈ {SPREADS:?}, the same patterns at k_BT ∈ {DISORDER_KT:?}, each with its own F_c, \
+             E and targets, {runs} runs per target (noise redrawn); beside them fig3-law's \
+             porous patterns ({} per Φ ∈ 5…28%, {} runs per target, k_BT = {}).",
+            profile.quenched_patterns, profile.quenched_runs, DISORDER_KT[0]
+        ),
+        "Stated before measuring: linear when the pooled χ² of the pattern lines has \
+         p ≥ 0.001; g_d independent of T when the paired difference is within 3 standard \
+         errors or 10%; porosity like disorder when, at every ⟨F_c⟩(S) inside the porous \
+         range, the porous ⟨g⟩ (interpolated in ⟨F_c⟩) is within 3 combined standard errors \
+         or 10% of ⟨g_d⟩. Pass only if all three hold; otherwise the model differs from the \
+         paper's premise.",
+        measurements,
+        Verdict::from(
+            linear && findings.same_in_t && porous_alike,
+            Verdict::DiffersFromPaper,
+        ),
+        finding,
+        &["disorder_vs_porosity"],
+    );
+    Ok((vec![check], vec![figure]))
+}
+
+/// The fixed disordered patterns, `profile.disorder_patterns` per spread and
+/// temperature, with their slopes.
+fn measure_disorder(
+    profile: &Profile,
+    runner: &Runner,
+    lattice: &Arc<Lattice>,
+) -> Result<Vec<PatternSet>, ValidationError> {
     let m = profile.disorder_patterns;
     let runs = profile.disorder_runs;
     let mut specs = Vec::new();
@@ -236,17 +370,15 @@ pub(crate) fn versus_porosity(
             }
         }
     }
-    let slopes = super::quenched::pattern_slopes(profile, runner, "disorder", &specs, runs)?;
-    let lines = pattern_sets(&slopes, &specs, m);
-    let porous: Vec<(f64, Summary, Summary)> = porous_lines
-        .iter()
-        .map(|q| (q.key, q.g(), q.critical_force()))
-        .collect();
-    let side = profile.lifetime_side;
-    let mut measurements = Vec::new();
-    // Linearity, per spread and temperature.
+    let slopes = pattern_slopes(profile, runner, "disorder", &specs, runs)?;
+    Ok(pattern_sets(&slopes, &specs, m))
+}
+
+/// Whether every line is linear (pooled χ² with p ≥ 0.001); `⟨g_d⟩` and the pooled
+/// `χ²/dof` per line are pushed onto `measurements`.
+fn linearity(lines: &[PatternSet], measurements: &mut Vec<Measurement>) -> bool {
     let mut linear = true;
-    for line in &lines {
+    for line in lines {
         let (chi2, dof) = line.chi2();
         let p = chi_square_p_value(chi2, dof);
         linear &= p >= 1e-3;
@@ -266,6 +398,11 @@ pub(crate) fn versus_porosity(
             chi2 / dof as f64,
         ));
     }
+    linear
+}
+
+/// The pooled `χ²/dof` of the porous pattern lines (pushed onto `measurements`).
+fn porous_reduced(porous_lines: &[PatternSet], measurements: &mut Vec<Measurement>) -> f64 {
     // The same measure for the porous patterns, as context: their lines' χ² too.
     let (porous_chi2, porous_dof) = porous_lines
         .iter()
@@ -277,6 +414,12 @@ pub(crate) fn versus_porosity(
         None,
         porous_reduced,
     ));
+    porous_reduced
+}
+
+/// Whether `g_d` does not depend on `T` (paired over the same patterns), and the paired
+/// changes in words (each pushed onto `measurements`).
+fn paired(lines: &[PatternSet], measurements: &mut Vec<Measurement>) -> (bool, Vec<String>) {
     // The same patterns at both temperatures: paired differences of g.
     let mut same_in_t = true;
     let mut t_words = Vec::new();
@@ -297,8 +440,12 @@ pub(crate) fn versus_porosity(
         ));
         t_words.push(format!("{:+.2} ± {:.2}", d.mean, d.stderr));
     }
-    // How g_d falls with S, at fig3-law's temperature.
-    let hot: Vec<&PatternSet> = lines.iter().filter(|l| l.kt == DISORDER_KT[0]).collect();
+    (same_in_t, t_words)
+}
+
+/// How `⟨g_d⟩` falls with `S` at fig3-law's temperature (the slope pushed onto
+/// `measurements`).
+fn trend(hot: &[&PatternSet], measurements: &mut Vec<Measurement>) -> Option<LinearFit> {
     let design: Vec<Vec<f64>> = hot.iter().map(|l| vec![1.0, l.key]).collect();
     let y: Vec<f64> = hot.iter().map(|l| l.g().mean).collect();
     let sigma: Vec<f64> = hot.iter().map(|l| l.g().stderr).collect();
@@ -311,11 +458,20 @@ pub(crate) fn versus_porosity(
             fit.error(1),
         ));
     }
-    // At the same strength: the porous networks' ⟨g⟩ interpolated at each ⟨F_c⟩(S).
+    trend
+}
+
+/// At the same strength: the porous networks' `⟨g⟩` interpolated at each `⟨F_c⟩(S)`;
+/// how many spreads were compared, whether they all agree, and each comparison in words.
+fn same_strength(
+    hot: &[&PatternSet],
+    porous: &[(f64, Summary, Summary)],
+    measurements: &mut Vec<Measurement>,
+) -> (usize, bool, Vec<String>) {
     let mut compared = 0;
     let mut alike = true;
     let mut same_fc_words = Vec::new();
-    for line in &hot {
+    for line in hot {
         let fc = line.critical_force();
         measurements.push(Measurement::new(
             format!("⟨F_c⟩, gaussian:{}", line.key),
@@ -324,7 +480,7 @@ pub(crate) fn versus_porosity(
             fc.stderr,
         ));
         let g = line.g();
-        match porous_g_at(&porous, fc.mean) {
+        match porous_g_at(porous, fc.mean) {
             Some((gp, sp)) => {
                 compared += 1;
                 let z = (g.mean - gp) / (g.stderr.powi(2) + sp.powi(2)).sqrt();
@@ -347,7 +503,21 @@ pub(crate) fn versus_porosity(
             )),
         }
     }
-    let figure = disorder_figure(&lines, &porous, side, m);
+    (compared, alike, same_fc_words)
+}
+
+/// The finding of `disorder-vs-porosity` in words.
+fn finding(lines: &[PatternSet], hot: &[&PatternSet], findings: &Findings) -> String {
+    let &Findings {
+        linear,
+        porous_reduced,
+        same_in_t,
+        ref t_words,
+        ref trend,
+        compared,
+        alike,
+        ref same_fc_words,
+    } = findings;
     let porous_alike = compared > 0 && alike;
     let trend_words = trend.as_ref().map_or_else(
         || "its trend with S could not be fitted".to_string(),
@@ -373,7 +543,7 @@ pub(crate) fn versus_porosity(
             format!("{:.1}", c / d as f64)
         })
         .collect();
-    let finding = format!(
+    format!(
         "ln⟨τ⟩ is {} in x for threshold disorder (pooled χ²/dof of the pattern lines {}, \
          against {porous_reduced:.1} for the porous patterns measured alike); \
          ⟨g_d⟩ at k_BT = {} for S = {:?}: {}; {trend_words}. Halving k_BT moves g_d by {} \
@@ -404,34 +574,7 @@ pub(crate) fn versus_porosity(
             "At equal F_c, a porous network's g is not a disordered network's: porosity does \
              not act as this threshold disorder does."
         }
-    );
-    let check = result(
-        "disorder-vs-porosity",
-        "Porosity acts on thermally activated rupture as quenched threshold disorder does \
-         (the paper's introduction): ln τ linear in x with a slope g_d(S) for disorder too, \
-         and at the same sample strength F_c the same g.",
-        &format!(
-            "{m} fixed {side}×{side} periodic patterns of gaussian:S thresholds (Φ = 0) per S \
-             ∈ {SPREADS:?}, the same patterns at k_BT ∈ {DISORDER_KT:?}, each with its own F_c, \
-             E and targets, {runs} runs per target (noise redrawn); beside them fig3-law's \
-             porous patterns ({} per Φ ∈ 5…28%, {} runs per target, k_BT = {}).",
-            profile.quenched_patterns, profile.quenched_runs, DISORDER_KT[0]
-        ),
-        "Stated before measuring: linear when the pooled χ² of the pattern lines has \
-         p ≥ 0.001; g_d independent of T when the paired difference is within 3 standard \
-         errors or 10%; porosity like disorder when, at every ⟨F_c⟩(S) inside the porous \
-         range, the porous ⟨g⟩ (interpolated in ⟨F_c⟩) is within 3 combined standard errors \
-         or 10% of ⟨g_d⟩. Pass only if all three hold; otherwise the model differs from the \
-         paper's premise.",
-        measurements,
-        Verdict::from(
-            linear && same_in_t && porous_alike,
-            Verdict::DiffersFromPaper,
-        ),
-        finding,
-        &["disorder_vs_porosity"],
-    );
-    Ok((vec![check], vec![figure]))
+    )
 }
 
 /// `g` against `⟨F_c⟩` for disorder (both temperatures) and porosity, and `⟨g_d⟩`

@@ -4,7 +4,7 @@
 //! redrawn).
 
 use super::baseline::Baseline;
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
 use crate::check::{CheckResult, Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -52,8 +52,21 @@ pub(crate) fn shape(porosity: f64, taus: &[f64]) -> Shape {
     }
 }
 
+/// Fig. 5: the lifetime distribution against porosity, in both ensembles.
+pub struct Distribution;
+
+impl Check for Distribution {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig5", "fig5-cv"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        fig5(context.profile, context.runner, context.baseline()?)
+    }
+}
+
 /// Runs Fig. 5 in both ensembles.
-pub fn run(
+fn fig5(
     profile: &Profile,
     runner: &Runner,
     baseline: &Baseline,

@@ -1,7 +1,7 @@
 //! Checks 1 and 2 (Fig. 1): the Young modulus `E(Φ)` against `1 − 2Φ`, and the critical
 //! force `F_c(Φ)` with its exponential fit. Both come from one set of quasi-static runs.
 
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -17,8 +17,21 @@ const POROSITIES: [f64; 8] = [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35];
 /// Largest porosity where `E = 1 − 2Φ` is held to 2.5%.
 const EMT_RANGE: f64 = 0.2;
 
+/// Fig. 1: the modulus and the critical force against porosity.
+pub struct Elastic;
+
+impl Check for Elastic {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig1a", "fig1b"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        fig1(context.profile, context.runner)
+    }
+}
+
 /// Runs Fig. 1a and 1b.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn fig1(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let lattice = sampling::square(profile.elastic_side)?;
     let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())

@@ -2,7 +2,7 @@
 //! `F_plastic` (the maximum flow between the bars with every spring carrying at most its
 //! threshold), and the brittleness ratio `F_c/F_plastic` against porosity.
 
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -18,8 +18,21 @@ const POROSITIES: [f64; 8] = [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35];
 /// Relative slack for `F_c ≤ F_plastic`: the LP is solved to 1e-10 relative gap.
 const SLACK: f64 = 1e-8;
 
+/// The plastic limit of the brittle strength.
+pub struct Plastic;
+
+impl Check for Plastic {
+    fn ids(&self) -> &'static [&'static str] {
+        &["plastic-bound"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        plastic_check(context.profile, context.runner)
+    }
+}
+
 /// Runs the plastic-bound check.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn plastic_check(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let lattice = sampling::square(profile.lifetime_side)?;
     let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let runs = profile.plastic_runs;

@@ -3,7 +3,7 @@
 //! (measured and drawn, no claim of the paper).
 
 use super::baseline::Baseline;
-use super::{Checked, result};
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
@@ -19,8 +19,21 @@ const CURVES: [(f64, f64); 3] = [(0.10, 0.15), (0.07, 0.15), (0.03, 0.7)];
 /// Temperatures of each curve.
 const TEMPERATURES: [f64; 5] = [0.002, 0.005, 0.01, 0.02, 0.05];
 
+/// Fig. 7: thermally activated breaks before rupture against the temperature.
+pub struct Precursors;
+
+impl Check for Precursors {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig7"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        fig7(context.profile, context.runner, context.baseline()?)
+    }
+}
+
 /// Runs Fig. 7.
-pub fn run(
+fn fig7(
     profile: &Profile,
     runner: &Runner,
     baseline: &Baseline,

@@ -4,13 +4,12 @@
 //! spread; and the estimate with patterns redrawn per run and `x` from the ensemble's
 //! `⟨F_c⟩`, `⟨E⟩`, with `ln⟨τ⟩` and `⟨ln τ⟩` (the typical lifetime) side by side.
 
-use super::arrhenius::{
-    FIG3_POROSITY, Law, PAPER_CHI, PAPER_GAMMA, SinglePatternLaw, fit_points, gamma_chi, measure,
-    within_reach,
-};
 use super::baseline::Baseline;
-use super::{Checked, result};
-use crate::check::{Measurement, Verdict};
+use super::context::{Check, Checked, Context, result};
+use super::laws::{FittedLaw, Law, SinglePatternLaw, law_of};
+use super::paper::{FIG3_POROSITY, PAPER_CHI, PAPER_GAMMA};
+use super::patterns::{PatternSet, QUENCHED_KT as KT, targets};
+use crate::check::{CheckResult, Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
@@ -18,178 +17,42 @@ use serde_json::json;
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
-use thermofrac_analysis::stats::{Summary, chi_square_p_value, spearman};
+use thermofrac_analysis::stats::Summary;
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{Dynamics, Ensemble, Lattice, PorosityEnsemble, Strength};
+use thermofrac_model::{Dynamics, Lattice, PorosityEnsemble, Strength};
 
-/// Master seed of the quenched patterns (pattern `m` at porosity `Φ` uses
-/// `sample_seed(SEED, 1000 Φ · 1000 + m)`).
-const SEED: u64 = 3_101;
 /// Master seed of the redrawn-pattern estimate.
 const ENSEMBLE_SEED: u64 = 3_201;
-/// The temperature of the quenched study (the paper's Fig. 3a).
-const KT: f64 = 0.01;
 
-/// `g` of one fixed pattern.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct PatternSlope {
-    pub(crate) g: f64,
-    pub(crate) error: f64,
-    pub(crate) critical_force: f64,
-    pub(crate) modulus: f64,
-    /// χ² and degrees of freedom of the pattern's line through its `ln⟨τ⟩`.
-    pub(crate) chi2: f64,
-    pub(crate) dof: usize,
-}
+/// The quenched average (`fig3-law`, on the context's quenched patterns) and the
+/// redrawn-pattern estimate (`fig3-ensemble`), with their figures; beside them the
+/// one-pattern fit of `fig3`.
+pub struct Fig3Law;
 
-/// Fixed patterns of one medium (a porosity, a disorder's spread) at one temperature,
-/// with their slopes.
-#[derive(Debug, Clone)]
-pub(crate) struct PatternSet {
-    /// What labels the medium: its porosity, or its disorder's spread.
-    pub(crate) key: f64,
-    /// The temperature.
-    pub(crate) kt: f64,
-    pub(crate) slopes: Vec<PatternSlope>,
-}
-
-impl PatternSet {
-    /// `⟨g⟩` over the patterns, with its standard error and spread.
-    pub(crate) fn g(&self) -> Summary {
-        self.summary(|s| s.g)
+impl Check for Fig3Law {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig3-law", "fig3-ensemble"]
     }
 
-    /// `F_c` over the patterns.
-    pub(crate) fn critical_force(&self) -> Summary {
-        self.summary(|s| s.critical_force)
-    }
-
-    /// `E` over the patterns.
-    pub(crate) fn modulus(&self) -> Summary {
-        self.summary(|s| s.modulus)
-    }
-
-    fn summary(&self, q: impl Fn(&PatternSlope) -> f64) -> Summary {
-        Summary::of(&self.slopes.iter().map(q).collect::<Vec<_>>())
-    }
-
-    /// The pooled χ² and degrees of freedom of every pattern's line.
-    pub(crate) fn chi2(&self) -> (f64, usize) {
-        self.slopes
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        let (profile, runner) = (context.profile, context.runner);
+        let single = context.lifetimes()?.single;
+        let quenched = context.quenched()?;
+        let lattice = context.lifetime_lattice()?;
+        let ensemble_slopes = measure_ensemble(profile, runner, lattice, context.baseline()?)?;
+        let averaged: Vec<(f64, f64, f64)> = quenched
             .iter()
-            .fold((0.0, 0), |(c, d), s| (c + s.chi2, d + s.dof))
-    }
-
-    /// `g` at `colder` minus `g` here, paired over the same patterns.
-    pub(crate) fn paired_change(&self, colder: &PatternSet) -> Summary {
-        Summary::of(
-            &self
-                .slopes
-                .iter()
-                .zip(&colder.slopes)
-                .map(|(h, c)| c.g - h.g)
-                .collect::<Vec<_>>(),
-        )
-    }
-
-    /// Spearman correlation of `g` with the pattern's `F_c`.
-    fn g_strength_correlation(&self) -> f64 {
-        let g: Vec<f64> = self.slopes.iter().map(|s| s.g).collect();
-        let fc: Vec<f64> = self.slopes.iter().map(|s| s.critical_force).collect();
-        spearman(&g, &fc)
-    }
-}
-
-/// The slopes of `specs` (each medium's `patterns` specs in a row, as
-/// [`pattern_slopes`] took them) grouped into one set per medium and temperature.
-pub(crate) fn pattern_sets(
-    slopes: &[PatternSlope],
-    specs: &[(f64, f64, Arc<Ensemble>)],
-    patterns: usize,
-) -> Vec<PatternSet> {
-    slopes
-        .chunks(patterns)
-        .zip(specs.iter().step_by(patterns))
-        .map(|(chunk, (key, kt, _))| PatternSet {
-            key: *key,
-            kt: *kt,
-            slopes: chunk.to_vec(),
-        })
-        .collect()
-}
-
-/// Targets of a pattern at `k_BT = kt`: the profile's targets up to half the `x` of
-/// `F0 = 0`.
-fn targets(profile: &Profile, s: &Strength, kt: f64) -> Vec<f64> {
-    within_reach(&profile.targets, s.critical_force, s.modulus, kt)
-}
-
-/// `g` of every fixed pattern `(label, k_BT, ensemble)` of `specs`: its own `F_c`, `E`
-/// and targets, `runs` runs per target, `ln⟨τ⟩` fitted against `x`. `what` names the
-/// runs in the progress lines.
-pub(crate) fn pattern_slopes(
-    profile: &Profile,
-    runner: &Runner,
-    what: &str,
-    specs: &[(f64, f64, Arc<Ensemble>)],
-    runs: usize,
-) -> Result<Vec<PatternSlope>, ValidationError> {
-    let strengths = runner.run(
-        &format!("{what}: pattern F_c"),
-        specs,
-        |(_, _, e), backends| sampling::strength(backends, e, 0),
-    )?;
-    let targets: Vec<Vec<f64>> = strengths
-        .iter()
-        .zip(specs)
-        .map(|(s, (_, kt, _))| targets(profile, s, *kt))
-        .collect();
-    let points = measure(
-        runner,
-        &format!("{what}: quenched lifetimes"),
-        specs,
-        &targets,
-        runs,
-        None,
-    )?;
-    specs
-        .iter()
-        .zip(points)
-        .zip(&strengths)
-        .map(|(((label, kt, _), points), strength)| {
-            let fit = fit_points(&points).ok_or_else(|| {
-                ValidationError::Unexpected(format!(
-                    "{what}: no lifetime fit for a pattern at {label}, k_BT = {kt}"
-                ))
-            })?;
-            Ok(PatternSlope {
-                g: fit.params[1],
-                error: fit.error(1),
-                critical_force: strength.critical_force,
-                modulus: strength.modulus,
-                chi2: fit.chi2,
-                dof: fit.dof,
+            .map(|q| {
+                let g = q.g();
+                (q.key, g.mean, g.stderr)
             })
-        })
-        .collect()
-}
-
-fn measure_quenched(
-    profile: &Profile,
-    runner: &Runner,
-    lattice: &Arc<Lattice>,
-) -> Result<Vec<PatternSet>, ValidationError> {
-    let m = profile.quenched_patterns;
-    let mut specs = Vec::new();
-    for &phi in &FIG3_POROSITY {
-        for k in 0..m {
-            let seed = sample_seed(SEED, (1000.0 * phi).round() as u64 * 1000 + k as u64);
-            let ensemble = sampling::ensemble(lattice, phi, seed, PorosityEnsemble::Fixed)?;
-            specs.push((phi, KT, ensemble));
-        }
+            .collect();
+        let law = law_of(&averaged);
+        let law_check = law_check(profile, quenched, law.as_ref(), single.as_ref());
+        let ensemble_check = ensemble_check(profile, &ensemble_slopes);
+        let figures = figures(profile, quenched, &averaged, &ensemble_slopes, law.as_ref());
+        Ok((vec![law_check, ensemble_check], figures))
     }
-    let slopes = pattern_slopes(profile, runner, "fig3-law", &specs, profile.quenched_runs)?;
-    Ok(pattern_sets(&slopes, &specs, m))
 }
 
 /// Slopes of `ln⟨τ⟩` and `⟨ln τ⟩` against `x` at one porosity, patterns redrawn per run.
@@ -274,178 +137,18 @@ fn measure_ensemble(
     Ok(out)
 }
 
-/// The law `g = γ(χΦ + 1)` fitted through `(Φ, g, σ)`.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct FittedLaw {
-    /// `γ ±` its error from the stated `σ` alone.
-    pub(crate) gamma: (f64, f64),
-    /// `χ ±` its error from the stated `σ` alone.
-    pub(crate) chi: (f64, f64),
-    /// `χ²/dof` of the straight line.
-    pub(crate) reduced_chi2: f64,
-    /// The probability of a `χ²` at least this large were the law linear.
-    pub(crate) p_linear: f64,
-    pub(crate) law: Law,
-}
-
-impl FittedLaw {
-    /// The criterion of both checks: the law is linear (`p ≥ 0.01`) and γ and χ are
-    /// each within 3 standard errors of the paper's.
-    pub(crate) fn agrees(&self) -> bool {
-        self.p_linear >= 0.01
-            && (self.gamma.0 - PAPER_GAMMA).abs() <= 3.0 * self.gamma.1
-            && (self.chi.0 - PAPER_CHI).abs() <= 3.0 * self.chi.1
-    }
-
-    /// The verdict's reasons in words.
-    fn verdict_text(&self) -> String {
-        if self.agrees() {
-            return "consistent with the paper's γ = 0.75, χ = 27.6.".into();
-        }
-        format!(
-            "γ is {:.1} and χ {:.1} standard errors from the paper's values, and a straight \
-             line {} (p = {:.2e}).",
-            (self.gamma.0 - PAPER_GAMMA).abs() / self.gamma.1,
-            (self.chi.0 - PAPER_CHI).abs() / self.chi.1,
-            if self.p_linear >= 0.01 {
-                "describes the means"
-            } else {
-                "does not describe the means within their errors"
-            },
-            self.p_linear
-        )
-    }
-}
-
-/// `g = a + bΦ` fitted to `(Φ, g, σ)`, with errors from the `σ` alone (not widened by
-/// the fit's `χ²/dof`: curvature is tested, not absorbed); `None` with fewer than
-/// three points.
-pub(crate) fn law_of(points: &[(f64, f64, f64)]) -> Option<FittedLaw> {
-    if points.len() < 3 {
-        return None;
-    }
-    let design: Vec<Vec<f64>> = points.iter().map(|p| vec![1.0, p.0]).collect();
-    let ys: Vec<f64> = points.iter().map(|p| p.1).collect();
-    let es: Vec<f64> = points.iter().map(|p| p.2).collect();
-    let mut fit = weighted_least_squares(&design, &ys, &es)?;
-    let widened = fit.reduced_chi2().max(1.0);
-    for row in &mut fit.covariance {
-        for c in row {
-            *c /= widened;
-        }
-    }
-    let (gamma, chi) = gamma_chi(&fit);
-    Some(FittedLaw {
-        gamma,
-        chi,
-        reduced_chi2: fit.reduced_chi2(),
-        p_linear: chi_square_p_value(fit.chi2, fit.dof),
-        law: Law {
-            a: fit.params[0],
-            b: fit.params[1],
-        },
-    })
-}
-
-/// Runs the quenched average (`fig3-law`) and the redrawn-pattern estimate
-/// (`fig3-ensemble`), with their figures; `single` is the one-pattern fit of `fig3`.
-pub(crate) fn fig3_law(
+/// `fig3-law`: `⟨g⟩(Φ)` over the patterns and the law fitted through it (`law`),
+/// beside the one-pattern fit `single`.
+fn law_check(
     profile: &Profile,
-    runner: &Runner,
-    lattice: &Arc<Lattice>,
-    baseline: &Baseline,
+    quenched: &[PatternSet],
+    law: Option<&FittedLaw>,
     single: Option<&SinglePatternLaw>,
-) -> Result<(Checked, Vec<PatternSet>), ValidationError> {
-    let quenched = measure_quenched(profile, runner, lattice)?;
-    let ensemble_slopes = measure_ensemble(profile, runner, lattice, baseline)?;
+) -> CheckResult {
     let side = profile.lifetime_side;
     let m = profile.quenched_patterns;
-    let averaged: Vec<(f64, f64, f64)> = quenched
-        .iter()
-        .map(|q| {
-            let g = q.g();
-            (q.key, g.mean, g.stderr)
-        })
-        .collect();
-    let law = law_of(&averaged);
-
-    let mut measurements = Vec::new();
-    let mut per_porosity = Vec::new();
-    let mut lines = Vec::new();
-    for q in &quenched {
-        let g = q.g();
-        let rho = q.g_strength_correlation();
-        measurements.push(Measurement::new(
-            format!("⟨g⟩ at Φ = {:.2} ({} patterns)", q.key, g.n),
-            Some(&format!("{:.2}", PAPER_GAMMA * (PAPER_CHI * q.key + 1.0))),
-            g.mean,
-            g.stderr,
-        ));
-        measurements.push(Measurement::exact(
-            format!("spread σ(g) between patterns at Φ = {:.2}", q.key),
-            None,
-            g.std,
-        ));
-        measurements.push(Measurement::exact(
-            format!("Spearman ρ(g, F_c) over patterns at Φ = {:.2}", q.key),
-            None,
-            rho,
-        ));
-        let mean_fit_error = Summary::of(&q.slopes.iter().map(|s| s.error).collect::<Vec<_>>());
-        lines.push(format!(
-            "Φ = {:.0}%: ⟨g⟩ = {:.2} ± {:.2}, spread {:.2} ({:.0}% of ⟨g⟩; a pattern's own \
-             fit error is {:.2}), ρ(g, F_c) = {rho:+.2}",
-            100.0 * q.key,
-            g.mean,
-            g.stderr,
-            g.std,
-            100.0 * g.std / g.mean,
-            mean_fit_error.mean,
-        ));
-        per_porosity.push(json!({
-            "porosity": q.key,
-            "g": q.slopes.iter().map(|s| s.g).collect::<Vec<_>>(),
-            "g_fit_error": q.slopes.iter().map(|s| s.error).collect::<Vec<_>>(),
-            "critical_force": q.slopes.iter().map(|s| s.critical_force).collect::<Vec<_>>(),
-            "modulus": q.slopes.iter().map(|s| s.modulus).collect::<Vec<_>>(),
-            "mean_g": g.mean,
-            "stderr_g": g.stderr,
-            "spread_g": g.std,
-            "spearman_g_critical_force": rho,
-        }));
-    }
-    let (verdict, law_text) = match &law {
-        Some(f) => {
-            measurements.push(Measurement::new("γ", Some("0.75"), f.gamma.0, f.gamma.1));
-            measurements.push(Measurement::new("χ", Some("27.6"), f.chi.0, f.chi.1));
-            measurements.push(Measurement::exact(
-                "χ²/dof of γ(χΦ + 1) through ⟨g⟩",
-                None,
-                f.reduced_chi2,
-            ));
-            measurements.push(Measurement::exact(
-                "p of that χ² were ⟨g⟩(Φ) linear",
-                None,
-                f.p_linear,
-            ));
-            (
-                Verdict::from(f.agrees(), Verdict::DiffersFromPaper),
-                format!(
-                    "⟨g⟩(Φ) = ({:.2} ± {:.2}) ({:.1} ± {:.1} Φ + 1), χ²/dof = {:.1}: {}",
-                    f.gamma.0,
-                    f.gamma.1,
-                    f.chi.0,
-                    f.chi.1,
-                    f.reduced_chi2,
-                    f.verdict_text()
-                ),
-            )
-        }
-        None => (
-            Verdict::Fail,
-            "the linear fit of ⟨g⟩(Φ) could not be made.".into(),
-        ),
-    };
+    let (mut measurements, lines, per_porosity) = per_porosity(quenched);
+    let (verdict, law_text) = law_words(law, &mut measurements);
     if let Some(s) = single {
         measurements.push(Measurement::new(
             "γ from one pattern per porosity (all temperatures)",
@@ -489,11 +192,105 @@ pub(crate) fn fig3_law(
         &["fig3_law_quenched", "fig3_g_against_strength"],
     );
     law_check.data = Some(json!({ "per_porosity": per_porosity }));
+    law_check
+}
 
-    // The redrawn-pattern estimate.
+/// Per porosity: `⟨g⟩`, the spread between patterns and `ρ(g, F_c)` (measurements), the
+/// same in words, and each pattern's values (the check's data).
+fn per_porosity(
+    quenched: &[PatternSet],
+) -> (Vec<Measurement>, Vec<String>, Vec<serde_json::Value>) {
+    let mut measurements = Vec::new();
+    let mut per_porosity = Vec::new();
+    let mut lines = Vec::new();
+    for q in quenched {
+        let g = q.g();
+        let rho = q.g_strength_correlation();
+        measurements.push(Measurement::new(
+            format!("⟨g⟩ at Φ = {:.2} ({} patterns)", q.key, g.n),
+            Some(&format!("{:.2}", PAPER_GAMMA * (PAPER_CHI * q.key + 1.0))),
+            g.mean,
+            g.stderr,
+        ));
+        measurements.push(Measurement::exact(
+            format!("spread σ(g) between patterns at Φ = {:.2}", q.key),
+            None,
+            g.std,
+        ));
+        measurements.push(Measurement::exact(
+            format!("Spearman ρ(g, F_c) over patterns at Φ = {:.2}", q.key),
+            None,
+            rho,
+        ));
+        let mean_fit_error = Summary::of(&q.slopes.iter().map(|s| s.error).collect::<Vec<_>>());
+        lines.push(format!(
+            "Φ = {:.0}%: ⟨g⟩ = {:.2} ± {:.2}, spread {:.2} ({:.0}% of ⟨g⟩; a pattern's own \
+             fit error is {:.2}), ρ(g, F_c) = {rho:+.2}",
+            100.0 * q.key,
+            g.mean,
+            g.stderr,
+            g.std,
+            100.0 * g.std / g.mean,
+            mean_fit_error.mean,
+        ));
+        per_porosity.push(json!({
+            "porosity": q.key,
+            "g": q.slopes.iter().map(|s| s.g).collect::<Vec<_>>(),
+            "g_fit_error": q.slopes.iter().map(|s| s.error).collect::<Vec<_>>(),
+            "critical_force": q.slopes.iter().map(|s| s.critical_force).collect::<Vec<_>>(),
+            "modulus": q.slopes.iter().map(|s| s.modulus).collect::<Vec<_>>(),
+            "mean_g": g.mean,
+            "stderr_g": g.stderr,
+            "spread_g": g.std,
+            "spearman_g_critical_force": rho,
+        }));
+    }
+    (measurements, lines, per_porosity)
+}
+
+/// The verdict of the fitted law (`Fail` when it could not be fitted) and the law in
+/// words; its γ, χ and linearity are pushed onto `measurements`.
+fn law_words(law: Option<&FittedLaw>, measurements: &mut Vec<Measurement>) -> (Verdict, String) {
+    match law {
+        Some(f) => {
+            measurements.push(Measurement::new("γ", Some("0.75"), f.gamma.0, f.gamma.1));
+            measurements.push(Measurement::new("χ", Some("27.6"), f.chi.0, f.chi.1));
+            measurements.push(Measurement::exact(
+                "χ²/dof of γ(χΦ + 1) through ⟨g⟩",
+                None,
+                f.reduced_chi2,
+            ));
+            measurements.push(Measurement::exact(
+                "p of that χ² were ⟨g⟩(Φ) linear",
+                None,
+                f.p_linear,
+            ));
+            (
+                Verdict::from(f.agrees(), Verdict::DiffersFromPaper),
+                format!(
+                    "⟨g⟩(Φ) = ({:.2} ± {:.2}) ({:.1} ± {:.1} Φ + 1), χ²/dof = {:.1}: {}",
+                    f.gamma.0,
+                    f.gamma.1,
+                    f.chi.0,
+                    f.chi.1,
+                    f.reduced_chi2,
+                    f.verdict_text()
+                ),
+            )
+        }
+        None => (
+            Verdict::Fail,
+            "the linear fit of ⟨g⟩(Φ) could not be made.".into(),
+        ),
+    }
+}
+
+/// `fig3-ensemble`: the law read off slopes with patterns redrawn per run.
+fn ensemble_check(profile: &Profile, ensemble_slopes: &[EnsembleSlopes]) -> CheckResult {
+    let side = profile.lifetime_side;
     let mut ens_measurements = Vec::new();
     let mut ens_lines = Vec::new();
-    for e in &ensemble_slopes {
+    for e in ensemble_slopes {
         ens_measurements.push(Measurement::new(
             format!("slope of ln⟨τ⟩ at Φ = {:.2}", e.porosity),
             Some(&format!(
@@ -521,6 +318,35 @@ pub(crate) fn fig3_law(
             e.runs
         ));
     }
+    let (ens_holds, ens_text) = ensemble_fits(ensemble_slopes, &mut ens_measurements);
+    result(
+        "fig3-ensemble",
+        "The same law read off an ensemble the paper may have used: patterns redrawn per run, \
+         x from the ensemble's ⟨F_c⟩ and ⟨E⟩.",
+        &format!(
+            "Porosity pattern redrawn per run ({side}×{side}, periodic); F0 = ⟨F_c⟩ − \
+             √(2⟨E⟩k_BT x) with ⟨F_c⟩, ⟨E⟩ of the baseline ensemble; {} runs per target at \
+             k_BT = {KT}; slopes of ln⟨τ⟩ (σ = stderr/⟨τ⟩) and of ⟨ln τ⟩ (σ = its stderr) \
+             against x.",
+            profile.lifetime_runs
+        ),
+        "Stated before measuring: for either average, the slopes are linear in Φ (p ≥ 0.01) \
+         with γ and χ each within 3 standard errors of the paper's values (errors from the \
+         slopes' own errors, not widened by the fit's χ²/dof).",
+        ens_measurements,
+        Verdict::from(ens_holds, Verdict::DiffersFromPaper),
+        format!("{}. Fits: {}", ens_lines.join("; "), ens_text.join(" ")),
+        &["fig3_law_quenched"],
+    )
+}
+
+/// The law fitted through the slopes of `ln⟨τ⟩` and of `⟨ln τ⟩`: whether either agrees
+/// with the paper's, and each fit in words; their γ and χ are pushed onto
+/// `ens_measurements`.
+fn ensemble_fits(
+    ensemble_slopes: &[EnsembleSlopes],
+    ens_measurements: &mut Vec<Measurement>,
+) -> (bool, Vec<String>) {
     let fit_of = |pick: fn(&EnsembleSlopes) -> (f64, f64)| {
         let pts: Vec<(f64, f64, f64)> = ensemble_slopes
             .iter()
@@ -560,33 +386,32 @@ pub(crate) fn fig3_law(
             ));
         }
     }
-    let ensemble_check = result(
-        "fig3-ensemble",
-        "The same law read off an ensemble the paper may have used: patterns redrawn per run, \
-         x from the ensemble's ⟨F_c⟩ and ⟨E⟩.",
-        &format!(
-            "Porosity pattern redrawn per run ({side}×{side}, periodic); F0 = ⟨F_c⟩ − \
-             √(2⟨E⟩k_BT x) with ⟨F_c⟩, ⟨E⟩ of the baseline ensemble; {} runs per target at \
-             k_BT = {KT}; slopes of ln⟨τ⟩ (σ = stderr/⟨τ⟩) and of ⟨ln τ⟩ (σ = its stderr) \
-             against x.",
-            profile.lifetime_runs
-        ),
-        "Stated before measuring: for either average, the slopes are linear in Φ (p ≥ 0.01) \
-         with γ and χ each within 3 standard errors of the paper's values (errors from the \
-         slopes' own errors, not widened by the fit's χ²/dof).",
-        ens_measurements,
-        Verdict::from(ens_holds, Verdict::DiffersFromPaper),
-        format!("{}. Fits: {}", ens_lines.join("; "), ens_text.join(" ")),
-        &["fig3_law_quenched"],
-    );
+    (ens_holds, ens_text)
+}
 
-    // Figures: ⟨g⟩(Φ) with the patterns behind it, and g against the pattern's F_c.
-    let grid = |law: Law| {
-        (0..=30)
-            .map(|k| k as f64 / 100.0)
-            .map(|p| (p, law.g(p)))
-            .collect::<Vec<_>>()
-    };
+/// ⟨g⟩(Φ) with the patterns behind it, and g against the pattern's F_c.
+fn figures(
+    profile: &Profile,
+    quenched: &[PatternSet],
+    averaged: &[(f64, f64, f64)],
+    ensemble_slopes: &[EnsembleSlopes],
+    law: Option<&FittedLaw>,
+) -> Vec<Figure> {
+    vec![
+        law_figure(profile, quenched, averaged, ensemble_slopes, law),
+        strength_figure(quenched),
+    ]
+}
+
+/// `⟨g⟩(Φ)` with the patterns behind it, the redrawn-pattern estimate and both laws.
+fn law_figure(
+    profile: &Profile,
+    quenched: &[PatternSet],
+    averaged: &[(f64, f64, f64)],
+    ensemble_slopes: &[EnsembleSlopes],
+    law: Option<&FittedLaw>,
+) -> Figure {
+    let m = profile.quenched_patterns;
     let mut each = Series::points(
         "g of each pattern",
         quenched
@@ -613,22 +438,23 @@ pub(crate) fn fig3_law(
         Some(ensemble_slopes.iter().map(|e| e.typical.1).collect()),
         2,
     ));
-    if let Some(f) = &law {
+    if let Some(f) = law {
         series.push(Series::line(
             &format!("fit: g = {:.2} + {:.2} Φ", f.law.a, f.law.b),
-            grid(f.law),
+            f.law.grid(),
             0,
         ));
     }
     series.push(Series::line(
         "paper: g = 0.75 (27.6 Φ + 1)",
-        grid(Law {
+        Law {
             a: PAPER_GAMMA,
             b: PAPER_GAMMA * PAPER_CHI,
-        }),
+        }
+        .grid(),
         6,
     ));
-    let law_figure = Figure::single(
+    Figure::single(
         "fig3_law_quenched",
         &format!(
             "g(Φ) as an ensemble property at k_BT = {KT}: the slope g of each of {m} fixed \
@@ -641,7 +467,11 @@ pub(crate) fn fig3_law(
             y: Axis::linear("g (dimensionless)"),
             series,
         },
-    );
+    )
+}
+
+/// `g` of each pattern against the pattern's own `F_c`.
+fn strength_figure(quenched: &[PatternSet]) -> Figure {
     let scatter: Vec<Series> = quenched
         .iter()
         .enumerate()
@@ -654,7 +484,7 @@ pub(crate) fn fig3_law(
             )
         })
         .collect();
-    let strength_figure = Figure::single(
+    Figure::single(
         "fig3_g_against_strength",
         "The slope g of each fixed pattern against the pattern's own F_c (error bars: the \
          pattern's fit error): within a porosity, weaker patterns have the larger g.",
@@ -664,12 +494,5 @@ pub(crate) fn fig3_law(
             y: Axis::linear("g"),
             series: scatter,
         },
-    );
-    Ok((
-        (
-            vec![law_check, ensemble_check],
-            vec![law_figure, strength_figure],
-        ),
-        quenched,
-    ))
+    )
 }
