@@ -156,57 +156,10 @@ fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), Vali
     let exact_fit = burst_exponent(&predicted);
     // The lattice with the same disorder, measured and shown.
     let side = profile.lifetime_side;
-    let lattice = crate::sampling::square(side)?;
-    let square = Ensemble::homogeneous(lattice, 0.0, SEED, PorosityEnsemble::Redrawn)
-        .and_then(|e| e.with_threshold_law(ThresholdLaw::Uniform(BURST_SPREAD)))
-        .map_err(|e| ValidationError::Setup(e.to_string()))?;
-    let square_sizes = burst_sizes(&square, BURST_SAMPLES)?;
-    let square_bins = log_bins(&square_sizes);
-    let square_total = square_sizes.len() as f64;
-    let square_points = densities(&square_bins, |b| b.count as f64 / square_total, 1.0);
-    let lattice_exponent = burst_exponent(&densities(
-        &square_bins,
-        |b| b.count as f64 / square_total,
-        2.0,
-    ));
+    let (square_points, square_total, lattice_exponent) = lattice_bursts(side)?;
     let all = densities(&bins, |b| b.count as f64 / total, 1.0);
-    let series = vec![
-        Series::points(
-            &format!("bundle, N = {fibres}"),
-            all.iter().map(|b| (b.0, b.1)).collect(),
-            None,
-            0,
-        ),
-        Series::line(
-            "Hemmer–Hansen, exact",
-            densities(&bins, expected, 1.0)
-                .iter()
-                .map(|b| (b.0, b.1))
-                .collect(),
-            2,
-        ),
-        Series::points(
-            &format!("square lattice, {side} × {side}"),
-            square_points.iter().map(|b| (b.0, b.1)).collect(),
-            None,
-            1,
-        ),
-    ];
-    let figure = Figure::single(
-        "bursts",
-        &format!(
-            "Quasi-static burst sizes (every burst before the one that ruptures the sample), \
-             thresholds uniform:{BURST_SPREAD}: {BURST_SAMPLES} bundles of N = {fibres} with \
-             Hemmer–Hansen's exact distribution (it tends to Δ^(−5/2)), and {BURST_SAMPLES} \
-             {side} × {side} lattices; log bins."
-        ),
-        Panel {
-            title: "burst-size density D(Δ)".into(),
-            x: Axis::log("burst size Δ (springs)"),
-            y: Axis::log("D(Δ)"),
-            series,
-        },
-    );
+    let exact_points = densities(&bins, expected, 1.0);
+    let figure = bursts_figure(&all, &exact_points, &square_points, fibres, side);
     let mut measurements = vec![
         Measurement::exact(
             format!(
@@ -262,6 +215,71 @@ fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), Vali
         &["bursts"],
     );
     Ok((check, figure))
+}
+/// Burst sizes on `BURST_SAMPLES` `side × side` lattices with the bundle's thresholds:
+/// their densities, how many, and the exponent fitted from Δ = 2.
+#[allow(clippy::type_complexity)]
+fn lattice_bursts(
+    side: usize,
+) -> Result<(Vec<(f64, f64, f64)>, f64, Option<(f64, f64)>), ValidationError> {
+    let lattice = crate::sampling::square(side)?;
+    let square = Ensemble::homogeneous(lattice, 0.0, SEED, PorosityEnsemble::Redrawn)
+        .and_then(|e| e.with_threshold_law(ThresholdLaw::Uniform(BURST_SPREAD)))
+        .map_err(|e| ValidationError::Setup(e.to_string()))?;
+    let square_sizes = burst_sizes(&square, BURST_SAMPLES)?;
+    let square_bins = log_bins(&square_sizes);
+    let square_total = square_sizes.len() as f64;
+    let square_points = densities(&square_bins, |b| b.count as f64 / square_total, 1.0);
+    let lattice_exponent = burst_exponent(&densities(
+        &square_bins,
+        |b| b.count as f64 / square_total,
+        2.0,
+    ));
+    Ok((square_points, square_total, lattice_exponent))
+}
+
+/// The bundle's burst densities (`all`) with the exact ones and the lattice's.
+fn bursts_figure(
+    all: &[(f64, f64, f64)],
+    exact_points: &[(f64, f64, f64)],
+    square_points: &[(f64, f64, f64)],
+    fibres: usize,
+    side: usize,
+) -> Figure {
+    let series = vec![
+        Series::points(
+            &format!("bundle, N = {fibres}"),
+            all.iter().map(|b| (b.0, b.1)).collect(),
+            None,
+            0,
+        ),
+        Series::line(
+            "Hemmer–Hansen, exact",
+            exact_points.iter().map(|b| (b.0, b.1)).collect(),
+            2,
+        ),
+        Series::points(
+            &format!("square lattice, {side} × {side}"),
+            square_points.iter().map(|b| (b.0, b.1)).collect(),
+            None,
+            1,
+        ),
+    ];
+    Figure::single(
+        "bursts",
+        &format!(
+            "Quasi-static burst sizes (every burst before the one that ruptures the sample), \
+             thresholds uniform:{BURST_SPREAD}: {BURST_SAMPLES} bundles of N = {fibres} with \
+             Hemmer–Hansen's exact distribution (it tends to Δ^(−5/2)), and {BURST_SAMPLES} \
+             {side} × {side} lattices; log bins."
+        ),
+        Panel {
+            title: "burst-size density D(Δ)".into(),
+            x: Axis::log("burst size Δ (springs)"),
+            y: Axis::log("D(Δ)"),
+            series,
+        },
+    )
 }
 
 fn bundle_ensemble(fibres: usize, law: ThresholdLaw) -> Result<Ensemble, ValidationError> {

@@ -48,10 +48,56 @@ impl Check for Cubic {
 fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let mut measurements = Vec::new();
     let mut findings = Vec::new();
+    let intact = intact(profile, &mut measurements)?;
+    let defect = defect(profile, &mut measurements, &mut findings)?;
+    // The backends on one porous network.
+    let agreement = backends_agree()?;
+    measurements.push(Measurement::exact(
+        "largest force difference between backends, porous 8³ (relative)",
+        Some("≤ 1e-9"),
+        agreement,
+    ));
+    let runs = profile.cubic_runs;
+    let (modulus, emt) = modulus(profile, runner, &mut measurements, &mut findings)?;
+    // Percolation: the fraction broken at start around Φ_c at two sizes.
+    let sizes = [profile.cubic_side / 2, profile.cubic_side];
+    let curves = percolation_curves(&sizes)?;
+    let percolation = percolation(&curves, &sizes, &mut measurements, &mut findings);
+    let holds = intact && defect && agreement <= 1e-9 && emt && percolation;
+    let figure = figure(&modulus, &curves, &sizes, profile.cubic_side, runs);
+    let check = result(
+        "cubic-anchors",
+        "The 3D cubic lattice (the paper's stated future work) has its exact anchors: intact \
+         E0 = F_c = 1, a missing spring's gap jump → 3/2 of the far field, E ≈ 1 − 3Φ/2 at \
+         small Φ, and bond percolation at Φ_c ≈ 0.7512.",
+        &format!(
+            "Periodic L³ lattices: intact at L = 6 and {side} on every backend; one missing \
+             spring at L ∈ {:?}; {runs} redrawn patterns per porosity at L = {side} for E(Φ); \
+             {PERCOLATION_SAMPLES} patterns per porosity at L = {} and {side} near Φ_c.",
+            profile.cubic_defect_sides,
+            sizes[0],
+            side = profile.cubic_side
+        ),
+        &format!(
+            "Intact |E − 1|, |F_c − 1| ≤ 1e-12; the gap error falling with L and below 1e-3 at \
+             the largest; the backends within 1e-9 of each other's forces on a porous network; \
+             −dE/dΦ at Φ = 0.05 within 3 standard errors + {SECOND_ORDER} of 3/2; at Φ_c \
+             between 20% and 80% of networks broken at start at both sizes, at most 10% at \
+             Φ = 0.65 and at least 90% at 0.85 at the larger."
+        ),
+        measurements,
+        Verdict::from(holds, Verdict::Fail),
+        format!("{}.", findings.join("; ")),
+        &["cubic_anchors"],
+    );
+    Ok((vec![check], vec![figure]))
+}
+/// The intact network on every backend: `E` and `F_c` exactly 1 (pushed onto
+/// `measurements`).
+fn intact(profile: &Profile, measurements: &mut Vec<Measurement>) -> Result<bool, ValidationError> {
     // The intact network, every backend.
     let lattices = [sampling::cube(6)?, sampling::cube(profile.cubic_side)?];
     let (worst_e, worst_f, _) = intact_deviations(&lattices)?;
-    let intact = worst_e <= 1e-12 && worst_f <= 1e-12;
     measurements.push(Measurement::exact(
         "max |E − 1|, intact",
         Some("0"),
@@ -62,6 +108,15 @@ fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError>
         Some("0"),
         worst_f,
     ));
+    Ok(worst_e <= 1e-12 && worst_f <= 1e-12)
+}
+
+/// One missing spring: the gap's jump tends to 3/2 of the far field as `L` grows.
+fn defect(
+    profile: &Profile,
+    measurements: &mut Vec<Measurement>,
+    findings: &mut Vec<String>,
+) -> Result<bool, ValidationError> {
     // One missing spring.
     let mut gap_errors = Vec::new();
     for &side in &profile.cubic_defect_sides {
@@ -75,18 +130,21 @@ fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError>
         gap_errors.push(error);
     }
     let last = gap_errors.len() - 1;
-    let defect = gap_errors.windows(2).all(|w| w[1] < w[0]) && gap_errors[last] < 1e-3;
     findings.push(format!(
         "the gap's jump is 3/2 of the far field to {:.1e} at L = {}",
         gap_errors[last], profile.cubic_defect_sides[last]
     ));
-    // The backends on one porous network.
-    let agreement = backends_agree()?;
-    measurements.push(Measurement::exact(
-        "largest force difference between backends, porous 8³ (relative)",
-        Some("≤ 1e-9"),
-        agreement,
-    ));
+    Ok(gap_errors.windows(2).all(|w| w[1] < w[0]) && gap_errors[last] < 1e-3)
+}
+
+/// `E(Φ)` and its slope at small Φ, against `1 − 3Φ/2`; the moduli and whether the
+/// slope holds.
+fn modulus(
+    profile: &Profile,
+    runner: &Runner,
+    measurements: &mut Vec<Measurement>,
+    findings: &mut Vec<String>,
+) -> Result<(Vec<Summary>, bool), ValidationError> {
     // E(Φ) and the slope at small Φ.
     let lattice = sampling::cube(profile.cubic_side)?;
     let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
@@ -121,8 +179,11 @@ fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError>
          E(0.5) = {:.3}",
         modulus[POROSITIES.len() - 1].mean
     ));
-    // Percolation: the fraction broken at start around Φ_c at two sizes.
-    let sizes = [profile.cubic_side / 2, profile.cubic_side];
+    Ok((modulus, emt))
+}
+
+/// The fraction of networks broken at start around `Φ_c`, at each of `sizes`.
+fn percolation_curves(sizes: &[usize]) -> Result<Vec<Vec<(f64, f64)>>, ValidationError> {
     let mut curves = Vec::new();
     for (s, &side) in sizes.iter().enumerate() {
         let lattice = sampling::cube(side)?;
@@ -140,6 +201,16 @@ fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError>
         }
         curves.push(curve);
     }
+    Ok(curves)
+}
+
+/// Whether the percolation curves cross near 1/2 at `Φ_c` and sharpen with size.
+fn percolation(
+    curves: &[Vec<(f64, f64)>],
+    sizes: &[usize],
+    measurements: &mut Vec<Measurement>,
+    findings: &mut Vec<String>,
+) -> bool {
     let at = |curve: &[(f64, f64)], phi: f64| {
         curve
             .iter()
@@ -147,7 +218,7 @@ fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError>
             .map_or(f64::NAN, |p| p.1)
     };
     let mut percolation = true;
-    for (curve, &side) in curves.iter().zip(&sizes) {
+    for (curve, &side) in curves.iter().zip(sizes) {
         let near = at(curve, PERCOLATION);
         measurements.push(Measurement::exact(
             format!("fraction broken at start at Φ = Φ_c, L = {side}"),
@@ -177,34 +248,7 @@ fn cubic(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError>
             ""
         }
     ));
-    let holds = intact && defect && agreement <= 1e-9 && emt && percolation;
-    let figure = figure(&modulus, &curves, &sizes, profile.cubic_side, runs);
-    let check = result(
-        "cubic-anchors",
-        "The 3D cubic lattice (the paper's stated future work) has its exact anchors: intact \
-         E0 = F_c = 1, a missing spring's gap jump → 3/2 of the far field, E ≈ 1 − 3Φ/2 at \
-         small Φ, and bond percolation at Φ_c ≈ 0.7512.",
-        &format!(
-            "Periodic L³ lattices: intact at L = 6 and {side} on every backend; one missing \
-             spring at L ∈ {:?}; {runs} redrawn patterns per porosity at L = {side} for E(Φ); \
-             {PERCOLATION_SAMPLES} patterns per porosity at L = {} and {side} near Φ_c.",
-            profile.cubic_defect_sides,
-            sizes[0],
-            side = profile.cubic_side
-        ),
-        &format!(
-            "Intact |E − 1|, |F_c − 1| ≤ 1e-12; the gap error falling with L and below 1e-3 at \
-             the largest; the backends within 1e-9 of each other's forces on a porous network; \
-             −dE/dΦ at Φ = 0.05 within 3 standard errors + {SECOND_ORDER} of 3/2; at Φ_c \
-             between 20% and 80% of networks broken at start at both sizes, at most 10% at \
-             Φ = 0.65 and at least 90% at 0.85 at the larger."
-        ),
-        measurements,
-        Verdict::from(holds, Verdict::Fail),
-        format!("{}.", findings.join("; ")),
-        &["cubic_anchors"],
-    );
-    Ok((vec![check], vec![figure]))
+    percolation
 }
 
 /// The largest force difference, relative to the largest force, between every

@@ -73,49 +73,8 @@ fn fig5(
 ) -> Result<Checked, ValidationError> {
     // One load below every porosity's strength: half the mean F_c at the largest Φ.
     let force = (50.0 * baseline.at(POROSITIES[3])?.critical_force.mean).floor() / 100.0;
-    let lattice = sampling::square(profile.lifetime_side)?;
     let n = profile.distribution_runs;
-    let mut sets = Vec::new();
-    for (e, pattern) in [PorosityEnsemble::Redrawn, PorosityEnsemble::Fixed]
-        .into_iter()
-        .enumerate()
-    {
-        let ensembles = POROSITIES
-            .iter()
-            .enumerate()
-            .map(|(k, &p)| {
-                sampling::ensemble(&lattice, p, sample_seed(SEED, (4 * e + k) as u64), pattern)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
-            .flat_map(|k| (0..n as u64).map(move |i| (k, i)))
-            .collect();
-        let what = format!("fig 5: {pattern} patterns");
-        let samples = runner.run(&what, &jobs, |&(k, i), backends| {
-            sampling::lifetime(
-                backends,
-                &ensembles[k],
-                i,
-                Load::Absolute(force),
-                KT,
-                Dynamics::Event,
-            )
-        })?;
-        let shapes: Vec<Shape> = POROSITIES
-            .iter()
-            .enumerate()
-            .map(|(k, &p)| {
-                shape(
-                    p,
-                    &samples[k * n..(k + 1) * n]
-                        .iter()
-                        .map(|s| s.lifetime)
-                        .collect::<Vec<_>>(),
-                )
-            })
-            .collect();
-        sets.push((pattern, shapes));
-    }
+    let sets = measure_shapes(profile, runner, force)?;
     let ensemble = format!(
         "k_BT = 0.01, one load F0 = {force} (half the mean F_c at Φ = 28%) for all porosities; \
          {n} runs of {side}×{side} per porosity in each ensemble: porosity redrawn per run, and \
@@ -218,6 +177,59 @@ fn fig5(
         ),
     ];
     Ok((results, figures))
+}
+
+/// The lifetimes of `profile.distribution_runs` runs per porosity at one load `force`, in
+/// both ensembles (redrawn, then fixed), as shapes.
+fn measure_shapes(
+    profile: &Profile,
+    runner: &Runner,
+    force: f64,
+) -> Result<Vec<(PorosityEnsemble, Vec<Shape>)>, ValidationError> {
+    let lattice = sampling::square(profile.lifetime_side)?;
+    let n = profile.distribution_runs;
+    let mut sets = Vec::new();
+    for (e, pattern) in [PorosityEnsemble::Redrawn, PorosityEnsemble::Fixed]
+        .into_iter()
+        .enumerate()
+    {
+        let ensembles = POROSITIES
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| {
+                sampling::ensemble(&lattice, p, sample_seed(SEED, (4 * e + k) as u64), pattern)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
+            .flat_map(|k| (0..n as u64).map(move |i| (k, i)))
+            .collect();
+        let what = format!("fig 5: {pattern} patterns");
+        let samples = runner.run(&what, &jobs, |&(k, i), backends| {
+            sampling::lifetime(
+                backends,
+                &ensembles[k],
+                i,
+                Load::Absolute(force),
+                KT,
+                Dynamics::Event,
+            )
+        })?;
+        let shapes: Vec<Shape> = POROSITIES
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| {
+                shape(
+                    p,
+                    &samples[k * n..(k + 1) * n]
+                        .iter()
+                        .map(|s| s.lifetime)
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        sets.push((pattern, shapes));
+    }
+    Ok(sets)
 }
 
 /// Histograms of the normalised lifetimes, a panel per porosity, as figure `stem`

@@ -7,7 +7,7 @@ use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
-use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::lsq::{LinearFit, weighted_least_squares};
 use thermofrac_analysis::stats::Summary;
 
 /// Master seed of Fig. 1 (porosity `k` uses `sample_seed(SEED, k)`).
@@ -156,54 +156,7 @@ fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::check::CheckR
         0,
     )];
     let (verdict, finding) = match &fit {
-        Some(fit) => {
-            let (a, a_err) = (fit.params[0].exp(), fit.params[0].exp() * fit.error(0));
-            let (nu, nu_err) = (fit.params[1], fit.error(1));
-            measurements.push(Measurement::new(
-                "A (fit on [0.05, 0.35])",
-                Some("1 (F_c ≈ e^{−νΦ})"),
-                a,
-                a_err,
-            ));
-            measurements.push(Measurement::new("ν", None, nu, nu_err));
-            measurements.push(Measurement::exact(
-                "χ²/dof of the fit",
-                None,
-                fit.reduced_chi2(),
-            ));
-            measurements.push(Measurement::exact(
-                "R² of the fit (ln F_c)",
-                None,
-                fit.r_squared,
-            ));
-            let grid: Vec<(f64, f64)> = (0..=35)
-                .map(|k| k as f64 / 100.0)
-                .map(|p| (p, a * (-nu * p).exp()))
-                .collect();
-            series.push(Series::line(&format!("{a:.2} e^(−{nu:.2} Φ)"), grid, 1));
-            let exact_origin = (f0 - 1.0).abs() <= 1e-12;
-            let exponential = fit.r_squared >= 0.98;
-            let verdict = if !exact_origin {
-                Verdict::Fail
-            } else {
-                Verdict::from(exponential, Verdict::DiffersFromPaper)
-            };
-            (
-                verdict,
-                format!(
-                    "F_c(0) = {f0:.15}. On [0.05, 0.35] F_c = ({a:.3} ± {a_err:.3}) e^(−({nu:.2} ± \
-                     {nu_err:.2}) Φ), χ²/dof = {:.1}, R² = {:.4}. The prefactor A is below \
-                     F_c(0) = 1: the first holes already cut the strength ({:.0}% drop from Φ = 0 \
-                     to 0.05, against e^(−0.05ν) − 1 = {:.0}% for the exponential), so a pure \
-                     exponential through F_c(0) = 1 does not describe the model; χ²/dof ≫ 1 \
-                     means the curvature is resolved beyond the statistical errors.",
-                    fit.reduced_chi2(),
-                    fit.r_squared,
-                    100.0 * (1.0 - strength[1].mean),
-                    100.0 * ((-0.05 * nu).exp() - 1.0),
-                ),
-            )
-        }
+        Some(fit) => exponential(fit, strength, &mut measurements, &mut series),
         None => (
             Verdict::Fail,
             "The exponential fit could not be made.".into(),
@@ -233,5 +186,62 @@ fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::check::CheckR
             &["fig1b_strength"],
         ),
         figure,
+    )
+}
+
+/// The verdict and finding of the fit `ln F_c = ln A − νΦ` (`fit`); its parameters are
+/// pushed onto `measurements` and its curve onto `series`.
+fn exponential(
+    fit: &LinearFit,
+    strength: &[Summary],
+    measurements: &mut Vec<Measurement>,
+    series: &mut Vec<Series>,
+) -> (Verdict, String) {
+    let f0 = strength[0].mean;
+    let (a, a_err) = (fit.params[0].exp(), fit.params[0].exp() * fit.error(0));
+    let (nu, nu_err) = (fit.params[1], fit.error(1));
+    measurements.push(Measurement::new(
+        "A (fit on [0.05, 0.35])",
+        Some("1 (F_c ≈ e^{−νΦ})"),
+        a,
+        a_err,
+    ));
+    measurements.push(Measurement::new("ν", None, nu, nu_err));
+    measurements.push(Measurement::exact(
+        "χ²/dof of the fit",
+        None,
+        fit.reduced_chi2(),
+    ));
+    measurements.push(Measurement::exact(
+        "R² of the fit (ln F_c)",
+        None,
+        fit.r_squared,
+    ));
+    let grid: Vec<(f64, f64)> = (0..=35)
+        .map(|k| k as f64 / 100.0)
+        .map(|p| (p, a * (-nu * p).exp()))
+        .collect();
+    series.push(Series::line(&format!("{a:.2} e^(−{nu:.2} Φ)"), grid, 1));
+    let exact_origin = (f0 - 1.0).abs() <= 1e-12;
+    let exponential = fit.r_squared >= 0.98;
+    let verdict = if !exact_origin {
+        Verdict::Fail
+    } else {
+        Verdict::from(exponential, Verdict::DiffersFromPaper)
+    };
+    (
+        verdict,
+        format!(
+            "F_c(0) = {f0:.15}. On [0.05, 0.35] F_c = ({a:.3} ± {a_err:.3}) e^(−({nu:.2} ± \
+             {nu_err:.2}) Φ), χ²/dof = {:.1}, R² = {:.4}. The prefactor A is below \
+             F_c(0) = 1: the first holes already cut the strength ({:.0}% drop from Φ = 0 \
+             to 0.05, against e^(−0.05ν) − 1 = {:.0}% for the exponential), so a pure \
+             exponential through F_c(0) = 1 does not describe the model; χ²/dof ≫ 1 \
+             means the curvature is resolved beyond the statistical errors.",
+            fit.reduced_chi2(),
+            fit.r_squared,
+            100.0 * (1.0 - strength[1].mean),
+            100.0 * ((-0.05 * nu).exp() - 1.0),
+        ),
     )
 }

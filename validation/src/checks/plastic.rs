@@ -90,39 +90,7 @@ fn plastic_check(profile: &Profile, runner: &Runner) -> Result<Checked, Validati
         violations as f64,
     ));
     let holds = violations == 0 && intact < 1e-7;
-    let points = |v: &[(f64, f64, f64)]| {
-        (
-            v.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(),
-            Some(v.iter().map(|p| p.2).collect::<Vec<_>>()),
-        )
-    };
-    let (r, re) = points(&ratio_points);
-    let (fc, fce) = points(&means.0);
-    let (fp, fpe) = points(&means.1);
-    let figure = Figure {
-        name: "plastic_bound".into(),
-        caption: "Plastic limit: mean F_c and F_plastic (max flow between the bars) against \
-                  porosity, and the brittleness ratio F_c/F_plastic."
-            .into(),
-        panels: vec![
-            Panel {
-                title: "strength and plastic limit".into(),
-                x: Axis::linear("porosity Φ"),
-                y: Axis::linear("force per column"),
-                series: vec![
-                    Series::points("F_plastic", fp, fpe, 1),
-                    Series::points("F_c", fc, fce, 0),
-                ],
-            },
-            Panel {
-                title: "brittleness ratio".into(),
-                x: Axis::linear("porosity Φ"),
-                y: Axis::linear("F_c / F_plastic"),
-                series: vec![Series::points("F_c/F_plastic", r, re, 2)],
-            },
-        ],
-        columns: 2,
-    };
+    let figure = figure(&ratio_points, &means);
     let porous: Vec<&(f64, f64, f64)> = ratio_points.iter().filter(|p| p.0 > 0.0).collect();
     let (lo, hi) = porous
         .iter()
@@ -155,4 +123,46 @@ fn plastic_check(profile: &Profile, runner: &Runner) -> Result<Checked, Validati
         )],
         vec![figure],
     ))
+}
+
+/// Mean `F_c` and `F_plastic` against porosity (`means`), and the brittleness ratio
+/// (`ratio_points`), each `(Φ, mean, stderr)`.
+#[allow(clippy::type_complexity)]
+fn figure(
+    ratio_points: &[(f64, f64, f64)],
+    means: &(Vec<(f64, f64, f64)>, Vec<(f64, f64, f64)>),
+) -> Figure {
+    let points = |v: &[(f64, f64, f64)]| {
+        (
+            v.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>(),
+            Some(v.iter().map(|p| p.2).collect::<Vec<_>>()),
+        )
+    };
+    let (r, re) = points(ratio_points);
+    let (fc, fce) = points(&means.0);
+    let (fp, fpe) = points(&means.1);
+    Figure {
+        name: "plastic_bound".into(),
+        caption: "Plastic limit: mean F_c and F_plastic (max flow between the bars) against \
+                  porosity, and the brittleness ratio F_c/F_plastic."
+            .into(),
+        panels: vec![
+            Panel {
+                title: "strength and plastic limit".into(),
+                x: Axis::linear("porosity Φ"),
+                y: Axis::linear("force per column"),
+                series: vec![
+                    Series::points("F_plastic", fp, fpe, 1),
+                    Series::points("F_c", fc, fce, 0),
+                ],
+            },
+            Panel {
+                title: "brittleness ratio".into(),
+                x: Axis::linear("porosity Φ"),
+                y: Axis::linear("F_c / F_plastic"),
+                series: vec![Series::points("F_c/F_plastic", r, re, 2)],
+            },
+        ],
+        columns: 2,
+    }
 }

@@ -40,29 +40,8 @@ fn fig7(
 ) -> Result<Checked, ValidationError> {
     let lattice = sampling::square(profile.lifetime_side)?;
     let runs = profile.precursor_runs;
-    let mut loads = Vec::new();
-    let mut notes = Vec::new();
     let ensembles = sampling::ensembles(&lattice, CURVES.iter().map(|c| c.0), SEED)?;
-    for &(phi, paper_force) in &CURVES {
-        let b = baseline.at(phi)?;
-        // Subcritical for ~98% of the redrawn samples: ⟨F_c⟩ − 2σ(F_c).
-        let limit = b.critical_force.mean - 2.0 * b.critical_force.std;
-        let force = if paper_force < limit {
-            paper_force
-        } else {
-            let used = (100.0 * limit).floor() / 100.0;
-            notes.push(format!(
-                "The paper's F0 = {paper_force} at Φ = {:.0}% is above this model's ⟨F_c⟩ − 2σ = \
-                 {limit:.3} (⟨F_c⟩ = {:.3} at L = {}), so most samples would fail at once; \
-                 F0 = {used} is used instead.",
-                100.0 * phi,
-                b.critical_force.mean,
-                profile.lifetime_side
-            ));
-            used
-        };
-        loads.push(force);
-    }
+    let (loads, notes) = loads(profile, baseline)?;
     let jobs: Vec<(usize, usize, u64)> = (0..CURVES.len())
         .flat_map(|k| {
             (0..TEMPERATURES.len())
@@ -86,124 +65,14 @@ fn fig7(
     let mut holds = true;
     let mut signs = Vec::new();
     for (k, &(phi, _)) in CURVES.iter().enumerate() {
-        let per_t = |q: &dyn Fn(&sampling::LifetimeSample) -> f64| -> Vec<Summary> {
-            (0..TEMPERATURES.len())
-                .map(|t| {
-                    let offset = (k * TEMPERATURES.len() + t) * runs;
-                    Summary::of(
-                        &samples[offset..offset + runs]
-                            .iter()
-                            .map(q)
-                            .collect::<Vec<_>>(),
-                    )
-                })
-                .collect()
-        };
-        let means = per_t(&|s| s.thermal_breaks as f64);
-        let largest = per_t(&|s| s.largest_cascade as f64);
-        let cascades = per_t(&|s| s.cascades as f64);
-        for ((t, c), l) in TEMPERATURES.iter().zip(&cascades).zip(&largest) {
-            measurements.push(Measurement::new(
-                format!(
-                    "precursor cascades, Φ = {:.0}%, F0 = {}, k_BT = {t}",
-                    100.0 * phi,
-                    loads[k]
-                ),
-                None,
-                c.mean,
-                c.stderr,
-            ));
-            measurements.push(Measurement::new(
-                format!(
-                    "largest precursor cascade, Φ = {:.0}%, F0 = {}, k_BT = {t}",
-                    100.0 * phi,
-                    loads[k]
-                ),
-                None,
-                l.mean,
-                l.stderr,
-            ));
-        }
-        cascade_words.push(format!(
-            "Φ = {:.0}%: the largest precursor cascade {:.1} → {:.1} springs",
-            100.0 * phi,
-            largest[0].mean,
-            largest[largest.len() - 1].mean
-        ));
-        cascade_series.push(Series::points(
-            &format!("Φ = {:.0}%, F0 = {}", 100.0 * phi, loads[k]),
-            TEMPERATURES
-                .iter()
-                .zip(&largest)
-                .map(|(&t, l)| (t, l.mean))
-                .collect(),
-            Some(largest.iter().map(|l| l.stderr).collect()),
-            k,
-        ));
-        for (t, m) in TEMPERATURES.iter().zip(&means) {
-            measurements.push(Measurement::new(
-                format!(
-                    "thermal breaks, Φ = {:.0}%, F0 = {}, k_BT = {t}",
-                    100.0 * phi,
-                    loads[k]
-                ),
-                None,
-                m.mean,
-                m.stderr,
-            ));
-        }
-        let y: Vec<f64> = means.iter().map(|m| m.mean).collect();
-        let rho = spearman(&TEMPERATURES, &y);
-        let (lo, hi) = y
-            .iter()
-            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-        let strong = rho.abs() >= 0.9 && hi >= 2.0 * lo.max(1.0);
-        holds &= strong;
-        measurements.push(Measurement::exact(
-            format!("Spearman ρ(T, breaks), Φ = {:.0}%", 100.0 * phi),
-            Some("strong dependence"),
-            rho,
-        ));
-        signs.push(format!(
-            "Φ = {:.0}%, F0 = {}: ρ = {rho:+.2}, {} with T ({lo:.1} … {hi:.1})",
-            100.0 * phi,
-            loads[k],
-            if rho > 0.0 { "rising" } else { "falling" }
-        ));
-        series.push(Series::points(
-            &format!("Φ = {:.0}%, F0 = {}", 100.0 * phi, loads[k]),
-            TEMPERATURES
-                .iter()
-                .copied()
-                .zip(y.iter().copied())
-                .collect(),
-            Some(means.iter().map(|m| m.stderr).collect()),
-            k,
-        ));
+        let curve = curve(k, phi, loads[k], &samples, runs, &mut measurements);
+        holds &= curve.strong;
+        series.push(curve.series);
+        cascade_series.push(curve.cascade_series);
+        cascade_words.push(curve.cascade_words);
+        signs.push(curve.sign);
     }
-    let figure = Figure {
-        name: "fig7_precursors".into(),
-        caption: "Fig. 7: springs broken by thermal activation before rupture against \
-                  temperature (mean ± standard error); beside it, the largest cascade (a \
-                  thermal break and the overload breaks after it) before the one that \
-                  ruptures the sample."
-            .into(),
-        panels: vec![
-            Panel {
-                title: "Fig. 7 — thermal breaks before rupture".into(),
-                x: Axis::log("temperature k_BT (units of f_c²)"),
-                y: Axis::log("thermal breaks before rupture"),
-                series,
-            },
-            Panel {
-                title: "largest precursor cascade".into(),
-                x: Axis::log("temperature k_BT (units of f_c²)"),
-                y: Axis::linear("springs"),
-                series: cascade_series,
-            },
-        ],
-        columns: 2,
-    };
+    let figure = figure(series, cascade_series);
     let result = result(
         "fig7",
         "The number of thermally activated breaks before rupture depends strongly on T for \
@@ -226,4 +95,189 @@ fn fig7(
         &["fig7_precursors"],
     );
     Ok((vec![result], vec![figure]))
+}
+
+/// The load of each curve: the paper's `F0`, or, where that is not subcritical for
+/// most samples, `⟨F_c⟩ − 2σ(F_c)` rounded down (with a note saying so).
+fn loads(
+    profile: &Profile,
+    baseline: &Baseline,
+) -> Result<(Vec<f64>, Vec<String>), ValidationError> {
+    let mut loads = Vec::new();
+    let mut notes = Vec::new();
+    for &(phi, paper_force) in &CURVES {
+        let b = baseline.at(phi)?;
+        // Subcritical for ~98% of the redrawn samples: ⟨F_c⟩ − 2σ(F_c).
+        let limit = b.critical_force.mean - 2.0 * b.critical_force.std;
+        let force = if paper_force < limit {
+            paper_force
+        } else {
+            let used = (100.0 * limit).floor() / 100.0;
+            notes.push(format!(
+                "The paper's F0 = {paper_force} at Φ = {:.0}% is above this model's ⟨F_c⟩ − 2σ = \
+                 {limit:.3} (⟨F_c⟩ = {:.3} at L = {}), so most samples would fail at once; \
+                 F0 = {used} is used instead.",
+                100.0 * phi,
+                b.critical_force.mean,
+                profile.lifetime_side
+            ));
+            used
+        };
+        loads.push(force);
+    }
+    Ok((loads, notes))
+}
+
+/// Fig. 7's thermal breaks and, beside them, the largest precursor cascades.
+fn figure(series: Vec<Series>, cascade_series: Vec<Series>) -> Figure {
+    Figure {
+        name: "fig7_precursors".into(),
+        caption: "Fig. 7: springs broken by thermal activation before rupture against \
+                  temperature (mean ± standard error); beside it, the largest cascade (a \
+                  thermal break and the overload breaks after it) before the one that \
+                  ruptures the sample."
+            .into(),
+        panels: vec![
+            Panel {
+                title: "Fig. 7 — thermal breaks before rupture".into(),
+                x: Axis::log("temperature k_BT (units of f_c²)"),
+                y: Axis::log("thermal breaks before rupture"),
+                series,
+            },
+            Panel {
+                title: "largest precursor cascade".into(),
+                x: Axis::log("temperature k_BT (units of f_c²)"),
+                y: Axis::linear("springs"),
+                series: cascade_series,
+            },
+        ],
+        columns: 2,
+    }
+}
+
+/// One `(Φ, F0)` curve of Fig. 7.
+struct Curve {
+    /// Thermal breaks against `T`.
+    series: Series,
+    /// The largest precursor cascade against `T`.
+    cascade_series: Series,
+    /// The cascades' trend in words.
+    cascade_words: String,
+    /// The breaks depend strongly on `T`.
+    strong: bool,
+    /// The dependence in words.
+    sign: String,
+}
+
+/// Curve `k` (porosity `phi`, load `load`) from its samples (`runs` per temperature, in
+/// `samples` after the curves before it); its measurements are pushed onto
+/// `measurements`.
+fn curve(
+    k: usize,
+    phi: f64,
+    load: f64,
+    samples: &[sampling::LifetimeSample],
+    runs: usize,
+    measurements: &mut Vec<Measurement>,
+) -> Curve {
+    let per_t = |q: &dyn Fn(&sampling::LifetimeSample) -> f64| -> Vec<Summary> {
+        (0..TEMPERATURES.len())
+            .map(|t| {
+                let offset = (k * TEMPERATURES.len() + t) * runs;
+                Summary::of(
+                    &samples[offset..offset + runs]
+                        .iter()
+                        .map(q)
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect()
+    };
+    let means = per_t(&|s| s.thermal_breaks as f64);
+    let largest = per_t(&|s| s.largest_cascade as f64);
+    let cascades = per_t(&|s| s.cascades as f64);
+    for ((t, c), l) in TEMPERATURES.iter().zip(&cascades).zip(&largest) {
+        measurements.push(Measurement::new(
+            format!(
+                "precursor cascades, Φ = {:.0}%, F0 = {}, k_BT = {t}",
+                100.0 * phi,
+                load
+            ),
+            None,
+            c.mean,
+            c.stderr,
+        ));
+        measurements.push(Measurement::new(
+            format!(
+                "largest precursor cascade, Φ = {:.0}%, F0 = {}, k_BT = {t}",
+                100.0 * phi,
+                load
+            ),
+            None,
+            l.mean,
+            l.stderr,
+        ));
+    }
+    let cascade_words = format!(
+        "Φ = {:.0}%: the largest precursor cascade {:.1} → {:.1} springs",
+        100.0 * phi,
+        largest[0].mean,
+        largest[largest.len() - 1].mean
+    );
+    let cascade_series = Series::points(
+        &format!("Φ = {:.0}%, F0 = {}", 100.0 * phi, load),
+        TEMPERATURES
+            .iter()
+            .zip(&largest)
+            .map(|(&t, l)| (t, l.mean))
+            .collect(),
+        Some(largest.iter().map(|l| l.stderr).collect()),
+        k,
+    );
+    for (t, m) in TEMPERATURES.iter().zip(&means) {
+        measurements.push(Measurement::new(
+            format!(
+                "thermal breaks, Φ = {:.0}%, F0 = {}, k_BT = {t}",
+                100.0 * phi,
+                load
+            ),
+            None,
+            m.mean,
+            m.stderr,
+        ));
+    }
+    let y: Vec<f64> = means.iter().map(|m| m.mean).collect();
+    let rho = spearman(&TEMPERATURES, &y);
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    let strong = rho.abs() >= 0.9 && hi >= 2.0 * lo.max(1.0);
+    measurements.push(Measurement::exact(
+        format!("Spearman ρ(T, breaks), Φ = {:.0}%", 100.0 * phi),
+        Some("strong dependence"),
+        rho,
+    ));
+    let sign = format!(
+        "Φ = {:.0}%, F0 = {}: ρ = {rho:+.2}, {} with T ({lo:.1} … {hi:.1})",
+        100.0 * phi,
+        load,
+        if rho > 0.0 { "rising" } else { "falling" }
+    );
+    let series = Series::points(
+        &format!("Φ = {:.0}%, F0 = {}", 100.0 * phi, load),
+        TEMPERATURES
+            .iter()
+            .copied()
+            .zip(y.iter().copied())
+            .collect(),
+        Some(means.iter().map(|m| m.stderr).collect()),
+        k,
+    );
+    Curve {
+        series,
+        cascade_series,
+        cascade_words,
+        strong,
+        sign,
+    }
 }
