@@ -40,8 +40,8 @@ pub use error::ValidationError;
 pub use profile::Profile;
 pub use report::Report;
 
-use checks::context::Context;
-use checks::registry::CHECKS;
+use crate::checks::context::Context;
+use crate::checks::registry::CHECKS;
 use std::path::Path;
 use std::time::Instant;
 

@@ -1,6 +1,6 @@
 //! Checks 3–5 (Figs. 2, 3 and 4) and Section 5's comparison of the laws on the
 //! simulations: the lifetime law `τ = τ0 exp(g(Φ)(F_c − F0)²/(2E k_BT))`, all read off
-//! one set of lifetime runs ([`Lifetimes`], measured once through the context; its
+//! one set of lifetime runs (`lifetimes::Lifetimes`, measured once through the context; its
 //! module says how the ensemble and loads are chosen).
 
 use super::context::{Check, Checked, Context, result};

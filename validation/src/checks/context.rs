@@ -1,6 +1,6 @@
 //! What every check is: the [`Check`] trait, the [`Context`] it runs in (the profile,
 //! the runner and the measurements several checks share, each made once, on first
-//! use), and the [`result`] every check fills.
+//! use), and the `result` every check fills.
 
 use super::baseline::Baseline;
 use super::lifetimes::Lifetimes;
@@ -18,8 +18,8 @@ use thermofrac_model::Lattice;
 pub type Checked = (Vec<CheckResult>, Vec<Figure>);
 
 /// One check of the report: a claim (or a few measured on the same runs), run in a
-/// [`Context`]. The report lists the checks in the order of
-/// [`CHECKS`](super::registry::CHECKS).
+/// [`Context`]. The report lists the checks in the order of the registry
+/// (`checks::registry::CHECKS`).
 pub trait Check: Sync {
     /// The ids of the results [`run`](Check::run) returns, in order (none for a check
     /// that only draws figures).

@@ -15,9 +15,9 @@ use super::plastic::Plastic;
 use super::precursors::Precursors;
 use super::quenched::Fig3Law;
 
-/// The checks [`crate::run`] runs, in report order. A check that needs a measurement of
-/// another (the lifetime lines, fig3-law's patterns) gets it from the
-/// [`Context`](super::context::Context), which makes it when it is first asked for.
+/// Every check of a validation run, in report order. A check that needs a measurement
+/// of another (the lifetime lines, fig3-law's patterns) gets it from the context
+/// ([`Check::run`]'s argument), which makes it when it is first asked for.
 pub static CHECKS: &[&dyn Check] = &[
     &Anchors,
     &Elastic,
