@@ -2,9 +2,9 @@
 //! spring against the infinite lattice, and the event-driven dynamics against the
 //! paper's time-stepped definition.
 
-use super::{Checked, result};
-use crate::ValidationError;
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;
@@ -25,8 +25,21 @@ const EXACT_CG_TOLERANCE: f64 = 1e-14;
 /// Master seed of the dynamics comparison.
 const DYNAMICS_SEED: u64 = 9_001;
 
+/// The exact anchors: the intact network, one missing spring, the dynamics.
+pub struct Anchors;
+
+impl Check for Anchors {
+    fn ids(&self) -> &'static [&'static str] {
+        &["anchor-intact", "anchor-defect", "anchor-dynamics"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        anchors(context.profile, context.runner)
+    }
+}
+
 /// Runs the three anchors.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn anchors(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let mut results = vec![intact(profile)?];
     let (defect, defect_figure) = defect(profile)?;
     results.push(defect);
@@ -79,7 +92,7 @@ pub(crate) fn intact_deviations(
     Ok((worst_e, worst_f, tried))
 }
 
-fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
+fn intact(profile: &Profile) -> Result<crate::check::CheckResult, ValidationError> {
     let lattices = [
         sampling::square(16)?,
         sampling::square(profile.elastic_side)?,
@@ -102,7 +115,7 @@ fn intact(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
     ))
 }
 
-fn defect(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationError> {
+fn defect(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let mut gap_err = Vec::new();
     let mut nb_err = Vec::new();
     for &side in &profile.defect_sides {
@@ -184,7 +197,7 @@ fn defect(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
 fn dynamics(
     profile: &Profile,
     runner: &Runner,
-) -> Result<(crate::CheckResult, Figure), ValidationError> {
+) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let (side, porosity, kt, target) = (16, 0.1, 0.02, 1.0);
     let lattice = sampling::square(side)?;
     let ensemble = sampling::ensemble(&lattice, porosity, DYNAMICS_SEED, PorosityEnsemble::Fixed)?;

@@ -3,9 +3,9 @@
 //! strength of uniform thresholds with its finite-size approach, and the mean-field
 //! burst sizes `Δ^{−5/2}` (Hemmer–Hansen), beside the lattice's.
 
-use super::{Checked, result};
-use crate::ValidationError;
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
@@ -37,8 +37,21 @@ const FIT_FROM: f64 = 8.0;
 /// Bundles and lattices of the burst check.
 const BURST_SAMPLES: u64 = 8;
 
+/// The fibre-bundle anchors.
+pub struct Bundle;
+
+impl Check for Bundle {
+    fn ids(&self) -> &'static [&'static str] {
+        &["bundle-exact", "bundle-daniels", "bursts-mean-field"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        bundle(context.profile)
+    }
+}
+
 /// Runs the three anchors.
-pub fn run(profile: &Profile) -> Result<Checked, ValidationError> {
+fn bundle(profile: &Profile) -> Result<Checked, ValidationError> {
     let exact = chain(profile)?;
     let (daniels, daniels_figure) = daniels(profile)?;
     let (bursts, bursts_figure) = bursts(profile)?;
@@ -114,7 +127,7 @@ fn burst_exponent(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
     (fit.dof > 0).then(|| (-fit.params[1], fit.error(1)))
 }
 
-fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationError> {
+fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let fibres = *profile.daniels_fibres.last().expect("sizes are given");
     let bundle = bundle_ensemble(fibres, ThresholdLaw::Uniform(BURST_SPREAD))?;
     let bundle_sizes = burst_sizes(&bundle, BURST_SAMPLES)?;
@@ -143,57 +156,10 @@ fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
     let exact_fit = burst_exponent(&predicted);
     // The lattice with the same disorder, measured and shown.
     let side = profile.lifetime_side;
-    let lattice = crate::sampling::square(side)?;
-    let square = Ensemble::homogeneous(lattice, 0.0, SEED, PorosityEnsemble::Redrawn)
-        .and_then(|e| e.with_threshold_law(ThresholdLaw::Uniform(BURST_SPREAD)))
-        .map_err(|e| ValidationError::Setup(e.to_string()))?;
-    let square_sizes = burst_sizes(&square, BURST_SAMPLES)?;
-    let square_bins = log_bins(&square_sizes);
-    let square_total = square_sizes.len() as f64;
-    let square_points = densities(&square_bins, |b| b.count as f64 / square_total, 1.0);
-    let lattice_exponent = burst_exponent(&densities(
-        &square_bins,
-        |b| b.count as f64 / square_total,
-        2.0,
-    ));
+    let (square_points, square_total, lattice_exponent) = lattice_bursts(side)?;
     let all = densities(&bins, |b| b.count as f64 / total, 1.0);
-    let series = vec![
-        Series::points(
-            &format!("bundle, N = {fibres}"),
-            all.iter().map(|b| (b.0, b.1)).collect(),
-            None,
-            0,
-        ),
-        Series::line(
-            "Hemmer–Hansen, exact",
-            densities(&bins, expected, 1.0)
-                .iter()
-                .map(|b| (b.0, b.1))
-                .collect(),
-            2,
-        ),
-        Series::points(
-            &format!("square lattice, {side} × {side}"),
-            square_points.iter().map(|b| (b.0, b.1)).collect(),
-            None,
-            1,
-        ),
-    ];
-    let figure = Figure::single(
-        "bursts",
-        &format!(
-            "Quasi-static burst sizes (every burst before the one that ruptures the sample), \
-             thresholds uniform:{BURST_SPREAD}: {BURST_SAMPLES} bundles of N = {fibres} with \
-             Hemmer–Hansen's exact distribution (it tends to Δ^(−5/2)), and {BURST_SAMPLES} \
-             {side} × {side} lattices; log bins."
-        ),
-        Panel {
-            title: "burst-size density D(Δ)".into(),
-            x: Axis::log("burst size Δ (springs)"),
-            y: Axis::log("D(Δ)"),
-            series,
-        },
-    );
+    let exact_points = densities(&bins, expected, 1.0);
+    let figure = bursts_figure(&all, &exact_points, &square_points, fibres, side);
     let mut measurements = vec![
         Measurement::exact(
             format!(
@@ -250,6 +216,71 @@ fn bursts(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationE
     );
     Ok((check, figure))
 }
+/// Burst sizes on `BURST_SAMPLES` `side × side` lattices with the bundle's thresholds:
+/// their densities, how many, and the exponent fitted from Δ = 2.
+#[allow(clippy::type_complexity)]
+fn lattice_bursts(
+    side: usize,
+) -> Result<(Vec<(f64, f64, f64)>, f64, Option<(f64, f64)>), ValidationError> {
+    let lattice = crate::sampling::square(side)?;
+    let square = Ensemble::homogeneous(lattice, 0.0, SEED, PorosityEnsemble::Redrawn)
+        .and_then(|e| e.with_threshold_law(ThresholdLaw::Uniform(BURST_SPREAD)))
+        .map_err(|e| ValidationError::Setup(e.to_string()))?;
+    let square_sizes = burst_sizes(&square, BURST_SAMPLES)?;
+    let square_bins = log_bins(&square_sizes);
+    let square_total = square_sizes.len() as f64;
+    let square_points = densities(&square_bins, |b| b.count as f64 / square_total, 1.0);
+    let lattice_exponent = burst_exponent(&densities(
+        &square_bins,
+        |b| b.count as f64 / square_total,
+        2.0,
+    ));
+    Ok((square_points, square_total, lattice_exponent))
+}
+
+/// The bundle's burst densities (`all`) with the exact ones and the lattice's.
+fn bursts_figure(
+    all: &[(f64, f64, f64)],
+    exact_points: &[(f64, f64, f64)],
+    square_points: &[(f64, f64, f64)],
+    fibres: usize,
+    side: usize,
+) -> Figure {
+    let series = vec![
+        Series::points(
+            &format!("bundle, N = {fibres}"),
+            all.iter().map(|b| (b.0, b.1)).collect(),
+            None,
+            0,
+        ),
+        Series::line(
+            "Hemmer–Hansen, exact",
+            exact_points.iter().map(|b| (b.0, b.1)).collect(),
+            2,
+        ),
+        Series::points(
+            &format!("square lattice, {side} × {side}"),
+            square_points.iter().map(|b| (b.0, b.1)).collect(),
+            None,
+            1,
+        ),
+    ];
+    Figure::single(
+        "bursts",
+        &format!(
+            "Quasi-static burst sizes (every burst before the one that ruptures the sample), \
+             thresholds uniform:{BURST_SPREAD}: {BURST_SAMPLES} bundles of N = {fibres} with \
+             Hemmer–Hansen's exact distribution (it tends to Δ^(−5/2)), and {BURST_SAMPLES} \
+             {side} × {side} lattices; log bins."
+        ),
+        Panel {
+            title: "burst-size density D(Δ)".into(),
+            x: Axis::log("burst size Δ (springs)"),
+            y: Axis::log("D(Δ)"),
+            series,
+        },
+    )
+}
 
 fn bundle_ensemble(fibres: usize, law: ThresholdLaw) -> Result<Ensemble, ValidationError> {
     let lattice = Lattice::bundle(fibres).map_err(|e| ValidationError::Setup(e.to_string()))?;
@@ -266,7 +297,7 @@ fn equilibrium(
     Ok(ensemble.equilibrium(seed, backend)?)
 }
 
-fn chain(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
+fn chain(profile: &Profile) -> Result<crate::check::CheckResult, ValidationError> {
     let m = profile.bundle_runs;
     let mut measurements = Vec::new();
     let mut holds = true;
@@ -333,7 +364,7 @@ fn chain(profile: &Profile) -> Result<crate::CheckResult, ValidationError> {
     ))
 }
 
-fn daniels(profile: &Profile) -> Result<(crate::CheckResult, Figure), ValidationError> {
+fn daniels(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let mut measurements = Vec::new();
     let mut series = Vec::new();
     let mut holds = true;

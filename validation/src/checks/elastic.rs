@@ -1,13 +1,13 @@
 //! Checks 1 and 2 (Fig. 1): the Young modulus `E(Φ)` against `1 − 2Φ`, and the critical
 //! force `F_c(Φ)` with its exponential fit. Both come from one set of quasi-static runs.
 
-use super::{Checked, result};
-use crate::ValidationError;
+use super::context::{Check, Checked, Context, result};
 use crate::check::{Measurement, Verdict};
+use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Runner};
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
-use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::lsq::{LinearFit, weighted_least_squares};
 use thermofrac_analysis::stats::Summary;
 
 /// Master seed of Fig. 1 (porosity `k` uses `sample_seed(SEED, k)`).
@@ -17,8 +17,21 @@ const POROSITIES: [f64; 8] = [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35];
 /// Largest porosity where `E = 1 − 2Φ` is held to 2.5%.
 const EMT_RANGE: f64 = 0.2;
 
+/// Fig. 1: the modulus and the critical force against porosity.
+pub struct Elastic;
+
+impl Check for Elastic {
+    fn ids(&self) -> &'static [&'static str] {
+        &["fig1a", "fig1b"]
+    }
+
+    fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
+        fig1(context.profile, context.runner)
+    }
+}
+
 /// Runs Fig. 1a and 1b.
-pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
+fn fig1(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
     let lattice = sampling::square(profile.elastic_side)?;
     let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
@@ -46,7 +59,7 @@ pub fn run(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
     Ok((vec![fig1a, fig1b], vec![figure_a, figure_b]))
 }
 
-fn modulus_check(modulus: &[Summary], ensemble: &str) -> (crate::CheckResult, Figure) {
+fn modulus_check(modulus: &[Summary], ensemble: &str) -> (crate::check::CheckResult, Figure) {
     let mut measurements = Vec::new();
     let mut worst_in_range = 0.0f64;
     let mut beyond = Vec::new();
@@ -110,7 +123,7 @@ fn modulus_check(modulus: &[Summary], ensemble: &str) -> (crate::CheckResult, Fi
     )
 }
 
-fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::CheckResult, Figure) {
+fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::check::CheckResult, Figure) {
     let f0 = strength[0].mean;
     // Fit ln F_c = ln A − νΦ on Φ ∈ [0.05, 0.35], weights from σ(ln F_c) = stderr/mean.
     let fitted: Vec<(f64, Summary)> = POROSITIES
@@ -143,54 +156,7 @@ fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::CheckResult, 
         0,
     )];
     let (verdict, finding) = match &fit {
-        Some(fit) => {
-            let (a, a_err) = (fit.params[0].exp(), fit.params[0].exp() * fit.error(0));
-            let (nu, nu_err) = (fit.params[1], fit.error(1));
-            measurements.push(Measurement::new(
-                "A (fit on [0.05, 0.35])",
-                Some("1 (F_c ≈ e^{−νΦ})"),
-                a,
-                a_err,
-            ));
-            measurements.push(Measurement::new("ν", None, nu, nu_err));
-            measurements.push(Measurement::exact(
-                "χ²/dof of the fit",
-                None,
-                fit.reduced_chi2(),
-            ));
-            measurements.push(Measurement::exact(
-                "R² of the fit (ln F_c)",
-                None,
-                fit.r_squared,
-            ));
-            let grid: Vec<(f64, f64)> = (0..=35)
-                .map(|k| k as f64 / 100.0)
-                .map(|p| (p, a * (-nu * p).exp()))
-                .collect();
-            series.push(Series::line(&format!("{a:.2} e^(−{nu:.2} Φ)"), grid, 1));
-            let exact_origin = (f0 - 1.0).abs() <= 1e-12;
-            let exponential = fit.r_squared >= 0.98;
-            let verdict = if !exact_origin {
-                Verdict::Fail
-            } else {
-                Verdict::from(exponential, Verdict::DiffersFromPaper)
-            };
-            (
-                verdict,
-                format!(
-                    "F_c(0) = {f0:.15}. On [0.05, 0.35] F_c = ({a:.3} ± {a_err:.3}) e^(−({nu:.2} ± \
-                     {nu_err:.2}) Φ), χ²/dof = {:.1}, R² = {:.4}. The prefactor A is below \
-                     F_c(0) = 1: the first holes already cut the strength ({:.0}% drop from Φ = 0 \
-                     to 0.05, against e^(−0.05ν) − 1 = {:.0}% for the exponential), so a pure \
-                     exponential through F_c(0) = 1 does not describe the model; χ²/dof ≫ 1 \
-                     means the curvature is resolved beyond the statistical errors.",
-                    fit.reduced_chi2(),
-                    fit.r_squared,
-                    100.0 * (1.0 - strength[1].mean),
-                    100.0 * ((-0.05 * nu).exp() - 1.0),
-                ),
-            )
-        }
+        Some(fit) => exponential(fit, strength, &mut measurements, &mut series),
         None => (
             Verdict::Fail,
             "The exponential fit could not be made.".into(),
@@ -220,5 +186,62 @@ fn strength_check(strength: &[Summary], ensemble: &str) -> (crate::CheckResult, 
             &["fig1b_strength"],
         ),
         figure,
+    )
+}
+
+/// The verdict and finding of the fit `ln F_c = ln A − νΦ` (`fit`); its parameters are
+/// pushed onto `measurements` and its curve onto `series`.
+fn exponential(
+    fit: &LinearFit,
+    strength: &[Summary],
+    measurements: &mut Vec<Measurement>,
+    series: &mut Vec<Series>,
+) -> (Verdict, String) {
+    let f0 = strength[0].mean;
+    let (a, a_err) = (fit.params[0].exp(), fit.params[0].exp() * fit.error(0));
+    let (nu, nu_err) = (fit.params[1], fit.error(1));
+    measurements.push(Measurement::new(
+        "A (fit on [0.05, 0.35])",
+        Some("1 (F_c ≈ e^{−νΦ})"),
+        a,
+        a_err,
+    ));
+    measurements.push(Measurement::new("ν", None, nu, nu_err));
+    measurements.push(Measurement::exact(
+        "χ²/dof of the fit",
+        None,
+        fit.reduced_chi2(),
+    ));
+    measurements.push(Measurement::exact(
+        "R² of the fit (ln F_c)",
+        None,
+        fit.r_squared,
+    ));
+    let grid: Vec<(f64, f64)> = (0..=35)
+        .map(|k| k as f64 / 100.0)
+        .map(|p| (p, a * (-nu * p).exp()))
+        .collect();
+    series.push(Series::line(&format!("{a:.2} e^(−{nu:.2} Φ)"), grid, 1));
+    let exact_origin = (f0 - 1.0).abs() <= 1e-12;
+    let exponential = fit.r_squared >= 0.98;
+    let verdict = if !exact_origin {
+        Verdict::Fail
+    } else {
+        Verdict::from(exponential, Verdict::DiffersFromPaper)
+    };
+    (
+        verdict,
+        format!(
+            "F_c(0) = {f0:.15}. On [0.05, 0.35] F_c = ({a:.3} ± {a_err:.3}) e^(−({nu:.2} ± \
+             {nu_err:.2}) Φ), χ²/dof = {:.1}, R² = {:.4}. The prefactor A is below \
+             F_c(0) = 1: the first holes already cut the strength ({:.0}% drop from Φ = 0 \
+             to 0.05, against e^(−0.05ν) − 1 = {:.0}% for the exponential), so a pure \
+             exponential through F_c(0) = 1 does not describe the model; χ²/dof ≫ 1 \
+             means the curvature is resolved beyond the statistical errors.",
+            fit.reduced_chi2(),
+            fit.r_squared,
+            100.0 * (1.0 - strength[1].mean),
+            100.0 * ((-0.05 * nu).exp() - 1.0),
+        ),
     )
 }
