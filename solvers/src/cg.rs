@@ -2,7 +2,8 @@
 //! Cholesky factor (`cg-cholesky`).
 
 use crate::BackendKind;
-use crate::cholesky::SparseCholesky;
+use crate::cholesky::RefactoringCholesky;
+use crate::settings::{SettingsError, fraction, positive};
 use sprs::CsMat;
 use std::sync::Arc;
 use std::time::Instant;
@@ -10,18 +11,13 @@ use thermofrac_model::{
     BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern,
 };
 
-/// Refactor the `cg-cholesky` preconditioner once a solve needs more iterations than
-/// this: each removal since the factor adds one to the rank of `M⁻¹K − I`, so the
-/// count grows by about one per break.
-pub const PRECONDITIONER_REFRESH_ITERATIONS: usize = 16;
-
 /// How CG preconditions.
 enum Preconditioner {
     /// `diag(K)⁻¹`.
     Jacobi(Vec<f64>),
     /// The Cholesky factor of `K` as it was when last refactored.
     LastFactor {
-        factor: Box<SparseCholesky>,
+        factor: Box<RefactoringCholesky>,
         stale: bool,
     },
 }
@@ -36,43 +32,101 @@ pub struct ConjugateGradient {
     preconditioner: Preconditioner,
     previous: Vec<f64>,
     tolerance: f64,
+    /// `cg-cholesky`: see [`CgSettings::refresh_iterations`].
+    refresh_iterations: usize,
     max_iterations: usize,
     report: BackendReport,
 }
 
-/// Default relative-residual tolerance `‖b − Kx‖ / ‖b‖`.
-pub const CG_TOLERANCE: f64 = 1e-10;
+/// The tunables of the CG backends (`cg` and `cg-cholesky` each have their own).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CgSettings {
+    /// Relative-residual tolerance `‖b − Kx‖ / ‖b‖` a solve must reach (default
+    /// `1e-10`), in `(0, 1)`.
+    pub tolerance: f64,
+    /// `cg-cholesky` only: refactor the preconditioner once a solve needs more
+    /// iterations than this (default 16): each removal since the factor adds one to the
+    /// rank of `M⁻¹K − I`, so the count grows by about one per break. At least 1.
+    pub refresh_iterations: usize,
+}
+
+impl CgSettings {
+    /// Today's values (see the fields).
+    pub const DEFAULT: Self = Self {
+        tolerance: 1e-10,
+        refresh_iterations: 16,
+    };
+
+    /// Refuses a tolerance outside `(0, 1)` and a zero refresh count.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        self.validate_for(BackendKind::Cg)
+    }
+
+    /// [`validate`](Self::validate), naming `backend` in the error.
+    pub(crate) fn validate_for(&self, backend: BackendKind) -> Result<(), SettingsError> {
+        fraction(backend, "tolerance", self.tolerance)?;
+        positive(backend, "refresh_iterations", self.refresh_iterations)
+    }
+}
+
+impl Default for CgSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
 
 impl ConjugateGradient {
     /// A Jacobi-preconditioned CG backend (`cg`) with the default tolerance.
     pub fn new(pattern: Arc<SparsityPattern>) -> Self {
-        Self::with_tolerance(pattern, CG_TOLERANCE)
+        Self::jacobi(pattern, &CgSettings::DEFAULT)
     }
 
-    /// A Jacobi-preconditioned CG backend with relative-residual tolerance `tolerance`.
+    /// A Jacobi-preconditioned CG backend with relative-residual tolerance `tolerance`
+    /// (unchecked: [`BackendKind::create_with`] validates its settings first).
     pub fn with_tolerance(pattern: Arc<SparsityPattern>, tolerance: f64) -> Self {
+        Self::jacobi(
+            pattern,
+            &CgSettings {
+                tolerance,
+                ..CgSettings::DEFAULT
+            },
+        )
+    }
+
+    /// A Jacobi-preconditioned CG backend (`cg`) with these settings (unchecked).
+    pub fn jacobi(pattern: Arc<SparsityPattern>, settings: &CgSettings) -> Self {
         let n = pattern.dofs();
         Self::build(
             BackendKind::Cg.name(),
             pattern,
             Preconditioner::Jacobi(vec![1.0; n]),
-            tolerance,
+            settings,
         )
     }
 
-    /// CG preconditioned by the last full Cholesky factor (`cg-cholesky`): after `k`
-    /// removals since the factor it converges in about `k + 1` iterations; the factor
-    /// is refreshed when a solve needs more than `PRECONDITIONER_REFRESH_ITERATIONS` (16).
+    /// CG preconditioned by the last full Cholesky factor (`cg-cholesky`), default
+    /// settings: after `k` removals since the factor it converges in about `k + 1`
+    /// iterations; the factor is refreshed when a solve needs more than
+    /// [`CgSettings::refresh_iterations`] (16).
     pub fn with_last_factor(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
-        let factor = Box::new(SparseCholesky::refactoring(Arc::clone(&pattern))?);
+        Self::last_factor(pattern, &CgSettings::DEFAULT)
+    }
+
+    /// [`with_last_factor`](Self::with_last_factor) with these settings (unchecked).
+    pub fn last_factor(
+        pattern: Arc<SparsityPattern>,
+        settings: &CgSettings,
+    ) -> Result<Self, SolverError> {
+        let name = BackendKind::CgCholesky.name();
+        let factor = Box::new(RefactoringCholesky::named(Arc::clone(&pattern), name)?);
         Ok(Self::build(
-            BackendKind::CgCholesky.name(),
+            name,
             pattern,
             Preconditioner::LastFactor {
                 factor,
                 stale: true,
             },
-            CG_TOLERANCE,
+            settings,
         ))
     }
 
@@ -80,7 +134,7 @@ impl ConjugateGradient {
         name: &'static str,
         pattern: Arc<SparsityPattern>,
         preconditioner: Preconditioner,
-        tolerance: f64,
+        settings: &CgSettings,
     ) -> Self {
         let n = pattern.dofs();
         let matrix = CsMat::new_csc(
@@ -100,7 +154,8 @@ impl ConjugateGradient {
             matrix,
             preconditioner,
             previous: vec![0.0; n],
-            tolerance,
+            tolerance: settings.tolerance,
+            refresh_iterations: settings.refresh_iterations,
             max_iterations: 20 * n + 100,
             pattern,
         }
@@ -227,7 +282,7 @@ impl LinearBackend for ConjugateGradient {
         displacement.copy_from_slice(&x);
         self.previous = x;
         if let Preconditioner::LastFactor { stale, .. } = &mut self.preconditioner {
-            *stale = iterations > PRECONDITIONER_REFRESH_ITERATIONS;
+            *stale = iterations > self.refresh_iterations;
         }
         self.report.iterations += iterations;
         self.report.solves += 1;

@@ -1,10 +1,12 @@
-//! faer sparse Cholesky backends: one symbolic analysis per lattice; after removals
-//! either rank-1 updates of the factor ([`SparseCholesky::new`], `cholesky`) or a
-//! numeric refactorisation on the fixed pattern ([`SparseCholesky::refactoring`],
+//! faer sparse Cholesky backends, layered: one symbolic analysis per lattice and the
+//! numeric factor on it ([`Factor`], shared); after removals either rank-1 updates of
+//! the factor ([`SparseCholesky`], `cholesky`, with the search for quasi-static breaks)
+//! or a numeric refactorisation on the fixed pattern ([`RefactoringCholesky`],
 //! `cholesky-refactor`, the baseline).
 
 use crate::BackendKind;
 use crate::search::Search;
+use crate::settings::{SettingsError, positive};
 use crate::updown::{
     RANK_BLOCK, ROOT, SimplicialFactor, Workspace, children, elimination_tree, rank_many, rank_one,
     solve_transposed, supernode_ends,
@@ -26,21 +28,56 @@ use thermofrac_model::{
     SpringId,
 };
 
-/// Refactor from scratch after this many rank-1 modifications, bounding the rounding
-/// they accumulate (measured: after 3000 removals at L = 64 the updated solution is
-/// within 1e-12 of a fresh one, see the solvers' tests).
-pub const REFRESH_AFTER_UPDATES: usize = 4000;
+/// The tunables of the updating backend (`cholesky`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CholeskySettings {
+    /// Refactor from scratch after this many rank-1 modifications (default 4000),
+    /// bounding the rounding they accumulate (measured: after 3000 removals at L = 64
+    /// the updated solution is within 1e-12 of a fresh one, see the solvers' tests).
+    /// At least 1.
+    pub refresh_after_updates: usize,
+    /// After a change, the new solution is the previous one plus a correction whose
+    /// right-hand side is sparse (the dofs the change touched); a full solve is made
+    /// after this many corrections in a row (default 64), bounding the rounding they
+    /// accumulate. At least 1.
+    pub full_solve_every: usize,
+    /// From this many unknowns (default 8192) the updating backend computes its
+    /// simplicial factor with faer's supernodal factorisation (dense blocks) and copies
+    /// it into the simplicial layout its updates need. Measured on one core: the same
+    /// time as the simplicial factorisation at L = 64 (4097 unknowns), 2.2× faster at
+    /// 128, 4× at 256, 5.5× at 512.
+    pub supernodal_factor_from: usize,
+    /// From this many unknowns (default 1024) the updating backend finds quasi-static
+    /// breaks with its own search (the `search` module) instead of a full solve and a
+    /// scan. Measured on one core (whole `F_c` runs, Φ = 0.1): 1.4× slower at L = 16
+    /// (257 unknowns), equal at L = 32 (1025), faster from 64 up (1.3× at 64–128,
+    /// 1.5–2.6× at 256, 2.6× at 512 in the bench report).
+    pub search_from: usize,
+}
 
-/// After a change, the new solution is the previous one plus a correction whose
-/// right-hand side is sparse (see [`UpdateState::correct`]); a full solve is made
-/// after this many corrections in a row, bounding the rounding they accumulate.
-pub const FULL_SOLVE_EVERY: usize = 64;
+impl CholeskySettings {
+    /// Today's values (see the fields).
+    pub const DEFAULT: Self = Self {
+        refresh_after_updates: 4000,
+        full_solve_every: 64,
+        supernodal_factor_from: 8192,
+        search_from: 1024,
+    };
 
-/// From this many unknowns the updating backend computes its simplicial factor with
-/// faer's supernodal factorisation (dense blocks) and copies it into the simplicial
-/// layout its updates need. Measured on one core: the same time as the simplicial
-/// factorisation at L = 64 (4097 unknowns), 2.2× faster at 128, 4× at 256, 5.5× at 512.
-pub const SUPERNODAL_FACTOR_FROM: usize = 8192;
+    /// Refuses a zero refresh or full-solve count (the two sizes take any value:
+    /// 0 means always, `usize::MAX` never).
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let backend = BackendKind::Cholesky;
+        positive(backend, "refresh_after_updates", self.refresh_after_updates)?;
+        positive(backend, "full_solve_every", self.full_solve_every)
+    }
+}
+
+impl Default for CholeskySettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
 
 /// What a numeric factorisation costs, in rank-1 work (one factor entry that one change
 /// streams: at 32³ on one core, 1.5 ns alone, 0.8 ns in a block of [`RANK_BLOCK`]), per
@@ -60,21 +97,13 @@ const SIMPLICIAL_COST_PER_SQUARE: f64 = 1.0;
 /// See [`SUPERNODAL_COST_PER_SQUARE`].
 const COPY_COST_PER_ENTRY: f64 = 3.0;
 
-/// From this many unknowns the updating backend finds quasi-static breaks with its own
-/// search (the `search` module) instead of a full solve and a scan. Measured on one
-/// core (whole `F_c` runs, Φ = 0.1): 1.4× slower at L = 16 (257 unknowns), equal at
-/// L = 32 (1025), faster from 64 up (1.3× at 64–128, 1.5–2.6× at 256, 2.6× at 512 in
-/// the bench report).
-pub const SEARCH_FROM: usize = 1024;
-
-/// Sparse `L Lᵀ` with an AMD ordering computed once. Runs sequentially (`Par::Seq`):
-/// threads go to samples, not to one factorisation.
-pub struct SparseCholesky {
+/// The layers below the backends: the symbolic analysis of one pattern (an AMD
+/// ordering computed once) and the numeric factor on it, with its assembly buffers,
+/// the factor of the network loaded last, the scratch and the report. Runs
+/// sequentially (`Par::Seq`): threads go to samples, not to one factorisation.
+struct Factor {
+    /// The backend named in reports and errors.
     name: &'static str,
-    /// Elimination-tree parents and the inverse permutation, when updating.
-    updates: Option<UpdateState>,
-    /// The search for the next quasi-static break, when updating.
-    search: Option<Search>,
     pattern: Arc<SparsityPattern>,
     lower: SymbolicSparseColMat<usize>,
     /// For each lower-triangle entry, its slot in the full pattern's values.
@@ -83,15 +112,43 @@ pub struct SparseCholesky {
     lower_values: Vec<f64>,
     symbolic: SymbolicCholesky<usize>,
     /// The same ordering's supernodal analysis, when the simplicial factor is computed
-    /// through it ([`SUPERNODAL_FACTOR_FROM`]).
+    /// through it ([`CholeskySettings::supernodal_factor_from`]).
     supernodal: Option<SymbolicCholesky<usize>>,
-    factor: Vec<f64>,
-    factor_ready: bool,
+    /// The numeric factor, in the layout of `symbolic`.
+    values: Vec<f64>,
+    ready: bool,
     /// The factor of the network last loaded, kept once the same network is loaded
     /// again (a fixed-pattern ensemble starts every sample from one network).
     loaded: LoadedFactor,
     workspace: MemBuffer,
     report: BackendReport,
+}
+
+/// How [`Factor::analyse`] orders and lays out the factor.
+enum Layout {
+    /// faer picks simplicial or supernodal on the AMD ordering (`cholesky-refactor`).
+    Auto,
+    /// Simplicial, AMD postordered (the updates and the search need it), computed
+    /// through a supernodal analysis of the same ordering when `through_blocks`.
+    Simplicial { through_blocks: bool },
+}
+
+/// Sparse `L Lᵀ` modified by rank-1 updates and downdates as springs break
+/// (`cholesky`), on a simplicial factor in postorder, with its own search for the next
+/// quasi-static break.
+pub struct SparseCholesky {
+    factor: Factor,
+    settings: CholeskySettings,
+    /// Elimination-tree parents, the inverse permutation and the update scratch.
+    updates: UpdateState,
+    /// The search for the next quasi-static break.
+    search: Search,
+}
+
+/// Sparse `L Lᵀ` refactored on the fixed pattern after every change
+/// (`cholesky-refactor`, the baseline; also `cg-cholesky`'s preconditioner).
+pub struct RefactoringCholesky {
+    factor: Factor,
 }
 
 /// One rank-1 change `σ w wᵀ` of the matrix: `w` in permuted rows.
@@ -182,27 +239,26 @@ struct UpdateState {
     marks: Vec<u8>,
 }
 
-fn faer_error(reason: impl std::fmt::Debug) -> SolverError {
+/// A faer error (or a broken expectation) as the [`SolverError`] of `backend`.
+fn faer_error(backend: &'static str, reason: impl std::fmt::Debug) -> SolverError {
     SolverError::Factorisation {
-        backend: BackendKind::Cholesky.name(),
+        backend,
         reason: format!("{reason:?}"),
     }
 }
 
-impl SparseCholesky {
-    /// The updating backend (`cholesky`): a simplicial factor modified by rank-1
-    /// updates and downdates as springs break.
-    pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
-        Self::build(pattern, true)
-    }
+/// An error of the updating backend's own steps (only it takes them).
+fn updating_error(reason: impl std::fmt::Debug) -> SolverError {
+    faer_error(BackendKind::Cholesky.name(), reason)
+}
 
-    /// The baseline (`cholesky-refactor`): faer picks simplicial or supernodal, and
-    /// every change refactors the numeric values on the fixed pattern.
-    pub fn refactoring(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
-        Self::build(pattern, false)
-    }
-
-    fn build(pattern: Arc<SparsityPattern>, updating: bool) -> Result<Self, SolverError> {
+impl Factor {
+    /// The analysis of `pattern` in `layout`, for the backend `name`.
+    fn analyse(
+        pattern: Arc<SparsityPattern>,
+        name: &'static str,
+        layout: Layout,
+    ) -> Result<Self, SolverError> {
         let start = Instant::now();
         let n = pattern.dofs();
         let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
@@ -230,47 +286,39 @@ impl SparseCholesky {
                     ..Default::default()
                 },
             )
-            .map_err(faer_error)
+            .map_err(|e| faer_error(name, e))
         };
-        let symbolic = if updating {
-            // The search needs every subtree of the elimination tree to be a range of
-            // columns: AMD, then postordered (the same fill).
-            let amd = analyse(
-                SymmetricOrdering::Amd,
-                SupernodalThreshold::FORCE_SIMPLICIAL,
-            )?;
-            let postordered = postorder(&amd)?;
-            analyse(
-                SymmetricOrdering::Custom(postordered.as_ref()),
-                SupernodalThreshold::FORCE_SIMPLICIAL,
-            )?
-        } else {
-            analyse(SymmetricOrdering::Amd, SupernodalThreshold::AUTO)?
+        let (symbolic, supernodal) = match layout {
+            Layout::Auto => (
+                analyse(SymmetricOrdering::Amd, SupernodalThreshold::AUTO)?,
+                None,
+            ),
+            Layout::Simplicial { through_blocks } => {
+                // The search needs every subtree of the elimination tree to be a range
+                // of columns: AMD, then postordered (the same fill).
+                let amd = analyse(
+                    SymmetricOrdering::Amd,
+                    SupernodalThreshold::FORCE_SIMPLICIAL,
+                )?;
+                let postordered = postorder(&amd)?;
+                let symbolic = analyse(
+                    SymmetricOrdering::Custom(postordered.as_ref()),
+                    SupernodalThreshold::FORCE_SIMPLICIAL,
+                )?;
+                let supernodal = if through_blocks {
+                    let perm = symbolic
+                        .perm()
+                        .ok_or_else(|| faer_error(name, "expected an AMD permutation"))?;
+                    Some(analyse(
+                        SymmetricOrdering::Custom(perm),
+                        SupernodalThreshold::FORCE_SUPERNODAL,
+                    )?)
+                } else {
+                    None
+                };
+                (symbolic, supernodal)
+            }
         };
-        let name = if updating {
-            BackendKind::Cholesky.name()
-        } else {
-            BackendKind::CholeskyRefactor.name()
-        };
-        let updates = if updating {
-            Some(UpdateState::new(&symbolic, n, n >= SUPERNODAL_FACTOR_FROM)?)
-        } else {
-            None
-        };
-        let supernodal = if updating && n >= SUPERNODAL_FACTOR_FROM {
-            let perm = symbolic
-                .perm()
-                .ok_or_else(|| faer_error("expected an AMD permutation"))?;
-            Some(analyse(
-                SymmetricOrdering::Custom(perm),
-                SupernodalThreshold::FORCE_SUPERNODAL,
-            )?)
-        } else {
-            None
-        };
-        let search = updates
-            .as_ref()
-            .map(|state| Search::new(&pattern, &state.factor(), &state.position));
         let mut scratch = symbolic
             .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
@@ -278,8 +326,8 @@ impl SparseCholesky {
             scratch = scratch
                 .or(supernodal.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         }
-        let workspace = MemBuffer::try_new(scratch).map_err(faer_error)?;
-        let factor = vec![0.0; symbolic.len_val()];
+        let workspace = MemBuffer::try_new(scratch).map_err(|e| faer_error(name, e))?;
+        let values = vec![0.0; symbolic.len_val()];
         let report = BackendReport {
             name,
             unknowns: n,
@@ -289,8 +337,6 @@ impl SparseCholesky {
         };
         Ok(Self {
             name,
-            updates,
-            search,
             full_values: vec![0.0; pattern.nonzeros()],
             lower_values: vec![0.0; lower_source.len()],
             pattern,
@@ -298,14 +344,15 @@ impl SparseCholesky {
             lower_source,
             symbolic,
             supernodal,
-            factor,
-            factor_ready: false,
+            values,
+            ready: false,
             loaded: LoadedFactor::default(),
             workspace,
             report,
         })
     }
 
+    /// Factors the network's matrix afresh.
     fn factorise(&mut self, network: &Network) -> Result<(), SolverError> {
         let start = Instant::now();
         self.pattern.assemble(network, &mut self.full_values);
@@ -322,7 +369,8 @@ impl SparseCholesky {
             ),
             &self.lower_values,
         );
-        self.factor_ready = false;
+        self.ready = false;
+        let name = self.name;
         let numeric =
             |symbolic: &SymbolicCholesky<usize>, values: &mut [f64], workspace: &mut MemBuffer| {
                 symbolic
@@ -336,33 +384,20 @@ impl SparseCholesky {
                         Default::default(),
                     )
                     .map(|_| ())
-                    .map_err(faer_error)
+                    .map_err(|e| faer_error(name, e))
             };
         match &self.supernodal {
             Some(supernodal) => {
                 let mut blocks = vec![0.0; supernodal.len_val()];
                 numeric(supernodal, &mut blocks, &mut self.workspace)?;
-                copy_into_simplicial(supernodal, &self.symbolic, &blocks, &mut self.factor)?;
+                copy_into_simplicial(supernodal, &self.symbolic, &blocks, &mut self.values)?;
             }
-            None => numeric(&self.symbolic, &mut self.factor, &mut self.workspace)?,
+            None => numeric(&self.symbolic, &mut self.values, &mut self.workspace)?,
         }
-        self.factor_ready = true;
-        self.restart_updates();
+        self.ready = true;
         self.report.factorisations += 1;
         self.report.factor_time += start.elapsed();
         Ok(())
-    }
-
-    /// A fresh factor: no modifications since, no solution to correct.
-    fn restart_updates(&mut self) {
-        if let Some(search) = &mut self.search {
-            search.deactivate();
-        }
-        if let Some(state) = &mut self.updates {
-            state.since_refactor = 0;
-            state.last = None;
-            state.clear_pending();
-        }
     }
 
     /// Factors a network about to be loaded, or copies its factor when it is the
@@ -377,18 +412,157 @@ impl SparseCholesky {
         match &self.loaded.factor {
             Some(factor) => {
                 let start = Instant::now();
-                self.factor.copy_from_slice(factor);
-                self.factor_ready = true;
-                self.restart_updates();
+                self.values.copy_from_slice(factor);
+                self.ready = true;
                 self.report.factorisations += 1;
                 self.report.factor_time += start.elapsed();
             }
             None => {
                 self.factorise(network)?;
-                self.loaded.factor = Some(self.factor.clone());
+                self.loaded.factor = Some(self.values.clone());
             }
         }
         Ok(())
+    }
+
+    /// Overwrites `rhs` with `K⁻¹ rhs`: one forward and one backward triangular solve.
+    fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
+        if !self.ready {
+            return Err(faer_error(
+                self.name,
+                "no factor: the network was not loaded",
+            ));
+        }
+        let start = Instant::now();
+        let n = rhs.len();
+        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut self.workspace),
+        );
+        self.report.solves += 1;
+        self.report.solve_time += start.elapsed();
+        Ok(())
+    }
+
+    /// The unit-load solution, solved in full into `displacement`.
+    fn solve_unit_load(
+        &mut self,
+        network: &Network,
+        displacement: &mut [f64],
+    ) -> Result<(), SolverError> {
+        self.pattern
+            .write_unit_load(network.lattice(), displacement);
+        self.solve_in_place(displacement)
+    }
+}
+
+impl RefactoringCholesky {
+    /// The baseline (`cholesky-refactor`): faer picks simplicial or supernodal, and
+    /// every change refactors the numeric values on the fixed pattern.
+    pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
+        Self::named(pattern, BackendKind::CholeskyRefactor.name())
+    }
+
+    /// The same, reporting (and naming in its errors) the backend `name` it serves.
+    pub(crate) fn named(
+        pattern: Arc<SparsityPattern>,
+        name: &'static str,
+    ) -> Result<Self, SolverError> {
+        Ok(Self {
+            factor: Factor::analyse(pattern, name, Layout::Auto)?,
+        })
+    }
+
+    /// Overwrites `rhs` with `K⁻¹ rhs`: one forward and one backward triangular solve.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
+        self.factor.solve_in_place(rhs)
+    }
+}
+
+impl LinearBackend for RefactoringCholesky {
+    fn name(&self) -> &'static str {
+        self.factor.name
+    }
+
+    fn load(&mut self, network: &Network) -> Result<(), SolverError> {
+        self.factor.report = self.factor.report.restarted();
+        self.factor.ready = false;
+        if network.is_spanning() {
+            self.factor.factorise_loaded(network)?;
+        }
+        Ok(())
+    }
+
+    fn remove(&mut self, network: &Network, _removal: &Removal) -> Result<(), SolverError> {
+        self.factor.factorise(network)
+    }
+
+    fn solve_unit_load(
+        &mut self,
+        network: &Network,
+        displacement: &mut [f64],
+    ) -> Result<(), SolverError> {
+        self.factor.solve_unit_load(network, displacement)
+    }
+
+    fn report(&self) -> BackendReport {
+        self.factor.report.clone()
+    }
+}
+
+impl SparseCholesky {
+    /// The updating backend (`cholesky`) with the default settings: a simplicial factor
+    /// modified by rank-1 updates and downdates as springs break.
+    pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
+        Self::with_settings(pattern, &CholeskySettings::DEFAULT)
+    }
+
+    /// The updating backend with these settings (unchecked:
+    /// [`BackendKind::create_with`] validates them first).
+    pub fn with_settings(
+        pattern: Arc<SparsityPattern>,
+        settings: &CholeskySettings,
+    ) -> Result<Self, SolverError> {
+        let start = Instant::now();
+        let n = pattern.dofs();
+        let through_blocks = n >= settings.supernodal_factor_from;
+        let mut factor = Factor::analyse(
+            pattern,
+            BackendKind::Cholesky.name(),
+            Layout::Simplicial { through_blocks },
+        )?;
+        let updates = UpdateState::new(&factor.symbolic, n, through_blocks)?;
+        let search = Search::new(&factor.pattern, &updates.factor(), &updates.position);
+        factor.report.factor_time = start.elapsed();
+        Ok(Self {
+            factor,
+            settings: *settings,
+            updates,
+            search,
+        })
+    }
+
+    /// Overwrites `rhs` with `K⁻¹ rhs`: one forward and one backward triangular solve.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
+        self.factor.solve_in_place(rhs)
+    }
+
+    /// Factors the network's matrix afresh: no modifications since.
+    fn factorise(&mut self, network: &Network) -> Result<(), SolverError> {
+        self.factor.factorise(network)?;
+        self.restart_updates();
+        Ok(())
+    }
+
+    /// A fresh factor: no modifications since, no solution to correct.
+    fn restart_updates(&mut self) {
+        self.search.deactivate();
+        self.updates.since_refactor = 0;
+        self.updates.last = None;
+        self.updates.clear_pending();
     }
 }
 
@@ -405,7 +579,7 @@ fn copy_into_simplicial(
     let (SymbolicCholeskyRaw::Supernodal(sn), SymbolicCholeskyRaw::Simplicial(simple)) =
         (supernodal.raw(), simplicial.raw())
     else {
-        return Err(faer_error(
+        return Err(updating_error(
             "expected a supernodal and a simplicial analysis",
         ));
     };
@@ -428,7 +602,7 @@ fn copy_into_simplicial(
                 let r = if i < end { i - begin } else { block_row[i] };
                 values[p] = *column
                     .get(r)
-                    .ok_or_else(|| faer_error("the supernodal pattern misses an entry"))?;
+                    .ok_or_else(|| updating_error("the supernodal pattern misses an entry"))?;
             }
         }
         for &i in pattern {
@@ -444,7 +618,7 @@ fn postorder(symbolic: &SymbolicCholesky<usize>) -> Result<Perm<usize>, SolverEr
     let (SymbolicCholeskyRaw::Simplicial(simplicial), Some(perm)) =
         (symbolic.raw(), symbolic.perm())
     else {
-        return Err(faer_error(
+        return Err(updating_error(
             "expected a simplicial analysis with a permutation",
         ));
     };
@@ -475,91 +649,70 @@ fn postorder(symbolic: &SymbolicCholesky<usize>) -> Result<Perm<usize>, SolverEr
     Ok(Perm::new_checked(forward, inverse, n))
 }
 
-impl SparseCholesky {
-    /// Overwrites `rhs` with `K⁻¹ rhs`: one forward and one backward triangular solve.
-    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), SolverError> {
-        if !self.factor_ready {
-            return Err(faer_error("no factor: the network was not loaded"));
-        }
-        let start = Instant::now();
-        let n = rhs.len();
-        let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
-        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut self.workspace),
-        );
-        self.report.solves += 1;
-        self.report.solve_time += start.elapsed();
-        Ok(())
-    }
-}
-
 impl LinearBackend for SparseCholesky {
     fn name(&self) -> &'static str {
-        self.name
+        self.factor.name
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
-        self.report = self.report.restarted();
-        self.factor_ready = false;
-        if let Some(search) = &mut self.search {
-            search.deactivate();
-        }
-        if let Some(state) = &mut self.updates {
-            state.last = None;
-            state.clear_pending();
-        }
+        self.factor.report = self.factor.report.restarted();
+        self.factor.ready = false;
+        self.search.deactivate();
+        self.updates.last = None;
+        self.updates.clear_pending();
         if network.is_spanning() {
-            self.factorise_loaded(network)?;
+            self.factor.factorise_loaded(network)?;
+            self.restart_updates();
         }
         Ok(())
     }
 
     fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
-        let Some(state) = &mut self.updates else {
-            return self.factorise(network);
-        };
+        let Self {
+            factor,
+            settings,
+            updates: state,
+            search,
+        } = self;
         let modifications = removal.detached_nodes.len() + removal.deactivated_springs.len();
-        if !self.factor_ready
-            || state.since_refactor + modifications > REFRESH_AFTER_UPDATES
-            || (modifications > 1 && state.refactoring_is_cheaper(&self.pattern, removal))
+        if !factor.ready
+            || state.since_refactor + modifications > settings.refresh_after_updates
+            || (modifications > 1 && state.refactoring_is_cheaper(&factor.pattern, removal))
         {
             return self.factorise(network);
         }
-        let searching = self.search.as_ref().is_some_and(Search::is_active);
-        if searching && let Some(search) = &mut self.search {
+        let searching = search.is_active();
+        if searching {
             let start = Instant::now();
-            if let Some(first) = removal_start(&self.pattern, &state.position, removal) {
-                search.solve_path(&state.factor(), &self.factor, first);
+            if let Some(first) = removal_start(&factor.pattern, &state.position, removal) {
+                search.solve_path(&state.factor(), &factor.values, first);
             }
-            self.report.solve_time += start.elapsed();
+            factor.report.solve_time += start.elapsed();
             state.last = Some(search.lend_solution());
             state.search_forward = Some(search.lend_forward());
         }
         let start = Instant::now();
-        let applied = state.apply(&self.pattern, network, &mut self.factor, removal);
+        let applied = state.apply(&factor.pattern, network, &mut factor.values, removal);
         if applied {
-            self.report.updates += modifications;
-            self.report.update_time += start.elapsed();
+            factor.report.updates += modifications;
+            factor.report.update_time += start.elapsed();
         }
-        if searching && let Some(search) = &mut self.search {
+        if searching {
             if let Some(y) = state.search_forward.take() {
                 search.take_forward_back(y);
             }
             search.give_back(state.last.take());
             if applied {
                 let start = Instant::now();
-                if state.forward_ready && search.sweeps < FULL_SOLVE_EVERY {
+                if state.forward_ready && search.sweeps < settings.full_solve_every {
                     let path = state.forward.iter().map(|&(j, _)| j);
-                    search.after_change(&state.factor(), &self.factor, path, network);
+                    search.after_change(&state.factor(), &factor.values, path, network);
                 } else {
-                    search.solve_fully(&state.factor(), &self.factor, network);
+                    search.solve_fully(&state.factor(), &factor.values, network);
                 }
                 state.clear_pending();
-                self.report.solves += 1;
-                self.report.solve_time += start.elapsed();
+                factor.report.solves += 1;
+                factor.report.solve_time += start.elapsed();
             }
         }
         if applied {
@@ -575,49 +728,43 @@ impl LinearBackend for SparseCholesky {
         network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
-        if let (Some(search), Some(state)) = (&mut self.search, &mut self.updates)
-            && search.is_active()
-        {
+        let state = &mut self.updates;
+        if self.search.is_active() {
             // The search's solution is exact only in part: solve afresh.
-            search.deactivate();
+            self.search.deactivate();
             state.last = None;
             state.clear_pending();
         }
-        if self.factor_ready
-            && let Some(state) = &mut self.updates
-            && state.corrections < FULL_SOLVE_EVERY
+        if self.factor.ready
+            && state.corrections < self.settings.full_solve_every
             && state.last.is_some()
         {
             let start = Instant::now();
-            state.correct(&self.factor, displacement);
-            self.report.solves += 1;
-            self.report.solve_time += start.elapsed();
+            state.correct(&self.factor.values, displacement);
+            self.factor.report.solves += 1;
+            self.factor.report.solve_time += start.elapsed();
             return Ok(());
         }
-        self.pattern
-            .write_unit_load(network.lattice(), displacement);
-        self.solve_in_place(displacement)?;
-        if let Some(state) = &mut self.updates {
-            let mut last = state
-                .last
-                .take()
-                .unwrap_or_else(|| vec![0.0; displacement.len()]);
-            for (&u, &p) in displacement.iter().zip(&state.position) {
-                last[p] = u;
-            }
-            state.last = Some(last);
-            state.clear_pending();
-            state.corrections = 0;
+        self.factor.solve_unit_load(network, displacement)?;
+        let mut last = state
+            .last
+            .take()
+            .unwrap_or_else(|| vec![0.0; displacement.len()]);
+        for (&u, &p) in displacement.iter().zip(&state.position) {
+            last[p] = u;
         }
+        state.last = Some(last);
+        state.clear_pending();
+        state.corrections = 0;
         Ok(())
     }
 
     fn report(&self) -> BackendReport {
-        self.report.clone()
+        self.factor.report.clone()
     }
 
     fn most_loaded_search(&mut self) -> Option<&mut dyn MostLoadedSearch> {
-        if self.search.is_some() && self.pattern.dofs() >= SEARCH_FROM {
+        if self.factor.pattern.dofs() >= self.settings.search_from {
             Some(self)
         } else {
             None
@@ -630,21 +777,24 @@ impl MostLoadedSearch for SparseCholesky {
         &mut self,
         network: &Network,
     ) -> Result<Option<(SpringId, f64)>, SolverError> {
-        if !self.factor_ready {
-            return Err(faer_error("no factor: the network was not loaded"));
+        let Self {
+            factor,
+            updates: state,
+            search,
+            ..
+        } = self;
+        if !factor.ready {
+            return Err(updating_error("no factor: the network was not loaded"));
         }
-        let (Some(search), Some(state)) = (&mut self.search, &mut self.updates) else {
-            return Err(faer_error("only the updating backend searches"));
-        };
         let start = Instant::now();
         if !search.is_active() {
             state.last = None;
             state.clear_pending();
-            search.solve_fully(&state.factor(), &self.factor, network);
-            self.report.solves += 1;
+            search.solve_fully(&state.factor(), &factor.values, network);
+            factor.report.solves += 1;
         }
-        let found = search.most_loaded(&state.factor(), &self.factor, network);
-        self.report.solve_time += start.elapsed();
+        let found = search.most_loaded(&state.factor(), &factor.values, network);
+        factor.report.solve_time += start.elapsed();
         Ok(found)
     }
 }
@@ -687,7 +837,7 @@ impl UpdateState {
         supernodal: bool,
     ) -> Result<Self, SolverError> {
         let SymbolicCholeskyRaw::Simplicial(simplicial) = symbolic.raw() else {
-            return Err(faer_error("expected a simplicial factor"));
+            return Err(updating_error("expected a simplicial factor"));
         };
         let col_ptr = simplicial.col_ptr().to_vec();
         let row_idx = simplicial.row_idx();
@@ -699,7 +849,8 @@ impl UpdateState {
         let narrow = |v: &[usize]| -> Result<Vec<u32>, SolverError> {
             v.iter()
                 .map(|&x| {
-                    u32::try_from(x).map_err(|_| faer_error("factor too large for 32-bit indices"))
+                    u32::try_from(x)
+                        .map_err(|_| updating_error("factor too large for 32-bit indices"))
                 })
                 .collect()
         };
@@ -947,7 +1098,7 @@ mod tests {
 
     #[test]
     fn supernodal_route_gives_the_simplicial_factor() {
-        // 96 × 96 + the bar: above SUPERNODAL_FACTOR_FROM, so `new` factors through the
+        // 96 × 96 + the bar: above the default supernodal_factor_from, so `new` factors through the
         // supernodal blocks; the same backend without them factors directly.
         let lattice = Arc::new(Lattice::square(96, 96, LateralBoundary::Periodic).unwrap());
         let ensemble = Ensemble::homogeneous(lattice, 0.2, 5, PorosityEnsemble::Redrawn).unwrap();
@@ -956,22 +1107,27 @@ mod tests {
             .find(|n| n.is_spanning())
             .unwrap();
         let mut via_blocks = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
-        assert!(ensemble.system().dofs() >= SUPERNODAL_FACTOR_FROM);
-        assert!(via_blocks.supernodal.is_some());
+        assert!(ensemble.system().dofs() >= CholeskySettings::DEFAULT.supernodal_factor_from);
+        assert!(via_blocks.factor.supernodal.is_some());
         let mut direct = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
-        direct.supernodal = None;
+        direct.factor.supernodal = None;
         via_blocks.load(&network).unwrap();
         direct.load(&network).unwrap();
         // Both are the Cholesky factor of the same matrix in the same ordering: equal
         // up to rounding (entries are O(1); the diagonal is at least the grounding's).
-        let scale = direct.factor.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = direct
+            .factor
+            .values
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         let worst = via_blocks
             .factor
+            .values
             .iter()
-            .zip(&direct.factor)
+            .zip(&direct.factor.values)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(worst <= 1e-12 * scale, "factors differ by {worst:.2e}");
-        assert!(direct.factor.iter().any(|&v| v != 0.0));
+        assert!(direct.factor.values.iter().any(|&v| v != 0.0));
     }
 
     #[test]
@@ -988,7 +1144,7 @@ mod tests {
         let mut reference = ensemble
             .equilibrium(
                 seed,
-                Box::new(SparseCholesky::refactoring(Arc::clone(ensemble.system())).unwrap()),
+                Box::new(RefactoringCholesky::new(Arc::clone(ensemble.system())).unwrap()),
             )
             .unwrap();
         let expected = thermofrac_model::critical_force(&mut reference).unwrap();
@@ -1013,7 +1169,7 @@ mod tests {
             "{critical_force} vs {}",
             expected.critical_force
         );
-        let search = backend.search.as_ref().unwrap();
+        let search = &backend.search;
         let share = search.columns_solved as f64 / (breaks * ensemble.system().dofs()) as f64;
         assert!(
             share < 1.0 / 3.0,
@@ -1082,8 +1238,7 @@ mod tests {
             let (seed, mut reference) = (0..)
                 .map(|i| ensemble.sample_seed(i))
                 .map(|seed| {
-                    let backend =
-                        Box::new(SparseCholesky::refactoring(Arc::clone(system)).unwrap());
+                    let backend = Box::new(RefactoringCholesky::new(Arc::clone(system)).unwrap());
                     (seed, ensemble.equilibrium(seed, backend).unwrap())
                 })
                 .find(|(_, eq)| eq.network().is_spanning())
@@ -1091,7 +1246,7 @@ mod tests {
             let mut network = ensemble.network(seed).unwrap();
             let mut backend = SparseCholesky::new(Arc::clone(system)).unwrap();
             backend.load(&network).unwrap();
-            let position = backend.updates.as_ref().unwrap().position.clone();
+            let position = backend.updates.position.clone();
             let owner = |s: usize| {
                 let (a, b) = system.spring_dofs(s);
                 [a, b]
@@ -1125,8 +1280,8 @@ mod tests {
                         coupled[position[d]] = true;
                     }
                 }
-                let factor = backend.updates.as_ref().unwrap().factor();
-                let search = backend.search.as_ref().unwrap();
+                let factor = backend.updates.factor();
+                let search = &backend.search;
                 for (columns, grounded) in search.skipped_roots() {
                     let root = columns.end - 1;
                     let rows = &factor.row_idx[factor.col_ptr[root] + 1..factor.col_ptr[root + 1]];
@@ -1209,7 +1364,7 @@ mod tests {
         let (first, second) = (spanning.next().unwrap(), spanning.next().unwrap());
         let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
         backend.load(&first).unwrap();
-        let fresh = backend.factor.clone();
+        let fresh = backend.factor.values.clone();
         // Modify the factor, as breaks do; loading the network again starts afresh
         // (factorised the second time, copied from then on: counted as one each time,
         // so that a sample's counters do not depend on what ran before it).
@@ -1219,20 +1374,20 @@ mod tests {
         let mut broken = first.clone();
         let removal = broken.break_springs(&[spring]);
         backend.remove(&broken, &removal).unwrap();
-        assert_ne!(backend.factor, fresh);
-        assert!(backend.loaded.factor.is_none());
+        assert_ne!(backend.factor.values, fresh);
+        assert!(backend.factor.loaded.factor.is_none());
         for _ in 0..3 {
             backend.load(&first).unwrap();
-            assert_eq!(backend.factor, fresh);
+            assert_eq!(backend.factor.values, fresh);
             assert_eq!(backend.report().factorisations, 1);
-            assert!(backend.loaded.factor.is_some());
+            assert!(backend.factor.loaded.factor.is_some());
         }
         let mut x = vec![0.0; ensemble.system().dofs()];
         backend.solve_unit_load(&first, &mut x).unwrap();
         assert!(x.iter().all(|v| v.is_finite()) && x[ensemble.system().top_dof()] > 0.0);
         backend.load(&second).unwrap();
         assert_eq!(backend.report().factorisations, 1);
-        assert_ne!(backend.factor, fresh);
+        assert_ne!(backend.factor.values, fresh);
     }
 
     #[test]
@@ -1251,13 +1406,13 @@ mod tests {
         let mut factor_of = |net: &Network| {
             backend.load(net).unwrap();
             backend.load(net).unwrap();
-            backend.factor.clone()
+            backend.factor.values.clone()
         };
         let (a, b) = (factor_of(&first), factor_of(&second));
         assert_ne!(a, b);
         let mut fresh = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
         fresh.load(&second).unwrap();
-        assert_eq!(fresh.factor, b);
+        assert_eq!(fresh.factor.values, b);
     }
 
     #[test]
@@ -1306,7 +1461,7 @@ mod tests {
             .collect();
         assert!(cascade.len() > 200, "{} springs", cascade.len());
         let removal = broken.break_springs(&cascade);
-        let state = backend.updates.as_ref().unwrap();
+        let state = &backend.updates;
         assert!(state.refactoring_is_cheaper(&system, &removal));
         backend.remove(&broken, &removal).unwrap();
         assert_eq!(
@@ -1324,8 +1479,8 @@ mod tests {
         let removal = by_updates.break_springs(&[single]);
         updating.remove(&by_updates, &removal).unwrap();
         let removal = by_updates.break_springs(&cascade);
-        let state = updating.updates.as_mut().unwrap();
-        assert!(state.apply(&system, &by_updates, &mut updating.factor, &removal));
+        let state = &mut updating.updates;
+        assert!(state.apply(&system, &by_updates, &mut updating.factor.values, &removal));
         updating.solve_unit_load(&by_updates, &mut y).unwrap();
         assert_eq!(updating.report().factorisations, 1);
         let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -1352,7 +1507,7 @@ mod tests {
                 .unwrap();
             let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
             backend.load(&network).unwrap();
-            let state = backend.updates.as_ref().unwrap();
+            let state = &backend.updates;
             let n = ensemble.system().dofs();
             assert!(
                 state
@@ -1366,10 +1521,15 @@ mod tests {
                 .map(|i| ((i * 7919) % 1009) as f64 / 1009.0 - 0.5)
                 .collect();
             let mut ours = rhs.clone();
-            solve_transposed(&state.factor(), &backend.factor, &mut ours, &mut Vec::new());
+            solve_transposed(
+                &state.factor(),
+                &backend.factor.values,
+                &mut ours,
+                &mut Vec::new(),
+            );
             let mut faers = rhs.clone();
             solve_lower_triangular_transpose_in_place(
-                SparseColMatRef::new(state.structure.pattern.as_ref(), &backend.factor),
+                SparseColMatRef::new(state.structure.pattern.as_ref(), &backend.factor.values),
                 Conj::No,
                 MatMut::from_column_major_slice_mut(&mut faers, n, 1),
                 Par::Seq,

@@ -2,6 +2,7 @@
 //! kept inverse as springs break.
 
 use crate::BackendKind;
+use crate::settings::{SettingsError, fraction, positive};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 use std::time::Instant;
@@ -9,39 +10,95 @@ use thermofrac_model::{
     BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern,
 };
 
-/// Largest system the dense backend accepts: a 4000² matrix is 128 MB and one LU about
-/// 4·10¹⁰ flops, already seconds per factorisation.
-pub const DENSE_LIMIT: usize = 4000;
+/// The tunables of `dense-lu`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DenseLuSettings {
+    /// Largest system the dense backend accepts (default 4000): a 4000² matrix is
+    /// 128 MB and one LU about 4·10¹⁰ flops, already seconds per factorisation.
+    pub limit: usize,
+    /// The largest stiffness contrast (ratio of two stiffnesses of a law) `dense-lu`
+    /// takes (default 1e7). Its explicit inverse, refined against the matrix, stays
+    /// within 1e-8 of `cholesky`'s forces along whole breaking sequences up to
+    /// `log-uniform:8` (a contrast of 9·10⁶; the agreement tests); at `log-uniform:10`
+    /// (5·10⁸) the refined solves stall above the 1e-8 floor it accepts.
+    pub contrast_limit: f64,
+    /// Refactor the inverse from the matrix after this many rank-1 modifications
+    /// (default 256; each adds rounding of order `cond · ε`; the backend-agreement tests
+    /// hold 1e-9 with it).
+    pub refresh: usize,
+    /// A solve is accepted once a correction `δ = A⁻¹(b − A x)` through the kept inverse
+    /// changes no spring force by more than this, relative to the largest force
+    /// (default 1e-10): a tenth of the backends' agreement tolerance (1e-9), so the
+    /// rounding the Sherman–Morrison updates accumulate (of order `cond · ε` each, large
+    /// under stiffness contrast) never reaches a result. Well-conditioned networks pass
+    /// at once, with the plain `A⁻¹ b`.
+    pub force_tolerance: f64,
+    /// Corrections applied per solve before the inverse is rebuilt from the matrix
+    /// (default 6).
+    pub max_corrections: usize,
+    /// The largest correction a freshly inverted matrix may leave when refinement
+    /// stalls at its rounding floor (`cond · ε`; default 1e-8): beyond it the system is
+    /// refused as too ill-conditioned for an explicit inverse.
+    pub floor_tolerance: f64,
+    /// A Sherman–Morrison denominator `1 + c wᵀA⁻¹w` below this (relative to 1; default
+    /// 1e-8) means the modified matrix is nearly singular in floating point: refactor
+    /// instead.
+    pub min_denominator: f64,
+}
 
-/// The largest stiffness contrast (ratio of two stiffnesses of a law) `dense-lu`
-/// takes. Its explicit inverse, refined against the matrix, stays within 1e-8 of
-/// `cholesky`'s forces along whole breaking sequences up to `log-uniform:8` (a
-/// contrast of 9·10⁶; the agreement tests); at `log-uniform:10` (5·10⁸) the refined
-/// solves stall above the 1e-8 floor it accepts.
-pub const DENSE_CONTRAST_LIMIT: f64 = 1e7;
+impl DenseLuSettings {
+    /// Today's values (see the fields).
+    pub const DEFAULT: Self = Self {
+        limit: 4000,
+        contrast_limit: 1e7,
+        refresh: 256,
+        force_tolerance: 1e-10,
+        max_corrections: 6,
+        floor_tolerance: 1e-8,
+        min_denominator: 1e-8,
+    };
 
-/// Refactor the inverse from the matrix after this many rank-1 modifications (each adds
-/// rounding of order `cond · ε`; the backend-agreement tests hold 1e-9 with it).
-pub const DENSE_REFRESH: usize = 256;
+    /// Refuses zero counts, tolerances outside `(0, 1)`, a floor below the force
+    /// tolerance and a contrast limit below 1.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let backend = BackendKind::DenseLu;
+        positive(backend, "limit", self.limit)?;
+        if self.contrast_limit.is_nan() || self.contrast_limit < 1.0 {
+            return Err(SettingsError::new(
+                backend,
+                "contrast_limit",
+                self.contrast_limit,
+                "at least 1",
+            ));
+        }
+        positive(backend, "refresh", self.refresh)?;
+        fraction(backend, "force_tolerance", self.force_tolerance)?;
+        positive(backend, "max_corrections", self.max_corrections)?;
+        fraction(backend, "floor_tolerance", self.floor_tolerance)?;
+        if self.floor_tolerance < self.force_tolerance {
+            return Err(SettingsError::new(
+                backend,
+                "floor_tolerance",
+                self.floor_tolerance,
+                "at least force_tolerance",
+            ));
+        }
+        fraction(backend, "min_denominator", self.min_denominator)
+    }
+}
 
-/// A solve is accepted once a correction `δ = A⁻¹(b − A x)` through the kept inverse
-/// changes no spring force by more than this, relative to the largest force: a tenth of
-/// the backends' agreement tolerance (1e-9), so the rounding the Sherman–Morrison
-/// updates accumulate (of order `cond · ε` each, large under stiffness contrast) never
-/// reaches a result. Well-conditioned networks pass at once, with the plain `A⁻¹ b`.
-const FORCE_TOLERANCE: f64 = 1e-10;
+impl Default for DenseLuSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
 
-/// Corrections applied per solve before the inverse is rebuilt from the matrix.
-const MAX_CORRECTIONS: usize = 6;
+/// The default [`DenseLuSettings::limit`]: the largest system `dense-lu` accepts.
+pub const DENSE_LIMIT: usize = DenseLuSettings::DEFAULT.limit;
 
-/// The largest correction a freshly inverted matrix may leave when refinement stalls
-/// at its rounding floor (`cond · ε`): beyond it the system is refused as too
-/// ill-conditioned for an explicit inverse.
-const FLOOR_TOLERANCE: f64 = 1e-8;
-
-/// A Sherman–Morrison denominator `1 + c wᵀA⁻¹w` below this (relative to 1) means the
-/// modified matrix is nearly singular in floating point: refactor instead.
-const MIN_DENOMINATOR: f64 = 1e-8;
+/// The default [`DenseLuSettings::contrast_limit`]: the largest stiffness contrast
+/// `dense-lu` takes.
+pub const DENSE_CONTRAST_LIMIT: f64 = DenseLuSettings::DEFAULT.contrast_limit;
 
 /// nalgebra dense LU inverted once per load; every break modifies the inverse by
 /// Sherman–Morrison in `O(n²)` instead of refactoring in `O(n³)`.
@@ -50,7 +107,20 @@ pub struct DenseLu {
     values: Vec<f64>,
     inverse: Option<DMatrix<f64>>,
     since_refresh: usize,
+    settings: DenseLuSettings,
     report: BackendReport,
+}
+
+/// [`SolverError::TooLarge`] beyond the settings' limit.
+pub(crate) fn too_large(unknowns: usize, settings: &DenseLuSettings) -> Result<(), SolverError> {
+    if unknowns > settings.limit {
+        return Err(SolverError::TooLarge {
+            backend: BackendKind::DenseLu.name(),
+            unknowns,
+            limit: settings.limit,
+        });
+    }
+    Ok(())
 }
 
 fn singular() -> SolverError {
@@ -63,7 +133,16 @@ fn singular() -> SolverError {
 impl DenseLu {
     /// A dense backend for this pattern, or [`SolverError::TooLarge`].
     pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
-        BackendKind::DenseLu.accepts(pattern.dofs())?;
+        Self::with_settings(pattern, &DenseLuSettings::DEFAULT)
+    }
+
+    /// A dense backend with these settings (unchecked), or [`SolverError::TooLarge`]
+    /// beyond [`DenseLuSettings::limit`].
+    pub fn with_settings(
+        pattern: Arc<SparsityPattern>,
+        settings: &DenseLuSettings,
+    ) -> Result<Self, SolverError> {
+        too_large(pattern.dofs(), settings)?;
         let n = pattern.dofs();
         Ok(Self {
             values: vec![0.0; pattern.nonzeros()],
@@ -76,6 +155,7 @@ impl DenseLu {
             pattern,
             inverse: None,
             since_refresh: 0,
+            settings: *settings,
         })
     }
 
@@ -98,8 +178,13 @@ impl DenseLu {
     }
 
     /// `A⁻¹ ← (A + c w wᵀ)⁻¹ = A⁻¹ − c (A⁻¹w)(A⁻¹w)ᵀ / (1 + c wᵀA⁻¹w)` for a sparse `w`
-    /// (`A⁻¹` symmetric). False when the denominator is too small to trust.
-    fn sherman_morrison(inverse: &mut DMatrix<f64>, c: f64, w: &[(usize, f64)]) -> bool {
+    /// (`A⁻¹` symmetric). False when the denominator is below `min_denominator`.
+    fn sherman_morrison(
+        inverse: &mut DMatrix<f64>,
+        c: f64,
+        w: &[(usize, f64)],
+        min_denominator: f64,
+    ) -> bool {
         let n = inverse.nrows();
         let mut u = DVector::<f64>::zeros(n);
         for &(d, wd) in w {
@@ -107,7 +192,7 @@ impl DenseLu {
         }
         let wu: f64 = w.iter().map(|&(d, wd)| wd * u[d]).sum();
         let denominator = 1.0 + c * wu;
-        if denominator.abs() < MIN_DENOMINATOR {
+        if denominator.abs() < min_denominator {
             return false;
         }
         inverse.ger(-c / denominator, &u, &u, 1.0);
@@ -134,9 +219,10 @@ impl DenseLu {
         r
     }
 
-    /// `A⁻¹ b` refined until a correction is below [`FORCE_TOLERANCE`] of the forces;
-    /// `None` when the corrections stop shrinking first (or run out), unless the inverse
-    /// is `fresh` and they stalled within [`FLOOR_TOLERANCE`] (its rounding floor).
+    /// `A⁻¹ b` refined until a correction is below [`DenseLuSettings::force_tolerance`]
+    /// of the forces; `None` when the corrections stop shrinking first (or run out),
+    /// unless the inverse is `fresh` and they stalled within
+    /// [`DenseLuSettings::floor_tolerance`] (its rounding floor).
     fn refined_solve(
         &self,
         network: &Network,
@@ -151,14 +237,14 @@ impl DenseLu {
             return Some(x);
         }
         let mut previous = f64::INFINITY;
-        for _ in 0..MAX_CORRECTIONS {
+        for _ in 0..self.settings.max_corrections {
             let correction = inverse * self.residual(b, &x);
             let size = self.largest_force(network, &correction, forces) / scale;
-            if size <= FORCE_TOLERANCE {
+            if size <= self.settings.force_tolerance {
                 return Some(x);
             }
             if size > 0.5 * previous {
-                return (fresh && size <= FLOOR_TOLERANCE).then_some(x);
+                return (fresh && size <= self.settings.floor_tolerance).then_some(x);
             }
             x += correction;
             previous = size;
@@ -189,13 +275,14 @@ impl LinearBackend for DenseLu {
         let Some(inverse) = self.inverse.as_mut() else {
             return self.factorise(network);
         };
-        if self.since_refresh + modifications > DENSE_REFRESH {
+        if self.since_refresh + modifications > self.settings.refresh {
             return self.factorise(network);
         }
         let start = Instant::now();
+        let min_denominator = self.settings.min_denominator;
         let mut ok = true;
         for &d in &removal.detached_nodes {
-            ok = ok && Self::sherman_morrison(inverse, 1.0, &[(d, 1.0)]);
+            ok = ok && Self::sherman_morrison(inverse, 1.0, &[(d, 1.0)], min_denominator);
         }
         for &s in &removal.deactivated_springs {
             let (a, b) = self.pattern.spring_dofs(s);
@@ -203,7 +290,7 @@ impl LinearBackend for DenseLu {
                 .into_iter()
                 .filter_map(|(dof, sign)| dof.map(|d| (d, sign)))
                 .collect();
-            ok = ok && Self::sherman_morrison(inverse, -network.stiffness(s), &w);
+            ok = ok && Self::sherman_morrison(inverse, -network.stiffness(s), &w, min_denominator);
         }
         if !ok {
             return self.factorise(network);
@@ -215,9 +302,9 @@ impl LinearBackend for DenseLu {
     }
 
     /// `x = A⁻¹ b`, refined by `x ← x + A⁻¹(b − A x)` (the residual from the network's
-    /// current matrix) until a correction moves no force by more than
-    /// `FORCE_TOLERANCE`; a correction that stops shrinking rebuilds the inverse, and a
-    /// fresh inverse that cannot reach `FLOOR_TOLERANCE` refuses the system.
+    /// current matrix) until a correction moves no force by more than the force
+    /// tolerance; a correction that stops shrinking rebuilds the inverse, and a fresh
+    /// inverse that cannot reach the floor tolerance refuses the system.
     fn solve_unit_load(
         &mut self,
         network: &Network,
@@ -249,9 +336,10 @@ impl LinearBackend for DenseLu {
                     return Err(SolverError::Factorisation {
                         backend: BackendKind::DenseLu.name(),
                         reason: format!(
-                            "its explicit inverse cannot solve this network to {FLOOR_TOLERANCE:.0e} \
+                            "its explicit inverse cannot solve this network to {:.0e} \
                              of its forces (the stiffness contrast makes the matrix too \
-                             ill-conditioned); use --backend cholesky"
+                             ill-conditioned); use --backend cholesky",
+                            self.settings.floor_tolerance
                         ),
                     });
                 }

@@ -2,7 +2,7 @@
 //!
 //! - [`DenseLu`] (`dense-lu`): nalgebra dense LU inverted once, then Sherman–Morrison
 //!   updates of the inverse per break — the dense reference, limited to
-//!   [`DENSE_LIMIT`] unknowns.
+//!   [`DenseLuSettings::limit`] unknowns.
 //! - [`ConjugateGradient`] (`cg`): Jacobi-preconditioned conjugate gradient over a
 //!   `sprs` matrix, warm-started from the previous solution;
 //!   [`ConjugateGradient::with_last_factor`] (`cg-cholesky`) preconditions with the
@@ -13,10 +13,14 @@
 //!   ground detached clusters) instead of refactored. In quasi-static runs it finds
 //!   each next break with its own search, which solves only the subtrees of the
 //!   elimination tree that can hold it (the rest is bounded by the maximum principle).
-//! - [`SparseCholesky::refactoring`] (`cholesky-refactor`): the same analysis, with a
+//! - [`RefactoringCholesky`] (`cholesky-refactor`): the same analysis, with a
 //!   numeric refactorisation on the fixed pattern after every change — the baseline.
 //!
 //! [`BackendKind::Auto`] picks one from the problem size (see [`BackendKind::concrete`]).
+//!
+//! Each backend's tunables are its settings ([`DenseLuSettings`], [`CgSettings`],
+//! [`CholeskySettings`]; `cholesky-refactor` has none), gathered in [`BackendSettings`]
+//! for [`BackendKind::create_with`]; [`BackendKind::create`] takes the defaults.
 //!
 //! Every backend solves the same system: the modulus of one sample by two of them.
 //!
@@ -41,13 +45,15 @@ mod cg;
 mod cholesky;
 mod dense;
 mod search;
+mod settings;
 mod updown;
 
-pub use cg::ConjugateGradient;
-pub use cholesky::SparseCholesky;
-pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu};
+pub use cg::{CgSettings, ConjugateGradient};
+pub use cholesky::{CholeskySettings, RefactoringCholesky, SparseCholesky};
+pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu, DenseLuSettings};
+pub use settings::{BackendSettings, SettingsError};
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use thermofrac_model::{LinearBackend, SolverError, SparsityPattern, StiffnessLaw};
 
 /// The backends a user can choose.
@@ -78,6 +84,16 @@ thermofrac_model::named_enum!(BackendKind {
 });
 
 impl BackendKind {
+    /// Every kind, `auto` first.
+    const ALL: [BackendKind; 6] = [
+        BackendKind::Auto,
+        BackendKind::DenseLu,
+        BackendKind::Cg,
+        BackendKind::CgCholesky,
+        BackendKind::Cholesky,
+        BackendKind::CholeskyRefactor,
+    ];
+
     /// Every concrete backend.
     pub const CONCRETE: [BackendKind; 5] = [
         BackendKind::DenseLu,
@@ -87,22 +103,43 @@ impl BackendKind {
         BackendKind::CholeskyRefactor,
     ];
 
-    /// One-line description.
+    /// One-line description, with the default settings' values
+    /// ([`describe`](Self::describe) of [`BackendSettings::DEFAULT`]).
     pub fn description(self) -> &'static str {
+        static DEFAULTS: OnceLock<Vec<String>> = OnceLock::new();
+        let all = DEFAULTS.get_or_init(|| {
+            Self::ALL
+                .iter()
+                .map(|kind| kind.describe(&BackendSettings::DEFAULT))
+                .collect()
+        });
+        let index = Self::ALL.iter().position(|&kind| kind == self);
+        &all[index.expect("every kind is in ALL")]
+    }
+
+    /// One-line description of this backend with `settings`.
+    pub fn describe(self, settings: &BackendSettings) -> String {
         match self {
-            BackendKind::Auto => "picks from the problem size: cholesky at every size measured",
-            BackendKind::DenseLu => {
-                "nalgebra dense LU inverse, Sherman–Morrison per break; at most 4000 unknowns"
+            BackendKind::Auto => {
+                "picks from the problem size: cholesky at every size measured".to_string()
             }
-            BackendKind::Cg => "Jacobi-preconditioned CG over sprs, warm start, residual 1e-10",
-            BackendKind::CgCholesky => {
-                "CG preconditioned by the last full Cholesky factor, refreshed past 16 iterations"
-            }
+            BackendKind::DenseLu => format!(
+                "nalgebra dense LU inverse, Sherman–Morrison per break; at most {} unknowns",
+                settings.dense_lu.limit
+            ),
+            BackendKind::Cg => format!(
+                "Jacobi-preconditioned CG over sprs, warm start, residual {:e}",
+                settings.cg.tolerance
+            ),
+            BackendKind::CgCholesky => format!(
+                "CG preconditioned by the last full Cholesky factor, refreshed past {} iterations",
+                settings.cg_cholesky.refresh_iterations
+            ),
             BackendKind::Cholesky => {
-                "faer sparse Cholesky, analysis once, rank-1 downdates per break"
+                "faer sparse Cholesky, analysis once, rank-1 downdates per break".to_string()
             }
             BackendKind::CholeskyRefactor => {
-                "faer sparse Cholesky, analysis once, refactor per change"
+                "faer sparse Cholesky, analysis once, refactor per change".to_string()
             }
         }
     }
@@ -121,14 +158,21 @@ impl BackendKind {
     }
 
     /// Whether this kind takes a system with `unknowns` unknowns, or why not (the size
-    /// limits, checked before any work: `dense-lu` stops at [`DENSE_LIMIT`]).
+    /// limits of the default settings, checked before any work: `dense-lu` stops at
+    /// [`DENSE_LIMIT`]).
     pub fn accepts(self, unknowns: usize) -> Result<(), SolverError> {
+        self.accepts_with(unknowns, &BackendSettings::DEFAULT)
+    }
+
+    /// [`accepts`](Self::accepts) under `settings` (`dense-lu` stops at
+    /// [`DenseLuSettings::limit`]).
+    pub fn accepts_with(
+        self,
+        unknowns: usize,
+        settings: &BackendSettings,
+    ) -> Result<(), SolverError> {
         match self.concrete(unknowns) {
-            BackendKind::DenseLu if unknowns > DENSE_LIMIT => Err(SolverError::TooLarge {
-                backend: BackendKind::DenseLu.name(),
-                unknowns,
-                limit: DENSE_LIMIT,
-            }),
+            BackendKind::DenseLu => dense::too_large(unknowns, &settings.dense_lu),
             _ => Ok(()),
         }
     }
@@ -142,38 +186,61 @@ impl BackendKind {
         unknowns: usize,
         stiffness: StiffnessLaw,
     ) -> Result<(), SolverError> {
-        self.accepts(unknowns)?;
+        self.accepts_scenario_with(unknowns, stiffness, &BackendSettings::DEFAULT)
+    }
+
+    /// [`accepts_scenario`](Self::accepts_scenario) under `settings` (`dense-lu`'s
+    /// contrast at most [`DenseLuSettings::contrast_limit`]).
+    pub fn accepts_scenario_with(
+        self,
+        unknowns: usize,
+        stiffness: StiffnessLaw,
+        settings: &BackendSettings,
+    ) -> Result<(), SolverError> {
+        self.accepts_with(unknowns, settings)?;
         let contrast = stiffness.contrast();
+        let limit = settings.dense_lu.contrast_limit;
         match self.concrete(unknowns) {
-            BackendKind::DenseLu if contrast > DENSE_CONTRAST_LIMIT => {
-                Err(SolverError::IllConditioned {
-                    backend: BackendKind::DenseLu.name(),
-                    contrast,
-                    limit: DENSE_CONTRAST_LIMIT,
-                })
-            }
+            BackendKind::DenseLu if contrast > limit => Err(SolverError::IllConditioned {
+                backend: BackendKind::DenseLu.name(),
+                contrast,
+                limit,
+            }),
             _ => Ok(()),
         }
     }
 
-    /// A fresh backend for systems of this pattern; refuses sizes the backend cannot
-    /// handle.
+    /// A fresh backend with the default settings for systems of this pattern; refuses
+    /// sizes the backend cannot handle.
     pub fn create(
         self,
         pattern: &Arc<SparsityPattern>,
     ) -> Result<Box<dyn LinearBackend>, SolverError> {
-        Ok(match self.concrete(pattern.dofs()) {
-            BackendKind::DenseLu => Box::new(DenseLu::new(Arc::clone(pattern))?),
-            BackendKind::Cg => Box::new(ConjugateGradient::new(Arc::clone(pattern))),
-            BackendKind::CgCholesky => {
-                Box::new(ConjugateGradient::with_last_factor(Arc::clone(pattern))?)
-            }
+        self.create_with(pattern, &BackendSettings::DEFAULT)
+    }
+
+    /// A fresh backend with `settings` (its own of them, checked first: a
+    /// [`SettingsError`] comes back as a [`SolverError::Factorisation`] naming the
+    /// setting) for systems of this pattern; refuses sizes the backend cannot handle.
+    pub fn create_with(
+        self,
+        pattern: &Arc<SparsityPattern>,
+        settings: &BackendSettings,
+    ) -> Result<Box<dyn LinearBackend>, SolverError> {
+        let kind = self.concrete(pattern.dofs());
+        settings.validate_for(kind, pattern.dofs())?;
+        let pattern = Arc::clone(pattern);
+        Ok(match kind {
+            BackendKind::DenseLu => Box::new(DenseLu::with_settings(pattern, &settings.dense_lu)?),
+            BackendKind::Cg => Box::new(ConjugateGradient::jacobi(pattern, &settings.cg)),
+            BackendKind::CgCholesky => Box::new(ConjugateGradient::last_factor(
+                pattern,
+                &settings.cg_cholesky,
+            )?),
             BackendKind::Cholesky | BackendKind::Auto => {
-                Box::new(SparseCholesky::new(Arc::clone(pattern))?)
+                Box::new(SparseCholesky::with_settings(pattern, &settings.cholesky)?)
             }
-            BackendKind::CholeskyRefactor => {
-                Box::new(SparseCholesky::refactoring(Arc::clone(pattern))?)
-            }
+            BackendKind::CholeskyRefactor => Box::new(RefactoringCholesky::new(pattern)?),
         })
     }
 }
