@@ -17,7 +17,7 @@ use thermofrac_model::{
     Dynamics, Equilibrium, LinearBackend, Network, PorosityEnsemble, SolverError, SparsityPattern,
     Thresholds, critical_force, young_modulus,
 };
-use thermofrac_solvers::{BackendKind, ConjugateGradient};
+use thermofrac_solvers::{BackendKind, BackendSettings, CgSettings};
 use thermofrac_sweep::Backends;
 
 /// Residual asked of CG here, so its forces are exact like the direct backends'.
@@ -39,13 +39,17 @@ pub(crate) fn exact_backend(
     kind: BackendKind,
     pattern: &Arc<SparsityPattern>,
 ) -> Result<Box<dyn LinearBackend>, SolverError> {
-    match kind {
-        BackendKind::Cg => Ok(Box::new(ConjugateGradient::with_tolerance(
-            Arc::clone(pattern),
-            EXACT_CG_TOLERANCE,
-        ))),
-        other => other.create(pattern),
-    }
+    let cg = CgSettings {
+        tolerance: EXACT_CG_TOLERANCE,
+        ..Default::default()
+    };
+    kind.create_with(
+        pattern,
+        &BackendSettings {
+            cg,
+            ..Default::default()
+        },
+    )
 }
 
 /// The largest `|E − 1|` and `|F_c − 1|` of the intact network of each lattice on
