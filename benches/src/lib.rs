@@ -77,17 +77,52 @@ pub fn breaking_sequence(ensemble: &Ensemble, seed: u64) -> Vec<usize> {
     sequence
 }
 
-/// Backends benchmarked at side `side`: the dense reference only where it is
-/// reasonable, the CG variants and the refactoring baseline up to 128.
+/// How far one backend is benchmarked on one lattice: the largest side of each kind of
+/// measurement (`usize::MAX`: every size asked for).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// The report measures the backend at all (its per-break cost) up to this side.
+    pub measured: usize,
+    /// The report also times a whole `F_c` run (the median of up to five) up to here.
+    pub strength: usize,
+    /// The criterion benchmarks, which repeat every run tens of times, include the
+    /// backend up to this side (they run the square lattice only: on the cubic one this
+    /// is the `strength` limit).
+    pub criterion: usize,
+}
+
+/// The benchmarks' one feasibility table: how far each backend is measured, by
+/// lattice — the dense reference only where it is reasonable, the CG variants and the
+/// refactoring baseline below the sizes where they take minutes, `cholesky` everywhere.
+pub fn limits(kind: BackendKind, geometry: Geometry) -> Limits {
+    const EVERY: usize = usize::MAX;
+    let (measured, strength, criterion) = match (geometry, kind) {
+        (Geometry::Cubic, BackendKind::DenseLu) => (15, 12, 12),
+        (Geometry::Cubic, BackendKind::Cholesky) => (EVERY, EVERY, EVERY),
+        (Geometry::Cubic, _) => (24, 16, 16),
+        (_, BackendKind::DenseLu) => (48, 32, 32),
+        (_, BackendKind::Cg | BackendKind::CgCholesky) => (256, 128, 128),
+        (_, BackendKind::CholeskyRefactor) => (EVERY, 256, 128),
+        _ => (EVERY, EVERY, EVERY),
+    };
+    Limits {
+        measured,
+        strength,
+        criterion,
+    }
+}
+
+/// Backends the criterion benchmarks run at side `side` of the square lattice (see
+/// [`limits`]), `cholesky` first.
 pub fn backends_for(side: usize) -> Vec<BackendKind> {
-    let mut kinds = vec![BackendKind::Cholesky];
-    if side <= 128 {
-        kinds.push(BackendKind::CholeskyRefactor);
-        kinds.push(BackendKind::Cg);
-        kinds.push(BackendKind::CgCholesky);
-    }
-    if side <= 32 {
-        kinds.push(BackendKind::DenseLu);
-    }
-    kinds
+    [
+        BackendKind::Cholesky,
+        BackendKind::CholeskyRefactor,
+        BackendKind::Cg,
+        BackendKind::CgCholesky,
+        BackendKind::DenseLu,
+    ]
+    .into_iter()
+    .filter(|&kind| side <= limits(kind, Geometry::Square).criterion)
+    .collect()
 }

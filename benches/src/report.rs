@@ -5,7 +5,7 @@
 //! factor of the same network — the floor, one forward and one backward triangular
 //! solve.
 
-use crate::{ensemble, ensemble_of, equilibrium, spanning_seed};
+use crate::{ensemble, ensemble_of, equilibrium, limits, spanning_seed};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::sync::Arc;
@@ -78,31 +78,6 @@ fn square() -> String {
     "square".into()
 }
 
-/// Largest side at which a whole `F_c` run of `kind` is timed.
-fn strength_limit(kind: BackendKind, geometry: Geometry) -> usize {
-    match (geometry, kind) {
-        (Geometry::Cubic, BackendKind::DenseLu) => 12,
-        (Geometry::Cubic, BackendKind::Cholesky) => usize::MAX,
-        (Geometry::Cubic, _) => 16,
-        (_, BackendKind::DenseLu) => 32,
-        (_, BackendKind::Cg | BackendKind::CgCholesky) => 128,
-        (_, BackendKind::CholeskyRefactor) => 256,
-        _ => usize::MAX,
-    }
-}
-
-/// Largest side at which `kind` is measured at all.
-pub fn size_limit(kind: BackendKind, geometry: Geometry) -> usize {
-    match (geometry, kind) {
-        (Geometry::Cubic, BackendKind::DenseLu) => 15,
-        (Geometry::Cubic, BackendKind::Cholesky) => usize::MAX,
-        (Geometry::Cubic, _) => 24,
-        (_, BackendKind::DenseLu) => 48,
-        (_, BackendKind::Cg | BackendKind::CgCholesky) => 256,
-        _ => usize::MAX,
-    }
-}
-
 fn peak_memory() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
@@ -142,7 +117,7 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
         let eq = equilibrium(&ens, seed, kind);
         hazard_pass(&eq, 0.3, 0.01)
     });
-    let strength_seconds = (side <= strength_limit(kind, geometry)).then(|| {
+    let strength_seconds = (side <= limits(kind, geometry).strength).then(|| {
         median_run_time(|| {
             let mut eq = equilibrium(&ens, seed, kind);
             let start = Instant::now();

@@ -61,7 +61,7 @@ pub fn bench_report(
     for (geometry, side) in cases {
         for kind in BackendKind::CONCRETE
             .into_iter()
-            .filter(|&k| side <= report::size_limit(k, geometry))
+            .filter(|&k| side <= thermofrac_benches::limits(k, geometry).measured)
         {
             eprint!(
                 "bench-report: {} at L = {side} ({geometry}) … ",
