@@ -3,7 +3,7 @@
 
 use crate::BackendKind;
 use crate::cholesky::RefactoringCholesky;
-use crate::settings::{SettingsError, fraction, positive};
+use crate::setting_rules::{SettingsError, fraction, positive};
 use sprs::CsMat;
 use std::sync::Arc;
 use std::time::Instant;

@@ -6,7 +6,7 @@
 
 use crate::BackendKind;
 use crate::search::Search;
-use crate::settings::{SettingsError, positive};
+use crate::setting_rules::{SettingsError, positive};
 use crate::updown::{
     RANK_BLOCK, ROOT, SimplicialFactor, Workspace, children, elimination_tree, rank_many, rank_one,
     solve_transposed, supernode_ends,

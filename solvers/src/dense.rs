@@ -2,7 +2,7 @@
 //! kept inverse as springs break.
 
 use crate::BackendKind;
-use crate::settings::{SettingsError, fraction, positive};
+use crate::setting_rules::{SettingsError, fraction, positive};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 use std::time::Instant;

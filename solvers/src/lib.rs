@@ -45,13 +45,15 @@ mod cg;
 mod cholesky;
 mod dense;
 mod search;
+mod setting_rules;
 mod settings;
 mod updown;
 
 pub use cg::{CgSettings, ConjugateGradient};
 pub use cholesky::{CholeskySettings, RefactoringCholesky, SparseCholesky};
 pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu, DenseLuSettings};
-pub use settings::{BackendSettings, SettingsError};
+pub use setting_rules::SettingsError;
+pub use settings::BackendSettings;
 
 use std::sync::{Arc, OnceLock};
 use thermofrac_model::{LinearBackend, SolverError, SparsityPattern, StiffnessLaw};
