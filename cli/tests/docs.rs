@@ -21,6 +21,14 @@ fn documents() -> Vec<PathBuf> {
     all
 }
 
+/// Every document's text, read, for `f` to go through its lines.
+fn each_document(mut f: impl FnMut(&Path, &[Line<'_>])) {
+    for doc in documents() {
+        let text = std::fs::read_to_string(&doc).expect("a readable document");
+        f(&doc, &lines(&text));
+    }
+}
+
 /// A line of a document, with its number (from 1) and whether it lies in a fenced code
 /// block (and then the block's info string).
 struct Line<'a> {
@@ -157,9 +165,7 @@ impl Drop for Scratch {
 #[test]
 fn every_console_example_runs() {
     let mut ran = 0;
-    for doc in documents() {
-        let text = std::fs::read_to_string(&doc).expect("a readable document");
-        let all = lines(&text);
+    each_document(|doc, all| {
         let mut i = 0;
         while i < all.len() {
             let line = &all[i];
@@ -205,7 +211,7 @@ fn every_console_example_runs() {
             }
             ran += 1;
         }
-    }
+    });
     assert!(ran >= 10, "only {ran} console examples found");
 }
 
@@ -224,9 +230,7 @@ fn every_scratch_directory_script_runs() {
     )))
     .expect("a PATH");
     let mut ran = 0;
-    for doc in documents() {
-        let text = std::fs::read_to_string(&doc).expect("a readable document");
-        let all = lines(&text);
+    each_document(|doc, all| {
         let mut i = 0;
         while i < all.len() {
             let first = &all[i];
@@ -265,7 +269,7 @@ fn every_scratch_directory_script_runs() {
             );
             ran += 1;
         }
-    }
+    });
     // The README's campaign and the fitting guide's walk-through at least.
     assert!(ran >= 2, "only {ran} scratch-directory scripts found");
 }

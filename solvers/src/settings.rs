@@ -54,8 +54,8 @@ impl BackendSettings {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use thermofrac_model::SolverError;
     use std::sync::Arc;
+    use thermofrac_model::SolverError;
     use thermofrac_model::{Ensemble, LateralBoundary, Lattice, PorosityEnsemble, SparsityPattern};
 
     fn pattern() -> Arc<SparsityPattern> {
