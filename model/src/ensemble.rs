@@ -14,7 +14,7 @@ use crate::stiffness::StiffnessLaw;
 use crate::system::SparsityPattern;
 use crate::thresholds::{ThresholdLaw, Thresholds};
 use rand_chacha::ChaCha8Rng;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use thiserror::Error;
 
 /// An ensemble that cannot be built.
@@ -70,7 +70,10 @@ pub struct Ensemble {
     pore_sites: PoreSites,
     /// The springs porosity may remove (`None`: all).
     candidates: Option<Arc<Vec<SpringId>>>,
-    fixed: Option<Network>,
+    /// A fixed-pattern ensemble's one network, drawn from the master seed when first
+    /// asked for (`None`: patterns redrawn per sample), so that configuring the ensemble
+    /// (`with_pore_sites`, `with_threshold_law`, …) draws nothing.
+    fixed: Option<OnceLock<Network>>,
 }
 
 impl Ensemble {
@@ -97,7 +100,7 @@ impl Ensemble {
             fixed: None,
         };
         if pattern == PorosityEnsemble::Fixed {
-            ensemble.fixed = Some(ensemble.draw_network(master_seed)?);
+            ensemble.fixed = Some(OnceLock::new());
         }
         Ok(ensemble)
     }
@@ -120,14 +123,19 @@ impl Ensemble {
         )
     }
 
+    /// A fixed pattern not drawn yet (it depends on what was just configured).
+    fn forget_fixed(&mut self) {
+        if let Some(cell) = &mut self.fixed {
+            *cell = OnceLock::new();
+        }
+    }
+
     /// The same ensemble with porosity drawn from `sites` (the fixed pattern, if any,
-    /// drawn again).
+    /// drawn from them).
     pub fn with_pore_sites(mut self, sites: PoreSites) -> Result<Self, EnsembleError> {
         self.pore_sites = sites;
         self.candidates = pore_candidates(&self.lattice, sites).map(Arc::new);
-        if self.fixed.is_some() {
-            self.fixed = Some(self.draw_network(self.master_seed)?);
-        }
+        self.forget_fixed();
         Ok(self)
     }
 
@@ -137,13 +145,11 @@ impl Ensemble {
     }
 
     /// The same ensemble with thresholds drawn from `law` for every sample, from the
-    /// sample's own stream (the fixed pattern, if any, drawn again with its thresholds
-    /// from the master seed). A homogeneous law keeps the ensemble's thresholds.
+    /// sample's own stream (the fixed pattern, if any, with its thresholds from the
+    /// master seed). A homogeneous law keeps the ensemble's thresholds.
     pub fn with_threshold_law(mut self, law: ThresholdLaw) -> Result<Self, EnsembleError> {
         self.threshold_law = law;
-        if self.fixed.is_some() {
-            self.fixed = Some(self.draw_network(self.master_seed)?);
-        }
+        self.forget_fixed();
         Ok(self)
     }
 
@@ -153,12 +159,10 @@ impl Ensemble {
     }
 
     /// The same ensemble with stiffnesses drawn from `law` for every sample, from the
-    /// sample's own stream (the fixed pattern, if any, drawn again).
+    /// sample's own stream (the fixed pattern's from the master seed).
     pub fn with_stiffness_law(mut self, law: StiffnessLaw) -> Result<Self, EnsembleError> {
         self.stiffness_law = law;
-        if self.fixed.is_some() {
-            self.fixed = Some(self.draw_network(self.master_seed)?);
-        }
+        self.forget_fixed();
         Ok(self)
     }
 
@@ -231,10 +235,15 @@ impl Ensemble {
 
     /// The network of the sample with this sample seed.
     pub fn network(&self, sample_seed: u64) -> Result<Network, EnsembleError> {
-        match &self.fixed {
-            Some(network) => Ok(network.clone()),
-            None => self.draw_network(sample_seed),
+        let Some(cell) = &self.fixed else {
+            return self.draw_network(sample_seed);
+        };
+        if let Some(network) = cell.get() {
+            return Ok(network.clone());
         }
+        // Drawn once, on first use; two threads asking at once draw the same network.
+        let network = self.draw_network(self.master_seed)?;
+        Ok(cell.get_or_init(|| network).clone())
     }
 
     /// The sample's network in equilibrium, solved by `backend`.
