@@ -210,8 +210,8 @@ pub struct Common {
     #[arg(long, value_parser = named::<PoreSites>(), default_value_t = DEFAULT.pore_sites)]
     pub pore_sites: PoreSites,
     /// Breaking thresholds: `homogeneous` (f_c = 1), or drawn per spring and sample
-    /// from `uniform:D` (on [1−D, 1+D]), `gaussian:S` (mean 1, sd S, > 0) or
-    /// `weibull:K` (shape K, scale 1).
+    /// from `uniform:D` (on [1−D, 1+D]), `gaussian:S` (mean 1, sd S, > 0),
+    /// `weibull:K` (shape K, scale 1) or `lognormal:S` (mean 1, ln f_c of sd S).
     #[arg(long, value_name = "LAW", default_value_t = DEFAULT.thresholds,
           value_parser = |s: &str| s.parse::<ThresholdLaw>())]
     pub thresholds: ThresholdLaw,

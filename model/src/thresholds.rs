@@ -71,11 +71,13 @@ pub enum ThresholdLaw {
     Gaussian(f64),
     /// Weibull with shape `K` and scale 1: `P(f_c ≤ x) = 1 − e^{−x^K}`, `0.1 ≤ K ≤ 1000`.
     Weibull(f64),
+    /// Log-normal with mean 1: `f_c = e^{S Z − S²/2}`, `Z` standard normal, `0 ≤ S ≤ 3`
+    /// (so `E[f_c] = 1` exactly and `sd = √(e^{S²} − 1)`).
+    LogNormal(f64),
 }
 
 /// The forms a threshold law is written in, for messages.
-pub const THRESHOLD_LAWS: &str =
-    "homogeneous, uniform:D (0 ≤ D < 1), gaussian:S (S ≥ 0) or weibull:K (0.1 ≤ K ≤ 1000)";
+pub const THRESHOLD_LAWS: &str = "homogeneous, uniform:D (0 ≤ D < 1), gaussian:S (S ≥ 0), weibull:K (0.1 ≤ K ≤ 1000) or lognormal:S (0 ≤ S ≤ 3)";
 
 impl ThresholdLaw {
     /// Checks the law's parameter against its range.
@@ -91,6 +93,8 @@ impl ThresholdLaw {
             ThresholdLaw::Gaussian(s) => (s >= 0.0 && s.is_finite(), "S ≥ 0"),
             // Below K = 0.1 a draw can overflow an f64; above 1000 it is homogeneous.
             ThresholdLaw::Weibull(k) => ((0.1..=1000.0).contains(&k), "0.1 ≤ K ≤ 1000"),
+            // Beyond S = 3 the spread (sd ≈ 90) leaves a few springs holding the load.
+            ThresholdLaw::LogNormal(s) => ((0.0..=3.0).contains(&s), "0 ≤ S ≤ 3"),
         };
         (!ok).then(|| format!("'{text}' is not allowed: it needs {range}"))
     }
@@ -120,6 +124,10 @@ impl ThresholdLaw {
                     break x;
                 }
             },
+            ThresholdLaw::LogNormal(s) => {
+                let z: f64 = StandardNormal.sample(rng);
+                (s * z - 0.5 * s * s).exp()
+            }
         }
     }
 
@@ -137,6 +145,7 @@ impl fmt::Display for ThresholdLaw {
             ThresholdLaw::Uniform(d) => write!(f, "uniform:{d}"),
             ThresholdLaw::Gaussian(s) => write!(f, "gaussian:{s}"),
             ThresholdLaw::Weibull(k) => write!(f, "weibull:{k}"),
+            ThresholdLaw::LogNormal(s) => write!(f, "lognormal:{s}"),
         }
     }
 }
@@ -154,6 +163,7 @@ impl std::str::FromStr for ThresholdLaw {
             ("uniform", &[d]) => ThresholdLaw::Uniform(d),
             ("gaussian", &[s]) => ThresholdLaw::Gaussian(s),
             ("weibull", &[k]) => ThresholdLaw::Weibull(k),
+            ("lognormal", &[s]) => ThresholdLaw::LogNormal(s),
             _ => return Err(bad()),
         };
         match law.refusal(text) {
@@ -172,7 +182,13 @@ mod tests {
 
     #[test]
     fn laws_read_and_write_their_names_and_refuse_bad_ranges() {
-        for text in ["homogeneous", "uniform:0.5", "gaussian:0.1", "weibull:2"] {
+        for text in [
+            "homogeneous",
+            "uniform:0.5",
+            "gaussian:0.1",
+            "weibull:2",
+            "lognormal:0.3",
+        ] {
             assert_eq!(text.parse::<ThresholdLaw>().unwrap().to_string(), text);
         }
         for (text, needs) in [
@@ -180,6 +196,7 @@ mod tests {
             ("uniform:1", "0 ≤ D < 1"),
             ("gaussian:-1", "S ≥ 0"),
             ("weibull:0", "0.1 ≤ K ≤ 1000"),
+            ("lognormal:3.5", "0 ≤ S ≤ 3"),
             ("gaussian:nan", "S ≥ 0"),
         ] {
             let e = text.parse::<ThresholdLaw>().unwrap_err();
@@ -220,6 +237,14 @@ mod tests {
         assert!((m - pi.sqrt() / 2.0).abs() < 0.011, "{m}");
         assert!(
             (s - (1.0 - pi / 4.0).sqrt()).abs() < 0.01 && lo > 0.0,
+            "{s}"
+        );
+        // Log-normal S = 0.3: mean exactly 1, sd √(e^{0.09} − 1) = 0.3069 (the mean's
+        // standard error 0.0022, so 0.011 is 5 of them).
+        let (m, s, lo) = moments(ThresholdLaw::LogNormal(0.3));
+        assert!((m - 1.0).abs() < 0.011, "{m}");
+        assert!(
+            (s - (0.09f64.exp() - 1.0).sqrt()).abs() < 0.01 && lo > 0.0,
             "{s}"
         );
         let (m, s, _) = moments(ThresholdLaw::Homogeneous);
