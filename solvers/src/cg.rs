@@ -76,24 +76,8 @@ impl Default for CgSettings {
 }
 
 impl ConjugateGradient {
-    /// A Jacobi-preconditioned CG backend (`cg`) with the default tolerance.
-    pub fn new(pattern: Arc<SparsityPattern>) -> Self {
-        Self::jacobi(pattern, &CgSettings::DEFAULT)
-    }
-
-    /// A Jacobi-preconditioned CG backend with relative-residual tolerance `tolerance`
-    /// (unchecked: [`BackendKind::create_with`] validates its settings first).
-    pub fn with_tolerance(pattern: Arc<SparsityPattern>, tolerance: f64) -> Self {
-        Self::jacobi(
-            pattern,
-            &CgSettings {
-                tolerance,
-                ..CgSettings::DEFAULT
-            },
-        )
-    }
-
-    /// A Jacobi-preconditioned CG backend (`cg`) with these settings (unchecked).
+    /// A Jacobi-preconditioned CG backend (`cg`) with these settings (unchecked:
+    /// [`BackendKind::create_with`] validates them first).
     pub fn jacobi(pattern: Arc<SparsityPattern>, settings: &CgSettings) -> Self {
         let n = pattern.dofs();
         Self::build(
@@ -104,15 +88,10 @@ impl ConjugateGradient {
         )
     }
 
-    /// CG preconditioned by the last full Cholesky factor (`cg-cholesky`), default
-    /// settings: after `k` removals since the factor it converges in about `k + 1`
-    /// iterations; the factor is refreshed when a solve needs more than
-    /// [`CgSettings::refresh_iterations`] (16).
-    pub fn with_last_factor(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
-        Self::last_factor(pattern, &CgSettings::DEFAULT)
-    }
-
-    /// [`with_last_factor`](Self::with_last_factor) with these settings (unchecked).
+    /// CG preconditioned by the last full Cholesky factor (`cg-cholesky`), with these
+    /// settings (unchecked): after `k` removals since the factor it converges in about
+    /// `k + 1` iterations; the factor is refreshed when a solve needs more than
+    /// [`CgSettings::refresh_iterations`] (16 by default).
     pub fn last_factor(
         pattern: Arc<SparsityPattern>,
         settings: &CgSettings,

@@ -131,11 +131,6 @@ fn singular() -> SolverError {
 }
 
 impl DenseLu {
-    /// A dense backend for this pattern, or [`SolverError::TooLarge`].
-    pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
-        Self::with_settings(pattern, &DenseLuSettings::DEFAULT)
-    }
-
     /// A dense backend with these settings (unchecked), or [`SolverError::TooLarge`]
     /// beyond [`DenseLuSettings::limit`].
     pub fn with_settings(

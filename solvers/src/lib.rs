@@ -5,7 +5,7 @@
 //!   [`DenseLuSettings::limit`] unknowns.
 //! - [`ConjugateGradient`] (`cg`): Jacobi-preconditioned conjugate gradient over a
 //!   `sprs` matrix, warm-started from the previous solution;
-//!   [`ConjugateGradient::with_last_factor`] (`cg-cholesky`) preconditions with the
+//!   [`ConjugateGradient::last_factor`] (`cg-cholesky`) preconditions with the
 //!   last full Cholesky factor instead.
 //! - [`SparseCholesky`] (`cholesky`): faer sparse Cholesky; the symbolic analysis
 //!   (AMD ordering, elimination tree) is done once per lattice pattern, and as springs

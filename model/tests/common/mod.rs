@@ -32,13 +32,14 @@ pub const EXACT_CG_TOLERANCE: f64 = 1e-14;
 /// The equilibrium with a concrete backend; CG at [`EXACT_CG_TOLERANCE`].
 pub fn exact_equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
     let pattern = Arc::new(SparsityPattern::new(network.lattice()));
-    let backend: Box<dyn thermofrac_model::LinearBackend> = match kind {
-        BackendKind::Cg => Box::new(thermofrac_solvers::ConjugateGradient::with_tolerance(
-            Arc::clone(&pattern),
-            EXACT_CG_TOLERANCE,
-        )),
-        other => other.create(&pattern).unwrap(),
+    let settings = thermofrac_solvers::BackendSettings {
+        cg: thermofrac_solvers::CgSettings {
+            tolerance: EXACT_CG_TOLERANCE,
+            ..Default::default()
+        },
+        ..Default::default()
     };
+    let backend = kind.create_with(&pattern, &settings).unwrap();
     Equilibrium::new(network, backend, pattern).unwrap()
 }
 
