@@ -331,18 +331,22 @@ fn side(s: &str) -> Result<usize, String> {
 }
 
 impl Common {
-    /// `(width, height, depth)`: `(Lx, Ly, 1)` in 2D, `(Lx, Lz, Ly)` for a cubic
-    /// lattice (the height is along the load).
-    pub fn dimensions(&self) -> (usize, usize, usize) {
-        match (self.width, self.height) {
-            (Some(w), Some(h)) => {
-                let depth = match self.geometry {
-                    Geometry::Cubic => self.depth.unwrap_or(w),
-                    _ => self.depth.unwrap_or(1),
-                };
-                (w, h, depth)
-            }
-            _ => (self.size, self.size, self.geometry.depth_of(self.size)),
+    /// The scenario these flags give: `--size` (or `--width`, `--height` and `--depth`),
+    /// the geometry, boundary, porosity and the disorder laws.
+    pub fn scenario(&self) -> ScenarioSpec {
+        let sized = ScenarioSpec::sized(self.geometry, self.size);
+        let sides = match (self.width, self.height) {
+            (Some(w), Some(h)) => sized.with_sides(w, h, self.depth),
+            _ => sized,
+        };
+        ScenarioSpec {
+            lateral: self.lateral,
+            porosity: self.porosity,
+            ensemble: self.porosity_ensemble(),
+            pore_sites: self.pore_sites,
+            thresholds: self.thresholds,
+            stiffness: self.stiffness,
+            ..sides
         }
     }
 

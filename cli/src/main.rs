@@ -13,7 +13,7 @@ use serde_json::json;
 use std::io::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
-use thermofrac_model::{Field, ParameterError, ScenarioSpec, ThermalParameters};
+use thermofrac_model::{Field, ParameterError, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
     Batch, BatchError, BatchEvents, Input, SampleEvents, Samples, refusal, thermal_parameters,
@@ -86,8 +86,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             .map_err(|e| invalid(&args.common, e))?;
             let extra = thermal_parameters(&thermal, args.with_strength);
             let observable = Observable::Lifetime {
-                load: thermal.load,
-                dynamics: thermal.dynamics,
+                thermal,
                 with_strength: args.with_strength,
             };
             simulate(
@@ -118,50 +117,23 @@ fn after(
 fn invalid(common: &Common, e: ParameterError) -> Failure {
     bad_input(refusal(
         &e,
-        &batch_scenario(common),
-        flag(common, Input::Field(e.field)),
+        &common.scenario(),
+        &flag(common, Input::Field(e.field)),
     ))
 }
 
 /// The flag that sets an input.
-fn flag(common: &Common, input: Input) -> &'static str {
+fn flag(common: &Common, input: Input) -> String {
     match input {
-        Input::Field(Field::Width) => common.width_flag(),
-        Input::Field(Field::Height) => "--height",
-        Input::Field(Field::Depth) => "--depth",
-        Input::Field(Field::Porosity) => "--porosity",
-        Input::Field(Field::Force) => "--force",
-        Input::Field(Field::Temperature) => "--kt",
-        Input::Field(Field::MaxSteps) => "--max-steps",
-        Input::Field(Field::Thresholds) => "--thresholds",
-        Input::Field(Field::Stiffness) => "--stiffness",
-        Input::Field(Field::PoreSites) => "--pore-sites",
-        Input::Samples => "--samples",
-        Input::Backend => "--backend",
-    }
-}
-
-/// The scenario of a simulation command.
-fn batch_scenario(common: &Common) -> ScenarioSpec {
-    let (width, height, depth) = common.dimensions();
-    ScenarioSpec {
-        geometry: common.geometry,
-        width,
-        height,
-        depth,
-        lateral: common.lateral,
-        porosity: common.porosity,
-        ensemble: common.porosity_ensemble(),
-        pore_sites: common.pore_sites,
-        thresholds: common.thresholds,
-        stiffness: common.stiffness,
+        Input::Field(Field::Width) => common.width_flag().into(),
+        _ => format!("--{}", input.name()),
     }
 }
 
 /// The batch a simulation command runs.
 fn batch(common: &Common, observable: Observable) -> Batch {
     Batch {
-        scenario: batch_scenario(common),
+        scenario: common.scenario(),
         seed: common.seed,
         backend: common.backend,
         observable,
@@ -175,7 +147,7 @@ fn batch(common: &Common, observable: Observable) -> Batch {
 
 /// A batch that did not run, as the command line reports it.
 fn batch_failure(common: &Common, e: BatchError) -> Failure {
-    match e.refusal(&batch_scenario(common), |input| flag(common, input).into()) {
+    match e.refusal(&common.scenario(), |input| flag(common, input)) {
         Some(message) => bad_input(message),
         None => Failure {
             code: 1,
@@ -241,7 +213,7 @@ fn simulate(
     let document = output::json_document(command, parameters, records);
     let printed = out::print(&match common.format {
         Format::Json => serde_json::to_string_pretty(&document).expect("json") + "\n",
-        Format::Csv => output::csv(&document),
+        Format::Csv => output::csv(records),
         Format::Table => output::table(&document),
     });
     match (events, heard) {

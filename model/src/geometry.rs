@@ -114,7 +114,7 @@ crate::named_enum!(Geometry {
 impl Geometry {
     /// The second lateral side of an `L`-sized lattice of this geometry: `L` for a
     /// cubic lattice (`L × L × L`), 1 for the others.
-    pub fn depth_of(self, size: usize) -> usize {
+    pub const fn depth_of(self, size: usize) -> usize {
         match self {
             Geometry::Cubic => size,
             Geometry::Square | Geometry::Bundle => 1,

@@ -64,7 +64,7 @@ pub use parameters::{
 };
 pub use porosity::PoreSites;
 pub use runs::{critical_force, critical_force_with_bursts, run_lifetime, run_lifetime_or_stop};
-pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError};
+pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError, timed};
 pub use stiffness::{StiffnessLaw, Stiffnesses};
 pub use system::SparsityPattern;
 pub use thermal::{Cascade, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad};

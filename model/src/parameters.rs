@@ -18,8 +18,9 @@ use crate::thresholds::ThresholdLaw;
 use std::fmt;
 use std::sync::Arc;
 
-/// A parameter of a simulation, as [`ParameterError`] names it. Front ends map it to
-/// their own spelling (`--porosity`, `grid.porosity[2]`).
+/// A parameter of a simulation, as [`ParameterError`] names it. Its name is the command
+/// line's flag without the dashes (`porosity`, `max-steps`); the other front ends spell
+/// it from there (Python's `max_steps`, a plan's `grid.pore_sites`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Field {
     /// The lattice width `Lx` (or the side `L` of a square one).
@@ -43,6 +44,19 @@ pub enum Field {
     /// Which springs porosity may remove.
     PoreSites,
 }
+
+crate::named_enum!(Field {
+    Width => "width",
+    Height => "height",
+    Depth => "depth",
+    Porosity => "porosity",
+    Force => "force",
+    Temperature => "kt",
+    MaxSteps => "max-steps",
+    Thresholds => "thresholds",
+    Stiffness => "stiffness",
+    PoreSites => "pore-sites",
+});
 
 /// A parameter that is not allowed, with what is wrong with it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -211,8 +225,13 @@ pub fn force_at_reduced_load(critical_force: f64, modulus: f64, kt: f64, x: f64)
     critical_force - (2.0 * modulus * kt * x).sqrt()
 }
 
-/// The unchecked parameters of a [`Scenario`], as a front end collects them.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The unchecked parameters of a [`Scenario`], as a front end collects them: the one
+/// declaration of a scenario's fields and defaults ([`ScenarioSpec::DEFAULT`]) that the
+/// command line, the sweep plans and Python start from. Built as
+/// `ScenarioSpec { porosity: 0.1, ..ScenarioSpec::sized(geometry, size) }`; its serde form
+/// names every field, and a missing one takes its default.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ScenarioSpec {
     /// The network's geometry.
     pub geometry: Geometry,
@@ -263,6 +282,40 @@ impl ScenarioSpec {
         thresholds: ThresholdLaw::Homogeneous,
         stiffness: StiffnessLaw::Homogeneous,
     };
+
+    /// The default scenario on the `size`-sided lattice of `geometry` (what `--size L`
+    /// gives): `L × L` in 2D, `L × L × L` for a cubic lattice, `L` fibres for a bundle.
+    pub const fn sized(geometry: Geometry, size: usize) -> Self {
+        Self {
+            geometry,
+            width: size,
+            height: size,
+            depth: geometry.depth_of(size),
+            ..Self::DEFAULT
+        }
+    }
+
+    /// This scenario with its sides given one by one (what `--width`, `--height` and
+    /// `--depth` give): a cubic lattice without a depth is as deep as it is wide, the
+    /// other geometries have depth 1 (and refuse another in [`Self::check_dimensions`]).
+    pub const fn with_sides(self, width: usize, height: usize, depth: Option<usize>) -> Self {
+        let depth = match (depth, self.geometry) {
+            (Some(depth), _) => depth,
+            (None, Geometry::Cubic) => width,
+            (None, Geometry::Square | Geometry::Bundle) => 1,
+        };
+        Self {
+            width,
+            height,
+            depth,
+            ..self
+        }
+    }
+
+    /// The side `L` of a lattice given as [`Self::sized`] (its width).
+    pub const fn size(&self) -> usize {
+        self.width
+    }
 
     /// Checks the dimensions against the geometry, without building anything (so a
     /// front end can refuse a size before estimating its memory).
@@ -518,6 +571,40 @@ mod tests {
             check_side(2, 3).unwrap_err(),
             "2 is not allowed: it must be in [3, 8192]"
         );
+    }
+
+    #[test]
+    fn a_scenario_is_built_from_its_size_and_its_defaults() {
+        let cubic = ScenarioSpec::sized(Geometry::Cubic, 6);
+        assert_eq!((cubic.width, cubic.height, cubic.depth), (6, 6, 6));
+        assert_eq!(cubic.size(), 6);
+        assert_eq!(ScenarioSpec::sized(Geometry::Bundle, 9).depth, 1);
+        let tall = cubic.with_sides(4, 8, None);
+        assert_eq!((tall.width, tall.height, tall.depth), (4, 8, 4));
+        let square = ScenarioSpec::sized(Geometry::Square, 6).with_sides(4, 8, None);
+        assert_eq!((square.width, square.height, square.depth), (4, 8, 1));
+        assert_eq!(
+            ScenarioSpec {
+                porosity: 0.0,
+                ..ScenarioSpec::sized(Geometry::Square, 50)
+            },
+            ScenarioSpec::default()
+        );
+        // The serde form names every field; a missing one takes its default, an unknown
+        // one is refused.
+        let given: ScenarioSpec =
+            serde_json::from_str(r#"{"porosity": 0.2, "thresholds": "weibull:5"}"#).unwrap();
+        assert_eq!(
+            given,
+            ScenarioSpec {
+                porosity: 0.2,
+                thresholds: "weibull:5".parse().unwrap(),
+                ..ScenarioSpec::DEFAULT
+            }
+        );
+        let text = serde_json::to_string(&given).unwrap();
+        assert_eq!(serde_json::from_str::<ScenarioSpec>(&text).unwrap(), given);
+        assert!(serde_json::from_str::<ScenarioSpec>(r#"{"sise": 5}"#).is_err());
     }
 
     #[test]

@@ -105,6 +105,14 @@ impl BackendReport {
     }
 }
 
+/// Runs `work` and says how long it took: the one way a backend times its work (for
+/// one of its [`BackendReport`]'s timings).
+pub fn timed<T>(work: impl FnOnce() -> T) -> (T, Duration) {
+    let start = std::time::Instant::now();
+    let out = work();
+    (out, start.elapsed())
+}
+
 mod seconds {
     use serde::Serializer;
     use std::time::Duration;

@@ -41,21 +41,10 @@ pyo3::create_exception!(
 
 /// The Python keyword that sets an input (the command line's flag, as Python spells
 /// it); the width is `width` when the call gave one, else `size`.
-fn keyword(input: Input, width_given: bool) -> &'static str {
+fn keyword(input: Input, width_given: bool) -> String {
     match input {
-        Input::Field(Field::Width) if width_given => "width",
-        Input::Field(Field::Width) => "size",
-        Input::Field(Field::Height) => "height",
-        Input::Field(Field::Depth) => "depth",
-        Input::Field(Field::Porosity) => "porosity",
-        Input::Field(Field::Force) => "force",
-        Input::Field(Field::Temperature) => "kt",
-        Input::Field(Field::MaxSteps) => "max_steps",
-        Input::Field(Field::Thresholds) => "thresholds",
-        Input::Field(Field::Stiffness) => "stiffness",
-        Input::Field(Field::PoreSites) => "pore_sites",
-        Input::Samples => "samples",
-        Input::Backend => "backend",
+        Input::Field(Field::Width) if !width_given => "size".into(),
+        _ => input.keyword(),
     }
 }
 
@@ -178,21 +167,15 @@ impl<'py> Options<'py> {
         const DEFAULT: ScenarioSpec = ScenarioSpec::DEFAULT;
         let geometry: Geometry = self.named("geometry", DEFAULT.geometry)?;
         let size = self.side("size")?.unwrap_or(DEFAULT.width);
-        let (width, height, depth) = match (self.side("width")?, self.side("height")?) {
-            (Some(w), Some(h)) => {
-                let depth = self.side("depth")?;
-                let depth = match geometry {
-                    Geometry::Cubic => depth.unwrap_or(w),
-                    _ => depth.unwrap_or(1),
-                };
-                (w, h, depth)
-            }
+        let sized = ScenarioSpec::sized(geometry, size);
+        let sides = match (self.side("width")?, self.side("height")?) {
+            (Some(w), Some(h)) => sized.with_sides(w, h, self.side("depth")?),
             (None, None) if self.side("depth")?.is_some() => {
                 return Err(PyValueError::new_err(
                     "depth goes with width and height (as --depth with --width and --height)",
                 ));
             }
-            (None, None) => (size, size, geometry.depth_of(size)),
+            (None, None) => sized,
             _ => {
                 return Err(PyValueError::new_err(
                     "width and height go together (or give size alone)",
@@ -204,16 +187,13 @@ impl<'py> Options<'py> {
             .check(porosity)
             .map_err(|p| invalid("porosity", p))?;
         Ok(ScenarioSpec {
-            geometry,
-            width,
-            height,
-            depth,
             lateral: self.named("lateral", DEFAULT.lateral)?,
             porosity,
             ensemble: self.named("ensemble", DEFAULT.ensemble)?,
             pore_sites: self.named("pore_sites", DEFAULT.pore_sites)?,
             thresholds: self.named("thresholds", DEFAULT.thresholds)?,
             stiffness: self.named("stiffness", DEFAULT.stiffness)?,
+            ..sides
         })
     }
 
@@ -226,17 +206,17 @@ impl<'py> Options<'py> {
         ThermalParameters::new(
             required("force")?,
             required("kt")?,
-            self.named("dynamics", Dynamics::Event)?,
+            self.named("dynamics", Dynamics::default())?,
             self.whole("max_steps")?,
-            self.named("criterion", BreakingCriterion::TwoSided)?,
+            self.named("criterion", BreakingCriterion::default())?,
         )
         .map_err(|e| {
-            PyValueError::new_err(refusal(&e, scenario, self.keyword(Input::Field(e.field))))
+            PyValueError::new_err(refusal(&e, scenario, &self.keyword(Input::Field(e.field))))
         })
     }
 
     /// The keyword that set `input` in this call.
-    fn keyword(&self, input: Input) -> &'static str {
+    fn keyword(&self, input: Input) -> String {
         let width_given = matches!(self.dict.get_item("width"), Ok(Some(v)) if !v.is_none());
         keyword(input, width_given)
     }
@@ -371,7 +351,7 @@ fn batch_error(e: BatchError, scenario: &ScenarioSpec, options: &Options<'_>) ->
     if let BatchError::Interrupted(_) = e {
         return PyKeyboardInterrupt::new_err("interrupted");
     }
-    match e.refusal(scenario, |input| options.keyword(input).into()) {
+    match e.refusal(scenario, |input| options.keyword(input)) {
         Some(message) => PyValueError::new_err(message),
         None => SolverError::new_err(e.to_string()),
     }
@@ -403,8 +383,7 @@ fn simulate(
             let with_strength = options.flag("with_strength")?;
             (
                 Observable::Lifetime {
-                    load: thermal.load,
-                    dynamics: thermal.dynamics,
+                    thermal,
                     with_strength,
                 },
                 thermal_parameters(&thermal, with_strength),
@@ -415,7 +394,7 @@ fn simulate(
     let batch = Batch {
         scenario,
         seed: options.whole("seed")?.unwrap_or(0),
-        backend: options.named("backend", BackendKind::Auto)?,
+        backend: options.named("backend", BackendKind::default())?,
         observable,
         samples: options.samples()?,
         threads: options.threads()?,
@@ -425,6 +404,20 @@ fn simulate(
     let parameters = batch.parameters(&results, extra);
     let document = output::json_document(command, parameters, &results.records);
     Ok(document.to_string())
+}
+
+/// The defaults of the keywords that have one in the engine, as JSON: `scenario` (every
+/// field of [`ScenarioSpec::DEFAULT`]), `backend`, `dynamics` and `criterion` — what the
+/// Python signatures show and what a missing keyword gets.
+#[pyfunction]
+fn defaults() -> String {
+    json!({
+        "scenario": ScenarioSpec::DEFAULT,
+        "backend": BackendKind::default(),
+        "dynamics": Dynamics::default(),
+        "criterion": BreakingCriterion::default(),
+    })
+    .to_string()
 }
 
 /// The backends, as `(name, description)`, `auto` first.
@@ -473,7 +466,7 @@ impl Network {
         let options = Options { dict: options };
         let spec = options.scenario()?;
         let refused = |e: thermofrac_model::ParameterError| {
-            PyValueError::new_err(refusal(&e, &spec, options.keyword(Input::Field(e.field))))
+            PyValueError::new_err(refusal(&e, &spec, &options.keyword(Input::Field(e.field))))
         };
         // Its dimensions and one worker's factor and network, before the lattice is built.
         check_scenario(&spec, None, 0, 1).map_err(|e| batch_error(e, &spec, &options))?;
@@ -483,7 +476,7 @@ impl Network {
             Samples::Replay(seed) => seed,
             Samples::First(_) => ensemble.sample_seed(options.whole("sample")?.unwrap_or(0)),
         };
-        let kind: BackendKind = options.named("backend", BackendKind::Auto)?;
+        let kind: BackendKind = options.named("backend", BackendKind::default())?;
         let backend = kind
             .concrete(ensemble.system().dofs())
             .create(ensemble.system())
@@ -821,6 +814,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SolverError", m.py().get_type::<SolverError>())?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(backends, m)?)?;
+    m.add_function(wrap_pyfunction!(defaults, m)?)?;
     m.add_function(wrap_pyfunction!(check_plan, m)?)?;
     m.add_function(wrap_pyfunction!(run_plan, m)?)?;
     m.add_function(wrap_pyfunction!(load_store, m)?)?;

@@ -253,6 +253,27 @@ def test_backends_are_listed():
 
 
 @pytest.mark.filterwarnings("ignore:a stepped sample that lasts to its cap")
+def test_the_keywords_are_declared_once_with_the_engines_defaults():
+    import inspect
+
+    for function in (thermofrac.modulus, thermofrac.strength, thermofrac.lifetime, thermofrac.Network):
+        p = inspect.signature(function).parameters
+        # The engine's ScenarioSpec::DEFAULT: the paper's 50 × 50 periodic square lattice.
+        assert (p["size"].default, p["geometry"].default, p["lateral"].default) == (50, "square", "periodic")
+        assert p["porosity"].default == 0.0 and p["thresholds"].default == "homogeneous"
+        assert p["backend"].default == "auto"
+    life = inspect.signature(thermofrac.lifetime).parameters
+    assert life["force"].default is inspect.Parameter.empty
+    assert (life["dynamics"].default, life["criterion"].default) == ("event", "two-sided")
+    assert inspect.signature(thermofrac.Network.lifetime).parameters["max_steps"].default is None
+    with pytest.raises(TypeError, match="porosty"):
+        thermofrac.strength(porosty=0.1)
+    with pytest.raises(TypeError, match="force"):
+        thermofrac.lifetime(kt=0.01)
+    with pytest.raises(TypeError):
+        thermofrac.modulus(8)
+
+
 def test_ctrl_c_stops_a_long_thermal_sample_within_a_second(ctrl_c):
     # One stepped sample whose springs break about e⁻⁶⁶ per step, under a cap of 10¹⁴
     # steps (days of stepping): the dynamics polls the interrupt between steps, so

@@ -20,6 +20,8 @@ first; a sweep keeps what it stored).
 
 from __future__ import annotations
 
+import functools
+import inspect
 import json
 import math
 import os
@@ -49,6 +51,70 @@ __all__ = [
 
 PathLike = Union[str, "os.PathLike[str]"]
 Progress = Union[bool, Callable[[str, int, int], None], None]
+
+_DEFAULTS: Dict[str, Any] = json.loads(_native.defaults())
+_SCENARIO_DEFAULTS: Dict[str, Any] = _DEFAULTS["scenario"]
+_REQUIRED = inspect.Parameter.empty
+
+
+def _keywords(*entries: Tuple[str, Any, Any]) -> List[inspect.Parameter]:
+    return [
+        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default, annotation=annotation)
+        for name, default, annotation in entries
+    ]
+
+
+#: The scenario's keywords (the command line's flags), with the engine's defaults.
+_SCENARIO = _keywords(
+    ("size", _SCENARIO_DEFAULTS["width"], int),
+    ("width", None, Optional[int]),
+    ("height", None, Optional[int]),
+    ("depth", None, Optional[int]),
+    *((name, _SCENARIO_DEFAULTS[name], float if name == "porosity" else str)
+      for name in ("geometry", "porosity", "lateral", "ensemble", "pore_sites", "thresholds", "stiffness")),
+)
+#: Which samples of the scenario, and the backend that solves them.
+_SAMPLES = _keywords(
+    ("samples", 1, int),
+    ("seed", 0, int),
+    ("sample_seed", None, Optional[int]),
+    ("backend", _DEFAULTS["backend"], str),
+)
+#: The thermal run's keywords.
+_THERMAL = _keywords(
+    ("force", _REQUIRED, float),
+    ("kt", _REQUIRED, float),
+    ("dynamics", _DEFAULTS["dynamics"], str),
+    ("criterion", _DEFAULTS["criterion"], str),
+    ("max_steps", None, Optional[int]),
+)
+_THREADS = _keywords(("threads", None, Optional[int]))
+_PROGRESS = _keywords(("progress", False, Progress))
+
+
+def _accepts(*groups: List[inspect.Parameter]) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Gives a function declared ``f(**options)`` (or ``f(self, **options)``) the keyword
+    groups' signature, as ``help()`` and ``inspect`` show it: a call is checked against
+    it (an unknown or missing keyword is a ``TypeError``) and passes every keyword, its
+    default applied, in ``options``."""
+
+    def decorate(function: Callable[..., Any]) -> Callable[..., Any]:
+        own = [
+            p for p in inspect.signature(function).parameters.values() if p.kind != inspect.Parameter.VAR_KEYWORD
+        ]
+        signature = inspect.Signature(own + [p for group in groups for p in group])
+
+        @functools.wraps(function)
+        def call(*args: Any, **kwargs: Any) -> Any:
+            bound = signature.bind(*args, **kwargs)
+            bound.apply_defaults()
+            positional = [bound.arguments.pop(p.name) for p in own]
+            return function(*positional, **bound.arguments)
+
+        call.__signature__ = signature  # type: ignore[attr-defined]
+        return call
+
+    return decorate
 
 
 def backends() -> Dict[str, str]:
@@ -168,26 +234,8 @@ def _simulate(command: str, options: Dict[str, Any], progress: Progress) -> Resu
     return Result(json.loads(text))
 
 
-def modulus(
-    *,
-    size: int = 50,
-    width: Optional[int] = None,
-    height: Optional[int] = None,
-    depth: Optional[int] = None,
-    geometry: str = "square",
-    porosity: float = 0.0,
-    lateral: str = "periodic",
-    samples: int = 1,
-    seed: int = 0,
-    sample_seed: Optional[int] = None,
-    backend: str = "auto",
-    threads: Optional[int] = None,
-    ensemble: str = "redrawn",
-    pore_sites: str = "all",
-    thresholds: str = "homogeneous",
-    stiffness: str = "homogeneous",
-    progress: Progress = False,
-) -> Result:
+@_accepts(_SCENARIO, _SAMPLES, _THREADS, _PROGRESS)
+def modulus(**options: Any) -> Result:
     """Young modulus ``E`` of each sample (``E0 = 1`` for the intact network).
 
     The keywords are the command line's flags (``thermofrac modulus --help``):
@@ -200,72 +248,26 @@ def modulus(
     line (``uniform:0.2``, ``log-uniform:1``, …); ``progress`` ``True`` for a bar, or a
     callable ``(label, done, total)``.
     """
-    options = dict(locals())
     progress = options.pop("progress")
     return _simulate("modulus", options, progress)
 
 
-def strength(
-    *,
-    size: int = 50,
-    width: Optional[int] = None,
-    height: Optional[int] = None,
-    depth: Optional[int] = None,
-    geometry: str = "square",
-    porosity: float = 0.0,
-    lateral: str = "periodic",
-    samples: int = 1,
-    seed: int = 0,
-    sample_seed: Optional[int] = None,
-    backend: str = "auto",
-    threads: Optional[int] = None,
-    ensemble: str = "redrawn",
-    pore_sites: str = "all",
-    thresholds: str = "homogeneous",
-    stiffness: str = "homogeneous",
-    plastic_bound: bool = False,
-    progress: Progress = False,
-) -> Result:
+@_accepts(_SCENARIO, _SAMPLES, _THREADS, _keywords(("plastic_bound", False, bool)), _PROGRESS)
+def strength(**options: Any) -> Result:
     """Critical force ``F_c`` of each sample (quasi-static breaking at ``k_BT = 0``),
     with ``E`` and the run's bursts; ``plastic_bound`` adds the plastic-limit bound
     ``F_plastic ≥ F_c``. The other keywords are :func:`modulus`'s."""
-    options = dict(locals())
     progress = options.pop("progress")
     return _simulate("strength", options, progress)
 
 
-def lifetime(
-    *,
-    force: float,
-    kt: float,
-    size: int = 50,
-    width: Optional[int] = None,
-    height: Optional[int] = None,
-    depth: Optional[int] = None,
-    geometry: str = "square",
-    porosity: float = 0.0,
-    lateral: str = "periodic",
-    samples: int = 1,
-    seed: int = 0,
-    sample_seed: Optional[int] = None,
-    backend: str = "auto",
-    threads: Optional[int] = None,
-    ensemble: str = "redrawn",
-    pore_sites: str = "all",
-    thresholds: str = "homogeneous",
-    stiffness: str = "homogeneous",
-    dynamics: str = "event",
-    criterion: str = "two-sided",
-    max_steps: Optional[int] = None,
-    with_strength: bool = False,
-    progress: Progress = False,
-) -> Result:
+@_accepts(_THERMAL, _SCENARIO, _SAMPLES, _THREADS, _keywords(("with_strength", False, bool)), _PROGRESS)
+def lifetime(**options: Any) -> Result:
     """Thermal lifetime of each sample at per-column force ``force`` (F0 > 0) and
     temperature ``kt`` (k_BT ≥ 0). ``dynamics`` ``event`` (exact) or ``stepped``;
     ``criterion`` ``two-sided`` or ``one-sided``; ``max_steps`` censors samples still
     intact after that many steps; ``with_strength`` also measures each sample's own
     ``F_c`` and ``E``. The other keywords are :func:`modulus`'s."""
-    options = dict(locals())
     progress = options.pop("progress")
     return _simulate("lifetime", options, progress)
 
@@ -285,27 +287,12 @@ class Network:
     field at ``F0``.
     """
 
-    def __init__(
-        self,
-        *,
-        size: int = 50,
-        width: Optional[int] = None,
-        height: Optional[int] = None,
-        depth: Optional[int] = None,
-        geometry: str = "square",
-        porosity: float = 0.0,
-        lateral: str = "periodic",
-        seed: int = 0,
-        sample: int = 0,
-        sample_seed: Optional[int] = None,
-        backend: str = "auto",
-        ensemble: str = "redrawn",
-        pore_sites: str = "all",
-        thresholds: str = "homogeneous",
-        stiffness: str = "homogeneous",
-    ) -> None:
-        options = dict(locals())
-        options.pop("self")
+    @_accepts(
+        _SCENARIO,
+        _keywords(("seed", 0, int), ("sample", 0, int), ("sample_seed", None, Optional[int])),
+        _keywords(("backend", _DEFAULTS["backend"], str)),
+    )
+    def __init__(self, **options: Any) -> None:
         self._net = _native.Network(options)
         ends, vertical = self._net.springs()
         #: Per spring, its two ends: node ids, ``-1`` the bottom bar, ``-2`` the top bar.
@@ -396,20 +383,12 @@ class Network:
         broken): ``critical_force``, ``modulus``, ``breaks_to_rupture``, ``bursts``, …"""
         return json.loads(self._net.critical_force())
 
-    def lifetime(
-        self,
-        *,
-        force: float,
-        kt: float,
-        dynamics: str = "event",
-        criterion: str = "two-sided",
-        max_steps: Optional[int] = None,
-    ) -> Dict[str, Any]:
+    @_accepts(_THERMAL)
+    def lifetime(self, **options: Any) -> Dict[str, Any]:
         """A thermal run from the network as it is now, with the sample's own noise
         (the network is left broken): ``lifetime`` (NaN when censored),
         ``log_lifetime``, ``thermal_breaks``, ``overload_breaks`` and ``cascades``, an
         array of ``(time, size)`` rows."""
-        options = {"force": force, "kt": kt, "dynamics": dynamics, "criterion": criterion, "max_steps": max_steps}
         out = json.loads(self._net.run_lifetime(options))
         out["cascades"] = np.array(out["cascades"], dtype=np.float64).reshape(-1, 2)
         for key in ("lifetime", "log_lifetime", "censored_after"):

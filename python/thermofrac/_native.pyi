@@ -12,6 +12,9 @@ ProgressCallback = Callable[[str, int, int], None]
 def simulate(command: str, options: Dict[str, Any], progress: Optional[ProgressCallback] = None) -> str:
     """Runs ``modulus``, ``strength`` or ``lifetime``; the command line's JSON document."""
 
+def defaults() -> str:
+    """The engine's defaults of the keywords that have one, as JSON."""
+
 def backends() -> List[Tuple[str, str]]:
     """``(name, description)`` of every backend, ``auto`` first."""
 

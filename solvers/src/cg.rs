@@ -6,9 +6,8 @@ use crate::cholesky::RefactoringCholesky;
 use crate::setting_rules::{SettingsError, fraction, positive};
 use sprs::CsMat;
 use std::sync::Arc;
-use std::time::Instant;
 use thermofrac_model::{
-    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern,
+    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern, timed,
 };
 
 /// How CG preconditions.
@@ -141,24 +140,26 @@ impl ConjugateGradient {
     }
 
     fn assemble(&mut self, network: &Network) -> Result<(), SolverError> {
-        let start = Instant::now();
-        self.pattern.assemble(network, self.matrix.data_mut());
-        match &mut self.preconditioner {
-            Preconditioner::Jacobi(inverse_diagonal) => {
-                for (d, inv) in inverse_diagonal.iter_mut().enumerate() {
-                    *inv = 1.0 / self.matrix.get(d, d).copied().unwrap_or(1.0);
+        let (assembled, took) = timed(|| {
+            self.pattern.assemble(network, self.matrix.data_mut());
+            match &mut self.preconditioner {
+                Preconditioner::Jacobi(inverse_diagonal) => {
+                    for (d, inv) in inverse_diagonal.iter_mut().enumerate() {
+                        *inv = 1.0 / self.matrix.get(d, d).copied().unwrap_or(1.0);
+                    }
+                }
+                Preconditioner::LastFactor { factor, stale } => {
+                    if *stale && network.is_spanning() {
+                        factor.load(network)?;
+                        *stale = false;
+                        self.report.factorisations += 1;
+                    }
                 }
             }
-            Preconditioner::LastFactor { factor, stale } => {
-                if *stale && network.is_spanning() {
-                    factor.load(network)?;
-                    *stale = false;
-                    self.report.factorisations += 1;
-                }
-            }
-        }
-        self.report.factor_time += start.elapsed();
-        Ok(())
+            Ok(())
+        });
+        self.report.factor_time += took;
+        assembled
     }
 
     /// `z = M⁻¹ r`.
@@ -182,40 +183,10 @@ impl ConjugateGradient {
         // The matrix is symmetric, so its CSC arrays are also its CSR arrays.
         sprs::prod::mul_acc_mat_vec_csr(self.matrix.transpose_view(), x, &mut *y);
     }
-}
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-impl LinearBackend for ConjugateGradient {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-
-    fn load(&mut self, network: &Network) -> Result<(), SolverError> {
-        self.previous.fill(0.0);
-        self.report = self.report.restarted();
-        if let Preconditioner::LastFactor { stale, .. } = &mut self.preconditioner {
-            *stale = true;
-        }
-        self.assemble(network)
-    }
-
-    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
-        self.assemble(network)?;
-        for &n in &removal.detached_nodes {
-            self.previous[n] = 0.0;
-        }
-        Ok(())
-    }
-
-    fn solve_unit_load(
-        &mut self,
-        network: &Network,
-        displacement: &mut [f64],
-    ) -> Result<(), SolverError> {
-        let start = Instant::now();
+    /// The body of [`LinearBackend::solve_unit_load`]: preconditioned CG from the last
+    /// solution until the relative residual is below the tolerance, or an error.
+    fn iterate(&mut self, network: &Network, displacement: &mut [f64]) -> Result<(), SolverError> {
         let n = self.pattern.dofs();
         let b = self.pattern.unit_load(network.lattice());
         let b_norm = dot(&b, &b).sqrt();
@@ -265,8 +236,44 @@ impl LinearBackend for ConjugateGradient {
         }
         self.report.iterations += iterations;
         self.report.solves += 1;
-        self.report.solve_time += start.elapsed();
         Ok(())
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl LinearBackend for ConjugateGradient {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn load(&mut self, network: &Network) -> Result<(), SolverError> {
+        self.previous.fill(0.0);
+        self.report = self.report.restarted();
+        if let Preconditioner::LastFactor { stale, .. } = &mut self.preconditioner {
+            *stale = true;
+        }
+        self.assemble(network)
+    }
+
+    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
+        self.assemble(network)?;
+        for &n in &removal.detached_nodes {
+            self.previous[n] = 0.0;
+        }
+        Ok(())
+    }
+
+    fn solve_unit_load(
+        &mut self,
+        network: &Network,
+        displacement: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let (solved, took) = timed(|| self.iterate(network, displacement));
+        self.report.solve_time += took;
+        solved
     }
 
     fn report(&self) -> BackendReport {

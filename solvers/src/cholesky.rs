@@ -22,10 +22,9 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
-use std::time::Instant;
 use thermofrac_model::{
     BackendReport, LinearBackend, MostLoadedSearch, Network, Removal, SolverError, SparsityPattern,
-    SpringId,
+    SpringId, timed,
 };
 
 /// The tunables of the updating backend (`cholesky`).
@@ -253,13 +252,24 @@ fn updating_error(reason: impl std::fmt::Debug) -> SolverError {
 }
 
 impl Factor {
-    /// The analysis of `pattern` in `layout`, for the backend `name`.
+    /// The analysis of `pattern` in `layout`, for the backend `name`, timed.
     fn analyse(
         pattern: Arc<SparsityPattern>,
         name: &'static str,
         layout: Layout,
     ) -> Result<Self, SolverError> {
-        let start = Instant::now();
+        let (factor, took) = timed(|| Self::analysed(pattern, name, layout));
+        let mut factor = factor?;
+        factor.report.factor_time = took;
+        Ok(factor)
+    }
+
+    /// The analysis of [`Self::analyse`].
+    fn analysed(
+        pattern: Arc<SparsityPattern>,
+        name: &'static str,
+        layout: Layout,
+    ) -> Result<Self, SolverError> {
         let n = pattern.dofs();
         let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
         let mut lower_ptr = Vec::with_capacity(n + 1);
@@ -332,7 +342,6 @@ impl Factor {
             name,
             unknowns: n,
             nonzeros: symbolic.len_val(),
-            factor_time: start.elapsed(),
             ..Default::default()
         };
         Ok(Self {
@@ -354,25 +363,26 @@ impl Factor {
 
     /// Factors the network's matrix afresh.
     fn factorise(&mut self, network: &Network) -> Result<(), SolverError> {
-        let start = Instant::now();
-        self.pattern.assemble(network, &mut self.full_values);
-        for (v, &k) in self.lower_values.iter_mut().zip(&self.lower_source) {
-            *v = self.full_values[k];
-        }
-        let a = SparseColMatRef::new(
-            SymbolicSparseColMatRef::new_checked(
-                self.lower.nrows(),
-                self.lower.ncols(),
-                self.lower.col_ptr(),
-                None,
-                self.lower.row_idx(),
-            ),
-            &self.lower_values,
-        );
-        self.ready = false;
-        let name = self.name;
-        let numeric =
-            |symbolic: &SymbolicCholesky<usize>, values: &mut [f64], workspace: &mut MemBuffer| {
+        let (factored, took) = timed(|| {
+            self.pattern.assemble(network, &mut self.full_values);
+            for (v, &k) in self.lower_values.iter_mut().zip(&self.lower_source) {
+                *v = self.full_values[k];
+            }
+            let a = SparseColMatRef::new(
+                SymbolicSparseColMatRef::new_checked(
+                    self.lower.nrows(),
+                    self.lower.ncols(),
+                    self.lower.col_ptr(),
+                    None,
+                    self.lower.row_idx(),
+                ),
+                &self.lower_values,
+            );
+            self.ready = false;
+            let name = self.name;
+            let numeric = |symbolic: &SymbolicCholesky<usize>,
+                           values: &mut [f64],
+                           workspace: &mut MemBuffer| {
                 symbolic
                     .factorize_numeric_llt(
                         values,
@@ -386,17 +396,20 @@ impl Factor {
                     .map(|_| ())
                     .map_err(|e| faer_error(name, e))
             };
-        match &self.supernodal {
-            Some(supernodal) => {
-                let mut blocks = vec![0.0; supernodal.len_val()];
-                numeric(supernodal, &mut blocks, &mut self.workspace)?;
-                copy_into_simplicial(supernodal, &self.symbolic, &blocks, &mut self.values)?;
+            match &self.supernodal {
+                Some(supernodal) => {
+                    let mut blocks = vec![0.0; supernodal.len_val()];
+                    numeric(supernodal, &mut blocks, &mut self.workspace)?;
+                    copy_into_simplicial(supernodal, &self.symbolic, &blocks, &mut self.values)?;
+                }
+                None => numeric(&self.symbolic, &mut self.values, &mut self.workspace)?,
             }
-            None => numeric(&self.symbolic, &mut self.values, &mut self.workspace)?,
-        }
+            Ok::<(), SolverError>(())
+        });
+        self.report.factor_time += took;
+        factored?;
         self.ready = true;
         self.report.factorisations += 1;
-        self.report.factor_time += start.elapsed();
         Ok(())
     }
 
@@ -411,11 +424,10 @@ impl Factor {
         }
         match &self.loaded.factor {
             Some(factor) => {
-                let start = Instant::now();
-                self.values.copy_from_slice(factor);
+                let ((), took) = timed(|| self.values.copy_from_slice(factor));
                 self.ready = true;
                 self.report.factorisations += 1;
-                self.report.factor_time += start.elapsed();
+                self.report.factor_time += took;
             }
             None => {
                 self.factorise(network)?;
@@ -433,17 +445,18 @@ impl Factor {
                 "no factor: the network was not loaded",
             ));
         }
-        let start = Instant::now();
         let n = rhs.len();
         let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
-        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut self.workspace),
-        );
+        let ((), took) = timed(|| {
+            LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+                Conj::No,
+                rhs,
+                Par::Seq,
+                MemStack::new(&mut self.workspace),
+            )
+        });
         self.report.solves += 1;
-        self.report.solve_time += start.elapsed();
+        self.report.solve_time += took;
         Ok(())
     }
 
@@ -526,17 +539,20 @@ impl SparseCholesky {
         pattern: Arc<SparsityPattern>,
         settings: &CholeskySettings,
     ) -> Result<Self, SolverError> {
-        let start = Instant::now();
-        let n = pattern.dofs();
-        let through_blocks = n >= settings.supernodal_factor_from;
-        let mut factor = Factor::analyse(
-            pattern,
-            BackendKind::Cholesky.name(),
-            Layout::Simplicial { through_blocks },
-        )?;
-        let updates = UpdateState::new(&factor.symbolic, n, through_blocks)?;
-        let search = Search::new(&factor.pattern, &updates.factor(), &updates.position);
-        factor.report.factor_time = start.elapsed();
+        let (built, took) = timed(|| {
+            let n = pattern.dofs();
+            let through_blocks = n >= settings.supernodal_factor_from;
+            let factor = Factor::analyse(
+                pattern,
+                BackendKind::Cholesky.name(),
+                Layout::Simplicial { through_blocks },
+            )?;
+            let updates = UpdateState::new(&factor.symbolic, n, through_blocks)?;
+            let search = Search::new(&factor.pattern, &updates.factor(), &updates.position);
+            Ok::<_, SolverError>((factor, updates, search))
+        });
+        let (mut factor, updates, search) = built?;
+        factor.report.factor_time = took;
         Ok(Self {
             factor,
             settings: *settings,
@@ -683,19 +699,20 @@ impl LinearBackend for SparseCholesky {
         }
         let searching = search.is_active();
         if searching {
-            let start = Instant::now();
-            if let Some(first) = removal_start(&factor.pattern, &state.position, removal) {
-                search.solve_path(&state.factor(), &factor.values, first);
-            }
-            factor.report.solve_time += start.elapsed();
+            let ((), took) = timed(|| {
+                if let Some(first) = removal_start(&factor.pattern, &state.position, removal) {
+                    search.solve_path(&state.factor(), &factor.values, first);
+                }
+            });
+            factor.report.solve_time += took;
             state.last = Some(search.lend_solution());
             state.search_forward = Some(search.lend_forward());
         }
-        let start = Instant::now();
-        let applied = state.apply(&factor.pattern, network, &mut factor.values, removal);
+        let (applied, took) =
+            timed(|| state.apply(&factor.pattern, network, &mut factor.values, removal));
         if applied {
             factor.report.updates += modifications;
-            factor.report.update_time += start.elapsed();
+            factor.report.update_time += took;
         }
         if searching {
             if let Some(y) = state.search_forward.take() {
@@ -703,16 +720,17 @@ impl LinearBackend for SparseCholesky {
             }
             search.give_back(state.last.take());
             if applied {
-                let start = Instant::now();
-                if state.forward_ready && search.sweeps < settings.full_solve_every {
-                    let path = state.forward.iter().map(|&(j, _)| j);
-                    search.after_change(&state.factor(), &factor.values, path, network);
-                } else {
-                    search.solve_fully(&state.factor(), &factor.values, network);
-                }
-                state.clear_pending();
+                let ((), took) = timed(|| {
+                    if state.forward_ready && search.sweeps < settings.full_solve_every {
+                        let path = state.forward.iter().map(|&(j, _)| j);
+                        search.after_change(&state.factor(), &factor.values, path, network);
+                    } else {
+                        search.solve_fully(&state.factor(), &factor.values, network);
+                    }
+                    state.clear_pending();
+                });
                 factor.report.solves += 1;
-                factor.report.solve_time += start.elapsed();
+                factor.report.solve_time += took;
             }
         }
         if applied {
@@ -739,10 +757,9 @@ impl LinearBackend for SparseCholesky {
             && state.corrections < self.settings.full_solve_every
             && state.last.is_some()
         {
-            let start = Instant::now();
-            state.correct(&self.factor.values, displacement);
+            let ((), took) = timed(|| state.correct(&self.factor.values, displacement));
             self.factor.report.solves += 1;
-            self.factor.report.solve_time += start.elapsed();
+            self.factor.report.solve_time += took;
             return Ok(());
         }
         self.factor.solve_unit_load(network, displacement)?;
@@ -786,15 +803,16 @@ impl MostLoadedSearch for SparseCholesky {
         if !factor.ready {
             return Err(updating_error("no factor: the network was not loaded"));
         }
-        let start = Instant::now();
-        if !search.is_active() {
-            state.last = None;
-            state.clear_pending();
-            search.solve_fully(&state.factor(), &factor.values, network);
-            factor.report.solves += 1;
-        }
-        let found = search.most_loaded(&state.factor(), &factor.values, network);
-        factor.report.solve_time += start.elapsed();
+        let (found, took) = timed(|| {
+            if !search.is_active() {
+                state.last = None;
+                state.clear_pending();
+                search.solve_fully(&state.factor(), &factor.values, network);
+                factor.report.solves += 1;
+            }
+            search.most_loaded(&state.factor(), &factor.values, network)
+        });
+        factor.report.solve_time += took;
         Ok(found)
     }
 }

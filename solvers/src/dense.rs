@@ -5,9 +5,8 @@ use crate::BackendKind;
 use crate::setting_rules::{SettingsError, fraction, positive};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
-use std::time::Instant;
 use thermofrac_model::{
-    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern,
+    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern, timed,
 };
 
 /// The tunables of `dense-lu`.
@@ -155,20 +154,22 @@ impl DenseLu {
     }
 
     fn factorise(&mut self, network: &Network) -> Result<(), SolverError> {
-        let start = Instant::now();
-        self.pattern.assemble(network, &mut self.values);
-        let n = self.pattern.dofs();
-        let mut dense = DMatrix::<f64>::zeros(n, n);
-        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
-        for col in 0..n {
-            for k in col_ptr[col]..col_ptr[col + 1] {
-                dense[(row_idx[k], col)] = self.values[k];
+        let (inverse, took) = timed(|| {
+            self.pattern.assemble(network, &mut self.values);
+            let n = self.pattern.dofs();
+            let mut dense = DMatrix::<f64>::zeros(n, n);
+            let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
+            for col in 0..n {
+                for k in col_ptr[col]..col_ptr[col + 1] {
+                    dense[(row_idx[k], col)] = self.values[k];
+                }
             }
-        }
-        self.inverse = Some(dense.lu().try_inverse().ok_or_else(singular)?);
+            dense.lu().try_inverse().ok_or_else(singular)
+        });
+        self.inverse = Some(inverse?);
         self.since_refresh = 0;
         self.report.factorisations += 1;
-        self.report.factor_time += start.elapsed();
+        self.report.factor_time += took;
         Ok(())
     }
 
@@ -246,66 +247,14 @@ impl DenseLu {
         }
         None
     }
-}
 
-impl LinearBackend for DenseLu {
-    fn name(&self) -> &'static str {
-        BackendKind::DenseLu.name()
-    }
-
-    fn load(&mut self, network: &Network) -> Result<(), SolverError> {
-        self.report = self.report.restarted();
-        self.inverse = None;
-        if network.is_spanning() {
-            self.factorise(network)?;
-        }
-        Ok(())
-    }
-
-    /// Grounds detached nodes (`+e_d e_dᵀ`) first, then removes each deactivated spring
-    /// (`−k_s w wᵀ`, `w = e_a − e_b`), as the Cholesky updates do: every intermediate
-    /// matrix stays non-singular.
-    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
-        let modifications = removal.detached_nodes.len() + removal.deactivated_springs.len();
-        let Some(inverse) = self.inverse.as_mut() else {
-            return self.factorise(network);
-        };
-        if self.since_refresh + modifications > self.settings.refresh {
-            return self.factorise(network);
-        }
-        let start = Instant::now();
-        let min_denominator = self.settings.min_denominator;
-        let mut ok = true;
-        for &d in &removal.detached_nodes {
-            ok = ok && Self::sherman_morrison(inverse, 1.0, &[(d, 1.0)], min_denominator);
-        }
-        for &s in &removal.deactivated_springs {
-            let (a, b) = self.pattern.spring_dofs(s);
-            let w: Vec<(usize, f64)> = [(a, 1.0), (b, -1.0)]
-                .into_iter()
-                .filter_map(|(dof, sign)| dof.map(|d| (d, sign)))
-                .collect();
-            ok = ok && Self::sherman_morrison(inverse, -network.stiffness(s), &w, min_denominator);
-        }
-        if !ok {
-            return self.factorise(network);
-        }
-        self.since_refresh += modifications;
-        self.report.updates += modifications;
-        self.report.update_time += start.elapsed();
-        Ok(())
-    }
-
-    /// `x = A⁻¹ b`, refined by `x ← x + A⁻¹(b − A x)` (the residual from the network's
-    /// current matrix) until a correction moves no force by more than the force
-    /// tolerance; a correction that stops shrinking rebuilds the inverse, and a fresh
-    /// inverse that cannot reach the floor tolerance refuses the system.
-    fn solve_unit_load(
+    /// The body of [`LinearBackend::solve_unit_load`]: the refined solve, rebuilding
+    /// the inverse once when a correction stops shrinking.
+    fn refine_until_accurate(
         &mut self,
         network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
-        let start = Instant::now();
         if self.inverse.is_none() {
             return Err(SolverError::Factorisation {
                 backend: BackendKind::DenseLu.name(),
@@ -340,8 +289,74 @@ impl LinearBackend for DenseLu {
                 }
             }
         }
+        Ok(())
+    }
+}
+
+impl LinearBackend for DenseLu {
+    fn name(&self) -> &'static str {
+        BackendKind::DenseLu.name()
+    }
+
+    fn load(&mut self, network: &Network) -> Result<(), SolverError> {
+        self.report = self.report.restarted();
+        self.inverse = None;
+        if network.is_spanning() {
+            self.factorise(network)?;
+        }
+        Ok(())
+    }
+
+    /// Grounds detached nodes (`+e_d e_dᵀ`) first, then removes each deactivated spring
+    /// (`−k_s w wᵀ`, `w = e_a − e_b`), as the Cholesky updates do: every intermediate
+    /// matrix stays non-singular.
+    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
+        let modifications = removal.detached_nodes.len() + removal.deactivated_springs.len();
+        let Some(inverse) = self.inverse.as_mut() else {
+            return self.factorise(network);
+        };
+        if self.since_refresh + modifications > self.settings.refresh {
+            return self.factorise(network);
+        }
+        let min_denominator = self.settings.min_denominator;
+        let (ok, took) = timed(|| {
+            let mut ok = true;
+            for &d in &removal.detached_nodes {
+                ok = ok && Self::sherman_morrison(inverse, 1.0, &[(d, 1.0)], min_denominator);
+            }
+            for &s in &removal.deactivated_springs {
+                let (a, b) = self.pattern.spring_dofs(s);
+                let w: Vec<(usize, f64)> = [(a, 1.0), (b, -1.0)]
+                    .into_iter()
+                    .filter_map(|(dof, sign)| dof.map(|d| (d, sign)))
+                    .collect();
+                ok = ok
+                    && Self::sherman_morrison(inverse, -network.stiffness(s), &w, min_denominator);
+            }
+            ok
+        });
+        if !ok {
+            return self.factorise(network);
+        }
+        self.since_refresh += modifications;
+        self.report.updates += modifications;
+        self.report.update_time += took;
+        Ok(())
+    }
+
+    /// `x = A⁻¹ b`, refined by `x ← x + A⁻¹(b − A x)` (the residual from the network's
+    /// current matrix) until a correction moves no force by more than the force
+    /// tolerance; a correction that stops shrinking rebuilds the inverse, and a fresh
+    /// inverse that cannot reach the floor tolerance refuses the system.
+    fn solve_unit_load(
+        &mut self,
+        network: &Network,
+        displacement: &mut [f64],
+    ) -> Result<(), SolverError> {
+        let (solved, took) = timed(|| self.refine_until_accurate(network, displacement));
+        solved?;
         self.report.solves += 1;
-        self.report.solve_time += start.elapsed();
+        self.report.solve_time += took;
         Ok(())
     }
 

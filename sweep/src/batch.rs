@@ -137,6 +137,23 @@ pub enum Input {
     Backend,
 }
 
+impl Input {
+    /// Its name as the command line's flag spells it without the dashes (`samples`,
+    /// `max-steps`); Python writes `_` for `-`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Input::Field(field) => field.name(),
+            Input::Samples => "samples",
+            Input::Backend => "backend",
+        }
+    }
+
+    /// Its name as a Python keyword argument (or a plan key) spells it (`max_steps`).
+    pub fn keyword(self) -> String {
+        self.name().replace('-', "_")
+    }
+}
+
 /// The message of a refused parameter, naming it `name`, with the lateral boundary
 /// where the rule depends on it (the smallest side).
 pub fn refusal(e: &ParameterError, scenario: &ScenarioSpec, name: &str) -> String {
@@ -279,8 +296,9 @@ impl Batch {
     /// Tells `progress` what the person running the batch should know before it
     /// starts: a step cap the stepped dynamics cannot reach in reasonable time.
     fn warn(&self, progress: &dyn Progress) {
-        if let Observable::Lifetime { load, dynamics, .. } = self.observable
-            && let Some(warning) = stepped_cap_warning(&load, dynamics, self.scenario.springs())
+        if let Observable::Lifetime { thermal, .. } = self.observable
+            && let Some(warning) =
+                stepped_cap_warning(&thermal.load, thermal.dynamics, self.scenario.springs())
         {
             progress.message(&warning);
         }

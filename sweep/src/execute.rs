@@ -2,6 +2,7 @@
 //! samples, runs the rest (or one shard of them) in parallel, and commits each batch of
 //! completed samples as they arrive.
 
+use crate::batch::Input;
 use crate::memory::{self, Need};
 use crate::plan::{LoadKind, LoadSpec, ObservableName, Plan, PlanError, Point};
 use crate::runner::{Interrupted, Progress, Runner, RunnerError};
@@ -15,7 +16,9 @@ use std::time::Instant;
 use thermofrac_analysis::numbers::count;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
-use thermofrac_model::{Ensemble, Field, ParameterError, PorosityEnsemble, Scenario, ThermalLoad};
+use thermofrac_model::{
+    Ensemble, Field, ParameterError, PorosityEnsemble, Scenario, ThermalParameters,
+};
 use thiserror::Error;
 
 /// A sweep that could not run.
@@ -70,13 +73,17 @@ impl Ensembles {
     /// building a lattice.
     fn check(plan: &Plan, points: &[Point]) -> Result<(), PlanError> {
         for p in points {
-            let spec = p.scenario();
+            let spec = p.scenario;
             spec.check().map_err(|e| scenario_error(plan, p, e))?;
             let unknowns = spec.unknowns() as usize;
             p.backend
                 .accepts_scenario(unknowns, spec.stiffness)
                 .map_err(|e| {
-                    plan_error(plan, "grid.backend", format!("at size {}: {e}", p.size))
+                    plan_error(
+                        plan,
+                        "grid.backend",
+                        format!("at size {}: {e}", p.scenario.size()),
+                    )
                 })?;
         }
         Ok(())
@@ -89,8 +96,7 @@ impl Ensembles {
         let mut map: HashMap<String, Arc<Ensemble>> = HashMap::new();
         for p in points {
             if let Entry::Vacant(e) = map.entry(p.ensemble_key()) {
-                let scenario =
-                    Scenario::new(p.scenario()).map_err(|e| scenario_error(plan, p, e))?;
+                let scenario = Scenario::new(p.scenario).map_err(|e| scenario_error(plan, p, e))?;
                 e.insert(Arc::new(scenario.ensemble(p.ensemble_seed(plan.spec.seed))));
             }
         }
@@ -113,18 +119,18 @@ fn plan_error(plan: &Plan, key: &str, problem: String) -> PlanError {
 /// A point's refused scenario, under the grid key of its field.
 fn scenario_error(plan: &Plan, p: &Point, e: ParameterError) -> PlanError {
     let key = match e.field {
-        Field::Stiffness => "grid.stiffness",
-        Field::Thresholds => "grid.thresholds",
-        Field::PoreSites => "grid.pore_sites",
-        _ => "grid",
+        Field::Stiffness | Field::Thresholds | Field::PoreSites => {
+            format!("grid.{}", Input::Field(e.field).keyword())
+        }
+        _ => "grid".into(),
     };
     let problem = format!(
         "size {} with a {} boundary: {}",
-        p.size,
-        p.lateral.name(),
+        p.scenario.size(),
+        p.scenario.lateral.name(),
         e.problem
     );
-    plan_error(plan, key, problem)
+    plan_error(plan, &key, problem)
 }
 
 /// Refuses a plan whose factors and networks would not fit in memory, before any
@@ -134,10 +140,10 @@ fn check_memory(plan: &Plan, points: &[Point], threads: usize) -> Result<(), Pla
     let per_worker: f64 = points
         .iter()
         .filter(|p| {
-            let unknowns = p.scenario().unknowns() as usize;
+            let unknowns = p.scenario.unknowns() as usize;
             seen.insert((p.ensemble_key(), p.backend.concrete(unknowns)))
         })
-        .map(|p| memory::worker_bytes(&p.scenario()))
+        .map(|p| memory::worker_bytes(&p.scenario))
         .sum();
     let workers = threads.min(plan.sample_count().max(1) as usize) as f64;
     memory::check(&[(Need::Size, per_worker * workers)])
@@ -194,7 +200,7 @@ fn calibrate(
             None => {
                 // A fixed pattern has one F_c; a redrawn ensemble is calibrated on
                 // networks of its own seeds.
-                let (ensemble, n) = match p.ensemble {
+                let (ensemble, n) = match p.scenario.ensemble {
                     PorosityEnsemble::Fixed => (Arc::clone(ensembles.of(p)), 1),
                     PorosityEnsemble::Redrawn => (
                         Arc::new(
@@ -271,11 +277,11 @@ fn calibrate(
 /// target loads).
 #[derive(Debug, Clone, Copy, Default)]
 struct Applied {
-    force: Option<f64>,
+    thermal: Option<ThermalParameters>,
     reference: Option<Calibration>,
 }
 
-/// `F0` of a lifetime point.
+/// The thermal run of a lifetime point, with the `F0` its load gives.
 fn applied_force(
     plan: &Plan,
     p: &Point,
@@ -284,19 +290,23 @@ fn applied_force(
     let Some(t) = p.thermal else {
         return Ok(Applied::default());
     };
+    let thermal = |force: f64| {
+        ThermalParameters::new(force, t.kt, t.dynamics, plan.spec.max_steps, t.criterion)
+            .map_err(|e| plan_error(plan, &format!("load.{}", t.load_kind.name()), e.problem))
+    };
     if t.load_kind == LoadKind::Force {
         return Ok(Applied {
-            force: Some(t.load_value),
+            thermal: Some(thermal(t.load_value)?),
             reference: None,
         });
     }
     let c = calibrations[&calibration_key(plan, p)];
     let at = format!(
         "at porosity {} (size {}, {} boundary, {} ensemble)",
-        p.porosity,
-        p.size,
-        p.lateral.name(),
-        p.ensemble.name()
+        p.scenario.porosity,
+        p.scenario.size(),
+        p.scenario.lateral.name(),
+        p.scenario.ensemble.name()
     );
     let key = format!("load.{}", t.load_kind.name());
     let error = |problem: String| PlanError {
@@ -324,7 +334,7 @@ fn applied_force(
         )));
     }
     Ok(Applied {
-        force: Some(force),
+        thermal: Some(thermal(force)?),
         reference: Some(c),
     })
 }
@@ -337,18 +347,12 @@ struct Task<'a> {
 }
 
 fn observable(plan: &Plan, task: &Task) -> Observable {
-    match (task.point.thermal, task.applied.force) {
-        (Some(t), Some(force)) => Observable::Lifetime {
-            load: ThermalLoad {
-                force,
-                kt: t.kt,
-                max_steps: plan.max_steps(t.dynamics).map(|m| m as f64),
-                criterion: t.criterion,
-            },
-            dynamics: t.dynamics,
+    match task.applied.thermal {
+        Some(thermal) => Observable::Lifetime {
+            thermal,
             with_strength: plan.spec.measure_strength,
         },
-        _ => match plan.spec.observable {
+        None => match plan.spec.observable {
             ObservableName::Modulus => Observable::Modulus,
             _ => Observable::Strength {
                 plastic_bound: plan.spec.plastic_bound,
@@ -502,7 +506,7 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
                 point: p.clone(),
                 replica: task.replica,
                 observable: observable_name,
-                force: task.applied.force,
+                force: task.applied.thermal.map(|t| t.load.force),
                 reference: task.applied.reference,
                 record,
             })

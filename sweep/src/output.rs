@@ -91,18 +91,29 @@ pub fn csv_text<'a>(header: &[&str], rows: impl Iterator<Item = Vec<&'a Value>>)
     String::from_utf8(bytes).expect("CSV of UTF-8 cells is UTF-8")
 }
 
-/// CSV of a run: a header and one row per sample (empty cell for a missing value).
-pub fn csv(document: &Value) -> String {
-    let samples = document["samples"].as_array().cloned().unwrap_or_default();
-    let Some(first) = samples.first().and_then(Value::as_object) else {
+/// CSV of a run's records, from their schema: a header of the fields any record
+/// reports, in schema order, and one row per record (an empty cell where a record
+/// reports no value).
+pub fn csv(records: &[SampleRecord]) -> String {
+    if records.is_empty() {
         return String::new();
-    };
-    let header: Vec<&str> = first.keys().map(String::as_str).collect();
+    }
+    let cells: Vec<Vec<Option<Value>>> = records.iter().map(SampleRecord::cells).collect();
+    let reported: Vec<usize> = (0..SampleRecord::FIELDS.len())
+        .filter(|&i| cells.iter().any(|row| row[i].is_some()))
+        .collect();
+    let header: Vec<&str> = reported
+        .iter()
+        .map(|&i| SampleRecord::FIELDS[i].name)
+        .collect();
     csv_text(
         &header,
-        samples
-            .iter()
-            .map(|s| header.iter().map(|k| &s[*k]).collect()),
+        cells.iter().map(|row| {
+            reported
+                .iter()
+                .map(|&i| row[i].as_ref().unwrap_or(&Value::Null))
+                .collect()
+        }),
     )
 }
 

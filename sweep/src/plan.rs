@@ -270,22 +270,10 @@ pub struct Point {
     /// Its identity in the store: every parameter and plan setting that its samples
     /// depend on, in a fixed text form.
     pub key: String,
-    /// Geometry.
-    pub geometry: Geometry,
-    /// Lattice side (a bundle's fibres).
-    pub size: usize,
-    /// Lateral boundary.
-    pub lateral: LateralBoundary,
-    /// Porosity.
-    pub porosity: f64,
-    /// Porosity ensemble.
-    pub ensemble: PorosityEnsemble,
-    /// Which springs porosity may remove.
-    pub pore_sites: PoreSites,
-    /// How each sample's thresholds are drawn.
-    pub thresholds: ThresholdLaw,
-    /// How each sample's stiffnesses are drawn.
-    pub stiffness: StiffnessLaw,
+    /// Its lattice, porosity, porosity ensemble and disorder laws (the size `L` as
+    /// [`ScenarioSpec::sized`] gives it), to be checked by
+    /// [`thermofrac_model::Scenario::new`].
+    pub scenario: ScenarioSpec,
     /// Backend.
     pub backend: BackendKind,
     /// Lifetime points only.
@@ -310,43 +298,27 @@ impl Point {
     /// A reading other than the default is named; the default adds nothing, so the
     /// keys and seeds of plans written before the readings existed are unchanged.
     pub fn ensemble_key(&self) -> String {
+        let sc = &self.scenario;
         let mut key = format!(
             "size={};lateral={};porosity={};ensemble={}",
-            self.size,
-            self.lateral.name(),
-            self.porosity,
-            self.ensemble.name()
+            sc.size(),
+            sc.lateral.name(),
+            sc.porosity,
+            sc.ensemble.name()
         );
-        if self.geometry != Geometry::default() {
-            key.push_str(&format!(";geometry={}", self.geometry));
+        if sc.geometry != Geometry::default() {
+            key.push_str(&format!(";geometry={}", sc.geometry));
         }
-        if self.pore_sites != PoreSites::default() {
-            key.push_str(&format!(";pore_sites={}", self.pore_sites));
+        if sc.pore_sites != PoreSites::default() {
+            key.push_str(&format!(";pore_sites={}", sc.pore_sites));
         }
-        if !self.thresholds.is_homogeneous() {
-            key.push_str(&format!(";thresholds={}", self.thresholds));
+        if !sc.thresholds.is_homogeneous() {
+            key.push_str(&format!(";thresholds={}", sc.thresholds));
         }
-        if !self.stiffness.is_homogeneous() {
-            key.push_str(&format!(";stiffness={}", self.stiffness));
+        if !sc.stiffness.is_homogeneous() {
+            key.push_str(&format!(";stiffness={}", sc.stiffness));
         }
         key
-    }
-
-    /// The point's lattice, porosity and porosity ensemble, to be checked by
-    /// [`thermofrac_model::Scenario::new`].
-    pub fn scenario(&self) -> ScenarioSpec {
-        ScenarioSpec {
-            geometry: self.geometry,
-            width: self.size,
-            height: self.size,
-            depth: self.geometry.depth_of(self.size),
-            lateral: self.lateral,
-            porosity: self.porosity,
-            ensemble: self.ensemble,
-            pore_sites: self.pore_sites,
-            thresholds: self.thresholds,
-            stiffness: self.stiffness,
-        }
     }
 
     /// The calibration's identity: the ensemble and the backend that measures it.
@@ -551,16 +523,8 @@ impl Plan {
             for &lateral in &g.lateral {
                 for (i, &size) in g.size.iter().enumerate() {
                     let spec = ScenarioSpec {
-                        geometry,
-                        width: size,
-                        height: size,
-                        depth: geometry.depth_of(size),
                         lateral,
-                        porosity: 0.0,
-                        ensemble: PorosityEnsemble::Redrawn,
-                        pore_sites: PoreSites::All,
-                        thresholds: ThresholdLaw::Homogeneous,
-                        stiffness: StiffnessLaw::Homogeneous,
+                        ..ScenarioSpec::sized(geometry, size)
                     };
                     let what = match geometry {
                         Geometry::Square => format!("a {lateral} square lattice"),
@@ -712,14 +676,15 @@ impl Plan {
                             let base = Point {
                                 index: 0,
                                 key: String::new(),
-                                geometry,
-                                size,
-                                lateral,
-                                porosity,
-                                ensemble,
-                                pore_sites,
-                                thresholds,
-                                stiffness,
+                                scenario: ScenarioSpec {
+                                    lateral,
+                                    porosity,
+                                    ensemble,
+                                    pore_sites,
+                                    thresholds,
+                                    stiffness,
+                                    ..ScenarioSpec::sized(geometry, size)
+                                },
                                 backend,
                                 thermal: None,
                             };
@@ -801,8 +766,8 @@ target = [1.0, 2.0, 3.0]
         let points = plan.points();
         assert_eq!(points.len(), 2 * 2 * 2 * 3);
         assert_eq!(plan.sample_count(), 24 * 3);
-        assert_eq!(points[0].size, 8);
-        assert_eq!(points[23].size, 12);
+        assert_eq!(points[0].scenario.size(), 8);
+        assert_eq!(points[23].scenario.size(), 12);
         let t = points[1].thermal.unwrap();
         assert_eq!((t.kt, t.load_value), (0.01, 2.0));
         let keys: std::collections::HashSet<String> =

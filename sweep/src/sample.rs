@@ -5,8 +5,8 @@ use crate::schema::{PLAIN, SUMMARY, TIMING};
 use std::time::Instant;
 use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
-    Burst, Cascade, Dynamics, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError,
-    StopRequest, ThermalLoad, critical_force_with_bursts, run_lifetime_or_stop, young_modulus,
+    Burst, Cascade, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError, StopRequest,
+    ThermalParameters, critical_force_with_bursts, run_lifetime_or_stop, young_modulus,
 };
 use thiserror::Error;
 
@@ -22,10 +22,8 @@ pub enum Observable {
     },
     /// Thermal lifetime, optionally with the sample's own `F_c` and `E`.
     Lifetime {
-        /// Load and temperature.
-        load: ThermalLoad,
-        /// Dynamics.
-        dynamics: Dynamics,
+        /// Load, temperature, dynamics and step cap, checked.
+        thermal: ThermalParameters,
         /// Also measure `F_c` and `E`.
         with_strength: bool,
     },
@@ -77,11 +75,11 @@ crate::record! {
         /// Springs broken one at a time until rupture in the `F_c` run.
         breaks_to_rupture: Option<usize> => ("INTEGER", PLAIN),
         /// Quasi-static bursts (avalanches) before the one that ruptures the sample.
-        bursts: Option<usize> => ("INTEGER", SUMMARY),
+        bursts: Option<usize> => ("INTEGER", SUMMARY, since 3),
         /// The largest of those bursts (springs).
-        largest_burst: Option<usize> => ("INTEGER", SUMMARY),
+        largest_burst: Option<usize> => ("INTEGER", SUMMARY, since 3),
         /// Springs in the burst that ruptures the sample, at `F_c`.
-        rupture_burst: Option<usize> => ("INTEGER", PLAIN),
+        rupture_burst: Option<usize> => ("INTEGER", PLAIN, since 3),
         /// Lifetime `τ` in steps (null when censored).
         lifetime: Option<Option<f64>> => ("REAL", SUMMARY),
         /// `ln τ`.
@@ -95,11 +93,11 @@ crate::record! {
         /// Breaks of statically overloaded springs.
         overload_breaks: Option<u64> => ("INTEGER", SUMMARY),
         /// Thermal cascades (a thermal break and the overload breaks after it) before the one that ruptures the sample (all of them when it did not rupture).
-        cascades: Option<usize> => ("INTEGER", SUMMARY),
+        cascades: Option<usize> => ("INTEGER", SUMMARY, since 4),
         /// The largest of those cascades (springs).
-        largest_cascade: Option<u64> => ("INTEGER", SUMMARY),
+        largest_cascade: Option<u64> => ("INTEGER", SUMMARY, since 4),
         /// Springs in the cascade that ruptures the sample (null when it did not).
-        rupture_cascade: Option<Option<u64>> => ("INTEGER", PLAIN),
+        rupture_cascade: Option<Option<u64>> => ("INTEGER", PLAIN, since 4),
         /// Backend that solved it.
         backend: &'static str => ("TEXT NOT NULL", PLAIN),
         /// Unknowns of its linear system.
@@ -237,8 +235,7 @@ pub fn run_sample(
             measure_strength(&mut eq, &mut record, listener)?
         }
         Observable::Lifetime {
-            load,
-            dynamics,
+            thermal,
             with_strength,
         } => {
             if with_strength {
@@ -246,14 +243,19 @@ pub fn run_sample(
                 reports.push(eq.backend_report());
                 eq = ensemble.equilibrium(seed, eq.into_backend())?;
             }
-            let out =
-                run_lifetime_or_stop(&mut eq, load, dynamics, &mut ensemble.noise(seed), stop)?;
+            let out = run_lifetime_or_stop(
+                &mut eq,
+                thermal.load,
+                thermal.dynamics,
+                &mut ensemble.noise(seed),
+                stop,
+            )?;
             let (lifetime, log_lifetime, censored_after) = out.fate.outcome();
             record.lifetime = Some(lifetime.and_then(finite));
             record.log_lifetime = Some(log_lifetime.and_then(finite));
             record.censored = Some(censored_after.is_some());
             // Present for every lifetime sample (null unless censored after a finite
-            // cap), so every row of a run has the same columns.
+            // cap), so every sample of a run has the same fields.
             record.censored_after = Some(censored_after.and_then(finite));
             record.thermal_breaks = Some(out.thermal_breaks);
             record.overload_breaks = Some(out.overload_breaks);
@@ -282,7 +284,7 @@ pub fn run_sample(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use thermofrac_model::{BreakingCriterion, Scenario, ScenarioSpec};
+    use thermofrac_model::{BreakingCriterion, Dynamics, Scenario, ScenarioSpec};
     use thermofrac_solvers::BackendKind;
 
     #[test]
@@ -294,11 +296,9 @@ mod tests {
             ..ScenarioSpec::DEFAULT
         };
         let ensemble = Scenario::new(spec).unwrap().ensemble(1);
-        let load = ThermalLoad {
-            force: 0.1,
-            kt: 0.05,
-            max_steps: Some(100.0),
-            criterion: BreakingCriterion::TwoSided,
+        let thermal = |dynamics| {
+            ThermalParameters::new(0.1, 0.05, dynamics, Some(100), BreakingCriterion::TwoSided)
+                .unwrap()
         };
         for observable in [
             Observable::Modulus,
@@ -309,13 +309,11 @@ mod tests {
                 plastic_bound: true,
             },
             Observable::Lifetime {
-                load,
-                dynamics: Dynamics::Event,
+                thermal: thermal(Dynamics::Event),
                 with_strength: false,
             },
             Observable::Lifetime {
-                load,
-                dynamics: Dynamics::Stepped,
+                thermal: thermal(Dynamics::Stepped),
                 with_strength: true,
             },
         ] {

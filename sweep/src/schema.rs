@@ -26,6 +26,9 @@ pub struct FieldSpec {
     pub sql: &'static str,
     /// [`SUMMARY`], [`TIMING`] and [`POINT`] flags.
     pub flags: u8,
+    /// The store's schema version that added its column (1: the first), from which the
+    /// store's migrations are derived.
+    pub since: i64,
     /// What it is.
     pub doc: &'static str,
 }
@@ -120,7 +123,10 @@ pub fn from_sql(value: &Sql) -> Json {
 }
 
 /// Declares a record struct whose every field is also an entry of its `FIELDS`
-/// schema: `name: Type => ("SQL TYPE", FLAGS)`, each with a doc comment.
+/// schema: `name: Type => ("SQL TYPE", FLAGS)`, each with a doc comment; a stored column
+/// added after the store's first schema says which version added it:
+/// `name: Type => ("SQL TYPE", FLAGS, since 3)` (its SQL type then carries the default
+/// that older samples get).
 #[macro_export]
 macro_rules! record {
     (
@@ -128,7 +134,7 @@ macro_rules! record {
         pub struct $record:ident {
             $(
                 #[doc = $doc:literal]
-                $field:ident : $ty:ty => ($sql:literal, $flags:expr)
+                $field:ident : $ty:ty => ($sql:literal, $flags:expr $(, since $since:literal)?)
             ),+ $(,)?
         }
     ) => {
@@ -147,6 +153,7 @@ macro_rules! record {
                     name: stringify!($field),
                     sql: $sql,
                     flags: $flags,
+                    since: 1 $(+ $since - 1)?,
                     doc: $doc,
                 }
             ),+];

@@ -16,6 +16,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use thermofrac_analysis::files::{OutputError, same_file};
 use thermofrac_analysis::numbers::count;
+use thermofrac_model::ScenarioSpec;
 use thiserror::Error;
 
 /// How long a store waits for another process's write (a concurrent run, a merge)
@@ -24,42 +25,33 @@ pub const LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
 
 /// `PRAGMA application_id` of a thermofrac store ("TFRC").
 pub const APPLICATION_ID: i64 = 0x5446_5243;
-/// `PRAGMA user_version`: the schema's version. Versions 1 (before the readings'
-/// columns), 2 (before the medium's) and 3 (before the cascades' and stiffness
-/// columns) are brought up to date when opened.
+/// `PRAGMA user_version`: the schema's version, the latest that added a column (see
+/// [`sample_columns`]). Older stores are brought up to date when opened: version 2 added
+/// the readings' columns, 3 the bursts' and the medium's, 4 the cascades' and stiffness.
 const SCHEMA_VERSION: i64 = 4;
 
-/// What turns a version-1 store into a version-2 one: the readings' columns, with the
-/// defaults every version-1 sample was run with.
-const MIGRATE_FROM_1: &str = "
-    ALTER TABLE samples ADD COLUMN pore_sites TEXT NOT NULL DEFAULT 'all';
-    ALTER TABLE samples ADD COLUMN criterion TEXT;
-    UPDATE samples SET criterion = 'two-sided' WHERE observable = 'lifetime';
-    PRAGMA user_version = 2;";
+/// What a migration fills in besides its new columns' declared defaults: every lifetime
+/// sample before version 2 was run with the two-sided criterion.
+const BACKFILLS: [(i64, &str); 1] = [(
+    2,
+    "UPDATE samples SET criterion = 'two-sided' WHERE observable = 'lifetime';",
+)];
 
-/// What turns a version-2 store into a version-3 one: the bursts' columns (null: not
-/// recorded then) and the medium's, with the square lattice and homogeneous thresholds
-/// every version-2 sample was run with.
-const MIGRATE_FROM_2: &str = "
-    ALTER TABLE samples ADD COLUMN bursts INTEGER;
-    ALTER TABLE samples ADD COLUMN largest_burst INTEGER;
-    ALTER TABLE samples ADD COLUMN rupture_burst INTEGER;
-    ALTER TABLE samples ADD COLUMN geometry TEXT NOT NULL DEFAULT 'square';
-    ALTER TABLE samples ADD COLUMN thresholds TEXT NOT NULL DEFAULT 'homogeneous';
-    PRAGMA user_version = 3;";
-
-/// What turns a version-3 store into a version-4 one: the thermal cascades' columns
-/// (null: not recorded then) and the stiffness column, with the unit springs every
-/// version-3 sample was run with.
-const MIGRATE_FROM_3: &str = "
-    ALTER TABLE samples ADD COLUMN cascades INTEGER;
-    ALTER TABLE samples ADD COLUMN largest_cascade INTEGER;
-    ALTER TABLE samples ADD COLUMN rupture_cascade INTEGER;
-    ALTER TABLE samples ADD COLUMN stiffness TEXT NOT NULL DEFAULT 'homogeneous';
-    PRAGMA user_version = 4;";
-
-/// The migrations, by the version they start from (1, 2, …).
-const MIGRATIONS: [&str; 3] = [MIGRATE_FROM_1, MIGRATE_FROM_2, MIGRATE_FROM_3];
+/// What turns a store of version `version − 1` into one of `version`: the columns
+/// declared `since` it (null, or their declared default, in the samples already
+/// stored), its backfills, and the new version.
+fn migration_to(version: i64) -> String {
+    let mut sql: String = sample_columns()
+        .filter(|f| f.since == version)
+        .map(|f| format!("ALTER TABLE samples ADD COLUMN {} {};\n", f.name, f.sql))
+        .collect();
+    for (_, backfill) in BACKFILLS.iter().filter(|(v, _)| *v == version) {
+        sql.push_str(backfill);
+        sql.push('\n');
+    }
+    sql.push_str(&format!("PRAGMA user_version = {version};"));
+    sql
+}
 
 /// A store that cannot be used.
 #[derive(Debug, Error)]
@@ -189,9 +181,9 @@ crate::record! {
     #[derive(Debug, Clone, PartialEq)]
     pub struct StoredReadings {
         /// Which springs porosity may remove.
-        pore_sites: &'static str => ("TEXT NOT NULL DEFAULT 'all'", POINT),
+        pore_sites: &'static str => ("TEXT NOT NULL DEFAULT 'all'", POINT, since 2),
         /// When the noise breaks a spring (lifetime points).
-        criterion: Option<&'static str> => ("TEXT", POINT),
+        criterion: Option<&'static str> => ("TEXT", POINT, since 2),
     }
 }
 
@@ -201,11 +193,11 @@ crate::record! {
     #[derive(Debug, Clone, PartialEq)]
     pub struct StoredMedium {
         /// Its geometry (`square`, `bundle`).
-        geometry: &'static str => ("TEXT NOT NULL DEFAULT 'square'", POINT),
+        geometry: &'static str => ("TEXT NOT NULL DEFAULT 'square'", POINT, since 3),
         /// How its thresholds were drawn (`homogeneous`, `gaussian:0.1`, …).
-        thresholds: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT),
+        thresholds: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT, since 3),
         /// How its stiffnesses were drawn (`homogeneous`, `two-phase:0.1,0.5`, …).
-        stiffness: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT),
+        stiffness: String => ("TEXT NOT NULL DEFAULT 'homogeneous'", POINT, since 4),
     }
 }
 
@@ -280,10 +272,10 @@ impl SampleRow {
             replica: self.replica,
             point: p.index,
             observable: self.observable,
-            size: p.size,
-            lateral: p.lateral.name(),
-            porosity: p.porosity,
-            ensemble: p.ensemble.name(),
+            size: p.scenario.size(),
+            lateral: p.scenario.lateral.name(),
+            porosity: p.scenario.porosity,
+            ensemble: p.scenario.ensemble.name(),
             backend_requested: p.backend.name(),
             dynamics: t.map(|t| t.dynamics.name()),
             kt: t.map(|t| t.kt),
@@ -298,7 +290,7 @@ impl SampleRow {
     /// The readings it was run with.
     pub fn stored_readings(&self) -> StoredReadings {
         StoredReadings {
-            pore_sites: self.point.pore_sites.name(),
+            pore_sites: self.point.scenario.pore_sites.name(),
             criterion: self.point.thermal.map(|t| t.criterion.name()),
         }
     }
@@ -306,9 +298,9 @@ impl SampleRow {
     /// The medium it was drawn from.
     pub fn stored_medium(&self) -> StoredMedium {
         StoredMedium {
-            geometry: self.point.geometry.name(),
-            thresholds: self.point.thresholds.to_string(),
-            stiffness: self.point.stiffness.to_string(),
+            geometry: self.point.scenario.geometry.name(),
+            thresholds: self.point.scenario.thresholds.to_string(),
+            stiffness: self.point.scenario.stiffness.to_string(),
         }
     }
 
@@ -531,20 +523,22 @@ fn point_of(v: &[Value]) -> Option<Point> {
             load_value: real(11)?,
         }),
     };
+    let size = match v[3] {
+        Value::Integer(n) => usize::try_from(n).ok()?,
+        _ => return None,
+    };
     Some(Point {
         index: 0,
         key: String::new(),
-        geometry: named(&v[14])?,
-        size: match v[3] {
-            Value::Integer(n) => usize::try_from(n).ok()?,
-            _ => return None,
+        scenario: ScenarioSpec {
+            lateral: named(&v[4])?,
+            porosity: real(5)?,
+            ensemble: named(&v[6])?,
+            pore_sites: named(&v[12])?,
+            thresholds: named(&v[15])?,
+            stiffness: named(&v[16])?,
+            ..ScenarioSpec::sized(named(&v[14])?, size)
         },
-        lateral: named(&v[4])?,
-        porosity: real(5)?,
-        ensemble: named(&v[6])?,
-        pore_sites: named(&v[12])?,
-        thresholds: named(&v[15])?,
-        stiffness: named(&v[16])?,
         backend: named(&v[7])?,
         thermal,
     })
@@ -734,7 +728,7 @@ impl Store {
                 .execute_batch("BEGIN IMMEDIATE")
                 .map_err(self.sqlite())?;
             let step = match self.identity() {
-                Ok((_, v @ 1..SCHEMA_VERSION)) => MIGRATIONS[v as usize - 1],
+                Ok((_, v @ 1..SCHEMA_VERSION)) => migration_to(v + 1),
                 done => {
                     self.conn.execute_batch("COMMIT").map_err(self.sqlite())?;
                     return done.map(drop);
@@ -742,7 +736,7 @@ impl Store {
             };
             let result = self
                 .conn
-                .execute_batch(step)
+                .execute_batch(&step)
                 .and_then(|()| self.conn.execute_batch("COMMIT"));
             if let Err(e) = result {
                 let _ = self.conn.execute_batch("ROLLBACK");
@@ -1252,6 +1246,41 @@ fn text_of(v: &Value) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The migrations derived from the columns' `since` are the statements the store
+    /// has always run (written out here as released), and the schema version is the
+    /// latest any column names.
+    #[test]
+    fn migrations_follow_from_the_declared_columns() {
+        let released = [
+            "ALTER TABLE samples ADD COLUMN pore_sites TEXT NOT NULL DEFAULT 'all';
+             ALTER TABLE samples ADD COLUMN criterion TEXT;
+             UPDATE samples SET criterion = 'two-sided' WHERE observable = 'lifetime';
+             PRAGMA user_version = 2;",
+            "ALTER TABLE samples ADD COLUMN bursts INTEGER;
+             ALTER TABLE samples ADD COLUMN largest_burst INTEGER;
+             ALTER TABLE samples ADD COLUMN rupture_burst INTEGER;
+             ALTER TABLE samples ADD COLUMN geometry TEXT NOT NULL DEFAULT 'square';
+             ALTER TABLE samples ADD COLUMN thresholds TEXT NOT NULL DEFAULT 'homogeneous';
+             PRAGMA user_version = 3;",
+            "ALTER TABLE samples ADD COLUMN cascades INTEGER;
+             ALTER TABLE samples ADD COLUMN largest_cascade INTEGER;
+             ALTER TABLE samples ADD COLUMN rupture_cascade INTEGER;
+             ALTER TABLE samples ADD COLUMN stiffness TEXT NOT NULL DEFAULT 'homogeneous';
+             PRAGMA user_version = 4;",
+        ];
+        let lines =
+            |sql: &str| -> Vec<String> { sql.lines().map(|l| l.trim().to_string()).collect() };
+        for (version, sql) in (2..).zip(released) {
+            assert_eq!(
+                lines(&migration_to(version)),
+                lines(sql),
+                "to version {version}"
+            );
+        }
+        let latest = sample_columns().map(|f| f.since).max();
+        assert_eq!(latest, Some(SCHEMA_VERSION));
+    }
 
     /// A store that cannot be written is read as an immutable file when no `-wal` is
     /// beside it (a read-only directory cannot hold the `-shm` that WAL mode needs
