@@ -5,11 +5,11 @@
 use crate::batch::Input;
 use crate::memory::{self, Need};
 use crate::plan::{LoadKind, LoadSpec, ObservableName, Plan, PlanError, Point};
-use crate::runner::{Interrupted, Progress, Runner, RunnerError};
-use crate::sample::{Observable, RunError, run_sample};
+use crate::runner::{Backends, Interrupted, Progress, Runner, RunnerError};
+use crate::sample::{Observable, RunError, SampleRecord, run_sample};
 use crate::shard::Shard;
 use crate::store::{Calibration, SampleRow, Store, StoreError};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
@@ -163,6 +163,72 @@ fn calibration_key(plan: &Plan, p: &Point) -> String {
     )
 }
 
+/// An ensemble to calibrate: its first point, its calibration key, the ensemble its
+/// strength runs draw from, and how many.
+type Uncalibrated<'a> = (&'a Point, String, Arc<Ensemble>, u64);
+
+/// The ensembles a relative or target load refers to that have no stored calibration
+/// (those stored are put in `found`).
+fn uncalibrated<'a>(
+    plan: &Plan,
+    points: &'a [Point],
+    ensembles: &Ensembles,
+    store: Option<&Store>,
+    found: &mut HashMap<String, Calibration>,
+) -> Result<Vec<Uncalibrated<'a>>, SweepError> {
+    let runs = plan
+        .spec
+        .load
+        .as_ref()
+        .map_or(1, LoadSpec::calibration_runs);
+    let mut seen = HashSet::new();
+    let mut missing = Vec::new();
+    for p in points {
+        let key = calibration_key(plan, p);
+        if !seen.insert(key.clone()) {
+            continue;
+        }
+        if let Some(c) = store.map(|s| s.calibration(&key)).transpose()?.flatten() {
+            found.insert(key, c);
+            continue;
+        }
+        // A fixed pattern has one F_c; a redrawn ensemble is calibrated on networks of
+        // its own seeds.
+        let (ensemble, n) = match p.scenario.ensemble {
+            PorosityEnsemble::Fixed => (Arc::clone(ensembles.of(p)), 1),
+            PorosityEnsemble::Redrawn => (
+                Arc::new(
+                    ensembles
+                        .of(p)
+                        .reseeded(p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT),
+                ),
+                runs,
+            ),
+        };
+        missing.push((p, key, ensemble, n));
+    }
+    Ok(missing)
+}
+
+/// `⟨F_c⟩` (a sample broken at start counts as 0) and `⟨E⟩` of an ensemble's strength
+/// runs.
+fn calibration_of(records: &[SampleRecord]) -> Calibration {
+    let n = records.len();
+    let strengths: Vec<f64> = records
+        .iter()
+        .map(|r| r.critical_force.unwrap_or(0.0))
+        .collect();
+    let moduli: Vec<f64> = records.iter().map(|r| r.modulus.unwrap_or(0.0)).collect();
+    let s = Summary::of(&strengths);
+    Calibration {
+        runs: n as u64,
+        mean_critical_force: s.mean,
+        stderr_critical_force: if n > 1 { s.stderr } else { 0.0 },
+        mean_modulus: Summary::of(&moduli).mean,
+        broken_at_start: records.iter().filter(|r| r.broken_at_start).count() as u64,
+    }
+}
+
 /// Measures (or reads back from the store, and stores) `⟨F_c⟩` and `⟨E⟩` of every
 /// ensemble that a relative or target load refers to.
 fn calibrate(
@@ -180,41 +246,7 @@ fn calibrate(
     if kind == LoadKind::Force {
         return Ok(found);
     }
-    let runs = plan
-        .spec
-        .load
-        .as_ref()
-        .map_or(1, LoadSpec::calibration_runs);
-    // Ensembles without a stored calibration: (point, key, ensemble, strength runs).
-    let mut seen = std::collections::HashSet::new();
-    let mut missing = Vec::new();
-    for p in points {
-        let key = calibration_key(plan, p);
-        if !seen.insert(key.clone()) {
-            continue;
-        }
-        match store.map(|s| s.calibration(&key)).transpose()?.flatten() {
-            Some(c) => {
-                found.insert(key, c);
-            }
-            None => {
-                // A fixed pattern has one F_c; a redrawn ensemble is calibrated on
-                // networks of its own seeds.
-                let (ensemble, n) = match p.scenario.ensemble {
-                    PorosityEnsemble::Fixed => (Arc::clone(ensembles.of(p)), 1),
-                    PorosityEnsemble::Redrawn => (
-                        Arc::new(
-                            ensembles
-                                .of(p)
-                                .reseeded(p.ensemble_seed(plan.spec.seed) ^ CALIBRATION_SALT),
-                        ),
-                        runs,
-                    ),
-                };
-                missing.push((p, key, ensemble, n));
-            }
-        }
-    }
+    let missing = uncalibrated(plan, points, ensembles, store, &mut found)?;
     if missing.is_empty() {
         return Ok(found);
     }
@@ -250,21 +282,8 @@ fn calibrate(
     let mut at = 0;
     for (_, key, _, n) in missing {
         let n = n as usize;
-        let records = &results[at..at + n];
+        let c = calibration_of(&results[at..at + n]);
         at += n;
-        let strengths: Vec<f64> = records
-            .iter()
-            .map(|r| r.critical_force.unwrap_or(0.0))
-            .collect();
-        let moduli: Vec<f64> = records.iter().map(|r| r.modulus.unwrap_or(0.0)).collect();
-        let s = Summary::of(&strengths);
-        let c = Calibration {
-            runs: n as u64,
-            mean_critical_force: s.mean,
-            stderr_critical_force: if n > 1 { s.stderr } else { 0.0 },
-            mean_modulus: Summary::of(&moduli).mean,
-            broken_at_start: records.iter().filter(|r| r.broken_at_start).count() as u64,
-        };
         if let Some(store) = store {
             store.put_calibration(&key, &c)?;
         }
@@ -394,7 +413,6 @@ pub fn check(plan: &Plan) -> Result<(), PlanError> {
 
 /// Runs `plan` (the samples of the shard not yet stored) into the store at `db`.
 pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, SweepError> {
-    let shard = options.shard;
     let runner = Runner::new(options.threads)?;
     let threads = runner.threads();
     let points = plan.points();
@@ -402,115 +420,28 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
     Ensembles::check(plan, &points)?;
     check_memory(plan, &points, threads)?;
     let ensembles = Ensembles::build(plan, &points)?;
-    let loads_of = |calibrations: &HashMap<String, Calibration>| {
-        points
-            .iter()
-            .map(|p| applied_force(plan, p, calibrations))
-            .collect::<Result<Vec<_>, _>>()
-    };
-    // A new store is created only once its loads are known to be valid: the
-    // calibration runs first, and is stored with it.
-    let measured = match db.exists() {
-        true => None,
-        false => {
-            let found = calibrate(plan, &points, &ensembles, None, &runner, options.progress)?;
-            loads_of(&found)?;
-            Some(found)
-        }
-    };
-    let mut store = Store::for_plan(db, plan, options.replan)?;
-    store.prepare_for_writing()?;
-    let calibrations = match measured {
-        Some(found) => {
-            for (key, c) in &found {
-                store.put_calibration(key, c)?;
-            }
-            found
-        }
-        None => calibrate(
-            plan,
-            &points,
-            &ensembles,
-            Some(&store),
-            &runner,
-            options.progress,
-        )?,
-    };
-    let loads = loads_of(&calibrations)?;
-    let done = store.completed()?;
-    let replicas = plan.spec.samples;
-    let mut planned = 0;
-    let mut tasks = Vec::new();
-    for (p, &applied) in points.iter().zip(&loads) {
-        for replica in 0..replicas {
-            if !shard.contains(p.index as u64 * replicas + replica) {
-                continue;
-            }
-            planned += 1;
-            if !done.contains(&(p.key.clone(), replica)) {
-                tasks.push(Task {
-                    point: p,
-                    replica,
-                    applied,
-                });
-            }
-        }
-    }
+    let (mut store, loads) = open_calibrated(plan, db, &points, &ensembles, &runner, options)?;
+    let (planned, tasks) = tasks_to_run(plan, &points, &loads, &store.completed()?, options.shard);
     let already = planned - tasks.len() as u64;
     options.progress.message(&format!(
-        "sweep {}: {} × {}; shard {shard}: {}, {already} already stored, {} to run on {} → {}",
+        "sweep {}: {} × {}; shard {}: {}, {already} already stored, {} to run on {} → {}",
         plan.spec.name,
         count(points.len() as u64, "point"),
-        count(replicas, "replica"),
+        count(plan.spec.samples, "replica"),
+        options.shard,
         count(planned, "sample"),
         tasks.len(),
         count(threads as u64, "thread"),
         db.display()
     ));
-    let run_id = store.begin_run(&shard.to_string(), threads)?;
+    let run_id = store.begin_run(&options.shard.to_string(), threads)?;
     let started = Instant::now();
-    let observable_name = plan.spec.observable.name();
     let mut written = 0usize;
     let streamed = runner.stream(
         "samples",
         &tasks,
         options.progress,
-        |task, backends| {
-            let p = task.point;
-            let ensemble = ensembles.of(p);
-            let fail = |source: RunError| {
-                if source.is_interrupted() {
-                    return SweepError::Interrupted(Interrupted);
-                }
-                SweepError::Sample {
-                    point: p.key.clone(),
-                    replica: task.replica,
-                    source,
-                }
-            };
-            let record = backends
-                .with(p.backend, ensemble, |backend| {
-                    let seed = ensemble.sample_seed(task.replica);
-                    run_sample(
-                        ensemble,
-                        observable(plan, task),
-                        task.replica,
-                        seed,
-                        backend,
-                        &|| options.progress.cancelled(),
-                        &mut (),
-                    )
-                })
-                .map_err(fail)?;
-            Ok(SampleRow {
-                point: p.clone(),
-                replica: task.replica,
-                observable: observable_name,
-                force: task.applied.thermal.map(|t| t.load.force),
-                reference: task.applied.reference,
-                record,
-            })
-        },
+        |task, backends| run_task(plan, task, &ensembles, backends, options),
         |batch| {
             written += store.insert(batch)?;
             store.log_run(run_id, written, false)?;
@@ -543,5 +474,125 @@ pub fn run(plan: &Plan, db: &Path, options: &RunOptions) -> Result<RunOutcome, S
         already,
         written: written as u64,
         stored: planned - missing,
+    })
+}
+
+/// The plan's store, opened (or created), and every point's load. A new store is
+/// created only once its loads are known to be valid: the calibration runs first, and
+/// is stored with it; an existing one gives its stored calibrations.
+fn open_calibrated(
+    plan: &Plan,
+    db: &Path,
+    points: &[Point],
+    ensembles: &Ensembles,
+    runner: &Runner,
+    options: &RunOptions,
+) -> Result<(Store, Vec<Applied>), SweepError> {
+    let loads_of = |calibrations: &HashMap<String, Calibration>| {
+        points
+            .iter()
+            .map(|p| applied_force(plan, p, calibrations))
+            .collect::<Result<Vec<_>, _>>()
+    };
+    let measured = match db.exists() {
+        true => None,
+        false => {
+            let found = calibrate(plan, points, ensembles, None, runner, options.progress)?;
+            loads_of(&found)?;
+            Some(found)
+        }
+    };
+    let store = Store::for_plan(db, plan, options.replan)?;
+    store.prepare_for_writing()?;
+    let calibrations = match measured {
+        Some(found) => {
+            for (key, c) in &found {
+                store.put_calibration(key, c)?;
+            }
+            found
+        }
+        None => calibrate(
+            plan,
+            points,
+            ensembles,
+            Some(&store),
+            runner,
+            options.progress,
+        )?,
+    };
+    let loads = loads_of(&calibrations)?;
+    Ok((store, loads))
+}
+
+/// The shard's samples (`planned`) and, of them, the tasks not yet `done`.
+fn tasks_to_run<'a>(
+    plan: &Plan,
+    points: &'a [Point],
+    loads: &[Applied],
+    done: &HashSet<(String, u64)>,
+    shard: Shard,
+) -> (u64, Vec<Task<'a>>) {
+    let replicas = plan.spec.samples;
+    let mut planned = 0;
+    let mut tasks = Vec::new();
+    for (p, &applied) in points.iter().zip(loads) {
+        for replica in 0..replicas {
+            if !shard.contains(p.index as u64 * replicas + replica) {
+                continue;
+            }
+            planned += 1;
+            if !done.contains(&(p.key.clone(), replica)) {
+                tasks.push(Task {
+                    point: p,
+                    replica,
+                    applied,
+                });
+            }
+        }
+    }
+    (planned, tasks)
+}
+
+/// Runs one task on a worker's backends: the row to store.
+fn run_task(
+    plan: &Plan,
+    task: &Task,
+    ensembles: &Ensembles,
+    backends: &mut Backends,
+    options: &RunOptions,
+) -> Result<SampleRow, SweepError> {
+    let p = task.point;
+    let ensemble = ensembles.of(p);
+    let fail = |source: RunError| {
+        if source.is_interrupted() {
+            return SweepError::Interrupted(Interrupted);
+        }
+        SweepError::Sample {
+            point: p.key.clone(),
+            replica: task.replica,
+            source,
+        }
+    };
+    let record = backends
+        .with(p.backend, ensemble, |backend| {
+            let seed = ensemble.sample_seed(task.replica);
+            run_sample(
+                ensemble,
+                observable(plan, task),
+                task.replica,
+                seed,
+                backend,
+                &|| options.progress.cancelled(),
+                &mut (),
+            )
+        })
+        .map_err(fail)?;
+    Ok(SampleRow {
+        point: p.clone(),
+        replica: task.replica,
+        observable: plan.spec.observable.name(),
+        force: task.applied.thermal.map(|t| t.load.force),
+        reference: task.applied.reference,
+        record,
     })
 }

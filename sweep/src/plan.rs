@@ -513,6 +513,26 @@ impl Plan {
         if s.samples == 0 {
             return Err(self.error("samples", "0 is not allowed: at least 1 replica per point"));
         }
+        self.check_sizes()?;
+        self.check_axes()?;
+        let lifetime = s.observable == ObservableName::Lifetime;
+        if s.plastic_bound && s.observable != ObservableName::Strength {
+            return Err(self.error(
+                "plastic_bound",
+                "only a strength plan has it (observable = \"strength\")",
+            ));
+        }
+        if lifetime {
+            self.check_thermal(stored)
+        } else {
+            self.check_no_thermal()
+        }
+    }
+
+    /// Every size of every geometry and lateral boundary (and, in a lifetime plan, of
+    /// every threshold law) is one a lattice can be built at.
+    fn check_sizes(&self) -> Result<(), PlanError> {
+        let s = &self.spec;
         let g = &s.grid;
         self.check_list("grid.size", &g.size)?;
         self.check_list("grid.lateral", &g.lateral)?;
@@ -545,6 +565,12 @@ impl Plan {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The porosity, backend, ensemble and disorder axes.
+    fn check_axes(&self) -> Result<(), PlanError> {
+        let g = &self.spec.grid;
         self.check_numbers("grid.porosity", &g.porosity, POROSITY)?;
         self.check_list("grid.backend", &g.backend)?;
         self.check_list("grid.ensemble", &g.ensemble)?;
@@ -557,35 +583,33 @@ impl Plan {
         if let Some(laws) = &g.stiffness {
             self.check_list("grid.stiffness", laws)?;
         }
-        let lifetime = s.observable == ObservableName::Lifetime;
-        if s.plastic_bound && s.observable != ObservableName::Strength {
-            return Err(self.error(
-                "plastic_bound",
-                "only a strength plan has it (observable = \"strength\")",
-            ));
+        Ok(())
+    }
+
+    /// A plan that is not a lifetime plan has none of its settings.
+    fn check_no_thermal(&self) -> Result<(), PlanError> {
+        let (s, g) = (&self.spec, &self.spec.grid);
+        let given = [
+            ("grid.kt", g.kt.is_some()),
+            ("grid.dynamics", g.dynamics.is_some()),
+            ("grid.criterion", g.criterion.is_some()),
+            ("load", s.load.is_some()),
+            ("max_steps", s.max_steps.is_some()),
+            ("measure_strength", s.measure_strength),
+        ];
+        match given.into_iter().find(|&(_, given)| given) {
+            Some((key, _)) => Err(self.error(
+                key,
+                "only a lifetime plan has it (observable = \"lifetime\")",
+            )),
+            None => Ok(()),
         }
-        if !lifetime {
-            let only = "only a lifetime plan has it (observable = \"lifetime\")";
-            if g.kt.is_some() {
-                return Err(self.error("grid.kt", only));
-            }
-            if g.dynamics.is_some() {
-                return Err(self.error("grid.dynamics", only));
-            }
-            if g.criterion.is_some() {
-                return Err(self.error("grid.criterion", only));
-            }
-            if s.load.is_some() {
-                return Err(self.error("load", only));
-            }
-            if s.max_steps.is_some() {
-                return Err(self.error("max_steps", only));
-            }
-            if s.measure_strength {
-                return Err(self.error("measure_strength", only));
-            }
-            return Ok(());
-        }
+    }
+
+    /// A lifetime plan's temperatures, dynamics, step cap and load (a `stored` plan may
+    /// keep a force load's calibration count, as older versions wrote it).
+    fn check_thermal(&self, stored: bool) -> Result<(), PlanError> {
+        let (s, g) = (&self.spec, &self.spec.grid);
         let Some(kt) = &g.kt else {
             return Err(self.error("grid.kt", "missing: a lifetime plan needs temperatures"));
         };
