@@ -705,11 +705,7 @@ fn homogenised(
         .zip(quenched)
         .zip(&own)
         .map(|((&porosity, patterns), h)| {
-            let gs: Vec<f64> = patterns
-                .iter()
-                .filter_map(|l| l.slope(Average::MeanTau).map(|s| s.0))
-                .collect();
-            let g = Summary::of(&gs);
+            let g = Summary::of(&mean_tau_slopes(patterns));
             let (a, ae, _) = h
                 .slope(Average::MeanTau)
                 .unwrap_or((f64::NAN, f64::NAN, f64::NAN));
@@ -785,12 +781,50 @@ pub fn run(
     out: &Path,
 ) -> Result<Study, ValidationError> {
     let (stages, runner) = stages_and_runner(out, threads)?;
+    let sizes = size_rows(&stages, &runner, profile)?;
+    let trends = POROSITIES
+        .iter()
+        .filter_map(|&phi| {
+            let rows: Vec<&SizeRow> = sizes.iter().filter(|r| r.porosity == phi).collect();
+            size_trend(phi, &rows)
+        })
+        .collect();
+    let ReadingRows {
+        laws,
+        cvs,
+        homogenised,
+    } = reading_rows(&stages, &runner, profile)?;
+    Ok(Study {
+        profile: profile.name.into(),
+        sizes,
+        trends,
+        laws,
+        cvs,
+        homogenised,
+    })
+}
+
+/// The `g` of each fixed pattern, from `ln⟨τ⟩`.
+fn mean_tau_slopes(patterns: &[Lifetimes]) -> Vec<f64> {
+    patterns
+        .iter()
+        .filter_map(|l| l.slope(Average::MeanTau).map(|s| s.0))
+        .collect()
+}
+
+/// The size study: `⟨g⟩` at the default reading per size and porosity, each size a
+/// stage.
+fn size_rows(
+    stages: &Path,
+    runner: &Runner,
+    profile: &StudyProfile,
+) -> Result<Vec<SizeRow>, ValidationError> {
     let default = &READINGS[0];
     let mut sizes = Vec::new();
     for &side in &profile.sizes {
-        let q = stage(&stages, &format!("{}-size-{side}", profile.name), || {
+        let q = stage(stages, &format!("{}-size-{side}", profile.name), || {
             quenched(
-                &runner,
+                runner,
                 Geometry::Square,
                 side,
                 default,
@@ -800,11 +834,7 @@ pub fn run(
             )
         })?;
         for (&phi, patterns) in POROSITIES.iter().zip(&q) {
-            let gs: Vec<f64> = patterns
-                .iter()
-                .filter_map(|l| l.slope(Average::MeanTau).map(|s| s.0))
-                .collect();
-            let s = Summary::of(&gs);
+            let s = Summary::of(&mean_tau_slopes(patterns));
             sizes.push(SizeRow {
                 side,
                 porosity: phi,
@@ -812,21 +842,34 @@ pub fn run(
             });
         }
     }
-    let trends = POROSITIES
-        .iter()
-        .filter_map(|&phi| {
-            let rows: Vec<&SizeRow> = sizes.iter().filter(|r| r.porosity == phi).collect();
-            size_trend(phi, &rows)
-        })
-        .collect();
+    Ok(sizes)
+}
+
+/// What the readings measured.
+struct ReadingRows {
+    /// The law under each reading, ensemble and average.
+    laws: Vec<LawRow>,
+    /// Fig. 5's CV under each reading.
+    cvs: Vec<CvRow>,
+    /// The homogenised network's own law (default reading).
+    homogenised: Vec<HomogenisedRow>,
+}
+
+/// Every reading's laws and Fig. 5 CVs, and (at the default reading) the homogenised
+/// network's law, each reading's parts a stage.
+fn reading_rows(
+    stages: &Path,
+    runner: &Runner,
+    profile: &StudyProfile,
+) -> Result<ReadingRows, ValidationError> {
     let mut laws = Vec::new();
     let mut cvs = Vec::new();
     let mut homogenised_rows = Vec::new();
     for (r, reading) in READINGS.iter().enumerate() {
         let key = format!("{}-reading-{r}", profile.name);
-        let q = stage(&stages, &format!("{key}-quenched"), || {
+        let q = stage(stages, &format!("{key}-quenched"), || {
             quenched(
-                &runner,
+                runner,
                 Geometry::Square,
                 profile.reading_side,
                 reading,
@@ -835,49 +878,65 @@ pub fn run(
                 profile,
             )
         })?;
-        let red = stage(&stages, &format!("{key}-redrawn"), || {
-            redrawn(&runner, reading, &q, profile)
+        let red = stage(stages, &format!("{key}-redrawn"), || {
+            redrawn(runner, reading, &q, profile)
         })?;
-        for average in Average::ALL {
-            let slopes: Vec<Vec<(f64, f64, f64)>> = q
-                .iter()
-                .map(|patterns| patterns.iter().filter_map(|l| l.slope(average)).collect())
-                .collect();
-            laws.extend(law_row(
-                reading.name,
-                "own F_c, E (fixed patterns)",
-                average,
-                &slopes,
-                true,
-            ));
-            let slopes: Vec<Vec<(f64, f64, f64)>> = red
-                .iter()
-                .map(|l| l.slope(average).into_iter().collect())
-                .collect();
-            laws.extend(law_row(
-                reading.name,
-                "⟨F_c⟩, ⟨E⟩ (redrawn patterns)",
-                average,
-                &slopes,
-                false,
-            ));
-        }
-        cvs.extend(stage(&stages, &format!("{key}-cv"), || {
-            cv_rows(&runner, reading, &q, profile)
+        laws.extend(reading_laws(reading, &q, &red));
+        cvs.extend(stage(stages, &format!("{key}-cv"), || {
+            cv_rows(runner, reading, &q, profile)
         })?);
         if r == 0 {
-            homogenised_rows = stage(&stages, &format!("{key}-homogenised"), || {
-                homogenised(&runner, &q, profile)
+            homogenised_rows = stage(stages, &format!("{key}-homogenised"), || {
+                homogenised(runner, &q, profile)
             })?;
         }
     }
-    Ok(Study {
-        profile: profile.name.into(),
-        sizes,
-        trends,
+    Ok(ReadingRows {
         laws,
         cvs,
         homogenised: homogenised_rows,
+    })
+}
+
+/// The law of one reading under each average, over its fixed patterns (`quenched`) and
+/// its redrawn ones (`redrawn`).
+fn reading_laws(
+    reading: &Reading,
+    quenched: &[Vec<Lifetimes>],
+    redrawn: &[Lifetimes],
+) -> Vec<LawRow> {
+    let mut laws = Vec::new();
+    for average in Average::ALL {
+        let slopes: Vec<Vec<(f64, f64, f64)>> = quenched
+            .iter()
+            .map(|patterns| patterns.iter().filter_map(|l| l.slope(average)).collect())
+            .collect();
+        laws.extend(law_row(
+            reading.name,
+            "own F_c, E (fixed patterns)",
+            average,
+            &slopes,
+            true,
+        ));
+        let slopes: Vec<Vec<(f64, f64, f64)>> = redrawn
+            .iter()
+            .map(|l| l.slope(average).into_iter().collect())
+            .collect();
+        laws.extend(law_row(
+            reading.name,
+            "⟨F_c⟩, ⟨E⟩ (redrawn patterns)",
+            average,
+            &slopes,
+            false,
+        ));
+    }
+    laws
+}
+
+/// The least and the greatest of `values` (`(∞, −∞)` for none).
+fn extent(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
     })
 }
 
@@ -964,51 +1023,57 @@ impl Study {
 
     /// The plain conclusion.
     pub fn conclusion(&self, profile: &StudyProfile) -> String {
-        let range = |f: &dyn Fn(&LawRow) -> f64| {
-            self.laws
-                .iter()
-                .map(f)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v), hi.max(v))
-                })
-        };
-        let (g_lo, g_hi) = range(&|l| l.gamma.0);
-        let (c_lo, c_hi) = range(&|l| l.chi.0);
+        [
+            self.law_verdict(),
+            self.law_spread(),
+            self.robust_findings(),
+            self.cv_finding(),
+            self.size_finding(profile),
+        ]
+        .concat()
+    }
+
+    /// Whether any combination of reading, ensemble and average meets the paper's law.
+    fn law_verdict(&self) -> String {
         let matching: Vec<&LawRow> = self.laws.iter().filter(|l| l.agrees).collect();
         let n = self.laws.len();
-        let mut s = String::new();
         if matching.is_empty() {
-            let _ = write!(
-                s,
+            return format!(
                 "**No reading reproduces the paper's γ = 0.75, χ = 27.6**: in none of the {n} \
                  combinations of reading, ensemble and average are γ and χ within 3 standard \
                  errors of the paper's with ⟨g⟩(Φ) linear. "
             );
-        } else {
-            let rows: Vec<String> = matching
-                .iter()
-                .map(|l| {
-                    format!(
-                        "{} / {} / {} (γ {:.1}σ and χ {:.1}σ from the paper's, p = {:.2})",
-                        l.reading,
-                        l.ensemble,
-                        l.average,
-                        (l.gamma.0 - PAPER_GAMMA).abs() / l.gamma.1,
-                        (l.chi.0 - PAPER_CHI).abs() / l.chi.1,
-                        l.p_linear
-                    )
-                })
-                .collect();
-            let _ = write!(
-                s,
-                "**{} of {n} combinations of reading, ensemble and average meet the paper's law \
-                 within the criterion**: {}. With {n} combinations tried, a pass at the edge \
-                 of 3σ is what chance gives about once; it is not a reproduction unless the \
-                 neighbouring averages of the same reading agree. ",
-                matching.len(),
-                rows.join("; ")
-            );
         }
+        let rows: Vec<String> = matching
+            .iter()
+            .map(|l| {
+                format!(
+                    "{} / {} / {} (γ {:.1}σ and χ {:.1}σ from the paper's, p = {:.2})",
+                    l.reading,
+                    l.ensemble,
+                    l.average,
+                    (l.gamma.0 - PAPER_GAMMA).abs() / l.gamma.1,
+                    (l.chi.0 - PAPER_CHI).abs() / l.chi.1,
+                    l.p_linear
+                )
+            })
+            .collect();
+        format!(
+            "**{} of {n} combinations of reading, ensemble and average meet the paper's law \
+             within the criterion**: {}. With {n} combinations tried, a pass at the edge \
+             of 3σ is what chance gives about once; it is not a reproduction unless the \
+             neighbouring averages of the same reading agree. ",
+            matching.len(),
+            rows.join("; ")
+        )
+    }
+
+    /// The range of γ and χ over every combination, and how often g is above the
+    /// paper's.
+    fn law_spread(&self) -> String {
+        let (g_lo, g_hi) = extent(self.laws.iter().map(|l| l.gamma.0));
+        let (c_lo, c_hi) = extent(self.laws.iter().map(|l| l.chi.0));
+        let n = self.laws.len();
         let above = self
             .laws
             .iter()
@@ -1017,43 +1082,53 @@ impl Study {
                     .all(|&(phi, g, _)| g > PAPER_GAMMA * (PAPER_CHI * phi + 1.0))
             })
             .count();
-        let _ = write!(
-            s,
+        format!(
             "Over every combination γ = {g_lo:.2} … {g_hi:.2} (paper 0.75) and χ = {c_lo:.1} … \
              {c_hi:.1} (paper 27.6); in {above} of {n} combinations g is above the paper's \
              g(Φ) at every porosity. "
-        );
+        )
+    }
+
+    /// What holds under every reading: g rising with Φ, and the Arrhenius form.
+    fn robust_findings(&self) -> String {
+        let n = self.laws.len();
         let rises = self.laws.iter().filter(|l| l.rises).count();
         let arrhenius = self
             .laws
             .iter()
             .map(|l| l.arrhenius)
             .fold(f64::INFINITY, f64::min);
-        let _ = write!(
-            s,
+        format!(
             "Robust to every reading: g rises with Φ ({rises} of {n} combinations), and ln τ is \
              linear in x (the Arrhenius form of eq. (1)) for most slopes (at least {:.0}% in \
              every combination; the temperature independence of g is checked at the default \
              reading by the validation's `fig3`). ",
             100.0 * arrhenius
-        );
+        )
+    }
+
+    /// Fig. 5's CV of τ over the porous samples, with fixed and with redrawn patterns.
+    fn cv_finding(&self) -> String {
         let porous = |e: &str| {
-            self.cvs
-                .iter()
-                .filter(|c| c.porosity > 0.0 && c.ensemble == e)
-                .map(|c| c.cv.0)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v), hi.max(v))
-                })
+            extent(
+                self.cvs
+                    .iter()
+                    .filter(|c| c.porosity > 0.0 && c.ensemble == e)
+                    .map(|c| c.cv.0),
+            )
         };
         let (f_lo, f_hi) = porous("fixed");
         let (r_lo, r_hi) = porous("redrawn");
-        let _ = write!(
-            s,
+        format!(
             "Fig. 5's CV of τ is {f_lo:.2} … {f_hi:.2} with one pattern and {r_lo:.2} … \
              {r_hi:.2} with patterns redrawn (paper 0.56 ± 0.1): the paper's value is a \
              fixed-pattern value. "
-        );
+        )
+    }
+
+    /// The trend of g with size, where it would meet the paper's, and the homogenised
+    /// network's slope (empty without trends).
+    fn size_finding(&self, profile: &StudyProfile) -> String {
         let (min_side, max_side) = (
             profile.sizes.iter().copied().min().unwrap_or(0) as f64,
             profile.sizes.iter().copied().max().unwrap_or(0) as f64,
@@ -1074,30 +1149,29 @@ impl Study {
                 None => format!("Φ = {:.0}%: at no size", 100.0 * t.porosity),
             })
             .collect();
-        if let Some(t) = self.trends.first() {
-            let slopes: Vec<String> = self
-                .trends
+        let Some(t) = self.trends.first() else {
+            return String::new();
+        };
+        let slopes: Vec<String> = self
+            .trends
+            .iter()
+            .map(|t| format!("{:.2}", t.log_law.1))
+            .collect();
+        format!(
+            "With size, g grows (preferred trend at Φ = {:.0}%: {}; the slopes b of \
+             g = a + b ln L are {}), and the paper's g(Φ) would be met at {}. The \
+             homogenised network's own slope a is far below the porous g (g/a = {}): the \
+             porous network does not follow the homogeneous network's law.",
+            100.0 * t.porosity,
+            t.preferred,
+            slopes.join(", "),
+            met.join("; "),
+            self.homogenised
                 .iter()
-                .map(|t| format!("{:.2}", t.log_law.1))
-                .collect();
-            let _ = write!(
-                s,
-                "With size, g grows (preferred trend at Φ = {:.0}%: {}; the slopes b of \
-                 g = a + b ln L are {}), and the paper's g(Φ) would be met at {}. The \
-                 homogenised network's own slope a is far below the porous g (g/a = {}): the \
-                 porous network does not follow the homogeneous network's law.",
-                100.0 * t.porosity,
-                t.preferred,
-                slopes.join(", "),
-                met.join("; "),
-                self.homogenised
-                    .iter()
-                    .map(|h| format!("{:.1}", h.ratio.0))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
-        s
+                .map(|h| format!("{:.1}", h.ratio.0))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
     }
 
     /// The study as Markdown, figures embedded as PNG.
@@ -1125,6 +1199,15 @@ impl Study {
             profile.cv_runs
         );
         let _ = writeln!(s, "## Conclusion\n\n{}\n", self.conclusion(profile));
+        self.write_sizes(&mut s, profile);
+        self.write_readings(&mut s);
+        self.write_cvs(&mut s);
+        self.write_homogenisation(&mut s);
+        s
+    }
+
+    /// The size-dependence section: `⟨g⟩` per size and porosity, and its trends.
+    fn write_sizes(&self, s: &mut String, profile: &StudyProfile) {
         let _ = writeln!(
             s,
             "## Size dependence (default reading, own F_c and E, ln⟨τ⟩)\n"
@@ -1173,6 +1256,10 @@ impl Study {
             s,
             "\n![g against L](fidelity/fidelity_g_against_size.png)\n"
         );
+    }
+
+    /// The readings section: the law under each reading, ensemble and average.
+    fn write_readings(&self, s: &mut String) {
         let _ = writeln!(s, "## Readings of the paper\n");
         let _ = writeln!(
             s,
@@ -1208,6 +1295,10 @@ impl Study {
             );
         }
         let _ = writeln!(s, "\n![g by reading](fidelity/fidelity_g_by_reading.png)\n");
+    }
+
+    /// The Fig. 5 section: the CV of τ per reading and ensemble.
+    fn write_cvs(&self, s: &mut String) {
         let _ = writeln!(s, "## Fig. 5: the CV of τ (paper: 0.56 ± 0.1)\n");
         let _ = write!(s, "| reading | ensemble |");
         for phi in CV_POROSITIES {
@@ -1227,6 +1318,10 @@ impl Study {
                 let _ = writeln!(s);
             }
         }
+    }
+
+    /// The homogenisation section: the porous g against the homogenised network's slope.
+    fn write_homogenisation(&self, s: &mut String) {
         let _ = writeln!(s, "\n## Homogenisation, as the paper states it\n");
         let _ = writeln!(
             s,
@@ -1253,6 +1348,5 @@ impl Study {
                 h.ratio.1
             );
         }
-        s
     }
 }

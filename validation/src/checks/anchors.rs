@@ -198,6 +198,35 @@ fn defect(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), Vali
     ))
 }
 
+/// The lifetime distribution functions of the `stepped` and the `event`-driven
+/// dynamics.
+fn dynamics_figure(stepped: &[f64], event: &[f64]) -> Figure {
+    let ecdf = |v: &[f64]| {
+        let mut s = v.to_vec();
+        s.sort_by(f64::total_cmp);
+        let n = s.len() as f64;
+        s.iter()
+            .enumerate()
+            .map(|(k, &t)| (t, (k + 1) as f64 / n))
+            .collect::<Vec<_>>()
+    };
+    Figure::single(
+        "anchor_dynamics",
+        "Lifetime distribution functions of the paper's time-stepped dynamics and the exact \
+         event-driven form on one 16 × 16 network (Φ = 10%, k_BT = 0.02).",
+        Panel {
+            title: "Stepped vs event-driven dynamics".into(),
+            x: Axis::log("lifetime τ (steps)"),
+            y: Axis::linear("fraction of samples with lifetime ≤ τ"),
+            series: vec![
+                Series::line("stepped", ecdf(stepped), 0),
+                Series::line("event-driven", ecdf(event), 1),
+            ],
+        },
+    )
+}
+
+/// The `anchor-dynamics` check: the event-driven dynamics against the stepped one.
 fn dynamics(
     profile: &Profile,
     runner: &Runner,
@@ -233,29 +262,7 @@ fn dynamics(
     // implementation is rejected with probability 0.1%, and with n = 200+ per side a
     // 20% shift of the mean (≈ 0.2σ… 0.3σ of τ) is detected by the z test.
     let holds = ks.p_value >= 1e-3 && z.abs() < 3.3;
-    let ecdf = |v: &[f64]| {
-        let mut s = v.to_vec();
-        s.sort_by(f64::total_cmp);
-        let n = s.len() as f64;
-        s.iter()
-            .enumerate()
-            .map(|(k, &t)| (t, (k + 1) as f64 / n))
-            .collect::<Vec<_>>()
-    };
-    let figure = Figure::single(
-        "anchor_dynamics",
-        "Lifetime distribution functions of the paper's time-stepped dynamics and the exact \
-         event-driven form on one 16 × 16 network (Φ = 10%, k_BT = 0.02).",
-        Panel {
-            title: "Stepped vs event-driven dynamics".into(),
-            x: Axis::log("lifetime τ (steps)"),
-            y: Axis::linear("fraction of samples with lifetime ≤ τ"),
-            series: vec![
-                Series::line("stepped", ecdf(&taus[0]), 0),
-                Series::line("event-driven", ecdf(&taus[1]), 1),
-            ],
-        },
-    );
+    let figure = dynamics_figure(&taus[0], &taus[1]);
     Ok((
         result(
             "anchor-dynamics",

@@ -127,6 +127,41 @@ fn burst_exponent(points: &[(f64, f64, f64)]) -> Option<(f64, f64)> {
     (fit.dof > 0).then(|| (-fit.params[1], fit.error(1)))
 }
 
+/// Pearson's χ² of the bins' counts against `total` bursts distributed as `expected`
+/// (each bin's share).
+fn pearson_chi2(bins: &[Bin], total: f64, expected: impl Fn(&Bin) -> f64) -> f64 {
+    bins.iter()
+        .map(|b| {
+            let e = total * expected(b);
+            (b.count as f64 - e).powi(2) / e
+        })
+        .sum()
+}
+
+/// The burst exponents in words: the bundle's `fitted` against the exact distribution's
+/// (`exact_fit`), then the `side × side` lattice's (`lattice_exponent`).
+fn exponent_words(
+    fitted: Option<(f64, f64)>,
+    exact_fit: Option<(f64, f64)>,
+    lattice_exponent: Option<(f64, f64)>,
+    side: usize,
+) -> String {
+    let exponents = match (fitted, exact_fit) {
+        (Some((a, sa)), Some((e, _))) => format!(
+            "fitted from Δ = {FIT_FROM} on they fall as Δ^−({a:.3} ± {sa:.3}), the exact \
+             distribution as Δ^−{e:.3} on the same bins (it reaches 5/2 only at Δ ~ 10³)"
+        ),
+        _ => "too few bins to fit an exponent".into(),
+    };
+    let lattice_words = lattice_exponent.map_or_else(
+        || "too few lattice bursts to fit theirs".to_string(),
+        |(b, sb)| format!("the {side} × {side} lattice's fall as Δ^−({b:.2} ± {sb:.2})"),
+    );
+    format!("{exponents}; {lattice_words}")
+}
+
+/// The `bursts-mean-field` check: the bundle's burst sizes against Hemmer–Hansen's
+/// distribution, with the lattice's beside them.
 fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), ValidationError> {
     let fibres = *profile.daniels_fibres.last().expect("sizes are given");
     let bundle = bundle_ensemble(fibres, ThresholdLaw::Uniform(BURST_SPREAD))?;
@@ -141,13 +176,7 @@ fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), Vali
     let largest = bins.last().map_or(1, |b| b.hi);
     let exact = bundle_burst_distribution(BURST_SPREAD, largest);
     let expected = |b: &Bin| exact[b.lo - 1..b.hi - 1].iter().sum::<f64>();
-    let chi2: f64 = bins
-        .iter()
-        .map(|b| {
-            let e = total * expected(b);
-            (b.count as f64 - e).powi(2) / e
-        })
-        .sum();
+    let chi2 = pearson_chi2(&bins, total, expected);
     let p = chi_square_p_value(chi2, bins.len());
     let holds = p > 1e-3;
     let measured = densities(&bins, |b| b.count as f64 / total, FIT_FROM);
@@ -184,17 +213,7 @@ fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), Vali
     if let Some((b, sb)) = lattice_exponent {
         measurements.push(Measurement::new("lattice exponent a", None, b, sb));
     }
-    let exponents = match (fitted, exact_fit) {
-        (Some((a, sa)), Some((e, _))) => format!(
-            "fitted from Δ = {FIT_FROM} on they fall as Δ^−({a:.3} ± {sa:.3}), the exact \
-             distribution as Δ^−{e:.3} on the same bins (it reaches 5/2 only at Δ ~ 10³)"
-        ),
-        _ => "too few bins to fit an exponent".into(),
-    };
-    let lattice_words = lattice_exponent.map_or_else(
-        || "too few lattice bursts to fit theirs".to_string(),
-        |(b, sb)| format!("the {side} × {side} lattice's fall as Δ^−({b:.2} ± {sb:.2})"),
-    );
+    let exponents = exponent_words(fitted, exact_fit, lattice_exponent, side);
     let check = result(
         "bursts-mean-field",
         "The bundle's quasi-static burst sizes follow Hemmer–Hansen's distribution, \
@@ -209,7 +228,7 @@ fn bursts(profile: &Profile) -> Result<(crate::check::CheckResult, Figure), Vali
         measurements,
         Verdict::from(holds, Verdict::Fail),
         format!(
-            "χ² = {chi2:.1} on {} bins (p = {p:.3}); {exponents}; {lattice_words}.",
+            "χ² = {chi2:.1} on {} bins (p = {p:.3}); {exponents}.",
             bins.len()
         ),
         &["bursts"],

@@ -336,34 +336,8 @@ fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
     )?;
     let heights = crack_heights(eq.network());
     let (lx, ly, lz) = (lattice.width(), lattice.depth(), lattice.height());
-    // One series per height that occurs (a crack spans a few layers).
-    let map: Vec<Series> = (0..=lz)
-        .filter(|h| heights.contains(h))
-        .enumerate()
-        .map(|(colour, h)| {
-            let points = heights
-                .iter()
-                .enumerate()
-                .filter(|&(_, &x)| x == h)
-                .map(|(c, _)| ((c % lx) as f64, (c / lx) as f64))
-                .collect();
-            Series::points(&format!("height {h}"), points, None, colour)
-        })
-        .collect();
-    let mut counts = vec![0usize; lz + 1];
-    for &h in &heights {
-        counts[h] += 1;
-    }
-    let histogram = Series {
-        label: "columns".into(),
-        points: counts
-            .iter()
-            .enumerate()
-            .map(|(h, &c)| (h as f64, c as f64 / heights.len() as f64))
-            .collect(),
-        style: thermofrac_analysis::figure::Style::Bars { width: 0.8 },
-        colour: Some(0),
-    };
+    let map = height_map(&heights, lx, lz);
+    let histogram = height_histogram(&heights, lz);
     let h = Summary::of(&heights.iter().map(|&h| h as f64).collect::<Vec<_>>());
     Ok(Figure {
         name: "cubic_crack".into(),
@@ -399,6 +373,42 @@ fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
         ],
         columns: 2,
     })
+}
+
+/// The crack `heights` per column (`lx` columns a row, at most `lz` layers) as a map:
+/// one series per height that occurs (a crack spans a few layers).
+fn height_map(heights: &[usize], lx: usize, lz: usize) -> Vec<Series> {
+    (0..=lz)
+        .filter(|h| heights.contains(h))
+        .enumerate()
+        .map(|(colour, h)| {
+            let points = heights
+                .iter()
+                .enumerate()
+                .filter(|&(_, &x)| x == h)
+                .map(|(c, _)| ((c % lx) as f64, (c / lx) as f64))
+                .collect();
+            Series::points(&format!("height {h}"), points, None, colour)
+        })
+        .collect()
+}
+
+/// The fraction of columns at each crack height `0..=lz`, as bars.
+fn height_histogram(heights: &[usize], lz: usize) -> Series {
+    let mut counts = vec![0usize; lz + 1];
+    for &h in heights {
+        counts[h] += 1;
+    }
+    Series {
+        label: "columns".into(),
+        points: counts
+            .iter()
+            .enumerate()
+            .map(|(h, &c)| (h as f64, c as f64 / heights.len() as f64))
+            .collect(),
+        style: thermofrac_analysis::figure::Style::Bars { width: 0.8 },
+        colour: Some(0),
+    }
 }
 
 /// Per column `c = j Lx + i` of a ruptured cubic network, how many of its nodes, from

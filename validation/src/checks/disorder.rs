@@ -102,26 +102,9 @@ fn keller_dykhne(profile: &Profile, runner: &Runner) -> Result<Checked, Validati
             big.std,
             sides[0]
         ));
-        means.push(Series::points(
-            &law.to_string(),
-            sides
-                .iter()
-                .zip(&per_side)
-                .map(|(&side, s)| (side as f64, s.mean / limit))
-                .collect(),
-            Some(per_side.iter().map(|s| s.stderr / limit).collect()),
-            l,
-        ));
-        spreads.push(Series::points(
-            &law.to_string(),
-            sides
-                .iter()
-                .zip(&per_side)
-                .map(|(&side, s)| (side as f64, s.std / limit))
-                .collect(),
-            None,
-            l,
-        ));
+        let (mean, spread) = law_series(&law.to_string(), l, sides, &per_side, limit);
+        means.push(mean);
+        spreads.push(spread);
     }
     let figure = dual_figure(means, spreads, sides, runs);
     let check = result(
@@ -145,6 +128,38 @@ fn keller_dykhne(profile: &Profile, runner: &Runner) -> Result<Checked, Validati
         &["keller_dykhne"],
     );
     Ok((vec![check], vec![figure]))
+}
+
+/// The `l`-th law's (`label`) mean modulus ± standard error and its scatter against the
+/// side (`per_side` at `sides`), both in units of its limit `limit`.
+fn law_series(
+    label: &str,
+    l: usize,
+    sides: &[usize],
+    per_side: &[Summary],
+    limit: f64,
+) -> (Series, Series) {
+    let mean = Series::points(
+        label,
+        sides
+            .iter()
+            .zip(per_side)
+            .map(|(&side, s)| (side as f64, s.mean / limit))
+            .collect(),
+        Some(per_side.iter().map(|s| s.stderr / limit).collect()),
+        l,
+    );
+    let spread = Series::points(
+        label,
+        sides
+            .iter()
+            .zip(per_side)
+            .map(|(&side, s)| (side as f64, s.std / limit))
+            .collect(),
+        None,
+        l,
+    );
+    (mean, spread)
 }
 
 /// `profile.dual_runs` moduli per law of `laws` and side of `profile.dual_sides`, by law,

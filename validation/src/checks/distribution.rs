@@ -91,23 +91,7 @@ fn fig5(
         let name = pattern.name();
         for s in shapes {
             let tag = format!("Φ = {:.0}%, {name}", 100.0 * s.porosity);
-            measurements.push(Measurement::new(format!("CV {tag}"), None, s.cv.0, s.cv.1));
-            measurements.push(Measurement::new(
-                format!("skewness {tag}"),
-                None,
-                s.skew.0,
-                s.skew.1,
-            ));
-            measurements.push(Measurement::exact(
-                format!("KS p vs normal, {tag}"),
-                None,
-                s.ks_normal,
-            ));
-            measurements.push(Measurement::exact(
-                format!("KS p vs exponential, {tag}"),
-                None,
-                s.ks_exponential,
-            ));
+            measurements.extend(shape_measurements(&tag, s));
             if s.porosity > 0.0 {
                 let paper = format!("{} ± {}", PAPER_CV.0, PAPER_CV.1);
                 cv_measurements.push(Measurement::new(
@@ -119,26 +103,9 @@ fn fig5(
                 cv_holds &= (s.cv.0 - PAPER_CV.0).abs() <= PAPER_CV.1;
             }
         }
-        let (first, last) = (&shapes[0], &shapes[shapes.len() - 1]);
-        let rises = |a: (f64, f64), b: (f64, f64)| b.0 - a.0 > 2.0 * (a.1 * a.1 + b.1 * b.1).sqrt();
-        let gaussian = first.ks_normal >= 0.01;
-        let cv_rises = rises(first.cv, last.cv);
-        let skew_rises = rises(first.skew, last.skew);
-        shape_holds &= gaussian && cv_rises && skew_rises;
-        notes.push(format!(
-            "{name}: Φ = 0 KS p vs normal {:.3} ({}), CV {:.2} → {:.2}, skewness {:.2} → {:.2} \
-             from Φ = 0 to 28% (exponential: 1 and 2)",
-            first.ks_normal,
-            if gaussian {
-                "Gaussian not rejected"
-            } else {
-                "Gaussian rejected at 1%"
-            },
-            first.cv.0,
-            last.cv.0,
-            first.skew.0,
-            last.skew.0
-        ));
+        let (holds, note) = shape_trend(name, shapes);
+        shape_holds &= holds;
+        notes.push(note);
         figures.push(histograms(
             &format!("fig5_distribution_{name}"),
             &format!("Fig. 5 ({name} patterns)"),
@@ -177,6 +144,45 @@ fn fig5(
         ),
     ];
     Ok((results, figures))
+}
+
+/// The moments and tests of one porosity's lifetimes `s`, labelled by `tag`.
+fn shape_measurements(tag: &str, s: &Shape) -> [Measurement; 4] {
+    [
+        Measurement::new(format!("CV {tag}"), None, s.cv.0, s.cv.1),
+        Measurement::new(format!("skewness {tag}"), None, s.skew.0, s.skew.1),
+        Measurement::exact(format!("KS p vs normal, {tag}"), None, s.ks_normal),
+        Measurement::exact(
+            format!("KS p vs exponential, {tag}"),
+            None,
+            s.ks_exponential,
+        ),
+    ]
+}
+
+/// Whether one ensemble's `shapes` go from Gaussian at Φ = 0 to wider and more skewed
+/// at the largest Φ, and the note saying so.
+fn shape_trend(name: &str, shapes: &[Shape]) -> (bool, String) {
+    let (first, last) = (&shapes[0], &shapes[shapes.len() - 1]);
+    let rises = |a: (f64, f64), b: (f64, f64)| b.0 - a.0 > 2.0 * (a.1 * a.1 + b.1 * b.1).sqrt();
+    let gaussian = first.ks_normal >= 0.01;
+    let cv_rises = rises(first.cv, last.cv);
+    let skew_rises = rises(first.skew, last.skew);
+    let note = format!(
+        "{name}: Φ = 0 KS p vs normal {:.3} ({}), CV {:.2} → {:.2}, skewness {:.2} → {:.2} \
+         from Φ = 0 to 28% (exponential: 1 and 2)",
+        first.ks_normal,
+        if gaussian {
+            "Gaussian not rejected"
+        } else {
+            "Gaussian rejected at 1%"
+        },
+        first.cv.0,
+        last.cv.0,
+        first.skew.0,
+        last.skew.0
+    );
+    (gaussian && cv_rises && skew_rises, note)
 }
 
 /// The lifetimes of `profile.distribution_runs` runs per porosity at one load `force`, in

@@ -200,14 +200,7 @@ fn compare(
     let (gp, gpe) = p.g();
     let (gh, ghe) = fit_points(h).map_or((f64::NAN, f64::NAN), |f| (f.params[1], f.error(1)));
     let (a, ae) = fit_points(o).map_or((f64::NAN, f64::NAN), |f| (f.params[1], f.error(1)));
-    let d: Vec<f64> = p
-        .points
-        .iter()
-        .zip(h)
-        .map(|(a, b)| a.ln_tau() - b.ln_tau())
-        .collect();
-    let rms = (d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64).sqrt();
-    let mean_ratio = (d.iter().sum::<f64>() / d.len() as f64).exp();
+    let (rms, mean_ratio) = lifetime_mismatch(&p.points, h);
     // A NaN slope (homogenised lifetimes without spread) fails the comparison.
     let ok = (gp / a - 1.0).abs() <= 0.2 && rms <= std::f64::consts::LN_2;
     let phi = HOMOGENISED_POROSITY[k];
@@ -267,9 +260,35 @@ fn compare(
         },
         gp / a
     );
+    push_series(k, phi, &p.points, h, series);
+    (ok, note)
+}
+
+/// The rms of `ln⟨τ⟩_porous − ln⟨τ⟩_homogenised` over the matched points `porous` and
+/// `homogenised`, and the mean ratio of the lifetimes (the exponential of its mean).
+fn lifetime_mismatch(porous: &[Point], homogenised: &[Point]) -> (f64, f64) {
+    let d: Vec<f64> = porous
+        .iter()
+        .zip(homogenised)
+        .map(|(a, b)| a.ln_tau() - b.ln_tau())
+        .collect();
+    let rms = (d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64).sqrt();
+    let mean_ratio = (d.iter().sum::<f64>() / d.len() as f64).exp();
+    (rms, mean_ratio)
+}
+
+/// The porous lifetimes and the homogenised ones at the `k`-th porosity `phi`, as two
+/// series pushed onto `series`.
+fn push_series(
+    k: usize,
+    phi: f64,
+    porous: &[Point],
+    homogenised: &[Point],
+    series: &mut Vec<Series>,
+) {
     for (points, (label, c)) in [
-        (&p.points[..], ("porous", 2 * k)),
-        (h, ("homogenised", 2 * k + 1)),
+        (porous, ("porous", 2 * k)),
+        (homogenised, ("homogenised", 2 * k + 1)),
     ] {
         series.push(Series::points(
             &format!("Φ = {:.0}% {label}", 100.0 * phi),
@@ -278,5 +297,4 @@ fn compare(
             c,
         ));
     }
-    (ok, note)
 }

@@ -134,19 +134,7 @@ pub(crate) fn measure(
     runs: usize,
     stderr_goal: Option<f64>,
 ) -> Result<Vec<Vec<Point>>, ValidationError> {
-    // Every spec is one fixed pattern: its strength is measured once, not per run.
-    let mut backends = Backends::default();
-    let strengths = specs
-        .iter()
-        .map(|(_, _, ensemble)| {
-            if ensemble.pattern() != PorosityEnsemble::Fixed {
-                return Err(ValidationError::Unexpected(
-                    "lifetime lines need a fixed-pattern ensemble".into(),
-                ));
-            }
-            sampling::strength(&mut backends, ensemble, 0)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let strengths = pattern_strengths(specs)?;
     let keys: Vec<(usize, usize)> = targets
         .iter()
         .enumerate()
@@ -191,10 +179,39 @@ pub(crate) fn measure(
             }
         }
     }
-    let mut points = per_point.iter();
-    Ok(targets
+    Ok(lines(targets, &strengths, &per_point))
+}
+
+/// The strength of each spec's pattern, measured once (every spec must be one fixed
+/// pattern).
+fn pattern_strengths(
+    specs: &[(f64, f64, Arc<thermofrac_model::Ensemble>)],
+) -> Result<Vec<thermofrac_model::Strength>, ValidationError> {
+    let mut backends = Backends::default();
+    specs
         .iter()
-        .zip(&strengths)
+        .map(|(_, _, ensemble)| {
+            if ensemble.pattern() != PorosityEnsemble::Fixed {
+                return Err(ValidationError::Unexpected(
+                    "lifetime lines need a fixed-pattern ensemble".into(),
+                ));
+            }
+            sampling::strength(&mut backends, ensemble, 0)
+        })
+        .collect()
+}
+
+/// The points of each spec's line from the runs `per_point` of its targets (spec by
+/// spec, target by target), with the pattern's strength.
+fn lines(
+    targets: &[Vec<f64>],
+    strengths: &[thermofrac_model::Strength],
+    per_point: &[Vec<sampling::LifetimeSample>],
+) -> Vec<Vec<Point>> {
+    let mut points = per_point.iter();
+    targets
+        .iter()
+        .zip(strengths)
         .map(|(ts, strength)| {
             ts.iter()
                 .zip(points.by_ref())
@@ -207,7 +224,7 @@ pub(crate) fn measure(
                 })
                 .collect()
         })
-        .collect())
+        .collect()
 }
 
 /// The profile's targets usable at `(Φ, k_BT)`: `x ≤ ⟨F_c⟩²/(4⟨E⟩k_BT)`.

@@ -33,21 +33,8 @@ impl Check for Plastic {
 
 /// Runs the plastic-bound check.
 fn plastic_check(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationError> {
-    let lattice = sampling::square(profile.lifetime_side)?;
-    let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
     let runs = profile.plastic_runs;
-    let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
-        .flat_map(|k| (0..runs as u64).map(move |i| (k, i)))
-        .collect();
-    let samples = runner.run("plastic bound", &jobs, |&(k, i), backends| {
-        let network = ensembles[k]
-            .network(ensembles[k].sample_seed(i))
-            .map_err(|e| ValidationError::Setup(e.to_string()))?;
-        let bound =
-            plastic_bound(&network).map_err(|e| ValidationError::Unexpected(e.to_string()))?;
-        let strength = sampling::strength(backends, &ensembles[k], i)?.critical_force;
-        Ok((strength, bound))
-    })?;
+    let samples = strengths_and_bounds(profile, runner)?;
     let mut measurements = Vec::new();
     let mut violations = 0;
     let mut ratio_points = Vec::new();
@@ -91,18 +78,7 @@ fn plastic_check(profile: &Profile, runner: &Runner) -> Result<Checked, Validati
     ));
     let holds = violations == 0 && intact < 1e-7;
     let figure = figure(&ratio_points, &means);
-    let porous: Vec<&(f64, f64, f64)> = ratio_points.iter().filter(|p| p.0 > 0.0).collect();
-    let (lo, hi) = porous
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
-    let finding = format!(
-        "{violations} of {} samples exceed their plastic limit; F_plastic = 1 at Φ = 0 to \
-         {intact:.1e}. The brittleness ratio F_c/F_plastic is {:.3} at Φ = 0 and between \
-         {lo:.3} and {hi:.3} for Φ = 5–35%: a porous network breaks at well under its \
-         plastic limit (stress concentrates at the holes).",
-        samples.len(),
-        ratio_points.first().map_or(f64::NAN, |p| p.1),
-    );
+    let finding = finding(violations, samples.len(), intact, &ratio_points);
     Ok((
         vec![result(
             "plastic-bound",
@@ -123,6 +99,51 @@ fn plastic_check(profile: &Profile, runner: &Runner) -> Result<Checked, Validati
         )],
         vec![figure],
     ))
+}
+
+/// `(F_c, F_plastic)` of `profile.plastic_runs` samples per porosity, porosity by
+/// porosity.
+fn strengths_and_bounds(
+    profile: &Profile,
+    runner: &Runner,
+) -> Result<Vec<(f64, f64)>, ValidationError> {
+    let lattice = sampling::square(profile.lifetime_side)?;
+    let ensembles = sampling::ensembles(&lattice, POROSITIES, SEED)?;
+    let runs = profile.plastic_runs;
+    let jobs: Vec<(usize, u64)> = (0..POROSITIES.len())
+        .flat_map(|k| (0..runs as u64).map(move |i| (k, i)))
+        .collect();
+    runner.run("plastic bound", &jobs, |&(k, i), backends| {
+        let network = ensembles[k]
+            .network(ensembles[k].sample_seed(i))
+            .map_err(|e| ValidationError::Setup(e.to_string()))?;
+        let bound =
+            plastic_bound(&network).map_err(|e| ValidationError::Unexpected(e.to_string()))?;
+        let strength = sampling::strength(backends, &ensembles[k], i)?.critical_force;
+        Ok((strength, bound))
+    })
+}
+
+/// The finding: `violations` of `total` samples above their plastic limit, the intact
+/// network's deviation `intact` from 1, and the range of the porous brittleness ratios
+/// (`ratio_points`, `(Φ, mean, stderr)`).
+fn finding(
+    violations: usize,
+    total: usize,
+    intact: f64,
+    ratio_points: &[(f64, f64, f64)],
+) -> String {
+    let porous: Vec<&(f64, f64, f64)> = ratio_points.iter().filter(|p| p.0 > 0.0).collect();
+    let (lo, hi) = porous
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    format!(
+        "{violations} of {total} samples exceed their plastic limit; F_plastic = 1 at Φ = 0 to \
+         {intact:.1e}. The brittleness ratio F_c/F_plastic is {:.3} at Φ = 0 and between \
+         {lo:.3} and {hi:.3} for Φ = 5–35%: a porous network breaks at well under its \
+         plastic limit (stress concentrates at the holes).",
+        ratio_points.first().map_or(f64::NAN, |p| p.1),
+    )
 }
 
 /// Mean `F_c` and `F_plastic` against porosity (`means`), and the brittleness ratio

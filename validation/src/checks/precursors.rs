@@ -169,34 +169,39 @@ struct Curve {
     sign: String,
 }
 
-/// Curve `k` (porosity `phi`, load `load`) from its samples (`runs` per temperature, in
-/// `samples` after the curves before it); its measurements are pushed onto
-/// `measurements`.
-fn curve(
+/// The summary per temperature of the quantity `q` of curve `k`'s samples (`runs` per
+/// temperature, in `samples` after the curves before it).
+fn per_temperature(
+    k: usize,
+    samples: &[sampling::LifetimeSample],
+    runs: usize,
+    q: &dyn Fn(&sampling::LifetimeSample) -> f64,
+) -> Vec<Summary> {
+    (0..TEMPERATURES.len())
+        .map(|t| {
+            let offset = (k * TEMPERATURES.len() + t) * runs;
+            Summary::of(
+                &samples[offset..offset + runs]
+                    .iter()
+                    .map(q)
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect()
+}
+
+/// The precursor cascades of curve `k` (porosity `phi`, load `load`) per temperature:
+/// their count and largest size pushed onto `measurements`, the largest as a series,
+/// and its trend in words.
+fn cascade_curve(
     k: usize,
     phi: f64,
     load: f64,
-    samples: &[sampling::LifetimeSample],
-    runs: usize,
+    cascades: &[Summary],
+    largest: &[Summary],
     measurements: &mut Vec<Measurement>,
-) -> Curve {
-    let per_t = |q: &dyn Fn(&sampling::LifetimeSample) -> f64| -> Vec<Summary> {
-        (0..TEMPERATURES.len())
-            .map(|t| {
-                let offset = (k * TEMPERATURES.len() + t) * runs;
-                Summary::of(
-                    &samples[offset..offset + runs]
-                        .iter()
-                        .map(q)
-                        .collect::<Vec<_>>(),
-                )
-            })
-            .collect()
-    };
-    let means = per_t(&|s| s.thermal_breaks as f64);
-    let largest = per_t(&|s| s.largest_cascade as f64);
-    let cascades = per_t(&|s| s.cascades as f64);
-    for ((t, c), l) in TEMPERATURES.iter().zip(&cascades).zip(&largest) {
+) -> (Series, String) {
+    for ((t, c), l) in TEMPERATURES.iter().zip(cascades).zip(largest) {
         measurements.push(Measurement::new(
             format!(
                 "precursor cascades, Φ = {:.0}%, F0 = {}, k_BT = {t}",
@@ -228,12 +233,32 @@ fn curve(
         &format!("Φ = {:.0}%, F0 = {}", 100.0 * phi, load),
         TEMPERATURES
             .iter()
-            .zip(&largest)
+            .zip(largest)
             .map(|(&t, l)| (t, l.mean))
             .collect(),
         Some(largest.iter().map(|l| l.stderr).collect()),
         k,
     );
+    (cascade_series, cascade_words)
+}
+
+/// Curve `k` (porosity `phi`, load `load`) from its samples (`runs` per temperature, in
+/// `samples` after the curves before it); its measurements are pushed onto
+/// `measurements`.
+fn curve(
+    k: usize,
+    phi: f64,
+    load: f64,
+    samples: &[sampling::LifetimeSample],
+    runs: usize,
+    measurements: &mut Vec<Measurement>,
+) -> Curve {
+    let per_t = |q: &dyn Fn(&sampling::LifetimeSample) -> f64| per_temperature(k, samples, runs, q);
+    let means = per_t(&|s| s.thermal_breaks as f64);
+    let largest = per_t(&|s| s.largest_cascade as f64);
+    let cascades = per_t(&|s| s.cascades as f64);
+    let (cascade_series, cascade_words) =
+        cascade_curve(k, phi, load, &cascades, &largest, measurements);
     for (t, m) in TEMPERATURES.iter().zip(&means) {
         measurements.push(Measurement::new(
             format!(
