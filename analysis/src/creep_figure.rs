@@ -15,6 +15,24 @@ pub fn lifetime_figure(name: &str, obs: &[Observation], fits: &LifetimeFits) -> 
         Units::Si => (" (m⁻³)", "s", " (m³)"),
         Units::Model => ("", "steps", ""),
     };
+    let lifetimes = lifetimes_panel(obs, fits, x_unit, tau_unit);
+    let inset = inset_panel(fits, g_unit);
+    Figure {
+        name: name.into(),
+        caption: "Lifetime against (F_c − F0)²/(2E k_BT) per porosity with the fitted eq. (3) and Pomeau's eq. (2); right: g(Φ)".into(),
+        panels: vec![lifetimes, inset],
+        columns: 2,
+    }
+}
+
+/// Lifetimes against `x` per porosity with eq. (3)'s line and Pomeau's curve (`x_unit`,
+/// `tau_unit`: the units in the axis labels).
+fn lifetimes_panel(
+    obs: &[Observation],
+    fits: &LifetimeFits,
+    x_unit: &str,
+    tau_unit: &str,
+) -> Panel {
     let ln_tau0 = fits.activated.parameters[0].value;
     let pomeau_ln_tau0 = fits.pomeau.parameters[0].value;
     let gamma = fits.pomeau.parameters[1].value;
@@ -51,7 +69,7 @@ pub fn lifetime_figure(name: &str, obs: &[Observation], fits: &LifetimeFits) -> 
         pomeau.colour = None;
         series.push(pomeau);
     }
-    let lifetimes = Panel {
+    Panel {
         title: format!(
             "lifetimes and fits: {} (lines) against eq. (2) (grey), ΔAIC = {:.1}",
             fits.activated.model, fits.delta_aic
@@ -59,7 +77,12 @@ pub fn lifetime_figure(name: &str, obs: &[Observation], fits: &LifetimeFits) -> 
         x: Axis::linear(&format!("(F_c − F0)²/(2E k_BT){x_unit}")),
         y: Axis::log(&format!("lifetime τ ({tau_unit})")),
         series,
-    };
+    }
+}
+
+/// `g` fitted per porosity with eq. (3)'s `γ(χΦ + 1)` (`g_unit`: the unit in the axis
+/// label for model units; SI volumes get a power of ten of their own).
+fn inset_panel(fits: &LifetimeFits, g_unit: &str) -> Panel {
     // SI volumes (~1e-23 m³) are drawn in units of a power of ten, for readable ticks.
     let largest = fits.slopes.iter().map(|s| s.g.abs()).fold(0.0, f64::max);
     let exponent = if fits.units == Units::Si && largest > 0.0 {
@@ -94,7 +117,7 @@ pub fn lifetime_figure(name: &str, obs: &[Observation], fits: &LifetimeFits) -> 
         .iter()
         .map(|a| (a.porosity, a.volume / unit))
         .collect();
-    let inset = Panel {
+    Panel {
         title: "activation volume g(Φ)".into(),
         x: Axis::linear("porosity Φ"),
         y: Axis::linear(&format!("g(Φ){g_unit}")),
@@ -102,11 +125,5 @@ pub fn lifetime_figure(name: &str, obs: &[Observation], fits: &LifetimeFits) -> 
             Series::points("g fitted per porosity", slopes, Some(errors), 0),
             Series::line(&format!("{}: γ(χΦ + 1)", fits.activated.model), law, 1),
         ],
-    };
-    Figure {
-        name: name.into(),
-        caption: "Lifetime against (F_c − F0)²/(2E k_BT) per porosity with the fitted eq. (3) and Pomeau's eq. (2); right: g(Φ)".into(),
-        panels: vec![lifetimes, inset],
-        columns: 2,
     }
 }

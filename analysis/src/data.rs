@@ -6,7 +6,7 @@
 //! and `modulus` (`E`). Without them `E = (1 − 2Φ) E_solid` and `F_c` comes from a
 //! [`StrengthLaw`]. Other columns are ignored.
 
-use crate::lifetime::{Observation, Units, check_design};
+use crate::lifetime::{DesignProblem, Observation, Units, check_design};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
@@ -173,8 +173,22 @@ pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
         .iter()
         .map(str::to_string)
         .collect();
-    // The known columns and where they are.
-    let mut used: Vec<(usize, &str)> = Vec::new();
+    let used = known_columns(path, &header)?;
+    let mut rows = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            DataError::at(path, Some((i + 1, line)), None, e.to_string())
+        })?;
+        rows.push(raw_row(path, i + 1, &record, header.len(), &used)?);
+    }
+    let names: Vec<&str> = used.iter().map(|&(_, c)| c).collect();
+    observations(path, &names, &rows, defaults)
+}
+
+/// The known columns of `header` and where they are; a column named twice is refused.
+fn known_columns(path: &Path, header: &[String]) -> Result<Vec<(usize, &'static str)>, DataError> {
+    let mut used: Vec<(usize, &'static str)> = Vec::new();
     for (i, name) in header.iter().enumerate() {
         let Some(known) = COLUMNS.iter().find(|c| **c == name.as_str()) else {
             continue;
@@ -193,65 +207,67 @@ pub fn read_csv(path: &Path, defaults: Defaults) -> Result<Dataset, DataError> {
         }
         used.push((i, known));
     }
-    let mut rows = Vec::new();
-    for (i, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            DataError::at(path, Some((i + 1, line)), None, e.to_string())
-        })?;
-        let at = Some((i + 1, record.position().map_or(0, |p| p.line())));
-        if record.len() < header.len() {
-            return Err(DataError::at(
-                path,
-                at,
-                None,
-                format!(
-                    "{} cells, but the header names {} columns",
-                    record.len(),
-                    header.len()
-                ),
-            ));
-        }
-        if let Some(extra) = record.iter().skip(header.len()).find(|c| !c.is_empty()) {
-            return Err(DataError::at(
-                path,
-                at,
-                None,
-                format!(
-                    "'{extra}' lies past the header's {} columns: name its column in the header",
-                    header.len()
-                ),
-            ));
-        }
-        let mut values = HashMap::new();
-        for &(c, name) in &used {
-            let cell = &record[c];
-            let v: f64 = cell.parse().map_err(|_| {
-                let problem = if cell.is_empty() {
-                    "empty cell: every row needs a value here".to_string()
-                } else {
-                    format!("'{cell}' is not a number")
-                };
-                DataError::at(path, at, Some(name), problem)
-            })?;
-            if !v.is_finite() {
-                return Err(DataError::at(
-                    path,
-                    at,
-                    Some(name),
-                    format!("{cell} is not a finite number"),
-                ));
-            }
-            values.insert(name, v);
-        }
-        rows.push(RawRow {
-            row: i + 1,
-            line: at.map_or(0, |a| a.1),
-            values,
-        });
+    Ok(used)
+}
+
+/// Data row `row` (`record`, under a header of `columns` columns): the values of the
+/// known columns `used`, each a finite number.
+fn raw_row(
+    path: &Path,
+    row: usize,
+    record: &csv::StringRecord,
+    columns: usize,
+    used: &[(usize, &'static str)],
+) -> Result<RawRow<'static>, DataError> {
+    let at = Some((row, record.position().map_or(0, |p| p.line())));
+    if record.len() < columns {
+        return Err(DataError::at(
+            path,
+            at,
+            None,
+            format!(
+                "{} cells, but the header names {} columns",
+                record.len(),
+                columns
+            ),
+        ));
     }
-    let names: Vec<&str> = used.iter().map(|&(_, c)| c).collect();
-    observations(path, &names, &rows, defaults)
+    if let Some(extra) = record.iter().skip(columns).find(|c| !c.is_empty()) {
+        return Err(DataError::at(
+            path,
+            at,
+            None,
+            format!(
+                "'{extra}' lies past the header's {columns} columns: name its column in the header"
+            ),
+        ));
+    }
+    let mut values = HashMap::new();
+    for &(c, name) in used {
+        let cell = &record[c];
+        let v: f64 = cell.parse().map_err(|_| {
+            let problem = if cell.is_empty() {
+                "empty cell: every row needs a value here".to_string()
+            } else {
+                format!("'{cell}' is not a number")
+            };
+            DataError::at(path, at, Some(name), problem)
+        })?;
+        if !v.is_finite() {
+            return Err(DataError::at(
+                path,
+                at,
+                Some(name),
+                format!("{cell} is not a finite number"),
+            ));
+        }
+        values.insert(name, v);
+    }
+    Ok(RawRow {
+        row,
+        line: at.map_or(0, |a| a.1),
+        values,
+    })
 }
 
 /// Checks raw rows (from a CSV file or a sweep database) and completes them.
@@ -261,6 +277,31 @@ pub fn observations(
     rows: &[RawRow],
     defaults: Defaults,
 ) -> Result<Dataset, DataError> {
+    let (units, solid) = units_and_solid(path, columns, defaults)?;
+    let mut out = Vec::with_capacity(rows.len());
+    for raw in rows {
+        out.push(observation(&Cells { path, raw }, units, solid, defaults)?);
+    }
+    if out.is_empty() {
+        return Err(DataError::at(path, None, None, "no data rows".into()));
+    }
+    // The fits' problem as they scale it, before it is solved: a row that would make it
+    // singular is named with the cell (or the flag) that sets it.
+    let from_law = !columns.contains(&"strength");
+    check_design(&out).map_err(|d| design_error(path, rows, d, units, solid, from_law))?;
+    Ok(Dataset {
+        units,
+        observations: out,
+    })
+}
+
+/// The units the columns give, and `E_solid` when `E = (1 − 2Φ) E_solid` stands in for
+/// a modulus column; refuses columns (and defaults) that leave a value unknown.
+fn units_and_solid(
+    path: &Path,
+    columns: &[&str],
+    defaults: Defaults,
+) -> Result<(Units, Option<f64>), DataError> {
     let has = |c: &str| columns.contains(&c);
     let expected = "columns: porosity, stress, lifetime, and temperature (K) or kt; optional strength, modulus";
     for c in ["porosity", "stress", "lifetime"] {
@@ -315,44 +356,44 @@ pub fn observations(
             ));
         }
     };
-    let mut out = Vec::with_capacity(rows.len());
-    for raw in rows {
-        let at = Some((raw.row, raw.line));
-        let get = |c: &str| raw.values.get(c).copied();
-        let need = |c: &str, ok: bool, rule: &str| -> Result<(), DataError> {
-            if ok {
-                Ok(())
-            } else {
-                Err(DataError::at(
-                    path,
-                    at,
-                    Some(c),
-                    format!("{} is not allowed: {rule}", get(c).unwrap_or(f64::NAN)),
-                ))
-            }
-        };
-        let porosity = get("porosity").unwrap_or(f64::NAN);
-        need(
-            "porosity",
-            (0.0..0.5).contains(&porosity),
-            "porosities must be in [0, 0.5) (E = (1 − 2Φ)E vanishes at 0.5)",
-        )?;
-        let stress = get("stress").unwrap_or(f64::NAN);
-        need("stress", stress > 0.0, "the applied stress must be > 0")?;
-        // A lifetime, or (from a sweep database) its logarithm where τ overflowed.
-        let (lifetime, log_lifetime) = match (get("lifetime"), get("log_lifetime")) {
-            (Some(t), _) => {
-                need("lifetime", t > 0.0, "lifetimes must be > 0")?;
-                (t, t.ln())
-            }
-            (None, Some(l)) => (l.exp(), l),
-            (None, None) => (f64::NAN, f64::NAN),
-        };
-        let kt = match units {
+    Ok((units, solid))
+}
+
+/// One raw row under check, with its file for the errors it names.
+struct Cells<'a> {
+    /// The data file.
+    path: &'a Path,
+    /// The row.
+    raw: &'a RawRow<'a>,
+}
+
+impl Cells<'_> {
+    /// The row's value in column `c`, if it has one.
+    fn get(&self, c: &str) -> Option<f64> {
+        self.raw.values.get(c).copied()
+    }
+
+    /// An error at column `c` of the row unless `ok`, saying its value breaks `rule`.
+    fn need(&self, c: &str, ok: bool, rule: &str) -> Result<(), DataError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(DataError::at(
+                self.path,
+                Some((self.raw.row, self.raw.line)),
+                Some(c),
+                format!("{} is not allowed: {rule}", self.get(c).unwrap_or(f64::NAN)),
+            ))
+        }
+    }
+
+    /// `k_BT`, from the temperature (K) or the `kt` column as `units` say.
+    fn kt(&self, units: Units) -> Result<f64, DataError> {
+        Ok(match units {
             Units::Si => {
-                let t = get("temperature").unwrap_or(f64::NAN);
-                need("temperature", t > 0.0, "temperatures (K) must be > 0")?;
-                need(
+                let t = self.get("temperature").unwrap_or(f64::NAN);
+                self.need("temperature", t > 0.0, "temperatures (K) must be > 0")?;
+                self.need(
                     "temperature",
                     BOLTZMANN * t > 0.0,
                     "k_BT = k_B T underflows to 0: temperatures are in kelvin",
@@ -360,15 +401,19 @@ pub fn observations(
                 BOLTZMANN * t
             }
             Units::Model => {
-                let kt = get("kt").unwrap_or(f64::NAN);
-                need("kt", kt > 0.0, "k_BT must be > 0")?;
+                let kt = self.get("kt").unwrap_or(f64::NAN);
+                self.need("kt", kt > 0.0, "k_BT must be > 0")?;
                 kt
             }
-        };
-        let modulus = match solid {
+        })
+    }
+
+    /// `E`: `(1 − 2Φ) E_solid` with `solid` given, else the modulus column.
+    fn modulus(&self, solid: Option<f64>, porosity: f64) -> Result<f64, DataError> {
+        Ok(match solid {
             Some(e) => {
                 let modulus = (1.0 - 2.0 * porosity) * e;
-                need(
+                self.need(
                     "porosity",
                     modulus > 0.0 && modulus.is_finite(),
                     "E = (1 − 2Φ) E_solid must be a positive finite number",
@@ -376,12 +421,17 @@ pub fn observations(
                 modulus
             }
             None => {
-                let e = get("modulus").unwrap_or(f64::NAN);
-                need("modulus", e > 0.0, "the modulus must be > 0")?;
+                let e = self.get("modulus").unwrap_or(f64::NAN);
+                self.need("modulus", e > 0.0, "the modulus must be > 0")?;
                 e
             }
-        };
-        let (strength, column) = match get("strength") {
+        })
+    }
+
+    /// `F_c`, from the strength column or the defaults' law, which must exceed the
+    /// stress `stress`.
+    fn strength(&self, defaults: Defaults, porosity: f64, stress: f64) -> Result<f64, DataError> {
+        let (strength, column) = match self.get("strength") {
             Some(f) => (f, "strength"),
             None => (
                 defaults
@@ -392,8 +442,8 @@ pub fn observations(
         };
         if strength.is_nan() || strength <= stress {
             return Err(DataError::at(
-                path,
-                at,
+                self.path,
+                Some((self.raw.row, self.raw.line)),
                 Some(column),
                 format!(
                     "the strength F_c = {strength:.6e} is not above the stress {stress:.6e}: \
@@ -401,53 +451,86 @@ pub fn observations(
                 ),
             ));
         }
-        out.push(Observation {
-            porosity,
-            stress,
-            kt,
-            lifetime,
-            log_lifetime,
-            strength,
-            modulus,
-        });
+        Ok(strength)
     }
-    if out.is_empty() {
-        return Err(DataError::at(path, None, None, "no data rows".into()));
-    }
-    // The fits' problem as they scale it, before it is solved: a row that would make it
-    // singular is named with the cell (or the flag) that sets it.
-    check_design(&out).map_err(|d| {
-        let raw = &rows[d.index];
-        let v = d.value;
-        let (column, who) = match d.input {
-            "modulus" => match solid {
-                Some(e) => (
-                    None,
-                    format!("E = (1 − 2Φ) E_solid = {v:e} (--solid-modulus {e:e})"),
-                ),
-                None => (Some("modulus"), format!("E = {v:e}")),
-            },
-            "strength" if !has("strength") => (
-                Some("porosity"),
-                format!("F_c − F0 = {v:e} (F_c from --strength-law)"),
-            ),
-            "strength" => (Some("strength"), format!("F_c − F0 = {v:e}")),
-            "kt" if units == Units::Si => (Some("temperature"), format!("k_BT = {v:e}")),
-            "kt" => (Some("kt"), format!("k_BT = {v:e}")),
-            "stress" => (Some("stress"), format!("F0 = {v:e}")),
-            other => (Some(other), format!("ln τ = {v:e}")),
-        };
-        DataError::at(
-            path,
-            Some((raw.row, raw.line)),
-            column,
-            format!("{who} {}", d.problem),
-        )
-    })?;
-    Ok(Dataset {
-        units,
-        observations: out,
+}
+
+/// The observation of one row, checked, in `units`, with `E_solid` `solid` standing in
+/// for a modulus column where given.
+fn observation(
+    cells: &Cells,
+    units: Units,
+    solid: Option<f64>,
+    defaults: Defaults,
+) -> Result<Observation, DataError> {
+    let porosity = cells.get("porosity").unwrap_or(f64::NAN);
+    cells.need(
+        "porosity",
+        (0.0..0.5).contains(&porosity),
+        "porosities must be in [0, 0.5) (E = (1 − 2Φ)E vanishes at 0.5)",
+    )?;
+    let stress = cells.get("stress").unwrap_or(f64::NAN);
+    cells.need("stress", stress > 0.0, "the applied stress must be > 0")?;
+    // A lifetime, or (from a sweep database) its logarithm where τ overflowed.
+    let (lifetime, log_lifetime) = match (cells.get("lifetime"), cells.get("log_lifetime")) {
+        (Some(t), _) => {
+            cells.need("lifetime", t > 0.0, "lifetimes must be > 0")?;
+            (t, t.ln())
+        }
+        (None, Some(l)) => (l.exp(), l),
+        (None, None) => (f64::NAN, f64::NAN),
+    };
+    let kt = cells.kt(units)?;
+    let modulus = cells.modulus(solid, porosity)?;
+    let strength = cells.strength(defaults, porosity, stress)?;
+    Ok(Observation {
+        porosity,
+        stress,
+        kt,
+        lifetime,
+        log_lifetime,
+        strength,
+        modulus,
     })
+}
+
+/// The design problem `d` of the observations from `rows`, as an error at the row and
+/// the cell (or flag) that sets the input at fault: `E_solid` `solid` where it stands in
+/// for a modulus column, `F_c` from the strength law where `from_law`.
+fn design_error(
+    path: &Path,
+    rows: &[RawRow],
+    d: DesignProblem,
+    units: Units,
+    solid: Option<f64>,
+    from_law: bool,
+) -> DataError {
+    let raw = &rows[d.index];
+    let v = d.value;
+    let (column, who) = match d.input {
+        "modulus" => match solid {
+            Some(e) => (
+                None,
+                format!("E = (1 − 2Φ) E_solid = {v:e} (--solid-modulus {e:e})"),
+            ),
+            None => (Some("modulus"), format!("E = {v:e}")),
+        },
+        "strength" if from_law => (
+            Some("porosity"),
+            format!("F_c − F0 = {v:e} (F_c from --strength-law)"),
+        ),
+        "strength" => (Some("strength"), format!("F_c − F0 = {v:e}")),
+        "kt" if units == Units::Si => (Some("temperature"), format!("k_BT = {v:e}")),
+        "kt" => (Some("kt"), format!("k_BT = {v:e}")),
+        "stress" => (Some("stress"), format!("F0 = {v:e}")),
+        other => (Some(other), format!("ln τ = {v:e}")),
+    };
+    DataError::at(
+        path,
+        Some((raw.row, raw.line)),
+        column,
+        format!("{who} {}", d.problem),
+    )
 }
 
 #[cfg(test)]

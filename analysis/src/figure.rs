@@ -3,6 +3,8 @@
 //! installed.
 
 use plotters::coord::Shift;
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
@@ -309,6 +311,7 @@ fn tick(log: bool, span: f64, v: f64) -> String {
     format!("10{exponent}")
 }
 
+/// Draws `panel` on `area`: its axes, its series and their legend.
 fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,
@@ -335,69 +338,7 @@ fn draw_panel<DB: DrawingBackend>(
         .draw()?;
     let mut legend = false;
     for series in &panel.series {
-        let colour = series
-            .colour
-            .map_or(RGBColor(190, 190, 190), |c| PALETTE[c % PALETTE.len()]);
-        let mapped: Vec<(f64, f64)> = series
-            .points
-            .iter()
-            .map(|&(x, y)| (panel.x.map(x), panel.y.map(y)))
-            .map(|(x, y)| (x.unwrap_or(f64::NAN), y.unwrap_or(f64::NAN)))
-            .collect();
-        let shown = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
-        let drawn = match &series.style {
-            Style::Points { y_err } => {
-                if let Some(errs) = y_err {
-                    for (&(x, y), e) in series.points.iter().zip(errs) {
-                        let (Some(xm), Some(lo), Some(hi)) =
-                            (panel.x.map(x), panel.y.map(y - e), panel.y.map(y + e))
-                        else {
-                            continue;
-                        };
-                        chart.draw_series(std::iter::once(PathElement::new(
-                            vec![(xm, lo), (xm, hi)],
-                            colour.stroke_width(1),
-                        )))?;
-                    }
-                }
-                chart.draw_series(
-                    mapped
-                        .iter()
-                        .filter(shown)
-                        .map(|&p| Circle::new(p, 4, colour.filled())),
-                )?
-            }
-            Style::Line => chart.draw_series(LineSeries::new(
-                mapped.iter().filter(shown).copied(),
-                colour.stroke_width(2),
-            ))?,
-            Style::Bars { width } => {
-                let base = panel.y.map(0.0).unwrap_or(y0);
-                chart.draw_series(series.points.iter().filter_map(|&(x, y)| {
-                    let l = panel.x.map(x - width / 2.0)?;
-                    let r = panel.x.map(x + width / 2.0)?;
-                    let top = panel.y.map(y)?;
-                    Some(Rectangle::new(
-                        [(l, base), (r, top)],
-                        colour.mix(0.5).filled(),
-                    ))
-                }))?
-            }
-            Style::Segments { stroke } => chart.draw_series(
-                mapped
-                    .chunks_exact(2)
-                    .filter(|pair| pair.iter().all(|p| shown(&p)))
-                    .map(|pair| {
-                        PathElement::new(vec![pair[0], pair[1]], colour.stroke_width(*stroke))
-                    }),
-            )?,
-        };
-        if !series.label.is_empty() {
-            legend = true;
-            drawn.label(series.label.as_str()).legend(move |(x, y)| {
-                Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
-            });
-        }
+        legend |= draw_series(&mut chart, panel, series, y0)?;
     }
     if legend {
         chart
@@ -409,6 +350,81 @@ fn draw_panel<DB: DrawingBackend>(
             .draw()?;
     }
     Ok(())
+}
+
+/// A panel's chart: `f64` coordinates on both axes (logarithmic axes are mapped before).
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws `series` of `panel` on `chart` (`y0`: the bottom of the y range, the bars'
+/// base where 0 is off the axis) with its legend entry; whether it has one.
+fn draw_series<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    panel: &Panel,
+    series: &Series,
+    y0: f64,
+) -> Result<bool, DrawingAreaErrorKind<DB::ErrorType>> {
+    let colour = series
+        .colour
+        .map_or(RGBColor(190, 190, 190), |c| PALETTE[c % PALETTE.len()]);
+    let mapped: Vec<(f64, f64)> = series
+        .points
+        .iter()
+        .map(|&(x, y)| (panel.x.map(x), panel.y.map(y)))
+        .map(|(x, y)| (x.unwrap_or(f64::NAN), y.unwrap_or(f64::NAN)))
+        .collect();
+    let shown = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let drawn = match &series.style {
+        Style::Points { y_err } => {
+            if let Some(errs) = y_err {
+                for (&(x, y), e) in series.points.iter().zip(errs) {
+                    let (Some(xm), Some(lo), Some(hi)) =
+                        (panel.x.map(x), panel.y.map(y - e), panel.y.map(y + e))
+                    else {
+                        continue;
+                    };
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(xm, lo), (xm, hi)],
+                        colour.stroke_width(1),
+                    )))?;
+                }
+            }
+            chart.draw_series(
+                mapped
+                    .iter()
+                    .filter(shown)
+                    .map(|&p| Circle::new(p, 4, colour.filled())),
+            )?
+        }
+        Style::Line => chart.draw_series(LineSeries::new(
+            mapped.iter().filter(shown).copied(),
+            colour.stroke_width(2),
+        ))?,
+        Style::Bars { width } => {
+            let base = panel.y.map(0.0).unwrap_or(y0);
+            chart.draw_series(series.points.iter().filter_map(|&(x, y)| {
+                let l = panel.x.map(x - width / 2.0)?;
+                let r = panel.x.map(x + width / 2.0)?;
+                let top = panel.y.map(y)?;
+                Some(Rectangle::new(
+                    [(l, base), (r, top)],
+                    colour.mix(0.5).filled(),
+                ))
+            }))?
+        }
+        Style::Segments { stroke } => chart.draw_series(
+            mapped
+                .chunks_exact(2)
+                .filter(|pair| pair.iter().all(|p| shown(&p)))
+                .map(|pair| PathElement::new(vec![pair[0], pair[1]], colour.stroke_width(*stroke))),
+        )?,
+    };
+    if series.label.is_empty() {
+        return Ok(false);
+    }
+    drawn
+        .label(series.label.as_str())
+        .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled()));
+    Ok(true)
 }
 
 #[cfg(test)]

@@ -238,99 +238,126 @@ pub fn check_design(obs: &[Observation]) -> Result<(), DesignProblem> {
             problem: "is not a finite number: a fit cannot use it".into(),
         });
     }
-    let log = |v: f64| v.abs().ln();
     for r in &REGRESSORS {
-        let values: Vec<f64> = obs.iter().map(r.value).collect();
-        let usable = |v: f64| v.is_finite() && v != 0.0;
-        // The row at fault: a non-finite or vanishing regressor, else (when the column's
-        // range is too wide) the row furthest from the column's median in log scale.
-        let (index, relative) = match values.iter().position(|&v| !usable(v)) {
-            Some(i) => (i, false),
-            None => {
-                let mid = median(values.iter().map(|&v| log(v)).collect());
-                let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
-                    (lo.min(v.abs()), hi.max(v.abs()))
-                });
-                if hi <= MOST_RANGE * lo {
-                    continue;
-                }
-                let far = (0..values.len())
-                    .max_by(|&a, &b| {
-                        let d = |i: usize| (log(values[i]) - mid).abs();
-                        d(a).total_cmp(&d(b))
-                            .then(values[a].abs().total_cmp(&values[b].abs()))
-                    })
-                    .unwrap_or(0);
-                (far, true)
-            }
-        };
-        // The input of that row that strays furthest: from the other rows' median
-        // (a range too wide), or from 1 (a value out of range).
-        let o = &obs[index];
-        let (input, v) = r
-            .inputs
-            .iter()
-            .map(|&(name, of, power)| {
-                let at = if relative {
-                    median(obs.iter().map(|p| log(of(p))).collect())
-                } else {
-                    0.0
-                };
-                let stray = (power * (log(of(o)) - at)).abs();
-                (
-                    name,
-                    of(o),
-                    if stray.is_nan() { f64::INFINITY } else { stray },
-                )
-            })
-            .max_by(|a, b| a.2.total_cmp(&b.2))
-            .map(|(name, v, _)| (name, v))
-            .unwrap_or(("kt", o.kt));
-        let value = values[index];
-        let shown = if value.is_finite() && value != 0.0 {
-            format!("{value:.4e}")
-        } else {
-            value.to_string()
-        };
-        let problem = if relative {
-            let (lo, hi) = values
-                .iter()
-                .enumerate()
-                .filter(|&(i, _)| i != index)
-                .fold((f64::INFINITY, 0.0f64), |(lo, hi), (_, v)| {
-                    (lo.min(v.abs()), hi.max(v.abs()))
-                });
-            let ratio = if value.abs() > hi {
-                value.abs() / lo
-            } else {
-                hi / value.abs()
-            };
-            format!(
-                "makes {} = {shown}, {ratio:.1e} times {} of the other rows: \
-                 the fit, which scales each regressor to its largest value, cannot resolve \
-                 them (at most a factor {MOST_RANGE:e})",
-                r.formula,
-                if value.abs() > hi {
-                    "the smallest"
-                } else {
-                    "smaller than the largest"
-                },
-            )
-        } else {
-            format!(
-                "makes {} = {shown}, which a fit cannot use (it must be a \
-                 finite number above 0)",
-                r.formula
-            )
-        };
-        return Err(DesignProblem {
-            index,
-            input,
-            value: v,
-            problem,
-        });
+        if let Some(problem) = regressor_problem(obs, r) {
+            return Err(problem);
+        }
     }
     Ok(())
+}
+
+/// `ln |v|`, the scale on which a regressor's values are compared.
+fn ln_abs(v: f64) -> f64 {
+    v.abs().ln()
+}
+
+/// The problem regressor `r` has over the observations, if any.
+fn regressor_problem(obs: &[Observation], r: &Regressor) -> Option<DesignProblem> {
+    let values: Vec<f64> = obs.iter().map(r.value).collect();
+    let (index, relative) = row_at_fault(&values)?;
+    let (input, value) = straying_input(obs, r, index, relative);
+    Some(DesignProblem {
+        index,
+        input,
+        value,
+        problem: design_words(r, &values, index, relative),
+    })
+}
+
+/// The row at fault among a regressor's `values`, and whether it is at fault relative
+/// to the others: a non-finite or vanishing value, else (when the range is too wide)
+/// the row furthest from the median in log scale; `None` when every value is usable.
+fn row_at_fault(values: &[f64]) -> Option<(usize, bool)> {
+    let usable = |v: f64| v.is_finite() && v != 0.0;
+    if let Some(i) = values.iter().position(|&v| !usable(v)) {
+        return Some((i, false));
+    }
+    let mid = median(values.iter().map(|&v| ln_abs(v)).collect());
+    let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+        (lo.min(v.abs()), hi.max(v.abs()))
+    });
+    if hi <= MOST_RANGE * lo {
+        return None;
+    }
+    let far = (0..values.len())
+        .max_by(|&a, &b| {
+            let d = |i: usize| (ln_abs(values[i]) - mid).abs();
+            d(a).total_cmp(&d(b))
+                .then(values[a].abs().total_cmp(&values[b].abs()))
+        })
+        .unwrap_or(0);
+    Some((far, true))
+}
+
+/// The input of regressor `r` at observation `index` that strays furthest, and its
+/// value: from the other rows' median (`relative`: a range too wide), or from 1 (a value
+/// out of range).
+fn straying_input(
+    obs: &[Observation],
+    r: &Regressor,
+    index: usize,
+    relative: bool,
+) -> (&'static str, f64) {
+    let o = &obs[index];
+    r.inputs
+        .iter()
+        .map(|&(name, of, power)| {
+            let at = if relative {
+                median(obs.iter().map(|p| ln_abs(of(p))).collect())
+            } else {
+                0.0
+            };
+            let stray = (power * (ln_abs(of(o)) - at)).abs();
+            (
+                name,
+                of(o),
+                if stray.is_nan() { f64::INFINITY } else { stray },
+            )
+        })
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|(name, v, _)| (name, v))
+        .unwrap_or(("kt", o.kt))
+}
+
+/// What is wrong with regressor `r`'s value at row `index` of `values`: too far from
+/// the others (`relative`), or unusable itself.
+fn design_words(r: &Regressor, values: &[f64], index: usize, relative: bool) -> String {
+    let value = values[index];
+    let shown = if value.is_finite() && value != 0.0 {
+        format!("{value:.4e}")
+    } else {
+        value.to_string()
+    };
+    if !relative {
+        return format!(
+            "makes {} = {shown}, which a fit cannot use (it must be a \
+             finite number above 0)",
+            r.formula
+        );
+    }
+    let (lo, hi) = values
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != index)
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), (_, v)| {
+            (lo.min(v.abs()), hi.max(v.abs()))
+        });
+    let ratio = if value.abs() > hi {
+        value.abs() / lo
+    } else {
+        hi / value.abs()
+    };
+    format!(
+        "makes {} = {shown}, {ratio:.1e} times {} of the other rows: \
+         the fit, which scales each regressor to its largest value, cannot resolve \
+         them (at most a factor {MOST_RANGE:e})",
+        r.formula,
+        if value.abs() > hi {
+            "the smallest"
+        } else {
+            "smaller than the largest"
+        },
+    )
 }
 
 /// Distinct porosities, ascending.

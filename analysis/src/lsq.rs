@@ -202,7 +202,39 @@ pub fn constrained_least_squares(
     let ys = DVector::from_column_slice(y);
     let p = xs.transpose() * &xs;
     let q = -(xs.transpose() * &ys);
-    // Constraints in scaled parameters, each row normalised so slacks compare with β̃.
+    let (g, h) = scaled_constraints(constraints, &scale);
+    let start = if constraints.is_empty() {
+        None
+    } else {
+        Some(solve_qp(&p, &q, &g, &h)?)
+    };
+    // Binding constraints at the QP solution, then the exact fit with those as
+    // equalities (falling back to the QP solution if that is not optimal).
+    let active: Vec<usize> = match &start {
+        None => Vec::new(),
+        Some(beta) => binding(&g, &h, beta),
+    };
+    let mut beta = match polish(&p, &q, &g, &h, &active) {
+        Some(b) => b,
+        None => start.ok_or(LsqError::Singular)?,
+    };
+    make_binding_exact(&mut beta, &g, &h, &active);
+    let residual = &ys - &xs * &beta;
+    let rss = residual.norm_squared();
+    let covariance = covariance(&p, &g, &active, rss, n, &scale)?;
+    Ok(ConstrainedFit {
+        estimate: (0..k).map(|j| beta[j] / scale[j]).collect(),
+        covariance,
+        residuals: residual.iter().copied().collect(),
+        rss,
+        active,
+    })
+}
+
+/// The constraints in the scaled parameters `β̃ = D β` (`scale`: the diagonal of `D`),
+/// each row normalised so that slacks compare with `β̃`: `(G̃, h̃)`.
+fn scaled_constraints(constraints: &[Constraint], scale: &[f64]) -> (DMatrix<f64>, DVector<f64>) {
+    let k = scale.len();
     let mut g = DMatrix::from_fn(constraints.len(), k, |i, j| {
         constraints[i].coefficients[j] / scale[j]
     });
@@ -214,54 +246,49 @@ pub fn constrained_least_squares(
             h[i] /= norm;
         }
     }
+    (g, h)
+}
 
-    let start = if constraints.is_empty() {
-        None
-    } else {
-        Some(solve_qp(&p, &q, &g, &h)?)
-    };
-    // Binding constraints at the QP solution, then the exact fit with those as
-    // equalities (falling back to the QP solution if that is not optimal).
-    let active: Vec<usize> = match &start {
-        None => Vec::new(),
-        Some(beta) => (0..constraints.len())
-            .filter(|&i| {
-                let row = g.row(i);
-                let slack = row.dot(&beta.transpose()) - h[i];
-                slack <= ACTIVE_SLACK * (1.0 + h[i].abs() + row.abs().dot(&beta.abs().transpose()))
-            })
-            .collect(),
-    };
-    let mut beta = match polish(&p, &q, &g, &h, &active) {
-        Some(b) => b,
-        None => start.ok_or(LsqError::Singular)?,
-    };
-    make_binding_exact(&mut beta, &g, &h, &active);
-    let residual = &ys - &xs * &beta;
-    let rss = residual.norm_squared();
-    // Covariance on the null space Z of the binding rows: σ² Z (Zᵀ P Z)⁻¹ Zᵀ.
-    let z = null_space(&g, &active, k);
+/// The constraints `G β ≥ h` that bind at `beta`, to a relative slack of `ACTIVE_SLACK`.
+fn binding(g: &DMatrix<f64>, h: &DVector<f64>, beta: &DVector<f64>) -> Vec<usize> {
+    (0..g.nrows())
+        .filter(|&i| {
+            let row = g.row(i);
+            let slack = row.dot(&beta.transpose()) - h[i];
+            slack <= ACTIVE_SLACK * (1.0 + h[i].abs() + row.abs().dot(&beta.abs().transpose()))
+        })
+        .collect()
+}
+
+/// The covariance of `β` from the scaled problem (`p = X̃ᵀ X̃`, constraints `g` of which
+/// `active` bind, residual sum of squares `rss` over `n` rows, column scales `scale`):
+/// on the null space Z of the binding rows, `σ² Z (Zᵀ P Z)⁻¹ Zᵀ`, then unscaled.
+fn covariance(
+    p: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    active: &[usize],
+    rss: f64,
+    n: usize,
+    scale: &[f64],
+) -> Result<DMatrix<f64>, LsqError> {
+    let k = scale.len();
+    let z = null_space(g, active, k);
     let free = z.ncols();
     let sigma2 = if n > free {
         rss / (n - free) as f64
     } else {
         0.0
     };
-    let reduced = z.transpose() * &p * &z;
+    let reduced = z.transpose() * p * &z;
     let inverse = if free == 0 {
         DMatrix::zeros(0, 0)
     } else {
         reduced.try_inverse().ok_or(LsqError::Singular)?
     };
     let cov_scaled = &z * inverse * z.transpose() * sigma2;
-    let covariance = DMatrix::from_fn(k, k, |i, j| cov_scaled[(i, j)] / (scale[i] * scale[j]));
-    Ok(ConstrainedFit {
-        estimate: (0..k).map(|j| beta[j] / scale[j]).collect(),
-        covariance,
-        residuals: residual.iter().copied().collect(),
-        rss,
-        active,
-    })
+    Ok(DMatrix::from_fn(k, k, |i, j| {
+        cov_scaled[(i, j)] / (scale[i] * scale[j])
+    }))
 }
 
 /// Makes each binding constraint hold exactly rather than to the rounding of the

@@ -9,8 +9,8 @@ use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
     ZeroConeT,
 };
-use thermofrac_model::Network;
 use thermofrac_model::geometry::Terminal;
+use thermofrac_model::{Lattice, Network};
 use thiserror::Error;
 
 /// The program could not be solved.
@@ -28,10 +28,46 @@ pub fn plastic_bound(network: &Network) -> Result<f64, PlasticError> {
     if !network.is_spanning() || springs.is_empty() {
         return Ok(0.0);
     }
-    // Equality rows: one per free node touched by an intact spring, then the top bar.
+    let (row_of_node, rows) = node_rows(lattice, &springs);
+    let equalities = rows + 1;
+    let m = springs.len();
+    // Variables: f_s (flow from lower to upper end) for each intact spring, then t.
+    let n_vars = m + 1;
+    let a = constraint_matrix(lattice, &springs, &row_of_node, rows);
+    let mut b = vec![0.0; equalities];
+    for &s in &springs {
+        let c = network.thresholds().get(s);
+        b.push(c);
+        b.push(c);
+    }
+    let p = CscMatrix::zeros((n_vars, n_vars));
+    let mut q = vec![0.0; n_vars];
+    q[m] = -1.0;
+    let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(equalities), NonnegativeConeT(2 * m)];
+    let settings = DefaultSettings {
+        verbose: false,
+        tol_gap_abs: 1e-10,
+        tol_gap_rel: 1e-10,
+        tol_feas: 1e-10,
+        ..DefaultSettings::default()
+    };
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
+        .map_err(|e| PlasticError(e.to_string()))?;
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            Ok(solver.solution.x[m] / lattice.load_columns() as f64)
+        }
+        other => Err(PlasticError(format!("{other:?}"))),
+    }
+}
+
+/// The equality row of each free node touched by an intact spring of `springs`
+/// (`usize::MAX` for the others), and how many there are; the top bar's row follows.
+fn node_rows(lattice: &Lattice, springs: &[usize]) -> (Vec<usize>, usize) {
     let mut row_of_node = vec![usize::MAX; lattice.node_count()];
     let mut rows = 0;
-    for &s in &springs {
+    for &s in springs {
         let spring = lattice.spring(s);
         for t in [spring.lower, spring.upper] {
             if let Terminal::Node(n) = t
@@ -42,11 +78,21 @@ pub fn plastic_bound(network: &Network) -> Result<f64, PlasticError> {
             }
         }
     }
+    (row_of_node, rows)
+}
+
+/// The program's constraint matrix: conservation at the `rows` node rows
+/// (`row_of_node`) and the top bar's, then two capacity rows per intact spring; columns
+/// `f_s` per spring of `springs`, then `t`.
+fn constraint_matrix(
+    lattice: &Lattice,
+    springs: &[usize],
+    row_of_node: &[usize],
+    rows: usize,
+) -> CscMatrix<f64> {
     let top_row = rows;
     let equalities = rows + 1;
     let m = springs.len();
-    // Variables: f_s (flow from lower to upper end) for each intact spring, then t.
-    let n_vars = m + 1;
     let (mut ii, mut jj, mut vv) = (Vec::new(), Vec::new(), Vec::new());
     let row = |t: Terminal| match t {
         Terminal::Node(n) => Some(row_of_node[n]),
@@ -78,33 +124,7 @@ pub fn plastic_bound(network: &Network) -> Result<f64, PlasticError> {
     ii.push(top_row);
     jj.push(m);
     vv.push(-1.0);
-    let a = CscMatrix::new_from_triplets(equalities + 2 * m, n_vars, ii, jj, vv);
-    let mut b = vec![0.0; equalities];
-    for &s in &springs {
-        let c = network.thresholds().get(s);
-        b.push(c);
-        b.push(c);
-    }
-    let p = CscMatrix::zeros((n_vars, n_vars));
-    let mut q = vec![0.0; n_vars];
-    q[m] = -1.0;
-    let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(equalities), NonnegativeConeT(2 * m)];
-    let settings = DefaultSettings {
-        verbose: false,
-        tol_gap_abs: 1e-10,
-        tol_gap_rel: 1e-10,
-        tol_feas: 1e-10,
-        ..DefaultSettings::default()
-    };
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| PlasticError(e.to_string()))?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            Ok(solver.solution.x[m] / lattice.load_columns() as f64)
-        }
-        other => Err(PlasticError(format!("{other:?}"))),
-    }
+    CscMatrix::new_from_triplets(equalities + 2 * m, m + 1, ii, jj, vv)
 }
 
 #[cfg(test)]
