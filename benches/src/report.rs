@@ -444,6 +444,25 @@ impl Report {
              Floor: one forward + backward triangular solve with the Cholesky factor of the \
              same network. All ratios come from this run.\n"
         );
+        self.square_markdown(&mut s);
+        self.floor_markdown(&mut s);
+        let _ = writeln!(
+            s,
+            "\nRecommended backend (fastest F_c run, else cheapest break):\n"
+        );
+        for (side, backend) in &self.recommended {
+            let _ = writeln!(s, "- L = {side}: `{backend}`");
+        }
+        self.cubic_markdown(&mut s);
+        self.dynamics_markdown(&mut s);
+        self.bundle_markdown(&mut s);
+        self.scipy_markdown(&mut s);
+        s
+    }
+
+    /// The square rows: every backend per side, with its ratios to the floor and to
+    /// refactoring.
+    fn square_markdown(&self, s: &mut String) {
         let _ = writeln!(
             s,
             "| backend | L | unknowns | per break | backend share | ÷ floor | refactor ÷ this | F_c run | peak memory |\n|---|---|---|---|---|---|---|---|---|"
@@ -471,6 +490,11 @@ impl Report {
                     .map_or("—".into(), |b| format!("{:.0} MB", b as f64 / 1e6)),
             );
         }
+    }
+
+    /// The floor, the hazard pass and cholesky's `F_c` run against a full solve per
+    /// break, per side.
+    fn floor_markdown(&self, s: &mut String) {
         let _ = writeln!(
             s,
             "\nFloor (one triangular solve pair, cholesky factor) and one hazard pass of the \
@@ -502,14 +526,10 @@ impl Report {
                     .map_or("—".into(), |(f, t)| format!("{:.2}", f / t)),
             );
         }
-        let _ = writeln!(
-            s,
-            "\nRecommended backend (fastest F_c run, else cheapest break):\n"
-        );
-        for (side, backend) in &self.recommended {
-            let _ = writeln!(s, "- L = {side}: `{backend}`");
-        }
-        self.cubic_markdown(&mut s);
+    }
+
+    /// Event-driven against stepped dynamics.
+    fn dynamics_markdown(&self, s: &mut String) {
         let d = &self.dynamics;
         let _ = writeln!(
             s,
@@ -522,6 +542,10 @@ impl Report {
             seconds(d.stepped_seconds),
             d.stepped_seconds / d.event_seconds
         );
+    }
+
+    /// The fibre bundle's own path by `N`.
+    fn bundle_markdown(&self, s: &mut String) {
         let _ = writeln!(
             s,
             "\nThe fibre bundle's own path (no linear system; one thread; the median of up to \
@@ -540,6 +564,10 @@ impl Report {
                 b.critical_force
             );
         }
+    }
+
+    /// cholesky's `F_c` runs against the SciPy + CHOLMOD reference times.
+    fn scipy_markdown(&self, s: &mut String) {
         let _ = writeln!(
             s,
             "\nAgainst SciPy + CHOLMOD refactoring per break (reference times given for this machine, not measured here):\n"
@@ -557,7 +585,6 @@ impl Report {
                 );
             }
         }
-        s
     }
 }
 

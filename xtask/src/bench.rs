@@ -2,7 +2,7 @@
 //! process (`bench-one`), written as Markdown and JSON.
 
 use crate::machine::{Machine, workspace_root};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use thermofrac_analysis::files::write_whole;
 use thermofrac_benches::report;
@@ -53,6 +53,30 @@ pub fn bench_report(
         eprintln!("error: cannot find the xtask executable to measure in child processes");
         return false;
     };
+    let Some(rows) = measure_rows(&exe, &sizes, &cubic_sizes) else {
+        return false;
+    };
+    let bundle = report::BUNDLE_SIZES
+        .iter()
+        .map(|&n| {
+            eprintln!("bench-report: fibre bundle, N = {n} …");
+            report::measure_bundle(n)
+        })
+        .collect();
+    eprintln!("bench-report: event-driven vs stepped dynamics at L = 50 …");
+    let report = report::Report::new(rows, bundle, report::compare_dynamics(3));
+    let Some(markdown) = write_report(&report, &out, docs.then_some(&machine)) else {
+        return false;
+    };
+    print!("{markdown}");
+    println!("\nreport: {}", out.join("report.md").display());
+    true
+}
+
+/// Every row: each concrete backend within its measured limit at each side, the square
+/// lattice's `sizes` then the cubic's `cubic_sizes`, each in a child process of `exe`;
+/// `None` (said on stderr) when one fails.
+fn measure_rows(exe: &Path, sizes: &[usize], cubic_sizes: &[usize]) -> Option<Vec<report::Row>> {
     let mut rows = Vec::new();
     let cases = sizes
         .iter()
@@ -67,45 +91,51 @@ pub fn bench_report(
                 "bench-report: {} at L = {side} ({geometry}) … ",
                 kind.name()
             );
-            let output = Command::new(&exe)
-                .args([
-                    "bench-one",
-                    kind.name(),
-                    &side.to_string(),
-                    "--geometry",
-                    geometry.name(),
-                ])
-                .output();
-            let row = output.map_err(|e| e.to_string()).and_then(|o| {
-                if o.status.success() {
-                    serde_json::from_slice::<report::Row>(&o.stdout).map_err(|e| e.to_string())
-                } else {
-                    Err(String::from_utf8_lossy(&o.stderr).into_owned())
-                }
-            });
-            match row {
+            match measure_one(exe, kind, geometry, side) {
                 Ok(row) => {
                     eprintln!("{:.3e} s per break", row.per_break_seconds);
                     rows.push(row);
                 }
                 Err(e) => {
                     eprintln!("failed: {e}");
-                    return false;
+                    return None;
                 }
             }
         }
     }
-    let bundle = report::BUNDLE_SIZES
-        .iter()
-        .map(|&n| {
-            eprintln!("bench-report: fibre bundle, N = {n} …");
-            report::measure_bundle(n)
-        })
-        .collect();
-    eprintln!("bench-report: event-driven vs stepped dynamics at L = 50 …");
-    let report = report::Report::new(rows, bundle, report::compare_dynamics(3));
+    Some(rows)
+}
+
+/// One row, measured by `exe bench-one` in a child process; the child's error otherwise.
+fn measure_one(
+    exe: &Path,
+    kind: BackendKind,
+    geometry: Geometry,
+    side: usize,
+) -> Result<report::Row, String> {
+    let output = Command::new(exe)
+        .args([
+            "bench-one",
+            kind.name(),
+            &side.to_string(),
+            "--geometry",
+            geometry.name(),
+        ])
+        .output();
+    output.map_err(|e| e.to_string()).and_then(|o| {
+        if o.status.success() {
+            serde_json::from_slice::<report::Row>(&o.stdout).map_err(|e| e.to_string())
+        } else {
+            Err(String::from_utf8_lossy(&o.stderr).into_owned())
+        }
+    })
+}
+
+/// Writes `report.md` and `report.json` under `out` and, given the `machine` (`--docs`),
+/// the guide's page; the Markdown, or `None` (said on stderr) when a write fails.
+fn write_report(report: &report::Report, out: &Path, machine: Option<&Machine>) -> Option<String> {
     let markdown = report.markdown();
-    let written = std::fs::create_dir_all(&out)
+    let written = std::fs::create_dir_all(out)
         .and_then(|()| write_whole(&out.join("report.md"), &markdown))
         .and_then(|()| {
             let json = serde_json::to_string_pretty(&report).map_err(std::io::Error::other)?;
@@ -113,18 +143,16 @@ pub fn bench_report(
         });
     if let Err(e) = written {
         eprintln!("error: writing {}: {e}", out.display());
-        return false;
+        return None;
     }
-    if docs {
+    if let Some(machine) = machine {
         let page = workspace_root().join("docs/src/benchmarks.md");
         let header = machine.header(&[]);
         if let Err(e) = write_whole(&page, report.markdown_with(&header)) {
             eprintln!("error: writing {}: {e}", page.display());
-            return false;
+            return None;
         }
         println!("guide page: {}", page.display());
     }
-    print!("{markdown}");
-    println!("\nreport: {}", out.join("report.md").display());
-    true
+    Some(markdown)
 }
