@@ -92,16 +92,19 @@ pub struct Limits {
 }
 
 /// The benchmarks' one feasibility table: how far each backend is measured, by
-/// lattice — the dense reference only where it is reasonable, the CG variants and the
-/// refactoring baseline below the sizes where they take minutes, `cholesky` everywhere.
+/// lattice — the dense reference only where it is reasonable, the CG variants, multigrid
+/// and the refactoring baseline below the sizes where they take minutes, `cholesky`
+/// everywhere.
 pub fn limits(kind: BackendKind, geometry: Geometry) -> Limits {
     const EVERY: usize = usize::MAX;
     let (measured, strength, criterion) = match (geometry, kind) {
         (Geometry::Cubic, BackendKind::DenseLu) => (15, 12, 12),
         (Geometry::Cubic, BackendKind::Cholesky) => (EVERY, EVERY, EVERY),
+        (Geometry::Cubic, BackendKind::Multigrid) => (32, 16, 16),
         (Geometry::Cubic, _) => (24, 16, 16),
         (_, BackendKind::DenseLu) => (48, 32, 32),
         (_, BackendKind::Cg | BackendKind::CgCholesky) => (256, 128, 128),
+        (_, BackendKind::Multigrid) => (512, 128, 128),
         (_, BackendKind::CholeskyRefactor) => (EVERY, 256, 128),
         _ => (EVERY, EVERY, EVERY),
     };
@@ -120,6 +123,7 @@ pub fn backends_for(side: usize) -> Vec<BackendKind> {
         BackendKind::CholeskyRefactor,
         BackendKind::Cg,
         BackendKind::CgCholesky,
+        BackendKind::Multigrid,
         BackendKind::DenseLu,
     ]
     .into_iter()

@@ -15,11 +15,21 @@
 //!   elimination tree that can hold it (the rest is bounded by the maximum principle).
 //! - [`RefactoringCholesky`] (`cholesky-refactor`): the same analysis, with a
 //!   numeric refactorisation on the fixed pattern after every change — the baseline.
+//! - [`Multigrid`] (`multigrid`): conjugate gradient preconditioned by a
+//!   smoothed-aggregation algebraic multigrid V-cycle (greedy aggregation by strength
+//!   of connection, a Jacobi-smoothed prolongator, Galerkin coarse operators down to a
+//!   dense Cholesky factor, forward/backward Gauss–Seidel so the cycle is symmetric
+//!   positive definite), warm-started from the previous solution. Its memory and cost
+//!   per iteration grow linearly with the unknowns; the hierarchy is kept as springs
+//!   break (the fine level is always the current matrix, dofs outside the
+//!   force-carrying cluster an identity block it keeps apart) and rebuilt when the
+//!   solves' iterations per decade of residual grow by
+//!   [`MultigridSettings::rebuild_slowdown`].
 //!
 //! [`BackendKind::Auto`] picks one from the problem size (see [`BackendKind::concrete`]).
 //!
 //! Each backend's tunables are its settings ([`DenseLuSettings`], [`CgSettings`],
-//! [`CholeskySettings`]; `cholesky-refactor` has none), gathered in [`BackendSettings`]
+//! [`CholeskySettings`], [`MultigridSettings`]; `cholesky-refactor` has none), gathered in [`BackendSettings`]
 //! for [`BackendKind::create_with`]; [`BackendKind::create`] takes the defaults.
 //!
 //! Every backend solves the same system: the modulus of one sample by two of them.
@@ -44,6 +54,7 @@
 mod cg;
 mod cholesky;
 mod dense;
+mod multigrid;
 mod search;
 mod setting_rules;
 mod settings;
@@ -52,6 +63,7 @@ mod updown;
 pub use cg::{CgSettings, ConjugateGradient};
 pub use cholesky::{CholeskySettings, RefactoringCholesky, SparseCholesky};
 pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu, DenseLuSettings};
+pub use multigrid::{Multigrid, MultigridSettings};
 pub use setting_rules::SettingsError;
 pub use settings::BackendSettings;
 
@@ -74,6 +86,8 @@ pub enum BackendKind {
     Cholesky,
     /// Sparse Cholesky (faer) refactored after every change.
     CholeskyRefactor,
+    /// Conjugate gradient preconditioned by an algebraic multigrid V-cycle.
+    Multigrid,
 }
 
 thermofrac_model::named_enum!(BackendKind {
@@ -83,26 +97,29 @@ thermofrac_model::named_enum!(BackendKind {
     CgCholesky => "cg-cholesky",
     Cholesky => "cholesky",
     CholeskyRefactor => "cholesky-refactor",
+    Multigrid => "multigrid",
 });
 
 impl BackendKind {
     /// Every kind, `auto` first.
-    const ALL: [BackendKind; 6] = [
+    const ALL: [BackendKind; 7] = [
         BackendKind::Auto,
         BackendKind::DenseLu,
         BackendKind::Cg,
         BackendKind::CgCholesky,
         BackendKind::Cholesky,
         BackendKind::CholeskyRefactor,
+        BackendKind::Multigrid,
     ];
 
     /// Every concrete backend.
-    pub const CONCRETE: [BackendKind; 5] = [
+    pub const CONCRETE: [BackendKind; 6] = [
         BackendKind::DenseLu,
         BackendKind::Cg,
         BackendKind::CgCholesky,
         BackendKind::Cholesky,
         BackendKind::CholeskyRefactor,
+        BackendKind::Multigrid,
     ];
 
     /// One-line description, with the default settings' values
@@ -143,6 +160,10 @@ impl BackendKind {
             BackendKind::CholeskyRefactor => {
                 "faer sparse Cholesky, analysis once, refactor per change".to_string()
             }
+            BackendKind::Multigrid => format!(
+                "CG preconditioned by a smoothed-aggregation AMG V-cycle, warm start, residual {:e}",
+                settings.multigrid.tolerance
+            ),
         }
     }
 
@@ -243,6 +264,9 @@ impl BackendKind {
                 Box::new(SparseCholesky::with_settings(pattern, &settings.cholesky)?)
             }
             BackendKind::CholeskyRefactor => Box::new(RefactoringCholesky::new(pattern)?),
+            BackendKind::Multigrid => {
+                Box::new(Multigrid::with_settings(pattern, &settings.multigrid))
+            }
         })
     }
 }

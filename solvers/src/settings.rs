@@ -6,6 +6,7 @@ use crate::BackendKind;
 use crate::cg::CgSettings;
 use crate::cholesky::CholeskySettings;
 use crate::dense::DenseLuSettings;
+use crate::multigrid::MultigridSettings;
 use crate::setting_rules::SettingsError;
 
 /// The settings of every backend, each backend reading its own.
@@ -20,6 +21,8 @@ pub struct BackendSettings {
     pub cg_cholesky: CgSettings,
     /// `cholesky`.
     pub cholesky: CholeskySettings,
+    /// `multigrid`.
+    pub multigrid: MultigridSettings,
 }
 
 impl BackendSettings {
@@ -29,6 +32,7 @@ impl BackendSettings {
         cg: CgSettings::DEFAULT,
         cg_cholesky: CgSettings::DEFAULT,
         cholesky: CholeskySettings::DEFAULT,
+        multigrid: MultigridSettings::DEFAULT,
     };
 
     /// Checks the settings of the backend `kind` means for `unknowns` unknowns (none
@@ -40,6 +44,7 @@ impl BackendSettings {
             BackendKind::CgCholesky => self.cg_cholesky.validate_for(BackendKind::CgCholesky),
             BackendKind::Cholesky | BackendKind::Auto => self.cholesky.validate(),
             BackendKind::CholeskyRefactor => Ok(()),
+            BackendKind::Multigrid => self.multigrid.validate(),
         }
     }
 
@@ -90,6 +95,10 @@ mod tests {
                 BackendKind::CholeskyRefactor,
                 "faer sparse Cholesky, analysis once, refactor per change",
             ),
+            (
+                BackendKind::Multigrid,
+                "CG preconditioned by a smoothed-aggregation AMG V-cycle, warm start, residual 1e-10",
+            ),
         ];
         for (kind, text) in expected {
             assert_eq!(kind.description(), text);
@@ -132,6 +141,23 @@ mod tests {
             "cholesky",
             "full_solve_every",
         );
+        refused(|s| s.multigrid.tolerance = 1.0, "multigrid", "tolerance");
+        refused(
+            |s| s.multigrid.max_iterations = 0,
+            "multigrid",
+            "max_iterations",
+        );
+        refused(
+            |s| s.multigrid.rebuild_slowdown = 0.9,
+            "multigrid",
+            "rebuild_slowdown",
+        );
+        refused(
+            |s| s.multigrid.rebuild_slowdown = f64::NAN,
+            "multigrid",
+            "rebuild_slowdown",
+        );
+        refused(|s| s.multigrid.coarse_size = 0, "multigrid", "coarse_size");
         refused(|s| s.dense_lu.limit = 0, "dense-lu", "limit");
         refused(
             |s| s.dense_lu.contrast_limit = 0.5,
@@ -214,6 +240,7 @@ mod tests {
             BackendKind::CgCholesky,
             BackendKind::Cholesky,
             BackendKind::CholeskyRefactor,
+            BackendKind::Multigrid,
         ] {
             let mut backend = kind.create(pattern).unwrap();
             assert_eq!(backend.name(), kind.name());

@@ -444,3 +444,76 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
         "{near_ties} near-ties in {breaks} breaks"
     );
 }
+
+/// `multigrid` against `cholesky` on networks large enough for several levels (the
+/// tests above run systems its coarsest level nearly solves alone): porous 3D networks
+/// (periodic and free) and disordered 2D ones, along whole quasi-static breaking
+/// sequences to rupture (chosen from `cholesky`'s forces, applied to both), through
+/// detached clusters and hierarchy rebuilds, to 1e-9 of the largest force.
+#[test]
+fn multigrid_agrees_with_cholesky_along_whole_breaking_sequences() {
+    let two_phase = StiffnessLaw::TwoPhase {
+        hard: 0.01,
+        fraction: 0.5,
+    };
+    let cases = [
+        (
+            Lattice::cubic(12, 12, 12, LateralBoundary::Periodic),
+            0.1,
+            StiffnessLaw::Homogeneous,
+        ),
+        (
+            Lattice::cubic(12, 10, 12, LateralBoundary::Free),
+            0.35,
+            StiffnessLaw::Homogeneous,
+        ),
+        (
+            Lattice::square(40, 40, LateralBoundary::Periodic),
+            0.2,
+            two_phase,
+        ),
+        (
+            Lattice::square(40, 40, LateralBoundary::Free),
+            0.1,
+            StiffnessLaw::LogUniform(2.0),
+        ),
+    ];
+    let (mut removals, mut rebuilds, mut detached) = (0, 0, 0);
+    for (lattice, porosity, stiffness) in cases {
+        let lattice = Arc::new(lattice.unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, porosity, 17, PorosityEnsemble::Redrawn)
+            .and_then(|e| e.with_stiffness_law(stiffness))
+            .unwrap();
+        let seed = (0..)
+            .map(|i| ensemble.sample_seed(i))
+            .find(|&s| ensemble.network(s).unwrap().is_spanning())
+            .unwrap();
+        let mut eqs: Vec<(BackendKind, Equilibrium)> =
+            [BackendKind::Cholesky, BackendKind::Multigrid]
+                .into_iter()
+                .map(|k| {
+                    let backend = k.create(ensemble.system()).unwrap();
+                    (k, ensemble.equilibrium(seed, backend).unwrap())
+                })
+                .collect();
+        let context = format!("{porosity} {stiffness}");
+        assert_agree(&eqs, &context);
+        while let Some((spring, _)) = most_loaded_spring(&eqs[0].1) {
+            let mut removal = thermofrac_model::Removal::default();
+            for (_, eq) in eqs.iter_mut() {
+                removal = eq.break_springs(&[spring]).unwrap();
+            }
+            removals += 1;
+            assert_agree(&eqs, &format!("{context}, removal {removals}"));
+            if !eqs[0].1.network().is_spanning() {
+                break;
+            }
+            detached += removal.detached_nodes.len();
+        }
+        assert!(!eqs[1].1.network().is_spanning(), "{context}: to rupture");
+        rebuilds += eqs[1].1.backend_report().factorisations - 1;
+    }
+    assert!(removals >= 300, "{removals} removals");
+    assert!(rebuilds >= 6, "{rebuilds} rebuilds");
+    assert!(detached >= 20, "{detached} detached nodes");
+}

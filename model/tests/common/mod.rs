@@ -29,11 +29,15 @@ pub fn square(width: usize, height: usize, lateral: LateralBoundary) -> Arc<Latt
 /// to ~1e-14 like the direct backends (its default, 1e-10, gives ~1e-12).
 pub const EXACT_CG_TOLERANCE: f64 = 1e-14;
 
-/// The equilibrium with a concrete backend; CG at [`EXACT_CG_TOLERANCE`].
+/// The equilibrium with a concrete backend; CG and multigrid at [`EXACT_CG_TOLERANCE`].
 pub fn exact_equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
     let pattern = Arc::new(SparsityPattern::new(network.lattice()));
     let settings = thermofrac_solvers::BackendSettings {
         cg: thermofrac_solvers::CgSettings {
+            tolerance: EXACT_CG_TOLERANCE,
+            ..Default::default()
+        },
+        multigrid: thermofrac_solvers::MultigridSettings {
             tolerance: EXACT_CG_TOLERANCE,
             ..Default::default()
         },

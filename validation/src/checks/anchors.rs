@@ -17,10 +17,11 @@ use thermofrac_model::{
     Dynamics, Equilibrium, LinearBackend, Network, PorosityEnsemble, SolverError, SparsityPattern,
     Thresholds, critical_force, young_modulus,
 };
-use thermofrac_solvers::{BackendKind, BackendSettings, CgSettings};
+use thermofrac_solvers::{BackendKind, BackendSettings, CgSettings, MultigridSettings};
 use thermofrac_sweep::Backends;
 
-/// Residual asked of CG here, so its forces are exact like the direct backends'.
+/// Residual asked of CG and multigrid here, so their forces are exact like the direct
+/// backends'.
 const EXACT_CG_TOLERANCE: f64 = 1e-14;
 /// Master seed of the dynamics comparison.
 const DYNAMICS_SEED: u64 = 9_001;
@@ -56,17 +57,22 @@ pub(crate) fn exact_backend(
         tolerance: EXACT_CG_TOLERANCE,
         ..Default::default()
     };
+    let multigrid = MultigridSettings {
+        tolerance: EXACT_CG_TOLERANCE,
+        ..Default::default()
+    };
     kind.create_with(
         pattern,
         &BackendSettings {
             cg,
+            multigrid,
             ..Default::default()
         },
     )
 }
 
 /// The largest `|E − 1|` and `|F_c − 1|` of the intact network of each lattice on
-/// every backend that takes it (CG at [`EXACT_CG_TOLERANCE`]), and the `backend@side`
+/// every backend that takes it (CG and multigrid at [`EXACT_CG_TOLERANCE`]), and the `backend@side`
 /// pairs tried.
 pub(crate) fn intact_deviations(
     lattices: &[Arc<thermofrac_model::Lattice>],

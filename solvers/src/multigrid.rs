@@ -1,0 +1,476 @@
+//! Conjugate gradient preconditioned by a smoothed-aggregation algebraic multigrid
+//! V-cycle (`multigrid`), warm-started from the previous solution; the hierarchy is
+//! kept across breaks and rebuilt when the solves slow down.
+
+mod hierarchy;
+
+use crate::BackendKind;
+use crate::setting_rules::{SettingsError, fraction, positive};
+use hierarchy::{Csr, Hierarchy, Operator};
+use std::sync::Arc;
+use std::time::Instant;
+use thermofrac_model::{
+    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern, Terminal,
+};
+
+/// The tunables of the multigrid backend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MultigridSettings {
+    /// Relative-residual tolerance `‖b − Kx‖ / ‖b‖` a solve must reach (default
+    /// `1e-10`, as `cg`), in `(0, 1)`.
+    pub tolerance: f64,
+    /// Iterations a solve may take (default 500; a fresh hierarchy needs a few tens from
+    /// a cold start). A solve on a hierarchy older than the network that reaches it is
+    /// continued once on a rebuilt one; on a fresh one it is an error. At least 1.
+    pub max_iterations: usize,
+    /// Rebuild the hierarchy before the next solve once a solve needs more than this
+    /// many times the iterations per decade of residual reduction of the first solve on
+    /// the hierarchy (default 1.5). Only solves of at least 3 iterations and 2 decades
+    /// are judged, so the rule depends only on the arithmetic. At least 1.
+    pub rebuild_slowdown: f64,
+    /// The coarsest level has at most this many unknowns (default 64) and is solved by
+    /// a dense Cholesky factor; a system this small is solved by that factor alone. At
+    /// least 1.
+    pub coarse_size: usize,
+}
+
+impl MultigridSettings {
+    /// Today's values (see the fields).
+    pub const DEFAULT: Self = Self {
+        tolerance: 1e-10,
+        max_iterations: 500,
+        rebuild_slowdown: 1.5,
+        coarse_size: 64,
+    };
+
+    /// Refuses a tolerance outside `(0, 1)`, zero counts and a slowdown below 1.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let backend = BackendKind::Multigrid;
+        fraction(backend, "tolerance", self.tolerance)?;
+        positive(backend, "max_iterations", self.max_iterations)?;
+        if self.rebuild_slowdown.is_nan() || self.rebuild_slowdown < 1.0 {
+            return Err(SettingsError::new(
+                backend,
+                "rebuild_slowdown",
+                self.rebuild_slowdown,
+                "at least 1",
+            ));
+        }
+        positive(backend, "coarse_size", self.coarse_size)
+    }
+}
+
+impl Default for MultigridSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Solves judged by [`MultigridSettings::rebuild_slowdown`]: at least this many
+/// iterations…
+const JUDGED_ITERATIONS: usize = 3;
+/// …and this many decades of residual reduction.
+const JUDGED_DECADES: f64 = 2.0;
+
+/// CG preconditioned by an algebraic multigrid V-cycle on the assembled matrix,
+/// warm-started from the previous solution. Dofs outside the force-carrying cluster are
+/// an identity block the preconditioner keeps apart, so their displacements stay
+/// exactly 0. Fails with [`SolverError::NotConverged`] rather than return an answer
+/// above its tolerance.
+pub struct Multigrid {
+    pattern: Arc<SparsityPattern>,
+    fine: Operator,
+    /// Whether each dof is in the force-carrying cluster.
+    active: Vec<bool>,
+    hierarchy: Option<Hierarchy>,
+    /// The network changed since the hierarchy was built.
+    aged: bool,
+    /// Rebuild before the next solve.
+    stale: bool,
+    /// Iterations per decade of the first judged solve on the hierarchy.
+    baseline: Option<f64>,
+    loaded: bool,
+    previous: Vec<f64>,
+    settings: MultigridSettings,
+    report: BackendReport,
+}
+
+impl Multigrid {
+    /// A multigrid backend with these settings (unchecked: [`BackendKind::create_with`]
+    /// validates them first).
+    pub fn with_settings(pattern: Arc<SparsityPattern>, settings: &MultigridSettings) -> Self {
+        let n = pattern.dofs();
+        let matrix = Csr::new(
+            n,
+            pattern.col_ptr().to_vec(),
+            pattern.row_idx().iter().map(|&i| i as u32).collect(),
+            vec![1.0; pattern.nonzeros()],
+        );
+        Self {
+            report: BackendReport {
+                name: BackendKind::Multigrid.name(),
+                unknowns: n,
+                nonzeros: pattern.nonzeros(),
+                ..Default::default()
+            },
+            fine: Operator::new(matrix),
+            active: vec![false; n],
+            hierarchy: None,
+            aged: false,
+            stale: true,
+            baseline: None,
+            loaded: false,
+            previous: vec![0.0; n],
+            settings: *settings,
+            pattern,
+        }
+    }
+
+    /// Unknowns of each level of the current hierarchy, finest first (empty before the
+    /// first solve).
+    pub fn level_sizes(&self) -> Vec<usize> {
+        self.hierarchy
+            .as_ref()
+            .map_or_else(Vec::new, Hierarchy::level_sizes)
+    }
+
+    fn assemble(&mut self, network: &Network) {
+        let start = Instant::now();
+        // The pattern is symmetric: its compressed columns are the matrix's rows.
+        self.pattern
+            .assemble(network, self.fine.matrix_mut().values_mut());
+        self.fine.refresh();
+        let nodes = network.lattice().node_count();
+        for (d, active) in self.active.iter_mut().enumerate() {
+            *active = if d < nodes {
+                network.is_active_terminal(Terminal::Node(d))
+            } else {
+                network.is_spanning()
+            };
+        }
+        self.report.factor_time += start.elapsed();
+    }
+
+    fn rebuild(&mut self) -> Result<(), SolverError> {
+        let start = Instant::now();
+        self.hierarchy = None;
+        let hierarchy = Hierarchy::build(&self.fine, &self.active, self.settings.coarse_size)
+            .ok_or_else(|| SolverError::Factorisation {
+                backend: BackendKind::Multigrid.name(),
+                reason: "a coarse level is not positive definite".to_string(),
+            })?;
+        self.report.nonzeros = self.fine.matrix().nonzeros() + hierarchy.nonzeros();
+        self.hierarchy = Some(hierarchy);
+        self.aged = false;
+        self.stale = false;
+        self.baseline = None;
+        self.report.factorisations += 1;
+        self.report.factor_time += start.elapsed();
+        Ok(())
+    }
+
+    /// Preconditioned CG from `x` for at most `max_iterations`; the iterations made
+    /// and the relative residual reached.
+    fn iterate(&mut self, b: &[f64], x: &mut [f64]) -> (usize, f64, f64) {
+        let n = b.len();
+        let b_norm = dot(b, b).sqrt();
+        let hierarchy = self.hierarchy.as_mut().expect("built before iterating");
+        let matrix = self.fine.matrix();
+        let mut r = vec![0.0; n];
+        matrix.multiply(x, &mut r);
+        for (ri, bi) in r.iter_mut().zip(b) {
+            *ri = bi - *ri;
+        }
+        let mut z = vec![0.0; n];
+        let mut residual = dot(&r, &r).sqrt() / b_norm;
+        let initial = residual;
+        if residual <= self.settings.tolerance {
+            return (0, initial, residual);
+        }
+        hierarchy.apply(&self.fine, &self.active, &r, &mut z);
+        let mut p = z.clone();
+        let mut q = vec![0.0; n];
+        let mut rz = dot(&r, &z);
+        let mut iterations = 0;
+        while residual > self.settings.tolerance
+            && residual.is_finite()
+            && iterations < self.settings.max_iterations
+        {
+            matrix.multiply(&p, &mut q);
+            let alpha = rz / dot(&p, &q);
+            for i in 0..n {
+                x[i] += alpha * p[i];
+                r[i] -= alpha * q[i];
+            }
+            hierarchy.apply(&self.fine, &self.active, &r, &mut z);
+            let rz_next = dot(&r, &z);
+            let beta = rz_next / rz;
+            rz = rz_next;
+            for i in 0..n {
+                p[i] = z[i] + beta * p[i];
+            }
+            residual = dot(&r, &r).sqrt() / b_norm;
+            iterations += 1;
+        }
+        (iterations, initial, residual)
+    }
+
+    /// Applies [`MultigridSettings::rebuild_slowdown`] to a converged solve.
+    fn judge(&mut self, iterations: usize, initial: f64, residual: f64) {
+        let decades = (initial / residual).log10();
+        if iterations < JUDGED_ITERATIONS || decades < JUDGED_DECADES {
+            return;
+        }
+        let rate = iterations as f64 / decades;
+        match self.baseline {
+            None => self.baseline = Some(rate),
+            Some(baseline) => {
+                self.stale |= rate > self.settings.rebuild_slowdown * baseline;
+            }
+        }
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl LinearBackend for Multigrid {
+    fn name(&self) -> &'static str {
+        BackendKind::Multigrid.name()
+    }
+
+    fn load(&mut self, network: &Network) -> Result<(), SolverError> {
+        self.previous.fill(0.0);
+        self.report = self.report.restarted();
+        self.report.nonzeros = self.pattern.nonzeros();
+        self.assemble(network);
+        self.loaded = true;
+        self.stale = true;
+        Ok(())
+    }
+
+    fn remove(&mut self, network: &Network, removal: &Removal) -> Result<(), SolverError> {
+        self.assemble(network);
+        for &n in &removal.detached_nodes {
+            self.previous[n] = 0.0;
+        }
+        self.aged = true;
+        Ok(())
+    }
+
+    fn solve_unit_load(
+        &mut self,
+        network: &Network,
+        displacement: &mut [f64],
+    ) -> Result<(), SolverError> {
+        if !self.loaded {
+            return Err(SolverError::Factorisation {
+                backend: BackendKind::Multigrid.name(),
+                reason: "no network loaded".to_string(),
+            });
+        }
+        let start = Instant::now();
+        let factor_time = self.report.factor_time;
+        if self.stale || self.hierarchy.is_none() {
+            self.rebuild()?;
+        }
+        let b = self.pattern.unit_load(network.lattice());
+        let mut x = std::mem::take(&mut self.previous);
+        let (mut iterations, mut initial, mut residual) = self.iterate(&b, &mut x);
+        let mut total = iterations;
+        if residual > self.settings.tolerance && self.aged {
+            // Too slow on a hierarchy older than the network: once more on a new one.
+            self.rebuild()?;
+            (iterations, initial, residual) = self.iterate(&b, &mut x);
+            total += iterations;
+        }
+        self.report.iterations += total;
+        let converged = residual <= self.settings.tolerance;
+        if !converged {
+            self.previous = vec![0.0; x.len()];
+            return Err(SolverError::NotConverged {
+                backend: BackendKind::Multigrid.name(),
+                iterations: total,
+                residual,
+                tolerance: self.settings.tolerance,
+            });
+        }
+        self.judge(iterations, initial, residual);
+        displacement.copy_from_slice(&x);
+        self.previous = x;
+        self.report.solves += 1;
+        self.report.solve_time += start.elapsed() - (self.report.factor_time - factor_time);
+        Ok(())
+    }
+
+    fn report(&self) -> BackendReport {
+        self.report.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use thermofrac_model::{Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble};
+
+    fn cubic(side: usize, porosity: f64, lateral: LateralBoundary) -> Ensemble {
+        let lattice = Arc::new(Lattice::cubic(side, side, side, lateral).unwrap());
+        Ensemble::homogeneous(lattice, porosity, 11, PorosityEnsemble::Redrawn).unwrap()
+    }
+
+    /// The first spanning sample's network, and its equilibrium on `backend`.
+    fn spanning(ensemble: &Ensemble, backend: Box<dyn LinearBackend>) -> Equilibrium {
+        let seed = (0..)
+            .map(|i| ensemble.sample_seed(i))
+            .find(|&s| ensemble.network(s).unwrap().is_spanning())
+            .unwrap();
+        ensemble.equilibrium(seed, backend).unwrap()
+    }
+
+    #[test]
+    fn the_v_cycle_is_symmetric_and_positive_definite() {
+        // A porous network with detached clusters, with breaks after the hierarchy was
+        // built (the fine level then differs from the one it was built on).
+        let ensemble = cubic(10, 0.4, LateralBoundary::Free);
+        let settings = MultigridSettings {
+            coarse_size: 8,
+            ..MultigridSettings::DEFAULT
+        };
+        let pattern = Arc::clone(ensemble.system());
+        let mut eq = spanning(
+            &ensemble,
+            Box::new(Multigrid::with_settings(Arc::clone(&pattern), &settings)),
+        );
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..40 {
+            let intact: Vec<usize> = (0..pattern.spring_count())
+                .filter(|&s| eq.network().is_intact(s))
+                .collect();
+            eq.break_springs(&[intact[rng.random_range(0..intact.len())]])
+                .unwrap();
+        }
+        assert!(eq.network().is_spanning());
+        let network = eq.network().clone();
+        let mut mg = Multigrid::with_settings(Arc::clone(&pattern), &settings);
+        let mut x = vec![0.0; pattern.dofs()];
+        let first = (0..)
+            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+            .find(|n| n.is_spanning())
+            .unwrap();
+        mg.load(&first).unwrap();
+        mg.solve_unit_load(&first, &mut x).unwrap();
+        mg.remove(&network, &Removal::default()).unwrap();
+        assert!(mg.level_sizes().len() >= 3, "{:?}", mg.level_sizes());
+        assert!(mg.active.iter().any(|&a| !a), "inactive dofs are covered");
+        let n = pattern.dofs();
+        let random = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+            (0..n).map(|_| rng.random_range(-1.0..1.0)).collect()
+        };
+        let hierarchy = mg.hierarchy.as_mut().unwrap();
+        for _ in 0..5 {
+            let (u, v) = (random(&mut rng), random(&mut rng));
+            let (mut mu, mut mv) = (vec![0.0; n], vec![0.0; n]);
+            hierarchy.apply(&mg.fine, &mg.active, &u, &mut mu);
+            hierarchy.apply(&mg.fine, &mg.active, &v, &mut mv);
+            let (a, b) = (dot(&mu, &v), dot(&u, &mv));
+            let scale = dot(&mu, &mu).sqrt() * dot(&v, &v).sqrt();
+            assert!((a - b).abs() <= 1e-13 * scale, "<Mu,v> = {a}, <u,Mv> = {b}");
+            assert!(dot(&mu, &u) > 0.0);
+            for d in (0..n).filter(|&d| !mg.active[d]) {
+                assert_eq!(mu[d], u[d], "inactive dofs are the identity");
+            }
+        }
+    }
+
+    #[test]
+    fn the_v_cycle_needs_far_fewer_iterations_than_jacobi() {
+        let ensemble = cubic(16, 0.1, LateralBoundary::Periodic);
+        let iterations = |kind: BackendKind| {
+            let backend = kind.create(ensemble.system()).unwrap();
+            spanning(&ensemble, backend).backend_report().iterations
+        };
+        let (multigrid, jacobi) = (
+            iterations(BackendKind::Multigrid),
+            iterations(BackendKind::Cg),
+        );
+        // Measured: 12 against 102.
+        assert!(
+            4 * multigrid < jacobi,
+            "multigrid {multigrid}, Jacobi {jacobi} iterations"
+        );
+    }
+
+    #[test]
+    fn detached_dofs_stay_exactly_zero_and_the_hierarchy_is_rebuilt() {
+        let ensemble = cubic(10, 0.2, LateralBoundary::Free);
+        let pattern = Arc::clone(ensemble.system());
+        let mut eq = spanning(&ensemble, BackendKind::Multigrid.create(&pattern).unwrap());
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut detached = 0;
+        while eq.network().is_spanning() {
+            let intact: Vec<usize> = (0..pattern.spring_count())
+                .filter(|&s| eq.network().is_intact(s))
+                .collect();
+            let removal = eq
+                .break_springs(&[intact[rng.random_range(0..intact.len())]])
+                .unwrap();
+            detached += removal.detached_nodes.len();
+            if !eq.network().is_spanning() {
+                break;
+            }
+            let network = eq.network();
+            for (node, &u) in eq.unit_displacement()[..pattern.top_dof()]
+                .iter()
+                .enumerate()
+            {
+                if !network.is_active_terminal(Terminal::Node(node)) {
+                    assert_eq!(u, 0.0, "node {node}");
+                }
+            }
+        }
+        let report = eq.backend_report();
+        assert!(detached > 50, "{detached} detached nodes");
+        assert!(report.factorisations > 1, "{report:?}");
+        assert!(report.factorisations * 10 < report.solves, "{report:?}");
+    }
+
+    #[test]
+    fn a_solve_that_cannot_converge_is_an_error() {
+        let ensemble = cubic(8, 0.1, LateralBoundary::Periodic);
+        let settings = MultigridSettings {
+            max_iterations: 1,
+            coarse_size: 8,
+            ..MultigridSettings::DEFAULT
+        };
+        let mut backend = Multigrid::with_settings(Arc::clone(ensemble.system()), &settings);
+        let network = ensemble.network(ensemble.sample_seed(0)).unwrap();
+        assert!(network.is_spanning());
+        backend.load(&network).unwrap();
+        let mut x = vec![0.0; ensemble.system().dofs()];
+        match backend.solve_unit_load(&network, &mut x) {
+            Err(SolverError::NotConverged {
+                backend,
+                iterations,
+                ..
+            }) => assert_eq!((backend, iterations), ("multigrid", 1)),
+            Err(e) => panic!("{e}"),
+            Ok(_) => panic!("converged in one iteration"),
+        }
+    }
+
+    #[test]
+    fn a_small_system_is_solved_by_the_dense_factor() {
+        let ensemble = cubic(3, 0.0, LateralBoundary::Periodic);
+        let eq = spanning(
+            &ensemble,
+            BackendKind::Multigrid.create(ensemble.system()).unwrap(),
+        );
+        assert_eq!(eq.backend_report().iterations, 1);
+        assert_eq!(eq.backend_report().factorisations, 1);
+        let e = thermofrac_model::young_modulus(&eq);
+        assert!((e - 1.0).abs() < 1e-13, "E = {e}");
+    }
+}
