@@ -573,7 +573,13 @@ fn stiffness_laws_reach_every_command() {
         moduli(&modulus(&["--stiffness", "homogeneous"]))
     );
     // Every spring at k = 2: E doubles exactly, on every backend.
-    for backend in ["dense-lu", "cg", "cholesky", "cholesky-refactor", "multigrid"] {
+    for backend in [
+        "dense-lu",
+        "cg",
+        "cholesky",
+        "cholesky-refactor",
+        "multigrid",
+    ] {
         let doubled = modulus(&["--stiffness", "two-phase:2,1", "--backend", backend]);
         assert_eq!(doubled["parameters"]["stiffness"], "two-phase:2,1");
         for (e, e2) in moduli(&plain).iter().zip(moduli(&doubled)) {
