@@ -337,3 +337,38 @@ fn every_table_row_has_its_headers_cells() {
     }
     assert!(tables >= 5, "only {tables} tables found");
 }
+
+/// Whether `text` holds `name` as a whole word (not inside a longer identifier).
+fn names(text: &str, name: &str) -> bool {
+    let word = |c: char| c.is_alphanumeric() || c == '_';
+    text.match_indices(name).any(|(i, _)| {
+        let before = text[..i].chars().next_back();
+        let after = text[i + name.len()..].chars().next();
+        !before.is_some_and(word) && !after.is_some_and(word)
+    })
+}
+
+/// The output schema is declared once (`record!`); the guide names every field it
+/// declares: each sample field on the command line's page, each stored column on the
+/// sweeps' page.
+#[test]
+fn every_output_field_is_documented() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/src");
+    let page = |name: &str| std::fs::read_to_string(root.join(name)).expect("a guide page");
+    let (cli, sweeps) = (page("cli.md"), page("sweeps.md"));
+    for field in thermofrac_sweep::sample::SampleRecord::FIELDS {
+        assert!(
+            names(&cli, field.name),
+            "docs/src/cli.md does not name `{}`",
+            field.name
+        );
+    }
+    for column in thermofrac_sweep::store::sample_columns() {
+        assert!(
+            names(&sweeps, column.name),
+            "docs/src/sweeps.md does not name the stored column `{}`",
+            column.name
+        );
+    }
+    assert!(!names("first_break_force_x", "first_break_force"));
+}

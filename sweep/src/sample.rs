@@ -33,7 +33,7 @@ pub enum Observable {
 /// statistics and the timings.
 const ALWAYS_REPORTED: usize = 12;
 /// Fields a strength measurement adds (`modulus` … `rupture_burst`).
-const STRENGTH_FIELDS: usize = 6;
+const STRENGTH_FIELDS: usize = 7;
 /// Fields a thermal run adds (`lifetime` … `rupture_cascade`).
 const LIFETIME_FIELDS: usize = 9;
 
@@ -70,6 +70,8 @@ crate::record! {
         modulus: Option<f64> => ("REAL", SUMMARY),
         /// Critical force `F_c`.
         critical_force: Option<f64> => ("REAL", SUMMARY),
+        /// The load at which the first spring breaks, `λ_1 = min_s f_c,s / |f_s|` at unit load (null when none does): where damage starts, `≤ F_c`.
+        first_break_force: Option<Option<f64>> => ("REAL", SUMMARY, since 5),
         /// Plastic-limit load per column (max flow between the bars), `≥ F_c`.
         plastic_bound: Option<f64> => ("REAL", SUMMARY),
         /// Springs broken one at a time until rupture in the `F_c` run.
@@ -174,6 +176,7 @@ fn measure_strength(
     listener.bursts(&bursts);
     record.modulus = Some(s.modulus);
     record.critical_force = Some(s.critical_force);
+    record.first_break_force = Some(bursts.first().map(|b| b.load));
     record.breaks_to_rupture = Some(s.breaks_to_rupture);
     record.bursts = Some(s.bursts);
     record.largest_burst = Some(s.largest_burst);
@@ -201,6 +204,7 @@ pub fn run_sample(
         broken_at_start: !eq.network().is_spanning(),
         modulus: None,
         critical_force: None,
+        first_break_force: None,
         plastic_bound: None,
         breaks_to_rupture: None,
         bursts: None,
@@ -327,6 +331,37 @@ mod tests {
                 observable.reported_fields(),
                 "{observable:?}"
             );
+        }
+    }
+
+    /// The first break's load: exactly 1 on the intact network (every vertical spring
+    /// carries the unit load per column and breaks at `f_c = 1`, so `λ_1 = F_c = 1`),
+    /// and between 0 and `F_c` on porous ones; null for a network broken at start.
+    #[test]
+    fn the_first_break_is_at_most_the_critical_force() {
+        let strength = Observable::Strength {
+            plastic_bound: false,
+        };
+        for porosity in [0.0, 0.2, 0.6] {
+            let spec = ScenarioSpec {
+                porosity,
+                ..ScenarioSpec::sized(thermofrac_model::Geometry::Square, 8)
+            };
+            let ensemble = Scenario::new(spec).unwrap().ensemble(3);
+            for i in 0..6 {
+                let backend = BackendKind::Cholesky.create(ensemble.system()).unwrap();
+                let seed = ensemble.sample_seed(i);
+                let (r, _) =
+                    run_sample(&ensemble, strength, i, seed, backend, &|| false, &mut ()).unwrap();
+                let (first, fc) = (r.first_break_force.unwrap(), r.critical_force.unwrap());
+                match first {
+                    None => assert!(r.broken_at_start && fc == 0.0),
+                    Some(first) if porosity == 0.0 => {
+                        assert!((first - 1.0).abs() < 1e-12 && (fc - 1.0).abs() < 1e-12)
+                    }
+                    Some(first) => assert!(0.0 < first && first <= fc, "{first} > {fc}"),
+                }
+            }
         }
     }
 }

@@ -27,8 +27,9 @@ pub const LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
 pub const APPLICATION_ID: i64 = 0x5446_5243;
 /// `PRAGMA user_version`: the schema's version, the latest that added a column (see
 /// [`sample_columns`]). Older stores are brought up to date when opened: version 2 added
-/// the readings' columns, 3 the bursts' and the medium's, 4 the cascades' and stiffness.
-const SCHEMA_VERSION: i64 = 4;
+/// the readings' columns, 3 the bursts' and the medium's, 4 the cascades' and stiffness,
+/// 5 the first break's load.
+const SCHEMA_VERSION: i64 = 5;
 
 /// What a migration fills in besides its new columns' declared defaults: every lifetime
 /// sample before version 2 was run with the two-sided criterion.
@@ -1268,6 +1269,8 @@ mod tests {
              ALTER TABLE samples ADD COLUMN rupture_cascade INTEGER;
              ALTER TABLE samples ADD COLUMN stiffness TEXT NOT NULL DEFAULT 'homogeneous';
              PRAGMA user_version = 4;",
+            "ALTER TABLE samples ADD COLUMN first_break_force REAL;
+             PRAGMA user_version = 5;",
         ];
         let lines =
             |sql: &str| -> Vec<String> { sql.lines().map(|l| l.trim().to_string()).collect() };

@@ -246,7 +246,8 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
         )
         .unwrap();
     let before = results(&db);
-    // Make it what an older thermofrac wrote: version 3 had no stiffness column,
+    // Make it what an older thermofrac wrote: version 4 had no first-break column,
+    // version 3 no stiffness column,
     // version 2 no bursts' or medium's columns, version 1 no readings' columns either.
     let version = || -> i64 {
         Connection::open(&db)
@@ -256,7 +257,8 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
     };
     let downgrade = |to: i64| {
         let mut sql = String::from(
-            "ALTER TABLE samples DROP COLUMN stiffness;
+            "ALTER TABLE samples DROP COLUMN first_break_force;
+             ALTER TABLE samples DROP COLUMN stiffness;
              ALTER TABLE samples DROP COLUMN cascades;
              ALTER TABLE samples DROP COLUMN largest_cascade;
              ALTER TABLE samples DROP COLUMN rupture_cascade;",
@@ -289,15 +291,15 @@ fn older_stores_are_brought_up_to_date_with_their_samples_kept() {
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     assert_eq!(opened, [true; 4]);
-    assert_eq!(version(), 4);
+    assert_eq!(version(), 5);
     assert_eq!(results(&db), before, "the defaults fill the new columns");
     downgrade(2);
     assert_eq!(results(&db), before, "the defaults fill the new columns");
-    assert_eq!(version(), 4);
+    assert_eq!(version(), 5);
     downgrade(1);
     let after = results(&db);
     assert_eq!(after, before, "the defaults fill the new columns");
-    assert_eq!(version(), 4);
+    assert_eq!(version(), 5);
     // A resumed run finds every sample stored.
     let outcome = run(&plan, &db, &options(1, Shard::ALL)).unwrap();
     assert_eq!((outcome.already, outcome.written), (112, 0));
