@@ -153,6 +153,7 @@ impl Lattice {
     /// Spring ids: first the vertical springs, column by column from the bottom bar
     /// (`id = i (Ly + 1) + j`, `j = 0` the bottom-bar spring), then the horizontal
     /// springs row by row (`id = n_v + j·n_per_row + i`, spring `(i, j)–(i+1, j)`).
+    // One function: the numbering every other module indexes by, read in one place.
     pub fn square(
         width: usize,
         height: usize,
@@ -278,6 +279,7 @@ impl Lattice {
     /// column `c = j Lx + i` by column from the bottom bar (`id = c (Lz + 1) + k`), then
     /// the `x` springs layer by layer (`(i, j, k)–(i+1, j, k)`), then the `y` springs
     /// (`(i, j, k)–(i, j+1, k)`).
+    // One function: the numbering every other module indexes by, read in one place.
     pub fn cubic(
         width: usize,
         depth: usize,

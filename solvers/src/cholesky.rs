@@ -271,64 +271,8 @@ impl Factor {
         layout: Layout,
     ) -> Result<Self, SolverError> {
         let n = pattern.dofs();
-        let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
-        let mut lower_ptr = Vec::with_capacity(n + 1);
-        let mut lower_rows = Vec::new();
-        let mut lower_source = Vec::new();
-        lower_ptr.push(0);
-        for col in 0..n {
-            for k in col_ptr[col]..col_ptr[col + 1] {
-                if row_idx[k] >= col {
-                    lower_rows.push(row_idx[k]);
-                    lower_source.push(k);
-                }
-            }
-            lower_ptr.push(lower_rows.len());
-        }
-        let lower = SymbolicSparseColMat::new_checked(n, n, lower_ptr, None, lower_rows);
-        let analyse = |ordering: SymmetricOrdering<'_, usize>, threshold| {
-            factorize_symbolic_cholesky(
-                lower.as_ref(),
-                Side::Lower,
-                ordering,
-                CholeskySymbolicParams {
-                    supernodal_flop_ratio_threshold: threshold,
-                    ..Default::default()
-                },
-            )
-            .map_err(|e| faer_error(name, e))
-        };
-        let (symbolic, supernodal) = match layout {
-            Layout::Auto => (
-                analyse(SymmetricOrdering::Amd, SupernodalThreshold::AUTO)?,
-                None,
-            ),
-            Layout::Simplicial { through_blocks } => {
-                // The search needs every subtree of the elimination tree to be a range
-                // of columns: AMD, then postordered (the same fill).
-                let amd = analyse(
-                    SymmetricOrdering::Amd,
-                    SupernodalThreshold::FORCE_SIMPLICIAL,
-                )?;
-                let postordered = postorder(&amd)?;
-                let symbolic = analyse(
-                    SymmetricOrdering::Custom(postordered.as_ref()),
-                    SupernodalThreshold::FORCE_SIMPLICIAL,
-                )?;
-                let supernodal = if through_blocks {
-                    let perm = symbolic
-                        .perm()
-                        .ok_or_else(|| faer_error(name, "expected an AMD permutation"))?;
-                    Some(analyse(
-                        SymmetricOrdering::Custom(perm),
-                        SupernodalThreshold::FORCE_SUPERNODAL,
-                    )?)
-                } else {
-                    None
-                };
-                (symbolic, supernodal)
-            }
-        };
+        let (lower, lower_source) = lower_triangle(&pattern);
+        let (symbolic, supernodal) = symbolic_analyses(&lower, name, layout)?;
         let mut scratch = symbolic
             .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
@@ -470,6 +414,81 @@ impl Factor {
             .write_unit_load(network.lattice(), displacement);
         self.solve_in_place(displacement)
     }
+}
+
+/// The lower triangle of the pattern's symmetric matrix, and for each of its entries
+/// the position of the full matrix's entry it copies.
+fn lower_triangle(pattern: &SparsityPattern) -> (SymbolicSparseColMat<usize>, Vec<usize>) {
+    let n = pattern.dofs();
+    let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
+    let mut lower_ptr = Vec::with_capacity(n + 1);
+    let mut lower_rows = Vec::new();
+    let mut lower_source = Vec::new();
+    lower_ptr.push(0);
+    for col in 0..n {
+        for k in col_ptr[col]..col_ptr[col + 1] {
+            if row_idx[k] >= col {
+                lower_rows.push(row_idx[k]);
+                lower_source.push(k);
+            }
+        }
+        lower_ptr.push(lower_rows.len());
+    }
+    let lower = SymbolicSparseColMat::new_checked(n, n, lower_ptr, None, lower_rows);
+    (lower, lower_source)
+}
+
+/// The symbolic factor `layout` asks for (and, for a simplicial factor computed
+/// through blocks, the supernodal analysis of the same ordering).
+fn symbolic_analyses(
+    lower: &SymbolicSparseColMat<usize>,
+    name: &'static str,
+    layout: Layout,
+) -> Result<(SymbolicCholesky<usize>, Option<SymbolicCholesky<usize>>), SolverError> {
+    let analyse = |ordering: SymmetricOrdering<'_, usize>, threshold| {
+        factorize_symbolic_cholesky(
+            lower.as_ref(),
+            Side::Lower,
+            ordering,
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: threshold,
+                ..Default::default()
+            },
+        )
+        .map_err(|e| faer_error(name, e))
+    };
+    let (symbolic, supernodal) = match layout {
+        Layout::Auto => (
+            analyse(SymmetricOrdering::Amd, SupernodalThreshold::AUTO)?,
+            None,
+        ),
+        Layout::Simplicial { through_blocks } => {
+            // The search needs every subtree of the elimination tree to be a range
+            // of columns: AMD, then postordered (the same fill).
+            let amd = analyse(
+                SymmetricOrdering::Amd,
+                SupernodalThreshold::FORCE_SIMPLICIAL,
+            )?;
+            let postordered = postorder(&amd)?;
+            let symbolic = analyse(
+                SymmetricOrdering::Custom(postordered.as_ref()),
+                SupernodalThreshold::FORCE_SIMPLICIAL,
+            )?;
+            let supernodal = if through_blocks {
+                let perm = symbolic
+                    .perm()
+                    .ok_or_else(|| faer_error(name, "expected an AMD permutation"))?;
+                Some(analyse(
+                    SymmetricOrdering::Custom(perm),
+                    SupernodalThreshold::FORCE_SUPERNODAL,
+                )?)
+            } else {
+                None
+            };
+            (symbolic, supernodal)
+        }
+    };
+    Ok((symbolic, supernodal))
 }
 
 impl RefactoringCholesky {

@@ -208,6 +208,8 @@ const TILE: usize = 256;
 /// `works` vector each; `marks` is a zero scratch vector of the factor's dimension
 /// (left zero). False, leaving `values` unusable, when a downdate would make the
 /// matrix indefinite.
+// One function: the blocked kernel's loops share one column's state (diagonal, tiles,
+// marks); split, every part would take all of it.
 pub fn rank_many(
     factor: &SimplicialFactor<'_>,
     values: &mut [f64],

@@ -2,16 +2,17 @@
 //! status of a sweep, and its lifetimes as a dataset for the lifetime-law fits.
 
 use crate::output::{csv_text, quantities};
+use crate::plan::Point;
 use crate::schema::from_sql;
 use crate::shard::Shard;
-use crate::store::{Store, StoreError, Table, point_columns, shard_of};
+use crate::store::{RunLog, Store, StoreError, Table, point_columns, shard_of};
 use rusqlite::types::Value;
 use serde_json::{Map, Value as Json, json};
 use std::collections::BTreeMap;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use thermofrac_analysis::data::{Dataset, Defaults, RawRow, observations};
+use thermofrac_analysis::data::{DataError, Dataset, Defaults, RawRow, observations};
 use thermofrac_analysis::numbers::count;
 use thermofrac_analysis::stats::Summary;
 
@@ -151,7 +152,7 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
             _ => outside += 1,
         }
     }
-    let wanted = |p: &crate::plan::Point| shard.samples_of(p.index as u64, replicas);
+    let wanted = |p: &Point| shard.samples_of(p.index as u64, replicas);
     let planned: u64 = points.iter().map(wanted).sum();
     let stored_in_plan: u64 = have.values().sum();
     let mut out = String::new();
@@ -197,17 +198,29 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
         .map(|p| (p.index, have[p.key.as_str()], wanted(p)))
         .filter(|&(_, have, want)| have < want)
         .collect();
-    if !incomplete.is_empty() {
-        let _ = writeln!(out, "incomplete points: {}", incomplete.len());
-        for (index, have, want) in incomplete.iter().take(10) {
-            let _ = writeln!(out, "  {have}/{want}  {}", points[*index].key);
-        }
-        if incomplete.len() > 10 {
-            let _ = writeln!(out, "  … and {} more", incomplete.len() - 10);
-        }
+    write_incomplete(&mut out, &points, &incomplete);
+    write_runs(&mut out, &runs);
+    Ok(out)
+}
+
+/// The first points still short of their samples, `(index, stored, wanted)`.
+fn write_incomplete(out: &mut String, points: &[Point], incomplete: &[(usize, u64, u64)]) {
+    if incomplete.is_empty() {
+        return;
     }
+    let _ = writeln!(out, "incomplete points: {}", incomplete.len());
+    for (index, have, want) in incomplete.iter().take(10) {
+        let _ = writeln!(out, "  {have}/{want}  {}", points[*index].key);
+    }
+    if incomplete.len() > 10 {
+        let _ = writeln!(out, "  … and {} more", incomplete.len() - 10);
+    }
+}
+
+/// The run log, one line a run.
+fn write_runs(out: &mut String, runs: &[RunLog]) {
     let _ = writeln!(out, "runs: {}", runs.len());
-    for r in &runs {
+    for r in runs {
         let end = match r.seconds {
             Some(t) => format!("{t:.0} s"),
             None => "did not finish".into(),
@@ -221,7 +234,6 @@ pub fn status(store: &Store) -> Result<String, StoreError> {
             count(r.written, "sample")
         );
     }
-    Ok(out)
 }
 
 /// Columns of a sweep's samples that feed the fit, under the names the fit reads
@@ -371,37 +383,41 @@ pub fn lifetime_dataset(
     if has("modulus") {
         columns.push("modulus");
     }
-    // The fit's words for a row and its columns, put back into the store's.
-    let dataset = observations(db, &columns, &rows, defaults).map_err(|e| {
-        let column = e.column.as_deref().map_or_else(String::new, |c| {
-            SWEEP_COLUMNS
-                .iter()
-                .find(|(_, name)| *name == c)
-                .map_or(c, |(column, _)| column)
-                .to_string()
-        });
-        match e.row {
-            Some((row, _)) => {
-                let (point, replica) = samples[row - 1].clone();
-                LifetimeDataError::Sample {
-                    db: db.to_path_buf(),
-                    point,
-                    replica,
-                    column,
-                    problem: e.problem,
-                }
-            }
-            None => LifetimeDataError::Unfit {
-                db: db.to_path_buf(),
-                problem: format!("{column}: {}", e.problem),
-            },
-        }
-    })?;
+    let dataset =
+        observations(db, &columns, &rows, defaults).map_err(|e| in_store_words(db, &samples, e))?;
     Ok(SweepLifetimes {
         dataset,
         censored,
         broken_at_start,
     })
+}
+
+/// The fit's refusal of a row or a column, in the store's words: the sample (its point
+/// and replica, from `samples` by row) and the store's column name.
+fn in_store_words(db: &Path, samples: &[(String, i64)], e: DataError) -> LifetimeDataError {
+    let column = e.column.as_deref().map_or_else(String::new, |c| {
+        SWEEP_COLUMNS
+            .iter()
+            .find(|(_, name)| *name == c)
+            .map_or(c, |(column, _)| column)
+            .to_string()
+    });
+    match e.row {
+        Some((row, _)) => {
+            let (point, replica) = samples[row - 1].clone();
+            LifetimeDataError::Sample {
+                db: db.to_path_buf(),
+                point,
+                replica,
+                column,
+                problem: e.problem,
+            }
+        }
+        None => LifetimeDataError::Unfit {
+            db: db.to_path_buf(),
+            problem: format!("{column}: {}", e.problem),
+        },
+    }
 }
 
 #[cfg(test)]

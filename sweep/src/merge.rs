@@ -86,17 +86,11 @@ impl Coverage {
 /// SQLite's companions of a store file, removed with a failed merge's new output.
 const COMPANIONS: &[&str] = &["-wal", "-shm", "-journal"];
 
-/// Merges `inputs` (stores of one plan) into `out`, created when missing. Refuses,
-/// writing nothing, when an input is missing, not a store, damaged, `out` itself
-/// (under any path or link), given twice, of another plan, or disagrees with another
-/// on a sample's results.
-pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> {
+/// The input stores, opened and checked intact: none is `out`, none given twice.
+fn open_inputs(out: &Path, inputs: &[PathBuf]) -> Result<Vec<Store>, StoreError> {
     let mismatch = |path: &Path, problem: String| StoreError::Mismatch {
         path: path.to_path_buf(),
         problem,
-    };
-    let Some(first) = inputs.first() else {
-        return Err(mismatch(out, "no stores to merge into it".into()));
     };
     let mut sources = Vec::with_capacity(inputs.len());
     for (i, path) in inputs.iter().enumerate() {
@@ -113,6 +107,38 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
         source.check_intact()?;
         sources.push(source);
     }
+    Ok(sources)
+}
+
+/// The shards of each job array the inputs come from that no input holds.
+fn missing_shards(inputs: &[MergedInput]) -> Vec<Shard> {
+    let mut arrays: BTreeMap<u64, Vec<u64>> = BTreeMap::new();
+    for shard in inputs.iter().filter_map(|i| i.shard) {
+        arrays.entry(shard.count).or_default().push(shard.index);
+    }
+    arrays
+        .into_iter()
+        .flat_map(|(count, given)| {
+            (1..=count)
+                .filter(move |i| !given.contains(i))
+                .map(move |index| Shard { index, count })
+        })
+        .collect()
+}
+
+/// Merges `inputs` (stores of one plan) into `out`, created when missing. Refuses,
+/// writing nothing, when an input is missing, not a store, damaged, `out` itself
+/// (under any path or link), given twice, of another plan, or disagrees with another
+/// on a sample's results.
+pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> {
+    let mismatch = |path: &Path, problem: String| StoreError::Mismatch {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let Some(first) = inputs.first() else {
+        return Err(mismatch(out, "no stores to merge into it".into()));
+    };
+    let sources = open_inputs(out, inputs)?;
     let canonical = sources[0].canonical()?;
     let other_plan = |path: &Path| {
         mismatch(
@@ -148,17 +174,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf]) -> Result<MergeReport, StoreError> 
             stored: coverage.of(source, shard.unwrap_or(Shard::ALL))?,
         });
     }
-    let mut arrays: BTreeMap<u64, Vec<u64>> = BTreeMap::new();
-    for shard in report.inputs.iter().filter_map(|i| i.shard) {
-        arrays.entry(shard.count).or_default().push(shard.index);
-    }
-    for (count, given) in arrays {
-        report.missing.extend(
-            (1..=count)
-                .filter(|i| !given.contains(i))
-                .map(|index| Shard { index, count }),
-        );
-    }
+    report.missing = missing_shards(&report.inputs);
     let counts = if exists {
         let mut store = Store::open(out)?;
         if store.canonical()? != canonical {

@@ -123,14 +123,9 @@ pub fn warning(plan: &Plan, job: &JobArray) -> Option<String> {
     })
 }
 
-/// The `sbatch` script. `plan_file` and `program` should be absolute, since tasks
-/// start in the submission directory of the cluster's nodes.
-pub fn script(
-    plan: &Plan,
-    plan_file: &Path,
-    program: &Path,
-    job: &JobArray,
-) -> Result<String, SlurmError> {
+/// The job's checked time and partition, and the log pattern of a plan file whose
+/// path the script can hold (no control characters or quotes, no `%`).
+fn checked_log(plan_file: &Path, job: &JobArray) -> Result<String, SlurmError> {
     if let Some(t) = &job.time {
         check_time(t)?;
     }
@@ -145,11 +140,12 @@ pub fn script(
     {
         return Err(SlurmError::Path(plan_file.to_path_buf()));
     }
-    let n = job.tasks;
-    let safe_name: String = plan
-        .spec
-        .name
-        .chars()
+    Ok(log)
+}
+
+/// A plan's name as a job name: letters, digits, `_`, `-` and `.`, anything else `_`.
+fn job_name(name: &str) -> String {
+    name.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.') {
                 c
@@ -157,7 +153,20 @@ pub fn script(
                 '_'
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The `sbatch` script. `plan_file` and `program` should be absolute, since tasks
+/// start in the submission directory of the cluster's nodes.
+pub fn script(
+    plan: &Plan,
+    plan_file: &Path,
+    program: &Path,
+    job: &JobArray,
+) -> Result<String, SlurmError> {
+    let log = checked_log(plan_file, job)?;
+    let n = job.tasks;
+    let safe_name = job_name(&plan.spec.name);
     let (prefix, suffix) = shard_name(plan_file, n);
     let mut s = String::new();
     s.push_str("#!/bin/bash\n");
