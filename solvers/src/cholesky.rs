@@ -1112,7 +1112,9 @@ impl UpdateState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use thermofrac_model::{Ensemble, LateralBoundary, Lattice, PorosityEnsemble, StiffnessLaw};
+    use thermofrac_model::{
+        Ensemble, LateralBoundary, Lattice, PorosityEnsemble, StiffnessLaw, ThresholdLaw,
+    };
 
     #[test]
     fn supernodal_route_gives_the_simplicial_factor() {
@@ -1196,6 +1198,88 @@ mod tests {
     }
 
     #[test]
+    fn the_search_picks_the_break_of_a_full_backward_solve_under_every_law() {
+        // Whole quasi-static runs under every threshold law (at the ends of their
+        // ranges where they have them) and every stiffness law at the ends of its
+        // range: at each break the search's spring and ratio are, to the bit, those of
+        // a full backward solve from the same forward solution and a scan of every
+        // spring with the same tie rule; and the search leaves columns unsolved.
+        let uniform = ThresholdLaw::Uniform(0.9);
+        let mut cases: Vec<(ThresholdLaw, StiffnessLaw)> = [
+            ThresholdLaw::Homogeneous,
+            uniform,
+            ThresholdLaw::Uniform(0.02),
+            ThresholdLaw::Gaussian(0.3),
+            ThresholdLaw::Gaussian(2.0),
+            ThresholdLaw::Weibull(0.1),
+            ThresholdLaw::Weibull(1000.0),
+            ThresholdLaw::LogNormal(0.5),
+            ThresholdLaw::LogNormal(3.0),
+        ]
+        .into_iter()
+        .map(|t| (t, StiffnessLaw::Homogeneous))
+        .collect();
+        for stiffness in [
+            StiffnessLaw::TwoPhase {
+                hard: 1e6,
+                fraction: 0.5,
+            },
+            StiffnessLaw::TwoPhase {
+                hard: 1e-6,
+                fraction: 0.5,
+            },
+            StiffnessLaw::LogUniform(10.0),
+        ] {
+            cases.push((uniform, stiffness));
+            cases.push((ThresholdLaw::Homogeneous, stiffness));
+        }
+        cases.push((ThresholdLaw::Weibull(0.1), StiffnessLaw::LogUniform(10.0)));
+        let mut breaks = 0;
+        for (k, &(thresholds, stiffness)) in cases.iter().enumerate() {
+            let lateral = [LateralBoundary::Periodic, LateralBoundary::Free][k % 2];
+            let lattice = Arc::new(Lattice::square(40, 40, lateral).unwrap());
+            let ensemble = Ensemble::homogeneous(lattice, 0.1, 13, PorosityEnsemble::Redrawn)
+                .and_then(|e| e.with_threshold_law(thresholds))
+                .and_then(|e| e.with_stiffness_law(stiffness))
+                .unwrap();
+            let mut network = (0..)
+                .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+                .find(Network::is_spanning)
+                .unwrap();
+            let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+            backend.load(&network).unwrap();
+            let mut run = 0;
+            while let Some((spring, ratio)) = backend.most_loaded_spring(&network).unwrap() {
+                let factor = backend.updates.factor();
+                let scanned = backend
+                    .search
+                    .scanned(&factor, &backend.factor.values, &network);
+                assert_eq!(
+                    scanned,
+                    Some((spring, ratio)),
+                    "{thresholds} {stiffness}, break {run}"
+                );
+                let removal = network.break_springs(&[spring]);
+                run += 1;
+                if !network.is_spanning() {
+                    break;
+                }
+                if !removal.leaves_system_unchanged() {
+                    backend.remove(&network, &removal).unwrap();
+                }
+            }
+            assert!(run >= 10, "{thresholds} {stiffness}: {run} breaks");
+            let columns = (run * ensemble.system().dofs()) as u64;
+            assert!(
+                backend.search.columns_solved < columns,
+                "{thresholds} {stiffness}: every column solved"
+            );
+            breaks += run;
+        }
+        assert!(breaks >= 2000, "{breaks} breaks");
+    }
+
+    #[test]
     fn every_unsolved_subtree_is_bounded() {
         // The search's invariant, checked directly: after every break of whole
         // quasi-static runs, each spring owned by a node the search left unsolved has
@@ -1203,10 +1287,10 @@ mod tests {
         // maximum-principle bound, which is at most its subtree's bound, below the
         // largest ratio; and the maximum principle behind it. Free lateral edges and high
         // porosity give subtrees on the grounded bottom row and detached clusters; the
-        // third case has disordered thresholds (f_c = 0.5 or 1.5 at random, so that the
-        // largest 1/f_c, 2, enters the bounds); the last two have disordered stiffnesses
-        // (the maximum principle holds for any positive k_s, the bounds scale with the
-        // largest k_s/f_c,s).
+        // third case has disordered thresholds (f_c = 0.5 or 1.5 at random, so that each
+        // subtree's largest 1/f_c, 2 or 2/3, enters its bound); the last two have
+        // disordered stiffnesses (the maximum principle holds for any positive k_s, each
+        // subtree's bound scales with its largest k_s/f_c,s).
         let (mut checked, mut hull_checks) = (0, 0);
         for (lateral, porosity, disordered, stiffness) in [
             (

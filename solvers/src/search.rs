@@ -13,7 +13,10 @@
 //! `w`: the accumulated width of those hulls since it was last solved, so that every
 //! force of a spring it owns (the spring's end eliminated first) has changed by at
 //! most the sum of `w` over its chain of unsolved ancestors. Per subtree, `bound`
-//! keeps an upper bound of every owned spring's ratio.
+//! keeps an upper bound of every owned spring's ratio, which a widening `w` raises by
+//! `slope × w`, `slope` the largest `k_s / f_c,s` of the subtree's active springs
+//! (recomputed wherever the subtree's root is solved, as every node on a broken
+//! spring's path to the root is).
 //!
 //! After each break the backward solve sweeps down from the root and skips every
 //! subtree whose bound stays below the largest ratio of the last state; then any
@@ -69,9 +72,9 @@ pub struct Search {
     owned: Vec<OwnedSpring>,
     /// Whether the state below belongs to the network last loaded or modified.
     active: bool,
-    /// The largest `k_s / f_c,s`: an elongation change of `Δ` changes a ratio by at most
-    /// this × `Δ`.
-    max_stiffness_over_threshold: f64,
+    /// `k_s / f_c,s` of each owned spring, in the order of `owned`: an elongation change
+    /// of `Δ` changes its ratio by at most this × `Δ`.
+    owned_slope: Vec<f64>,
     /// `L⁻¹ b` in the factor's order.
     y: Vec<f64>,
     /// The solution in the factor's order, exact where `solved_at` is the current
@@ -82,6 +85,10 @@ pub struct Search {
     change: Vec<f64>,
     widening: Vec<f64>,
     bound: Vec<f64>,
+    /// The largest `k_s / f_c,s` of the active springs the subtree owns, when its root
+    /// was last solved (springs only break, so it stays an upper bound): how fast a
+    /// widening raises the subtree's ratios.
+    slope: Vec<f64>,
     /// The largest ratio of the springs each node owns, when it was last solved.
     ratio: Vec<f64>,
     solved_at: Vec<u32>,
@@ -158,13 +165,14 @@ impl Search {
             owned_ptr,
             owned,
             active: false,
-            max_stiffness_over_threshold: 0.0,
+            owned_slope: Vec::new(),
             y: vec![0.0; n],
             x: vec![0.0; n + 1],
             previous: vec![0.0; n],
             change: vec![0.0; n],
             widening: vec![0.0; n],
             bound: vec![0.0; n],
+            slope: vec![0.0; n],
             ratio: vec![0.0; n],
             solved_at: vec![0; n],
             on_path: vec![0; n],
@@ -226,13 +234,12 @@ impl Search {
     ) {
         let n = self.y.len();
         let thresholds = network.thresholds().values();
-        self.max_stiffness_over_threshold = match network.stiffnesses() {
-            None => thresholds.iter().fold(0.0, |m, &t| m.max(1.0 / t)),
-            Some(k) => thresholds
-                .iter()
-                .zip(k.values())
-                .fold(0.0, |m, (&t, &k)| m.max(k / t)),
-        };
+        let stiffnesses = network.stiffnesses().map(|k| k.values());
+        self.owned_slope.clear();
+        self.owned_slope.extend(self.owned.iter().map(|s| {
+            let id = s.id as usize;
+            stiffnesses.map_or(1.0, |k| k[id]) / thresholds[id]
+        }));
         self.y.fill(0.0);
         self.y[self.top] = network.lattice().load_columns() as f64;
         for j in 0..n {
@@ -321,14 +328,14 @@ impl Search {
         while above > bottom {
             let j = above - 1;
             if j + 1 != top && self.on_path[j] != next && self.size[j] > ALWAYS_SOLVED_UP_TO {
-                let slack = (threshold - self.bound[j]) / self.max_stiffness_over_threshold;
+                let slack = (threshold - self.bound[j]) / self.slope[j];
                 let widen = if slack > 0.0 {
                     self.hull_within(factor, j, slack)
                 } else {
                     None
                 };
                 if let Some(widen) = widen {
-                    let bound = self.bound[j] + self.max_stiffness_over_threshold * widen;
+                    let bound = self.bound[j] + self.slope[j] * widen;
                     if bound < threshold {
                         self.skipped.push(Skipped {
                             node: j as u32,
@@ -462,11 +469,51 @@ impl Search {
     }
 
     /// For an unsolved node, the bound the maximum principle gives its own springs:
-    /// their largest ratio when it was last solved, plus the largest `k / f_c` times
-    /// its summed widening (see [`Self::unsolved_node`]).
+    /// their largest ratio when it was last solved, plus the widening of it and of each
+    /// unsolved ancestor (see [`Self::unsolved_node`]) times that subtree's slope.
     #[cfg(test)]
     pub fn node_bound(&self, j: usize) -> f64 {
-        self.ratio[j] + self.max_stiffness_over_threshold * self.unsolved_node(j).1
+        let mut bound = self.ratio[j];
+        let mut u = j;
+        while u != ROOT && self.solved_at[u] != self.state {
+            bound += self.slope[u] * self.widening[u];
+            u = self.parent[u];
+        }
+        bound
+    }
+
+    /// The next break as a full backward solve from the same `y` and a scan of every
+    /// active spring give (the same tie rule, the lowest id): what
+    /// [`Self::most_loaded`] must find, to the bit.
+    #[cfg(test)]
+    pub fn scanned(
+        &self,
+        factor: &SimplicialFactor<'_>,
+        values: &[f64],
+        network: &Network,
+    ) -> Option<(SpringId, f64)> {
+        let n = self.y.len();
+        let mut x = vec![0.0; n + 1];
+        for j in (0..n).rev() {
+            x[j] = backward_column(factor, values, &self.y, &x, j);
+        }
+        let thresholds = network.thresholds().values();
+        let stiffnesses = network.stiffnesses().map(|k| k.values());
+        let mut best: Option<(SpringId, f64)> = None;
+        for s in self
+            .owned
+            .iter()
+            .filter(|s| network.active_mask()[s.id as usize])
+        {
+            let (id, r) = (
+                s.id as usize,
+                ratio_in(&x, s, stiffnesses, thresholds[s.id as usize]),
+            );
+            if best.is_none_or(|(b, q)| r > q || (r == q && id < b)) {
+                best = Some((id, r));
+            }
+        }
+        best.filter(|&(_, r)| r > 0.0)
     }
 
     /// The current state.
@@ -480,7 +527,12 @@ impl Search {
     fn finish_solved(&mut self, first: usize, network: &Network) {
         for k in (first..self.solved.len()).rev() {
             let j = self.solved[k] as usize;
-            self.ratio[j] = self.owned_ratio(j, network);
+            let (ratio, own_slope) = self.owned_ratio(j, network);
+            self.ratio[j] = ratio;
+            let (first, last) = (self.child_ptr[j] as usize, self.child_ptr[j + 1] as usize);
+            self.slope[j] = self.children[first..last]
+                .iter()
+                .fold(own_slope, |m, &c| m.max(self.slope[c as usize]));
             self.update_bound(j);
             self.largest = self.largest.max(self.ratio[j]);
         }
@@ -504,7 +556,7 @@ impl Search {
         let (first, last) = (self.child_ptr[j] as usize, self.child_ptr[j + 1] as usize);
         for &c in &self.children[first..last] {
             self.widening[c as usize] += w;
-            self.bound[c as usize] += self.max_stiffness_over_threshold * w;
+            self.bound[c as usize] += self.slope[c as usize] * w;
         }
     }
 
@@ -536,27 +588,36 @@ impl Search {
         &self.owned[self.owned_ptr[j] as usize..self.owned_ptr[j + 1] as usize]
     }
 
-    /// `|f_s| / f_c,s` from the current solution, `f_s = k_s` × the elongation
-    /// (`stiffnesses` `None`: all 1), rounded as the full solve's forces are.
+    /// `|f_s| / f_c,s` from the current solution (see [`ratio_in`]).
     fn spring_ratio(&self, s: &OwnedSpring, stiffnesses: Option<&[f64]>, threshold: f64) -> f64 {
-        let elongation = self.x[s.other as usize] - self.x[s.owner as usize];
-        match stiffnesses {
-            None => elongation.abs() / threshold,
-            Some(k) => (k[s.id as usize] * elongation).abs() / threshold,
-        }
+        ratio_in(&self.x, s, stiffnesses, threshold)
     }
 
-    /// The largest ratio of the active springs node `j` owns.
-    fn owned_ratio(&self, j: usize, network: &Network) -> f64 {
+    /// The largest ratio and the largest `k_s / f_c,s` of the active springs node `j`
+    /// owns.
+    fn owned_ratio(&self, j: usize, network: &Network) -> (f64, f64) {
         let thresholds = network.thresholds().values();
         let stiffnesses = network.stiffnesses().map(|k| k.values());
         let active = network.active_mask();
-        self.owned_springs(j)
+        let range = self.owned_ptr[j] as usize..self.owned_ptr[j + 1] as usize;
+        self.owned[range.clone()]
             .iter()
-            .filter(|s| active[s.id as usize])
-            .fold(0.0, |m, s| {
-                m.max(self.spring_ratio(s, stiffnesses, thresholds[s.id as usize]))
+            .zip(&self.owned_slope[range])
+            .filter(|(s, _)| active[s.id as usize])
+            .fold((0.0, 0.0), |(ratio, slope), (s, &k)| {
+                let r = self.spring_ratio(s, stiffnesses, thresholds[s.id as usize]);
+                (ratio.max(r), slope.max(k))
             })
+    }
+}
+
+/// `|f_s| / f_c,s` from the solution `x`, `f_s = k_s` × the elongation (`stiffnesses`
+/// `None`: all 1), rounded as the full solve's forces are.
+fn ratio_in(x: &[f64], s: &OwnedSpring, stiffnesses: Option<&[f64]>, threshold: f64) -> f64 {
+    let elongation = x[s.other as usize] - x[s.owner as usize];
+    match stiffnesses {
+        None => elongation.abs() / threshold,
+        Some(k) => (k[s.id as usize] * elongation).abs() / threshold,
     }
 }
 

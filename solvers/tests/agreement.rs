@@ -5,8 +5,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use thermofrac_model::{
-    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, StiffnessLaw, Thresholds,
-    critical_force, most_loaded_spring,
+    Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble, StiffnessLaw, ThresholdLaw,
+    Thresholds, critical_force, most_loaded_spring,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -324,9 +324,9 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
     // every spring give, with the same ratio to 1e-10 (both are the same backward
     // solve up to rounding, ~1e-13 here) — or, rarely, another spring whose ratio is
     // the same up to rounding (1e-12).
-    // The fifth case has disordered thresholds (uniform on [0.5, 1.5]): the bounds use
-    // the largest 1/f_c, which uniform thresholds leave at 1; the last two disordered
-    // stiffnesses as well (the bounds then use the largest k/f_c).
+    // The fifth case has disordered thresholds (uniform on [0.5, 1.5]): each subtree's
+    // bound uses its own largest 1/f_c; the last two disordered stiffnesses as well (the
+    // bounds then use each subtree's largest k/f_c).
     let (mut breaks, mut near_ties) = (0, 0);
     let two_phase = StiffnessLaw::TwoPhase {
         hard: 0.01,
@@ -392,57 +392,141 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
         let ensemble = Ensemble::new(lattice, thresholds, porosity, 7, PorosityEnsemble::Redrawn)
             .and_then(|e| e.with_stiffness_law(stiffness))
             .unwrap();
-        let create = || BackendKind::Cholesky.create(ensemble.system()).unwrap();
-        let (seed, mut reference) = (0..)
-            .map(|i| ensemble.sample_seed(i))
-            .map(|seed| (seed, ensemble.equilibrium(seed, create()).unwrap()))
-            .find(|(_, eq)| eq.network().is_spanning())
-            .unwrap();
-        let mut network = ensemble.network(seed).unwrap();
-        let mut searching = create();
-        searching.load(&network).unwrap();
-        loop {
-            let expected = most_loaded_spring(&reference);
-            let found = searching
-                .most_loaded_search()
-                .expect("the updating backend searches")
-                .most_loaded_spring(&network)
-                .unwrap();
-            let context = format!(
-                "L = {side} {lateral:?} Φ = {porosity} disordered {disordered} {stiffness}, break {breaks}"
-            );
-            let spring = match (expected, found) {
-                (Some((s, r)), Some((t, q))) => {
-                    assert!((r - q).abs() <= 1e-10 * r, "{context}: {r} vs {q}");
-                    if s != t {
-                        // Two springs whose ratios differ by rounding only (by symmetry,
-                        // equal): either is right; both runs go on with the search's.
-                        let other = reference.unit_forces()[t].abs()
-                            / reference.network().thresholds().get(t);
-                        assert!((other - r).abs() <= 1e-12 * r, "{context}: {s} or {t}");
-                        near_ties += 1;
-                    }
-                    t
-                }
-                (None, None) => break,
-                other => panic!("{context}: {other:?}"),
-            };
-            reference.break_springs(&[spring]).unwrap();
-            let removal = network.break_springs(&[spring]);
-            breaks += 1;
-            if !network.is_spanning() {
-                break;
-            }
-            if !removal.leaves_system_unchanged() {
-                searching.remove(&network, &removal).unwrap();
-            }
-        }
+        let context =
+            format!("L = {side} {lateral:?} Φ = {porosity} disordered {disordered} {stiffness}");
+        let (run, ties) = search_against_full_solves(&ensemble, &context, 1e-10, 1e-12);
+        breaks += run;
+        near_ties += ties;
     }
     assert!(breaks >= 150, "whole runs to rupture ({breaks} breaks)");
     assert!(
         near_ties * 20 <= breaks,
         "{near_ties} near-ties in {breaks} breaks"
     );
+}
+
+/// Every threshold law (at the ends of its range where it has one) with homogeneous
+/// stiffnesses, and every stiffness law at the ends of its range with homogeneous and
+/// uniform:0.9 thresholds: the search's breaks are the full solve's, as in
+/// [`the_cholesky_search_finds_the_breaks_a_full_solve_finds`] (to
+/// [`conditioned_tolerance`] at the stiffness ends, whose contrast rounds the two solves
+/// apart).
+#[test]
+fn the_cholesky_search_finds_the_full_solves_breaks_under_every_law() {
+    let side = 40;
+    let uniform = ThresholdLaw::Uniform(0.9);
+    let mut cases: Vec<(ThresholdLaw, StiffnessLaw)> = [
+        ThresholdLaw::Homogeneous,
+        uniform,
+        ThresholdLaw::Uniform(0.02),
+        ThresholdLaw::Gaussian(0.3),
+        ThresholdLaw::Gaussian(2.0),
+        ThresholdLaw::Weibull(0.1),
+        ThresholdLaw::Weibull(10.0),
+        ThresholdLaw::Weibull(1000.0),
+        ThresholdLaw::LogNormal(0.5),
+        ThresholdLaw::LogNormal(3.0),
+    ]
+    .into_iter()
+    .map(|t| (t, StiffnessLaw::Homogeneous))
+    .collect();
+    for stiffness in [
+        StiffnessLaw::TwoPhase {
+            hard: 1e6,
+            fraction: 0.5,
+        },
+        StiffnessLaw::TwoPhase {
+            hard: 1e-6,
+            fraction: 0.5,
+        },
+        StiffnessLaw::LogUniform(10.0),
+    ] {
+        cases.push((ThresholdLaw::Homogeneous, stiffness));
+        cases.push((uniform, stiffness));
+    }
+    let (mut breaks, mut near_ties) = (0, 0);
+    for (k, (thresholds, stiffness)) in cases.into_iter().enumerate() {
+        let lateral = [LateralBoundary::Periodic, LateralBoundary::Free][k % 2];
+        let lattice = Arc::new(Lattice::square(side, side, lateral).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.1, 7, PorosityEnsemble::Redrawn)
+            .and_then(|e| e.with_threshold_law(thresholds))
+            .and_then(|e| e.with_stiffness_law(stiffness))
+            .unwrap();
+        let tolerance = conditioned_tolerance(stiffness.contrast(), side);
+        let (ratio, tie) = if stiffness.is_homogeneous() {
+            (1e-10, 1e-12)
+        } else {
+            (tolerance, tolerance)
+        };
+        let context = format!("{lateral:?} {thresholds} {stiffness}");
+        let (run, ties) = search_against_full_solves(&ensemble, &context, ratio, tie);
+        assert!(run >= 10, "{context}: {run} breaks");
+        breaks += run;
+        near_ties += ties;
+    }
+    assert!(breaks >= 2000, "{breaks} breaks");
+    assert!(
+        near_ties * 20 <= breaks,
+        "{near_ties} near-ties in {breaks} breaks"
+    );
+}
+
+/// One whole quasi-static run to rupture of the first spanning sample of `ensemble`: at
+/// every break the updating backend's search must report the spring a full solve and a
+/// scan give, with the same ratio to `ratio` (relative), or another spring whose ratio
+/// is the same to `tie` (both runs go on with the search's). Returns the breaks and
+/// those near-ties.
+fn search_against_full_solves(
+    ensemble: &Ensemble,
+    context: &str,
+    ratio: f64,
+    tie: f64,
+) -> (usize, usize) {
+    let (mut breaks, mut near_ties) = (0, 0);
+    let create = || BackendKind::Cholesky.create(ensemble.system()).unwrap();
+    let (seed, mut reference) = (0..)
+        .map(|i| ensemble.sample_seed(i))
+        .map(|seed| (seed, ensemble.equilibrium(seed, create()).unwrap()))
+        .find(|(_, eq)| eq.network().is_spanning())
+        .unwrap();
+    let mut network = ensemble.network(seed).unwrap();
+    let mut searching = create();
+    searching.load(&network).unwrap();
+    loop {
+        let expected = most_loaded_spring(&reference);
+        let found = searching
+            .most_loaded_search()
+            .expect("the updating backend searches")
+            .most_loaded_spring(&network)
+            .unwrap();
+        let context = format!("{context}, break {breaks}");
+        let spring = match (expected, found) {
+            (Some((s, r)), Some((t, q))) => {
+                assert!((r - q).abs() <= ratio * r, "{context}: {r} vs {q}");
+                if s != t {
+                    // Two springs whose ratios differ by rounding only (by symmetry,
+                    // equal): either is right; both runs go on with the search's.
+                    let other =
+                        reference.unit_forces()[t].abs() / reference.network().thresholds().get(t);
+                    assert!((other - r).abs() <= tie * r, "{context}: {s} or {t}");
+                    near_ties += 1;
+                }
+                t
+            }
+            (None, None) => break,
+            other => panic!("{context}: {other:?}"),
+        };
+        reference.break_springs(&[spring]).unwrap();
+        let removal = network.break_springs(&[spring]);
+        breaks += 1;
+        if !network.is_spanning() {
+            break;
+        }
+        if !removal.leaves_system_unchanged() {
+            searching.remove(&network, &removal).unwrap();
+        }
+    }
+    (breaks, near_ties)
 }
 
 /// `multigrid` against `cholesky` on networks large enough for several levels (the
