@@ -3,6 +3,7 @@
 
 use crate::BackendKind;
 use crate::cholesky::RefactoringCholesky;
+use crate::krylov::conjugate_gradient;
 use crate::setting_rules::{SettingsError, fraction, positive};
 use sprs::CsMat;
 use std::sync::Arc;
@@ -162,86 +163,66 @@ impl ConjugateGradient {
         assembled
     }
 
-    /// `z = M⁻¹ r`.
-    fn precondition(&mut self, r: &[f64], z: &mut [f64]) -> Result<(), SolverError> {
-        match &mut self.preconditioner {
-            Preconditioner::Jacobi(inverse_diagonal) => {
-                for ((z, r), d) in z.iter_mut().zip(r).zip(inverse_diagonal.iter()) {
-                    *z = r * d;
-                }
-                Ok(())
-            }
-            Preconditioner::LastFactor { factor, .. } => {
-                z.copy_from_slice(r);
-                factor.solve_in_place(z)
-            }
-        }
-    }
-
-    fn multiply(&self, x: &[f64], y: &mut [f64]) {
-        y.fill(0.0);
-        // The matrix is symmetric, so its CSC arrays are also its CSR arrays.
-        sprs::prod::mul_acc_mat_vec_csr(self.matrix.transpose_view(), x, &mut *y);
-    }
-
     /// The body of [`LinearBackend::solve_unit_load`]: preconditioned CG from the last
     /// solution until the relative residual is below the tolerance, or an error.
     fn iterate(&mut self, network: &Network, displacement: &mut [f64]) -> Result<(), SolverError> {
-        let n = self.pattern.dofs();
         let b = self.pattern.unit_load(network.lattice());
-        let b_norm = dot(&b, &b).sqrt();
         let mut x = self.previous.clone();
-        let mut r = vec![0.0; n];
-        self.multiply(&x, &mut r);
-        for (ri, bi) in r.iter_mut().zip(&b) {
-            *ri = bi - *ri;
-        }
-        let mut z = vec![0.0; n];
-        self.precondition(&r, &mut z)?;
-        let mut p = z.clone();
-        let mut q = vec![0.0; n];
-        let mut rz = dot(&r, &z);
-        let mut residual = dot(&r, &r).sqrt() / b_norm;
-        let mut iterations = 0;
-        while residual > self.tolerance {
-            if iterations == self.max_iterations || !residual.is_finite() {
-                self.report.iterations += iterations;
-                return Err(SolverError::NotConverged {
-                    backend: self.name,
-                    iterations,
-                    residual,
-                    tolerance: self.tolerance,
-                });
-            }
-            self.multiply(&p, &mut q);
-            let alpha = rz / dot(&p, &q);
-            for i in 0..n {
-                x[i] += alpha * p[i];
-                r[i] -= alpha * q[i];
-            }
-            self.precondition(&r, &mut z)?;
-            let rz_next = dot(&r, &z);
-            let beta = rz_next / rz;
-            rz = rz_next;
-            for i in 0..n {
-                p[i] = z[i] + beta * p[i];
-            }
-            residual = dot(&r, &r).sqrt() / b_norm;
-            iterations += 1;
+        let matrix = &self.matrix;
+        let preconditioner = &mut self.preconditioner;
+        let run = conjugate_gradient(
+            &b,
+            &mut x,
+            self.tolerance,
+            self.max_iterations,
+            |v, y| multiply(matrix, v, y),
+            |r, z| precondition(preconditioner, r, z),
+        )?;
+        self.report.iterations += run.iterations;
+        // A NaN residual is no convergence either.
+        let converged = run.residual <= self.tolerance;
+        if !converged {
+            return Err(SolverError::NotConverged {
+                backend: self.name,
+                iterations: run.iterations,
+                residual: run.residual,
+                tolerance: self.tolerance,
+            });
         }
         displacement.copy_from_slice(&x);
         self.previous = x;
         if let Preconditioner::LastFactor { stale, .. } = &mut self.preconditioner {
-            *stale = iterations > self.refresh_iterations;
+            *stale = run.iterations > self.refresh_iterations;
         }
-        self.report.iterations += iterations;
         self.report.solves += 1;
         Ok(())
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// `z = M⁻¹ r`.
+fn precondition(
+    preconditioner: &mut Preconditioner,
+    r: &[f64],
+    z: &mut [f64],
+) -> Result<(), SolverError> {
+    match preconditioner {
+        Preconditioner::Jacobi(inverse_diagonal) => {
+            for ((z, r), d) in z.iter_mut().zip(r).zip(inverse_diagonal.iter()) {
+                *z = r * d;
+            }
+            Ok(())
+        }
+        Preconditioner::LastFactor { factor, .. } => {
+            z.copy_from_slice(r);
+            factor.solve_in_place(z)
+        }
+    }
+}
+
+/// `y = A x` (the matrix is symmetric, so its CSC arrays are also its CSR arrays).
+fn multiply(matrix: &CsMat<f64>, x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    sprs::prod::mul_acc_mat_vec_csr(matrix.transpose_view(), x, &mut *y);
 }
 
 impl LinearBackend for ConjugateGradient {

@@ -54,6 +54,7 @@
 mod cg;
 mod cholesky;
 mod dense;
+mod krylov;
 mod multigrid;
 mod search;
 mod setting_rules;

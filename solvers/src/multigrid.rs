@@ -5,6 +5,7 @@
 mod hierarchy;
 
 use crate::BackendKind;
+use crate::krylov::conjugate_gradient;
 use crate::setting_rules::{SettingsError, fraction, positive};
 use hierarchy::{Csr, Hierarchy, Operator};
 use std::sync::Arc;
@@ -172,47 +173,21 @@ impl Multigrid {
     /// Preconditioned CG from `x` for at most `max_iterations`; the iterations made
     /// and the relative residual reached.
     fn iterate(&mut self, b: &[f64], x: &mut [f64]) -> (usize, f64, f64) {
-        let n = b.len();
-        let b_norm = dot(b, b).sqrt();
         let hierarchy = self.hierarchy.as_mut().expect("built before iterating");
-        let matrix = self.fine.matrix();
-        let mut r = vec![0.0; n];
-        matrix.multiply(x, &mut r);
-        for (ri, bi) in r.iter_mut().zip(b) {
-            *ri = bi - *ri;
-        }
-        let mut z = vec![0.0; n];
-        let mut residual = dot(&r, &r).sqrt() / b_norm;
-        let initial = residual;
-        if residual <= self.settings.tolerance {
-            return (0, initial, residual);
-        }
-        hierarchy.apply(&self.fine, &self.active, &r, &mut z);
-        let mut p = z.clone();
-        let mut q = vec![0.0; n];
-        let mut rz = dot(&r, &z);
-        let mut iterations = 0;
-        while residual > self.settings.tolerance
-            && residual.is_finite()
-            && iterations < self.settings.max_iterations
-        {
-            matrix.multiply(&p, &mut q);
-            let alpha = rz / dot(&p, &q);
-            for i in 0..n {
-                x[i] += alpha * p[i];
-                r[i] -= alpha * q[i];
-            }
-            hierarchy.apply(&self.fine, &self.active, &r, &mut z);
-            let rz_next = dot(&r, &z);
-            let beta = rz_next / rz;
-            rz = rz_next;
-            for i in 0..n {
-                p[i] = z[i] + beta * p[i];
-            }
-            residual = dot(&r, &r).sqrt() / b_norm;
-            iterations += 1;
-        }
-        (iterations, initial, residual)
+        let (fine, active) = (&self.fine, &self.active);
+        let run = conjugate_gradient(
+            b,
+            x,
+            self.settings.tolerance,
+            self.settings.max_iterations,
+            |v, y| fine.matrix().multiply(v, y),
+            |r, z| {
+                hierarchy.apply(fine, active, r, z);
+                Ok(())
+            },
+        )
+        .expect("the V-cycle does not fail");
+        (run.iterations, run.initial, run.residual)
     }
 
     /// Applies [`MultigridSettings::rebuild_slowdown`] to a converged solve.
@@ -229,10 +204,6 @@ impl Multigrid {
             }
         }
     }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 impl LinearBackend for Multigrid {
@@ -313,6 +284,7 @@ impl LinearBackend for Multigrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::krylov::dot;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use thermofrac_model::{Ensemble, Equilibrium, LateralBoundary, Lattice, PorosityEnsemble};
