@@ -88,15 +88,18 @@ impl Equilibrium {
     }
 
     /// The next quasi-static break (see [`most_loaded_spring`]), from the
-    /// current fields or from the backend's own search when they lag.
+    /// current fields or from the backend's own search when they lag (`record`: the
+    /// smallest ratio so far, see
+    /// [`crate::MostLoadedSearch::most_loaded_spring`]).
     pub(crate) fn next_quasi_static_break(
         &mut self,
+        record: f64,
     ) -> Result<Option<(SpringId, f64)>, SolverError> {
         if self.fields_current {
             return Ok(most_loaded_spring(self));
         }
         match self.backend.most_loaded_search() {
-            Some(search) => search.most_loaded_spring(&self.network),
+            Some(search) => search.most_loaded_spring(&self.network, record),
             None => {
                 self.solve_again()?;
                 Ok(most_loaded_spring(self))
@@ -147,8 +150,12 @@ impl Equilibrium {
 /// The spring with the largest `|f_s| / f_c,s` at unit load (lowest id on exact ties)
 /// and that ratio: the next to break quasi-statically. `None` once nothing carries force.
 pub fn most_loaded_spring(eq: &Equilibrium) -> Option<(SpringId, f64)> {
-    let thresholds = eq.network().thresholds().values();
-    let forces = eq.unit_forces();
+    largest_ratio(eq.unit_forces(), eq.network().thresholds().values())
+}
+
+/// The spring with the largest `|forces[s]| / thresholds[s]` (lowest id on exact
+/// ties) and that ratio; `None` when no force is nonzero.
+pub fn largest_ratio(forces: &[f64], thresholds: &[f64]) -> Option<(SpringId, f64)> {
     let ratio = |f: f64, t: f64| f.abs() / t;
     // The largest ratio over lanes of 8 (independent maxima the compiler can run as
     // vectors; NaN ratios never win), then the first spring that has it.

@@ -52,7 +52,7 @@ pub mod thresholds;
 
 pub use dynamics::EventCandidates;
 pub use ensemble::{Ensemble, EnsembleError, PorosityEnsemble, SampleError};
-pub use equilibrium::{Equilibrium, most_loaded_spring};
+pub use equilibrium::{Equilibrium, largest_ratio, most_loaded_spring};
 pub use geometry::{Geometry, LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
 pub use names::{Named, UnknownName};
 pub use network::{Network, Removal};

@@ -94,7 +94,9 @@ impl Strength {
 pub fn quasi_static_search(eq: &mut Equilibrium) -> Result<(Strength, Vec<Burst>), SolverError> {
     let modulus = young_modulus(eq);
     let mut loads = Vec::new();
-    while let Some((s, ratio)) = eq.next_quasi_static_break()? {
+    let mut record = f64::INFINITY;
+    while let Some((s, ratio)) = eq.next_quasi_static_break(record)? {
+        record = record.min(ratio);
         loads.push(1.0 / ratio);
         eq.break_deferred(&[s])?;
     }

@@ -162,9 +162,15 @@ pub trait MostLoadedSearch {
     /// For the network as last loaded or modified (spanning): the active spring with
     /// the largest `|f_s| / f_c,s` at unit load, the lowest id on exact ties, and that
     /// ratio — the spring a full solve and a scan would give — or `None` when no
-    /// spring carries force. A later `solve_unit_load` still gives the whole field.
+    /// spring carries force. `record` is the smallest ratio of the run so far (its
+    /// largest breaking load is `1 / record`; `∞` before the first break): a ratio
+    /// clearly above it sets no new record, and a search may then return it to
+    /// within its own tolerance (the spring is still the one a full solve gives,
+    /// unless another's ratio ties it within that tolerance). A later
+    /// `solve_unit_load` still gives the whole field.
     fn most_loaded_spring(
         &mut self,
         network: &Network,
+        record: f64,
     ) -> Result<Option<(SpringId, f64)>, SolverError>;
 }

@@ -89,7 +89,9 @@ mod tests {
         let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
         backend.load(&network).unwrap();
         let (mut critical_force, mut breaks) = (0.0f64, 0);
-        while let Some((spring, ratio)) = backend.most_loaded_spring(&network).unwrap() {
+        while let Some((spring, ratio)) =
+            backend.most_loaded_spring(&network, f64::INFINITY).unwrap()
+        {
             critical_force = critical_force.max(1.0 / ratio);
             let removal = network.break_springs(&[spring]);
             breaks += 1;
@@ -167,7 +169,9 @@ mod tests {
             let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
             backend.load(&network).unwrap();
             let mut run = 0;
-            while let Some((spring, ratio)) = backend.most_loaded_spring(&network).unwrap() {
+            while let Some((spring, ratio)) =
+                backend.most_loaded_spring(&network, f64::INFINITY).unwrap()
+            {
                 let factor = backend.updates.factor();
                 let scanned = backend
                     .search
@@ -282,7 +286,9 @@ mod tests {
             }
             let mut before = reference.unit_displacement().to_vec();
             let mut forces_in_state = std::collections::HashMap::new();
-            while let Some((spring, largest)) = backend.most_loaded_spring(&network).unwrap() {
+            while let Some((spring, largest)) =
+                backend.most_loaded_spring(&network, f64::INFINITY).unwrap()
+            {
                 // The maximum principle itself: the change of the solution over a
                 // subtree skipped after a break lies within the hull of its change over
                 // the subtree's pattern (and 0 where the subtree is grounded).

@@ -16,15 +16,17 @@
 //! - [`RefactoringCholesky`] (`cholesky-refactor`): the same analysis, with a
 //!   numeric refactorisation on the fixed pattern after every change — the baseline.
 //! - [`Multigrid`] (`multigrid`): conjugate gradient preconditioned by a
-//!   smoothed-aggregation algebraic multigrid V-cycle (greedy aggregation by strength
-//!   of connection, a Jacobi-smoothed prolongator, Galerkin coarse operators down to a
-//!   dense Cholesky factor, forward/backward Gauss–Seidel so the cycle is symmetric
-//!   positive definite), warm-started from the previous solution. Its memory and cost
-//!   per iteration grow linearly with the unknowns; the hierarchy is kept as springs
-//!   break (the fine level is always the current matrix, dofs outside the
-//!   force-carrying cluster an identity block it keeps apart) and rebuilt when the
-//!   solves' iterations per decade of residual grow by
-//!   [`MultigridSettings::rebuild_slowdown`].
+//!   smoothed-aggregation multigrid V-cycle (aggregates that are 3 × 3 × 3 blocks of
+//!   the lattice, 3 × 3 in 2D, a Jacobi-smoothed prolongator, Galerkin coarse
+//!   operators down to a dense Cholesky factor, forward/backward Gauss–Seidel so the
+//!   cycle is symmetric positive definite), warm-started from the previous solution.
+//!   Its memory and cost per iteration grow linearly with the unknowns; the hierarchy
+//!   is kept as springs break (the fine level is always the current matrix, dofs
+//!   outside the force-carrying cluster an identity block it keeps apart) and rebuilt
+//!   when the solves' iterations per decade of residual grow by
+//!   [`MultigridSettings::rebuild_slowdown`]. In quasi-static runs its search for the
+//!   next break solves to [`MultigridSettings::search_tolerance`] first and on to
+//!   the full tolerance only where the pick is close or could set a record.
 //!
 //! [`BackendKind::Auto`] picks one from the problem size (see [`BackendKind::concrete`]).
 //!
@@ -64,7 +66,7 @@ mod updown;
 pub use cg::{CgSettings, ConjugateGradient};
 pub use cholesky::{CholeskySettings, RefactoringCholesky, SparseCholesky};
 pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu, DenseLuSettings};
-pub use multigrid::{Multigrid, MultigridSettings};
+pub use multigrid::{Multigrid, MultigridSettings, SEARCH_MARGIN};
 pub use setting_rules::SettingsError;
 pub use settings::BackendSettings;
 
@@ -162,8 +164,8 @@ impl BackendKind {
                 "faer sparse Cholesky, analysis once, refactor per change".to_string()
             }
             BackendKind::Multigrid => format!(
-                "CG preconditioned by a smoothed-aggregation AMG V-cycle, warm start, residual {:e}",
-                settings.multigrid.tolerance
+                "CG preconditioned by a smoothed-aggregation multigrid V-cycle, warm start, residual {:e} ({:e} for a clear quasi-static pick)",
+                settings.multigrid.tolerance, settings.multigrid.search_tolerance
             ),
         }
     }

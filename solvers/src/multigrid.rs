@@ -1,16 +1,19 @@
-//! Conjugate gradient preconditioned by a smoothed-aggregation algebraic multigrid
-//! V-cycle (`multigrid`), warm-started from the previous solution; the hierarchy is
-//! kept across breaks and rebuilt when the solves slow down.
+//! Conjugate gradient preconditioned by a smoothed-aggregation multigrid V-cycle
+//! (`multigrid`), warm-started from the previous solution; the hierarchy is kept across
+//! breaks and rebuilt when the solves slow down. A quasi-static run's search for the
+//! next break solves only as far as the pick needs (see
+//! [`MultigridSettings::search_tolerance`]).
 
 mod hierarchy;
 
 use crate::BackendKind;
 use crate::krylov::conjugate_gradient;
 use crate::setting_rules::{SettingsError, fraction, positive};
-use hierarchy::{Csr, Hierarchy, Operator};
+use hierarchy::{Csr, Hierarchy, Layout, Operator};
 use std::sync::Arc;
 use thermofrac_model::{
-    BackendReport, LinearBackend, Network, Removal, SolverError, SparsityPattern, Terminal, timed,
+    BackendReport, LinearBackend, MostLoadedSearch, Network, Removal, SolverError, SparsityPattern,
+    SpringId, Terminal, largest_ratio, timed,
 };
 
 /// The tunables of the multigrid backend.
@@ -32,7 +35,22 @@ pub struct MultigridSettings {
     /// a dense Cholesky factor; a system this small is solved by that factor alone. At
     /// least 1.
     pub coarse_size: usize,
+    /// The relative residual a quasi-static run's search for the next break first
+    /// solves to (default `1e-6`), in `(0, 1)`. Its pick stands when the leading
+    /// spring's ratio beats every other's, and stays above the run's record (sets no
+    /// new largest load), by more than [`SEARCH_MARGIN`] times this; otherwise the
+    /// solve goes on to `tolerance` and the pick is exact. So `F_c` and the bursts are
+    /// those of full solves, while the loads of breaks that set no record are known
+    /// to about this tolerance. At most `tolerance` turns the search off.
+    pub search_tolerance: f64,
 }
+
+/// How many times [`MultigridSettings::search_tolerance`] a pick must win by to stand
+/// without the full solve. From a cold start the largest error of the ratios,
+/// relative to the largest ratio, is measured at 1–11 times the relative residual
+/// reached (cubic 16³ and 32³, Φ = 0.1, along breaking sequences): a thousand leaves
+/// a factor of about a hundred.
+pub const SEARCH_MARGIN: f64 = 1000.0;
 
 impl MultigridSettings {
     /// Today's values (see the fields).
@@ -41,9 +59,10 @@ impl MultigridSettings {
         max_iterations: 500,
         rebuild_slowdown: 1.5,
         coarse_size: 64,
+        search_tolerance: 1e-6,
     };
 
-    /// Refuses a tolerance outside `(0, 1)`, zero counts and a slowdown below 1.
+    /// Refuses tolerances outside `(0, 1)`, zero counts and a slowdown below 1.
     pub fn validate(&self) -> Result<(), SettingsError> {
         let backend = BackendKind::Multigrid;
         fraction(backend, "tolerance", self.tolerance)?;
@@ -56,7 +75,8 @@ impl MultigridSettings {
                 "at least 1",
             ));
         }
-        positive(backend, "coarse_size", self.coarse_size)
+        positive(backend, "coarse_size", self.coarse_size)?;
+        fraction(backend, "search_tolerance", self.search_tolerance)
     }
 }
 
@@ -82,6 +102,8 @@ pub struct Multigrid {
     fine: Operator,
     /// Whether each dof is in the force-carrying cluster.
     active: Vec<bool>,
+    /// Where the dofs lie in the lattice (set by `load`).
+    layout: Option<Layout>,
     hierarchy: Option<Hierarchy>,
     /// The network changed since the hierarchy was built.
     aged: bool,
@@ -90,7 +112,10 @@ pub struct Multigrid {
     /// Iterations per decade of the first judged solve on the hierarchy.
     baseline: Option<f64>,
     loaded: bool,
+    /// The last solution (the next solve's start), to the last solve's tolerance.
     previous: Vec<f64>,
+    /// The spring forces of `previous` (the search's work vector).
+    forces: Vec<f64>,
     settings: MultigridSettings,
     report: BackendReport,
 }
@@ -115,12 +140,14 @@ impl Multigrid {
             },
             fine: Operator::new(matrix),
             active: vec![false; n],
+            layout: None,
             hierarchy: None,
             aged: false,
             stale: true,
             baseline: None,
             loaded: false,
             previous: vec![0.0; n],
+            forces: vec![0.0; pattern.spring_count()],
             settings: *settings,
             pattern,
         }
@@ -154,8 +181,9 @@ impl Multigrid {
 
     fn rebuild(&mut self) -> Result<(), SolverError> {
         self.hierarchy = None;
+        let layout = self.layout.as_ref().expect("set by load");
         let (built, took) =
-            timed(|| Hierarchy::build(&self.fine, &self.active, self.settings.coarse_size));
+            timed(|| Hierarchy::build(&self.fine, &self.active, layout, self.settings.coarse_size));
         self.report.factor_time += took;
         let hierarchy = built.ok_or_else(|| SolverError::Factorisation {
             backend: BackendKind::Multigrid.name(),
@@ -170,15 +198,15 @@ impl Multigrid {
         Ok(())
     }
 
-    /// Preconditioned CG from `x` for at most `max_iterations`; the iterations made
-    /// and the relative residual reached.
-    fn iterate(&mut self, b: &[f64], x: &mut [f64]) -> (usize, f64, f64) {
+    /// Preconditioned CG from `x` to `tolerance`, for at most `max_iterations`; the
+    /// iterations made and the relative residuals started from and reached.
+    fn iterate(&mut self, b: &[f64], x: &mut [f64], tolerance: f64) -> (usize, f64, f64) {
         let hierarchy = self.hierarchy.as_mut().expect("built before iterating");
         let (fine, active) = (&self.fine, &self.active);
         let run = conjugate_gradient(
             b,
             x,
-            self.settings.tolerance,
+            tolerance,
             self.settings.max_iterations,
             |v, y| fine.matrix().multiply(v, y),
             |r, z| {
@@ -188,6 +216,63 @@ impl Multigrid {
         )
         .expect("the V-cycle does not fail");
         (run.iterations, run.initial, run.residual)
+    }
+
+    /// Solves the unit load from the last solution until the relative residual is at
+    /// most `tolerance`, into `previous`: on a hierarchy older than the network, a
+    /// solve that does not converge is continued once on a rebuilt one.
+    fn solve_to(&mut self, network: &Network, tolerance: f64) -> Result<(), SolverError> {
+        if !self.loaded {
+            return Err(SolverError::Factorisation {
+                backend: BackendKind::Multigrid.name(),
+                reason: "no network loaded".to_string(),
+            });
+        }
+        if self.stale || self.hierarchy.is_none() {
+            self.rebuild()?;
+        }
+        let b = self.pattern.unit_load(network.lattice());
+        let mut x = std::mem::take(&mut self.previous);
+        let ((mut iterations, mut initial, mut residual), took) =
+            timed(|| self.iterate(&b, &mut x, tolerance));
+        self.report.solve_time += took;
+        let mut total = iterations;
+        if residual > tolerance && self.aged {
+            // Too slow on a hierarchy older than the network: once more on a new one.
+            self.rebuild()?;
+            let (again, took) = timed(|| self.iterate(&b, &mut x, tolerance));
+            self.report.solve_time += took;
+            (iterations, initial, residual) = again;
+            total += iterations;
+        }
+        self.report.iterations += total;
+        if residual > tolerance {
+            self.previous = vec![0.0; x.len()];
+            return Err(SolverError::NotConverged {
+                backend: BackendKind::Multigrid.name(),
+                iterations: total,
+                residual,
+                tolerance,
+            });
+        }
+        self.judge(iterations, initial, residual);
+        self.previous = x;
+        self.report.solves += 1;
+        Ok(())
+    }
+
+    /// The leading spring of `previous`, its ratio, and the largest ratio of the
+    /// others.
+    fn leader(&mut self, network: &Network) -> Option<(SpringId, f64, f64)> {
+        self.pattern
+            .spring_forces(network, &self.previous, &mut self.forces);
+        let (spring, ratio) = largest_ratio(&self.forces, network.thresholds().values())?;
+        let thresholds = network.thresholds().values();
+        let runner_up = (self.forces.iter().zip(thresholds).enumerate())
+            .filter(|&(s, _)| s != spring)
+            .map(|(_, (f, t))| f.abs() / t)
+            .fold(0.0, f64::max);
+        Some((spring, ratio, runner_up))
     }
 
     /// Applies [`MultigridSettings::rebuild_slowdown`] to a converged solve.
@@ -213,6 +298,14 @@ impl LinearBackend for Multigrid {
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
         self.previous.fill(0.0);
+        let lattice = network.lattice();
+        let nodes = lattice.node_count();
+        self.layout = Some(Layout::lattice(
+            lattice.width(),
+            lattice.depth(),
+            nodes / (lattice.width() * lattice.depth()).max(1),
+            self.pattern.dofs() - nodes,
+        ));
         self.report = self.report.restarted();
         self.report.nonzeros = self.pattern.nonzeros();
         self.assemble(network);
@@ -235,49 +328,40 @@ impl LinearBackend for Multigrid {
         network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
-        if !self.loaded {
-            return Err(SolverError::Factorisation {
-                backend: BackendKind::Multigrid.name(),
-                reason: "no network loaded".to_string(),
-            });
-        }
-        if self.stale || self.hierarchy.is_none() {
-            self.rebuild()?;
-        }
-        let b = self.pattern.unit_load(network.lattice());
-        let mut x = std::mem::take(&mut self.previous);
-        let ((mut iterations, mut initial, mut residual), took) =
-            timed(|| self.iterate(&b, &mut x));
-        self.report.solve_time += took;
-        let mut total = iterations;
-        if residual > self.settings.tolerance && self.aged {
-            // Too slow on a hierarchy older than the network: once more on a new one.
-            self.rebuild()?;
-            let (again, took) = timed(|| self.iterate(&b, &mut x));
-            self.report.solve_time += took;
-            (iterations, initial, residual) = again;
-            total += iterations;
-        }
-        self.report.iterations += total;
-        let converged = residual <= self.settings.tolerance;
-        if !converged {
-            self.previous = vec![0.0; x.len()];
-            return Err(SolverError::NotConverged {
-                backend: BackendKind::Multigrid.name(),
-                iterations: total,
-                residual,
-                tolerance: self.settings.tolerance,
-            });
-        }
-        self.judge(iterations, initial, residual);
-        displacement.copy_from_slice(&x);
-        self.previous = x;
-        self.report.solves += 1;
+        self.solve_to(network, self.settings.tolerance)?;
+        displacement.copy_from_slice(&self.previous);
         Ok(())
+    }
+
+    fn most_loaded_search(&mut self) -> Option<&mut dyn MostLoadedSearch> {
+        (self.settings.search_tolerance > self.settings.tolerance).then_some(self)
     }
 
     fn report(&self) -> BackendReport {
         self.report.clone()
+    }
+}
+
+/// Solves to [`MultigridSettings::search_tolerance`], keeps the pick when it wins by
+/// the margin and sets no record, and otherwise solves on to the tolerance.
+impl MostLoadedSearch for Multigrid {
+    fn most_loaded_spring(
+        &mut self,
+        network: &Network,
+        record: f64,
+    ) -> Result<Option<(SpringId, f64)>, SolverError> {
+        self.solve_to(network, self.settings.search_tolerance)?;
+        let margin = SEARCH_MARGIN * self.settings.search_tolerance;
+        if let Some((spring, ratio, runner_up)) = self.leader(network)
+            && ratio > record * (1.0 + margin)
+            && ratio - runner_up > margin * ratio
+        {
+            return Ok(Some((spring, ratio)));
+        }
+        self.solve_to(network, self.settings.tolerance)?;
+        self.pattern
+            .spring_forces(network, &self.previous, &mut self.forces);
+        Ok(largest_ratio(&self.forces, network.thresholds().values()))
     }
 }
 

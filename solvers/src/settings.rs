@@ -97,7 +97,7 @@ mod tests {
             ),
             (
                 BackendKind::Multigrid,
-                "CG preconditioned by a smoothed-aggregation AMG V-cycle, warm start, residual 1e-10",
+                "CG preconditioned by a smoothed-aggregation multigrid V-cycle, warm start, residual 1e-10 (1e-6 for a clear quasi-static pick)",
             ),
         ];
         for (kind, text) in expected {
@@ -158,6 +158,11 @@ mod tests {
             "rebuild_slowdown",
         );
         refused(|s| s.multigrid.coarse_size = 0, "multigrid", "coarse_size");
+        refused(
+            |s| s.multigrid.search_tolerance = 0.0,
+            "multigrid",
+            "search_tolerance",
+        );
         refused(|s| s.dense_lu.limit = 0, "dense-lu", "limit");
         refused(
             |s| s.dense_lu.contrast_limit = 0.5,

@@ -350,10 +350,12 @@ impl LinearBackend for SparseCholesky {
     }
 }
 
+/// Exact whatever the record: `record` is not read.
 impl MostLoadedSearch for SparseCholesky {
     fn most_loaded_spring(
         &mut self,
         network: &Network,
+        _record: f64,
     ) -> Result<Option<(SpringId, f64)>, SolverError> {
         let Self {
             factor,
