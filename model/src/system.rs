@@ -23,6 +23,9 @@ pub struct SparsityPattern {
     /// Per spring: the dofs `[lower, upper]`, [`BOTTOM_BAR`] for the bottom bar (a flat
     /// array: the force pass after every break reads it whole).
     spring_ends: Vec<[usize; 2]>,
+    /// Whether the lattice extends in three directions (a cubic lattice deeper than one
+    /// node).
+    three_dimensional: bool,
 }
 
 /// Marks a missing slot in [`SparsityPattern`] spring entries.
@@ -69,6 +72,7 @@ impl SparsityPattern {
             diagonal: Vec::new(),
             spring_slots: Vec::new(),
             spring_ends,
+            three_dimensional: lattice.depth() > 1,
         };
         pattern.diagonal = (0..dofs).map(|d| pattern.slot(d, d)).collect();
         pattern.spring_slots = (0..pattern.spring_ends.len())
@@ -100,6 +104,12 @@ impl SparsityPattern {
     /// Number of unknowns (free nodes + top bar).
     pub fn dofs(&self) -> usize {
         self.dofs
+    }
+
+    /// Whether the lattice extends in three directions (a cubic lattice deeper than one
+    /// node): its factor fills as `n^{4/3}`, a plane's as `n ln n`.
+    pub fn is_three_dimensional(&self) -> bool {
+        self.three_dimensional
     }
 
     /// The top bar's dof.

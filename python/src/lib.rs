@@ -468,17 +468,16 @@ impl Network {
         let refused = |e: thermofrac_model::ParameterError| {
             PyValueError::new_err(refusal(&e, &spec, &options.keyword(Input::Field(e.field))))
         };
-        // Its dimensions and one worker's factor and network, before the lattice is built.
-        check_scenario(&spec, None, 0, 1).map_err(|e| batch_error(e, &spec, &options))?;
+        let kind: BackendKind = options.named("backend", BackendKind::default())?;
+        // Its dimensions and one worker's solver and network, before the lattice is built.
+        check_scenario(&spec, kind, None, 0, 1).map_err(|e| batch_error(e, &spec, &options))?;
         let scenario = Scenario::new(spec).map_err(refused)?;
         let ensemble = scenario.ensemble(options.whole("seed")?.unwrap_or(0));
         let seed = match options.samples()? {
             Samples::Replay(seed) => seed,
             Samples::First(_) => ensemble.sample_seed(options.whole("sample")?.unwrap_or(0)),
         };
-        let kind: BackendKind = options.named("backend", BackendKind::default())?;
         let backend = kind
-            .concrete(ensemble.system().dofs())
             .create(ensemble.system())
             .map_err(|e| invalid("backend", e))?;
         let eq = ensemble.equilibrium(seed, backend).map_err(solver_error)?;

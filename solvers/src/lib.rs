@@ -71,12 +71,48 @@ pub use setting_rules::SettingsError;
 pub use settings::BackendSettings;
 
 use std::sync::{Arc, OnceLock};
-use thermofrac_model::{LinearBackend, SolverError, SparsityPattern, StiffnessLaw};
+use thermofrac_model::{
+    Geometry, LinearBackend, ScenarioSpec, SolverError, SparsityPattern, StiffnessLaw,
+};
+
+/// Unknowns from which `auto` picks `multigrid` on a three-dimensional lattice: 56³,
+/// between the 48³ where a whole `F_c` run on `cholesky` is still faster and the 64³
+/// where it is slower (measured on one thread, Φ = 0.1; `cholesky`'s factor grows as
+/// `n^{4/3}`, 2.6 GB at 48³ and 10 GB at 64³, `multigrid`'s memory linearly).
+pub const AUTO_MULTIGRID_FROM: usize = 64 * 64 * 64;
+
+/// What `auto` decides by: a system's unknowns and whether its lattice extends in
+/// three directions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SystemSize {
+    /// Unknowns (free nodes and the top bar).
+    pub unknowns: usize,
+    /// A cubic lattice deeper than one node.
+    pub three_dimensional: bool,
+}
+
+impl SystemSize {
+    /// The size of a lattice's system.
+    pub fn of(pattern: &SparsityPattern) -> Self {
+        Self {
+            unknowns: pattern.dofs(),
+            three_dimensional: pattern.is_three_dimensional(),
+        }
+    }
+
+    /// The size of a scenario's system, before its lattice is built.
+    pub fn of_scenario(scenario: &ScenarioSpec) -> Self {
+        Self {
+            unknowns: scenario.unknowns() as usize,
+            three_dimensional: scenario.geometry == Geometry::Cubic && scenario.depth > 1,
+        }
+    }
+}
 
 /// The backends a user can choose.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum BackendKind {
-    /// Chosen from the problem size.
+    /// Chosen from the problem's size and dimension (see [`BackendKind::concrete`]).
     #[default]
     Auto,
     /// Dense LU (nalgebra).
@@ -170,14 +206,20 @@ impl BackendKind {
         }
     }
 
-    /// The concrete backend this kind means for a system with `unknowns` unknowns.
+    /// The concrete backend this kind means for a system of this size.
     ///
-    /// `auto` is `cholesky` at every size: measured per `strength` sample at Φ = 0.1
-    /// on one thread, it beat `dense-lu` by 1.9× at 37 unknowns (L = 6), 6× at 101,
-    /// 25× at 197 and 70× at 401, and `cg` by 3–4× at L = 50–64. The size argument
-    /// is the seam for a rule with crossovers once a backend wins somewhere.
-    pub fn concrete(self, _unknowns: usize) -> BackendKind {
+    /// `auto` is `multigrid` on a three-dimensional lattice of at least
+    /// [`AUTO_MULTIGRID_FROM`] unknowns and `cholesky` everywhere else. Measured per
+    /// whole `strength` sample at Φ = 0.1 on one thread (the benchmark page),
+    /// `cholesky` beat `dense-lu` by 1.9× at 37 unknowns (L = 6), 6× at 101, 25× at 197
+    /// and 70× at 401, `cg` by 3–4× at L = 50–64, and `multigrid` in 2D at every size
+    /// and in 3D up to 48³; at 64³ its factor takes 10 GB and a run 94 minutes, where
+    /// `multigrid` needs a few hundred MB and less time (see [`AUTO_MULTIGRID_FROM`]).
+    pub fn concrete(self, size: SystemSize) -> BackendKind {
         match self {
+            BackendKind::Auto if size.three_dimensional && size.unknowns >= AUTO_MULTIGRID_FROM => {
+                BackendKind::Multigrid
+            }
             BackendKind::Auto => BackendKind::Cholesky,
             other => other,
         }
@@ -197,7 +239,8 @@ impl BackendKind {
         unknowns: usize,
         settings: &BackendSettings,
     ) -> Result<(), SolverError> {
-        match self.concrete(unknowns) {
+        // `auto` is never `dense-lu`: only the kind itself has a size limit.
+        match self {
             BackendKind::DenseLu => dense::too_large(unknowns, &settings.dense_lu),
             _ => Ok(()),
         }
@@ -226,7 +269,7 @@ impl BackendKind {
         self.accepts_with(unknowns, settings)?;
         let contrast = stiffness.contrast();
         let limit = settings.dense_lu.contrast_limit;
-        match self.concrete(unknowns) {
+        match self {
             BackendKind::DenseLu if contrast > limit => Err(SolverError::IllConditioned {
                 backend: BackendKind::DenseLu.name(),
                 contrast,
@@ -253,8 +296,8 @@ impl BackendKind {
         pattern: &Arc<SparsityPattern>,
         settings: &BackendSettings,
     ) -> Result<Box<dyn LinearBackend>, SolverError> {
-        let kind = self.concrete(pattern.dofs());
-        settings.validate_for(kind, pattern.dofs())?;
+        let kind = self.concrete(SystemSize::of(pattern));
+        settings.validate_for(kind)?;
         let pattern = Arc::clone(pattern);
         Ok(match kind {
             BackendKind::DenseLu => Box::new(DenseLu::with_settings(pattern, &settings.dense_lu)?),

@@ -35,16 +35,20 @@ impl BackendSettings {
         multigrid: MultigridSettings::DEFAULT,
     };
 
-    /// Checks the settings of the backend `kind` means for `unknowns` unknowns (none
-    /// for `cholesky-refactor`).
-    pub fn validate_for(&self, kind: BackendKind, unknowns: usize) -> Result<(), SettingsError> {
-        match kind.concrete(unknowns) {
+    /// Checks the settings of the backend `kind` (none for `cholesky-refactor`; those
+    /// of both backends `auto` may pick).
+    pub fn validate_for(&self, kind: BackendKind) -> Result<(), SettingsError> {
+        match kind {
             BackendKind::DenseLu => self.dense_lu.validate(),
             BackendKind::Cg => self.cg.validate_for(BackendKind::Cg),
             BackendKind::CgCholesky => self.cg_cholesky.validate_for(BackendKind::CgCholesky),
-            BackendKind::Cholesky | BackendKind::Auto => self.cholesky.validate(),
+            BackendKind::Cholesky => self.cholesky.validate(),
             BackendKind::CholeskyRefactor => Ok(()),
             BackendKind::Multigrid => self.multigrid.validate(),
+            BackendKind::Auto => self
+                .cholesky
+                .validate()
+                .and_then(|()| self.multigrid.validate()),
         }
     }
 
@@ -52,7 +56,7 @@ impl BackendSettings {
     pub fn validate(&self) -> Result<(), SettingsError> {
         BackendKind::CONCRETE
             .into_iter()
-            .try_for_each(|kind| self.validate_for(kind, 0))
+            .try_for_each(|kind| self.validate_for(kind))
     }
 }
 

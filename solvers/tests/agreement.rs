@@ -312,8 +312,50 @@ fn dense_backend_refuses_large_systems() {
         .err()
         .unwrap();
     assert!(err.to_string().contains("4097 unknowns"), "{err}");
-    assert_eq!(BackendKind::Auto.concrete(4097), BackendKind::Cholesky);
-    assert_eq!(BackendKind::Auto.concrete(37), BackendKind::Cholesky);
+}
+
+#[test]
+fn auto_is_multigrid_on_large_3d_lattices_only() {
+    use thermofrac_model::{Geometry, ScenarioSpec};
+    use thermofrac_solvers::{AUTO_MULTIGRID_FROM, SystemSize};
+    let auto = |unknowns, three_dimensional| {
+        BackendKind::Auto.concrete(SystemSize {
+            unknowns,
+            three_dimensional,
+        })
+    };
+    assert_eq!(auto(37, false), BackendKind::Cholesky);
+    assert_eq!(auto(4097, false), BackendKind::Cholesky);
+    assert_eq!(auto(1 << 30, false), BackendKind::Cholesky);
+    assert_eq!(auto(AUTO_MULTIGRID_FROM - 1, true), BackendKind::Cholesky);
+    assert_eq!(auto(AUTO_MULTIGRID_FROM, true), BackendKind::Multigrid);
+    // A named backend is itself at every size.
+    let big = SystemSize {
+        unknowns: 1 << 30,
+        three_dimensional: true,
+    };
+    assert_eq!(BackendKind::Cholesky.concrete(big), BackendKind::Cholesky);
+    // The size of a pattern and of the scenario it comes from agree.
+    for (lattice, spec) in [
+        (
+            Lattice::cubic(6, 5, 4, LateralBoundary::Free),
+            ScenarioSpec {
+                geometry: Geometry::Cubic,
+                lateral: LateralBoundary::Free,
+                ..ScenarioSpec::DEFAULT.with_sides(6, 4, Some(5))
+            },
+        ),
+        (
+            Lattice::square(7, 3, LateralBoundary::Free),
+            ScenarioSpec {
+                lateral: LateralBoundary::Free,
+                ..ScenarioSpec::DEFAULT.with_sides(7, 3, None)
+            },
+        ),
+    ] {
+        let pattern = thermofrac_model::SparsityPattern::new(&lattice.unwrap());
+        assert_eq!(SystemSize::of(&pattern), SystemSize::of_scenario(&spec));
+    }
 }
 
 #[test]

@@ -12,7 +12,7 @@ use thermofrac_model::{
     parameters::stepped_cap_warning,
 };
 use thermofrac_model::{Field, ThermalParameters};
-use thermofrac_solvers::BackendKind;
+use thermofrac_solvers::{BackendKind, SystemSize};
 use thiserror::Error;
 
 /// Which samples a batch runs.
@@ -55,12 +55,13 @@ pub struct BatchResults {
 }
 
 /// Checks what a scenario needs before its lattice is built — its dimensions (and what
-/// a thermal run adds), then the memory of `workers` factors and networks and of the
-/// results of `samples` samples of `observable` — so that no front end allocates what
-/// would not fit. [`Batch::run`] asks it; so does Python's network by hand (one worker,
-/// no results).
+/// a thermal run adds), then the memory of `workers` solvers of `backend` and networks
+/// and of the results of `samples` samples of `observable` — so that no front end
+/// allocates what would not fit. [`Batch::run`] asks it; so does Python's network by
+/// hand (one worker, no results).
 pub fn check_scenario(
     scenario: &ScenarioSpec,
+    backend: BackendKind,
     observable: Option<Observable>,
     samples: u64,
     workers: usize,
@@ -75,7 +76,7 @@ pub fn check_scenario(
         (Need::Samples, memory::results_bytes(samples, fields)),
         (
             Need::Size,
-            memory::worker_bytes(scenario) * workers.min(samples.max(1) as usize) as f64,
+            memory::worker_bytes(scenario, backend) * workers.min(samples.max(1) as usize) as f64,
         ),
     ])?;
     Ok(())
@@ -270,7 +271,13 @@ impl Batch {
         let threads = self
             .threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-        check_scenario(&self.scenario, Some(self.observable), count, threads)?;
+        check_scenario(
+            &self.scenario,
+            self.backend,
+            Some(self.observable),
+            count,
+            threads,
+        )?;
         // A backend that cannot take this size or contrast is refused before anything
         // is built.
         let unknowns = self.scenario.unknowns() as usize;
@@ -279,7 +286,7 @@ impl Batch {
             .map_err(BatchError::Backend)?;
         let scenario = Scenario::new(self.scenario).map_err(BatchError::Parameter)?;
         let ensemble = scenario.ensemble(self.seed);
-        let backend = self.backend.concrete(ensemble.system().dofs());
+        let backend = self.backend.concrete(SystemSize::of(ensemble.system()));
         let samples: Vec<(u64, u64)> = match self.samples {
             Samples::Replay(seed) => vec![(0, seed)],
             Samples::First(n) => (0..n).map(|i| (i, ensemble.sample_seed(i))).collect(),

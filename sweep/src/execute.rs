@@ -19,6 +19,7 @@ use thermofrac_model::parameters::{force_at_reduced_load, reduced_load};
 use thermofrac_model::{
     Ensemble, Field, ParameterError, PorosityEnsemble, Scenario, ThermalParameters,
 };
+use thermofrac_solvers::SystemSize;
 use thiserror::Error;
 
 /// A sweep that could not run.
@@ -140,10 +141,10 @@ fn check_memory(plan: &Plan, points: &[Point], threads: usize) -> Result<(), Pla
     let per_worker: f64 = points
         .iter()
         .filter(|p| {
-            let unknowns = p.scenario.unknowns() as usize;
-            seen.insert((p.ensemble_key(), p.backend.concrete(unknowns)))
+            let size = SystemSize::of_scenario(&p.scenario);
+            seen.insert((p.ensemble_key(), p.backend.concrete(size)))
         })
-        .map(|p| memory::worker_bytes(&p.scenario))
+        .map(|p| memory::worker_bytes(&p.scenario, p.backend))
         .sum();
     let workers = threads.min(plan.sample_count().max(1) as usize) as f64;
     memory::check(&[(Need::Size, per_worker * workers)])

@@ -5,6 +5,7 @@
 //! address-space limit (`ulimit -v`) and its control group's memory limit.
 
 use thermofrac_model::{Geometry, ScenarioSpec};
+use thermofrac_solvers::{BackendKind, SystemSize};
 use thiserror::Error;
 
 /// Bytes of the `cholesky` factor and its workspace per unknown at L = 1024 (2.6 GB peak
@@ -13,6 +14,10 @@ const FACTOR_BYTES_PER_UNKNOWN: f64 = 2480.0;
 /// The cubic lattice's factor and workspace in bytes per `n^{4/3}` (3D nested-dissection
 /// fill grows as `n^{4/3}`): 650 MB peak at 32³ (the bench report).
 const CUBIC_FACTOR_BYTES: f64 = 620.0;
+/// Bytes an iterative backend (`multigrid`, `cg`) keeps per unknown: the fine matrix,
+/// the hierarchy and the work vectors, measured generously (`multigrid`'s peak resident
+/// size less the network's at 32³ and 48³ is under 1 KB an unknown).
+const ITERATIVE_BYTES_PER_UNKNOWN: f64 = 1500.0;
 /// Bytes a sample's network keeps per spring (its masks, thresholds, stiffnesses, forces
 /// and the system's entries), measured generously.
 const BYTES_PER_SPRING: f64 = 200.0;
@@ -98,17 +103,21 @@ fn available_words(limit: Limit, gib: f64) -> String {
     }
 }
 
-/// One worker's share of a scenario: the factor of its system and workspace, and a
-/// sample's network.
-pub fn worker_bytes(scenario: &ScenarioSpec) -> f64 {
+/// One worker's share of a scenario on `backend`: its solver's storage (a factor and
+/// its workspace, or an iterative backend's matrices and vectors) and a sample's
+/// network.
+pub fn worker_bytes(scenario: &ScenarioSpec, backend: BackendKind) -> f64 {
     let n = scenario.unknowns();
-    let factor = match scenario.geometry {
-        Geometry::Cubic => CUBIC_FACTOR_BYTES * n.powf(4.0 / 3.0),
-        Geometry::Square | Geometry::Bundle => {
-            FACTOR_BYTES_PER_UNKNOWN * n * (n.max(2.0).ln() / (1.05e6f64).ln())
-        }
+    let solver = match backend.concrete(SystemSize::of_scenario(scenario)) {
+        BackendKind::Multigrid | BackendKind::Cg => ITERATIVE_BYTES_PER_UNKNOWN * n,
+        _ => match scenario.geometry {
+            Geometry::Cubic => CUBIC_FACTOR_BYTES * n.powf(4.0 / 3.0),
+            Geometry::Square | Geometry::Bundle => {
+                FACTOR_BYTES_PER_UNKNOWN * n * (n.max(2.0).ln() / (1.05e6f64).ln())
+            }
+        },
     };
-    factor + BYTES_PER_SPRING * scenario.springs()
+    solver + BYTES_PER_SPRING * scenario.springs()
 }
 
 /// The results of `samples` samples of `fields` reported fields each, as a batch holds

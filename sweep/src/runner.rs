@@ -12,7 +12,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use thermofrac_model::{Ensemble, LinearBackend, SolverError, SparsityPattern};
-use thermofrac_solvers::BackendKind;
+use thermofrac_solvers::{BackendKind, SystemSize};
 
 /// Most results handed to a stream's sink at once.
 pub const BATCH: usize = 256;
@@ -111,7 +111,7 @@ impl Backends {
         ensemble: &Ensemble,
     ) -> Result<Box<dyn LinearBackend>, SolverError> {
         let system = ensemble.system();
-        let kind = kind.concrete(system.dofs());
+        let kind = kind.concrete(SystemSize::of(system));
         match self
             .kept
             .iter()
@@ -130,7 +130,7 @@ impl Backends {
         backend: Box<dyn LinearBackend>,
     ) {
         let system = ensemble.system();
-        let kind = kind.concrete(system.dofs());
+        let kind = kind.concrete(SystemSize::of(system));
         self.kept.push((Arc::clone(system), kind, backend));
     }
 
