@@ -75,10 +75,11 @@ use thermofrac_model::{
     Geometry, LinearBackend, ScenarioSpec, SolverError, SparsityPattern, StiffnessLaw,
 };
 
-/// Unknowns from which `auto` picks `multigrid` on a three-dimensional lattice: 56³,
-/// between the 48³ where a whole `F_c` run on `cholesky` is still faster and the 64³
-/// where it is slower (measured on one thread, Φ = 0.1; `cholesky`'s factor grows as
-/// `n^{4/3}`, 2.6 GB at 48³ and 10 GB at 64³, `multigrid`'s memory linearly).
+/// Unknowns from which `auto` picks `multigrid` on a three-dimensional lattice: 64³.
+/// Whole `F_c` runs on one thread at Φ = 0.1 (docs/src/cubic.md): at 48³ `cholesky`
+/// took 329 s and 2.6 GB, `multigrid` 841 s and 128 MB; at 64³ `cholesky` about 94
+/// minutes and 10.3 GB, `multigrid` 45 minutes and 293 MB (its factor grows as
+/// `n^{4/3}`, `multigrid`'s memory linearly).
 pub const AUTO_MULTIGRID_FROM: usize = 64 * 64 * 64;
 
 /// What `auto` decides by: a system's unknowns and whether its lattice extends in
@@ -213,8 +214,8 @@ impl BackendKind {
     /// whole `strength` sample at Φ = 0.1 on one thread (the benchmark page),
     /// `cholesky` beat `dense-lu` by 1.9× at 37 unknowns (L = 6), 6× at 101, 25× at 197
     /// and 70× at 401, `cg` by 3–4× at L = 50–64, and `multigrid` in 2D at every size
-    /// and in 3D up to 48³; at 64³ its factor takes 10 GB and a run 94 minutes, where
-    /// `multigrid` needs a few hundred MB and less time (see [`AUTO_MULTIGRID_FROM`]).
+    /// and in 3D up to 48³; at 64³ its factor takes 10 GB and a run about 94 minutes,
+    /// where `multigrid` takes 293 MB and 45 minutes (see [`AUTO_MULTIGRID_FROM`]).
     pub fn concrete(self, size: SystemSize) -> BackendKind {
         match self {
             BackendKind::Auto if size.three_dimensional && size.unknowns >= AUTO_MULTIGRID_FROM => {

@@ -266,8 +266,8 @@ impl Multigrid {
     fn leader(&mut self, network: &Network) -> Option<(SpringId, f64, f64)> {
         self.pattern
             .spring_forces(network, &self.previous, &mut self.forces);
-        let (spring, ratio) = largest_ratio(&self.forces, network.thresholds().values())?;
         let thresholds = network.thresholds().values();
+        let (spring, ratio) = largest_ratio(&self.forces, thresholds)?;
         let runner_up = (self.forces.iter().zip(thresholds).enumerate())
             .filter(|&(s, _)| s != spring)
             .map(|(_, (f, t))| f.abs() / t)
