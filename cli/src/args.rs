@@ -175,7 +175,8 @@ pub struct Common {
     pub height: Option<usize>,
     /// Cubic only: the second lateral side Ly (with --width and --height; default
     /// --width).
-    #[arg(long, value_name = "LY", value_parser = side, requires = "width")]
+    #[arg(long, value_name = "LY", value_parser = side, requires = "width",
+          conflicts_with = "size")]
     pub depth: Option<usize>,
     /// Porosity Φ: fraction of springs absent before loading, in [0, 1).
     #[arg(long, value_name = "PHI", default_value_t = DEFAULT.porosity, allow_hyphen_values = true, value_parser = |s: &str| POROSITY.parse(s))]

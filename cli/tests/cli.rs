@@ -903,8 +903,13 @@ fn the_cubic_lattice_runs_every_command() {
             vec!["--width", "4", "--height", "4", "--depth", "4"],
             "--depth: only a cubic lattice has a depth",
         ),
-        // 400³ needs terabytes for its factor (3D fill grows as n^(4/3)): refused
-        // before anything is built.
+        // A depth goes with --width and --height; with --size it used to be ignored.
+        (
+            vec!["--geometry", "cubic", "--size", "6", "--depth", "3"],
+            "'--size <L>' cannot be used with '--depth <LY>'",
+        ),
+        // 400³ needs more than a hundred GiB even on multigrid (a factor: terabytes):
+        // refused before anything is built.
         (
             vec!["--geometry", "cubic", "--size", "400"],
             "GiB of memory",
