@@ -661,21 +661,13 @@ impl Network {
     }
 
     /// The quasi-static run to rupture (`strength`'s): breaks the network and returns
-    /// `{critical_force, modulus, breaks_to_rupture, bursts, largest_burst,
-    /// rupture_burst}`.
+    /// its `Strength` as JSON (`{critical_force, modulus, breaks_to_rupture, bursts,
+    /// largest_burst, rupture_burst}`, serialised from the one declaration).
     fn critical_force(&self, py: Python<'_>) -> PyResult<String> {
         let strength = py
             .detach(|| self.with(critical_force))
             .map_err(solver_error)?;
-        Ok(json!({
-            "critical_force": strength.critical_force,
-            "modulus": strength.modulus,
-            "breaks_to_rupture": strength.breaks_to_rupture,
-            "bursts": strength.bursts,
-            "largest_burst": strength.largest_burst,
-            "rupture_burst": strength.rupture_burst,
-        })
-        .to_string())
+        serde_json::to_string(&strength).map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// A thermal run at `force` and `kt` (the keyword options of `lifetime`) with the
