@@ -116,6 +116,8 @@ pub struct Multigrid {
     previous: Vec<f64>,
     /// The spring forces of `previous` (the search's work vector).
     forces: Vec<f64>,
+    /// The unit load's right-hand side (set by `load`: every solve's `b`).
+    unit_load: Vec<f64>,
     settings: MultigridSettings,
     report: BackendReport,
 }
@@ -148,6 +150,7 @@ impl Multigrid {
             loaded: false,
             previous: vec![0.0; n],
             forces: vec![0.0; pattern.spring_count()],
+            unit_load: vec![0.0; n],
             settings: *settings,
             pattern,
         }
@@ -198,11 +201,12 @@ impl Multigrid {
         Ok(())
     }
 
-    /// Preconditioned CG from `x` to `tolerance`, for at most `max_iterations`; the
-    /// iterations made and the relative residuals started from and reached.
-    fn iterate(&mut self, b: &[f64], x: &mut [f64], tolerance: f64) -> (usize, f64, f64) {
+    /// Preconditioned CG on the unit load from `x` to `tolerance`, for at most
+    /// `max_iterations`; the iterations made and the relative residuals started from
+    /// and reached.
+    fn iterate(&mut self, x: &mut [f64], tolerance: f64) -> (usize, f64, f64) {
         let hierarchy = self.hierarchy.as_mut().expect("built before iterating");
-        let (fine, active) = (&self.fine, &self.active);
+        let (fine, active, b) = (&self.fine, &self.active, &self.unit_load);
         let run = conjugate_gradient(
             b,
             x,
@@ -221,7 +225,7 @@ impl Multigrid {
     /// Solves the unit load from the last solution until the relative residual is at
     /// most `tolerance`, into `previous`: on a hierarchy older than the network, a
     /// solve that does not converge is continued once on a rebuilt one.
-    fn solve_to(&mut self, network: &Network, tolerance: f64) -> Result<(), SolverError> {
+    fn solve_to(&mut self, tolerance: f64) -> Result<(), SolverError> {
         if !self.loaded {
             return Err(SolverError::Factorisation {
                 backend: BackendKind::Multigrid.name(),
@@ -231,16 +235,15 @@ impl Multigrid {
         if self.stale || self.hierarchy.is_none() {
             self.rebuild()?;
         }
-        let b = self.pattern.unit_load(network.lattice());
         let mut x = std::mem::take(&mut self.previous);
         let ((mut iterations, mut initial, mut residual), took) =
-            timed(|| self.iterate(&b, &mut x, tolerance));
+            timed(|| self.iterate(&mut x, tolerance));
         self.report.solve_time += took;
         let mut total = iterations;
         if residual > tolerance && self.aged {
             // Too slow on a hierarchy older than the network: once more on a new one.
             self.rebuild()?;
-            let (again, took) = timed(|| self.iterate(&b, &mut x, tolerance));
+            let (again, took) = timed(|| self.iterate(&mut x, tolerance));
             self.report.solve_time += took;
             (iterations, initial, residual) = again;
             total += iterations;
@@ -299,6 +302,7 @@ impl LinearBackend for Multigrid {
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
         self.previous.fill(0.0);
         let lattice = network.lattice();
+        self.pattern.write_unit_load(lattice, &mut self.unit_load);
         let nodes = lattice.node_count();
         self.layout = Some(Layout::lattice(
             lattice.width(),
@@ -325,10 +329,12 @@ impl LinearBackend for Multigrid {
 
     fn solve_unit_load(
         &mut self,
-        network: &Network,
+        _network: &Network,
         displacement: &mut [f64],
     ) -> Result<(), SolverError> {
-        self.solve_to(network, self.settings.tolerance)?;
+        // The network is the one `load` and `remove` assembled, on the lattice whose
+        // unit load `load` wrote.
+        self.solve_to(self.settings.tolerance)?;
         displacement.copy_from_slice(&self.previous);
         Ok(())
     }
@@ -350,7 +356,7 @@ impl MostLoadedSearch for Multigrid {
         network: &Network,
         record: f64,
     ) -> Result<Option<(SpringId, f64)>, SolverError> {
-        self.solve_to(network, self.settings.search_tolerance)?;
+        self.solve_to(self.settings.search_tolerance)?;
         let margin = SEARCH_MARGIN * self.settings.search_tolerance;
         if let Some((spring, ratio, runner_up)) = self.leader(network)
             && ratio > record * (1.0 + margin)
@@ -358,7 +364,7 @@ impl MostLoadedSearch for Multigrid {
         {
             return Ok(Some((spring, ratio)));
         }
-        self.solve_to(network, self.settings.tolerance)?;
+        self.solve_to(self.settings.tolerance)?;
         self.pattern
             .spring_forces(network, &self.previous, &mut self.forces);
         Ok(largest_ratio(&self.forces, network.thresholds().values()))

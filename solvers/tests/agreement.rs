@@ -436,19 +436,7 @@ fn the_cholesky_search_finds_the_breaks_a_full_solve_finds() {
             .unwrap();
         let context =
             format!("L = {side} {lateral:?} Φ = {porosity} disordered {disordered} {stiffness}");
-        let tolerances = SearchTolerances {
-            record: 1e-10,
-            other: 1e-10,
-            tie: 1e-12,
-        };
-        let seed = first_spanning(&ensemble);
-        let (run, ties) = search_against_full_solves(
-            BackendKind::Cholesky,
-            &ensemble,
-            seed,
-            &context,
-            tolerances,
-        );
+        let (run, ties) = cholesky_search_against_full_solves(&ensemble, &context, 1e-10, 1e-12);
         breaks += run;
         near_ties += ties;
     }
@@ -513,19 +501,7 @@ fn the_cholesky_search_finds_the_full_solves_breaks_under_every_law() {
             (tolerance, tolerance)
         };
         let context = format!("{lateral:?} {thresholds} {stiffness}");
-        let tolerances = SearchTolerances {
-            record: ratio,
-            other: ratio,
-            tie,
-        };
-        let seed = first_spanning(&ensemble);
-        let (run, ties) = search_against_full_solves(
-            BackendKind::Cholesky,
-            &ensemble,
-            seed,
-            &context,
-            tolerances,
-        );
+        let (run, ties) = cholesky_search_against_full_solves(&ensemble, &context, ratio, tie);
         assert!(run >= 10, "{context}: {run} breaks");
         breaks += run;
         near_ties += ties;
@@ -595,6 +571,23 @@ fn the_multigrid_search_picks_the_direct_solves_breaks() {
         near_ties * 1000 <= breaks,
         "{near_ties} near-ties in {breaks} breaks"
     );
+}
+
+/// [`search_against_full_solves`] of the updating Cholesky backend on the first
+/// spanning sample, every ratio to `ratio` and a different spring to `tie`.
+fn cholesky_search_against_full_solves(
+    ensemble: &Ensemble,
+    context: &str,
+    ratio: f64,
+    tie: f64,
+) -> (usize, usize) {
+    let tolerances = SearchTolerances {
+        record: ratio,
+        other: ratio,
+        tie,
+    };
+    let seed = first_spanning(ensemble);
+    search_against_full_solves(BackendKind::Cholesky, ensemble, seed, context, tolerances)
 }
 
 /// The seed of the first spanning sample of `ensemble`.

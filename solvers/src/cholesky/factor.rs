@@ -164,6 +164,18 @@ impl Factor {
         Ok(())
     }
 
+    /// Takes a new network for a backend's `load`: restarts the report and, when the
+    /// network spans, factors it (see [`Self::factorise_loaded`]); whether it did.
+    pub(super) fn load(&mut self, network: &Network) -> Result<bool, SolverError> {
+        self.report = self.report.restarted();
+        self.ready = false;
+        if !network.is_spanning() {
+            return Ok(false);
+        }
+        self.factorise_loaded(network)?;
+        Ok(true)
+    }
+
     /// Factors a network about to be loaded, or copies its factor when it is the
     /// network loaded last time.
     pub(super) fn factorise_loaded(&mut self, network: &Network) -> Result<(), SolverError> {

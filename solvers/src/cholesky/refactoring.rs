@@ -44,12 +44,7 @@ impl LinearBackend for RefactoringCholesky {
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
-        self.factor.report = self.factor.report.restarted();
-        self.factor.ready = false;
-        if network.is_spanning() {
-            self.factor.factorise_loaded(network)?;
-        }
-        Ok(())
+        self.factor.load(network).map(|_| ())
     }
 
     fn remove(&mut self, network: &Network, _removal: &Removal) -> Result<(), SolverError> {

@@ -232,13 +232,10 @@ impl LinearBackend for SparseCholesky {
     }
 
     fn load(&mut self, network: &Network) -> Result<(), SolverError> {
-        self.factor.report = self.factor.report.restarted();
-        self.factor.ready = false;
         self.search.deactivate();
         self.updates.last = None;
         self.updates.clear_pending();
-        if network.is_spanning() {
-            self.factor.factorise_loaded(network)?;
+        if self.factor.load(network)? {
             self.restart_updates();
         }
         Ok(())
