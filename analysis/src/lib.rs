@@ -21,6 +21,7 @@
 
 pub mod creep_figure;
 pub mod data;
+pub mod failure;
 pub mod figure;
 pub mod files;
 pub mod lifetime;

@@ -307,6 +307,12 @@ pub struct LifetimeArgs {
     /// and takes the overload breaks after it, for histograms.
     #[arg(long, value_name = "FILE")]
     pub cascades: Option<PathBuf>,
+    /// Also write every sample's trace to this CSV file, streamed as the runs go: a row
+    /// for the state at load and one per step with breaks (sample, seed, time, thermal,
+    /// overload, energy, largest_energy, strain, modulus, largest_ratio), for creep
+    /// curves and acoustic-emission statistics (its cascades follow from it).
+    #[arg(long, value_name = "FILE", conflicts_with = "cascades")]
+    pub trace: Option<PathBuf>,
 }
 
 /// A lattice side: a whole number in the allowed range, with a message that says which

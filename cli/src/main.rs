@@ -18,7 +18,7 @@ use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
     Batch, BatchError, BatchEvents, Input, SampleEvents, Samples, refusal, thermal_parameters,
 };
-use thermofrac_sweep::{Observable, ProgressLine, output};
+use thermofrac_sweep::{Observable, ProgressLine, output, trace};
 
 fn main() -> ExitCode {
     // A file-size limit (`ulimit -f`) then fails the write that passes it, which is
@@ -60,7 +60,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             out::print(&lines)
         }
         Command::Modulus(common) => {
-            simulate("modulus", &common, Observable::Modulus, json!({}), None)
+            simulate("modulus", &common, Observable::Modulus, json!({}), Files::None)
         }
         Command::Strength(args) => {
             let observable = Observable::Strength {
@@ -72,7 +72,7 @@ fn execute(command: Command) -> Result<(), Failure> {
                 &args.common,
                 observable,
                 extra,
-                args.bursts.as_deref(),
+                args.bursts.as_deref().map_or(Files::None, Files::Events),
             )
         }
         Command::Lifetime(args) => {
@@ -94,7 +94,11 @@ fn execute(command: Command) -> Result<(), Failure> {
                 &args.common,
                 observable,
                 extra,
-                args.cascades.as_deref(),
+                match (args.cascades.as_deref(), args.trace.as_deref()) {
+                    (Some(path), _) => Files::Events(path),
+                    (None, Some(path)) => Files::Trace(path),
+                    (None, None) => Files::None,
+                },
             )
         }
     }
@@ -189,24 +193,39 @@ fn event_rows<E>(samples: &[SampleEvents<E>], row: impl Fn(&E) -> (f64, u64)) ->
     text
 }
 
-/// Runs a simulation command's batch and prints its results; with `events`, the same
-/// run's bursts or cascades are then written there.
+/// The files a simulation command writes besides its results.
+#[derive(Clone, Copy)]
+enum Files<'a> {
+    None,
+    /// The run's bursts or cascades (`--bursts`, `--cascades`).
+    Events(&'a Path),
+    /// The thermal runs' traces (`--trace`).
+    Trace(&'a Path),
+}
+
+/// Runs a simulation command's batch and prints its results; with `Files::Events`, the
+/// same run's bursts or cascades are then written there; with `Files::Trace`, its traces
+/// are written as it runs.
 fn simulate(
     command: &str,
     common: &Common,
     observable: Observable,
     extra: serde_json::Value,
-    events: Option<&Path>,
+    files: Files<'_>,
 ) -> Result<(), Failure> {
     let batch = batch(common, observable);
     let progress = ProgressLine::default();
     let failed = |e| batch_failure(common, e);
-    let (results, heard) = match events {
-        Some(_) => {
+    let (results, heard) = match files {
+        Files::Events(_) => {
             let (results, heard) = batch.run_with_events(&progress).map_err(failed)?;
             (results, Some(heard))
         }
-        None => (batch.run(&progress).map_err(failed)?, None),
+        Files::Trace(path) => {
+            let traced = trace::run_traced(&batch, &progress, path, &[]);
+            (traced.map_err(|e| trace_failure(common, e))?, None)
+        }
+        Files::None => (batch.run(&progress).map_err(failed)?, None),
     };
     let parameters = batch.parameters(&results, extra);
     let records = &results.records;
@@ -216,8 +235,18 @@ fn simulate(
         Format::Csv => output::csv(records),
         Format::Table => output::table(&document),
     });
-    match (events, heard) {
-        (Some(path), Some(heard)) => after(printed, || write_events(&heard, observable, path)),
+    match (files, heard) {
+        (Files::Events(path), Some(heard)) => {
+            after(printed, || write_events(&heard, observable, path))
+        }
         _ => printed,
+    }
+}
+
+/// A traced batch that did not give its trace, as the command line reports it.
+fn trace_failure(common: &Common, e: trace::TraceError) -> Failure {
+    match e {
+        trace::TraceError::Batch(e) => batch_failure(common, e),
+        trace::TraceError::Output(e) => out::output_failure(e),
     }
 }

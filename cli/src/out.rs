@@ -26,13 +26,19 @@ pub fn print(text: &str) -> Result<(), Failure> {
 /// Writes `text` to the file `path` (see the module), refusing a `path` that is one of
 /// `inputs` (exit 2).
 pub fn file(path: &Path, text: &str, inputs: &[&Path]) -> Result<(), Failure> {
-    write_output(path, text, inputs).map_err(|e| match e {
+    write_output(path, text, inputs).map_err(output_failure)
+}
+
+/// An output file not written, as the command line reports it: a refused name is bad
+/// input, a failed write an error.
+pub fn output_failure(e: OutputError) -> Failure {
+    match e {
         OutputError::Input { .. } | OutputError::Name(_) => bad_input(e.to_string()),
         OutputError::Io { .. } => Failure {
             code: 1,
             message: e.to_string(),
         },
-    })
+    }
 }
 
 /// Writes `text` to `out`, or to standard output when there is none.

@@ -20,7 +20,7 @@ use crate::normal::{BreakHazard, ln_add_exp};
 use crate::observables::{Burst, Strength};
 use crate::solver::SolverError;
 use crate::thermal::{
-    CascadeLog, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad, steps_to_next,
+    CascadeLog, RunObserver, TraceEvent, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad, steps_to_next,
     unreachable_before,
 };
 use rand::Rng;
@@ -75,6 +75,7 @@ pub fn lifetime<R: Rng + ?Sized>(
     dynamics: Dynamics,
     rng: &mut R,
     stop: StopRequest<'_>,
+    observer: &mut dyn RunObserver,
 ) -> Option<Result<Lifetime, SolverError>> {
     if !net.lattice().is_bundle() {
         return None;
@@ -85,6 +86,35 @@ pub fn lifetime<R: Rng + ?Sized>(
     let mut log = CascadeLog::default();
     let mut time = 0.0f64;
     let mut log_time = f64::NEG_INFINITY;
+    // The bundle's state with `n` intact fibres of unit stiffness sharing the load.
+    let separation = net.lattice().bar_separation() as f64;
+    let state = |n: u64, time: f64, thermal: u64, overload: u64| {
+        let force = fibres * load.force / n as f64;
+        let broken = (thermal + overload) as f64;
+        let after = n - thermal - overload;
+        let modulus = separation * after as f64 / fibres;
+        TraceEvent {
+            time,
+            thermal,
+            overload,
+            energy: broken * force * force / 2.0,
+            largest_energy: if broken > 0.0 { force * force / 2.0 } else { 0.0 },
+            strain: if after > 0 {
+                load.force / modulus
+            } else {
+                f64::INFINITY
+            },
+            modulus,
+            largest_ratio: if after > 0 {
+                fibres * load.force / after as f64 / threshold
+            } else {
+                0.0
+            },
+        }
+    };
+    if observer.listening() {
+        observer.event(&state(n, 0.0, 0, 0), &[]);
+    }
     loop {
         let force = fibres * load.force / n as f64;
         let hazard = BreakHazard::new(force, threshold, sigma, load.criterion);
@@ -137,10 +167,14 @@ pub fn lifetime<R: Rng + ?Sized>(
                 at_least_one(n, p, hazard.ln_r, rng)
             }
         };
-        if force < threshold {
-            log.step(time, broken, 0);
+        let (thermal, overload) = if force < threshold {
+            (broken, 0)
         } else {
-            log.step(time, 0, broken);
+            (0, broken)
+        };
+        log.step(time, thermal, overload);
+        if observer.listening() {
+            observer.event(&state(n, time, thermal, overload), &[]);
         }
         n -= broken;
         if n == 0 {

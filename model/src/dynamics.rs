@@ -5,45 +5,92 @@ use crate::equilibrium::Equilibrium;
 use crate::geometry::SpringId;
 use crate::normal::{BreakHazard, BreakingCriterion, ln_add_exp};
 use crate::solver::SolverError;
+use crate::observables::young_modulus;
 use crate::thermal::{
-    CascadeLog, Dynamics, Fate, Lifetime, NEGLIGIBLE_LN_RATIO, StopRequest, ThermalLoad,
-    steps_to_next, unreachable_before,
+    CascadeLog, Dynamics, Fate, Lifetime, NEGLIGIBLE_LN_RATIO, RunObserver, StopRequest,
+    ThermalLoad, TraceEvent, steps_to_next, unreachable_before,
 };
 use rand::Rng;
 use rand_distr::{Exp1, StandardNormal};
 
-/// The springs one step breaks, by kind, before they are applied.
-struct BreakLog {
+/// The springs one step breaks, by kind and with their energies, before they are
+/// applied; the run's observer, told each step's event.
+struct BreakLog<'o> {
     thermal: u64,
     overload: u64,
+    energy: f64,
+    largest_energy: f64,
     batch: Vec<SpringId>,
     cascades: CascadeLog,
+    observer: &'o mut dyn RunObserver,
 }
 
-impl BreakLog {
-    fn new() -> Self {
-        Self {
+impl<'o> BreakLog<'o> {
+    /// An empty log; a listening `observer` is told the state at load first.
+    fn new(eq: &Equilibrium, force: f64, observer: &'o mut dyn RunObserver) -> Self {
+        let log = Self {
             thermal: 0,
             overload: 0,
+            energy: 0.0,
+            largest_energy: 0.0,
             batch: Vec::new(),
             cascades: CascadeLog::default(),
+            observer,
+        };
+        if log.observer.listening() {
+            log.observer.event(&log.event(eq, force, 0.0), &[]);
         }
+        log
     }
 
-    fn record(&mut self, spring: SpringId, static_force: f64, threshold: f64) {
+    /// A spring of stiffness `stiffness` the step breaks, at static force `static_force`.
+    fn record(&mut self, spring: SpringId, static_force: f64, threshold: f64, stiffness: f64) {
         if static_force.abs() < threshold {
             self.thermal += 1;
         } else {
             self.overload += 1;
         }
+        let energy = static_force * static_force / (2.0 * stiffness);
+        self.energy += energy;
+        self.largest_energy = self.largest_energy.max(energy);
         self.batch.push(spring);
     }
 
-    /// Breaks the step's springs, at step `time`.
-    fn apply(&mut self, eq: &mut Equilibrium, time: f64) -> Result<(), SolverError> {
+    /// The step's event after its breaks at load `force`.
+    fn event(&self, eq: &Equilibrium, force: f64, time: f64) -> TraceEvent {
+        let modulus = young_modulus(eq);
+        let largest_ratio = if modulus > 0.0 {
+            crate::largest_ratio(eq.unit_forces(), eq.network().thresholds().values())
+                .map_or(0.0, |(_, r)| r * force)
+        } else {
+            0.0
+        };
+        TraceEvent {
+            time,
+            thermal: self.thermal,
+            overload: self.overload,
+            energy: self.energy,
+            largest_energy: self.largest_energy,
+            strain: if modulus > 0.0 {
+                force / modulus
+            } else {
+                f64::INFINITY
+            },
+            modulus,
+            largest_ratio,
+        }
+    }
+
+    /// Breaks the step's springs, at step `time` and load `force`.
+    fn apply(&mut self, eq: &mut Equilibrium, time: f64, force: f64) -> Result<(), SolverError> {
         eq.break_springs(&self.batch)?;
         self.cascades.step(time, self.thermal, self.overload);
+        if self.observer.listening() {
+            let event = self.event(eq, force, time);
+            self.observer.event(&event, &self.batch);
+        }
         (self.thermal, self.overload) = (0, 0);
+        (self.energy, self.largest_energy) = (0.0, 0.0);
         self.batch.clear();
         Ok(())
     }
@@ -61,10 +108,12 @@ pub(crate) fn run_on_network<R: Rng + ?Sized>(
     dynamics: Dynamics,
     rng: &mut R,
     stop: StopRequest<'_>,
+    observer: &mut dyn RunObserver,
 ) -> Result<Lifetime, SolverError> {
+    let log = BreakLog::new(eq, load.force, observer);
     match dynamics {
-        Dynamics::Stepped => run_stepped(eq, load, rng, stop),
-        Dynamics::Event => run_event(eq, load, rng, stop),
+        Dynamics::Stepped => run_stepped(eq, load, rng, stop, log),
+        Dynamics::Event => run_event(eq, load, rng, stop, log),
     }
 }
 
@@ -82,9 +131,9 @@ fn run_stepped<R: Rng + ?Sized>(
     load: ThermalLoad,
     rng: &mut R,
     stop: StopRequest<'_>,
+    mut log: BreakLog<'_>,
 ) -> Result<Lifetime, SolverError> {
     let sigma = load.kt.sqrt();
-    let mut log = BreakLog::new();
     let mut step: f64 = 0.0;
     let mut events = EventCandidates::new();
     // The forces change only when springs break: whether anything can break before
@@ -129,12 +178,12 @@ fn run_stepped<R: Rng + ?Sized>(
                 BreakingCriterion::OneSided => static_force.abs() + noise,
             };
             if strained > thresholds.get(s) {
-                log.record(s, static_force, thresholds.get(s));
+                log.record(s, static_force, thresholds.get(s), net.stiffness(s));
             }
         }
         step += 1.0;
         if !log.batch.is_empty() {
-            log.apply(eq, step)?;
+            log.apply(eq, step, load.force)?;
             changed = true;
             if !eq.network().is_spanning() {
                 return Ok(log.finish(Fate::Ruptured {
@@ -385,9 +434,9 @@ fn run_event<R: Rng + ?Sized>(
     load: ThermalLoad,
     rng: &mut R,
     stop: StopRequest<'_>,
+    mut log: BreakLog<'_>,
 ) -> Result<Lifetime, SolverError> {
     let sigma = load.kt.sqrt();
-    let mut log = BreakLog::new();
     // Elapsed steps, both as a number and as its logarithm (which never overflows).
     let mut time = 0.0f64;
     let mut log_time = f64::NEG_INFINITY;
@@ -436,10 +485,11 @@ fn run_event<R: Rng + ?Sized>(
                         continue;
                     }
                 }
-                log.record(spring, static_force, thresholds.get(spring));
+                let stiffness = eq.network().stiffness(spring);
+                log.record(spring, static_force, thresholds.get(spring), stiffness);
             }
         }
-        log.apply(eq, time)?;
+        log.apply(eq, time, load.force)?;
         if !eq.network().is_spanning() {
             return Ok(log.finish(Fate::Ruptured {
                 lifetime: time,

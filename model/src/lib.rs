@@ -63,9 +63,14 @@ pub use parameters::{
     reduced_load,
 };
 pub use porosity::PoreSites;
-pub use runs::{critical_force, critical_force_with_bursts, run_lifetime, run_lifetime_or_stop};
+pub use runs::{
+    critical_force, critical_force_with_bursts, run_lifetime, run_lifetime_observed,
+    run_lifetime_or_stop,
+};
 pub use solver::{BackendReport, LinearBackend, MostLoadedSearch, SolverError, timed};
 pub use stiffness::{StiffnessLaw, Stiffnesses};
 pub use system::SparsityPattern;
-pub use thermal::{Cascade, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad};
+pub use thermal::{
+    Cascade, Dynamics, Fate, Lifetime, RunObserver, StopRequest, ThermalLoad, TraceEvent,
+};
 pub use thresholds::{ThresholdLaw, Thresholds};

@@ -6,7 +6,9 @@
 use crate::equilibrium::Equilibrium;
 use crate::observables::{Burst, Strength, quasi_static_search};
 use crate::solver::SolverError;
-use crate::thermal::{CascadeLog, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad};
+use crate::thermal::{
+    CascadeLog, Dynamics, Fate, Lifetime, RunObserver, StopRequest, ThermalLoad,
+};
 use rand::Rng;
 
 /// The quasi-static algorithm of docs/src/model.md: at unit load the spring with the largest
@@ -54,14 +56,30 @@ pub fn run_lifetime_or_stop<R: Rng + ?Sized>(
     rng: &mut R,
     stop: StopRequest<'_>,
 ) -> Result<Lifetime, SolverError> {
+    run_lifetime_observed(eq, load, dynamics, rng, stop, &mut ())
+}
+
+/// [`run_lifetime_or_stop`] with `observer` told the run's state at load and after
+/// each step with breaks ([`crate::thermal::TraceEvent`]; nothing for a sample broken
+/// from the start). The same run, draw for draw, whoever observes it.
+pub fn run_lifetime_observed<R: Rng + ?Sized>(
+    eq: &mut Equilibrium,
+    load: ThermalLoad,
+    dynamics: Dynamics,
+    rng: &mut R,
+    stop: StopRequest<'_>,
+    observer: &mut dyn RunObserver,
+) -> Result<Lifetime, SolverError> {
     if !eq.network().is_spanning() {
         return Ok(CascadeLog::default().finish(Fate::Ruptured {
             lifetime: 0.0,
             log_lifetime: f64::NEG_INFINITY,
         }));
     }
-    if let Some(lifetime) = crate::bundle::lifetime(eq.network(), load, dynamics, rng, stop) {
+    if let Some(lifetime) =
+        crate::bundle::lifetime(eq.network(), load, dynamics, rng, stop, &mut *observer)
+    {
         return lifetime;
     }
-    crate::dynamics::run_on_network(eq, load, dynamics, rng, stop)
+    crate::dynamics::run_on_network(eq, load, dynamics, rng, stop, observer)
 }

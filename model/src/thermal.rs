@@ -2,6 +2,7 @@
 //! bundle's load-sharing path: which dynamics, the load, how a run ended, its cascades,
 //! the caller's stop request, and the waiting-time rules both paths draw from.
 
+use crate::geometry::SpringId;
 use crate::normal::BreakingCriterion;
 use rand::Rng;
 use rand_distr::Exp1;
@@ -107,6 +108,52 @@ impl Lifetime {
             _ => (&self.cascades, None),
         }
     }
+}
+
+/// The state of a thermal run after one of its steps, as a [`RunObserver`] sees it: at
+/// the start (time 0, no breaks) and after every step in which springs broke. Forces,
+/// strain and energies are at the run's load `F0`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TraceEvent {
+    /// The step (0 for the state at load before any break).
+    pub time: f64,
+    /// Springs the noise broke in the step (below their threshold statically).
+    pub thermal: u64,
+    /// Springs the step broke that were overloaded statically.
+    pub overload: u64,
+    /// The acoustic-emission proxy: the elastic energy `f²/(2k)` the step's broken
+    /// springs held just before they broke, summed.
+    pub energy: f64,
+    /// The largest of those energies.
+    pub largest_energy: f64,
+    /// The strain after the step, `F0 / E` (the top bar's displacement over the bars'
+    /// separation); `inf` once the sample has ruptured.
+    pub strain: f64,
+    /// The effective Young modulus `E` after the step (`E0 = 1` intact; 0 once ruptured).
+    pub modulus: f64,
+    /// The largest `|f_s| / f_c,s` of the intact springs after the step (0 once ruptured).
+    pub largest_ratio: f64,
+}
+
+/// Watches a thermal run step by step (`lifetime --trace`, Python's `trace=True`): told
+/// each [`TraceEvent`] as the run reaches it, in order, so that a long run's trace is
+/// streamed rather than kept. A run that is watched is the same run, draw for draw.
+pub trait RunObserver {
+    /// Whether the observer wants events (the run then measures what they hold: a
+    /// pass over the springs per step with breaks). `()` does not.
+    fn listening(&self) -> bool {
+        true
+    }
+    /// The next event of the run and the springs its step broke (none at the start;
+    /// none either on a bundle's load-sharing path, which breaks fibres by count).
+    fn event(&mut self, event: &TraceEvent, broken: &[SpringId]);
+}
+
+impl RunObserver for () {
+    fn listening(&self) -> bool {
+        false
+    }
+    fn event(&mut self, _event: &TraceEvent, _broken: &[SpringId]) {}
 }
 
 /// Counts breaks by kind and groups them into cascades.

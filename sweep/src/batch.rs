@@ -8,7 +8,8 @@ use crate::sample::{Observable, RunError, RunListener, SampleRecord, run_sample}
 use serde_json::{Value, json};
 use std::sync::Arc;
 use thermofrac_model::{
-    Burst, Cascade, Geometry, Lattice, ParameterError, Scenario, ScenarioSpec, SolverError,
+    Burst, Cascade, Geometry, Lattice, ParameterError, RunObserver, Scenario, ScenarioSpec,
+    SolverError, SpringId, TraceEvent,
     parameters::stepped_cap_warning,
 };
 use thermofrac_model::{Field, ThermalParameters};
@@ -313,7 +314,7 @@ impl Batch {
 
     /// Runs every sample; results in sample order, whatever the thread count.
     pub fn run(&self, progress: &dyn Progress) -> Result<BatchResults, BatchError> {
-        Ok(self.run_listened::<()>(progress)?.0)
+        Ok(self.run_listened(progress, |_, _| ())?.0)
     }
 
     /// [`run`](Self::run), keeping every sample's events as its run measured them: the
@@ -324,7 +325,7 @@ impl Batch {
         &self,
         progress: &dyn Progress,
     ) -> Result<(BatchResults, BatchEvents), BatchError> {
-        let (results, heard) = self.run_listened::<Heard>(progress)?;
+        let (results, heard) = self.run_listened(progress, |_, _| Heard::default())?;
         let mut events = BatchEvents::default();
         for (record, heard) in results.records.iter().zip(heard) {
             let (index, seed) = (record.index, record.seed);
@@ -348,11 +349,12 @@ impl Batch {
         Ok((results, events))
     }
 
-    /// Runs every sample with a fresh listener `L` each; the results and the listeners,
-    /// in sample order.
-    fn run_listened<L: RunListener + Default + Send>(
+    /// Runs every sample with a listener of its own, `listener(index, seed)`; the results
+    /// and the listeners, in sample order.
+    pub(crate) fn run_listened<L: RunListener + Send>(
         &self,
         progress: &dyn Progress,
+        listener: impl Fn(u64, u64) -> L + Sync,
     ) -> Result<(BatchResults, Vec<L>), BatchError> {
         let p = self.prepare()?;
         self.warn(progress);
@@ -363,7 +365,7 @@ impl Batch {
             |&(index, seed), backends| {
                 backends
                     .with(p.backend, &p.ensemble, |b| {
-                        let mut listener = L::default();
+                        let mut listener = listener(index, seed);
                         let stop = || progress.cancelled();
                         let (record, b) = run_sample(
                             &p.ensemble,
@@ -408,6 +410,13 @@ struct Heard {
     bursts: Vec<Burst>,
     cascades: Vec<Cascade>,
     ruptured: bool,
+}
+
+impl RunObserver for Heard {
+    fn listening(&self) -> bool {
+        false
+    }
+    fn event(&mut self, _event: &TraceEvent, _broken: &[SpringId]) {}
 }
 
 impl RunListener for Heard {

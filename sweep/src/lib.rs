@@ -45,6 +45,7 @@ pub mod schema;
 pub mod shard;
 pub mod slurm;
 pub mod store;
+pub mod trace;
 
 pub use execute::{RunOptions, RunOutcome, SweepError, run};
 pub use plan::{Plan, PlanError, Point};

@@ -5,8 +5,9 @@ use crate::schema::{PLAIN, SUMMARY, TIMING};
 use std::time::Instant;
 use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
-    Burst, Cascade, Ensemble, Equilibrium, LinearBackend, SampleError, SolverError, StopRequest,
-    ThermalParameters, critical_force_with_bursts, run_lifetime_or_stop, young_modulus,
+    Burst, Cascade, Ensemble, Equilibrium, LinearBackend, RunObserver, SampleError, SolverError,
+    StopRequest,
+    ThermalParameters, critical_force_with_bursts, run_lifetime_observed, young_modulus,
 };
 use thiserror::Error;
 
@@ -154,8 +155,9 @@ impl From<SolverError> for RunError {
 
 /// Listens to a sample's run: told the events the run measured, once, as it measured
 /// them (what `strength --bursts` and `lifetime --cascades` write, without a second
-/// run). `()` listens to nothing.
-pub trait RunListener {
+/// run), and, as a [`RunObserver`], a thermal run's trace step by step (what
+/// `lifetime --trace` writes). `()` listens to nothing.
+pub trait RunListener: RunObserver {
     /// The bursts of the sample's quasi-static run, in order; the last ruptured it.
     fn bursts(&mut self, _bursts: &[Burst]) {}
     /// The cascades of its thermal run, in order, and whether the last ruptured it (not
@@ -247,12 +249,13 @@ pub fn run_sample(
                 reports.push(eq.backend_report());
                 eq = ensemble.equilibrium(seed, eq.into_backend())?;
             }
-            let out = run_lifetime_or_stop(
+            let out = run_lifetime_observed(
                 &mut eq,
                 thermal.load,
                 thermal.dynamics,
                 &mut ensemble.noise(seed),
                 stop,
+                listener,
             )?;
             let (lifetime, log_lifetime, censored_after) = out.fate.outcome();
             record.lifetime = Some(lifetime.and_then(finite));
