@@ -66,17 +66,48 @@ pub struct StudyProfile {
     pub cv_runs: usize,
     /// Targets `x` (up to half the `x` of `F0 = 0` of each pattern).
     pub targets: Vec<f64>,
-    /// Sides of the cubic lattice in the 3D size study ([`cubic`]).
-    pub cubic_sizes: Vec<usize>,
-    /// Fixed 3D patterns per porosity and side.
-    pub cubic_patterns: usize,
-    /// Runs per 3D pattern and target.
-    pub cubic_runs: usize,
+    /// The sides of the cubic lattice in the 3D size study ([`cubic`]), each with its
+    /// own sample counts (a thermal run at 32³ costs about 50 times one at 16³).
+    pub cubic: Vec<CubicDesign>,
+}
+
+/// One side of the 3D size study and what is sampled there.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CubicDesign {
+    /// Lattice side `L` (`L³` free nodes).
+    pub side: usize,
+    /// Fixed patterns per porosity.
+    pub patterns: usize,
+    /// Runs per pattern and target.
+    pub runs: usize,
+    /// Targets `x` (up to half the `x` of `F0 = 0` of each pattern).
+    pub targets: Vec<f64>,
+}
+
+impl CubicDesign {
+    fn new(side: usize, patterns: usize, runs: usize, targets: &[f64]) -> Self {
+        Self {
+            side,
+            patterns,
+            runs,
+            targets: targets.to_vec(),
+        }
+    }
 }
 
 impl StudyProfile {
-    /// The study of `docs/src/fidelity.md` (well under an hour on two cores).
+    /// The study of `docs/src/fidelity.md` (well under an hour on two cores) and of
+    /// `docs/src/fidelity-cubic.md` (about an hour more, most of it at 32³).
     pub fn full() -> Self {
+        let targets = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0];
+        let mut cubic: Vec<CubicDesign> = [6, 8, 10, 12, 16]
+            .into_iter()
+            .map(|side| CubicDesign::new(side, 8, 16, &targets))
+            .collect();
+        // At 24³ and 32³ a thermal run costs 2 s and 17 s: fewer runs per pattern (and
+        // three targets at 32³) keep the 8 patterns per porosity.
+        cubic.push(CubicDesign::new(24, 8, 4, &targets));
+        cubic.push(CubicDesign::new(32, 8, 2, &[0.5, 1.5, 2.5]));
         Self {
             name: "full",
             sizes: vec![16, 24, 32, 50, 64, 100],
@@ -86,10 +117,8 @@ impl StudyProfile {
             reading_patterns: 8,
             reading_runs: 40,
             cv_runs: 300,
-            targets: vec![0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
-            cubic_sizes: vec![6, 8, 10, 12, 16],
-            cubic_patterns: 8,
-            cubic_runs: 16,
+            targets: targets.to_vec(),
+            cubic,
         }
     }
 
@@ -106,9 +135,10 @@ impl StudyProfile {
             reading_runs: 6,
             cv_runs: 12,
             targets: vec![0.5, 1.5, 2.5],
-            cubic_sizes: vec![4, 5],
-            cubic_patterns: 3,
-            cubic_runs: 6,
+            cubic: [4, 5]
+                .into_iter()
+                .map(|side| CubicDesign::new(side, 3, 6, &[0.5, 1.5, 2.5]))
+                .collect(),
         }
     }
 }
@@ -250,8 +280,8 @@ impl Lifetimes {
 }
 
 /// Targets usable with this `F_c` and `E`: up to half the `x` of `F0 = 0`.
-fn usable(profile: &StudyProfile, critical_force: f64, modulus: f64) -> Vec<f64> {
-    within_reach(&profile.targets, critical_force, modulus, KT)
+fn usable(targets: &[f64], critical_force: f64, modulus: f64) -> Vec<f64> {
+    within_reach(targets, critical_force, modulus, KT)
 }
 
 /// An ensemble of one reading on the square lattice `side × side`, or the cubic one
@@ -338,7 +368,7 @@ pub(crate) fn quenched(
     reading: &Reading,
     patterns: usize,
     runs: usize,
-    profile: &StudyProfile,
+    targets: &[f64],
 ) -> Result<Vec<Vec<Lifetimes>>, ValidationError> {
     let mut ensembles = Vec::new();
     for &phi in &POROSITIES {
@@ -366,9 +396,9 @@ pub(crate) fn quenched(
     let strengths = runner.run(&label, &ensembles, |e, backends| {
         sampling::strength(backends, e, 0)
     })?;
-    let targets: Vec<Vec<f64>> = strengths
+    let reachable: Vec<Vec<f64>> = strengths
         .iter()
-        .map(|s| usable(profile, s.critical_force, s.modulus))
+        .map(|s| usable(targets, s.critical_force, s.modulus))
         .collect();
     let label = format!("study {geometry} L = {side}, {}: lifetimes", reading.name);
     let all = lifetimes(
@@ -376,7 +406,7 @@ pub(crate) fn quenched(
         &label,
         &ensembles,
         &strengths,
-        &targets,
+        &reachable,
         runs,
         reading.criterion,
     )?;
@@ -408,7 +438,7 @@ fn redrawn(
             seed,
             PorosityEnsemble::Redrawn,
         )?);
-        targets.push(usable(profile, load.critical_force, load.modulus));
+        targets.push(usable(&profile.targets, load.critical_force, load.modulus));
         loads.push(load);
     }
     let label = format!("study {}: redrawn", reading.name);
@@ -830,7 +860,7 @@ fn size_rows(
                 default,
                 profile.size_patterns,
                 profile.size_runs,
-                profile,
+                &profile.targets,
             )
         })?;
         for (&phi, patterns) in POROSITIES.iter().zip(&q) {
@@ -875,7 +905,7 @@ fn reading_rows(
                 reading,
                 profile.reading_patterns,
                 profile.reading_runs,
-                profile,
+                &profile.targets,
             )
         })?;
         let red = stage(stages, &format!("{key}-redrawn"), || {

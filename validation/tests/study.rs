@@ -47,5 +47,6 @@ fn the_committed_small_cubic_study_is_what_the_code_gives() {
          --docs` (and the full study for docs/src/fidelity-cubic.md)"
     );
     let sides: Vec<usize> = study.sides.iter().map(|s| s.side).collect();
-    assert_eq!(sides, StudyProfile::small().cubic_sizes);
+    let designed: Vec<usize> = StudyProfile::small().cubic.iter().map(|d| d.side).collect();
+    assert_eq!(sides, designed);
 }
