@@ -20,7 +20,7 @@ pub struct Trace {
 /// next (a cascade and the overload breaks it sets off, at the dynamics' resolution of
 /// one step).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Burst {
+pub struct Emission {
     /// The step of its first breaks.
     pub time: f64,
     /// The springs it broke.
@@ -50,8 +50,8 @@ impl Trace {
 
     /// The run's acoustic-emission events (the rupturing step's breaks included in the
     /// last).
-    pub fn bursts(&self) -> Vec<Burst> {
-        let mut bursts: Vec<Burst> = Vec::new();
+    pub fn bursts(&self) -> Vec<Emission> {
+        let mut bursts: Vec<Emission> = Vec::new();
         let mut last_time = f64::NEG_INFINITY;
         for e in self.events.iter().skip(1) {
             let size = e.thermal + e.overload;
@@ -63,7 +63,7 @@ impl Trace {
                     b.size += size;
                     b.energy += e.energy;
                 }
-                _ => bursts.push(Burst {
+                _ => bursts.push(Emission {
                     time: e.time,
                     size,
                     energy: e.energy,
@@ -273,7 +273,7 @@ pub fn omori(traces: &[Trace], large: u64, longest: f64, bins: usize) -> Option<
 
 /// The bursts of every ruptured trace (the rupturing burst left out) whose start lies
 /// in `[a, b)` of `t/τ`.
-pub fn bursts_within(traces: &[Trace], a: f64, b: f64) -> Vec<Burst> {
+pub fn bursts_within(traces: &[Trace], a: f64, b: f64) -> Vec<Emission> {
     traces
         .iter()
         .filter_map(|t| Some((t.lifetime()?, t.bursts())))
@@ -288,29 +288,93 @@ pub fn bursts_within(traces: &[Trace], a: f64, b: f64) -> Vec<Burst> {
 }
 
 /// The failure time predicted from a run observed up to `observed` steps by the
-/// inverse strain rate (Voight's method): `1/ε̇` over `windows` equal windows of the
-/// second half of what was observed, a straight line through them, extrapolated to
-/// `1/ε̇ = 0`. `None` where the rate does not rise (the line does not fall) or a window
-/// has no strain change.
-pub fn inverse_rate_prediction(trace: &Trace, observed: f64, windows: usize) -> Option<f64> {
-    let start = observed / 2.0;
-    let width = (observed - start) / windows as f64;
-    if width < 1.0 {
-        return None;
-    }
+/// inverse strain rate (Voight's method): `1/ε̇` between consecutive events of the
+/// second half of what was observed (the mean rate since the event before), a straight
+/// line through them against time, extrapolated to `1/ε̇ = 0`. `None` below three such
+/// rates or where the line does not fall (the rate does not rise).
+pub fn inverse_rate_prediction(trace: &Trace, observed: f64) -> Option<f64> {
+    let seen: Vec<&TraceEvent> = trace.events.iter().filter(|e| e.time <= observed).collect();
     let mut rows = Vec::new();
     let mut inverse = Vec::new();
-    for k in 0..windows {
-        let (a, b) = (start + k as f64 * width, start + (k + 1) as f64 * width);
-        let rise = trace.strain_at(b) - trace.strain_at(a);
-        if rise <= 0.0 || !rise.is_finite() {
-            return None;
+    for pair in seen.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let rise = b.strain - a.strain;
+        if b.time > observed / 2.0 && rise > 0.0 && rise.is_finite() {
+            rows.push(vec![1.0, b.time]);
+            inverse.push((b.time - a.time) / rise);
         }
-        rows.push(vec![1.0, (a + b) / 2.0]);
-        inverse.push(width / rise);
     }
-    let sigmas = vec![1.0; windows];
+    if rows.len() < 3 {
+        return None;
+    }
+    let sigmas = vec![1.0; rows.len()];
     let fit = weighted_least_squares(&rows, &inverse, &sigmas)?;
     let (intercept, slope) = (fit.params[0], fit.params[1]);
     (slope < 0.0).then(|| (-intercept / slope).max(observed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn event(time: f64, breaks: u64, strain: f64) -> TraceEvent {
+        TraceEvent {
+            time,
+            thermal: breaks.min(1),
+            overload: breaks.saturating_sub(1),
+            energy: breaks as f64,
+            largest_energy: 1.0,
+            strain,
+            modulus: if strain.is_finite() {
+                1.0 / strain
+            } else {
+                0.0
+            },
+            largest_ratio: 0.5,
+        }
+    }
+
+    /// A hand-made trace: bursts group consecutive steps, the strain is a step
+    /// function, and the inverse rate of a strain rising as `1/(τ − t)` points at `τ`.
+    #[test]
+    fn bursts_strain_and_the_inverse_rate_of_a_known_trace() {
+        let trace = Trace {
+            events: vec![
+                event(0.0, 0, 1.0),
+                event(10.0, 1, 1.1),
+                event(11.0, 3, 1.2),
+                event(20.0, 1, 1.3),
+                event(30.0, 5, f64::INFINITY),
+            ],
+        };
+        assert_eq!(trace.lifetime(), Some(30.0));
+        assert_eq!(trace.strain_at(10.5), 1.1);
+        assert_eq!(trace.strain_at(5.0), 1.0);
+        let sizes: Vec<u64> = trace.bursts().iter().map(|b| b.size).collect();
+        assert_eq!(sizes, [4, 1, 5]);
+        // ε = 1/(τ − t) sampled every step: 1/ε̇ = (τ − t)² … a falling curve whose
+        // straight-line fit over the second quarter meets 0 past the last observed step.
+        let tau = 1000.0;
+        let events: Vec<TraceEvent> = (0..500)
+            .map(|k| event(k as f64, u64::from(k > 0), 1.0 / (tau - k as f64)))
+            .collect();
+        let predicted = inverse_rate_prediction(&Trace { events }, 499.0).unwrap();
+        assert!(predicted > 499.0 && predicted < 2.0 * tau, "{predicted}");
+    }
+
+    /// The maximum-likelihood exponent of sizes drawn from a known power law: 20 000
+    /// continuous Pareto draws with α = 2.5 (inverse transform on a fixed grid of
+    /// quantiles) give α within 3 standard errors, (α − 1)/√n ≈ 0.011.
+    #[test]
+    fn the_tail_exponent_of_a_pareto_sample() {
+        let n = 20_000;
+        let values: Vec<f64> = (0..n)
+            .map(|k| {
+                let u = (k as f64 + 0.5) / n as f64;
+                (1.0 - u).powf(-1.0 / 1.5)
+            })
+            .collect();
+        let (alpha, error) = energy_exponent(&values, 1.0).unwrap();
+        assert!((alpha - 2.5).abs() < 3.0 * error, "{alpha} ± {error}");
+    }
 }

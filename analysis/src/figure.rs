@@ -162,9 +162,7 @@ impl Figure {
     /// Writes `<dir>/<name>.svg` and `<dir>/<name>.png`; returns the SVG path.
     pub fn save(&self, dir: &Path) -> Result<PathBuf, String> {
         register_font();
-        let columns = self.columns.max(1);
-        let rows = self.panels.len().div_ceil(columns).max(1);
-        let size = (PANEL_SIZE.0 * columns as u32, PANEL_SIZE.1 * rows as u32);
+        let (size, rows, columns) = self.layout();
         let svg = dir.join(format!("{}.svg", self.name));
         let png = dir.join(format!("{}.png", self.name));
         self.draw(
@@ -182,6 +180,14 @@ impl Figure {
         Ok(svg)
     }
 
+    /// Pixel size, rows and columns of the figure's grid.
+    fn layout(&self) -> ((u32, u32), usize, usize) {
+        let columns = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(columns).max(1);
+        let size = (PANEL_SIZE.0 * columns as u32, PANEL_SIZE.1 * rows as u32);
+        (size, rows, columns)
+    }
+
     fn draw<DB: DrawingBackend>(
         &self,
         root: DrawingArea<DB, Shift>,
@@ -194,6 +200,30 @@ impl Figure {
         }
         root.present().map_err(|e| e.to_string())
     }
+}
+
+/// Writes `frames` (figures of one layout) to `path` as an animated GIF, each shown
+/// `delay_ms` milliseconds and the last `hold` times as long.
+pub fn save_film(frames: &[Figure], path: &Path, delay_ms: u32, hold: usize) -> Result<(), String> {
+    register_font();
+    let Some(first) = frames.first() else {
+        return Err("a film needs at least one frame".into());
+    };
+    let (size, rows, columns) = first.layout();
+    let failed = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let root = BitMapBackend::gif(path, size, delay_ms)
+        .map_err(|e| failed(&e))?
+        .into_drawing_area();
+    let last = frames.len() - 1;
+    for (k, frame) in frames.iter().enumerate() {
+        let repeats = if k == last { hold.max(1) } else { 1 };
+        for _ in 0..repeats {
+            frame
+                .draw(root.clone(), rows, columns)
+                .map_err(|e| failed(&e))?;
+        }
+    }
+    Ok(())
 }
 
 fn register_font() {

@@ -100,7 +100,7 @@ pub fn limits(kind: BackendKind, geometry: Geometry) -> Limits {
     let (measured, strength, criterion) = match (geometry, kind) {
         (Geometry::Cubic, BackendKind::DenseLu) => (15, 12, 12),
         (Geometry::Cubic, BackendKind::Cholesky) => (EVERY, EVERY, EVERY),
-        (Geometry::Cubic, BackendKind::Multigrid) => (32, 16, 16),
+        (Geometry::Cubic, BackendKind::Multigrid) => (32, 32, 16),
         (Geometry::Cubic, _) => (24, 16, 16),
         (_, BackendKind::DenseLu) => (48, 32, 32),
         (_, BackendKind::Cg | BackendKind::CgCholesky) => (256, 128, 128),

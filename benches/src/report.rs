@@ -66,7 +66,8 @@ pub struct Row {
     /// the `cholesky` row).
     pub hazard_pass_seconds: Option<f64>,
     /// A whole thermal lifetime sample, event-driven, of the same network (F0 = 0.3,
-    /// k_BT = 0.01; the median of up to five; `cholesky` row of the cubic lattice).
+    /// k_BT = 0.01; the median of up to five; the cubic lattice's `cholesky` and
+    /// `multigrid` rows).
     #[serde(default)]
     pub lifetime_seconds: Option<f64>,
     /// That sample's breaks (thermal and overload).
@@ -135,24 +136,26 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
             start.elapsed().as_secs_f64()
         })
     });
-    let thermal = (kind == BackendKind::Cholesky && geometry == Geometry::Cubic).then(|| {
-        let mut breaks = 0;
-        let seconds = median_run_time(|| {
-            let mut eq = equilibrium(&ens, seed, kind);
-            let load = ThermalLoad {
-                force: 0.3,
-                kt: 0.01,
-                max_steps: None,
-                criterion: Default::default(),
-            };
-            let start = Instant::now();
-            let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut ens.noise(seed))
-                .expect("solvable");
-            breaks = out.thermal_breaks + out.overload_breaks;
-            start.elapsed().as_secs_f64()
+    let thermal = (matches!(kind, BackendKind::Cholesky | BackendKind::Multigrid)
+        && geometry == Geometry::Cubic)
+        .then(|| {
+            let mut breaks = 0;
+            let seconds = median_run_time(|| {
+                let mut eq = equilibrium(&ens, seed, kind);
+                let load = ThermalLoad {
+                    force: 0.3,
+                    kt: 0.01,
+                    max_steps: None,
+                    criterion: Default::default(),
+                };
+                let start = Instant::now();
+                let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut ens.noise(seed))
+                    .expect("solvable");
+                breaks = out.thermal_breaks + out.overload_breaks;
+                start.elapsed().as_secs_f64()
+            });
+            (seconds, breaks)
         });
-        (seconds, breaks)
-    });
     Row {
         backend: kind.name().into(),
         geometry: geometry.to_string(),

@@ -313,6 +313,11 @@ pub struct LifetimeArgs {
     /// curves and acoustic-emission statistics (its cascades follow from it).
     #[arg(long, value_name = "FILE", conflicts_with = "cascades")]
     pub trace: Option<PathBuf>,
+    /// Also write a film of the first sample's run to this animated GIF (square
+    /// lattice): the network with springs turning blue as they break and the final
+    /// crack black, beside its creep curve.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["cascades", "trace"])]
+    pub film: Option<PathBuf>,
 }
 
 /// A lattice side: a whole number in the allowed range, with a message that says which

@@ -13,7 +13,9 @@ use serde_json::json;
 use std::io::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
-use thermofrac_model::{Field, ParameterError, ThermalParameters};
+use thermofrac_analysis::figure::save_film;
+use thermofrac_analysis::files::Partial;
+use thermofrac_model::{Field, Geometry, ParameterError, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
     Batch, BatchError, BatchEvents, Input, SampleEvents, Samples, refusal, thermal_parameters,
@@ -59,9 +61,13 @@ fn execute(command: Command) -> Result<(), Failure> {
                 .collect();
             out::print(&lines)
         }
-        Command::Modulus(common) => {
-            simulate("modulus", &common, Observable::Modulus, json!({}), Files::None)
-        }
+        Command::Modulus(common) => simulate(
+            "modulus",
+            &common,
+            Observable::Modulus,
+            json!({}),
+            Files::None,
+        ),
         Command::Strength(args) => {
             let observable = Observable::Strength {
                 plastic_bound: args.plastic_bound,
@@ -94,10 +100,15 @@ fn execute(command: Command) -> Result<(), Failure> {
                 &args.common,
                 observable,
                 extra,
-                match (args.cascades.as_deref(), args.trace.as_deref()) {
-                    (Some(path), _) => Files::Events(path),
-                    (None, Some(path)) => Files::Trace(path),
-                    (None, None) => Files::None,
+                match (
+                    args.cascades.as_deref(),
+                    args.trace.as_deref(),
+                    args.film.as_deref(),
+                ) {
+                    (Some(path), _, _) => Files::Events(path),
+                    (None, Some(path), _) => Files::Trace(path),
+                    (None, None, Some(path)) => Files::Film(path),
+                    (None, None, None) => Files::None,
                 },
             )
         }
@@ -201,6 +212,8 @@ enum Files<'a> {
     Events(&'a Path),
     /// The thermal runs' traces (`--trace`).
     Trace(&'a Path),
+    /// A film of the first sample's run (`--film`).
+    Film(&'a Path),
 }
 
 /// Runs a simulation command's batch and prints its results; with `Files::Events`, the
@@ -225,6 +238,17 @@ fn simulate(
             let traced = trace::run_traced(&batch, &progress, path, &[]);
             (traced.map_err(|e| trace_failure(common, e))?, None)
         }
+        Files::Film(path) => {
+            if common.geometry != Geometry::Square {
+                return Err(bad_input(format!(
+                    "--film draws the square lattice only, not the {} geometry",
+                    common.geometry
+                )));
+            }
+            let (results, steps) = trace::run_filmed(&batch, &progress).map_err(failed)?;
+            write_film(&batch, &results, &steps, path).map_err(|e| invalid(common, e))??;
+            (results, None)
+        }
         Files::None => (batch.run(&progress).map_err(failed)?, None),
     };
     let parameters = batch.parameters(&results, extra);
@@ -241,6 +265,50 @@ fn simulate(
         }
         _ => printed,
     }
+}
+
+/// Frames of a film per run, and how long each is shown (the last held 1 s).
+const FILM_FRAMES: usize = 40;
+const FILM_FRAME_MS: u32 = 100;
+const FILM_HOLD: usize = 10;
+
+/// Writes the film of the batch's first sample (its network redrawn from its seed)
+/// to `path`, whole.
+fn write_film(
+    batch: &Batch,
+    results: &thermofrac_sweep::batch::BatchResults,
+    steps: &[(
+        thermofrac_model::TraceEvent,
+        Vec<thermofrac_model::SpringId>,
+    )],
+    path: &Path,
+) -> Result<Result<(), Failure>, ParameterError> {
+    let scenario = thermofrac_model::Scenario::new(batch.scenario)?;
+    let ensemble = scenario.ensemble(batch.seed);
+    let Some(initial) = results
+        .records
+        .first()
+        .and_then(|r| ensemble.network(r.seed).ok())
+    else {
+        return Ok(Err(Failure {
+            code: 1,
+            message: "no sample to film".into(),
+        }));
+    };
+    let frames = thermofrac_analysis::film::frames(
+        &thermofrac_analysis::film::Run {
+            initial: &initial,
+            steps,
+        },
+        FILM_FRAMES,
+    );
+    let written = (|| {
+        let partial = Partial::new(path, &[], &[]).map_err(out::output_failure)?;
+        save_film(&frames, partial.path(), FILM_FRAME_MS, FILM_HOLD)
+            .map_err(|message| Failure { code: 1, message })?;
+        partial.commit().map_err(out::output_failure)
+    })();
+    Ok(written)
 }
 
 /// A traced batch that did not give its trace, as the command line reports it.

@@ -989,3 +989,122 @@ fn completions_are_printed_for_each_shell() {
     }
     assert_eq!(thermofrac(&["completions", "tcsh"]).status.code(), Some(2));
 }
+
+#[test]
+fn lifetime_writes_every_samples_trace_whatever_the_threads() {
+    let dir = common::workdir("trace");
+    let run = |threads: &str| {
+        let file = dir.join(format!("trace-{threads}.csv"));
+        let doc = json(&[
+            "lifetime",
+            "--size",
+            "12",
+            "--porosity",
+            "0.1",
+            "--force",
+            "0.3",
+            "--kt",
+            "0.01",
+            "--samples",
+            "5",
+            "--threads",
+            threads,
+            "--trace",
+            file.to_str().unwrap(),
+        ]);
+        (doc, std::fs::read_to_string(&file).unwrap())
+    };
+    let (doc, one) = run("1");
+    let (_, two) = run("2");
+    assert_eq!(one, two, "the trace depends on the thread count");
+    let mut reader = csv::Reader::from_reader(one.as_bytes());
+    assert_eq!(
+        reader.headers().unwrap().iter().collect::<Vec<_>>(),
+        [
+            "sample",
+            "seed",
+            "time",
+            "thermal",
+            "overload",
+            "energy",
+            "largest_energy",
+            "strain",
+            "modulus",
+            "largest_ratio"
+        ]
+    );
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    for (i, sample) in doc["samples"].as_array().unwrap().iter().enumerate() {
+        let mine: Vec<&csv::StringRecord> =
+            rows.iter().filter(|r| r[0] == *i.to_string()).collect();
+        // The state at load, then the steps with breaks: their counts are the record's,
+        // the last at the lifetime with the sample ruptured.
+        assert_eq!((&mine[0][2], &mine[0][3], &mine[0][4]), ("0.0", "0", "0"));
+        let sum = |k: usize| {
+            mine.iter()
+                .map(|r| r[k].parse::<u64>().unwrap())
+                .sum::<u64>()
+        };
+        assert_eq!(sum(3), sample["thermal_breaks"].as_u64().unwrap());
+        assert_eq!(sum(4), sample["overload_breaks"].as_u64().unwrap());
+        let last = mine.last().unwrap();
+        assert_eq!(
+            last[2].parse::<f64>().unwrap(),
+            sample["lifetime"].as_f64().unwrap()
+        );
+        assert_eq!((&last[7], &last[8]), ("inf", "0.0"));
+        assert_eq!(last[1], sample["seed"].as_u64().unwrap().to_string());
+    }
+    // A trace that cannot be written leaves nothing behind and exits 1.
+    let out = common::thermofrac(&[
+        "lifetime",
+        "--size",
+        "8",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.01",
+        "--trace",
+        dir.join("missing/trace.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!dir.join("missing").exists());
+}
+
+#[test]
+fn lifetime_films_its_first_sample_on_request() {
+    let dir = common::workdir("film");
+    let file = dir.join("run.gif");
+    common::ok(&[
+        "lifetime",
+        "--size",
+        "16",
+        "--porosity",
+        "0.1",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.01",
+        "--film",
+        file.to_str().unwrap(),
+    ]);
+    let bytes = std::fs::read(&file).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    let err = common::refused(&[
+        "lifetime",
+        "--geometry",
+        "cubic",
+        "--size",
+        "4",
+        "--force",
+        "0.3",
+        "--kt",
+        "0.01",
+        "--film",
+        file.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("--film draws the square lattice only"),
+        "{err}"
+    );
+}

@@ -20,8 +20,8 @@ use crate::normal::{BreakHazard, ln_add_exp};
 use crate::observables::{Burst, Strength};
 use crate::solver::SolverError;
 use crate::thermal::{
-    CascadeLog, RunObserver, TraceEvent, Dynamics, Fate, Lifetime, StopRequest, ThermalLoad, steps_to_next,
-    unreachable_before,
+    CascadeLog, Dynamics, Fate, Lifetime, RunObserver, StopRequest, ThermalLoad, TraceEvent,
+    steps_to_next, unreachable_before,
 };
 use rand::Rng;
 use rand_distr::{Binomial, Distribution};
@@ -98,7 +98,11 @@ pub fn lifetime<R: Rng + ?Sized>(
             thermal,
             overload,
             energy: broken * force * force / 2.0,
-            largest_energy: if broken > 0.0 { force * force / 2.0 } else { 0.0 },
+            largest_energy: if broken > 0.0 {
+                force * force / 2.0
+            } else {
+                0.0
+            },
             strain: if after > 0 {
                 load.force / modulus
             } else {

@@ -4,8 +4,8 @@
 use crate::equilibrium::Equilibrium;
 use crate::geometry::SpringId;
 use crate::normal::{BreakHazard, BreakingCriterion, ln_add_exp};
-use crate::solver::SolverError;
 use crate::observables::young_modulus;
+use crate::solver::SolverError;
 use crate::thermal::{
     CascadeLog, Dynamics, Fate, Lifetime, NEGLIGIBLE_LN_RATIO, RunObserver, StopRequest,
     ThermalLoad, TraceEvent, steps_to_next, unreachable_before,

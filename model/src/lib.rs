@@ -72,5 +72,6 @@ pub use stiffness::{StiffnessLaw, Stiffnesses};
 pub use system::SparsityPattern;
 pub use thermal::{
     Cascade, Dynamics, Fate, Lifetime, RunObserver, StopRequest, ThermalLoad, TraceEvent,
+    TracedStep,
 };
 pub use thresholds::{ThresholdLaw, Thresholds};

@@ -6,9 +6,7 @@
 use crate::equilibrium::Equilibrium;
 use crate::observables::{Burst, Strength, quasi_static_search};
 use crate::solver::SolverError;
-use crate::thermal::{
-    CascadeLog, Dynamics, Fate, Lifetime, RunObserver, StopRequest, ThermalLoad,
-};
+use crate::thermal::{CascadeLog, Dynamics, Fate, Lifetime, RunObserver, StopRequest, ThermalLoad};
 use rand::Rng;
 
 /// The quasi-static algorithm of docs/src/model.md: at unit load the spring with the largest

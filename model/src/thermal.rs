@@ -135,9 +135,12 @@ pub struct TraceEvent {
     pub largest_ratio: f64,
 }
 
-/// Watches a thermal run step by step (`lifetime --trace`, Python's `trace=True`): told
-/// each [`TraceEvent`] as the run reaches it, in order, so that a long run's trace is
-/// streamed rather than kept. A run that is watched is the same run, draw for draw.
+/// One step of a run as a film keeps it: its event and the springs it broke.
+pub type TracedStep = (TraceEvent, Vec<SpringId>);
+
+/// Watches a thermal run step by step (`lifetime --trace` and `--film`, the
+/// validation's approach to failure): told each [`TraceEvent`] as the run reaches it,
+/// in order, so that a long run's trace is streamed rather than kept. A run that is watched is the same run, draw for draw.
 pub trait RunObserver {
     /// Whether the observer wants events (the run then measures what they hold: a
     /// pass over the springs per step with breaks). `()` does not.

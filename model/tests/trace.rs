@@ -61,10 +61,7 @@ fn both(
 
 #[test]
 fn a_watched_run_is_the_same_run_and_its_trace_adds_up() {
-    let square = ensemble(
-        Lattice::square(12, 12, Default::default()).unwrap(),
-        0.1,
-    );
+    let square = ensemble(Lattice::square(12, 12, Default::default()).unwrap(), 0.1);
     let bundle = ensemble(Lattice::bundle(200).unwrap(), 0.0);
     for (ensemble, force, network) in [(&square, 0.45, true), (&bundle, 0.6, false)] {
         for dynamics in [Dynamics::Event, Dynamics::Stepped] {

@@ -9,8 +9,7 @@ use serde_json::{Value, json};
 use std::sync::Arc;
 use thermofrac_model::{
     Burst, Cascade, Geometry, Lattice, ParameterError, RunObserver, Scenario, ScenarioSpec,
-    SolverError, SpringId, TraceEvent,
-    parameters::stepped_cap_warning,
+    SolverError, SpringId, TraceEvent, parameters::stepped_cap_warning,
 };
 use thermofrac_model::{Field, ThermalParameters};
 use thermofrac_solvers::{BackendKind, SystemSize};

@@ -6,8 +6,8 @@ use std::time::Instant;
 use thermofrac_analysis::plastic::{self, PlasticError};
 use thermofrac_model::{
     Burst, Cascade, Ensemble, Equilibrium, LinearBackend, RunObserver, SampleError, SolverError,
-    StopRequest,
-    ThermalParameters, critical_force_with_bursts, run_lifetime_observed, young_modulus,
+    StopRequest, ThermalParameters, critical_force_with_bursts, run_lifetime_observed,
+    young_modulus,
 };
 use thiserror::Error;
 

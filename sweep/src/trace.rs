@@ -1,6 +1,6 @@
-//! A thermal run's trace (`lifetime --trace FILE`, Python's `Network.lifetime(trace=True)`):
+//! A thermal run's trace (`lifetime --trace FILE`):
 //! one CSV row per [`TraceEvent`] — the state at load, then every step with breaks —
-//! with the sample's index and seed, written by one [`TraceWriter`] as the run reaches
+//! with the sample's index and seed, written by one `TraceWriter` as the run reaches
 //! each event, so that a long run's trace is streamed, never kept.
 
 use crate::batch::{Batch, BatchError, BatchResults};
@@ -10,7 +10,7 @@ use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use thermofrac_analysis::files::{OutputError, Partial};
-use thermofrac_model::{RunObserver, SpringId, TraceEvent};
+use thermofrac_model::{RunObserver, SpringId, TraceEvent, TracedStep};
 use thiserror::Error;
 
 /// The header of a trace file: the columns of [`TraceEvent`] after the sample's.
@@ -19,7 +19,7 @@ pub const HEADER: &str =
 
 /// Writes one sample's trace events to `out` as CSV rows (no header), each as the run
 /// reaches it; numbers in Rust's shortest round-trip form (`inf` after a rupture).
-pub struct TraceWriter<W: Write> {
+struct TraceWriter<W: Write> {
     /// The output, or the first error opening or writing it (the rest is dropped).
     out: io::Result<W>,
     index: u64,
@@ -27,18 +27,14 @@ pub struct TraceWriter<W: Write> {
 }
 
 impl<W: Write> TraceWriter<W> {
-    /// A writer of sample `index` (drawn from `seed`) into `out`.
-    pub fn new(out: W, index: u64, seed: u64) -> Self {
-        Self::opened(Ok(out), index, seed)
-    }
-
-    /// A writer into an output that may have failed to open.
+    /// A writer of sample `index` (drawn from `seed`) into `out`, which may have failed
+    /// to open.
     fn opened(out: io::Result<W>, index: u64, seed: u64) -> Self {
         Self { out, index, seed }
     }
 
     /// The output, flushed, or the first error opening or writing it.
-    pub fn finish(self) -> io::Result<W> {
+    fn finish(self) -> io::Result<W> {
         self.out.and_then(|mut out| out.flush().map(|()| out))
     }
 }
@@ -114,7 +110,7 @@ pub fn run_traced(
     };
     let parts = Parts(partial.path().with_extension("parts"));
     let _ = std::fs::remove_dir_all(&parts.0);
-    std::fs::create_dir_all(&parts.0).map_err(io_error)?;
+    std::fs::create_dir(&parts.0).map_err(io_error)?;
     let opened = |index| File::create(parts.file(index)).map(BufWriter::new);
     let (results, writers) = batch.run_listened(progress, |index, seed| {
         TraceWriter::opened(opened(index), index, seed)
@@ -130,4 +126,36 @@ pub fn run_traced(
     drop(joined);
     partial.commit()?;
     Ok(results)
+}
+
+/// Keeps one sample's events and the springs each step broke (a film's run); listens to
+/// no other sample.
+struct Filmed {
+    listening: bool,
+    steps: Vec<TracedStep>,
+}
+
+impl RunObserver for Filmed {
+    fn listening(&self) -> bool {
+        self.listening
+    }
+    fn event(&mut self, e: &TraceEvent, broken: &[SpringId]) {
+        self.steps.push((*e, broken.to_vec()));
+    }
+}
+
+impl RunListener for Filmed {}
+
+/// Runs `batch` (a lifetime batch) keeping its first sample's events and broken springs,
+/// for a film of that run (`lifetime --film`).
+pub fn run_filmed(
+    batch: &Batch,
+    progress: &dyn Progress,
+) -> Result<(BatchResults, Vec<TracedStep>), BatchError> {
+    let (results, mut listeners) = batch.run_listened(progress, |index, _| Filmed {
+        listening: index == 0,
+        steps: Vec::new(),
+    })?;
+    let steps = std::mem::take(&mut listeners[0].steps);
+    Ok((results, steps))
 }

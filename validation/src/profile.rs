@@ -59,6 +59,10 @@ pub struct Profile {
     pub cubic_patterns: usize,
     /// Runs per pattern and target there.
     pub cubic_law_runs: usize,
+    /// Lattice side of the approach to failure.
+    pub failure_side: usize,
+    /// Traced thermal runs per group there.
+    pub failure_runs: usize,
 }
 
 impl Profile {
@@ -91,6 +95,8 @@ impl Profile {
             cubic_law_side: 8,
             cubic_patterns: 4,
             cubic_law_runs: 16,
+            failure_side: 64,
+            failure_runs: 48,
         }
     }
 
@@ -126,6 +132,8 @@ impl Profile {
             cubic_law_side: 12,
             cubic_patterns: 8,
             cubic_law_runs: 30,
+            failure_side: 128,
+            failure_runs: 160,
         }
     }
 }

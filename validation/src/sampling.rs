@@ -9,15 +9,15 @@ use std::time::Instant;
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice,
-    PorosityEnsemble, Strength, ThermalLoad, Thresholds, critical_force, force_at_reduced_load,
-    run_lifetime, young_modulus,
+    PorosityEnsemble, RunObserver, Strength, ThermalLoad, Thresholds, critical_force,
+    force_at_reduced_load, run_lifetime_observed, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::{Backends, ProgressLine};
 
 /// The backend every check uses: the sparse Cholesky with rank-1 updates (the
 /// backends agree to 1e-9, which the solver tests prove).
-const BACKEND: BackendKind = BackendKind::Cholesky;
+pub(crate) const BACKEND: BackendKind = BackendKind::Cholesky;
 
 /// Runs a check's jobs on the project's runner, with a progress bar and a line on
 /// stderr when they are done.
@@ -216,21 +216,29 @@ pub fn lifetime_by(
     dynamics: Dynamics,
     criterion: BreakingCriterion,
 ) -> Result<LifetimeSample, ValidationError> {
-    let (sample, eq) = thermal_run(backends, ensemble, index, load, kt, dynamics, criterion)?;
+    let (sample, eq) = thermal_run(
+        backends,
+        ensemble,
+        index,
+        load,
+        kt,
+        (dynamics, criterion),
+        &mut (),
+    )?;
     backends.keep(BACKEND, ensemble, eq.into_backend());
     Ok(sample)
 }
 
-/// [`lifetime_by`], also returning the ruptured network's equilibrium (with the
-/// backend).
+/// [`lifetime_by`] with `observer` told the run's trace, also returning the ruptured
+/// network's equilibrium (with the backend).
 pub fn thermal_run(
     backends: &mut Backends,
     ensemble: &Ensemble,
     index: u64,
     load: Load,
     kt: f64,
-    dynamics: Dynamics,
-    criterion: BreakingCriterion,
+    (dynamics, criterion): (Dynamics, BreakingCriterion),
+    observer: &mut dyn RunObserver,
 ) -> Result<(LifetimeSample, Equilibrium), ValidationError> {
     let force = match load {
         Load::Absolute(f) => f,
@@ -247,7 +255,14 @@ pub fn thermal_run(
         max_steps: None,
         criterion,
     };
-    let run = run_lifetime(&mut eq, thermal, dynamics, &mut ensemble.noise(seed))?;
+    let run = run_lifetime_observed(
+        &mut eq,
+        thermal,
+        dynamics,
+        &mut ensemble.noise(seed),
+        &|| false,
+        observer,
+    )?;
     let (precursors, _) = run.precursors();
     let cascades = precursors.len();
     let largest_cascade = precursors.iter().map(|c| c.size).max().unwrap_or(0);

@@ -33,6 +33,8 @@ fn tiny() -> Profile {
         cubic_law_side: 4,
         cubic_patterns: 2,
         cubic_law_runs: 4,
+        failure_side: 16,
+        failure_runs: 4,
     }
 }
 

@@ -5,7 +5,6 @@
 //! porosity, each with its own `F_c`, `E` and targets, as fig3-law.
 
 use super::context::{Check, Checked, Context, result};
-use super::cracks;
 use super::distribution::{Shape, histograms, shape};
 use super::laws::{FittedLaw, SAME_G, law_of};
 use super::patterns::{PatternSet, pattern_sets, pattern_slopes};
@@ -16,6 +15,7 @@ use crate::sampling::{self, Load, Runner};
 use std::sync::Arc;
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
+use thermofrac_analysis::pictures;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{BreakingCriterion, Dynamics, Lattice, Network, PorosityEnsemble};
@@ -331,8 +331,8 @@ fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
         0,
         load,
         KT[0],
-        Dynamics::Event,
-        BreakingCriterion::TwoSided,
+        (Dynamics::Event, BreakingCriterion::TwoSided),
+        &mut (),
     )?;
     let heights = crack_heights(eq.network());
     let (lx, ly, lz) = (lattice.width(), lattice.depth(), lattice.height());
@@ -368,8 +368,8 @@ fn crack_picture(lattice: &Arc<Lattice>) -> Result<Figure, ValidationError> {
                 y: Axis::linear("fraction of columns"),
                 series: vec![histogram],
             },
-            cracks::slice(&initial, eq.network(), false, ly / 2),
-            cracks::slice(&initial, eq.network(), true, lx / 2),
+            pictures::slice(&initial, eq.network(), false, ly / 2),
+            pictures::slice(&initial, eq.network(), true, lx / 2),
         ],
         columns: 2,
     })

@@ -18,6 +18,7 @@ pub mod cubic_law;
 pub mod disorder;
 pub mod distribution;
 pub mod elastic;
+pub mod failure;
 pub mod homogenisation;
 pub mod laws;
 pub mod lifetimes;

@@ -10,6 +10,7 @@ use super::cubic_law::CubicLaw;
 use super::disorder::{DisorderVsPorosity, KellerDykhne};
 use super::distribution::Distribution;
 use super::elastic::Elastic;
+use super::failure::Failure;
 use super::homogenisation::Homogenisation;
 use super::plastic::Plastic;
 use super::precursors::Precursors;
@@ -32,6 +33,7 @@ pub static CHECKS: &[&dyn Check] = &[
     &Homogenisation,
     &Distribution,
     &Precursors,
+    &Failure,
     &Cracks,
     &Bundle,
     &KellerDykhne,
@@ -49,6 +51,6 @@ mod tests {
         for id in CHECKS.iter().flat_map(|c| c.ids().iter()) {
             assert!(seen.insert(*id), "{id} is registered twice");
         }
-        assert_eq!(seen.len(), 23);
+        assert_eq!(seen.len(), 24);
     }
 }
