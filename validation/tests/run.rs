@@ -64,7 +64,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
         assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
-    assert_eq!(a.checks.len(), 23);
+    assert_eq!(a.checks.len(), 24);
     // The registry names every result, in report order.
     let ids: Vec<&str> = CHECKS
         .iter()
@@ -103,7 +103,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
-    assert_eq!(json["checks"].as_array().unwrap().len(), 23);
+    assert_eq!(json["checks"].as_array().unwrap().len(), 24);
     // fig3-law carries, per porosity, every pattern's g and their mean, standard error
     // and spread.
     let law = json["checks"]
