@@ -28,7 +28,7 @@ fn segment(a: (f64, f64), b: (f64, f64), orientation: Orientation) -> [(f64, f64
     }
 }
 
-/// The whole 2D network titled `title`: every spring at its place (see [`drawing`]).
+/// The whole 2D network titled `title`: every spring at its place, drawn by what became of it.
 pub fn picture(initial: &Network, broken: &Network, title: String, crack: bool) -> Panel {
     let lattice = broken.lattice();
     drawing(
