@@ -6,6 +6,7 @@ use crate::ensemble::{EnsembleError, SampleError};
 use crate::equilibrium::Equilibrium;
 use crate::geometry::Lattice;
 use crate::network::Network;
+use crate::normal::{BreakHazard, BreakingCriterion};
 use crate::solver::{LinearBackend, SolverError};
 use crate::system::SparsityPattern;
 use crate::thresholds::Thresholds;
@@ -134,14 +135,7 @@ pub fn bundle_burst_distribution(d: f64, max: usize) -> Vec<f64> {
         .map(|i| {
             let x = lo + i as f64 * h;
             let r = x / (hi - x);
-            let weight = if i == 0 || i == steps {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            (r, weight * h / 3.0 * density)
+            (r, simpson_weight(i, steps, h) * density)
         })
         .collect();
     let mut ln_factorial = 0.0;
@@ -159,4 +153,37 @@ pub fn bundle_burst_distribution(d: f64, max: usize) -> Vec<f64> {
     }
     let total: f64 = out.iter().sum();
     out.iter().map(|p| p / total).collect()
+}
+
+/// Simpson's weight of node `i` of `steps` (even) intervals of width `h`.
+fn simpson_weight(i: usize, steps: usize, h: f64) -> f64 {
+    let weight = if i == 0 || i == steps {
+        1.0
+    } else if i % 2 == 1 {
+        4.0
+    } else {
+        2.0
+    };
+    weight * h / 3.0
+}
+
+/// The mean-field creep of the equal-load-sharing bundle under `F0` at `k_BT`: each of
+/// `n` intact fibres survives a step with probability `e^{−r(f)}`, `f = F0 N/n`, so for
+/// many fibres `dn/dt = −n r(F0 N/n)` and the bundle is down to `c N` fibres at step
+/// `t(c) = ∫ d ln n / r(F0 N/n)` from `ln cN` to `ln N` (Simpson's rule, 4000 intervals).
+pub fn bundle_mean_field_time(
+    fraction: f64,
+    force: f64,
+    kt: f64,
+    criterion: BreakingCriterion,
+) -> f64 {
+    let steps = 4000;
+    let h = -fraction.ln() / steps as f64;
+    (0..=steps)
+        .map(|i| {
+            let f = force / (fraction.ln() + i as f64 * h).exp();
+            let rate = BreakHazard::new(f, 1.0, kt.sqrt(), criterion).ln_r.exp();
+            simpson_weight(i, steps, h) / rate
+        })
+        .sum()
 }

@@ -6,9 +6,10 @@
 mod common;
 
 use std::sync::Arc;
+use thermofrac_model::exact::bundle_mean_field_time;
 use thermofrac_model::{
-    BreakHazard, BreakingCriterion, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble,
-    RunObserver, SpringId, ThermalLoad, TraceEvent, run_lifetime_observed, run_lifetime_or_stop,
+    BreakingCriterion, Dynamics, Ensemble, Fate, Lattice, PorosityEnsemble, RunObserver, SpringId,
+    ThermalLoad, TraceEvent, run_lifetime_observed, run_lifetime_or_stop,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -172,29 +173,8 @@ fn the_bundles_creep_follows_its_mean_field_curve() {
     )
     .unwrap();
     assert!(hitting.events > 100_000, "{} events", hitting.events);
-    let rate = |f: f64| {
-        BreakHazard::new(f, 1.0, kt.sqrt(), BreakingCriterion::TwoSided)
-            .ln_r
-            .exp()
-    };
     for (&c, &seen) in levels.iter().zip(&hitting.times) {
-        // Simpson's rule in ln n over [ln c, 0] (n/N), 4000 intervals.
-        let m = 4000;
-        let h = -c.ln() / m as f64;
-        let integrand = |k: usize| 1.0 / rate(force / (c.ln() + k as f64 * h).exp());
-        let sum: f64 = (0..=m)
-            .map(|k| {
-                let w = if k == 0 || k == m {
-                    1.0
-                } else if k % 2 == 1 {
-                    4.0
-                } else {
-                    2.0
-                };
-                w * integrand(k)
-            })
-            .sum();
-        let expected = sum * h / 3.0;
+        let expected = bundle_mean_field_time(c, force, kt, BreakingCriterion::TwoSided);
         assert!(
             (seen - expected).abs() < 0.015 * expected,
             "down to {c} N: at step {seen:.4e}, mean field {expected:.4e}"
