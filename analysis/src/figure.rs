@@ -161,16 +161,9 @@ impl Figure {
 
     /// Writes `<dir>/<name>.svg` and `<dir>/<name>.png`; returns the SVG path.
     pub fn save(&self, dir: &Path) -> Result<PathBuf, String> {
-        register_font();
+        let svg = self.save_svg(dir)?;
         let (size, rows, columns) = self.layout();
-        let svg = dir.join(format!("{}.svg", self.name));
         let png = dir.join(format!("{}.png", self.name));
-        self.draw(
-            SVGBackend::new(&svg, size).into_drawing_area(),
-            rows,
-            columns,
-        )
-        .map_err(|e| format!("{}: {e}", svg.display()))?;
         self.draw(
             BitMapBackend::new(&png, size).into_drawing_area(),
             rows,
@@ -178,6 +171,34 @@ impl Figure {
         )
         .map_err(|e| format!("{}: {e}", png.display()))?;
         Ok(svg)
+    }
+
+    /// Writes `<dir>/<name>.svg` alone; returns its path.
+    pub fn save_svg(&self, dir: &Path) -> Result<PathBuf, String> {
+        register_font();
+        let (size, rows, columns) = self.layout();
+        let svg = dir.join(format!("{}.svg", self.name));
+        self.draw(
+            SVGBackend::new(&svg, size).into_drawing_area(),
+            rows,
+            columns,
+        )
+        .map_err(|e| format!("{}: {e}", svg.display()))?;
+        Ok(svg)
+    }
+
+    /// The figure drawn as pixels: `(width, height, rgb)`, `rgb` row by row from the
+    /// top, three bytes per pixel (what a PNG of it holds).
+    pub fn rgb(&self) -> Result<(u32, u32, Vec<u8>), String> {
+        register_font();
+        let (size, rows, columns) = self.layout();
+        let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+        self.draw(
+            BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area(),
+            rows,
+            columns,
+        )?;
+        Ok((size.0, size.1, pixels))
     }
 
     /// Pixel size, rows and columns of the figure's grid.

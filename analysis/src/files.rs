@@ -56,6 +56,13 @@ pub enum OutputError {
     /// The output names no file (`/`, `..`).
     #[error("{}: not a file name", .0.display())]
     Name(PathBuf),
+    /// A new directory's name is taken (a directory cannot be replaced in one step, so
+    /// none is: [`PartialDirectory`]).
+    #[error(
+        "{}: already exists; this output is a new directory (remove it or give another name)",
+        .0.display()
+    )]
+    Exists(PathBuf),
     /// Writing failed (the earlier file, if any, is left as it was).
     #[error("cannot write {}: {source}", path.display())]
     Io {
@@ -160,6 +167,71 @@ pub fn write_whole(path: &Path, contents: impl AsRef<[u8]>) -> io::Result<()> {
     })
 }
 
+/// Refuses a path that is taken (by a file, a directory or a link): the check a new
+/// directory's command makes before it runs.
+pub fn refuse_existing(target: &Path) -> Result<(), OutputError> {
+    match std::fs::symlink_metadata(target) {
+        Ok(_) => Err(OutputError::Exists(target.to_path_buf())),
+        Err(_) => Ok(()),
+    }
+}
+
+/// A new output directory being filled under a temporary name beside its target (the
+/// rename is atomic): [`PartialDirectory::commit`] renames it into place; dropped
+/// uncommitted, it is removed. A target that exists is refused, never replaced.
+#[derive(Debug)]
+pub struct PartialDirectory {
+    target: PathBuf,
+    partial: PathBuf,
+    committed: bool,
+}
+
+impl PartialDirectory {
+    /// Starts a new directory at `target` (one left under the temporary name by an
+    /// earlier failure is removed first).
+    pub fn new(target: &Path) -> Result<Self, OutputError> {
+        refuse_existing(target)?;
+        let name = target
+            .file_name()
+            .ok_or_else(|| OutputError::Name(target.to_path_buf()))?;
+        let partial = target.with_file_name(format!(".{}.partial", name.to_string_lossy()));
+        let _ = std::fs::remove_dir_all(&partial);
+        std::fs::create_dir(&partial).map_err(|source| OutputError::Io {
+            path: target.to_path_buf(),
+            source,
+        })?;
+        Ok(Self {
+            target: target.to_path_buf(),
+            partial,
+            committed: false,
+        })
+    }
+
+    /// The temporary directory to fill.
+    pub fn path(&self) -> &Path {
+        &self.partial
+    }
+
+    /// Renames the filled directory into place (refused if the target appeared since).
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        refuse_existing(&self.target)?;
+        std::fs::rename(&self.partial, &self.target).map_err(|source| OutputError::Io {
+            path: self.target.clone(),
+            source,
+        })?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for PartialDirectory {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.partial);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,5 +285,29 @@ mod tests {
         assert!(!same_file(&dir.join("new.sh"), &input));
         assert!(same_file(&dir.join("sub/../absent"), &dir.join("absent")));
         let _ = std::fs::remove_dir_all(&dir);
+    }
+    #[test]
+    fn a_new_directory_appears_whole_and_an_existing_one_is_refused() {
+        let dir = std::env::temp_dir().join(format!("thermofrac-newdir-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir(&dir).unwrap();
+        let target = dir.join("frames");
+        let partial = PartialDirectory::new(&target).unwrap();
+        std::fs::write(partial.path().join("a.svg"), "x").unwrap();
+        assert!(!target.exists(), "nothing at the target before the commit");
+        partial.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(target.join("a.svg")).unwrap(), "x");
+        assert!(matches!(
+            PartialDirectory::new(&target),
+            Err(OutputError::Exists(_))
+        ));
+        assert_eq!(std::fs::read_to_string(target.join("a.svg")).unwrap(), "x");
+        // Dropped uncommitted: nothing is left, not even the temporary directory.
+        let other = dir.join("other");
+        let abandoned = PartialDirectory::new(&other).unwrap();
+        let temporary = abandoned.path().to_path_buf();
+        drop(abandoned);
+        assert!(!other.exists() && !temporary.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

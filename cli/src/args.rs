@@ -318,6 +318,10 @@ pub struct LifetimeArgs {
     /// crack black, beside its creep curve.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["cascades", "trace"])]
     pub film: Option<PathBuf>,
+    /// Also write the film's frames as SVG files (frame_000.svg, …) into this new
+    /// directory (alone or with --film; an existing one is refused, never replaced).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["cascades", "trace"])]
+    pub film_frames: Option<PathBuf>,
 }
 
 /// A lattice side: a whole number in the allowed range, with a message that says which

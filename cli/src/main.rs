@@ -14,7 +14,7 @@ use std::io::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 use thermofrac_analysis::figure::save_film;
-use thermofrac_analysis::files::Partial;
+use thermofrac_analysis::files::{Partial, PartialDirectory, refuse_existing};
 use thermofrac_model::{Field, Geometry, ParameterError, ThermalParameters};
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
@@ -104,11 +104,12 @@ fn execute(command: Command) -> Result<(), Failure> {
                     args.cascades.as_deref(),
                     args.trace.as_deref(),
                     args.film.as_deref(),
+                    args.film_frames.as_deref(),
                 ) {
-                    (Some(path), _, _) => Files::Events(path),
-                    (None, Some(path), _) => Files::Trace(path),
-                    (None, None, Some(path)) => Files::Film(path),
-                    (None, None, None) => Files::None,
+                    (Some(path), ..) => Files::Events(path),
+                    (None, Some(path), ..) => Files::Trace(path),
+                    (None, None, None, None) => Files::None,
+                    (None, None, gif, frames) => Files::Film { gif, frames },
                 },
             )
         }
@@ -212,8 +213,12 @@ enum Files<'a> {
     Events(&'a Path),
     /// The thermal runs' traces (`--trace`).
     Trace(&'a Path),
-    /// A film of the first sample's run (`--film`).
-    Film(&'a Path),
+    /// A film of the first sample's run: an animated GIF (`--film`), its frames as
+    /// SVG files in a new directory (`--film-frames`), or both.
+    Film {
+        gif: Option<&'a Path>,
+        frames: Option<&'a Path>,
+    },
 }
 
 /// Runs a simulation command's batch and prints its results; with `Files::Events`, the
@@ -238,15 +243,20 @@ fn simulate(
             let traced = trace::run_traced(&batch, &progress, path, &[]);
             (traced.map_err(|e| trace_failure(common, e))?, None)
         }
-        Files::Film(path) => {
+        Files::Film { gif, frames } => {
             if common.geometry != Geometry::Square {
                 return Err(bad_input(format!(
                     "--film draws the square lattice only, not the {} geometry",
                     common.geometry
                 )));
             }
+            if let Some(dir) = frames {
+                // Before the run: a directory is never replaced.
+                refuse_existing(dir).map_err(out::output_failure)?;
+            }
             let (results, steps) = trace::run_filmed(&batch, &progress).map_err(failed)?;
-            write_film(&batch, &results, &steps, path).map_err(|e| invalid(common, e))??;
+            write_film(&batch, &results, &steps, (gif, frames))
+                .map_err(|e| invalid(common, e))??;
             (results, None)
         }
         Files::None => (batch.run(&progress).map_err(failed)?, None),
@@ -273,7 +283,7 @@ const FILM_FRAME_MS: u32 = 100;
 const FILM_HOLD: usize = 10;
 
 /// Writes the film of the batch's first sample (its network redrawn from its seed)
-/// to `path`, whole.
+/// whole: as an animated GIF at `gif`, as SVG frames in the new directory `frames`.
 fn write_film(
     batch: &Batch,
     results: &thermofrac_sweep::batch::BatchResults,
@@ -281,7 +291,7 @@ fn write_film(
         thermofrac_model::TraceEvent,
         Vec<thermofrac_model::SpringId>,
     )],
-    path: &Path,
+    (gif, frames_dir): (Option<&Path>, Option<&Path>),
 ) -> Result<Result<(), Failure>, ParameterError> {
     let scenario = thermofrac_model::Scenario::new(batch.scenario)?;
     let ensemble = scenario.ensemble(batch.seed);
@@ -302,11 +312,21 @@ fn write_film(
         },
         FILM_FRAMES,
     );
+    let failed = |message| Failure { code: 1, message };
     let written = (|| {
-        let partial = Partial::new(path, &[], &[]).map_err(out::output_failure)?;
-        save_film(&frames, partial.path(), FILM_FRAME_MS, FILM_HOLD)
-            .map_err(|message| Failure { code: 1, message })?;
-        partial.commit().map_err(out::output_failure)
+        if let Some(path) = gif {
+            let partial = Partial::new(path, &[], &[]).map_err(out::output_failure)?;
+            save_film(&frames, partial.path(), FILM_FRAME_MS, FILM_HOLD).map_err(failed)?;
+            partial.commit().map_err(out::output_failure)?;
+        }
+        if let Some(dir) = frames_dir {
+            let partial = PartialDirectory::new(dir).map_err(out::output_failure)?;
+            for frame in &frames {
+                frame.save_svg(partial.path()).map_err(failed)?;
+            }
+            partial.commit().map_err(out::output_failure)?;
+        }
+        Ok(())
     })();
     Ok(written)
 }

@@ -33,7 +33,9 @@ pub fn file(path: &Path, text: &str, inputs: &[&Path]) -> Result<(), Failure> {
 /// input, a failed write an error.
 pub fn output_failure(e: OutputError) -> Failure {
     match e {
-        OutputError::Input { .. } | OutputError::Name(_) => bad_input(e.to_string()),
+        OutputError::Input { .. } | OutputError::Name(_) | OutputError::Exists(_) => {
+            bad_input(e.to_string())
+        }
         OutputError::Io { .. } => Failure {
             code: 1,
             message: e.to_string(),

@@ -1108,3 +1108,44 @@ fn lifetime_films_its_first_sample_on_request() {
         "{err}"
     );
 }
+
+#[test]
+fn lifetime_writes_the_films_frames_as_svg_into_a_new_directory() {
+    let dir = common::workdir("film-frames");
+    let frames = dir.join("frames");
+    let run = |frames: &std::path::Path| {
+        [
+            "lifetime",
+            "--size",
+            "16",
+            "--porosity",
+            "0.1",
+            "--force",
+            "0.3",
+            "--kt",
+            "0.01",
+            "--film-frames",
+            frames.to_str().unwrap(),
+        ]
+        .map(String::from)
+    };
+    let args = run(&frames);
+    common::ok(&args.each_ref().map(String::as_str));
+    let mut names: Vec<String> = std::fs::read_dir(&frames)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert!(names.len() >= 2, "{names:?}");
+    assert_eq!(names[0], "frame_000.svg");
+    let first = std::fs::read_to_string(frames.join(&names[0])).unwrap();
+    assert!(first.starts_with("<svg"), "{}", &first[..40]);
+    // The directory exists now: a second run is refused before it runs, and the
+    // frames written are kept as they were.
+    let err = common::refused(&args.each_ref().map(String::as_str));
+    assert!(err.contains("already exists"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(frames.join(&names[0])).unwrap(),
+        first
+    );
+}

@@ -21,13 +21,14 @@ use thermofrac_model::parameters::POROSITY;
 use thermofrac_model::{
     BreakingCriterion, Dynamics, Ensemble, Equilibrium, Field, Geometry, Scenario, ScenarioSpec,
     SolverError as ModelSolverError, Terminal, ThermalParameters, critical_force,
-    most_loaded_spring, run_lifetime_or_stop, young_modulus,
+    most_loaded_spring, run_lifetime_observed, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::batch::{
     Batch, BatchError, Input, Samples, check_scenario, refusal, thermal_parameters,
 };
 use thermofrac_sweep::export::{self, ExportFormat};
+use thermofrac_sweep::trace::{self, KeptSteps, TraceError};
 use thermofrac_sweep::{
     Observable, Plan, Progress, RunOptions, Shard, Store, StoreError, SweepError, output,
 };
@@ -359,13 +360,16 @@ fn batch_error(e: BatchError, scenario: &ScenarioSpec, options: &Options<'_>) ->
 
 /// Runs `command` (`modulus`, `strength` or `lifetime`) with the keyword `options`
 /// and returns the command line's JSON document for it (`--format json`).
+/// With `trace` (a lifetime batch), every sample's trace is also written to that CSV
+/// file, as `lifetime --trace` writes it.
 #[pyfunction]
-#[pyo3(signature = (command, options, progress=None))]
+#[pyo3(signature = (command, options, progress=None, trace=None))]
 fn simulate(
     py: Python<'_>,
     command: &str,
     options: Bound<'_, PyDict>,
     progress: Option<Bound<'_, PyAny>>,
+    trace: Option<std::path::PathBuf>,
 ) -> PyResult<String> {
     let options = Options { dict: options };
     let scenario = options.scenario()?;
@@ -399,8 +403,18 @@ fn simulate(
         samples: options.samples()?,
         threads: options.threads()?,
     };
-    let results = detached(py, progress.as_ref(), |watched| batch.run(watched))?
-        .map_err(|e| batch_error(e, &batch.scenario, &options))?;
+    let results = match (&trace, batch.observable) {
+        (Some(path), Observable::Lifetime { .. }) => detached(py, progress.as_ref(), |watched| {
+            trace::run_traced(&batch, watched, path, &[])
+        })?
+        .map_err(|e| match e {
+            TraceError::Batch(e) => batch_error(e, &batch.scenario, &options),
+            TraceError::Output(e) => SolverError::new_err(e.to_string()),
+        })?,
+        (Some(_), _) => return Err(invalid("trace", "only a lifetime batch has a trace")),
+        (None, _) => detached(py, progress.as_ref(), |watched| batch.run(watched))?
+            .map_err(|e| batch_error(e, &batch.scenario, &options))?,
+    };
     let parameters = batch.parameters(&results, extra);
     let document = output::json_document(command, parameters, &results.records);
     Ok(document.to_string())
@@ -445,6 +459,9 @@ impl Network {
         f(&mut self.state.lock().unwrap_or_else(|e| e.into_inner()))
     }
 }
+
+/// The most frames a Python film may ask for (each about 1.8 MB of pixels).
+const MAX_FRAMES: usize = 400;
 
 /// `f64` values as native-endian bytes (for `numpy.frombuffer`).
 fn float_bytes<'py>(py: Python<'py>, values: impl Iterator<Item = f64>) -> Bound<'py, PyBytes> {
@@ -673,15 +690,57 @@ impl Network {
     /// A thermal run at `force` and `kt` (the keyword options of `lifetime`) with the
     /// sample's own noise, from the network as it is now; it is left broken. Returns
     /// `{lifetime, log_lifetime, censored_after, thermal_breaks, overload_breaks,
-    /// cascades: [[time, size], …]}` as JSON.
-    fn run_lifetime(&self, py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<String> {
+    /// cascades: [[time, size], …]}` as JSON; with `trace`, also the run's trace events
+    /// as bytes (rows of the [`TraceEvent`] fields as `f64`, in order); with `frames`
+    /// `n > 0` (2D square lattice), also `n` frames of its film as RGB bytes with their
+    /// width and height.
+    #[pyo3(signature = (options, trace=false, frames=0))]
+    #[allow(clippy::type_complexity)]
+    fn run_lifetime<'py>(
+        &self,
+        py: Python<'py>,
+        options: Bound<'py, PyDict>,
+        trace: bool,
+        frames: usize,
+    ) -> PyResult<(
+        String,
+        Option<Bound<'py, PyBytes>>,
+        Option<(u32, u32, Bound<'py, PyBytes>)>,
+    )> {
         let options = Options { dict: options };
         let thermal = options.thermal(&self.spec)?;
+        if frames > 0 && self.spec.geometry != Geometry::Square {
+            return Err(invalid(
+                "frames",
+                format!(
+                    "a film draws the square lattice only, not the {} geometry",
+                    self.spec.geometry
+                ),
+            ));
+        }
+        if frames > MAX_FRAMES {
+            return Err(invalid(
+                "frames",
+                format!("at most {MAX_FRAMES}, not {frames}"),
+            ));
+        }
         let mut noise = self.ensemble.noise(self.seed);
+        let mut kept = KeptSteps {
+            listening: trace || frames > 0,
+            steps: Vec::new(),
+        };
+        let initial = (frames > 0).then(|| self.with(|eq| eq.network().clone()));
         let run = detached(py, None, |watched| {
             self.with(|eq| {
                 let stop = || watched.cancelled();
-                run_lifetime_or_stop(eq, thermal.load, thermal.dynamics, &mut noise, &stop)
+                run_lifetime_observed(
+                    eq,
+                    thermal.load,
+                    thermal.dynamics,
+                    &mut noise,
+                    &stop,
+                    &mut kept,
+                )
             })
         })?
         .map_err(|e| match e {
@@ -694,7 +753,7 @@ impl Network {
             .iter()
             .map(|c| json!([c.time, c.size]))
             .collect();
-        Ok(json!({
+        let document = json!({
             "lifetime": lifetime,
             "log_lifetime": log_lifetime.filter(|x| x.is_finite()),
             "censored_after": censored_after,
@@ -702,7 +761,42 @@ impl Network {
             "overload_breaks": run.overload_breaks,
             "cascades": cascades,
         })
-        .to_string())
+        .to_string();
+        let rows = trace.then(|| {
+            float_bytes(
+                py,
+                kept.steps.iter().flat_map(|(e, _)| {
+                    [
+                        e.time,
+                        e.thermal as f64,
+                        e.overload as f64,
+                        e.energy,
+                        e.largest_energy,
+                        e.strain,
+                        e.modulus,
+                        e.largest_ratio,
+                    ]
+                }),
+            )
+        });
+        let film = match initial {
+            None => None,
+            Some(initial) => {
+                let run = thermofrac_analysis::film::Run {
+                    initial: &initial,
+                    steps: &kept.steps,
+                };
+                let figures = thermofrac_analysis::film::frames(&run, frames);
+                let (mut width, mut height, mut pixels) = (0, 0, Vec::new());
+                for figure in &figures {
+                    let (w, h, rgb) = figure.rgb().map_err(solver_error)?;
+                    (width, height) = (w, h);
+                    pixels.extend_from_slice(&rgb);
+                }
+                Some((width, height, PyBytes::new(py, &pixels)))
+            }
+        };
+        Ok((document, rows, film))
     }
 }
 

@@ -131,6 +131,40 @@ def test_a_bad_value_raises_value_error_with_the_command_lines_message():
         thermofrac.strength(geometry="cubic", size=6, depth=4)
 
 
+def test_a_trace_has_the_command_lines_rows_and_a_network_run_the_same(tmp_path):
+    flags = ["--size", "16", "--porosity", "0.1", "--samples", "3", "--seed", "4", "--force", "0.25", "--kt", "0.02"]
+    path = tmp_path / "trace.csv"
+    cli("lifetime", *flags, "--trace", str(path), "--threads", "2")
+    result = thermofrac.lifetime(size=16, porosity=0.1, samples=3, seed=4, force=0.25, kt=0.02, trace=True, threads=2)
+    written = thermofrac._read_trace(str(path))
+    assert list(result.trace.columns) == list(written.columns)
+    assert result.trace.equals(written)
+    assert sorted(set(result.trace["sample"])) == [0, 1, 2]
+    # One sample's network run by hand: the same rows, bit for bit.
+    net = thermofrac.Network(size=16, porosity=0.1, seed=4, sample=1)
+    run = net.lifetime(force=0.25, kt=0.02, trace=True)
+    rows = result.trace[result.trace["sample"] == 1].drop(columns=["sample", "seed"]).reset_index(drop=True)
+    assert run["trace"].equals(rows)
+    assert run["trace"]["time"].iloc[-1] == result.lifetime[1]
+    assert thermofrac.lifetime(size=16, force=0.25, kt=0.02).trace is None
+
+
+def test_a_network_run_gives_its_film_as_frames():
+    net = thermofrac.Network(size=16, porosity=0.1, seed=4)
+    run = net.lifetime(force=0.25, kt=0.02, frames=4)
+    frames = run["frames"]
+    assert frames.dtype == np.uint8 and frames.ndim == 4 and frames.shape[0] == 4 and frames.shape[3] == 3
+    # The springs turn blue as they break: the last frame differs from the first.
+    assert not np.array_equal(frames[0], frames[-1])
+    for bad in (-1, 1.5, True):
+        with pytest.raises(ValueError, match="frames"):
+            thermofrac.Network(size=8).lifetime(force=0.25, kt=0.02, frames=bad)
+    with pytest.raises(ValueError, match="square lattice only"):
+        thermofrac.Network(geometry="cubic", size=4).lifetime(force=0.25, kt=0.02, frames=2)
+    with pytest.raises(ValueError, match="trace"):
+        thermofrac.lifetime(size=8, force=0.25, kt=0.02, trace="yes")
+
+
 def test_a_network_is_the_command_lines_sample():
     net = thermofrac.Network(size=16, porosity=0.1, seed=3)
     reference = thermofrac.strength(size=16, porosity=0.1, seed=3)

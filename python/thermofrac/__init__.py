@@ -26,6 +26,7 @@ import json
 import math
 import os
 import sys
+import tempfile
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -198,6 +199,8 @@ class Result:
         self.summary: Dict[str, Any] = document["summary"]
         self.samples: List[Dict[str, Any]] = document["samples"]
         self.columns: List[str] = list(self.samples[0].keys()) if self.samples else []
+        #: Every sample's trace (:func:`lifetime` with ``trace=True``), else ``None``.
+        self.trace: Optional[pd.DataFrame] = None
 
     def __getattr__(self, name: str) -> np.ndarray:
         columns = self.__dict__.get("columns", [])
@@ -224,14 +227,33 @@ class Result:
         return f"<thermofrac.Result {self.command}: " + "; ".join(parts) + ">"
 
 
-def _simulate(command: str, options: Dict[str, Any], progress: Progress) -> Result:
+def _simulate(command: str, options: Dict[str, Any], progress: Progress, trace: Optional[str] = None) -> Result:
     callback, bar = _progress(progress)
     try:
-        text = _native.simulate(command, options, callback)
+        text = _native.simulate(command, options, callback, trace)
     finally:
         if bar is not None:
             bar.close()
     return Result(json.loads(text))
+
+
+#: A trace's columns after ``sample`` and ``seed`` (``lifetime --trace``'s).
+_TRACE_COLUMNS = ("time", "thermal", "overload", "energy", "largest_energy", "strain", "modulus", "largest_ratio")
+
+
+def _read_trace(path: str) -> pd.DataFrame:
+    """A trace file as ``lifetime --trace`` writes it, every number exactly."""
+    types = {"sample": np.int64, "seed": np.uint64, "thermal": np.int64, "overload": np.int64}
+    # pandas 3 parses floats exactly by default (and deprecates the option); before it,
+    # only the round-trip parser does.
+    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    return pd.read_csv(path, dtype=types, **exact)
+
+
+def _flag(name: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ValueError(f"{name} is True or False, not {value!r}")
+    return value
 
 
 @_accepts(_SCENARIO, _SAMPLES, _THREADS, _PROGRESS)
@@ -261,20 +283,43 @@ def strength(**options: Any) -> Result:
     return _simulate("strength", options, progress)
 
 
-@_accepts(_THERMAL, _SCENARIO, _SAMPLES, _THREADS, _keywords(("with_strength", False, bool)), _PROGRESS)
+@_accepts(
+    _THERMAL,
+    _SCENARIO,
+    _SAMPLES,
+    _THREADS,
+    _keywords(("with_strength", False, bool), ("trace", False, bool)),
+    _PROGRESS,
+)
 def lifetime(**options: Any) -> Result:
     """Thermal lifetime of each sample at per-column force ``force`` (F0 > 0) and
     temperature ``kt`` (k_BT ≥ 0). ``dynamics`` ``event`` (exact) or ``stepped``;
     ``criterion`` ``two-sided`` or ``one-sided``; ``max_steps`` censors samples still
     intact after that many steps; ``with_strength`` also measures each sample's own
-    ``F_c`` and ``E``. The other keywords are :func:`modulus`'s."""
+    ``F_c`` and ``E``; ``trace`` also gives ``result.trace``, every sample's trace as
+    ``lifetime --trace`` writes it (a DataFrame: ``sample``, ``seed``, ``time``,
+    ``thermal``, ``overload``, ``energy``, ``largest_energy``, ``strain``, ``modulus``,
+    ``largest_ratio``; a row for the state at load and one per step with breaks). The
+    other keywords are :func:`modulus`'s."""
     progress = options.pop("progress")
-    return _simulate("lifetime", options, progress)
+    if not _flag("trace", options.pop("trace")):
+        return _simulate("lifetime", options, progress)
+    with tempfile.TemporaryDirectory(prefix="thermofrac-trace-") as directory:
+        path = os.path.join(directory, "trace.csv")
+        result = _simulate("lifetime", options, progress, trace=path)
+        result.trace = _read_trace(path)
+    return result
 
 
 def _array(data: bytes, dtype: Any, width: int = 1) -> np.ndarray:
     values = np.frombuffer(data, dtype=dtype).copy()
     return values.reshape(-1, width) if width > 1 else values
+
+
+def _read_rows(rows: bytes) -> pd.DataFrame:
+    """A run's trace events (rows of ``_TRACE_COLUMNS`` as float64) as a DataFrame."""
+    table = pd.DataFrame(_array(rows, np.float64, len(_TRACE_COLUMNS)), columns=list(_TRACE_COLUMNS))
+    return table.astype({"thermal": np.int64, "overload": np.int64})
 
 
 class Network:
@@ -383,13 +428,27 @@ class Network:
         broken): ``critical_force``, ``modulus``, ``breaks_to_rupture``, ``bursts``, …"""
         return json.loads(self._net.critical_force())
 
-    @_accepts(_THERMAL)
+    @_accepts(_THERMAL, _keywords(("trace", False, bool), ("frames", 0, int)))
     def lifetime(self, **options: Any) -> Dict[str, Any]:
         """A thermal run from the network as it is now, with the sample's own noise
         (the network is left broken): ``lifetime`` (NaN when censored),
         ``log_lifetime``, ``thermal_breaks``, ``overload_breaks`` and ``cascades``, an
-        array of ``(time, size)`` rows."""
-        out = json.loads(self._net.run_lifetime(options))
+        array of ``(time, size)`` rows. ``trace=True`` adds ``trace``, the run's trace
+        as a DataFrame (the columns of ``lifetime --trace`` after ``sample`` and
+        ``seed``, the same rows); ``frames=n`` (2D) adds ``frames``, ``n`` frames of the
+        run's film (``lifetime --film``'s pictures) as an ``(n, height, width, 3)``
+        array of RGB bytes, for ``imshow`` or an animation."""
+        trace = _flag("trace", options.pop("trace"))
+        frames = options.pop("frames")
+        if isinstance(frames, bool) or not isinstance(frames, int) or frames < 0:
+            raise ValueError(f"frames is a whole number ≥ 0, not {frames!r}")
+        text, rows, film = self._net.run_lifetime(options, trace, frames)
+        out = json.loads(text)
+        if rows is not None:
+            out["trace"] = _read_rows(rows)
+        if film is not None:
+            width, height, pixels = film
+            out["frames"] = np.frombuffer(pixels, dtype=np.uint8).reshape(-1, height, width, 3).copy()
         out["cascades"] = np.array(out["cascades"], dtype=np.float64).reshape(-1, 2)
         for key in ("lifetime", "log_lifetime", "censored_after"):
             out[key] = math.nan if out[key] is None else out[key]

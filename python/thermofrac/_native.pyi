@@ -9,7 +9,9 @@ class SolverError(RuntimeError):
 
 ProgressCallback = Callable[[str, int, int], None]
 
-def simulate(command: str, options: Dict[str, Any], progress: Optional[ProgressCallback] = None) -> str:
+def simulate(
+    command: str, options: Dict[str, Any], progress: Optional[ProgressCallback] = None, trace: Optional[str] = None
+) -> str:
     """Runs ``modulus``, ``strength`` or ``lifetime``; the command line's JSON document."""
 
 def defaults() -> str:
@@ -63,4 +65,6 @@ class Network:
     def next_break(self) -> Optional[Tuple[int, float]]: ...
     def step(self) -> Optional[Tuple[int, float]]: ...
     def critical_force(self) -> str: ...
-    def run_lifetime(self, options: Dict[str, Any]) -> str: ...
+    def run_lifetime(
+        self, options: Dict[str, Any], trace: bool = False, frames: int = 0
+    ) -> Tuple[str, Optional[bytes], Optional[Tuple[int, int, bytes]]]: ...

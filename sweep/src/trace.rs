@@ -128,14 +128,16 @@ pub fn run_traced(
     Ok(results)
 }
 
-/// Keeps one sample's events and the springs each step broke (a film's run); listens to
-/// no other sample.
-struct Filmed {
-    listening: bool,
-    steps: Vec<TracedStep>,
+/// Keeps a run's events and the springs each step broke, in memory (a film's run, a
+/// trace for Python); when not `listening`, nothing.
+pub struct KeptSteps {
+    /// Whether to keep this run's events.
+    pub listening: bool,
+    /// The events so far, with their broken springs.
+    pub steps: Vec<TracedStep>,
 }
 
-impl RunObserver for Filmed {
+impl RunObserver for KeptSteps {
     fn listening(&self) -> bool {
         self.listening
     }
@@ -144,7 +146,7 @@ impl RunObserver for Filmed {
     }
 }
 
-impl RunListener for Filmed {}
+impl RunListener for KeptSteps {}
 
 /// Runs `batch` (a lifetime batch) keeping its first sample's events and broken springs,
 /// for a film of that run (`lifetime --film`).
@@ -152,7 +154,7 @@ pub fn run_filmed(
     batch: &Batch,
     progress: &dyn Progress,
 ) -> Result<(BatchResults, Vec<TracedStep>), BatchError> {
-    let (results, mut listeners) = batch.run_listened(progress, |index, _| Filmed {
+    let (results, mut listeners) = batch.run_listened(progress, |index, _| KeptSteps {
         listening: index == 0,
         steps: Vec::new(),
     })?;
