@@ -23,7 +23,10 @@
 #   * dia1P.h defines the global `pD` in a header: needs -fcommon (gcc>=10);
 #   * only -lcholmod -lm are linked (Debian's libsuitesparse-dev).
 #
-# Running (from a work dir; input file format, one item per line):
+# Running (from a work dir; input file format, one item per line, each line
+# ending in a comment: after a file name the reader skips whitespace, newlines
+# included, and takes the rest of that line as the comment -- without one it
+# swallows the next line):
 #   64            # L: lattice is L x L bonds (L even), N(N-1)/2 unknowns
 #   1             # number of samples
 #   0 1.0 0       # thresholds: 0 = U^(1/b) (b=1: uniform on (0,1]),

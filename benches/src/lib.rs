@@ -1,6 +1,7 @@
 //! Fixed-seed inputs shared by the benchmarks — the same networks and breaking
 //! sequences for every backend — and the self-timed backend report ([`report`]).
 
+pub mod disorder;
 pub mod report;
 
 use std::sync::Arc;

@@ -366,6 +366,9 @@ pub struct Report {
     pub recommended_cubic: Vec<(usize, String)>,
     /// Event-driven vs stepped dynamics.
     pub dynamics: DynamicsComparison,
+    /// Quasi-static runs under threshold disorder: the profile and the peer (when
+    /// measured).
+    pub disorder: Option<crate::disorder::Disorder>,
 }
 
 /// Reference times per `F_c` run of a careful SciPy + CHOLMOD implementation that
@@ -417,6 +420,15 @@ impl Report {
             recommended,
             recommended_cubic,
             dynamics,
+            disorder: None,
+        }
+    }
+
+    /// The report with the disorder sections.
+    pub fn with_disorder(self, disorder: crate::disorder::Disorder) -> Self {
+        Self {
+            disorder: Some(disorder),
+            ..self
         }
     }
 
@@ -460,6 +472,10 @@ impl Report {
         self.dynamics_markdown(&mut s);
         self.bundle_markdown(&mut s);
         self.scipy_markdown(&mut s);
+        if let Some(disorder) = &self.disorder {
+            crate::disorder::profile_markdown(&disorder.profile, &mut s);
+            crate::disorder::peer_markdown(&disorder.peer, &mut s);
+        }
         s
     }
 
@@ -639,7 +655,7 @@ impl Report {
     }
 }
 
-fn seconds(v: f64) -> String {
+pub(crate) fn seconds(v: f64) -> String {
     if v >= 1.0 {
         format!("{v:.2} s")
     } else if v >= 1e-3 {

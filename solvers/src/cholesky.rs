@@ -16,7 +16,7 @@ mod refactoring;
 mod updating;
 
 pub use refactoring::RefactoringCholesky;
-pub use updating::{CholeskySettings, SparseCholesky};
+pub use updating::{CholeskySettings, SearchCounts, SparseCholesky};
 
 #[cfg(test)]
 mod tests {

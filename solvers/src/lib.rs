@@ -64,7 +64,7 @@ mod settings;
 mod updown;
 
 pub use cg::{CgSettings, ConjugateGradient};
-pub use cholesky::{CholeskySettings, RefactoringCholesky, SparseCholesky};
+pub use cholesky::{CholeskySettings, RefactoringCholesky, SearchCounts, SparseCholesky};
 pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu, DenseLuSettings};
 pub use multigrid::{Multigrid, MultigridSettings, SEARCH_MARGIN};
 pub use setting_rules::SettingsError;

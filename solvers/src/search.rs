@@ -101,8 +101,11 @@ pub struct Search {
     largest: f64,
     /// Sweeps since the last full solve.
     pub sweeps: usize,
-    /// Factor columns solved since the backend's network was loaded (for the tests).
+    /// Factor columns solved since the backend was built.
     pub columns_solved: u64,
+    /// Factor entries the backward solves read since the backend was built (with the
+    /// columns solved twice, for their value in the state before, counted twice).
+    pub entries_read: u64,
 }
 
 impl Search {
@@ -182,6 +185,7 @@ impl Search {
             largest: 0.0,
             sweeps: 0,
             columns_solved: 0,
+            entries_read: 0,
         }
     }
 
@@ -256,6 +260,7 @@ impl Search {
         self.state += 1;
         self.solved.clear();
         self.skipped.clear();
+        self.entries_read += factor.col_ptr[n] as u64;
         for j in (0..n).rev() {
             self.x[j] = backward_column(factor, values, &self.y, &self.x, j);
             self.widening[j] = 0.0;
@@ -279,6 +284,7 @@ impl Search {
             j = self.parent[j];
         }
         for &j in path.iter().rev() {
+            self.entries_read += column_length(factor, j);
             self.x[j] = backward_column(factor, values, &self.y, &self.x, j);
             self.solved_at[j] = self.state;
             self.push_widening(j);
@@ -352,8 +358,10 @@ impl Search {
             let old = if self.solved_at[j] == next - 1 {
                 self.x[j]
             } else {
+                self.entries_read += column_length(factor, j);
                 backward_column(factor, values, &self.y, &self.previous, j)
             };
+            self.entries_read += column_length(factor, j);
             let new = backward_column(factor, values, &self.y, &self.x, j);
             self.previous[j] = old;
             self.change[j] = new - old;
@@ -619,6 +627,11 @@ fn ratio_in(x: &[f64], s: &OwnedSpring, stiffnesses: Option<&[f64]>, threshold: 
         None => elongation.abs() / threshold,
         Some(k) => (k[s.id as usize] * elongation).abs() / threshold,
     }
+}
+
+/// The entries of factor column `j`, its diagonal included.
+fn column_length(factor: &SimplicialFactor<'_>, j: usize) -> u64 {
+    (factor.col_ptr[j + 1] - factor.col_ptr[j]) as u64
 }
 
 /// `x_j = (y_j − Σ_{i ∈ pat(j)} L_ij x_i) / L_jj`: one column of the backward solve,

@@ -5,7 +5,7 @@ use crate::machine::{Machine, workspace_root};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use thermofrac_analysis::files::write_whole;
-use thermofrac_benches::report;
+use thermofrac_benches::{disorder, report};
 use thermofrac_model::Geometry;
 use thermofrac_solvers::BackendKind;
 
@@ -65,12 +65,58 @@ pub fn bench_report(
         .collect();
     eprintln!("bench-report: event-driven vs stepped dynamics at L = 50 …");
     let report = report::Report::new(rows, bundle, report::compare_dynamics(3));
+    let Some(disorder) = measure_disorder(&exe, &out) else {
+        return false;
+    };
+    let report = report.with_disorder(disorder);
     let Some(markdown) = write_report(&report, &out, docs.then_some(&machine)) else {
         return false;
     };
     print!("{markdown}");
     println!("\nreport: {}", out.join("report.md").display());
     true
+}
+
+/// Where the peer's executable is looked for when `FUSENETWORK` names none (where
+/// `scripts/fusenetwork.sh` puts it by default).
+const PEER_DEFAULT: &str = "/tmp/fusenetwork/build/dia1P";
+
+/// The disorder sections: the profile of disordered quasi-static runs, and the runs side
+/// by side with FuseNetwork when its executable is at `$FUSENETWORK` (default
+/// [`PEER_DEFAULT`]), against the command line built beside `exe`; `None` (said on
+/// stderr) when a run fails.
+fn measure_disorder(exe: &Path, out: &Path) -> Option<disorder::Disorder> {
+    let profile = disorder::PROFILE_CASES
+        .iter()
+        .map(|&(side, law)| {
+            eprintln!(
+                "bench-report: profile of a strength run, L = {side}, {} …",
+                law.label()
+            );
+            disorder::profile(side, law)
+        })
+        .collect();
+    let peer =
+        std::env::var_os("FUSENETWORK").map_or_else(|| PathBuf::from(PEER_DEFAULT), PathBuf::from);
+    let thermofrac = exe.with_file_name("thermofrac");
+    if peer.is_file() {
+        // The command line of this same build, which the peer is timed against.
+        let built = Command::new(env!("CARGO"))
+            .args(["build", "--release", "--quiet", "-p", "thermofrac"])
+            .current_dir(workspace_root())
+            .status();
+        if !built.is_ok_and(|s| s.success()) {
+            eprintln!("error: cannot build the command line to time against FuseNetwork");
+            return None;
+        }
+    }
+    match disorder::compare(&peer, &thermofrac, &out.join("peer")) {
+        Ok(peer) => Some(disorder::Disorder { profile, peer }),
+        Err(e) => {
+            eprintln!("error: the runs against FuseNetwork: {e}");
+            None
+        }
+    }
 }
 
 /// Every row: each concrete backend within its measured limit at each side, the square

@@ -170,7 +170,32 @@ pub(super) struct UpdateState {
     pub(super) marks: Vec<u8>,
 }
 
+/// What the search for the next quasi-static break has done since the backend was built
+/// (see [`SparseCholesky::search_counts`]): the profile of a run's breaks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SearchCounts {
+    /// Factor columns solved (a full solve counts every column).
+    pub columns_solved: u64,
+    /// Factor entries the backward solves read.
+    pub entries_read: u64,
+    /// The factor's columns and stored entries: one full backward solve reads these.
+    pub columns: u64,
+    /// The factor's stored entries.
+    pub factor_entries: u64,
+}
+
 impl SparseCholesky {
+    /// The search's counters since the backend was built.
+    pub fn search_counts(&self) -> SearchCounts {
+        let factor = self.updates.factor();
+        SearchCounts {
+            columns_solved: self.search.columns_solved,
+            entries_read: self.search.entries_read,
+            columns: factor.parent.len() as u64,
+            factor_entries: factor.col_ptr[factor.parent.len()] as u64,
+        }
+    }
+
     /// The updating backend (`cholesky`) with the default settings: a simplicial factor
     /// modified by rank-1 updates and downdates as springs break.
     pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
