@@ -119,10 +119,7 @@ impl Partial {
 
     /// Renames the written file into place.
     pub fn commit(mut self) -> Result<(), OutputError> {
-        std::fs::rename(&self.partial, &self.target).map_err(|source| OutputError::Io {
-            path: self.target.clone(),
-            source,
-        })?;
+        rename_into_place(&self.partial, &self.target)?;
         self.committed = true;
         Ok(())
     }
@@ -142,6 +139,14 @@ impl Drop for Partial {
             self.remove();
         }
     }
+}
+
+/// Renames a finished temporary output onto its target.
+fn rename_into_place(partial: &Path, target: &Path) -> Result<(), OutputError> {
+    std::fs::rename(partial, target).map_err(|source| OutputError::Io {
+        path: target.to_path_buf(),
+        source,
+    })
 }
 
 /// Writes `contents` to `path` whole (see the module), refusing a `path` that is one
@@ -215,10 +220,7 @@ impl PartialDirectory {
     /// Renames the filled directory into place (refused if the target appeared since).
     pub fn commit(mut self) -> Result<(), OutputError> {
         refuse_existing(&self.target)?;
-        std::fs::rename(&self.partial, &self.target).map_err(|source| OutputError::Io {
-            path: self.target.clone(),
-            source,
-        })?;
+        rename_into_place(&self.partial, &self.target)?;
         self.committed = true;
         Ok(())
     }

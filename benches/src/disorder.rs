@@ -4,8 +4,10 @@
 //! rank-1 downdate per break), when its executable is present (`scripts/fusenetwork.sh`
 //! builds it; nothing in the build needs it).
 //!
-//! The peer solves a diamond lattice of `L × L` bonds between bus bars, periodic
-//! laterally; thermofrac the square lattice of side `L`, periodic. The thresholds match
+//! The peer solves a diamond lattice of `S × S` bonds between bus bars, periodic
+//! laterally, with `S(S − 1)/2` unknowns; thermofrac the square lattice of side `L`,
+//! periodic, with `L² + 1`: the two are matched by their unknowns, `S` the even side
+//! nearest `√2 L` ([`peer_side`]). The thresholds match
 //! in law: the peer's uniform law on (0, 1] against `uniform:0.99` (on [0.01, 1.99],
 //! twice the scale, which leaves the breaking sequence's statistics unchanged and
 //! doubles `F_c`), its Weibull law of modulus 10 against `weibull:10`.
@@ -99,6 +101,17 @@ pub const PEER_STATISTICS: [(usize, PeerLaw, usize); 2] =
 
 /// The master seed of the profiled and timed thermofrac runs (their sample 0).
 const SEED: u64 = 2026;
+
+/// The peer's side matched to thermofrac's side `side` by unknowns: the even `S`
+/// nearest `√2 L` (`S(S − 1)/2 ≈ L²`).
+pub fn peer_side(side: usize) -> usize {
+    2 * (side as f64 * std::f64::consts::SQRT_2 / 2.0).round() as usize
+}
+
+/// The peer's unknowns at its side `s`.
+pub fn peer_unknowns(s: usize) -> usize {
+    s * (s - 1) / 2
+}
 
 /// The peer's seeds (its six MRG32k3a seeds, read from a file).
 const PEER_SEEDS: &str = "12345 23456 34567 45678 56789 67890\n";
@@ -264,7 +277,7 @@ pub fn compare(peer: &Path, thermofrac: &Path, work: &Path) -> Result<PeerCompar
         let (mut peer_seconds, mut thermofrac_seconds) = (Vec::new(), Vec::new());
         let (mut peer_breaks, mut thermofrac_breaks) = (0, 0);
         for _ in 0..PEER_REPEATS {
-            let p = run_peer(peer, work, side, law, 1)?;
+            let p = run_peer(peer, work, peer_side(side), law, 1)?;
             let t = run_thermofrac(thermofrac, side, law, 1)?;
             peer_seconds.push(p.seconds);
             thermofrac_seconds.push(t.seconds);
@@ -288,14 +301,15 @@ pub fn compare(peer: &Path, thermofrac: &Path, work: &Path) -> Result<PeerCompar
         statistics.push(PeerStatistics {
             side,
             law,
-            peer: run_peer(peer, work, side, law, samples)?,
+            peer: run_peer(peer, work, peer_side(side), law, samples)?,
             thermofrac: run_thermofrac(thermofrac, side, law, samples)?,
         });
     }
     Ok(PeerComparison::Measured { rows, statistics })
 }
 
-/// One run of the peer: `samples` samples at `side` under `law`, from its fixed seeds.
+/// One run of the peer: `samples` samples at its side `side` under `law`, from its
+/// fixed seeds.
 fn run_peer(
     peer: &Path,
     work: &Path,
@@ -478,8 +492,9 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
          185505 (2013): random fuse networks on a diamond lattice between bus bars, \
          periodic laterally, CHOLMOD with one rank-1 downdate per break), built by \
          `scripts/fusenetwork.sh` with Debian's CHOLMOD, against `thermofrac strength \
-         --backend cholesky --threads 1` on the square lattice of the same side, the \
-         same law of thresholds (the peer's uniform on (0, 1] against `uniform:0.99`, \
+         --backend cholesky --threads 1` on the square lattice of side L, matched by \
+         unknowns (the peer's side S is the even side nearest √2 L: S(S − 1)/2 unknowns \
+         against L² + 1), the same law of thresholds (the peer's uniform on (0, 1] against `uniform:0.99`, \
          Weibull of modulus 10 in both). Wall time of each whole process, the two \
          programs in turn, {PEER_REPEATS} runs each (medians; every run in the JSON).\n"
     );
@@ -497,14 +512,17 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
     };
     let _ = writeln!(
         s,
-        "| L | thresholds | breaks (FuseNetwork / thermofrac) | FuseNetwork | thermofrac | ratio | per break (FuseNetwork / thermofrac) |\n|---|---|---|---|---|---|---|"
+        "| L (S) | unknowns (FuseNetwork / thermofrac) | thresholds | breaks (FuseNetwork / thermofrac) | FuseNetwork | thermofrac | ratio | per break (FuseNetwork / thermofrac) |\n|---|---|---|---|---|---|---|---|"
     );
     for r in rows {
         let (p, t) = (median(&r.peer_seconds), median(&r.thermofrac_seconds));
         let _ = writeln!(
             s,
-            "| {} | {} | {} / {} | {} | {} | {:.2}× | {} / {} |",
+            "| {} ({}) | {} / {} | {} | {} / {} | {} | {} | {:.2}× | {} / {} |",
             r.side,
+            peer_side(r.side),
+            peer_unknowns(peer_side(r.side)),
+            r.side * r.side + 1,
             r.law.label(),
             r.peer_breaks,
             r.thermofrac_breaks,
@@ -524,7 +542,7 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
     );
     let _ = writeln!(
         s,
-        "| L | thresholds | samples | breaks, FuseNetwork | breaks, thermofrac | strength, FuseNetwork | strength, thermofrac |\n|---|---|---|---|---|---|---|"
+        "| L (S) | thresholds | samples | breaks, FuseNetwork | breaks, thermofrac | strength, FuseNetwork | strength, thermofrac |\n|---|---|---|---|---|---|---|"
     );
     for st in statistics {
         let floats = |v: &[u64]| v.iter().map(|&b| b as f64).collect::<Vec<f64>>();
@@ -537,8 +555,9 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
         let show = |(m, e): (f64, f64), digits: usize| format!("{m:.digits$} ± {e:.digits$}");
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} |",
+            "| {} ({}) | {} | {} | {} | {} | {} | {} |",
             st.side,
+            peer_side(st.side),
             st.law.label(),
             st.peer.breaks.len(),
             show(mean_error(&floats(&st.peer.breaks)), 0),
@@ -580,6 +599,21 @@ mod tests {
         let mut md = String::new();
         profile_markdown(&[row], &mut md);
         assert!(md.contains("| 32 | uniform:0.99 | 1025 |"), "{md}");
+    }
+
+    #[test]
+    fn the_peer_is_matched_by_unknowns() {
+        // S = √2 L + ε with |ε| ≤ 1 gives S(S − 1)/2 = L² + √2 L (ε − 1/2) + O(1):
+        // within about 2.2/L of L² + 1 (3.4% at L = 64).
+        assert_eq!(peer_side(64), 90);
+        for (side, _) in PEER_CASES {
+            let s = peer_side(side);
+            let ratio = peer_unknowns(s) as f64 / (side * side + 1) as f64;
+            assert!(
+                s % 2 == 0 && (ratio - 1.0).abs() <= 2.2 / side as f64,
+                "{side}: {s}, {ratio}"
+            );
+        }
     }
 
     #[test]
