@@ -610,7 +610,7 @@ mod tests {
             let s = peer_side(side);
             let ratio = peer_unknowns(s) as f64 / (side * side + 1) as f64;
             assert!(
-                s % 2 == 0 && (ratio - 1.0).abs() <= 2.2 / side as f64,
+                s.is_multiple_of(2) && (ratio - 1.0).abs() <= 2.2 / side as f64,
                 "{side}: {s}, {ratio}"
             );
         }
