@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::lifetimes;
+use common::{lifetimes, load};
 use std::sync::Arc;
 use thermofrac_analysis::stats::Summary;
 use thermofrac_model::exact::{
@@ -13,8 +13,7 @@ use thermofrac_model::exact::{
 };
 use thermofrac_model::{
     BreakHazard, BreakingCriterion, Burst, Dynamics, Ensemble, Lattice, PorosityEnsemble,
-    ThermalLoad, ThresholdLaw, Thresholds, critical_force, critical_force_with_bursts,
-    quasi_static_search,
+    ThresholdLaw, Thresholds, critical_force, critical_force_with_bursts, quasi_static_search,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -33,15 +32,6 @@ fn the_recursion_of_one_fibre_is_geometric() {
     let (mean, var) = exact_moments(1, 0.6, 0.05);
     assert!((mean - 1.0 / p).abs() < 1e-12 * mean);
     assert!((var - (1.0 - p) / (p * p)).abs() < 1e-9 * var);
-}
-
-fn load(force: f64, kt: f64) -> ThermalLoad {
-    ThermalLoad {
-        force,
-        kt,
-        max_steps: None,
-        criterion: BreakingCriterion::TwoSided,
-    }
 }
 
 /// Mean and variance of the lifetime against the chain, for several N, F0 and k_BT and

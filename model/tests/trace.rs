@@ -5,6 +5,7 @@
 
 mod common;
 
+use common::load;
 use std::sync::Arc;
 use thermofrac_model::exact::bundle_mean_field_time;
 use thermofrac_model::{
@@ -20,15 +21,6 @@ struct Kept(Vec<(TraceEvent, Vec<SpringId>)>);
 impl RunObserver for Kept {
     fn event(&mut self, event: &TraceEvent, broken: &[SpringId]) {
         self.0.push((*event, broken.to_vec()));
-    }
-}
-
-fn load(force: f64, kt: f64) -> ThermalLoad {
-    ThermalLoad {
-        force,
-        kt,
-        max_steps: None,
-        criterion: BreakingCriterion::TwoSided,
     }
 }
 

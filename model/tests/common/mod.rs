@@ -3,8 +3,8 @@
 
 use std::sync::Arc;
 use thermofrac_model::{
-    Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, Network, SparsityPattern,
-    ThermalLoad, Thresholds, run_lifetime,
+    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Fate, LateralBoundary, Lattice, Network,
+    SparsityPattern, ThermalLoad, Thresholds, run_lifetime,
 };
 use thermofrac_solvers::BackendKind;
 
@@ -23,6 +23,16 @@ pub fn equilibrium(network: Network, kind: BackendKind) -> Equilibrium {
 
 pub fn square(width: usize, height: usize, lateral: LateralBoundary) -> Arc<Lattice> {
     Arc::new(Lattice::square(width, height, lateral).unwrap())
+}
+
+/// The load `force` per column at `kt`: uncapped, two-sided.
+pub fn load(force: f64, kt: f64) -> ThermalLoad {
+    ThermalLoad {
+        force,
+        kt,
+        max_steps: None,
+        criterion: BreakingCriterion::TwoSided,
+    }
 }
 
 /// Relative-residual tolerance the exact tests ask of CG, so that its forces are exact
