@@ -12,6 +12,7 @@
 //! twice the scale, which leaves the breaking sequence's statistics unchanged and
 //! doubles `F_c`), its Weibull law of modulus 10 against `weibull:10`.
 
+use crate::report::{median, seconds};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -432,13 +433,6 @@ fn run_thermofrac(
     })
 }
 
-/// The median of `values` (the upper one of an even count).
-fn median(values: &[f64]) -> f64 {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    sorted[sorted.len() / 2]
-}
-
 /// Mean and standard error.
 fn mean_error(values: &[f64]) -> (f64, f64) {
     let n = values.len() as f64;
@@ -473,11 +467,11 @@ pub fn profile_markdown(rows: &[ProfileRow], s: &mut String) {
             r.unknowns,
             r.factor_entries,
             r.breaks,
-            crate::report::seconds(r.seconds),
+            seconds(r.seconds),
             share(r.factor_seconds),
             share(r.update_seconds),
             share(r.search_seconds),
-            crate::report::seconds(r.seconds / r.breaks.max(1) as f64),
+            seconds(r.seconds / r.breaks.max(1) as f64),
             100.0 * r.columns_share,
             100.0 * r.entries_share
         );
@@ -526,11 +520,11 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
             r.law.label(),
             r.peer_breaks,
             r.thermofrac_breaks,
-            crate::report::seconds(p),
-            crate::report::seconds(t),
+            seconds(p),
+            seconds(t),
             p / t,
-            crate::report::seconds(p / r.peer_breaks.max(1) as f64),
-            crate::report::seconds(t / r.thermofrac_breaks.max(1) as f64)
+            seconds(p / r.peer_breaks.max(1) as f64),
+            seconds(t / r.thermofrac_breaks.max(1) as f64)
         );
     }
     let _ = writeln!(

@@ -183,8 +183,14 @@ fn median_run_time(mut run: impl FnMut() -> f64) -> f64 {
     {
         times.push(run());
     }
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+    median(&times)
+}
+
+/// The median of `values` (the upper one of an even count).
+pub(crate) fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted[sorted.len() / 2]
 }
 
 /// Median time of the event-driven dynamics' hazard pass over the sample
@@ -198,15 +204,14 @@ fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
         criterion: Default::default(),
     };
     let mut events = EventCandidates::new();
-    let mut times: Vec<f64> = (0..FLOOR_REPEATS)
+    let times: Vec<f64> = (0..FLOOR_REPEATS)
         .map(|_| {
             let start = Instant::now();
             std::hint::black_box(events.lay_out(eq, &load));
             start.elapsed().as_secs_f64()
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    times[FLOOR_REPEATS / 2]
+    median(&times)
 }
 
 /// Median time of one forward + backward solve with the Cholesky factor of `network`
@@ -217,15 +222,14 @@ fn floor(ens: &thermofrac_model::Ensemble, network: &thermofrac_model::Network) 
     factor.load(network).expect("factorisable");
     let mut rhs = ens.system().unit_load(network.lattice());
     factor.solve_in_place(&mut rhs).expect("solvable");
-    let mut times: Vec<f64> = (0..FLOOR_REPEATS)
+    let times: Vec<f64> = (0..FLOOR_REPEATS)
         .map(|_| {
             let start = Instant::now();
             factor.solve_in_place(&mut rhs).expect("solvable");
             start.elapsed().as_secs_f64()
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    times[FLOOR_REPEATS / 2]
+    median(&times)
 }
 
 /// Event-driven against stepped dynamics on the same L = 50 samples at `k_BT = 0.005`,

@@ -781,25 +781,32 @@ fn strength_writes_every_burst_on_request() {
     }
 }
 
-#[test]
-fn lifetime_writes_every_cascade_on_request() {
-    let dir = common::workdir("cascades");
-    let file = dir.join("cascades.csv");
-    let doc = json(&[
+/// `lifetime` on a porous square network of side `size` (Φ = 0.1, F0 = 0.3,
+/// k_BT = 0.01), with `extra` flags after.
+fn porous_lifetime<'a>(size: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
         "lifetime",
         "--size",
-        "12",
+        size,
         "--porosity",
         "0.1",
         "--force",
         "0.3",
         "--kt",
         "0.01",
-        "--samples",
-        "4",
-        "--cascades",
-        file.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    args
+}
+
+#[test]
+fn lifetime_writes_every_cascade_on_request() {
+    let dir = common::workdir("cascades");
+    let file = dir.join("cascades.csv");
+    let doc = json(&porous_lifetime(
+        "12",
+        &["--samples", "4", "--cascades", file.to_str().unwrap()],
+    ));
     let per_sample = events_per_sample(&file, "cascade", "time", &doc);
     for (sample, mine) in doc["samples"].as_array().unwrap().iter().zip(&per_sample) {
         // One row per cascade, the rupturing one last at the lifetime; sizes add up to
@@ -995,23 +1002,17 @@ fn lifetime_writes_every_samples_trace_whatever_the_threads() {
     let dir = common::workdir("trace");
     let run = |threads: &str| {
         let file = dir.join(format!("trace-{threads}.csv"));
-        let doc = json(&[
-            "lifetime",
-            "--size",
+        let doc = json(&porous_lifetime(
             "12",
-            "--porosity",
-            "0.1",
-            "--force",
-            "0.3",
-            "--kt",
-            "0.01",
-            "--samples",
-            "5",
-            "--threads",
-            threads,
-            "--trace",
-            file.to_str().unwrap(),
-        ]);
+            &[
+                "--samples",
+                "5",
+                "--threads",
+                threads,
+                "--trace",
+                file.to_str().unwrap(),
+            ],
+        ));
         (doc, std::fs::read_to_string(&file).unwrap())
     };
     let (doc, one) = run("1");
@@ -1075,19 +1076,7 @@ fn lifetime_writes_every_samples_trace_whatever_the_threads() {
 fn lifetime_films_its_first_sample_on_request() {
     let dir = common::workdir("film");
     let file = dir.join("run.gif");
-    common::ok(&[
-        "lifetime",
-        "--size",
-        "16",
-        "--porosity",
-        "0.1",
-        "--force",
-        "0.3",
-        "--kt",
-        "0.01",
-        "--film",
-        file.to_str().unwrap(),
-    ]);
+    common::ok(&porous_lifetime("16", &["--film", file.to_str().unwrap()]));
     let bytes = std::fs::read(&file).unwrap();
     assert_eq!(&bytes[..6], b"GIF89a");
     let err = common::refused(&[
@@ -1113,24 +1102,8 @@ fn lifetime_films_its_first_sample_on_request() {
 fn lifetime_writes_the_films_frames_as_svg_into_a_new_directory() {
     let dir = common::workdir("film-frames");
     let frames = dir.join("frames");
-    let run = |frames: &std::path::Path| {
-        [
-            "lifetime",
-            "--size",
-            "16",
-            "--porosity",
-            "0.1",
-            "--force",
-            "0.3",
-            "--kt",
-            "0.01",
-            "--film-frames",
-            frames.to_str().unwrap(),
-        ]
-        .map(String::from)
-    };
-    let args = run(&frames);
-    common::ok(&args.each_ref().map(String::as_str));
+    let args = porous_lifetime("16", &["--film-frames", frames.to_str().unwrap()]);
+    common::ok(&args);
     let mut names: Vec<String> = std::fs::read_dir(&frames)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
@@ -1142,7 +1115,7 @@ fn lifetime_writes_the_films_frames_as_svg_into_a_new_directory() {
     assert!(first.starts_with("<svg"), "{}", &first[..40]);
     // The directory exists now: a second run is refused before it runs, and the
     // frames written are kept as they were.
-    let err = common::refused(&args.each_ref().map(String::as_str));
+    let err = common::refused(&args);
     assert!(err.contains("already exists"), "{err}");
     assert_eq!(
         std::fs::read_to_string(frames.join(&names[0])).unwrap(),

@@ -460,6 +460,14 @@ impl Network {
     }
 }
 
+/// A network's thermal run for Python: its JSON document, its trace rows as bytes (on
+/// request) and its film's frames as RGB bytes with their width and height (on request).
+type ThermalRun<'py> = (
+    String,
+    Option<Bound<'py, PyBytes>>,
+    Option<(u32, u32, Bound<'py, PyBytes>)>,
+);
+
 /// The most frames a Python film may ask for (each about 1.8 MB of pixels).
 const MAX_FRAMES: usize = 400;
 
@@ -695,18 +703,13 @@ impl Network {
     /// `n > 0` (2D square lattice), also `n` frames of its film as RGB bytes with their
     /// width and height.
     #[pyo3(signature = (options, trace=false, frames=0))]
-    #[allow(clippy::type_complexity)]
     fn run_lifetime<'py>(
         &self,
         py: Python<'py>,
         options: Bound<'py, PyDict>,
         trace: bool,
         frames: usize,
-    ) -> PyResult<(
-        String,
-        Option<Bound<'py, PyBytes>>,
-        Option<(u32, u32, Bound<'py, PyBytes>)>,
-    )> {
+    ) -> PyResult<ThermalRun<'py>> {
         let options = Options { dict: options };
         let thermal = options.thermal(&self.spec)?;
         if frames > 0 && self.spec.geometry != Geometry::Square {
