@@ -13,6 +13,10 @@ pub enum Verdict {
     /// The model as specified does not reproduce the paper's number or claim; the
     /// report says why. Not a regression.
     DiffersFromPaper,
+    /// A question the field asks of experiments (not a claim of the paper nor a
+    /// property the specification requires) that the stated criterion does not answer
+    /// yes; the finding says whether the data say no or cannot tell. Not a regression.
+    NotShown,
 }
 
 impl Verdict {
@@ -22,6 +26,7 @@ impl Verdict {
             Verdict::Pass => "pass",
             Verdict::Fail => "FAIL",
             Verdict::DiffersFromPaper => "differs from paper",
+            Verdict::NotShown => "not shown",
         }
     }
 

@@ -103,9 +103,11 @@ impl Report {
         let count = |v: Verdict| self.checks.iter().filter(|c| c.verdict == v).count();
         let _ = writeln!(
             s,
-            "{} pass, {} differ from the paper, {} fail — {} profile, {} threads, {:.0} s",
+            "{} pass, {} differ from the paper, {} not shown, {} fail — {} profile, {} threads, \
+             {:.0} s",
             count(Verdict::Pass),
             count(Verdict::DiffersFromPaper),
+            count(Verdict::NotShown),
             count(Verdict::Fail),
             self.profile.name,
             self.threads,
@@ -139,7 +141,9 @@ impl Report {
              per porosity), {}×{} for the lifetime figures ({} runs per point). Verdicts: \
              `pass`; `FAIL` — a regression of something the model must satisfy (the run exits \
              non-zero); `differs from paper` — the model as specified does not give the \
-             paper's number or claim, and the finding says how.\n",
+             paper's number or claim, and the finding says how; `not shown` — a question the \
+             field asks of experiments that the criterion does not answer yes (the finding \
+             says whether the data say no or cannot tell).\n",
             self.checks.len(),
             self.elapsed_seconds,
             self.threads,

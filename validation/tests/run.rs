@@ -64,7 +64,7 @@ fn tiny_run_writes_report_and_figures_and_ignores_thread_count() {
         assert_eq!(check.verdict, Verdict::Pass, "{id}: {}", check.finding);
     }
     // Every check and figure is there, and the numbers agree bit for bit across threads.
-    assert_eq!(a.checks.len(), 24);
+    assert_eq!(a.checks.len(), 28);
     // The registry names every result, in report order.
     let ids: Vec<&str> = CHECKS
         .iter()

@@ -1,11 +1,16 @@
 //! The approach to failure (docs/src/failure.md; no claim of the paper but its
-//! question of prediction): thermal runs traced step by step, their creep curves in
-//! `t/τ`, the strain rate against the time to failure, the acoustic-emission events'
-//! sizes, energies and aftershocks, the energy exponent early and late, and a
-//! failure-time prediction from the first half of each run, scored on held-out runs.
+//! question of prediction): thermal runs traced step by step and five questions the
+//! field asks of a creeping sample, one check each — is there a tertiary regime, does
+//! the strain rate diverge as a power of the time to failure, does the b-value fall
+//! before failure, do events cluster after a large one (Omori), and can the failure
+//! time be predicted from the first half of a run?
+//!
+//! The criteria of the last four were fixed after the readings of an earlier master
+//! seed (31 001) had been reported; they are judged on [`SEED`], whose runs had not
+//! been looked at when the criteria were written.
 
 use super::context::{Check, Checked, Context, result};
-use crate::check::{Measurement, Verdict};
+use crate::check::{CheckResult, Measurement, Verdict};
 use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
@@ -18,20 +23,39 @@ use thermofrac_analysis::stats::Summary;
 use thermofrac_model::{BreakingCriterion, Dynamics, RunObserver, SpringId, TraceEvent};
 
 /// Master seed (group `k` uses `sample_seed(SEED, k)`).
-const SEED: u64 = 31_001;
+const SEED: u64 = 31_002;
 /// The groups: `(Φ, k_BT)`.
 const GROUPS: [(f64, f64); 3] = [(0.05, 0.01), (0.20, 0.01), (0.05, 0.02)];
 /// The reduced load of every run.
 const TARGET: f64 = 2.0;
 /// Bursts of at least this many springs start an aftershock sequence.
 const LARGE: u64 = 2;
+/// One-sided significance of the tests on fitted quantities: a reading is taken as
+/// shown when it exceeds its bound by this many standard errors (p < 0.001 for a
+/// normal estimate).
+const Z: f64 = 3.09;
+/// The sign tests' level for the tertiary regime.
+const TERTIARY_LEVEL: f64 = 1e-3;
+/// The prediction is scored only in groups where it gives at least this many
+/// held-out runs a prediction, with a sign test at [`PREDICTION_LEVEL`]: below 10
+/// runs no outcome of a sign test reaches p < 0.001, and at 10 it takes 9 of 10.
+const PREDICTED_RUNS: usize = 10;
+/// The prediction's sign-test level (held-out runs are fewer than the runs of the
+/// tertiary test, so the level is 0.01 rather than 0.001).
+const PREDICTION_LEVEL: f64 = 1e-2;
 
 /// The approach to failure.
 pub struct Failure;
 
 impl Check for Failure {
     fn ids(&self) -> &'static [&'static str] {
-        &["failure"]
+        &[
+            "failure",
+            "failure-rate",
+            "failure-bursts",
+            "failure-omori",
+            "failure-prediction",
+        ]
     }
 
     fn run(&self, context: &Context) -> Result<Checked, ValidationError> {
@@ -49,10 +73,10 @@ impl RunObserver for Kept {
     }
 }
 
-/// One group's traced runs and what was read from them.
+/// One group's traced runs.
 struct Group {
-    phi: f64,
-    kt: f64,
+    /// `Φ = …, k_BT = …`, the group's name in tables and legends.
+    name: String,
     traces: Vec<Trace>,
 }
 
@@ -85,42 +109,54 @@ fn failure(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
         .iter()
         .zip(traced.chunks(runs))
         .map(|(&(phi, kt), traces)| Group {
-            phi,
-            kt,
+            name: format!("Φ = {:.0}%, k_BT = {kt}", 100.0 * phi),
             traces: traces.to_vec(),
         })
         .collect();
+    let ensemble = format!(
+        "Porosity redrawn per run (master seed {SEED}), {side}×{side}, event-driven; {runs} runs \
+         per group at x = {TARGET} (own F_c, E); each run traced at every step with breaks; \
+         means ± standard errors over runs, exponents ± their fit or maximum-likelihood errors.",
+        side = profile.failure_side
+    );
+    let scope = format!(
+        "{side}×{side}, F0 at x = {TARGET} from each sample's own F_c and E, {runs} traced runs \
+         per group",
+        side = profile.failure_side
+    );
+    let parts = [
+        tertiary(&groups, &ensemble, &scope),
+        strain_rate(&groups, &ensemble, &scope),
+        bursts(&groups, &ensemble, &scope),
+        aftershocks(&groups, &ensemble, &scope),
+        prediction(&groups, &ensemble, &scope),
+    ];
+    Ok(parts.into_iter().unzip())
+}
+
+/// The tertiary regime: a sign test per group on each run's late and middle rates.
+fn tertiary(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, Figure) {
     let mut measurements = Vec::new();
-    let mut tertiary_everywhere = true;
-    let mut words = Vec::new();
-    let mut rate_series = Vec::new();
-    let mut creep_series = Vec::new();
-    let mut size_series = Vec::new();
-    let mut omori_series = Vec::new();
+    let mut holds = true;
+    let mut series = Vec::new();
     let fractions: Vec<f64> = (0..=50).map(|k| f64::from(k) / 50.0 * 0.99).collect();
     for (c, g) in groups.iter().enumerate() {
-        let name = format!("Φ = {:.0}%, k_BT = {}", 100.0 * g.phi, g.kt);
-        // Criterion: tertiary creep, run by run — the rate over the last tenth of the
-        // life (to 0.99 τ) above the run's own rate over 0.3–0.7 τ in more runs than a
-        // fair coin would give (one-sided sign test, p < 0.001). A sign test, not the
-        // means: the late rate is heavy-tailed (a few runs jump by a cascade there).
-        let late = creep_rate(&g.traces, 0.9, 0.99);
-        let middle = creep_rate(&g.traces, 0.3, 0.7);
-        let early = creep_rate(&g.traces, 0.0, 0.1);
+        let name = &g.name;
         let (faster, ruptured) = accelerating(&g.traces);
         let p = sign_test(faster, ruptured);
-        tertiary_everywhere &= p < 1e-3;
+        holds &= p < TERTIARY_LEVEL;
         measurements.push(Measurement::exact(
             format!("runs faster over 0.9–0.99 τ than over 0.3–0.7 τ, {name}"),
             None,
             faster as f64 / ruptured.max(1) as f64,
         ));
         measurements.push(Measurement::exact(format!("sign test p, {name}"), None, p));
-        for (what, v) in [
-            ("early (0–0.1 τ)", early),
-            ("middle", middle),
-            ("late", late),
+        for (what, (a, b)) in [
+            ("early (0–0.1 τ)", (0.0, 0.1)),
+            ("middle", (0.3, 0.7)),
+            ("late", (0.9, 0.99)),
         ] {
+            let v = creep_rate(&g.traces, a, b);
             measurements.push(Measurement::new(
                 format!("creep rate d(ε/ε0)/d(t/τ), {what}, {name}"),
                 None,
@@ -129,73 +165,318 @@ fn failure(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
             ));
         }
         let curve = creep_curve(&g.traces, &fractions);
-        creep_series.push(Series::points(
-            &name,
+        series.push(Series::points(
+            name,
             curve.iter().map(|&(u, (m, _))| (u, m)).collect(),
             Some(curve.iter().map(|&(_, (_, e))| e).collect()),
             c,
         ));
-        if let Some(fit) = strain_rate_exponent(&g.traces, 1e-3, 0.5, 10) {
-            measurements.push(Measurement::new(
-                format!("p of ε̇ ∝ (τ − t)^−p, {name}"),
-                None,
-                fit.exponent.0,
-                fit.exponent.1,
-            ));
-            words.push(format!(
-                "{name}: p = {:.2} ± {:.2}",
-                fit.exponent.0, fit.exponent.1
-            ));
-            rate_series.push(power_series(&name, &fit.points, c));
+    }
+    let figure = Figure::single(
+        "failure_creep",
+        &format!("The creep curve ε/ε0 against t/τ, mean ± standard error over runs ({scope})."),
+        Panel {
+            title: "creep curve".into(),
+            x: Axis::linear("t/τ"),
+            y: Axis::linear("ε/ε0"),
+            series,
+        },
+    );
+    let check = result(
+        "failure",
+        "The creep of a porous network under constant load has a tertiary regime: the strain \
+         rate rises before failure (measured; the paper notes only that the count of broken \
+         springs does not predict failure, Fig. 7).",
+        ensemble,
+        "In every group more runs creep faster over 0.9–0.99 τ than over 0.3–0.7 τ than chance \
+         allows (one-sided sign test, p < 0.001). A sign test, not the means: the late rate is \
+         heavy-tailed (a few runs jump by a cascade there).",
+        measurements,
+        Verdict::from(holds, Verdict::Fail),
+        if holds {
+            "Every group creeps faster late than in the middle of its life, run by run.".into()
+        } else {
+            "A group does not show the tertiary regime: see its sign test.".into()
+        },
+        &["failure_creep"],
+    );
+    (check, figure)
+}
+
+/// `p` of `ε̇ ∝ (τ − t)^(−p)` per group, tested against 0.
+fn strain_rate(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, Figure) {
+    let mut measurements = Vec::new();
+    let mut words = Vec::new();
+    let mut series = Vec::new();
+    let mut holds = true;
+    for (c, g) in groups.iter().enumerate() {
+        let name = &g.name;
+        match strain_rate_exponent(&g.traces, 1e-3, 0.5, 10) {
+            Some(fit) => {
+                let (p, e) = fit.exponent;
+                holds &= p > Z * e;
+                measurements.push(Measurement::new(
+                    format!("p of ε̇ ∝ (τ − t)^−p, {name}"),
+                    None,
+                    p,
+                    e,
+                ));
+                words.push(format!(
+                    "{name}: p = {p:.2} ± {e:.2} ({:.1} σ above 0)",
+                    p / e
+                ));
+                series.push(power_series(name, &fit.points, c));
+            }
+            None => {
+                holds = false;
+                words.push(format!("{name}: too few windows with a rate to fit"));
+            }
         }
-        let bursts = bursts_within(&g.traces, 0.0, 1.0);
-        let sizes: Vec<u64> = bursts.iter().map(|b| b.size).collect();
-        if let Some(alpha) = size_exponent(&sizes, 2) {
+    }
+    let figure = Figure::single(
+        "failure_rate",
+        &format!(
+            "The strain rate against the time to failure, both in units of τ: window means ± \
+             standard errors over runs, with the fitted power laws' exponents in the report \
+             ({scope})."
+        ),
+        Panel {
+            title: "strain rate before failure".into(),
+            x: Axis::log("(τ − t)/τ"),
+            y: Axis::log("d(ε/ε0)/d(t/τ)"),
+            series,
+        },
+    );
+    let check = result(
+        "failure-rate",
+        "Before failure the strain rate diverges as a power of the time to failure, ε̇ ∝ \
+         (τ − t)^−p with p > 0 (the creep law asked of experiments).",
+        ensemble,
+        "In every group p, fitted by weighted least squares to the mean rates over ten \
+         log-spaced windows of (τ − t)/τ from 10⁻³ to 0.5, exceeds 0 by more than 3.09 \
+         standard errors (one-sided, p < 0.001).",
+        measurements,
+        Verdict::from(holds, Verdict::Fail),
+        format!("{}.", words.join("; ")),
+        &["failure_rate"],
+    );
+    (check, figure)
+}
+
+/// The bursts: their size exponent beside the bundle's mean-field value, and the
+/// energy exponent of each run's earlier and later half of its bursts.
+fn bursts(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, Figure) {
+    let mut measurements = Vec::new();
+    let mut words = Vec::new();
+    let (mut sizes_series, mut energy_series) = (Vec::new(), Vec::new());
+    let mut holds = true;
+    for (c, g) in groups.iter().enumerate() {
+        let name = &g.name;
+        let sizes: Vec<f64> = bursts_within(&g.traces, 0.0, 1.0)
+            .iter()
+            .map(|b| b.size as f64)
+            .collect();
+        let whole: Vec<u64> = sizes.iter().map(|&s| s as u64).collect();
+        if let Some(alpha) = size_exponent(&whole, 2) {
             measurements.push(Measurement::new(
-                format!("burst-size exponent (s ≥ 2), {name}"),
+                format!("burst-size exponent (s ≥ 2; the bundle's mean field: 5/2), {name}"),
                 None,
                 alpha.0,
                 alpha.1,
             ));
         }
-        size_series.push(Series::points(&name, size_density(&sizes), None, c));
-        if let Some(fit) = omori(&g.traces, LARGE, 1e4, 8) {
-            measurements.push(Measurement::new(
-                format!("Omori p after bursts of ≥ {LARGE} springs, {name}"),
-                None,
-                fit.exponent.0,
-                fit.exponent.1,
-            ));
-            omori_series.push(power_series(&name, &fit.points, c));
-        }
-        // The b-value's analogue: the energy exponent of each run's earlier and later
-        // half of its bursts (before the rupturing one), above the median energy.
+        sizes_series.push(Series::points(name, doubling_density(&sizes, 1.0), None, c));
+        // Each run's earlier and later half of its bursts (before the rupturing one),
+        // the exponents of both above the median energy of all of them.
         let (earlier, later) = halves(&g.traces);
         let least = median(&[earlier.clone(), later.clone()].concat());
-        if let (Some(first), Some(second)) = (
-            energy_exponent(&earlier, least),
-            energy_exponent(&later, least),
-        ) {
-            measurements.push(Measurement::new(
-                format!("energy exponent, earlier half of the bursts, {name}"),
+        let exponents = energy_exponent(&earlier, least).zip(energy_exponent(&later, least));
+        match exponents {
+            Some((first, second)) => {
+                let z = (first.0 - second.0) / first.1.hypot(second.1);
+                holds &= z > Z;
+                measurements.push(Measurement::new(
+                    format!("energy exponent, earlier half of the bursts, {name}"),
+                    None,
+                    first.0,
+                    first.1,
+                ));
+                measurements.push(Measurement::new(
+                    format!("energy exponent, later half of the bursts, {name}"),
+                    None,
+                    second.0,
+                    second.1,
+                ));
+                measurements.push(Measurement::exact(
+                    format!("(earlier − later) / its standard error, {name}"),
+                    None,
+                    z,
+                ));
+                words.push(format!(
+                    "{name}: {:.2} ± {:.2} falls to {:.2} ± {:.2} ({z:.1} σ)",
+                    first.0, first.1, second.0, second.1
+                ));
+            }
+            None => {
+                holds = false;
+                words.push(format!("{name}: too few bursts above the median energy"));
+            }
+        }
+        let start = least.max(f64::MIN_POSITIVE);
+        for (half, values, shade) in [("earlier", &earlier, 0), ("later", &later, 3)] {
+            let tail: Vec<f64> = values.iter().copied().filter(|&e| e >= start).collect();
+            energy_series.push(Series::points(
+                &format!("{name}, {half} half"),
+                doubling_density(&tail, start),
                 None,
-                first.0,
-                first.1,
-            ));
-            measurements.push(Measurement::new(
-                format!("energy exponent, later half of the bursts, {name}"),
-                None,
-                second.0,
-                second.1,
+                c + shade,
             ));
         }
-        let (predicted, skill) = prediction(&g.traces);
+    }
+    let figure = Figure {
+        name: "failure_bursts".into(),
+        caption: format!(
+            "Bursts of breaks (breaks in consecutive steps): the density of burst sizes, and \
+             the density of burst energies above the median in each run's earlier and later \
+             half of its bursts, in bins doubling in width at their geometric centres \
+             ({scope})."
+        ),
+        panels: vec![
+            Panel {
+                title: "burst sizes".into(),
+                x: Axis::log("burst size s (springs)"),
+                y: Axis::log("density P(s)"),
+                series: sizes_series,
+            },
+            Panel {
+                title: "burst energies, earlier and later half".into(),
+                x: Axis::log("burst energy E (f²/2k summed)"),
+                y: Axis::log("density p(E)"),
+                series: energy_series,
+            },
+        ],
+        columns: 2,
+    };
+    let check = result(
+        "failure-bursts",
+        "The b-value's analogue falls before failure: the energies of the later half of a \
+         run's bursts are distributed with a smaller exponent than those of the earlier half, \
+         as acoustic emission does before the failure of rocks (and as the bundle's burst \
+         exponent crosses over from 5/2 towards 3/2 near its critical load).",
+        ensemble,
+        "In every group the energy exponent (continuous maximum likelihood above the median \
+         burst energy of the group) of the earlier half exceeds that of the later half by more \
+         than 3.09 combined standard errors (one-sided, p < 0.001). The burst-size exponent is \
+         reported beside the bundle's mean-field 5/2 without a criterion (the network is not \
+         mean-field).",
+        measurements,
+        Verdict::from(holds, Verdict::NotShown),
+        format!("Energy exponents: {}.", words.join("; ")),
+        &["failure_bursts"],
+    );
+    (check, figure)
+}
+
+/// Omori's `p` after bursts of at least [`LARGE`] springs, tested against 0.
+fn aftershocks(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, Figure) {
+    let mut measurements = Vec::new();
+    let mut words = Vec::new();
+    let mut series = Vec::new();
+    let mut holds = true;
+    for (c, g) in groups.iter().enumerate() {
+        let name = &g.name;
+        let mains = bursts_within(&g.traces, 0.0, 1.0)
+            .iter()
+            .filter(|b| b.size >= LARGE)
+            .count();
+        measurements.push(Measurement::exact(
+            format!("bursts of ≥ {LARGE} springs (sequences), {name}"),
+            None,
+            mains as f64,
+        ));
+        match omori(&g.traces, LARGE, 1e4, 8) {
+            Some(fit) => {
+                let (p, e) = fit.exponent;
+                holds &= p > Z * e;
+                measurements.push(Measurement::new(
+                    format!("Omori p after bursts of ≥ {LARGE} springs, {name}"),
+                    None,
+                    p,
+                    e,
+                ));
+                let reading = if p > Z * e {
+                    "decays"
+                } else if p < -Z * e {
+                    "rises"
+                } else {
+                    "cannot be told from flat"
+                };
+                words.push(format!(
+                    "{name}: p = {p:.2} ± {e:.2} after {mains} bursts ({reading})"
+                ));
+                series.push(power_series(name, &fit.points, c));
+            }
+            None => {
+                holds = false;
+                words.push(format!(
+                    "{name}: {mains} bursts leave too few windows with events to fit"
+                ));
+            }
+        }
+    }
+    let figure = Figure::single(
+        "failure_omori",
+        &format!(
+            "The rate of events after a burst of at least {LARGE} springs against the steps \
+             since it, in log-spaced windows (Poisson errors), up to the next such burst or the \
+             rupture ({scope})."
+        ),
+        Panel {
+            title: "aftershocks (Omori)".into(),
+            x: Axis::log("steps after a large burst"),
+            y: Axis::log("events per step"),
+            series,
+        },
+    );
+    let check = result(
+        "failure-omori",
+        "Events cluster after a large burst: the rate of events decays with the time since it \
+         as Omori's law, rate ∝ t^−p with p > 0.",
+        ensemble,
+        "In every group Omori's p, fitted by weighted least squares to the event rates in eight \
+         log-spaced windows from 1 to 10⁴ steps after each burst of at least 2 springs, \
+         exceeds 0 by more than 3.09 standard errors (one-sided, p < 0.001).",
+        measurements,
+        Verdict::from(holds, Verdict::NotShown),
+        format!("Aftershock rates: {}.", words.join("; ")),
+        &["failure_omori"],
+    );
+    (check, figure)
+}
+
+/// The inverse-rate prediction from the first half of each held-out (odd) run, scored
+/// run by run against predicting the training (even) runs' mean `τ`.
+fn prediction(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, Figure) {
+    let mut measurements = Vec::new();
+    let mut words = Vec::new();
+    let mut series = Vec::new();
+    let (mut scored, mut holds) = (0, true);
+    let mut range = (f64::INFINITY, 0.0f64);
+    for (c, g) in groups.iter().enumerate() {
+        let name = &g.name;
+        let score = score_predictions(&g.traces);
+        let n = score.pairs.len();
         measurements.push(Measurement::exact(
             format!("held-out runs given a prediction, {name}"),
             None,
-            predicted,
+            n as f64 / score.held_out.max(1) as f64,
         ));
-        if let Some((inverse, mean)) = skill {
+        if n > 0 {
+            let rms = |f: fn(&(f64, f64, f64)) -> f64| {
+                (score.pairs.iter().map(|p| f(p).ln().powi(2)).sum::<f64>() / n as f64).sqrt()
+            };
+            let inverse = rms(|&(tau, predicted, _)| predicted / tau);
+            let mean = rms(|&(tau, _, mean)| mean / tau);
             measurements.push(Measurement::exact(
                 format!("RMS ln(τ̂/τ), inverse strain rate, {name}"),
                 None,
@@ -206,70 +487,112 @@ fn failure(profile: &Profile, runner: &Runner) -> Result<Checked, ValidationErro
                 None,
                 mean,
             ));
+            for &(tau, predicted, _) in &score.pairs {
+                range = (
+                    range.0.min(tau.min(predicted)),
+                    range.1.max(tau.max(predicted)),
+                );
+            }
+            series.push(Series::points(
+                name,
+                score.pairs.iter().map(|&(tau, p, _)| (tau, p)).collect(),
+                None,
+                c,
+            ));
+        }
+        let better = score
+            .pairs
+            .iter()
+            .filter(|&&(tau, predicted, mean)| {
+                (predicted / tau).ln().abs() < (mean / tau).ln().abs()
+            })
+            .count();
+        if n >= PREDICTED_RUNS {
+            let p = sign_test(better, n);
+            scored += 1;
+            holds &= p < PREDICTION_LEVEL;
+            measurements.push(Measurement::exact(
+                format!("predicted runs closer than the mean τ, {name}"),
+                None,
+                better as f64 / n as f64,
+            ));
+            measurements.push(Measurement::exact(format!("sign test p, {name}"), None, p));
+            words.push(format!(
+                "{name}: {n} of {} held-out runs predicted, {better} closer than the mean τ \
+                 (p = {p:.2e})",
+                score.held_out
+            ));
+        } else {
+            words.push(format!(
+                "{name}: {n} of {} held-out runs predicted, too few to score",
+                score.held_out
+            ));
         }
     }
-    let figure = Figure {
-        name: "failure_approach".into(),
-        caption: format!(
-            "The approach to failure ({side}×{side}, F0 at x = {TARGET} from each sample's own \
-             F_c and E, {runs} traced runs per group): the creep curve ε/ε0 against t/τ; the \
-             strain rate against the time to failure with the fitted power laws; the density of \
-             burst sizes; and the rate of events after a burst of at least {LARGE} springs.",
-            side = profile.failure_side
-        ),
-        panels: vec![
-            Panel {
-                title: "creep curve".into(),
-                x: Axis::linear("t/τ"),
-                y: Axis::linear("ε/ε0"),
-                series: creep_series,
-            },
-            Panel {
-                title: "strain rate before failure".into(),
-                x: Axis::log("(τ − t)/τ"),
-                y: Axis::log("d(ε/ε0)/d(t/τ)"),
-                series: rate_series,
-            },
-            Panel {
-                title: "burst sizes".into(),
-                x: Axis::log("burst size s (springs)"),
-                y: Axis::log("density P(s)"),
-                series: size_series,
-            },
-            Panel {
-                title: "aftershocks (Omori)".into(),
-                x: Axis::log("steps after a large burst"),
-                y: Axis::log("events per step"),
-                series: omori_series,
-            },
-        ],
-        columns: 2,
-    };
-    let check = result(
-        "failure",
-        "The creep of a porous network under constant load has a tertiary regime: the strain \
-         rate rises before failure (measured; the paper notes only that the count of broken \
-         springs does not predict failure, Fig. 7).",
+    if range.1 > range.0 {
+        series.push(Series::line(
+            "τ̂ = τ",
+            vec![(range.0, range.0), (range.1, range.1)],
+            6,
+        ));
+    }
+    let figure = Figure::single(
+        "failure_prediction",
         &format!(
-            "Porosity redrawn per run, {side}×{side}, event-driven; {runs} runs per group at x = \
-             {TARGET} (own F_c, E); each run traced at every step with breaks; means ± standard \
-             errors over runs, exponents ± their fit or maximum-likelihood errors.",
-            side = profile.failure_side
+            "The failure time predicted by the inverse strain rate from the first half of each \
+             held-out run that gets a prediction, against its true lifetime ({scope})."
         ),
-        "In every group more runs creep faster over 0.9–0.99 τ than over 0.3–0.7 τ than chance \
-         allows (one-sided sign test, p < 0.001). Exponents, the b-value analogue and the \
-         prediction's skill are measured without a criterion.",
-        measurements,
-        Verdict::from(tertiary_everywhere, Verdict::Fail),
-        format!(
-            "Strain-rate exponents: {}. The prediction from the first half of a run uses only the \
-             strain up to τ/2 (held-out runs: the odd ones; the baseline predicts the even runs' \
-             mean τ).",
-            words.join("; ")
-        ),
-        &["failure_approach"],
+        Panel {
+            title: "prediction from the first half".into(),
+            x: Axis::log("true lifetime τ (steps)"),
+            y: Axis::log("predicted τ̂ (steps)"),
+            series,
+        },
     );
-    Ok((vec![check], vec![figure]))
+    let shown = holds && scored > 0;
+    let check = result(
+        "failure-prediction",
+        "Where the inverse strain rate (Voight's method) gives a prediction from the first half \
+         of a run, it predicts the failure time better than the ensemble's mean lifetime.",
+        ensemble,
+        "Held-out runs are the odd ones; the baseline predicts the even runs' mean τ. In every \
+         group where at least 10 held-out runs get a prediction, more of them are closer to \
+         their τ in |ln(τ̂/τ)| than the baseline than chance allows (one-sided sign test, \
+         p < 0.01), and at least one group has 10.",
+        measurements,
+        Verdict::from(shown, Verdict::NotShown),
+        format!("{}.", words.join("; ")),
+        &["failure_prediction"],
+    );
+    (check, figure)
+}
+
+/// The held-out runs' predictions: `(τ, τ̂, training mean τ)` for each that gets one.
+struct Scored {
+    held_out: usize,
+    pairs: Vec<(f64, f64, f64)>,
+}
+
+fn score_predictions(traces: &[Trace]) -> Scored {
+    let training: Vec<f64> = traces
+        .iter()
+        .step_by(2)
+        .filter_map(Trace::lifetime)
+        .collect();
+    let mean = Summary::of(&training).mean;
+    let pairs = traces
+        .iter()
+        .skip(1)
+        .step_by(2)
+        .filter_map(|t| {
+            let tau = t.lifetime()?;
+            inverse_rate_prediction(t, tau / 2.0).map(|predicted| (tau, predicted, mean))
+        })
+        .collect();
+    Scored {
+        held_out: traces.len() / 2,
+        pairs,
+    }
 }
 
 /// How many ruptured runs creep faster (in `ε/ε0` per step) over 0.9–0.99 τ than over
@@ -331,51 +654,19 @@ fn power_series(name: &str, points: &[(f64, f64, f64)], colour: usize) -> Series
     )
 }
 
-/// The density of burst sizes in bins doubling in width.
-fn size_density(sizes: &[u64]) -> Vec<(f64, f64)> {
-    let n = sizes.len() as f64;
+/// The density of `values` (all at least `start > 0`) in bins `[start·2^k, start·2^(k+1))`,
+/// at the bins' geometric centres; empty bins are left out.
+fn doubling_density(values: &[f64], start: f64) -> Vec<(f64, f64)> {
+    let n = values.len() as f64;
     let mut points = Vec::new();
-    let mut lo = 1u64;
-    while sizes.iter().any(|&s| s >= lo) {
-        let hi = 2 * lo;
-        let count = sizes.iter().filter(|&&s| s >= lo && s < hi).count() as f64;
+    let mut lo = start;
+    while lo.is_finite() && values.iter().any(|&v| v.is_finite() && v >= lo) {
+        let hi = 2.0 * lo;
+        let count = values.iter().filter(|&&v| v >= lo && v < hi).count() as f64;
         if count > 0.0 {
-            points.push((
-                ((lo * (hi - 1)) as f64).sqrt(),
-                count / n / (hi - lo) as f64,
-            ));
+            points.push(((lo * hi).sqrt(), count / n / (hi - lo)));
         }
         lo = hi;
     }
     points
-}
-
-/// The held-out (odd) runs given a prediction by the inverse strain rate from their
-/// first half, and the RMS of `ln(τ̂/τ)` over them against that of predicting the
-/// training (even) runs' mean `τ`.
-fn prediction(traces: &[Trace]) -> (f64, Option<(f64, f64)>) {
-    let training: Vec<f64> = traces
-        .iter()
-        .step_by(2)
-        .filter_map(Trace::lifetime)
-        .collect();
-    let mean = Summary::of(&training).mean;
-    let mut errors = Vec::new();
-    let mut baseline = Vec::new();
-    for t in traces.iter().skip(1).step_by(2) {
-        let Some(tau) = t.lifetime() else {
-            continue;
-        };
-        if let Some(predicted) = inverse_rate_prediction(t, tau / 2.0) {
-            errors.push((predicted / tau).ln().powi(2));
-            baseline.push((mean / tau).ln().powi(2));
-        }
-    }
-    let rms = |v: &[f64]| (v.iter().sum::<f64>() / v.len() as f64).sqrt();
-    let held_out = traces.len() / 2;
-    let share = errors.len() as f64 / held_out.max(1) as f64;
-    (
-        share,
-        (!errors.is_empty()).then(|| (rms(&errors), rms(&baseline))),
-    )
 }
