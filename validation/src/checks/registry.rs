@@ -51,6 +51,6 @@ mod tests {
         for id in CHECKS.iter().flat_map(|c| c.ids().iter()) {
             assert!(seen.insert(*id), "{id} is registered twice");
         }
-        assert_eq!(seen.len(), 24);
+        assert_eq!(seen.len(), 28);
     }
 }
