@@ -7,8 +7,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use thermofrac_model::parameters::{POROSITY, POSITIVE, TEMPERATURE};
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, Geometry, LateralBoundary, Named, PoreSites, PorosityEnsemble,
-    ScenarioSpec, StiffnessLaw, ThresholdLaw,
+    BreakingCriterion, Dynamics, Geometry, LateralBoundary, Named, NoiseVariance, PoreSites,
+    PorosityEnsemble, ScenarioSpec, StiffnessLaw, ThresholdLaw,
 };
 use thermofrac_solvers::BackendKind;
 use thermofrac_sweep::Shard;
@@ -288,6 +288,10 @@ pub struct LifetimeArgs {
     /// Temperature k_BT, the variance of the force noise (≥ 0).
     #[arg(long, value_name = "KT", allow_hyphen_values = true, value_parser = |s: &str| TEMPERATURE.parse(s))]
     pub kt: f64,
+    /// What the temperature is the variance of (a reading of the paper): `kt`
+    /// (`⟨δ²⟩ = k_BT`) or `2kt` (`⟨δ²⟩ = 2k_BT`).
+    #[arg(long, value_parser = named::<NoiseVariance>(), default_value_t = NoiseVariance::Kt)]
+    pub noise_variance: NoiseVariance,
     /// Dynamics: `event` (exact event-driven sampling) or `stepped` (one Gaussian per
     /// intact spring per step).
     #[arg(long, value_parser = named::<Dynamics>(), default_value_t = Dynamics::Event)]

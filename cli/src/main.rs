@@ -89,7 +89,8 @@ fn execute(command: Command) -> Result<(), Failure> {
                 args.max_steps,
                 args.criterion,
             )
-            .map_err(|e| invalid(&args.common, e))?;
+            .map_err(|e| invalid(&args.common, e))?
+            .with_noise_variance(args.noise_variance);
             let extra = thermal_parameters(&thermal, args.with_strength);
             let observable = Observable::Lifetime {
                 thermal,

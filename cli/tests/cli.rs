@@ -1122,3 +1122,52 @@ fn lifetime_writes_the_films_frames_as_svg_into_a_new_directory() {
         first
     );
 }
+
+#[test]
+fn twice_the_noise_variance_is_the_run_at_twice_the_temperature() {
+    // `--noise-variance 2kt` at k_BT draws the noise of the default reading at 2k_BT:
+    // the same lifetimes, bit for bit, with the temperature reported as given.
+    let lifetimes = |doc: &Value| -> Vec<u64> {
+        doc["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["lifetime"].as_f64().unwrap().to_bits())
+            .collect()
+    };
+    let samples = ["--size", "12", "--samples", "6"];
+    let base = [
+        "lifetime",
+        "--porosity",
+        "0.1",
+        "--force",
+        "0.3",
+        "--threads",
+        "1",
+    ];
+    let twice = json(
+        &[
+            &base[..],
+            &samples,
+            &["--kt", "0.01", "--noise-variance", "2kt"],
+        ]
+        .concat(),
+    );
+    let hot = json(&[&base[..], &samples, &["--kt", "0.02"]].concat());
+    let plain = json(&[&base[..], &samples, &["--kt", "0.01"]].concat());
+    assert_eq!(lifetimes(&twice), lifetimes(&hot));
+    assert_ne!(lifetimes(&twice), lifetimes(&plain));
+    assert_eq!(twice["parameters"]["kt"], 0.01);
+    assert_eq!(twice["parameters"]["noise_variance"], "2kt");
+    assert_eq!(plain["parameters"]["noise_variance"], "kt");
+    let out = thermofrac(
+        &[
+            &base[..],
+            &samples,
+            &["--kt", "0.01", "--noise-variance", "3kt"],
+        ]
+        .concat(),
+    );
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("possible values: kt, 2kt"));
+}

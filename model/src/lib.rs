@@ -56,7 +56,7 @@ pub use equilibrium::{Equilibrium, largest_ratio, most_loaded_spring};
 pub use geometry::{Geometry, LateralBoundary, Lattice, Orientation, Spring, SpringId, Terminal};
 pub use names::{Named, UnknownName};
 pub use network::{Network, Removal};
-pub use normal::{BreakHazard, BreakingCriterion};
+pub use normal::{BreakHazard, BreakingCriterion, NoiseVariance};
 pub use observables::{Burst, Strength, bursts, quasi_static_search, young_modulus};
 pub use parameters::{
     Field, ParameterError, Scenario, ScenarioSpec, ThermalParameters, force_at_reduced_load,

@@ -153,6 +153,34 @@ crate::named_enum!(BreakingCriterion {
     OneSided => "one-sided",
 });
 
+/// What the temperature is the variance of — a reading of the paper, which writes the
+/// noise's variance as `k_BT` where some authors mean `⟨δ²⟩ = 2k_BT` (docs/src/model.md,
+/// "Readings of the paper"). A factor on the variance is a factor on the temperature:
+/// it rescales `g` and `γ` of the lifetime law by its inverse and leaves `χ` alone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum NoiseVariance {
+    /// `⟨δ²⟩ = k_BT` (the default, the paper's formula).
+    #[default]
+    Kt,
+    /// `⟨δ²⟩ = 2k_BT`.
+    TwoKt,
+}
+
+crate::named_enum!(NoiseVariance {
+    Kt => "kt",
+    TwoKt => "2kt",
+});
+
+impl NoiseVariance {
+    /// The noise's variance at temperature `kt`.
+    pub fn of(self, kt: f64) -> f64 {
+        match self {
+            NoiseVariance::Kt => kt,
+            NoiseVariance::TwoKt => 2.0 * kt,
+        }
+    }
+}
+
 /// Per-step breaking statistics of one spring with static force `force`, threshold
 /// `threshold` and noise standard deviation `sigma`:
 /// `p = Q((f_c − |f|)/σ) + Q((f_c + |f|)/σ)`, the probability that `|f + δ| > f_c`

@@ -10,7 +10,7 @@ use crate::ensemble::{Ensemble, PorosityEnsemble};
 use crate::geometry::{
     Geometry, GeometryError, LateralBoundary, Lattice, MAX_CUBIC_SIDE, MAX_FIBRES, MAX_SIDE,
 };
-use crate::normal::BreakingCriterion;
+use crate::normal::{BreakingCriterion, NoiseVariance};
 use crate::porosity::PoreSites;
 use crate::stiffness::StiffnessLaw;
 use crate::thermal::{Dynamics, ThermalLoad};
@@ -507,8 +507,12 @@ impl Scenario {
 /// A checked thermal run: load, temperature, dynamics and step cap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThermalParameters {
-    /// Load, temperature and step cap (the dynamics' default applied).
+    /// Load, noise variance and step cap (the dynamics' default applied).
     pub load: ThermalLoad,
+    /// The temperature `k_BT` as given (`load.kt` is the noise's variance).
+    pub kt: f64,
+    /// What the temperature is the variance of.
+    pub noise: NoiseVariance,
     /// Dynamics.
     pub dynamics: Dynamics,
     /// The step cap as a whole number (`None`: no cap), as given (`load` holds it as
@@ -545,9 +549,23 @@ impl ThermalParameters {
                 max_steps: max_steps.map(|m| m as f64),
                 criterion,
             },
+            kt,
+            noise: NoiseVariance::Kt,
             dynamics,
             max_steps,
         })
+    }
+
+    /// The same run with the noise's variance `noise` of the temperature.
+    pub fn with_noise_variance(self, noise: NoiseVariance) -> Self {
+        Self {
+            load: ThermalLoad {
+                kt: noise.of(self.kt),
+                ..self.load
+            },
+            noise,
+            ..self
+        }
     }
 }
 
@@ -721,6 +739,11 @@ mod tests {
         )
         .unwrap();
         assert_eq!(t.max_steps, Some(STEPPED_DEFAULT_MAX_STEPS));
+        // The noise's variance is the temperature, or twice it; the temperature stays.
+        assert_eq!((t.load.kt, t.kt, t.noise), (0.01, 0.01, NoiseVariance::Kt));
+        let twice = t.with_noise_variance(NoiseVariance::TwoKt);
+        assert_eq!((twice.load.kt, twice.kt), (0.02, 0.01));
+        assert_eq!(twice.with_noise_variance(NoiseVariance::Kt), t);
     }
 
     #[test]

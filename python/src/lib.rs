@@ -19,8 +19,8 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Duration;
 use thermofrac_model::parameters::POROSITY;
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Field, Geometry, Scenario, ScenarioSpec,
-    SolverError as ModelSolverError, Terminal, ThermalParameters, critical_force,
+    BreakingCriterion, Dynamics, Ensemble, Equilibrium, Field, Geometry, NoiseVariance, Scenario,
+    ScenarioSpec, SolverError as ModelSolverError, Terminal, ThermalParameters, critical_force,
     most_loaded_spring, run_lifetime_observed, young_modulus,
 };
 use thermofrac_solvers::BackendKind;
@@ -204,6 +204,7 @@ impl<'py> Options<'py> {
             self.number(key)?
                 .ok_or_else(|| invalid(key, "it is required for a lifetime run"))
         };
+        let noise = self.named("noise_variance", NoiseVariance::default())?;
         ThermalParameters::new(
             required("force")?,
             required("kt")?,
@@ -211,6 +212,7 @@ impl<'py> Options<'py> {
             self.whole("max_steps")?,
             self.named("criterion", BreakingCriterion::default())?,
         )
+        .map(|t| t.with_noise_variance(noise))
         .map_err(|e| {
             PyValueError::new_err(refusal(&e, scenario, &self.keyword(Input::Field(e.field))))
         })
@@ -430,6 +432,7 @@ fn defaults() -> String {
         "backend": BackendKind::default(),
         "dynamics": Dynamics::default(),
         "criterion": BreakingCriterion::default(),
+        "noise_variance": NoiseVariance::default(),
     })
     .to_string()
 }

@@ -62,6 +62,11 @@ def without_timings(samples):
             ["--geometry", "cubic", "--size", "5", "--porosity", "0.1", "--samples", "3", "--stiffness", "log-uniform:1"],
         ),
         ("lifetime", dict(geometry="bundle", size=200, samples=3, force=0.5, kt=0.05), ["--geometry", "bundle", "--size", "200", "--samples", "3", "--force", "0.5", "--kt", "0.05"]),
+        (
+            "lifetime",
+            dict(size=10, porosity=0.1, samples=4, force=0.2, kt=0.01, noise_variance="2kt"),
+            ["--size", "10", "--porosity", "0.1", "--samples", "4", "--force", "0.2", "--kt", "0.01", "--noise-variance", "2kt"],
+        ),
     ],
 )
 def test_results_equal_the_command_lines_bit_for_bit(command, python, flags):
@@ -299,6 +304,7 @@ def test_the_keywords_are_declared_once_with_the_engines_defaults():
     life = inspect.signature(thermofrac.lifetime).parameters
     assert life["force"].default is inspect.Parameter.empty
     assert (life["dynamics"].default, life["criterion"].default) == ("event", "two-sided")
+    assert life["noise_variance"].default == "kt"
     assert inspect.signature(thermofrac.Network.lifetime).parameters["max_steps"].default is None
     with pytest.raises(TypeError, match="porosty"):
         thermofrac.strength(porosty=0.1)

@@ -87,6 +87,7 @@ _THERMAL = _keywords(
     ("kt", _REQUIRED, float),
     ("dynamics", _DEFAULTS["dynamics"], str),
     ("criterion", _DEFAULTS["criterion"], str),
+    ("noise_variance", _DEFAULTS["noise_variance"], str),
     ("max_steps", None, Optional[int]),
 )
 _THREADS = _keywords(("threads", None, Optional[int]))

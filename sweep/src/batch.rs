@@ -200,7 +200,8 @@ impl BatchError {
 pub fn thermal_parameters(thermal: &ThermalParameters, with_strength: bool) -> Value {
     json!({
         "force": thermal.load.force,
-        "kt": thermal.load.kt,
+        "kt": thermal.kt,
+        "noise_variance": thermal.noise,
         "dynamics": thermal.dynamics,
         "max_steps": thermal.max_steps,
         "criterion": thermal.load.criterion,

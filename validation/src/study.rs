@@ -4,10 +4,14 @@
 //! reading of the paper (docs/src/model.md, "Readings of the paper": the breaking criterion,
 //! the springs porosity removes, the lateral boundary, own or ensemble `F_c` and `E`,
 //! and `⟨τ⟩`, `⟨ln τ⟩` or the median), the CV of Fig. 5 under each reading, and the
-//! homogenised network's own law. Each stage is kept in `stages/` of the output
-//! directory as it finishes, so an interrupted study resumes where it stopped.
+//! homogenised network's own law, the noise-variance reading ([`noise`]) and a
+//! weakest-link theory of `g(L)` beside the measurement ([`barrier`]). Each stage is
+//! kept in `stages/` of the output directory as it finishes, so an interrupted study
+//! resumes where it stopped.
 
+pub mod barrier;
 pub mod cubic;
+pub mod noise;
 
 use crate::checks::laws::{FittedLaw, law_of};
 use crate::checks::lifetimes::within_reach;
@@ -24,8 +28,8 @@ use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_analysis::stats::{Summary, chi_square_p_value, coefficient_of_variation};
 use thermofrac_model::rng::sample_seed;
 use thermofrac_model::{
-    BreakingCriterion, Dynamics, Ensemble, Geometry, LateralBoundary, Lattice, PoreSites,
-    PorosityEnsemble, Strength, reduced_load,
+    BreakingCriterion, Dynamics, Ensemble, Geometry, LateralBoundary, Lattice, NoiseVariance,
+    PoreSites, PorosityEnsemble, Strength, force_at_reduced_load, reduced_load,
 };
 
 /// The porosities of the lifetime law (the paper's Fig. 3).
@@ -66,14 +70,21 @@ pub struct StudyProfile {
     pub cv_runs: usize,
     /// Targets `x` (up to half the `x` of `F0 = 0` of each pattern).
     pub targets: Vec<f64>,
+    /// Square sides beyond `sizes`, each with its own counts (a thermal run at 256²
+    /// costs about 30 times one at 100²).
+    pub large: Vec<SideDesign>,
+    /// Sides beyond the size study where the weakest-link prediction ([`barrier`]) is
+    /// computed from quasi-static runs alone, over `size_patterns` patterns per
+    /// porosity.
+    pub predicted_sizes: Vec<usize>,
     /// The sides of the cubic lattice in the 3D size study ([`cubic`]), each with its
     /// own sample counts (a thermal run at 32³ costs about 50 times one at 16³).
-    pub cubic: Vec<CubicDesign>,
+    pub cubic: Vec<SideDesign>,
 }
 
-/// One side of the 3D size study and what is sampled there.
+/// One side of a size study and what is sampled there.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CubicDesign {
+pub struct SideDesign {
     /// Lattice side `L` (`L³` free nodes).
     pub side: usize,
     /// Fixed patterns per porosity.
@@ -82,32 +93,114 @@ pub struct CubicDesign {
     pub runs: usize,
     /// Targets `x` (up to half the `x` of `F0 = 0` of each pattern).
     pub targets: Vec<f64>,
+    /// The porosities sampled: all four of the study (left out of the JSON) unless a
+    /// side is too costly.
+    #[serde(default = "all_porosities", skip_serializing_if = "is_all_porosities")]
+    pub porosities: Vec<f64>,
 }
 
-impl CubicDesign {
+fn all_porosities() -> Vec<f64> {
+    POROSITIES.to_vec()
+}
+
+fn is_all_porosities(porosities: &[f64]) -> bool {
+    porosities == POROSITIES
+}
+
+impl SideDesign {
     fn new(side: usize, patterns: usize, runs: usize, targets: &[f64]) -> Self {
         Self {
             side,
             patterns,
             runs,
             targets: targets.to_vec(),
+            porosities: all_porosities(),
         }
+    }
+
+    /// The same design at `porosities` only.
+    fn at_porosities(self, porosities: &[f64]) -> Self {
+        Self {
+            porosities: porosities.to_vec(),
+            ..self
+        }
+    }
+
+    /// Its stage's name in a square size study: `size-L`, or `size-L-phi5-10` when it
+    /// samples only some porosities (a side may have several such designs).
+    fn stage_key(&self) -> String {
+        if is_all_porosities(&self.porosities) {
+            format!("size-{}", self.side)
+        } else {
+            format!("size-{}-phi{}", self.side, self.percents().join("-"))
+        }
+    }
+
+    /// Its porosities for a heading: empty when it samples all of the study's.
+    fn porosity_note(&self) -> String {
+        if is_all_porosities(&self.porosities) {
+            return String::new();
+        }
+        format!(" at Φ = {}%", self.percents().join(", "))
+    }
+
+    /// Its porosities in percent.
+    fn percents(&self) -> Vec<String> {
+        self.porosities
+            .iter()
+            .map(|p| format!("{:.0}", 100.0 * p))
+            .collect()
     }
 }
 
 impl StudyProfile {
+    /// Every square side of the size study, `sizes` then `large`.
+    pub fn square_sides(&self) -> Vec<usize> {
+        let mut sides: Vec<usize> = Vec::new();
+        for side in self
+            .sizes
+            .iter()
+            .copied()
+            .chain(self.large.iter().map(|d| d.side))
+        {
+            if !sides.contains(&side) {
+                sides.push(side);
+            }
+        }
+        sides
+    }
+
+    /// The readings' design: `reading_side` with the readings' counts.
+    fn reading_design(&self) -> SideDesign {
+        SideDesign::new(
+            self.reading_side,
+            self.reading_patterns,
+            self.reading_runs,
+            &self.targets,
+        )
+    }
+
+    /// Every square side's design: `sizes` with the shared counts, then `large`.
+    fn square_designs(&self) -> Vec<SideDesign> {
+        self.sizes
+            .iter()
+            .map(|&side| SideDesign::new(side, self.size_patterns, self.size_runs, &self.targets))
+            .chain(self.large.iter().cloned())
+            .collect()
+    }
+
     /// The study of `docs/src/fidelity.md` (well under an hour on two cores) and of
     /// `docs/src/fidelity-cubic.md` (about an hour more, most of it at 32³).
     pub fn full() -> Self {
         let targets = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0];
-        let mut cubic: Vec<CubicDesign> = [6, 8, 10, 12, 16]
+        let mut cubic: Vec<SideDesign> = [6, 8, 10, 12, 16]
             .into_iter()
-            .map(|side| CubicDesign::new(side, 8, 16, &targets))
+            .map(|side| SideDesign::new(side, 8, 16, &targets))
             .collect();
         // At 24³ and 32³ a thermal run costs 2 s and 17 s: fewer runs per pattern (and
         // three targets at 32³) keep the 8 patterns per porosity.
-        cubic.push(CubicDesign::new(24, 8, 4, &targets));
-        cubic.push(CubicDesign::new(32, 8, 2, &[0.5, 1.5, 2.5]));
+        cubic.push(SideDesign::new(24, 8, 4, &targets));
+        cubic.push(SideDesign::new(32, 8, 2, &[0.5, 1.5, 2.5]));
         Self {
             name: "full",
             sizes: vec![16, 24, 32, 50, 64, 100],
@@ -118,6 +211,21 @@ impl StudyProfile {
             reading_runs: 40,
             cv_runs: 300,
             targets: targets.to_vec(),
+            // Beyond L = 100 a pattern at Φ = 28% has its x of F0 = 0 below 3.6, so
+            // x = 2.5 is out of reach and its targets stop at 1.5 (a slope needs three).
+            // A thermal run at 512² costs about 6 s: that side at one porosity only.
+            large: [128, 192, 256]
+                .into_iter()
+                .flat_map(|side| {
+                    [
+                        SideDesign::new(side, 8, 8, &[0.5, 1.5, 2.5])
+                            .at_porosities(&[0.05, 0.10, 0.20]),
+                        SideDesign::new(side, 8, 8, &[0.5, 1.0, 1.5]).at_porosities(&[0.28]),
+                    ]
+                })
+                .chain([SideDesign::new(512, 8, 8, &[0.5, 1.5, 2.5]).at_porosities(&[0.10])])
+                .collect(),
+            predicted_sizes: vec![384, 512],
             cubic,
         }
     }
@@ -135,9 +243,14 @@ impl StudyProfile {
             reading_runs: 6,
             cv_runs: 12,
             targets: vec![0.5, 1.5, 2.5],
+            large: vec![
+                SideDesign::new(14, 2, 4, &[0.5, 1.5, 2.5]),
+                SideDesign::new(20, 2, 4, &[0.5, 1.5, 2.5]).at_porosities(&[0.10]),
+            ],
+            predicted_sizes: vec![16, 20],
             cubic: [4, 5]
                 .into_iter()
-                .map(|side| CubicDesign::new(side, 3, 6, &[0.5, 1.5, 2.5]))
+                .map(|side| SideDesign::new(side, 3, 6, &[0.5, 1.5, 2.5]))
                 .collect(),
         }
     }
@@ -250,9 +363,12 @@ pub(crate) struct Lifetimes {
     targets: Vec<(f64, Vec<f64>)>,
 }
 
+/// A fitted slope, its standard error and the linearity p-value.
+pub(crate) type Slope = (f64, f64, f64);
+
 impl Lifetimes {
     /// The slope of `average` against `x`, its error, and the linearity p-value.
-    pub(crate) fn slope(&self, average: Average) -> Option<(f64, f64, f64)> {
+    pub(crate) fn slope(&self, average: Average) -> Option<Slope> {
         let (mut design, mut y, mut s) = (Vec::new(), Vec::new(), Vec::new());
         for (x, taus) in &self.targets {
             if taus.len() < 2 {
@@ -305,7 +421,9 @@ fn ensemble(
         .map_err(|e| ValidationError::Setup(e.to_string()))
 }
 
-/// Runs `runs` lifetimes of each ensemble at each of its targets (`F0` from `loads`).
+/// Runs `runs` lifetimes of each ensemble at each of its targets (`F0` from `loads`
+/// at the study's `k_BT`), the noise's variance `noise` of it.
+#[allow(clippy::too_many_arguments)]
 fn lifetimes(
     runner: &Runner,
     label: &str,
@@ -314,6 +432,7 @@ fn lifetimes(
     targets: &[Vec<f64>],
     runs: usize,
     criterion: BreakingCriterion,
+    noise: NoiseVariance,
 ) -> Result<Vec<Lifetimes>, ValidationError> {
     let jobs: Vec<(usize, usize, u64)> = targets
         .iter()
@@ -323,18 +442,17 @@ fn lifetimes(
         })
         .collect();
     let samples: Vec<LifetimeSample> = runner.run(label, &jobs, |&(k, t, r), backends| {
-        let load = Load::Target {
-            x: targets[k][t],
-            strength: loads[k],
-        };
+        // x is the paper's, at k_BT; the noise's variance is `noise` of k_BT.
+        let (critical_force, modulus) = (loads[k].critical_force, loads[k].modulus);
+        let force = force_at_reduced_load(critical_force, modulus, KT, targets[k][t]).max(0.0);
         // Each target draws its own samples (redrawn ensembles: its own patterns).
         let index = ((t as u64) << 32) + r;
         sampling::lifetime_by(
             backends,
             &ensembles[k],
             index,
-            load,
-            KT,
+            Load::Absolute(force),
+            noise.of(KT),
             Dynamics::Event,
             criterion,
         )
@@ -359,19 +477,17 @@ fn lifetimes(
         .collect())
 }
 
-/// `patterns` fixed patterns per porosity of one reading at one size, with their
-/// lifetimes: `[porosity][pattern]`.
-pub(crate) fn quenched(
-    runner: &Runner,
+/// `patterns` fixed patterns per porosity of one reading at one size, porosity by
+/// porosity: the study's patterns, each from its own seed.
+fn fixed_patterns(
     geometry: Geometry,
     side: usize,
     reading: &Reading,
+    porosities: &[f64],
     patterns: usize,
-    runs: usize,
-    targets: &[f64],
-) -> Result<Vec<Vec<Lifetimes>>, ValidationError> {
+) -> Result<Vec<Arc<Ensemble>>, ValidationError> {
     let mut ensembles = Vec::new();
-    for &phi in &POROSITIES {
+    for &phi in porosities {
         for m in 0..patterns {
             // The cubic lattice's patterns draw from their own master seed.
             let master = match geometry {
@@ -392,10 +508,40 @@ pub(crate) fn quenched(
             )?);
         }
     }
+    Ok(ensembles)
+}
+
+/// The quasi-static `F_c` and `E` of each pattern.
+fn pattern_strengths(
+    runner: &Runner,
+    geometry: Geometry,
+    side: usize,
+    reading: &Reading,
+    ensembles: &[Arc<Ensemble>],
+) -> Result<Vec<Strength>, ValidationError> {
     let label = format!("study {geometry} L = {side}, {}: F_c", reading.name);
-    let strengths = runner.run(&label, &ensembles, |e, backends| {
+    runner.run(&label, ensembles, |e, backends| {
         sampling::strength(backends, e, 0)
-    })?;
+    })
+}
+
+/// The fixed patterns of `design` at one reading, with their lifetimes:
+/// `[porosity][pattern]`.
+pub(crate) fn quenched(
+    runner: &Runner,
+    geometry: Geometry,
+    reading: &Reading,
+    design: &SideDesign,
+) -> Result<Vec<Vec<Lifetimes>>, ValidationError> {
+    let SideDesign {
+        side,
+        patterns,
+        runs,
+        ref targets,
+        ref porosities,
+    } = *design;
+    let ensembles = fixed_patterns(geometry, side, reading, porosities, patterns)?;
+    let strengths = pattern_strengths(runner, geometry, side, reading, &ensembles)?;
     let reachable: Vec<Vec<f64>> = strengths
         .iter()
         .map(|s| usable(targets, s.critical_force, s.modulus))
@@ -409,6 +555,7 @@ pub(crate) fn quenched(
         &reachable,
         runs,
         reading.criterion,
+        NoiseVariance::Kt,
     )?;
     Ok(all.chunks(patterns).map(<[_]>::to_vec).collect())
 }
@@ -451,6 +598,7 @@ fn redrawn(
         &targets,
         runs,
         reading.criterion,
+        NoiseVariance::Kt,
     )
 }
 
@@ -608,6 +756,8 @@ pub struct SizeRow {
     pub porosity: f64,
     /// `⟨g⟩`, its standard error, the spread and the pattern count.
     pub g: (f64, f64, f64, usize),
+    /// The weakest-link prediction over the same patterns.
+    pub theory: barrier::PatternTheory,
 }
 
 /// The trend of `g` with `L` at one porosity.
@@ -617,9 +767,14 @@ pub struct SizeTrend {
     pub porosity: f64,
     /// `g = a + b ln L`: `(a, b, χ²/dof)`.
     pub log_law: (f64, f64, f64),
-    /// `g = g∞ + c L^−ω`: `(g∞, c, ω, χ²/dof)`.
-    pub power_law: (f64, f64, f64, f64),
-    /// The law with the smaller AIC (`log` or `power`).
+    /// `g = A L^β`: `(A, β, χ²/dof)`.
+    pub power_law: (f64, f64, f64),
+    /// `g = g∞ + c L^−ω` (saturation at `g∞` when `c < 0`, `ω > 0`):
+    /// `(g∞, c, ω, χ²/dof)`; `ω` on a grid from 0.01 to 4.
+    pub saturating_law: (f64, f64, f64, f64),
+    /// The AIC of each law (`χ² + 2k`, `k` its parameters), `(log, power, saturating)`.
+    pub aic: (f64, f64, f64),
+    /// The law with the smallest AIC (`log`, `power` or `saturating`).
     pub preferred: String,
     /// The paper's `g(Φ)`.
     pub paper_g: f64,
@@ -627,55 +782,101 @@ pub struct SizeTrend {
     pub paper_met_at: Option<f64>,
 }
 
-fn size_trend(porosity: f64, rows: &[&SizeRow]) -> Option<SizeTrend> {
-    let pts: Vec<(f64, f64, f64)> = rows
+/// The trend of `(L, value, standard error)` points with `L` at one porosity.
+fn size_trend(porosity: f64, points: &[(f64, f64, f64)]) -> Option<SizeTrend> {
+    let pts: Vec<(f64, f64, f64)> = points
         .iter()
-        .map(|r| (r.side as f64, r.g.0, r.g.1.max(1e-9)))
+        .map(|&(l, v, e)| (l, v, e.max(1e-9)))
         .collect();
     if pts.len() < 3 {
         return None;
     }
-    let fit = |f: &dyn Fn(f64) -> f64| {
-        let design: Vec<Vec<f64>> = pts.iter().map(|p| vec![1.0, f(p.0)]).collect();
+    // A law linear in its parameters: each point's row of the design is `row(L)`.
+    let fit = |row: &dyn Fn(f64) -> Vec<f64>| {
+        let design: Vec<Vec<f64>> = pts.iter().map(|p| row(p.0)).collect();
         let y: Vec<f64> = pts.iter().map(|p| p.1).collect();
         let s: Vec<f64> = pts.iter().map(|p| p.2).collect();
         weighted_least_squares(&design, &y, &s)
     };
-    let log = fit(&|l: f64| l.ln())?;
-    // ω on a grid (the law is linear in g∞ and c at fixed ω).
-    let power = (1..=400)
-        .map(|i| i as f64 * 0.01)
-        .filter_map(|omega| fit(&|l: f64| l.powf(-omega)).map(|f| (omega, f)))
-        .min_by(|a, b| a.1.chi2.total_cmp(&b.1.chi2))?;
-    let aic_log = log.chi2 + 2.0 * 2.0;
-    let aic_power = power.1.chi2 + 2.0 * 3.0;
+    let log = fit(&|l: f64| vec![1.0, l.ln()])?;
+    // β and ω on grids of 0.01 (each law is linear in its other parameters at a fixed
+    // exponent): the best fit of each.
+    let best = |steps: usize, row: &dyn Fn(f64, f64) -> Vec<f64>| {
+        (1..=steps)
+            .map(|i| i as f64 * 0.01)
+            .filter_map(|e| fit(&|l: f64| row(e, l)).map(|f| (e, f)))
+            .min_by(|a, b| a.1.chi2.total_cmp(&b.1.chi2))
+    };
+    let power = best(300, &|beta, l| vec![l.powf(beta)])?;
+    let saturating = best(400, &|omega, l| vec![1.0, l.powf(-omega)])?;
+    let per_dof = |chi2: f64, k: f64| chi2 / (pts.len() as f64 - k).max(1.0);
+    let aic = (
+        log.chi2 + 2.0 * 2.0,
+        power.1.chi2 + 2.0 * 2.0,
+        saturating.1.chi2 + 2.0 * 3.0,
+    );
     let paper_g = PAPER_GAMMA * (PAPER_CHI * porosity + 1.0);
-    let (preferred, met) = if aic_log <= aic_power {
+    let reachable = |l: f64| (l.is_finite() && l >= 2.0).then_some(l);
+    let (preferred, met) = if aic.0 <= aic.1 && aic.0 <= aic.2 {
         let (a, b) = (log.params[0], log.params[1]);
-        let l = ((paper_g - a) / b).exp();
-        ("log", (b != 0.0 && l.is_finite() && l >= 2.0).then_some(l))
-    } else {
-        let (g_inf, c, omega) = (power.1.params[0], power.1.params[1], power.0);
-        let ratio = (paper_g - g_inf) / c;
-        let l = ratio.powf(-1.0 / omega);
         (
-            "power",
-            (ratio > 0.0 && l.is_finite() && l >= 2.0).then_some(l),
+            "log",
+            reachable(((paper_g - a) / b).exp()).filter(|_| b != 0.0),
+        )
+    } else if aic.1 <= aic.2 {
+        let (amplitude, beta) = (power.1.params[0], power.0);
+        ("power", reachable((paper_g / amplitude).powf(1.0 / beta)))
+    } else {
+        let (g_inf, c, omega) = (saturating.1.params[0], saturating.1.params[1], saturating.0);
+        let ratio = (paper_g - g_inf) / c;
+        (
+            "saturating",
+            reachable(ratio.powf(-1.0 / omega)).filter(|_| ratio > 0.0),
         )
     };
     Some(SizeTrend {
         porosity,
         log_law: (log.params[0], log.params[1], log.reduced_chi2()),
-        power_law: (
-            power.1.params[0],
-            power.1.params[1],
-            power.0,
-            power.1.chi2 / (pts.len() as f64 - 3.0).max(1.0),
+        power_law: (power.1.params[0], power.0, per_dof(power.1.chi2, 2.0)),
+        saturating_law: (
+            saturating.1.params[0],
+            saturating.1.params[1],
+            saturating.0,
+            per_dof(saturating.1.chi2, 3.0),
         ),
+        aic,
         preferred: preferred.into(),
         paper_g,
         paper_met_at: met,
     })
+}
+
+impl SizeTrend {
+    /// The preferred law's value at side `l`.
+    fn at(&self, l: f64) -> f64 {
+        match self.preferred.as_str() {
+            "log" => self.log_law.0 + self.log_law.1 * l.ln(),
+            "power" => self.power_law.0 * l.powf(self.power_law.1),
+            _ => self.saturating_law.0 + self.saturating_law.1 * l.powf(-self.saturating_law.2),
+        }
+    }
+
+    /// The three laws' header cells for a table of trends of `quantity`.
+    pub(crate) fn header(quantity: &str) -> String {
+        format!(
+            "{quantity} = a + b ln L (a, b, χ²/dof) | = A L^β (A, β, χ²/dof) | \
+             = g∞ + c L^−ω (g∞, c, ω, χ²/dof) | AIC (log, power, saturating) | preferred"
+        )
+    }
+
+    /// The three laws' cells of its row, matching [`SizeTrend::header`].
+    pub(crate) fn cells(&self) -> String {
+        let (l, p, q, a) = (self.log_law, self.power_law, self.saturating_law, self.aic);
+        format!(
+            "{:.2}, {:.2}, {:.1} | {:.2}, {:.2}, {:.1} | {:.2}, {:.2}, {:.2}, {:.1} | {:.1}, {:.1}, {:.1} | {}",
+            l.0, l.1, l.2, p.0, p.1, p.2, q.0, q.1, q.2, q.3, a.0, a.1, a.2, self.preferred
+        )
+    }
 }
 
 /// The homogenised network's own law beside the porous `⟨g⟩` (default reading).
@@ -729,6 +930,7 @@ fn homogenised(
         &targets,
         runs,
         BreakingCriterion::TwoSided,
+        NoiseVariance::Kt,
     )?;
     Ok(POROSITIES
         .iter()
@@ -763,12 +965,21 @@ pub struct Study {
     pub sizes: Vec<SizeRow>,
     /// Its trend with size, per porosity.
     pub trends: Vec<SizeTrend>,
+    /// The weakest-link prediction at sizes without thermal runs.
+    pub predicted: Vec<barrier::PredictedRow>,
+    /// The prediction's trend with size over every size (measured and predicted), per
+    /// porosity.
+    pub predicted_trends: Vec<SizeTrend>,
+    /// The intact network's own `g(0, L)`.
+    pub intact: Vec<barrier::IntactRow>,
     /// The law under each reading and average.
     pub laws: Vec<LawRow>,
     /// Fig. 5's CV under each reading.
     pub cvs: Vec<CvRow>,
     /// The homogenised network's own law.
     pub homogenised: Vec<HomogenisedRow>,
+    /// The noise-variance reading.
+    pub noise: noise::NoiseReading,
 }
 
 /// Loads a finished stage from `dir`, or computes and stores it.
@@ -815,23 +1026,97 @@ pub fn run(
     let trends = POROSITIES
         .iter()
         .filter_map(|&phi| {
-            let rows: Vec<&SizeRow> = sizes.iter().filter(|r| r.porosity == phi).collect();
-            size_trend(phi, &rows)
+            let points: Vec<(f64, f64, f64)> = sizes
+                .iter()
+                .filter(|r| r.porosity == phi)
+                .map(|r| (r.side as f64, r.g.0, r.g.1))
+                .collect();
+            size_trend(phi, &points)
+        })
+        .collect();
+    let predicted = barrier::predicted_rows(&stages, &runner, profile)?;
+    let intact = barrier::intact_rows(&stages, &runner, profile)?;
+    let predicted_trends = POROSITIES
+        .iter()
+        .filter_map(|&phi| {
+            let measured = sizes
+                .iter()
+                .filter(|r| r.porosity == phi)
+                .map(|r| (r.side as f64, r.theory.barrier.0, r.theory.barrier.1));
+            let beyond = barrier::beyond_measured(&predicted, &sizes, phi)
+                .map(|r| (r.side as f64, r.barrier.0, r.barrier.1));
+            size_trend(phi, &measured.chain(beyond).collect::<Vec<_>>())
         })
         .collect();
     let ReadingRows {
         laws,
         cvs,
         homogenised,
+        noise,
     } = reading_rows(&stages, &runner, profile)?;
     Ok(Study {
         profile: profile.name.into(),
         sizes,
         trends,
+        predicted,
+        predicted_trends,
+        intact,
         laws,
         cvs,
         homogenised,
+        noise,
     })
+}
+
+/// Computes and keeps only the 2D stages at side `side` (its size, intact and
+/// strength-only stages), one task of a job array: a later [`run`] on the same `out`
+/// collects them. Returns how many of the profile's lists hold `side`.
+pub fn run_side(
+    profile: &StudyProfile,
+    side: usize,
+    threads: Option<usize>,
+    out: &Path,
+) -> Result<usize, ValidationError> {
+    let only = StudyProfile {
+        sizes: profile
+            .sizes
+            .iter()
+            .copied()
+            .filter(|&s| s == side)
+            .collect(),
+        large: profile
+            .large
+            .iter()
+            .filter(|d| d.side == side)
+            .cloned()
+            .collect(),
+        predicted_sizes: profile
+            .predicted_sizes
+            .iter()
+            .copied()
+            .filter(|&s| s == side)
+            .collect(),
+        ..profile.clone()
+    };
+    let found = only.sizes.len() + only.large.len() + only.predicted_sizes.len();
+    if found == 0 {
+        let sides: Vec<String> = profile
+            .square_sides()
+            .iter()
+            .chain(&profile.predicted_sizes)
+            .map(usize::to_string)
+            .collect();
+        return Err(ValidationError::Setup(format!(
+            "side {side} is not in the {} profile (its square sides: {})",
+            profile.name,
+            sides.join(", ")
+        )));
+    }
+    let (stages, runner) = stages_and_runner(out, threads)?;
+    size_rows(&stages, &runner, &only)?;
+    barrier::intact_rows(&stages, &runner, &only)?;
+    barrier::predicted_rows(&stages, &runner, &only)?;
+    Ok(found)
 }
 
 /// The `g` of each fixed pattern, from `ln⟨τ⟩`.
@@ -851,24 +1136,24 @@ fn size_rows(
 ) -> Result<Vec<SizeRow>, ValidationError> {
     let default = &READINGS[0];
     let mut sizes = Vec::new();
-    for &side in &profile.sizes {
-        let q = stage(stages, &format!("{}-size-{side}", profile.name), || {
-            quenched(
-                runner,
-                Geometry::Square,
-                side,
-                default,
-                profile.size_patterns,
-                profile.size_runs,
-                &profile.targets,
-            )
-        })?;
-        for (&phi, patterns) in POROSITIES.iter().zip(&q) {
-            let s = Summary::of(&mean_tau_slopes(patterns));
+    for design in profile.square_designs() {
+        let side = design.side;
+        let q = stage(
+            stages,
+            &format!("{}-{}", profile.name, design.stage_key()),
+            || quenched(runner, Geometry::Square, default, &design),
+        )?;
+        for (&phi, patterns) in design.porosities.iter().zip(&q) {
+            let slopes: Vec<Option<f64>> = patterns
+                .iter()
+                .map(|l| l.slope(Average::MeanTau).map(|s| s.0))
+                .collect();
+            let s = Summary::of(&slopes.iter().flatten().copied().collect::<Vec<_>>());
             sizes.push(SizeRow {
                 side,
                 porosity: phi,
                 g: (s.mean, s.stderr, s.std, s.n),
+                theory: barrier::pattern_theory(patterns, &slopes),
             });
         }
     }
@@ -883,6 +1168,8 @@ struct ReadingRows {
     cvs: Vec<CvRow>,
     /// The homogenised network's own law (default reading).
     homogenised: Vec<HomogenisedRow>,
+    /// The noise-variance reading (default reading's patterns).
+    noise: noise::NoiseReading,
 }
 
 /// Every reading's laws and Fig. 5 CVs, and (at the default reading) the homogenised
@@ -895,18 +1182,11 @@ fn reading_rows(
     let mut laws = Vec::new();
     let mut cvs = Vec::new();
     let mut homogenised_rows = Vec::new();
+    let mut noise_reading = None;
     for (r, reading) in READINGS.iter().enumerate() {
         let key = format!("{}-reading-{r}", profile.name);
         let q = stage(stages, &format!("{key}-quenched"), || {
-            quenched(
-                runner,
-                Geometry::Square,
-                profile.reading_side,
-                reading,
-                profile.reading_patterns,
-                profile.reading_runs,
-                &profile.targets,
-            )
+            quenched(runner, Geometry::Square, reading, &profile.reading_design())
         })?;
         let red = stage(stages, &format!("{key}-redrawn"), || {
             redrawn(runner, reading, &q, profile)
@@ -919,12 +1199,15 @@ fn reading_rows(
             homogenised_rows = stage(stages, &format!("{key}-homogenised"), || {
                 homogenised(runner, &q, profile)
             })?;
+            noise_reading = Some(noise::noise_reading(stages, runner, profile, &q)?);
         }
     }
     Ok(ReadingRows {
         laws,
         cvs,
         homogenised: homogenised_rows,
+        noise: noise_reading
+            .ok_or_else(|| ValidationError::Unexpected("the default reading was not run".into()))?,
     })
 }
 
@@ -971,7 +1254,8 @@ fn extent(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 impl Study {
-    /// The figures: `g` against `L` per porosity, and `⟨g⟩(Φ)` per reading.
+    /// The figures: `g` against `L` per porosity, `⟨g⟩(Φ)` per reading, and the
+    /// weakest-link prediction against `L`.
     pub fn figures(&self) -> Vec<Figure> {
         let mut by_size = Vec::new();
         for (c, &phi) in POROSITIES.iter().enumerate() {
@@ -986,14 +1270,7 @@ impl Study {
                 let (lo, hi) = (rows[0].side as f64, rows[rows.len() - 1].side as f64);
                 let curve: Vec<(f64, f64)> = (0..=20)
                     .map(|i| lo * (hi / lo).powf(i as f64 / 20.0))
-                    .map(|l| {
-                        let g = if t.preferred == "log" {
-                            t.log_law.0 + t.log_law.1 * l.ln()
-                        } else {
-                            t.power_law.0 + t.power_law.1 * l.powf(-t.power_law.2)
-                        };
-                        (l, g)
-                    })
+                    .map(|l| (l, t.at(l)))
                     .collect();
                 by_size.push(Series::line("", curve, c));
                 by_size.push(Series::line(
@@ -1048,6 +1325,7 @@ impl Study {
                     series: by_reading,
                 },
             ),
+            self.theory_figure(),
         ]
     }
 
@@ -1059,6 +1337,8 @@ impl Study {
             self.robust_findings(),
             self.cv_finding(),
             self.size_finding(profile),
+            self.theory_finding(),
+            self.noise.finding(),
         ]
         .concat()
     }
@@ -1160,8 +1440,8 @@ impl Study {
     /// network's slope (empty without trends).
     fn size_finding(&self, profile: &StudyProfile) -> String {
         let (min_side, max_side) = (
-            profile.sizes.iter().copied().min().unwrap_or(0) as f64,
-            profile.sizes.iter().copied().max().unwrap_or(0) as f64,
+            profile.square_sides().into_iter().min().unwrap_or(0) as f64,
+            profile.square_sides().into_iter().max().unwrap_or(0) as f64,
         );
         let met: Vec<String> = self
             .trends
@@ -1179,21 +1459,47 @@ impl Study {
                 None => format!("Φ = {:.0}%: at no size", 100.0 * t.porosity),
             })
             .collect();
-        let Some(t) = self.trends.first() else {
+        if self.trends.is_empty() {
             return String::new();
-        };
+        }
         let slopes: Vec<String> = self
             .trends
             .iter()
             .map(|t| format!("{:.2}", t.log_law.1))
             .collect();
+        let preferred: Vec<String> = self
+            .trends
+            .iter()
+            .map(|t| format!("{} at Φ = {:.0}%", t.preferred, 100.0 * t.porosity))
+            .collect();
+        // Saturation is seen only where the saturating law wins with a bound (c < 0)
+        // and an exponent off its grid's lower edge (ω → 0 is the log law again).
+        let saturated: Vec<String> = self
+            .trends
+            .iter()
+            .filter(|t| {
+                t.preferred == "saturating" && t.saturating_law.1 < 0.0 && t.saturating_law.2 > 0.01
+            })
+            .map(|t| {
+                format!(
+                    "Φ = {:.0}% (g∞ = {:.1})",
+                    100.0 * t.porosity,
+                    t.saturating_law.0
+                )
+            })
+            .collect();
+        let saturation = if saturated.is_empty() {
+            format!("no porosity saturates up to L = {max_side:.0}")
+        } else {
+            format!("it saturates at {}", saturated.join(", "))
+        };
         format!(
-            "With size, g grows (preferred trend at Φ = {:.0}%: {}; the slopes b of \
-             g = a + b ln L are {}), and the paper's g(Φ) would be met at {}. The \
+            "With size, g grows: of g = a + b ln L, A L^β and g∞ + c L^−ω the smallest AIC \
+             picks {}, and {saturation} (the slopes b of g = a + b ln L are {}); the \
+             paper's g(Φ) would be met at {}. The \
              homogenised network's own slope a is far below the porous g (g/a = {}): the \
              porous network does not follow the homogeneous network's law.",
-            100.0 * t.porosity,
-            t.preferred,
+            preferred.join(", "),
             slopes.join(", "),
             met.join("; "),
             self.homogenised
@@ -1214,15 +1520,28 @@ impl Study {
         let _ = writeln!(
             s,
             "Generated by `cargo xtask study` ({} profile: sizes {:?} with {} fixed patterns per \
-             porosity and {} runs per pattern and target; readings at L = {} with {} patterns and \
-             {} runs; Fig. 5 CV from {} runs per porosity and ensemble; k_BT = {KT}; event-driven \
-             dynamics). Every g is the slope of the lifetime average against \
+             porosity and {} runs per pattern and target at x = {:?}{}; readings at L = {} with {} \
+             patterns and {} runs; Fig. 5 CV from {} runs per porosity and ensemble; k_BT = {KT}; \
+             event-driven dynamics). Every g is the slope of the lifetime average against \
              x = (F_c − F0)²/(2E k_BT); ⟨g⟩ is its mean over the fixed patterns of a porosity, \
              ± the standard error of that mean (the pattern-to-pattern spread over √M).\n",
             profile.name,
             profile.sizes,
             profile.size_patterns,
             profile.size_runs,
+            profile.targets,
+            profile
+                .large
+                .iter()
+                .map(|d| format!(
+                    ", L = {} with {} patterns and {} runs at x = {:?}{}",
+                    d.side,
+                    d.patterns,
+                    d.runs,
+                    d.targets,
+                    d.porosity_note()
+                ))
+                .collect::<String>(),
             profile.reading_side,
             profile.reading_patterns,
             profile.reading_runs,
@@ -1230,9 +1549,11 @@ impl Study {
         );
         let _ = writeln!(s, "## Conclusion\n\n{}\n", self.conclusion(profile));
         self.write_sizes(&mut s, profile);
+        self.write_theory(&mut s, profile);
         self.write_readings(&mut s);
         self.write_cvs(&mut s);
         self.write_homogenisation(&mut s);
+        self.noise.write(&mut s, profile);
         s
     }
 
@@ -1243,41 +1564,38 @@ impl Study {
             "## Size dependence (default reading, own F_c and E, ln⟨τ⟩)\n"
         );
         let _ = write!(s, "| Φ |");
-        for side in &profile.sizes {
+        let sides = profile.square_sides();
+        for side in &sides {
             let _ = write!(s, " L = {side} |");
         }
         let _ = writeln!(s, " paper |");
-        let _ = writeln!(s, "|---|{}---|", "---|".repeat(profile.sizes.len()));
+        let _ = writeln!(s, "|---|{}---|", "---|".repeat(sides.len()));
         for &phi in &POROSITIES {
             let _ = write!(s, "| {:.0}% |", 100.0 * phi);
-            for side in &profile.sizes {
+            for side in &sides {
                 if let Some(r) = self
                     .sizes
                     .iter()
                     .find(|r| r.side == *side && r.porosity == phi)
                 {
                     let _ = write!(s, " {:.2} ± {:.2} |", r.g.0, r.g.1);
+                } else {
+                    let _ = write!(s, " — |");
                 }
             }
             let _ = writeln!(s, " {:.2} |", PAPER_GAMMA * (PAPER_CHI * phi + 1.0));
         }
         let _ = writeln!(
             s,
-            "\n| Φ | g = a + b ln L (a, b, χ²/dof) | g = g∞ + c L^−ω (g∞, c, ω, χ²/dof) | preferred (AIC) | paper's g met at |\n|---|---|---|---|---|"
+            "\n| Φ | {} | paper's g met at |\n|---|---|---|---|---|---|---|",
+            SizeTrend::header("g")
         );
         for t in &self.trends {
             let _ = writeln!(
                 s,
-                "| {:.0}% | {:.2}, {:.2}, {:.1} | {:.2}, {:.2}, {:.2}, {:.1} | {} | {} |",
+                "| {:.0}% | {} | {} |",
                 100.0 * t.porosity,
-                t.log_law.0,
-                t.log_law.1,
-                t.log_law.2,
-                t.power_law.0,
-                t.power_law.1,
-                t.power_law.2,
-                t.power_law.3,
-                t.preferred,
+                t.cells(),
                 t.paper_met_at
                     .map_or("no size".into(), |l| format!("L ≈ {l:.0} (extrapolated)"))
             );
@@ -1378,5 +1696,45 @@ impl Study {
                 h.ratio.1
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_side_and_porosity_is_sampled_by_one_design_under_its_own_stage() {
+        for profile in [StudyProfile::full(), StudyProfile::small()] {
+            let designs = profile.square_designs();
+            let mut seen = Vec::new();
+            for d in &designs {
+                for &phi in &d.porosities {
+                    assert!(
+                        !seen.contains(&(d.side, phi.to_bits())),
+                        "{}: L = {} at Φ = {phi} twice",
+                        profile.name,
+                        d.side
+                    );
+                    seen.push((d.side, phi.to_bits()));
+                }
+            }
+            let mut keys: Vec<String> = designs.iter().map(SideDesign::stage_key).collect();
+            keys.sort();
+            keys.dedup();
+            assert_eq!(
+                keys.len(),
+                designs.len(),
+                "{}: a stage shared",
+                profile.name
+            );
+        }
+        let d = SideDesign::new(128, 8, 8, &[0.5]);
+        assert_eq!(d.stage_key(), "size-128");
+        let d = d.at_porosities(&[0.05, 0.28]);
+        assert_eq!(
+            (d.stage_key(), d.porosity_note()),
+            ("size-128-phi5-28".into(), " at Φ = 5, 28%".into())
+        );
     }
 }

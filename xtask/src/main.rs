@@ -12,7 +12,8 @@
 //! - `study [--small] [--only square|cubic] [--out DIR] [--threads N] [--docs]`: the
 //!   fidelity study (g(Φ) against size, under each reading of the paper, Fig. 5's CV,
 //!   homogenisation) and the 3D law against size, resumable from the stages it keeps
-//!   (default `target/study/PROFILE/`).
+//!   (default `target/study/PROFILE/`); `--side L` computes only the 2D stages at one
+//!   side (a job array's task) for a later run to collect.
 //! - `docs-check`: every relative link and image of `README.md` and `docs/src/*.md`
 //!   points at a file that exists (and, with `#anchor`, at a heading of it).
 //! - `module-cycles [--root DIR]`: the import graph of each crate's modules has no circle.
@@ -97,6 +98,10 @@ enum Task {
         /// Worker threads [default: all cores]; results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        /// Only the 2D stages at this side, kept in OUT/stages/ for a later run to
+        /// collect (one task of a job array); writes no report.
+        #[arg(long, conflicts_with_all = ["only", "docs"])]
+        side: Option<usize>,
         /// Also write the committed copies in docs/src/.
         #[arg(long)]
         docs: bool,
@@ -146,8 +151,12 @@ fn main() -> ExitCode {
             only,
             out,
             threads,
+            side,
             docs,
-        } => study::study(small, only.as_deref(), out, threads, docs),
+        } => match side {
+            Some(side) => study::study_side(small, side, out, threads),
+            None => study::study(small, only.as_deref(), out, threads, docs),
+        },
         Task::ExampleData => example_data::example_data(),
         Task::DocsCheck => docs_check::docs_check(),
         Task::ModuleCycles { root } => {

@@ -65,14 +65,8 @@ impl Part {
     }
 }
 
-/// Runs the study (both parts, or `only` one); true when it finished and was written.
-pub fn study(
-    small: bool,
-    only: Option<&str>,
-    out: Option<PathBuf>,
-    threads: Option<usize>,
-    docs: bool,
-) -> bool {
+/// The profile and output directory of a study run.
+fn profile_and_out(small: bool, out: Option<PathBuf>) -> (StudyProfile, PathBuf) {
     let profile = if small {
         StudyProfile::small()
     } else {
@@ -84,6 +78,38 @@ pub fn study(
         profile.name,
         out.display()
     );
+    (profile, out)
+}
+
+/// Computes the 2D stages at one side only (a job array's task); true when they are
+/// kept.
+pub fn study_side(small: bool, side: usize, out: Option<PathBuf>, threads: Option<usize>) -> bool {
+    let (profile, out) = profile_and_out(small, out);
+    match study::run_side(&profile, side, threads, &out) {
+        Ok(_) => {
+            eprintln!(
+                "study: the stages at L = {side} are kept in {}; a run without --side \
+                 collects them",
+                out.join("stages").display()
+            );
+            true
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            false
+        }
+    }
+}
+
+/// Runs the study (both parts, or `only` one); true when it finished and was written.
+pub fn study(
+    small: bool,
+    only: Option<&str>,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    docs: bool,
+) -> bool {
+    let (profile, out) = profile_and_out(small, out);
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/src");
     let docs = docs.then_some((dir.as_path(), small));
     let square = || -> Result<Part, String> {

@@ -4,7 +4,7 @@
 //! the law `g₃ = γ₃(χ₃Φ + 1)` fitted through it, beside the experiment's `χ_e = 3`.
 
 use super::{
-    Average, CubicDesign, KT, LawRow, POROSITIES, READINGS, StudyProfile, law_row, quenched, stage,
+    Average, KT, LawRow, POROSITIES, READINGS, SideDesign, StudyProfile, law_row, quenched, stage,
     stages_and_runner,
 };
 use crate::error::ValidationError;
@@ -23,7 +23,7 @@ pub struct CubicSide {
     /// Lattice side `L` (`L³` free nodes).
     pub side: usize,
     /// What was sampled at this side.
-    pub design: CubicDesign,
+    pub design: SideDesign,
     /// The law over the fixed patterns (own `F_c`, `E`; `ln⟨τ⟩`).
     pub law: LawRow,
 }
@@ -51,17 +51,7 @@ pub fn run(
         let patterns = stage(
             &stages,
             &format!("{}-cubic-size-{side}", profile.name),
-            || {
-                quenched(
-                    &runner,
-                    Geometry::Cubic,
-                    side,
-                    &READINGS[0],
-                    design.patterns,
-                    design.runs,
-                    &design.targets,
-                )
-            },
+            || quenched(&runner, Geometry::Cubic, &READINGS[0], design),
         )?;
         let slopes: Vec<Vec<(f64, f64, f64)>> = patterns
             .iter()
