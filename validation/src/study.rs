@@ -1338,7 +1338,7 @@ impl Study {
             self.cv_finding(),
             self.size_finding(profile),
             self.theory_finding(),
-            self.noise.finding(),
+            self.noise.finding(profile.reading_side),
         ]
         .concat()
     }

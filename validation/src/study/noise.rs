@@ -6,8 +6,8 @@
 //! streams at both variances (common random numbers: the ratio is paired).
 
 use super::{
-    Average, KT, LawRow, Lifetimes, POROSITIES, READINGS, Slope, StudyProfile, fixed_patterns,
-    law_row, lifetimes, stage,
+    Average, KT, LawRow, Lifetimes, PAPER_CHI, PAPER_GAMMA, POROSITIES, READINGS, Slope,
+    StudyProfile, fixed_patterns, law_row, lifetimes, stage,
 };
 use crate::error::ValidationError;
 use crate::sampling::Runner;
@@ -112,14 +112,18 @@ pub(super) fn noise_reading(
 }
 
 impl NoiseReading {
-    /// The reading's finding in one sentence, for the conclusion.
-    pub(super) fn finding(&self) -> String {
+    /// The reading's finding for the conclusion (its patterns at side `side`).
+    pub(super) fn finding(&self, side: usize) -> String {
         let (lo, hi) = super::extent(self.rows.iter().map(|r| r.ratio.0));
         match (&self.law, &self.law_twice) {
             (Some(a), Some(b)) if lo.is_finite() => format!(
                 " Reading the noise's variance as 2k_BT scales g by {lo:.2} … {hi:.2} \
-                 (predicted 0.5): γ {:.2} → {:.2}, χ {:.1} → {:.1} (predicted unchanged).",
-                a.gamma.0, b.gamma.0, a.chi.0, b.chi.0
+                 (predicted 0.5): γ {:.2} → {:.2}, χ {:.1} → {:.1} (predicted unchanged). {}",
+                a.gamma.0,
+                b.gamma.0,
+                a.chi.0,
+                b.chi.0,
+                explains(b, side)
             ),
             _ => String::new(),
         }
@@ -172,6 +176,25 @@ impl NoiseReading {
                 a.chi.0,
                 b.chi.0
             );
+            let _ = writeln!(s, "{}\n", explains(b, profile.reading_side));
         }
     }
+}
+
+/// Which of the paper's γ and χ the law at `2k_BT` (at side `side`) meets within two of
+/// its standard errors, in one sentence.
+fn explains(law: &LawRow, side: usize) -> String {
+    let distance = |(v, e): (f64, f64), paper: f64| (v - paper).abs() / e;
+    let verdict = |d: f64| if d < 2.0 { "meets" } else { "does not meet" };
+    let (dg, dc) = (
+        distance(law.gamma, PAPER_GAMMA),
+        distance(law.chi, PAPER_CHI),
+    );
+    format!(
+        "So at L = {side} the reading {} the paper's γ = {PAPER_GAMMA} ({dg:.1} σ from it) and {} \
+         its χ = {PAPER_CHI} ({dc:.1} σ): a factor on the variance moves γ, not χ, and leaves \
+         the size dependence of g and the CV of τ as they are.",
+        verdict(dg),
+        verdict(dc)
+    )
 }
