@@ -6,7 +6,7 @@
 //! time be predicted from the first half of a run?
 //!
 //! The criteria of the last four were fixed after the readings of an earlier master
-//! seed (31 001) had been reported; they are judged on [`SEED`], whose runs had not
+//! seed (31 001) had been reported; they are judged on `SEED` (31 002), whose runs had not
 //! been looked at when the criteria were written.
 
 use super::context::{Check, Checked, Context, result};
