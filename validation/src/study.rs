@@ -1100,12 +1100,12 @@ pub fn run_side(
     };
     let found = only.sizes.len() + only.large.len() + only.predicted_sizes.len();
     if found == 0 {
-        let sides: Vec<String> = profile
+        let sides: std::collections::BTreeSet<usize> = profile
             .square_sides()
-            .iter()
-            .chain(&profile.predicted_sizes)
-            .map(usize::to_string)
+            .into_iter()
+            .chain(profile.predicted_sizes.iter().copied())
             .collect();
+        let sides: Vec<String> = sides.iter().map(usize::to_string).collect();
         return Err(ValidationError::Setup(format!(
             "side {side} is not in the {} profile (its square sides: {})",
             profile.name,
