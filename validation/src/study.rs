@@ -894,6 +894,17 @@ pub struct HomogenisedRow {
     pub ratio: (f64, f64),
 }
 
+/// The targets of an intact network with uniform threshold `threshold` (`E = 1`):
+/// 50–90% of its `x` of `F0 = 0`, to two decimals (at smaller `x` its `~L²` equally
+/// loaded springs break within a step).
+pub(crate) fn intact_targets(threshold: f64) -> Vec<f64> {
+    let x_max = reduced_load(threshold, 1.0, KT, 0.0);
+    [0.5, 0.6, 0.7, 0.8, 0.9]
+        .iter()
+        .map(|f| (100.0 * f * x_max).round() / 100.0)
+        .collect()
+}
+
 fn homogenised(
     runner: &Runner,
     quenched: &[Vec<Lifetimes>],
@@ -913,13 +924,7 @@ fn homogenised(
             sample_seed(SEED ^ 0x40, k as u64),
         )?);
         loads.push(Strength::reference(threshold, 1.0));
-        let x_max = reduced_load(threshold, 1.0, KT, 0.0);
-        targets.push(
-            [0.5, 0.6, 0.7, 0.8, 0.9]
-                .iter()
-                .map(|f| (100.0 * f * x_max).round() / 100.0)
-                .collect(),
-        );
+        targets.push(intact_targets(threshold));
     }
     let runs = profile.reading_runs * 2;
     let own = lifetimes(

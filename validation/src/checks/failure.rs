@@ -15,8 +15,8 @@ use crate::error::ValidationError;
 use crate::profile::Profile;
 use crate::sampling::{self, Load, Runner};
 use thermofrac_analysis::failure::{
-    Trace, bursts_within, creep_curve, creep_rate, energy_exponent, inverse_rate_prediction, omori,
-    size_exponent, strain_rate_exponent,
+    PowerLaw, Trace, bursts_within, creep_curve, creep_rate, energy_exponent,
+    inverse_rate_prediction, omori, size_exponent, strain_rate_exponent,
 };
 use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::stats::Summary;
@@ -213,19 +213,13 @@ fn strain_rate(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, F
         let name = &g.name;
         match strain_rate_exponent(&g.traces, 1e-3, 0.5, 10) {
             Some(fit) => {
+                let label = format!("p of ε̇ ∝ (τ − t)^−p, {name}");
+                holds &= above_zero(&fit, label, name, c, &mut measurements, &mut series);
                 let (p, e) = fit.exponent;
-                holds &= p > Z * e;
-                measurements.push(Measurement::new(
-                    format!("p of ε̇ ∝ (τ − t)^−p, {name}"),
-                    None,
-                    p,
-                    e,
-                ));
                 words.push(format!(
                     "{name}: p = {p:.2} ± {e:.2} ({:.1} σ above 0)",
                     p / e
                 ));
-                series.push(power_series(name, &fit.points, c));
             }
             None => {
                 holds = false;
@@ -396,15 +390,11 @@ fn aftershocks(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, F
         ));
         match omori(&g.traces, LARGE, 1e4, 8) {
             Some(fit) => {
+                let label = format!("Omori p after bursts of ≥ {LARGE} springs, {name}");
+                let decays = above_zero(&fit, label, name, c, &mut measurements, &mut series);
+                holds &= decays;
                 let (p, e) = fit.exponent;
-                holds &= p > Z * e;
-                measurements.push(Measurement::new(
-                    format!("Omori p after bursts of ≥ {LARGE} springs, {name}"),
-                    None,
-                    p,
-                    e,
-                ));
-                let reading = if p > Z * e {
+                let reading = if decays {
                     "decays"
                 } else if p < -Z * e {
                     "rises"
@@ -414,7 +404,6 @@ fn aftershocks(groups: &[Group], ensemble: &str, scope: &str) -> (CheckResult, F
                 words.push(format!(
                     "{name}: p = {p:.2} ± {e:.2} after {mains} bursts ({reading})"
                 ));
-                series.push(power_series(name, &fit.points, c));
             }
             None => {
                 holds = false;
@@ -641,6 +630,23 @@ fn median(values: &[f64]) -> f64 {
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+/// One group's fitted power law tested against 0: its exponent's measurement (labelled
+/// `label`) and its points' series (named `name`, in `colour`) are added; true when the
+/// exponent exceeds 0 by more than [`Z`] standard errors.
+fn above_zero(
+    fit: &PowerLaw,
+    label: String,
+    name: &str,
+    colour: usize,
+    measurements: &mut Vec<Measurement>,
+    series: &mut Vec<Series>,
+) -> bool {
+    let (p, e) = fit.exponent;
+    measurements.push(Measurement::new(label, None, p, e));
+    series.push(power_series(name, &fit.points, colour));
+    p > Z * e
 }
 
 /// Log-spaced points of a fitted power law's bins.

@@ -22,8 +22,8 @@
 //! alone, at sizes beyond the thermal study's.
 
 use super::{
-    Average, KT, Lifetimes, POROSITIES, READINGS, SEED, SizeRow, SizeTrend, Study, StudyProfile,
-    fixed_patterns, lifetimes, pattern_strengths, stage,
+    Average, Lifetimes, POROSITIES, READINGS, SEED, SizeRow, SizeTrend, Study, StudyProfile,
+    fixed_patterns, intact_targets, lifetimes, pattern_strengths, stage,
 };
 use crate::error::ValidationError;
 use crate::sampling::{self, Runner};
@@ -34,7 +34,7 @@ use thermofrac_analysis::figure::{Axis, Figure, Panel, Series};
 use thermofrac_analysis::lsq::weighted_least_squares;
 use thermofrac_analysis::stats::{Summary, spearman};
 use thermofrac_model::rng::sample_seed;
-use thermofrac_model::{BreakingCriterion, Geometry, NoiseVariance, Strength, reduced_load};
+use thermofrac_model::{BreakingCriterion, Geometry, NoiseVariance, Strength};
 
 /// One pattern's weakest-link prediction `E/F_c²`.
 fn barrier(critical_force: f64, modulus: f64) -> f64 {
@@ -166,11 +166,7 @@ pub(super) fn intact_rows(
     runner: &Runner,
     profile: &StudyProfile,
 ) -> Result<Vec<IntactRow>, ValidationError> {
-    let x_max = reduced_load(1.0, 1.0, KT, 0.0);
-    let targets: Vec<f64> = [0.5, 0.6, 0.7, 0.8, 0.9]
-        .iter()
-        .map(|f| (100.0 * f * x_max).round() / 100.0)
-        .collect();
+    let targets = intact_targets(1.0);
     let mut rows = Vec::new();
     for &side in &profile.sizes {
         let intact: Lifetimes = stage(stages, &format!("{}-intact-{side}", profile.name), || {
