@@ -84,16 +84,19 @@ pub const PROFILE_CASES: [(usize, PeerLaw); 4] = [
     (256, PeerLaw::Weibull10),
 ];
 
-/// The timed side-by-side runs: `(side, law)`, each run [`PEER_REPEATS`] times per
-/// program, alternating.
-pub const PEER_CASES: [(usize, PeerLaw); 4] = [
-    (64, PeerLaw::Uniform),
-    (128, PeerLaw::Uniform),
-    (128, PeerLaw::Weibull10),
-    (256, PeerLaw::Weibull10),
+/// The timed side-by-side runs: `(side, law, runs)`, each run `runs` times per program,
+/// alternating (the median is reported): [`PEER_REPEATS`] where a run takes seconds,
+/// once where the peer's takes minutes (L = 256 under the uniform law).
+pub const PEER_CASES: [(usize, PeerLaw, usize); 6] = [
+    (64, PeerLaw::Uniform, PEER_REPEATS),
+    (128, PeerLaw::Uniform, PEER_REPEATS),
+    (256, PeerLaw::Uniform, 1),
+    (128, PeerLaw::Weibull10, PEER_REPEATS),
+    (256, PeerLaw::Weibull10, PEER_REPEATS),
+    (512, PeerLaw::Weibull10, 1),
 ];
 
-/// Runs of each program per timed case (the median is reported).
+/// Runs of each program per timed case that takes seconds.
 pub const PEER_REPEATS: usize = 3;
 
 /// The statistics check: `(side, law, samples)` run by both programs.
@@ -144,6 +147,11 @@ pub struct ProfileRow {
     pub columns_share: f64,
     /// … and of its entries read.
     pub entries_share: f64,
+    /// Per break, the share of the factor's entries on the elimination-tree path of
+    /// the spring found (see [`SparseCholesky::path_entries`]): the least an exact
+    /// search over the factor must read, as a perfect bound would.
+    #[serde(default)]
+    pub least_entries_share: f64,
 }
 
 /// Profiles one run to rupture at `side` under `law` (sample 0 of master seed 2026).
@@ -155,11 +163,12 @@ pub fn profile(side: usize, law: PeerLaw) -> ProfileRow {
         SparseCholesky::new(Arc::clone(ensemble.system())).expect("the backend accepts it");
     let start = Instant::now();
     backend.load(&network).expect("solvable");
-    let mut breaks = 0u64;
+    let (mut breaks, mut least) = (0u64, 0u64);
     while let Some((spring, _)) = backend
         .most_loaded_spring(&network, f64::INFINITY)
         .expect("solvable")
     {
+        least += backend.path_entries(spring);
         let removal = network.break_springs(&[spring]);
         breaks += 1;
         if !network.is_spanning() {
@@ -185,6 +194,7 @@ pub fn profile(side: usize, law: PeerLaw) -> ProfileRow {
         search_seconds: report.solve_time.as_secs_f64(),
         columns_share: per_break(counts.columns_solved, counts.columns),
         entries_share: per_break(counts.entries_read, counts.factor_entries),
+        least_entries_share: per_break(least, counts.factor_entries),
     }
 }
 
@@ -270,14 +280,14 @@ pub fn compare(peer: &Path, thermofrac: &Path, work: &Path) -> Result<PeerCompar
     }
     std::fs::create_dir_all(work).map_err(|e| format!("{}: {e}", work.display()))?;
     let mut rows = Vec::new();
-    for (side, law) in PEER_CASES {
+    for (side, law, runs) in PEER_CASES {
         eprintln!(
             "bench-report: FuseNetwork against thermofrac, L = {side}, {} …",
             law.label()
         );
         let (mut peer_seconds, mut thermofrac_seconds) = (Vec::new(), Vec::new());
         let (mut peer_breaks, mut thermofrac_breaks) = (0, 0);
-        for _ in 0..PEER_REPEATS {
+        for _ in 0..runs {
             let p = run_peer(peer, work, peer_side(side), law, 1)?;
             let t = run_thermofrac(thermofrac, side, law, 1)?;
             peer_seconds.push(p.seconds);
@@ -451,17 +461,20 @@ pub fn profile_markdown(rows: &[ProfileRow], s: &mut String) {
          master seed 2026, one thread, in process): the factorisations, the rank-1 updates \
          and the search for each next break (its backward solves, bounds and picks), and \
          how much of the factor one break reads — a full backward solve reads every \
-         column and entry once.\n"
+         column and entry once — against the least an exact search over the factor can \
+         read: the entries on the elimination-tree path of the spring it finds (that \
+         spring's elongation needs every column above it), which is what a perfect bound \
+         would leave.\n"
     );
     let _ = writeln!(
         s,
-        "| L | thresholds | unknowns | factor entries | breaks | run | factorising | updates | search | per break | columns solved per break | entries read per break |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| L | thresholds | unknowns | factor entries | breaks | run | factorising | updates | search | per break | columns solved per break | entries read per break | least (the found spring's path) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in rows {
         let share = |t: f64| format!("{:.0}%", 100.0 * t / r.seconds);
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1}% | {:.1}% |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1}% | {:.1}% | {:.1}% |",
             r.side,
             r.law.thermofrac(),
             r.unknowns,
@@ -473,9 +486,20 @@ pub fn profile_markdown(rows: &[ProfileRow], s: &mut String) {
             share(r.search_seconds),
             seconds(r.seconds / r.breaks.max(1) as f64),
             100.0 * r.columns_share,
-            100.0 * r.entries_share
+            100.0 * r.entries_share,
+            100.0 * r.least_entries_share
         );
     }
+    let _ = writeln!(
+        s,
+        "\nThe search's bound is the discrete maximum principle: a subtree's change lies \
+         within the hull of the change on its separator. Near a break that hull is about \
+         1/d wide at distance d while elongations inside change by about 1/d², so under \
+         wide disorder, where many springs sit close to the largest ratio, most subtrees \
+         fail it and the search reads several times the least it could: a faster search \
+         needs a bound on differences of the change (its gradient) rather than on its \
+         values."
+    );
 }
 
 /// The side-by-side section (Markdown).
@@ -490,7 +514,9 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
          unknowns (the peer's side S is the even side nearest √2 L: S(S − 1)/2 unknowns \
          against L² + 1), the same law of thresholds (the peer's uniform on (0, 1] against `uniform:0.99`, \
          Weibull of modulus 10 in both). Wall time of each whole process, the two \
-         programs in turn, {PEER_REPEATS} runs each (medians; every run in the JSON).\n"
+         programs in turn, {PEER_REPEATS} runs each where a run takes seconds and one where \
+         the peer's takes minutes (medians; every run in the JSON). The target is \
+         thermofrac at least 5× faster.\n"
     );
     let (rows, statistics) = match comparison {
         PeerComparison::Absent(path) => {
@@ -506,18 +532,19 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
     };
     let _ = writeln!(
         s,
-        "| L (S) | unknowns (FuseNetwork / thermofrac) | thresholds | breaks (FuseNetwork / thermofrac) | FuseNetwork | thermofrac | ratio | per break (FuseNetwork / thermofrac) |\n|---|---|---|---|---|---|---|---|"
+        "| L (S) | unknowns (FuseNetwork / thermofrac) | thresholds | runs | breaks (FuseNetwork / thermofrac) | FuseNetwork | thermofrac | ratio | per break (FuseNetwork / thermofrac) |\n|---|---|---|---|---|---|---|---|---|"
     );
     for r in rows {
         let (p, t) = (median(&r.peer_seconds), median(&r.thermofrac_seconds));
         let _ = writeln!(
             s,
-            "| {} ({}) | {} / {} | {} | {} / {} | {} | {} | {:.2}× | {} / {} |",
+            "| {} ({}) | {} / {} | {} | {} | {} / {} | {} | {} | {:.2}× | {} / {} |",
             r.side,
             peer_side(r.side),
             peer_unknowns(peer_side(r.side)),
             r.side * r.side + 1,
             r.law.label(),
+            r.peer_seconds.len(),
             r.peer_breaks,
             r.thermofrac_breaks,
             seconds(p),
@@ -600,7 +627,7 @@ mod tests {
         // S = √2 L + ε with |ε| ≤ 1 gives S(S − 1)/2 = L² + √2 L (ε − 1/2) + O(1):
         // within about 2.2/L of L² + 1 (3.4% at L = 64).
         assert_eq!(peer_side(64), 90);
-        for (side, _) in PEER_CASES {
+        for (side, _, _) in PEER_CASES {
             let s = peer_side(side);
             let ratio = peer_unknowns(s) as f64 / (side * side + 1) as f64;
             assert!(

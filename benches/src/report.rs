@@ -26,6 +26,9 @@ const MAX_BREAKS: usize = 200;
 const BREAK_BUDGET: Duration = Duration::from_secs(3);
 /// The floor is the median of this many triangular solves.
 const FLOOR_REPEATS: usize = 20;
+
+/// Thermal breaks timed per sample (see [`Row::thermal_break`]).
+const THERMAL_BREAKS: usize = 20;
 /// A whole `F_c` run is timed up to this many times (the median is reported: this
 /// machine's timings vary by tens of percent from run to run) …
 const STRENGTH_REPEATS: usize = 5;
@@ -65,6 +68,13 @@ pub struct Row {
     /// hazard or the bound of it on the event line, F0 = 0.3, k_BT = 0.01; measured in
     /// the `cholesky` row).
     pub hazard_pass_seconds: Option<f64>,
+    /// One thermal break as the event-driven dynamics makes it (the `cholesky` row of
+    /// the square lattice): breaking one spring (connectivity, the rank-1 update, the
+    /// re-solve by correction, the forces), then the hazard pass of the next event
+    /// (F0 = 0.3, k_BT = 0.01); medians over [`THERMAL_BREAKS`] breaks, each of the most
+    /// loaded spring.
+    #[serde(default)]
+    pub thermal_break: Option<ThermalBreak>,
     /// A whole thermal lifetime sample, event-driven, of the same network (F0 = 0.3,
     /// k_BT = 0.01; the median of up to five; the cubic lattice's `cholesky` and
     /// `multigrid` rows).
@@ -73,6 +83,15 @@ pub struct Row {
     /// That sample's breaks (thermal and overload).
     #[serde(default)]
     pub lifetime_breaks: Option<u64>,
+}
+
+/// One thermal break's parts (see [`Row::thermal_break`]).
+#[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
+pub struct ThermalBreak {
+    /// Breaking the spring and re-solving (the median break).
+    pub break_seconds: f64,
+    /// The next event's hazard pass (the median pass).
+    pub hazard_seconds: f64,
 }
 
 fn square() -> String {
@@ -118,6 +137,11 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
         let eq = equilibrium(&ens, seed, kind);
         hazard_pass(&eq, 0.3, 0.01)
     });
+    let thermal_break =
+        (kind == BackendKind::Cholesky && geometry == Geometry::Square).then(|| {
+            let mut eq = equilibrium(&ens, seed, kind);
+            thermal_break(&mut eq, 0.3, 0.01)
+        });
     let strength_seconds = (side <= limits(kind, geometry).strength).then(|| {
         median_run_time(|| {
             let mut eq = equilibrium(&ens, seed, kind);
@@ -169,6 +193,7 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
         full_field_strength_seconds,
         peak_memory_bytes: peak_memory(),
         hazard_pass_seconds,
+        thermal_break,
         lifetime_seconds: thermal.map(|(t, _)| t),
         lifetime_breaks: thermal.map(|(_, b)| b),
     }
@@ -212,6 +237,46 @@ fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
         })
         .collect();
     median(&times)
+}
+
+/// Times [`THERMAL_BREAKS`] thermal breaks of `eq` (see [`Row::thermal_break`]): each
+/// breaks the spring with the largest `|f_s| / f_c,s` (found untimed from the forces),
+/// as the dynamics' own re-solve leaves the backend (no quasi-static search).
+fn thermal_break(eq: &mut thermofrac_model::Equilibrium, force: f64, kt: f64) -> ThermalBreak {
+    let load = ThermalLoad {
+        force,
+        kt,
+        max_steps: None,
+        criterion: Default::default(),
+    };
+    let mut events = EventCandidates::new();
+    let (mut breaks, mut passes) = (Vec::new(), Vec::new());
+    for _ in 0..THERMAL_BREAKS {
+        let net = eq.network();
+        let most_loaded = eq
+            .unit_forces()
+            .iter()
+            .enumerate()
+            .filter(|&(s, _)| net.is_intact(s))
+            .map(|(s, &f)| (s, f.abs() / net.thresholds().get(s)))
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((spring, _)) = most_loaded else {
+            break;
+        };
+        let start = Instant::now();
+        eq.break_springs(&[spring]).expect("solvable");
+        breaks.push(start.elapsed().as_secs_f64());
+        if !eq.network().is_spanning() {
+            break;
+        }
+        let start = Instant::now();
+        std::hint::black_box(events.lay_out(eq, &load));
+        passes.push(start.elapsed().as_secs_f64());
+    }
+    ThermalBreak {
+        break_seconds: median(&breaks),
+        hazard_seconds: median(&passes),
+    }
 }
 
 /// Median time of one forward + backward solve with the Cholesky factor of `network`
@@ -522,13 +587,15 @@ impl Report {
             s,
             "\nFloor (one triangular solve pair, cholesky factor) and one hazard pass of the \
              event-driven dynamics over every intact spring (F0 = 0.3, k_BT = 0.01, where \
-             no spring is negligible), beside the cholesky per-break cost; cholesky's F_c \
-             run (its own search for each next break) against the same run with a full \
-             solve and a scan after each break:\n"
+             no spring is negligible); one thermal break as the event-driven dynamics makes \
+             it (breaking the most loaded spring and re-solving, then the next event's \
+             hazard pass; medians of {THERMAL_BREAKS} breaks) and its ratio to the floor; \
+             the cholesky per-break cost; cholesky's F_c run (its own search for each next \
+             break) against the same run with a full solve and a scan after each break:\n"
         );
         let _ = writeln!(
             s,
-            "| L | floor | hazard pass | cholesky per break | cholesky F_c run | with a full solve per break | ratio |\n|---|---|---|---|---|---|---|"
+            "| L | floor | hazard pass | thermal break (break + pass) | ÷ floor | cholesky per break | cholesky F_c run | with a full solve per break | ratio |\n|---|---|---|---|---|---|---|---|---|"
         );
         for r in self
             .rows
@@ -536,12 +603,26 @@ impl Report {
             .filter(|r| r.geometry == "square" && r.floor_seconds.is_some())
         {
             let full = r.full_field_strength_seconds;
+            let floor = r.floor_seconds.unwrap_or(0.0);
+            let thermal = r.thermal_break.map_or("—".into(), |t| {
+                format!(
+                    "{} ({} + {})",
+                    seconds(t.break_seconds + t.hazard_seconds),
+                    seconds(t.break_seconds),
+                    seconds(t.hazard_seconds)
+                )
+            });
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 r.side,
-                seconds(r.floor_seconds.unwrap_or(0.0)),
+                seconds(floor),
                 r.hazard_pass_seconds.map_or("—".into(), seconds),
+                thermal,
+                r.thermal_break.map_or("—".into(), |t| format!(
+                    "{:.2}",
+                    (t.break_seconds + t.hazard_seconds) / floor
+                )),
                 seconds(r.per_break_seconds),
                 r.strength_seconds.map_or("—".into(), seconds),
                 full.map_or("—".into(), seconds),

@@ -69,6 +69,56 @@ mod tests {
     }
 
     #[test]
+    fn a_springs_path_is_the_reach_of_its_first_column() {
+        // The columns of `path_entries` are those where the forward solve of a unit
+        // vector at the spring's first column is nonzero (its elimination-tree reach),
+        // found here numerically from the factor's values, not from its tree (without
+        // pores: a detached dof's column has structural entries of value zero).
+        let lattice = Arc::new(Lattice::square(12, 12, LateralBoundary::Periodic).unwrap());
+        let ensemble = Ensemble::homogeneous(lattice, 0.0, 7, PorosityEnsemble::Redrawn).unwrap();
+        let network = (0..)
+            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+            .find(Network::is_spanning)
+            .unwrap();
+        let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+        backend.load(&network).unwrap();
+        let structure = &backend.updates.structure;
+        let (col_ptr, rows) = (&structure.col_ptr, structure.pattern.row_idx());
+        let values = &backend.factor.values;
+        let n = col_ptr.len() - 1;
+        let pattern = ensemble.system();
+        let mut longest = 0;
+        for spring in 0..pattern.spring_count() {
+            let (a, b) = pattern.spring_dofs(spring);
+            let Some(first) = [a, b]
+                .into_iter()
+                .flatten()
+                .map(|d| backend.updates.position[d])
+                .min()
+            else {
+                continue;
+            };
+            let mut y = vec![0.0; n];
+            y[first] = 1.0;
+            for j in 0..n {
+                let yj = y[j] / values[col_ptr[j]];
+                y[j] = yj;
+                for k in col_ptr[j] + 1..col_ptr[j + 1] {
+                    y[rows[k] as usize] -= values[k] * yj;
+                }
+            }
+            let reach: u64 = (0..n)
+                .filter(|&j| y[j] != 0.0)
+                .map(|j| (col_ptr[j + 1] - col_ptr[j]) as u64)
+                .sum();
+            assert_eq!(backend.path_entries(spring), reach, "spring {spring}");
+            longest = longest.max(reach);
+        }
+        // Paths differ in length and none covers the whole factor.
+        assert!(longest > 0 && longest < col_ptr[n] as u64);
+    }
+
+    #[test]
     fn the_search_leaves_most_of_the_field_unsolved() {
         // A whole quasi-static run at L = 64 through the search gives the critical
         // force of the refactoring backend's full solves, while solving on average

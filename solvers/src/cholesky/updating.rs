@@ -196,6 +196,27 @@ impl SparseCholesky {
         }
     }
 
+    /// The factor entries on the elimination-tree path from `spring`'s first column to
+    /// the root: what any backward solve must read to know the spring's elongation
+    /// (each column's value needs every column above it), so the least an exact search
+    /// for the next break can read when that spring is the one it finds.
+    pub fn path_entries(&self, spring: SpringId) -> u64 {
+        let structure = &self.updates.structure;
+        let (a, b) = self.factor.pattern.spring_dofs(spring);
+        let first = [a, b]
+            .into_iter()
+            .flatten()
+            .map(|d| self.updates.position[d])
+            .min();
+        let mut entries = 0;
+        let mut j = first.unwrap_or(ROOT);
+        while j != ROOT {
+            entries += (structure.col_ptr[j + 1] - structure.col_ptr[j]) as u64;
+            j = structure.parent[j];
+        }
+        entries
+    }
+
     /// The updating backend (`cholesky`) with the default settings: a simplicial factor
     /// modified by rank-1 updates and downdates as springs break.
     pub fn new(pattern: Arc<SparsityPattern>) -> Result<Self, SolverError> {
