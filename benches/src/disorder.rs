@@ -23,7 +23,7 @@ use thermofrac_model::{
     Ensemble, LateralBoundary, Lattice, LinearBackend, MostLoadedSearch, PorosityEnsemble,
     ThresholdLaw,
 };
-use thermofrac_solvers::SparseCholesky;
+use thermofrac_solvers::{BackendKind, CholeskySettings, FillOrdering, SparseCholesky};
 
 /// A threshold law both programs draw from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -84,6 +84,10 @@ pub const PROFILE_CASES: [(usize, PeerLaw); 4] = [
     (256, PeerLaw::Weibull10),
 ];
 
+/// The updating backend in each of its orderings, as the profile and the side-by-side
+/// runs measure it: `cholesky` (AMD) and `cholesky-nd` (nested dissection).
+pub const UPDATING: [BackendKind; 2] = [BackendKind::Cholesky, BackendKind::CholeskyNd];
+
 /// The timed side-by-side runs: `(side, law, runs)`, each run `runs` times per program,
 /// alternating (the median is reported): [`PEER_REPEATS`] where a run takes seconds,
 /// once where the peer's takes minutes (L = 256 under the uniform law).
@@ -124,6 +128,9 @@ const PEER_SEEDS: &str = "12345 23456 34567 45678 56789 67890\n";
 /// time, and how much of the factor each break reads.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ProfileRow {
+    /// The backend: `cholesky` or `cholesky-nd`.
+    #[serde(default = "cholesky")]
+    pub backend: String,
     /// Lattice side (square, periodic, no porosity).
     pub side: usize,
     /// The threshold law.
@@ -154,13 +161,26 @@ pub struct ProfileRow {
     pub least_entries_share: f64,
 }
 
-/// Profiles one run to rupture at `side` under `law` (sample 0 of master seed 2026).
-pub fn profile(side: usize, law: PeerLaw) -> ProfileRow {
+fn cholesky() -> String {
+    BackendKind::Cholesky.name().into()
+}
+
+/// Profiles one run of `kind` (one of [`UPDATING`]) to rupture at `side` under `law`
+/// (sample 0 of master seed 2026).
+pub fn profile(kind: BackendKind, side: usize, law: PeerLaw) -> ProfileRow {
     let ensemble = disordered(side, law);
     let seed = ensemble.sample_seed(0);
     let mut network = ensemble.network(seed).expect("an intact network");
-    let mut backend =
-        SparseCholesky::new(Arc::clone(ensemble.system())).expect("the backend accepts it");
+    let ordering = match kind {
+        BackendKind::CholeskyNd => FillOrdering::NestedDissection,
+        _ => FillOrdering::Amd,
+    };
+    let settings = CholeskySettings {
+        ordering,
+        ..CholeskySettings::DEFAULT
+    };
+    let mut backend = SparseCholesky::with_settings(Arc::clone(ensemble.system()), &settings)
+        .expect("the backend accepts it");
     let start = Instant::now();
     backend.load(&network).expect("solvable");
     let (mut breaks, mut least) = (0u64, 0u64);
@@ -183,6 +203,7 @@ pub fn profile(side: usize, law: PeerLaw) -> ProfileRow {
     let counts = backend.search_counts();
     let per_break = |v: u64, of: u64| v as f64 / (breaks.max(1) * of) as f64;
     ProfileRow {
+        backend: kind.name().into(),
         side,
         law,
         unknowns: counts.columns,
@@ -228,8 +249,11 @@ pub struct PeerRow {
     pub law: PeerLaw,
     /// The peer's runs' wall times, in order (each run just before thermofrac's).
     pub peer_seconds: Vec<f64>,
-    /// thermofrac's runs' wall times, in order.
+    /// thermofrac's runs' wall times, in order (`cholesky`, each just after the peer's) …
     pub thermofrac_seconds: Vec<f64>,
+    /// … and `cholesky-nd`'s (each just after `cholesky`'s; the same breaks).
+    #[serde(default)]
+    pub thermofrac_nd_seconds: Vec<f64>,
     /// Breaks to rupture of the peer's sample …
     pub peer_breaks: u64,
     /// … and of thermofrac's.
@@ -286,12 +310,21 @@ pub fn compare(peer: &Path, thermofrac: &Path, work: &Path) -> Result<PeerCompar
             law.label()
         );
         let (mut peer_seconds, mut thermofrac_seconds) = (Vec::new(), Vec::new());
+        let mut thermofrac_nd_seconds = Vec::new();
         let (mut peer_breaks, mut thermofrac_breaks) = (0, 0);
         for _ in 0..runs {
             let p = run_peer(peer, work, peer_side(side), law, 1)?;
-            let t = run_thermofrac(thermofrac, side, law, 1)?;
+            let t = run_thermofrac(thermofrac, BackendKind::Cholesky, side, law, 1)?;
+            let nd = run_thermofrac(thermofrac, BackendKind::CholeskyNd, side, law, 1)?;
+            if nd.breaks != t.breaks {
+                return Err(format!(
+                    "cholesky-nd broke {:?} springs against cholesky's {:?} (L = {side})",
+                    nd.breaks, t.breaks
+                ));
+            }
             peer_seconds.push(p.seconds);
             thermofrac_seconds.push(t.seconds);
+            thermofrac_nd_seconds.push(nd.seconds);
             (peer_breaks, thermofrac_breaks) = (p.breaks[0], t.breaks[0]);
         }
         rows.push(PeerRow {
@@ -299,6 +332,7 @@ pub fn compare(peer: &Path, thermofrac: &Path, work: &Path) -> Result<PeerCompar
             law,
             peer_seconds,
             thermofrac_seconds,
+            thermofrac_nd_seconds,
             peer_breaks,
             thermofrac_breaks,
         });
@@ -313,7 +347,7 @@ pub fn compare(peer: &Path, thermofrac: &Path, work: &Path) -> Result<PeerCompar
             side,
             law,
             peer: run_peer(peer, work, peer_side(side), law, samples)?,
-            thermofrac: run_thermofrac(thermofrac, side, law, samples)?,
+            thermofrac: run_thermofrac(thermofrac, BackendKind::Cholesky, side, law, samples)?,
         });
     }
     Ok(PeerComparison::Measured { rows, statistics })
@@ -391,9 +425,10 @@ fn peer_samples(output: &str) -> (Vec<u64>, Vec<f64>) {
 }
 
 /// One run of thermofrac's command line: `strength` with the matching law, the
-/// updating Cholesky backend, one thread, `samples` samples of master seed 2026.
+/// backend `kind`, one thread, `samples` samples of master seed 2026.
 fn run_thermofrac(
     thermofrac: &Path,
+    kind: BackendKind,
     side: usize,
     law: PeerLaw,
     samples: usize,
@@ -415,7 +450,7 @@ fn run_thermofrac(
         ])
         .args([
             "--backend",
-            "cholesky",
+            kind.name(),
             "--threads",
             "1",
             "--format",
@@ -456,7 +491,7 @@ pub fn profile_markdown(rows: &[ProfileRow], s: &mut String) {
     let _ = writeln!(
         s,
         "\n## Quasi-static runs under threshold disorder\n\nWhere a whole `strength` run of \
-         `cholesky` spends its time under wide (uniform:0.99) and narrow (weibull:10) \
+         `cholesky` (AMD ordering) and of `cholesky-nd` (nested dissection) spends its time under wide (uniform:0.99) and narrow (weibull:10) \
          threshold disorder, on the periodic square lattice without pores (sample 0 of \
          master seed 2026, one thread, in process): the factorisations, the rank-1 updates \
          and the search for each next break (its backward solves, bounds and picks), and \
@@ -468,13 +503,14 @@ pub fn profile_markdown(rows: &[ProfileRow], s: &mut String) {
     );
     let _ = writeln!(
         s,
-        "| L | thresholds | unknowns | factor entries | breaks | run | factorising | updates | search | per break | columns solved per break | entries read per break | least (the found spring's path) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| backend | L | thresholds | unknowns | factor entries | breaks | run | factorising | updates | search | per break | columns solved per break | entries read per break | least (the found spring's path) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in rows {
         let share = |t: f64| format!("{:.0}%", 100.0 * t / r.seconds);
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1}% | {:.1}% | {:.1}% |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1}% | {:.1}% | {:.1}% |",
+            r.backend,
             r.side,
             r.law.thermofrac(),
             r.unknowns,
@@ -510,7 +546,8 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
          185505 (2013): random fuse networks on a diamond lattice between bus bars, \
          periodic laterally, CHOLMOD with one rank-1 downdate per break), built by \
          `scripts/fusenetwork.sh` with Debian's CHOLMOD, against `thermofrac strength \
-         --backend cholesky --threads 1` on the square lattice of side L, matched by \
+         --backend cholesky --threads 1` and the same with `--backend cholesky-nd` (the \
+         same breaks: a nested-dissection ordering) on the square lattice of side L, matched by \
          unknowns (the peer's side S is the even side nearest √2 L: S(S − 1)/2 unknowns \
          against L² + 1), the same law of thresholds (the peer's uniform on (0, 1] against `uniform:0.99`, \
          Weibull of modulus 10 in both). Wall time of each whole process, the two \
@@ -532,13 +569,15 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
     };
     let _ = writeln!(
         s,
-        "| L (S) | unknowns (FuseNetwork / thermofrac) | thresholds | runs | breaks (FuseNetwork / thermofrac) | FuseNetwork | thermofrac | ratio | per break (FuseNetwork / thermofrac) |\n|---|---|---|---|---|---|---|---|---|"
+        "| L (S) | unknowns (FuseNetwork / thermofrac) | thresholds | runs | breaks (FuseNetwork / thermofrac) | FuseNetwork | cholesky | ratio | cholesky-nd | ratio | per break (FuseNetwork / cholesky / cholesky-nd) |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in rows {
         let (p, t) = (median(&r.peer_seconds), median(&r.thermofrac_seconds));
+        let nd = (!r.thermofrac_nd_seconds.is_empty()).then(|| median(&r.thermofrac_nd_seconds));
+        let per_break = |t: f64| seconds(t / r.thermofrac_breaks.max(1) as f64);
         let _ = writeln!(
             s,
-            "| {} ({}) | {} / {} | {} | {} | {} / {} | {} | {} | {:.2}× | {} / {} |",
+            "| {} ({}) | {} / {} | {} | {} | {} / {} | {} | {} | {:.2}× | {} | {} | {} / {} / {} |",
             r.side,
             peer_side(r.side),
             peer_unknowns(peer_side(r.side)),
@@ -550,8 +589,11 @@ pub fn peer_markdown(comparison: &PeerComparison, s: &mut String) {
             seconds(p),
             seconds(t),
             p / t,
+            nd.map_or("—".into(), seconds),
+            nd.map_or("—".into(), |nd| format!("{:.2}×", p / nd)),
             seconds(p / r.peer_breaks.max(1) as f64),
-            seconds(t / r.thermofrac_breaks.max(1) as f64)
+            per_break(t),
+            nd.map_or("—".into(), per_break)
         );
     }
     let _ = writeln!(
@@ -603,23 +645,35 @@ mod tests {
 
     #[test]
     fn a_profiled_run_reads_less_than_a_full_solve_per_break() {
-        // L = 32 with the peer's uniform law: the run breaks hundreds of springs, and the
-        // search solves only part of the factor per break.
-        let row = profile(32, PeerLaw::Uniform);
-        assert!(row.breaks > 100, "{row:?}");
-        assert!(
-            row.columns_share > 0.0 && row.columns_share < 1.0,
-            "{row:?}"
-        );
-        assert!(
-            row.entries_share > 0.0 && row.entries_share < 1.0,
-            "{row:?}"
-        );
-        let parts = row.factor_seconds + row.update_seconds + row.search_seconds;
-        assert!(parts <= row.seconds, "{row:?}");
+        // L = 32 with the peer's uniform law, in both orderings: the run breaks
+        // hundreds of springs (the same ones), the search solves only part of the
+        // factor per break, and never less than the path of the spring it finds.
+        let rows = UPDATING.map(|kind| profile(kind, 32, PeerLaw::Uniform));
+        for row in &rows {
+            assert!(row.breaks > 100, "{row:?}");
+            assert!(
+                row.columns_share > 0.0 && row.columns_share < 1.0,
+                "{row:?}"
+            );
+            assert!(
+                row.least_entries_share > 0.0 && row.least_entries_share <= row.entries_share,
+                "{row:?}"
+            );
+            assert!(row.entries_share < 1.0, "{row:?}");
+            let parts = row.factor_seconds + row.update_seconds + row.search_seconds;
+            assert!(parts <= row.seconds, "{row:?}");
+        }
+        assert_eq!(rows[0].breaks, rows[1].breaks);
         let mut md = String::new();
-        profile_markdown(&[row], &mut md);
-        assert!(md.contains("| 32 | uniform:0.99 | 1025 |"), "{md}");
+        profile_markdown(&rows, &mut md);
+        assert!(
+            md.contains("| cholesky | 32 | uniform:0.99 | 1025 |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| cholesky-nd | 32 | uniform:0.99 | 1025 |"),
+            "{md}"
+        );
     }
 
     #[test]

@@ -4,23 +4,26 @@
 //! or a numeric refactorisation on the fixed pattern ([`RefactoringCholesky`],
 //! `cholesky-refactor`, the baseline).
 //!
-//! Laid out as faer lays out its own: [`analysis`] (the symbolic analysis and its
-//! ordering), [`factor`] (the numeric factor both backends share), [`updating`] (the
+//! Laid out as faer lays out its own: [`analysis`] (the symbolic analysis),
+//! [`ordering`] (its fill-reducing orderings: AMD or nested dissection), [`factor`] (the numeric factor both backends share), [`updating`] (the
 //! `cholesky` backend: updates, corrections, the search) and [`refactoring`]
 //! (`cholesky-refactor`); the kernels of the updates are in [`crate::updown`], the
 //! search's in [`crate::search`].
 
 mod analysis;
 mod factor;
+mod ordering;
 mod refactoring;
 mod updating;
 
+pub use ordering::FillOrdering;
 pub use refactoring::RefactoringCholesky;
 pub use updating::{CholeskySettings, SearchCounts, SparseCholesky};
 
 #[cfg(test)]
 mod tests {
 
+    use super::ordering::FillOrdering;
     use super::refactoring::*;
     use super::updating::*;
 
@@ -205,7 +208,12 @@ mod tests {
         }
         cases.push((ThresholdLaw::Weibull(0.1), StiffnessLaw::LogUniform(10.0)));
         let mut breaks = 0;
-        for (k, &(thresholds, stiffness)) in cases.iter().enumerate() {
+        let orderings = [FillOrdering::Amd, FillOrdering::NestedDissection];
+        for (k, (ordering, &(thresholds, stiffness))) in orderings
+            .iter()
+            .flat_map(|o| cases.iter().map(move |c| (o, c)))
+            .enumerate()
+        {
             let lateral = [LateralBoundary::Periodic, LateralBoundary::Free][k % 2];
             let lattice = Arc::new(Lattice::square(40, 40, lateral).unwrap());
             let ensemble = Ensemble::homogeneous(lattice, 0.1, 13, PorosityEnsemble::Redrawn)
@@ -216,7 +224,12 @@ mod tests {
                 .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
                 .find(Network::is_spanning)
                 .unwrap();
-            let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
+            let settings = CholeskySettings {
+                ordering: *ordering,
+                ..CholeskySettings::DEFAULT
+            };
+            let mut backend =
+                SparseCholesky::with_settings(Arc::clone(ensemble.system()), &settings).unwrap();
             backend.load(&network).unwrap();
             let mut run = 0;
             while let Some((spring, ratio)) =
@@ -229,7 +242,7 @@ mod tests {
                 assert_eq!(
                     scanned,
                     Some((spring, ratio)),
-                    "{thresholds} {stiffness}, break {run}"
+                    "{ordering:?}: {thresholds} {stiffness}, break {run}"
                 );
                 let removal = network.break_springs(&[spring]);
                 run += 1;
@@ -248,7 +261,7 @@ mod tests {
             );
             breaks += run;
         }
-        assert!(breaks >= 2000, "{breaks} breaks");
+        assert!(breaks >= 4000, "{breaks} breaks");
     }
 
     #[test]
@@ -263,8 +276,9 @@ mod tests {
         // subtree's largest 1/f_c, 2 or 2/3, enters its bound); the last two have
         // disordered stiffnesses (the maximum principle holds for any positive k_s, each
         // subtree's bound scales with its largest k_s/f_c,s).
+        // Cases alternate between the two orderings.
         let (mut checked, mut hull_checks) = (0, 0);
-        for (lateral, porosity, disordered, stiffness) in [
+        for (case, (lateral, porosity, disordered, stiffness)) in [
             (
                 LateralBoundary::Periodic,
                 0.1,
@@ -293,7 +307,11 @@ mod tests {
                     fraction: 0.5,
                 },
             ),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let ordering = [FillOrdering::Amd, FillOrdering::NestedDissection][case % 2];
             let lattice = Arc::new(Lattice::square(48, 48, lateral).unwrap());
             let thresholds = (0..lattice.spring_count())
                 .map(|s| match (disordered, s % 3) {
@@ -318,7 +336,11 @@ mod tests {
                 .find(|(_, eq)| eq.network().is_spanning())
                 .unwrap();
             let mut network = ensemble.network(seed).unwrap();
-            let mut backend = SparseCholesky::new(Arc::clone(system)).unwrap();
+            let settings = CholeskySettings {
+                ordering,
+                ..CholeskySettings::DEFAULT
+            };
+            let mut backend = SparseCholesky::with_settings(Arc::clone(system), &settings).unwrap();
             backend.load(&network).unwrap();
             let position = backend.updates.position.clone();
             let owner = |s: usize| {

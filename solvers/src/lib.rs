@@ -13,6 +13,8 @@
 //!   ground detached clusters) instead of refactored. In quasi-static runs it finds
 //!   each next break with its own search, which solves only the subtrees of the
 //!   elimination tree that can hold it (the rest is bounded by the maximum principle).
+//!   `cholesky-nd` is the same in a nested-dissection ordering ([`FillOrdering`]):
+//!   compact elimination subtrees, fewer entries read per break.
 //! - [`RefactoringCholesky`] (`cholesky-refactor`): the same analysis, with a
 //!   numeric refactorisation on the fixed pattern after every change — the baseline.
 //! - [`Multigrid`] (`multigrid`): conjugate gradient preconditioned by a
@@ -64,7 +66,9 @@ mod settings;
 mod updown;
 
 pub use cg::{CgSettings, ConjugateGradient};
-pub use cholesky::{CholeskySettings, RefactoringCholesky, SearchCounts, SparseCholesky};
+pub use cholesky::{
+    CholeskySettings, FillOrdering, RefactoringCholesky, SearchCounts, SparseCholesky,
+};
 pub use dense::{DENSE_CONTRAST_LIMIT, DENSE_LIMIT, DenseLu, DenseLuSettings};
 pub use multigrid::{Multigrid, MultigridSettings, SEARCH_MARGIN};
 pub use setting_rules::SettingsError;
@@ -124,6 +128,8 @@ pub enum BackendKind {
     CgCholesky,
     /// Sparse Cholesky (faer) with rank-1 updates.
     Cholesky,
+    /// The same in a nested-dissection ordering.
+    CholeskyNd,
     /// Sparse Cholesky (faer) refactored after every change.
     CholeskyRefactor,
     /// Conjugate gradient preconditioned by an algebraic multigrid V-cycle.
@@ -136,28 +142,31 @@ thermofrac_model::named_enum!(BackendKind {
     Cg => "cg",
     CgCholesky => "cg-cholesky",
     Cholesky => "cholesky",
+    CholeskyNd => "cholesky-nd",
     CholeskyRefactor => "cholesky-refactor",
     Multigrid => "multigrid",
 });
 
 impl BackendKind {
     /// Every kind, `auto` first.
-    const ALL: [BackendKind; 7] = [
+    const ALL: [BackendKind; 8] = [
         BackendKind::Auto,
         BackendKind::DenseLu,
         BackendKind::Cg,
         BackendKind::CgCholesky,
         BackendKind::Cholesky,
+        BackendKind::CholeskyNd,
         BackendKind::CholeskyRefactor,
         BackendKind::Multigrid,
     ];
 
     /// Every concrete backend.
-    pub const CONCRETE: [BackendKind; 6] = [
+    pub const CONCRETE: [BackendKind; 7] = [
         BackendKind::DenseLu,
         BackendKind::Cg,
         BackendKind::CgCholesky,
         BackendKind::Cholesky,
+        BackendKind::CholeskyNd,
         BackendKind::CholeskyRefactor,
         BackendKind::Multigrid,
     ];
@@ -196,6 +205,9 @@ impl BackendKind {
             ),
             BackendKind::Cholesky => {
                 "faer sparse Cholesky, analysis once, rank-1 downdates per break".to_string()
+            }
+            BackendKind::CholeskyNd => {
+                "cholesky in a nested-dissection ordering: fewer entries read per break".to_string()
             }
             BackendKind::CholeskyRefactor => {
                 "faer sparse Cholesky, analysis once, refactor per change".to_string()
@@ -310,6 +322,13 @@ impl BackendKind {
             BackendKind::Cholesky | BackendKind::Auto => {
                 Box::new(SparseCholesky::with_settings(pattern, &settings.cholesky)?)
             }
+            BackendKind::CholeskyNd => Box::new(SparseCholesky::with_settings(
+                pattern,
+                &CholeskySettings {
+                    ordering: FillOrdering::NestedDissection,
+                    ..settings.cholesky
+                },
+            )?),
             BackendKind::CholeskyRefactor => Box::new(RefactoringCholesky::new(pattern)?),
             BackendKind::Multigrid => {
                 Box::new(Multigrid::with_settings(pattern, &settings.multigrid))

@@ -42,7 +42,7 @@ impl BackendSettings {
             BackendKind::DenseLu => self.dense_lu.validate(),
             BackendKind::Cg => self.cg.validate_for(BackendKind::Cg),
             BackendKind::CgCholesky => self.cg_cholesky.validate_for(BackendKind::CgCholesky),
-            BackendKind::Cholesky => self.cholesky.validate(),
+            BackendKind::Cholesky | BackendKind::CholeskyNd => self.cholesky.validate(),
             BackendKind::CholeskyRefactor => Ok(()),
             BackendKind::Multigrid => self.multigrid.validate(),
             BackendKind::Auto => self

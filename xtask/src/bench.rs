@@ -88,12 +88,13 @@ const PEER_DEFAULT: &str = "/tmp/fusenetwork/build/dia1P";
 fn measure_disorder(exe: &Path, out: &Path) -> Option<disorder::Disorder> {
     let profile = disorder::PROFILE_CASES
         .iter()
-        .map(|&(side, law)| {
+        .flat_map(|&(side, law)| disorder::UPDATING.map(|kind| (kind, side, law)))
+        .map(|(kind, side, law)| {
             eprintln!(
-                "bench-report: profile of a strength run, L = {side}, {} …",
+                "bench-report: profile of a {kind} strength run, L = {side}, {} …",
                 law.label()
             );
-            disorder::profile(side, law)
+            disorder::profile(kind, side, law)
         })
         .collect();
     let peer =

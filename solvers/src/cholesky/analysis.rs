@@ -1,8 +1,9 @@
 //! The symbolic analysis of a stiffness pattern: the lower triangle faer factors, the
-//! AMD ordering (postordered for the updating backend, so every elimination subtree is a
-//! range of columns) and the layouts it is factored in; and the errors faer's steps
-//! become.
+//! fill-reducing ordering (AMD, or for the updating backend nested dissection;
+//! postordered for it, so every elimination subtree is a range of columns) and the
+//! layouts it is factored in; and the errors faer's steps become.
 
+use super::ordering::{FillOrdering, nested_dissection};
 use crate::BackendKind;
 use crate::updown::{ROOT, children, elimination_tree};
 use faer::Side;
@@ -19,9 +20,13 @@ use thermofrac_model::{SolverError, SparsityPattern};
 pub(super) enum Layout {
     /// faer picks simplicial or supernodal on the AMD ordering (`cholesky-refactor`).
     Auto,
-    /// Simplicial, AMD postordered (the updates and the search need it), computed
-    /// through a supernodal analysis of the same ordering when `through_blocks`.
-    Simplicial { through_blocks: bool },
+    /// Simplicial, in `ordering` postordered (the updates and the search need it),
+    /// computed through a supernodal analysis of the same ordering when
+    /// `through_blocks`.
+    Simplicial {
+        through_blocks: bool,
+        ordering: FillOrdering,
+    },
 }
 
 /// The lower triangle of the pattern's symmetric matrix, and for each of its entries
@@ -72,14 +77,23 @@ pub(super) fn symbolic_analyses(
             analyse(SymmetricOrdering::Amd, SupernodalThreshold::AUTO)?,
             None,
         ),
-        Layout::Simplicial { through_blocks } => {
+        Layout::Simplicial {
+            through_blocks,
+            ordering,
+        } => {
             // The search needs every subtree of the elimination tree to be a range
-            // of columns: AMD, then postordered (the same fill).
-            let amd = analyse(
-                SymmetricOrdering::Amd,
-                SupernodalThreshold::FORCE_SIMPLICIAL,
-            )?;
-            let postordered = postorder(&amd)?;
+            // of columns: the ordering, then postordered (the same fill).
+            let dissected;
+            let first = match ordering {
+                FillOrdering::Amd => SymmetricOrdering::Amd,
+                FillOrdering::NestedDissection => {
+                    // The top bar is the last unknown (see `SparsityPattern::top_dof`).
+                    dissected = nested_dissection(lower, lower.nrows() - 1);
+                    SymmetricOrdering::Custom(dissected.as_ref())
+                }
+            };
+            let ordered = analyse(first, SupernodalThreshold::FORCE_SIMPLICIAL)?;
+            let postordered = postorder(&ordered)?;
             let symbolic = analyse(
                 SymmetricOrdering::Custom(postordered.as_ref()),
                 SupernodalThreshold::FORCE_SIMPLICIAL,
@@ -87,7 +101,7 @@ pub(super) fn symbolic_analyses(
             let supernodal = if through_blocks {
                 let perm = symbolic
                     .perm()
-                    .ok_or_else(|| faer_error(name, "expected an AMD permutation"))?;
+                    .ok_or_else(|| faer_error(name, "expected a permutation"))?;
                 Some(analyse(
                     SymmetricOrdering::Custom(perm),
                     SupernodalThreshold::FORCE_SUPERNODAL,
@@ -129,8 +143,8 @@ pub(super) fn postorder(symbolic: &SymbolicCholesky<usize>) -> Result<Perm<usize
             }
         }
     }
-    let amd = perm.arrays().0;
-    let forward: Box<[usize]> = order.iter().map(|&k| amd[k]).collect();
+    let ordered = perm.arrays().0;
+    let forward: Box<[usize]> = order.iter().map(|&k| ordered[k]).collect();
     let mut inverse = vec![0; n].into_boxed_slice();
     for (k, &d) in forward.iter().enumerate() {
         inverse[d] = k;

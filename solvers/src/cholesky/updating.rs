@@ -4,6 +4,7 @@
 
 use super::analysis::*;
 use super::factor::*;
+use super::ordering::FillOrdering;
 use crate::BackendKind;
 use crate::search::Search;
 use crate::setting_rules::{SettingsError, positive};
@@ -44,6 +45,12 @@ pub struct CholeskySettings {
     /// (257 unknowns), equal at L = 32 (1025), faster from 64 up (1.3× at 64–128,
     /// 1.5–2.6× at 256, 2.6× at 512 in the bench report).
     pub search_from: usize,
+    /// The fill-reducing ordering (default AMD, `cholesky`; nested dissection is
+    /// `cholesky-nd`). Measured on one core, whole `strength` runs under
+    /// `uniform:0.99` thresholds (the bench report): nested dissection stores 8–25%
+    /// fewer factor entries at L = 128–256, and its search reads 33–40% fewer per
+    /// break. The two give the same breaks; their sums round differently.
+    pub ordering: FillOrdering,
 }
 
 impl CholeskySettings {
@@ -53,6 +60,7 @@ impl CholeskySettings {
         full_solve_every: 64,
         supernodal_factor_from: 8192,
         search_from: 1024,
+        ordering: FillOrdering::Amd,
     };
 
     /// Refuses a zero refresh or full-solve count (the two sizes take any value:
@@ -232,10 +240,18 @@ impl SparseCholesky {
         let (built, took) = timed(|| {
             let n = pattern.dofs();
             let through_blocks = n >= settings.supernodal_factor_from;
+            let name = match settings.ordering {
+                FillOrdering::Amd => BackendKind::Cholesky,
+                FillOrdering::NestedDissection => BackendKind::CholeskyNd,
+            }
+            .name();
             let factor = Factor::analyse(
                 pattern,
-                BackendKind::Cholesky.name(),
-                Layout::Simplicial { through_blocks },
+                name,
+                Layout::Simplicial {
+                    through_blocks,
+                    ordering: settings.ordering,
+                },
             )?;
             let updates = UpdateState::new(&factor.symbolic, n, through_blocks)?;
             let search = Search::new(&factor.pattern, &updates.factor(), &updates.position);
