@@ -166,12 +166,7 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
             let mut breaks = 0;
             let seconds = median_run_time(|| {
                 let mut eq = equilibrium(&ens, seed, kind);
-                let load = ThermalLoad {
-                    force: 0.3,
-                    kt: 0.01,
-                    max_steps: None,
-                    criterion: Default::default(),
-                };
+                let load = unbounded_load(0.3, 0.01);
                 let start = Instant::now();
                 let out = run_lifetime(&mut eq, load, Dynamics::Event, &mut ens.noise(seed))
                     .expect("solvable");
@@ -218,16 +213,22 @@ pub(crate) fn median(values: &[f64]) -> f64 {
     sorted[sorted.len() / 2]
 }
 
-/// Median time of the event-driven dynamics' hazard pass over the sample
-/// ([`EventCandidates::lay_out`]: every intact spring's hazard or its bound, on the
-/// event line).
-fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
-    let load = ThermalLoad {
+/// A thermal load `F0 = force` at `k_BT = kt`, with no cap on the steps and the
+/// default breaking criterion.
+fn unbounded_load(force: f64, kt: f64) -> ThermalLoad {
+    ThermalLoad {
         force,
         kt,
         max_steps: None,
         criterion: Default::default(),
-    };
+    }
+}
+
+/// Median time of the event-driven dynamics' hazard pass over the sample
+/// ([`EventCandidates::lay_out`]: every intact spring's hazard or its bound, on the
+/// event line).
+fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
+    let load = unbounded_load(force, kt);
     let mut events = EventCandidates::new();
     let times: Vec<f64> = (0..FLOOR_REPEATS)
         .map(|_| {
@@ -243,12 +244,7 @@ fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
 /// breaks the spring with the largest `|f_s| / f_c,s` (found untimed from the forces),
 /// as the dynamics' own re-solve leaves the backend (no quasi-static search).
 fn thermal_break(eq: &mut thermofrac_model::Equilibrium, force: f64, kt: f64) -> ThermalBreak {
-    let load = ThermalLoad {
-        force,
-        kt,
-        max_steps: None,
-        criterion: Default::default(),
-    };
+    let load = unbounded_load(force, kt);
     let mut events = EventCandidates::new();
     let (mut breaks, mut passes) = (Vec::new(), Vec::new());
     for _ in 0..THERMAL_BREAKS {
@@ -320,12 +316,7 @@ pub fn compare_dynamics(samples: usize) -> DynamicsComparison {
     let run = |force: f64, index: u64, dynamics: Dynamics| {
         let seed = ens.sample_seed(index);
         let mut eq = equilibrium(&ens, seed, BackendKind::Cholesky);
-        let load = ThermalLoad {
-            force,
-            kt,
-            max_steps: None,
-            criterion: Default::default(),
-        };
+        let load = unbounded_load(force, kt);
         let start = Instant::now();
         let out = run_lifetime(&mut eq, load, dynamics, &mut ens.noise(seed)).expect("solvable");
         let tau = match out.fate {

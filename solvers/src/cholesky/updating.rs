@@ -46,10 +46,11 @@ pub struct CholeskySettings {
     /// 1.5–2.6× at 256, 2.6× at 512 in the bench report).
     pub search_from: usize,
     /// The fill-reducing ordering (default AMD, `cholesky`; nested dissection is
-    /// `cholesky-nd`). Measured on one core, whole `strength` runs under
-    /// `uniform:0.99` thresholds (the bench report): nested dissection stores 8–25%
-    /// fewer factor entries at L = 128–256, and its search reads 33–40% fewer per
-    /// break. The two give the same breaks; their sums round differently.
+    /// `cholesky-nd`). Measured on one core (the bench report): nested dissection
+    /// stores 18–25% fewer factor entries at L = 128–256, its search reads 33–40% fewer
+    /// per break under `uniform:0.99` thresholds, and whole `F_c` runs at Φ = 0.1 are
+    /// 1.5–1.6× faster at L = 128–512. The two give the same breaks; their sums round
+    /// differently, so the default stays AMD.
     pub ordering: FillOrdering,
 }
 
