@@ -71,7 +71,7 @@ pub struct Row {
     /// One thermal break as the event-driven dynamics makes it (the `cholesky` row of
     /// the square lattice): breaking one spring (connectivity, the rank-1 update, the
     /// re-solve by correction, the forces), then the hazard pass of the next event
-    /// (F0 = 0.3, k_BT = 0.01); medians over [`THERMAL_BREAKS`] breaks, each of the most
+    /// (F0 = 0.3, k_BT = 0.01); medians over 20 breaks, each of the most
     /// loaded spring.
     #[serde(default)]
     pub thermal_break: Option<ThermalBreak>,
