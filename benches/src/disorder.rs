@@ -23,7 +23,7 @@ use thermofrac_model::{
     Ensemble, LateralBoundary, Lattice, LinearBackend, MostLoadedSearch, PorosityEnsemble,
     ThresholdLaw,
 };
-use thermofrac_solvers::{BackendKind, CholeskySettings, FillOrdering, SparseCholesky};
+use thermofrac_solvers::{BackendKind, CholeskySettings, SparseCholesky};
 
 /// A threshold law both programs draw from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -171,14 +171,7 @@ pub fn profile(kind: BackendKind, side: usize, law: PeerLaw) -> ProfileRow {
     let ensemble = disordered(side, law);
     let seed = ensemble.sample_seed(0);
     let mut network = ensemble.network(seed).expect("an intact network");
-    let ordering = match kind {
-        BackendKind::CholeskyNd => FillOrdering::NestedDissection,
-        _ => FillOrdering::Amd,
-    };
-    let settings = CholeskySettings {
-        ordering,
-        ..CholeskySettings::DEFAULT
-    };
+    let settings = CholeskySettings::DEFAULT.for_backend(kind);
     let mut backend = SparseCholesky::with_settings(Arc::clone(ensemble.system()), &settings)
         .expect("the backend accepts it");
     let start = Instant::now();

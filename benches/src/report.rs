@@ -28,7 +28,7 @@ const BREAK_BUDGET: Duration = Duration::from_secs(3);
 const FLOOR_REPEATS: usize = 20;
 
 /// Thermal breaks timed per sample (see [`Row::thermal_break`]).
-const THERMAL_BREAKS: usize = 20;
+pub const THERMAL_BREAKS: usize = 20;
 /// A whole `F_c` run is timed up to this many times (the median is reported: this
 /// machine's timings vary by tens of percent from run to run) …
 const STRENGTH_REPEATS: usize = 5;
@@ -71,7 +71,7 @@ pub struct Row {
     /// One thermal break as the event-driven dynamics makes it (the `cholesky` row of
     /// the square lattice): breaking one spring (connectivity, the rank-1 update, the
     /// re-solve by correction, the forces), then the hazard pass of the next event
-    /// (F0 = 0.3, k_BT = 0.01); medians over 20 breaks, each of the most
+    /// (F0 = 0.3, k_BT = 0.01); medians over [`THERMAL_BREAKS`] breaks, each of the most
     /// loaded spring.
     #[serde(default)]
     pub thermal_break: Option<ThermalBreak>,

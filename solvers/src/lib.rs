@@ -319,16 +319,9 @@ impl BackendKind {
                 pattern,
                 &settings.cg_cholesky,
             )?),
-            BackendKind::Cholesky | BackendKind::Auto => {
-                Box::new(SparseCholesky::with_settings(pattern, &settings.cholesky)?)
-            }
-            BackendKind::CholeskyNd => Box::new(SparseCholesky::with_settings(
-                pattern,
-                &CholeskySettings {
-                    ordering: FillOrdering::NestedDissection,
-                    ..settings.cholesky
-                },
-            )?),
+            BackendKind::Cholesky | BackendKind::CholeskyNd | BackendKind::Auto => Box::new(
+                SparseCholesky::with_settings(pattern, &settings.cholesky.for_backend(kind))?,
+            ),
             BackendKind::CholeskyRefactor => Box::new(RefactoringCholesky::new(pattern)?),
             BackendKind::Multigrid => {
                 Box::new(Multigrid::with_settings(pattern, &settings.multigrid))

@@ -64,6 +64,18 @@ impl CholeskySettings {
         ordering: FillOrdering::Amd,
     };
 
+    /// These settings as the backend `kind` uses them: `cholesky-nd` orders by nested
+    /// dissection; every other kind keeps them as they are.
+    pub fn for_backend(self, kind: BackendKind) -> Self {
+        match kind {
+            BackendKind::CholeskyNd => Self {
+                ordering: FillOrdering::NestedDissection,
+                ..self
+            },
+            _ => self,
+        }
+    }
+
     /// Refuses a zero refresh or full-solve count (the two sizes take any value:
     /// 0 means always, `usize::MAX` never).
     pub fn validate(&self) -> Result<(), SettingsError> {
@@ -130,6 +142,17 @@ pub(super) struct FactorStructure {
 }
 
 impl FactorStructure {
+    /// The entries of the columns on the elimination-tree path from `first` to the root.
+    pub(super) fn path_entries(&self, first: usize) -> u64 {
+        let mut entries = 0;
+        let mut j = first;
+        while j != ROOT {
+            entries += (self.col_ptr[j + 1] - self.col_ptr[j]) as u64;
+            j = self.parent[j];
+        }
+        entries
+    }
+
     /// The structure, for the kernels.
     pub(super) fn factor(&self) -> SimplicialFactor<'_> {
         SimplicialFactor {
@@ -210,20 +233,8 @@ impl SparseCholesky {
     /// (each column's value needs every column above it), so the least an exact search
     /// for the next break can read when that spring is the one it finds.
     pub fn path_entries(&self, spring: SpringId) -> u64 {
-        let structure = &self.updates.structure;
-        let (a, b) = self.factor.pattern.spring_dofs(spring);
-        let first = [a, b]
-            .into_iter()
-            .flatten()
-            .map(|d| self.updates.position[d])
-            .min();
-        let mut entries = 0;
-        let mut j = first.unwrap_or(ROOT);
-        while j != ROOT {
-            entries += (structure.col_ptr[j + 1] - structure.col_ptr[j]) as u64;
-            j = structure.parent[j];
-        }
-        entries
+        spring_start(&self.factor.pattern, &self.updates.position, spring)
+            .map_or(0, |first| self.updates.structure.path_entries(first))
     }
 
     /// The updating backend (`cholesky`) with the default settings: a simplicial factor
@@ -449,11 +460,18 @@ pub(super) fn change_starts<'a>(
     removal: &'a Removal,
 ) -> impl Iterator<Item = usize> + 'a {
     let grounds = removal.detached_nodes.iter().map(|&d| Some(position[d]));
-    let cuts = removal.deactivated_springs.iter().map(|&s| {
-        let (a, b) = pattern.spring_dofs(s);
-        [a, b].into_iter().flatten().map(|d| position[d]).min()
-    });
+    let cuts = removal
+        .deactivated_springs
+        .iter()
+        .map(|&s| spring_start(pattern, position, s));
     grounds.chain(cuts).flatten()
+}
+
+/// A spring's first column in the factor's order (the lower of its ends' columns; none
+/// for a spring between the two bars).
+fn spring_start(pattern: &SparsityPattern, position: &[usize], spring: SpringId) -> Option<usize> {
+    let (a, b) = pattern.spring_dofs(spring);
+    [a, b].into_iter().flatten().map(|d| position[d]).min()
 }
 
 /// The first column (in the factor's order) that a removal's rank-1 changes touch:
@@ -539,14 +557,10 @@ impl UpdateState {
         pattern: &SparsityPattern,
         removal: &Removal,
     ) -> bool {
-        let (col_ptr, parent) = (&self.structure.col_ptr, &self.structure.parent);
         let mut entries = 0.0;
         for first in change_starts(pattern, &self.position, removal) {
-            let mut j = first;
-            while j != ROOT {
-                entries += (col_ptr[j + 1] - col_ptr[j]) as f64;
-                j = parent[j];
-            }
+            // Exact: entry counts are far below 2⁵³.
+            entries += self.structure.path_entries(first) as f64;
             if entries > self.refactor_cost {
                 return true;
             }
