@@ -3,6 +3,7 @@
 
 pub mod disorder;
 pub mod report;
+pub mod targets;
 
 use std::sync::Arc;
 use thermofrac_model::{

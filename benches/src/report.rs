@@ -29,6 +29,9 @@ const FLOOR_REPEATS: usize = 20;
 
 /// Thermal breaks timed per sample (see [`Row::thermal_break`]).
 pub const THERMAL_BREAKS: usize = 20;
+/// The temperatures at which [`Row::hazard_shares`] counts the springs whose hazard can
+/// matter (F0 = 0.3).
+pub const HAZARD_TEMPERATURES: [f64; 3] = [0.01, 0.003, 0.001];
 /// A whole `F_c` run is timed up to this many times (the median is reported: this
 /// machine's timings vary by tens of percent from run to run) …
 const STRENGTH_REPEATS: usize = 5;
@@ -75,6 +78,13 @@ pub struct Row {
     /// loaded spring.
     #[serde(default)]
     pub thermal_break: Option<ThermalBreak>,
+    /// At each of [`HAZARD_TEMPERATURES`] (F0 = 0.3, the unbroken sample; the
+    /// `cholesky` row of the square lattice): the share of intact springs whose hazard
+    /// can matter, those the event line holds (none negligible next to the largest,
+    /// below `e^{−50}` of it). A bound that skips only springs whose hazard cannot
+    /// matter can spare at most the rest.
+    #[serde(default)]
+    pub hazard_shares: Option<Vec<HazardShare>>,
     /// A whole thermal lifetime sample, event-driven, of the same network (F0 = 0.3,
     /// k_BT = 0.01; the median of up to five; the cubic lattice's `cholesky` and
     /// `multigrid` rows).
@@ -83,6 +93,16 @@ pub struct Row {
     /// That sample's breaks (thermal and overload).
     #[serde(default)]
     pub lifetime_breaks: Option<u64>,
+}
+
+/// The share of intact springs on the event line at one temperature (see
+/// [`Row::hazard_shares`]).
+#[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
+pub struct HazardShare {
+    /// `k_BT`.
+    pub kt: f64,
+    /// Springs on the event line over intact springs.
+    pub share: f64,
 }
 
 /// One thermal break's parts (see [`Row::thermal_break`]).
@@ -142,6 +162,11 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
             let mut eq = equilibrium(&ens, seed, kind);
             thermal_break(&mut eq, 0.3, 0.01)
         });
+    let hazard_shares =
+        (kind == BackendKind::Cholesky && geometry == Geometry::Square).then(|| {
+            let eq = equilibrium(&ens, seed, kind);
+            hazard_shares(&eq, 0.3)
+        });
     let strength_seconds = (side <= limits(kind, geometry).strength).then(|| {
         median_run_time(|| {
             let mut eq = equilibrium(&ens, seed, kind);
@@ -189,6 +214,7 @@ pub fn measure(kind: BackendKind, geometry: Geometry, side: usize) -> Row {
         peak_memory_bytes: peak_memory(),
         hazard_pass_seconds,
         thermal_break,
+        hazard_shares,
         lifetime_seconds: thermal.map(|(t, _)| t),
         lifetime_breaks: thermal.map(|(_, b)| b),
     }
@@ -238,6 +264,23 @@ fn hazard_pass(eq: &thermofrac_model::Equilibrium, force: f64, kt: f64) -> f64 {
         })
         .collect();
     median(&times)
+}
+
+/// The share of `eq`'s intact springs on the event line at each of
+/// [`HAZARD_TEMPERATURES`] under `force` (see [`Row::hazard_shares`]).
+fn hazard_shares(eq: &thermofrac_model::Equilibrium, force: f64) -> Vec<HazardShare> {
+    let mut events = EventCandidates::new();
+    let intact = eq.network().intact_count().max(1) as f64;
+    HAZARD_TEMPERATURES
+        .iter()
+        .map(|&kt| {
+            events.lay_out(eq, &unbounded_load(force, kt));
+            HazardShare {
+                kt,
+                share: events.candidate_count() as f64 / intact,
+            }
+        })
+        .collect()
 }
 
 /// Times [`THERMAL_BREAKS`] thermal breaks of `eq` (see [`Row::thermal_break`]): each
@@ -492,7 +535,7 @@ impl Report {
         }
     }
 
-    fn at(&self, geometry: &str, backend: &str, side: usize) -> Option<&Row> {
+    pub(crate) fn at(&self, geometry: &str, backend: &str, side: usize) -> Option<&Row> {
         self.rows
             .iter()
             .find(|r| r.geometry == geometry && r.backend == backend && r.side == side)
@@ -536,6 +579,7 @@ impl Report {
             crate::disorder::profile_markdown(&disorder.profile, &mut s);
             crate::disorder::peer_markdown(&disorder.peer, &mut s);
         }
+        crate::targets::targets_markdown(self, &mut s);
         s
     }
 
@@ -620,6 +664,44 @@ impl Report {
                 full.zip(r.strength_seconds)
                     .map_or("—".into(), |(f, t)| format!("{:.2}", f / t)),
             );
+        }
+        self.hazard_share_markdown(s);
+    }
+
+    /// The share of springs whose hazard can matter, per side and temperature.
+    fn hazard_share_markdown(&self, s: &mut String) {
+        let rows: Vec<(usize, &[HazardShare])> = self
+            .rows
+            .iter()
+            .filter(|r| r.geometry == "square")
+            .filter_map(|r| Some((r.side, r.hazard_shares.as_deref()?)))
+            .collect();
+        if rows.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            s,
+            "\nThe share of intact springs whose hazard can matter — those on the event line, \
+             none below e^−50 of the largest — on the unbroken sample at F0 = 0.3: an exact \
+             bound that leaves out only springs whose hazard cannot matter can spare no more \
+             than the rest of the field.\n"
+        );
+        let header: Vec<String> = HAZARD_TEMPERATURES
+            .iter()
+            .map(|kt| format!("k_BT = {kt}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "| L | {} |\n|---|{}",
+            header.join(" | "),
+            "---|".repeat(header.len())
+        );
+        for (side, shares) in rows {
+            let cells: Vec<String> = shares
+                .iter()
+                .map(|h| format!("{:.1}%", 100.0 * h.share))
+                .collect();
+            let _ = writeln!(s, "| {side} | {} |", cells.join(" | "));
         }
     }
 
@@ -764,6 +846,17 @@ mod tests {
                 r.lifetime_seconds.is_none(),
                 "a square row times no thermal sample"
             );
+            assert_eq!(r.hazard_shares.is_some(), r.backend == "cholesky");
+            if let Some(shares) = &r.hazard_shares {
+                let kts: Vec<f64> = shares.iter().map(|h| h.kt).collect();
+                assert_eq!(kts, HAZARD_TEMPERATURES);
+                // Fewer springs can matter the colder it is, and some always do.
+                assert!(
+                    shares.windows(2).all(|w| w[1].share <= w[0].share),
+                    "{shares:?}"
+                );
+                assert!(shares.iter().all(|h| h.share > 0.0 && h.share <= 1.0));
+            }
         }
         let dynamics = DynamicsComparison {
             force: 0.3,
@@ -789,6 +882,7 @@ mod tests {
         assert!(md.contains("1000× faster"), "{md}");
         assert!(md.contains("| 1000 | "), "{md}");
         assert!(!md.contains("3D cubic"), "{md}");
+        assert!(md.contains("whose hazard can matter") && md.contains("## Targets"));
         // A cubic row gets its own table and recommendation.
         let mut with_cubic = rows.clone();
         let cubic = measure(BackendKind::Cholesky, Geometry::Cubic, 5);

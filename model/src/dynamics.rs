@@ -352,6 +352,13 @@ impl EventCandidates {
         Self::default()
     }
 
+    /// The springs on the event line after the last [`Self::lay_out`]: every intact
+    /// spring whose hazard is not negligible next to the largest (or, with none finite,
+    /// the sure breaks).
+    pub fn candidate_count(&self) -> usize {
+        self.candidates.len()
+    }
+
     /// Lays out the candidates of `eq` under `load`; false when no spring can break.
     pub fn lay_out(&mut self, eq: &Equilibrium, load: &ThermalLoad) -> bool {
         let sigma = load.kt.sqrt();
