@@ -62,7 +62,6 @@ fn peer_target(row: &PeerRow, profile: &[ProfileRow]) -> String {
     let allowed = ratio / PEER_TARGET;
     let search = p.search_seconds / p.seconds;
     let rest = 1.0 - search;
-    let pct = |v: f64| format!("{:.1}%", 100.0 * v);
     let needs = if allowed <= rest {
         "out of reach of the search alone: the rest of the run already exceeds it".to_string()
     } else {
@@ -72,22 +71,22 @@ fn peer_target(row: &PeerRow, profile: &[ProfileRow]) -> String {
             "below what an exact search must read, so only cheaper reads of the factor \
              (not a tighter bound) could reach it"
         } else {
-            "which only a tighter bound than the maximum principle's would allow"
+            "which needs a tighter bound than the maximum principle's"
         };
         format!(
             "the search {faster:.1}× faster, about {} of the factor per break at today's \
              cost per entry, {verdict}",
-            pct(entries)
+            share(entries)
         )
     };
     format!(
         "{case} — **missed** (≥ {PEER_TARGET}×): the run would have to take {} of its \
          time; the search is {} of it and reads {} of the factor per break (the found \
          spring's path: {}), so {PEER_TARGET}× needs {needs}.",
-        pct(allowed),
-        pct(search),
-        pct(p.entries_share),
-        pct(p.least_entries_share)
+        share(allowed),
+        share(search),
+        share(p.entries_share),
+        share(p.least_entries_share)
     )
 }
 
@@ -105,16 +104,25 @@ fn thermal_target(report: &Report, side: usize) -> Option<String> {
         return Some(format!("{case} — **met** (≤ {THERMAL_TARGET_FLOORS})."));
     }
     let shares = row.hazard_shares.as_deref().unwrap_or_default();
+    let over = if brk > THERMAL_TARGET_FLOORS {
+        "the break alone (the rank-1 update, the backward solve of its correction over \
+         the whole field, the forces) exceeds it"
+    } else {
+        "the break and the hazard pass together exceed it"
+    };
     let warm = shares
         .iter()
         .find(|h| h.kt == 0.01)
         .map_or(String::new(), |h| {
             format!(
-                " At k_BT = 0.01 the hazards of {:.1}% of the intact springs can matter, so a \
+                " At k_BT = 0.01 the hazards of {} of the intact springs can matter, so a \
              bound that may only defer work (leaving out springs whose hazard cannot \
-             matter) spares at most {:.1}% of the field;",
-                100.0 * h.share,
-                100.0 * (1.0 - h.share)
+             matter) spares at most {} of the field: going below the target there needs \
+             a sampler that thins whole subtrees on the event line, exact in law but \
+             drawing every thermal run differently from today's, which the bit-identical \
+             outputs rule out.",
+                share(h.share),
+                share(1.0 - h.share)
             )
         });
     let cold = shares
@@ -122,21 +130,25 @@ fn thermal_target(report: &Report, side: usize) -> Option<String> {
         .filter(|h| h.kt < 0.01)
         .map_or(String::new(), |h| {
             format!(
-                " at k_BT = {} only {:.1}% can, and such a bound could spare most of the \
-             field, if each correction a skipped subtree missed were replayed on it when it \
-             is next solved (so that every digit stays as today's);",
+                " At k_BT = {} only {} can: there such a bound could spare most of the field, \
+             if each correction a skipped subtree missed were replayed on it when it is \
+             next solved, so that every digit stays as today's.",
                 h.kt,
-                100.0 * h.share
+                share(h.share)
             )
         });
-    let mattering = format!("{warm}{cold}");
     Some(format!(
-        "{case} — **missed** (≤ {THERMAL_TARGET_FLOORS}): the break alone — the rank-1 \
-         update, the backward solve of its correction over the whole field and the forces \
-         — exceeds the target.{mattering} going below it needs a sampler that thins \
-         whole subtrees on the event line (exact in law, but each thermal run a different \
-         realisation than today's, which the bit-identical outputs rule out)."
+        "{case} — **missed** (≤ {THERMAL_TARGET_FLOORS}): {over}.{warm}{cold}"
     ))
+}
+
+/// A share as a percentage, with two decimals below 1%.
+fn share(v: f64) -> String {
+    if v < 0.01 {
+        format!("{:.2}%", 100.0 * v)
+    } else {
+        format!("{:.1}%", 100.0 * v)
+    }
 }
 
 #[cfg(test)]
@@ -258,7 +270,7 @@ mod tests {
             missed.contains("1.8× faster, about 32.8% of the factor"),
             "{missed}"
         );
-        assert!(missed.contains("tighter bound"), "{missed}");
+        assert!(missed.contains("needs a tighter bound"), "{missed}");
         assert!(line("L = 128, uniform").contains("not profiled"));
         let thermal = line("thermal break at L = 256");
         assert!(
