@@ -12,7 +12,7 @@
 //! twice the scale, which leaves the breaking sequence's statistics unchanged and
 //! doubles `F_c`), its Weibull law of modulus 10 against `weibull:10`.
 
-use crate::report::{median, seconds};
+use crate::timing::{median, seconds};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -1,9 +1,13 @@
 //! Fixed-seed inputs shared by the benchmarks — the same networks and breaking
-//! sequences for every backend — and the self-timed backend report ([`report`]).
+//! sequences for every backend — and the self-timed backend report: its measurements
+//! ([`report`]), their page ([`page`]) and the speed targets judged from them
+//! ([`targets`]).
 
 pub mod disorder;
+pub mod page;
 pub mod report;
 pub mod targets;
+pub mod timing;
 
 use std::sync::Arc;
 use thermofrac_model::{

@@ -3,7 +3,8 @@
 //! Each is met or missed, and for a miss the same measurements say what it would take.
 
 use crate::disorder::{PeerComparison, PeerRow, ProfileRow};
-use crate::report::{Report, median};
+use crate::report::Report;
+use crate::timing::median;
 use std::fmt::Write as _;
 
 /// How much faster than FuseNetwork a `strength` run should be.
@@ -216,13 +217,7 @@ mod tests {
                 0.5,
             ),
         ];
-        let dynamics = DynamicsComparison {
-            force: 0.3,
-            samples: 1,
-            mean_lifetime: 1e5,
-            event_seconds: 0.01,
-            stepped_seconds: 10.0,
-        };
+        let dynamics = DynamicsComparison::example();
         // 2.9× with the search 96% of the run reading 58.4%: the run must take 58% of its
         // time, so the search 0.96 / (0.58 − 0.04) = 1.78× faster, reading 32.8%.
         let profile = ProfileRow {
