@@ -5,10 +5,10 @@
 //! `cholesky-refactor`, the baseline).
 //!
 //! Laid out as faer lays out its own: [`analysis`] (the symbolic analysis),
-//! [`ordering`] (its fill-reducing orderings: AMD or nested dissection), [`factor`] (the numeric factor both backends share), [`updating`] (the
-//! `cholesky` backend: updates, corrections, the search) and [`refactoring`]
-//! (`cholesky-refactor`); the kernels of the updates are in [`crate::updown`], the
-//! search's in [`crate::search`].
+//! [`ordering`] (its fill-reducing orderings: AMD or nested dissection), [`factor`]
+//! (the numeric factor both backends share), [`updating`] (the `cholesky` backend:
+//! updates, corrections, the search) and [`refactoring`] (`cholesky-refactor`); the
+//! kernels of the updates are in [`crate::updown`], the search's in [`crate::search`].
 
 mod analysis;
 mod factor;
@@ -37,16 +37,29 @@ mod tests {
     };
     use thermofrac_model::{LinearBackend, MostLoadedSearch, Network, SpringId};
 
+    /// A homogeneous ensemble of porosity `porosity` on `lattice`, master seed `seed`.
+    fn porous(lattice: Lattice, porosity: f64, seed: u64) -> Ensemble {
+        Ensemble::homogeneous(Arc::new(lattice), porosity, seed, PorosityEnsemble::Redrawn).unwrap()
+    }
+
+    /// The ensemble's first spanning network.
+    fn first_spanning(ensemble: &Ensemble) -> Network {
+        (0..)
+            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
+            .find(Network::is_spanning)
+            .unwrap()
+    }
+
     #[test]
     fn supernodal_route_gives_the_simplicial_factor() {
         // 96 × 96 + the bar: above the default supernodal_factor_from, so `new` factors through the
         // supernodal blocks; the same backend without them factors directly.
-        let lattice = Arc::new(Lattice::square(96, 96, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.2, 5, PorosityEnsemble::Redrawn).unwrap();
-        let network = (0..)
-            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
-            .find(|n| n.is_spanning())
-            .unwrap();
+        let ensemble = porous(
+            Lattice::square(96, 96, LateralBoundary::Periodic).unwrap(),
+            0.2,
+            5,
+        );
+        let network = first_spanning(&ensemble);
         let mut via_blocks = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
         assert!(ensemble.system().dofs() >= CholeskySettings::DEFAULT.supernodal_factor_from);
         assert!(via_blocks.factor.supernodal.is_some());
@@ -77,12 +90,12 @@ mod tests {
         // vector at the spring's first column is nonzero (its elimination-tree reach),
         // found here numerically from the factor's values, not from its tree (without
         // pores: a detached dof's column has structural entries of value zero).
-        let lattice = Arc::new(Lattice::square(12, 12, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.0, 7, PorosityEnsemble::Redrawn).unwrap();
-        let network = (0..)
-            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
-            .find(Network::is_spanning)
-            .unwrap();
+        let ensemble = porous(
+            Lattice::square(12, 12, LateralBoundary::Periodic).unwrap(),
+            0.0,
+            7,
+        );
+        let network = first_spanning(&ensemble);
         let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
         backend.load(&network).unwrap();
         let structure = &backend.updates.structure;
@@ -127,8 +140,11 @@ mod tests {
         // force of the refactoring backend's full solves, while solving on average
         // under a third of the factor's columns per break (a search that solved
         // everything would give the same answer: this shows that it searches).
-        let lattice = Arc::new(Lattice::square(64, 64, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.1, 3, PorosityEnsemble::Redrawn).unwrap();
+        let ensemble = porous(
+            Lattice::square(64, 64, LateralBoundary::Periodic).unwrap(),
+            0.1,
+            3,
+        );
         let seed = ensemble.sample_seed(0);
         let mut network = ensemble.network(seed).unwrap();
         assert!(network.is_spanning());
@@ -220,10 +236,7 @@ mod tests {
                 .and_then(|e| e.with_threshold_law(thresholds))
                 .and_then(|e| e.with_stiffness_law(stiffness))
                 .unwrap();
-            let mut network = (0..)
-                .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
-                .find(Network::is_spanning)
-                .unwrap();
+            let mut network = first_spanning(&ensemble);
             let settings = CholeskySettings {
                 ordering: *ordering,
                 ..CholeskySettings::DEFAULT
@@ -454,8 +467,11 @@ mod tests {
 
     #[test]
     fn a_network_loaded_again_gets_its_factor_back() {
-        let lattice = Arc::new(Lattice::square(20, 20, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.1, 9, PorosityEnsemble::Redrawn).unwrap();
+        let ensemble = porous(
+            Lattice::square(20, 20, LateralBoundary::Periodic).unwrap(),
+            0.1,
+            9,
+        );
         let mut spanning = (0..)
             .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
             .filter(|n| n.is_spanning());
@@ -518,12 +534,12 @@ mod tests {
         // 10³ cubic (simplicial route): one removal of every active spring of a middle
         // layer but a few (an overload cascade's worth: more rank-1 work than a
         // factorisation), and one removal of a single spring.
-        let lattice = Arc::new(Lattice::cubic(10, 10, 10, LateralBoundary::Periodic).unwrap());
-        let ensemble = Ensemble::homogeneous(lattice, 0.1, 3, PorosityEnsemble::Redrawn).unwrap();
-        let network = (0..)
-            .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
-            .find(|n| n.is_spanning())
-            .unwrap();
+        let ensemble = porous(
+            Lattice::cubic(10, 10, 10, LateralBoundary::Periodic).unwrap(),
+            0.1,
+            3,
+        );
+        let network = first_spanning(&ensemble);
         let system = Arc::clone(ensemble.system());
         let mut backend = SparseCholesky::new(Arc::clone(&system)).unwrap();
         backend.load(&network).unwrap();
@@ -596,13 +612,8 @@ mod tests {
             Lattice::square(40, 40, LateralBoundary::Free).unwrap(),
         ];
         for lattice in lattices {
-            let ensemble =
-                Ensemble::homogeneous(Arc::new(lattice), 0.2, 4, PorosityEnsemble::Redrawn)
-                    .unwrap();
-            let network = (0..)
-                .map(|i| ensemble.network(ensemble.sample_seed(i)).unwrap())
-                .find(|n| n.is_spanning())
-                .unwrap();
+            let ensemble = porous(lattice, 0.2, 4);
+            let network = first_spanning(&ensemble);
             let mut backend = SparseCholesky::new(Arc::clone(ensemble.system())).unwrap();
             backend.load(&network).unwrap();
             let state = &backend.updates;

@@ -118,8 +118,12 @@ impl Dissection<'_> {
         }
         let reached = self.levels_from(part[0]);
         if reached.len() < part.len() {
-            // Several components: each is dissected on its own.
-            let mut components = Vec::new();
+            // Several components: each is dissected on its own (the first is the one
+            // just reached).
+            for &u in &reached {
+                self.in_part[u] = false;
+            }
+            let mut components = vec![reached];
             for &v in &part {
                 if self.in_part[v] {
                     let component = self.levels_from(v);
